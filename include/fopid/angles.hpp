@@ -1,0 +1,13 @@
+#pragma once
+#include <cmath>
+#include <numbers>
+
+namespace fopid {
+
+// The angle brought into (−π, π].
+inline double wrap_angle(double angle) {
+  const double r = std::remainder(angle, 2.0 * std::numbers::pi);  // in [−π, π]
+  return r <= -std::numbers::pi ? r + 2.0 * std::numbers::pi : r;
+}
+
+}  // namespace fopid

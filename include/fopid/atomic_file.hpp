@@ -1,0 +1,17 @@
+#pragma once
+// Output files are written to a temporary name beside the target and renamed over it, so an
+// interrupted run never leaves a half-written file and a failed run leaves the old one untouched.
+#include <string>
+#include <string_view>
+
+namespace fopid {
+
+// Creates missing parent folders. Throws InputError "<what> = <path>: cannot write: <reason>".
+void write_file_atomically(const std::string& path, std::string_view content,
+                           const std::string& what = "--out");
+
+// Throws InputError unless `dir` exists as a folder (or can be created) and a file can be
+// created in it; used before long work so that a bad --out fails at once.
+void ensure_writable_directory(const std::string& dir, const std::string& what = "--out");
+
+}  // namespace fopid

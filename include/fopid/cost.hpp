@@ -1,0 +1,56 @@
+#pragma once
+// Tracking-cost criteria and per-scenario metrics (MODEL.md §5).
+//
+// Over the control samples k = 0 … N−1, per channel c ∈ {x, y, θ}:
+//   IAE = T0 Σ |e|,  ISE = T0 Σ e²,  ITAE = T0 Σ t_k |e|,  ITSE = T0 Σ t_k e².
+// Every |e| is capped at e_cap. A run whose position error √(e_x² + e_y²) exceeds e_cap at a
+// sample, or whose state stops being finite, stops there: that sample and every later one are
+// charged |e| = e_cap on all three channels, so costs stay finite and diverging later costs less.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace fopid {
+
+enum class Criterion { iae, ise, itae, itse };
+
+std::string_view to_string(Criterion criterion);
+// Throws InputError: "--criterion = "x": unknown criterion (expected one of: iae, ise, itae, itse)".
+Criterion criterion_from_string(const std::string& name, const std::string& where);
+const std::vector<std::string>& criterion_names();
+
+using ChannelValues = std::array<double, 3>;  // x (m), y (m), θ (rad)
+
+struct ScenarioMetrics {
+  ChannelValues iae{}, ise{}, itae{}, itse{};
+  ChannelValues max_abs_error{};  // over the samples (e_cap after a divergence)
+  ChannelValues final_error{};    // |e| at the last sample (e_cap if diverged)
+  bool diverged = false;
+  std::int64_t diverged_at_sample = -1;  // first charged sample, −1 if none
+
+  const ChannelValues& values(Criterion criterion) const;
+  // The scenario's cost: the criterion summed over the three channels.
+  double cost(Criterion criterion) const;
+};
+
+class CostAccumulator {
+ public:
+  CostAccumulator(double sample_time_s, std::size_t sample_count, double error_cap);
+
+  // Sample k at t_k = k T0 with posture error e (θ wrapped); |e| is capped here.
+  void add(std::size_t k, const ChannelValues& error);
+  // Charges e_cap on every channel for samples k … N−1 and marks the run diverged.
+  void charge_divergence(std::size_t k);
+
+  const ScenarioMetrics& metrics() const { return metrics_; }
+
+ private:
+  double sample_time_s_;
+  std::size_t sample_count_;
+  double error_cap_;
+  ScenarioMetrics metrics_;
+};
+
+}  // namespace fopid

@@ -1,0 +1,83 @@
+#pragma once
+// Fractional-order operators on a sampled signal (MODEL.md §2).
+//
+// D^α for α > 0 is a derivative, α < 0 an integral (I^a = D^−a), α = 0 the identity.
+//
+//  * gl        Grünwald–Letnikov with full memory (the definition, the default):
+//                D^α[e]_k = T0^−α Σ_{j=0..k} w_j e_{k−j},  w_0 = 1, w_j = w_{j−1} (1 − (α+1)/j),
+//              zero history before t = 0. Cost O(k) per sample.
+//              Order 1 is exactly the backward difference, order −1 exactly the rectangle sum.
+//  * gl_short  the same sum cut to the last `memory_length` samples ("short memory principle").
+//              Cost O(memory_length) per sample, whatever the horizon.
+//  * oustaloup Oustaloup's recursive approximation of s^α over the band [ωb, ωh] with 2N+1
+//              first-order sections, each discretised at T0 by the bilinear (Tustin) transform.
+//              Cost O(N) per sample.
+#include <complex>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace fopid {
+
+enum class FractionalMethod { gl, gl_short, oustaloup };
+
+std::string_view to_string(FractionalMethod method);
+// Throws InputError: "--fractional = "x": unknown operator (expected one of: gl, gl_short, oustaloup)".
+FractionalMethod fractional_method_from_string(const std::string& name, const std::string& where);
+const std::vector<std::string>& fractional_method_names();
+
+struct FractionalSettings {
+  FractionalMethod method = FractionalMethod::gl;
+  int memory_length = 200;         // gl_short: samples kept (20 s at T0 = 0.1 s); >= 1
+  int oustaloup_order = 4;         // oustaloup: N, 2N+1 sections; in [1, 20]
+  double band_low_rad_s = 1e-3;    // oustaloup: ωb > 0
+  double band_high_rad_s = 10.0;   // oustaloup: ωh > ωb, below the Nyquist frequency π/T0
+  // Throws InputError naming the field; `sample_time_s` is needed for the Nyquist check.
+  void validate(double sample_time_s) const;
+};
+
+// The first `count` Grünwald–Letnikov weights w_j of order α (without the T0^−α factor).
+std::vector<double> grunwald_letnikov_weights(double alpha, std::size_t count);
+
+// One fractional operator applied sample by sample (the controller keeps its own fused form of
+// the same sums; this class is the reference the tests check against analytic results).
+class FractionalOperator {
+ public:
+  // `max_samples` bounds the number of step() calls for the GL methods (the history is
+  // allocated once, here). Throws InputError for bad settings.
+  FractionalOperator(double alpha, double sample_time_s, const FractionalSettings& settings,
+                     std::size_t max_samples);
+
+  // Feeds e_k and returns D^α[e]_k. Throws std::logic_error past max_samples.
+  double step(double e);
+  void reset();
+
+ private:
+  double alpha_;
+  FractionalSettings settings_;
+  std::vector<double> scaled_weights_;  // T0^−α w_j (GL methods)
+  std::vector<double> history_;         // e_0 … e_k (GL methods)
+  std::vector<double> section_b0_, section_b1_, section_a1_, section_input_, section_output_;
+  double oustaloup_gain_ = 1.0;
+};
+
+// Oustaloup's continuous approximation of s^α: gain K and the zeros/poles (rad/s, positive,
+// meaning factors (s + ω'_k)/(s + ω_k)), k = −N … N.
+struct OustaloupFilter {
+  double gain = 1.0;
+  std::vector<double> zeros;
+  std::vector<double> poles;
+
+  static OustaloupFilter design(double alpha, int order, double band_low_rad_s,
+                                double band_high_rad_s);
+  std::complex<double> frequency_response(double omega_rad_s) const;
+};
+
+// A first-order section (s + z)/(s + p) discretised with Tustin at T0:
+// y_k = b0 x_k + b1 x_{k−1} − a1 y_{k−1}.
+struct DiscreteSection {
+  double b0, b1, a1;
+  static DiscreteSection tustin(double zero_rad_s, double pole_rad_s, double sample_time_s);
+};
+
+}  // namespace fopid

@@ -1,0 +1,57 @@
+#include "text.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <system_error>
+
+#include "fopid/errors.hpp"
+#include "fopid/gains.hpp"
+
+namespace fopid {
+
+std::string trim(const std::string& s) {
+  const auto first = s.find_first_not_of(" \t\r\n");
+  if (first == std::string::npos) return "";
+  const auto last = s.find_last_not_of(" \t\r\n");
+  return s.substr(first, last - first + 1);
+}
+
+std::vector<std::string> split(const std::string& s, char separator) {
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  while (true) {
+    const auto pos = s.find(separator, start);
+    parts.push_back(s.substr(start, pos - start));
+    if (pos == std::string::npos) break;
+    start = pos + 1;
+  }
+  return parts;
+}
+
+std::string format_double(double value) {
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, result.ptr);
+}
+
+double parse_double(const std::string& text, const std::string& what) {
+  const std::string t = trim(text);
+  double value = 0.0;
+  const auto result = std::from_chars(t.data(), t.data() + t.size(), value);
+  if (t.empty() || result.ec != std::errc() || result.ptr != t.data() + t.size()) {
+    throw InputError(what + " = \"" + text + "\": must be a number");
+  }
+  if (!std::isfinite(value)) {
+    throw InputError(what + " = \"" + text + "\": must be a finite number");
+  }
+  return value;
+}
+
+std::size_t parameter_index(const std::string& name, const std::string& where) {
+  for (std::size_t i = 0; i < kParameterCount; ++i) {
+    if (name == kParameterNames[i]) return i;
+  }
+  throw InputError(where + ": unknown parameter \"" + name + "\" (expected Kp, Ki, Kd, a, b)");
+}
+
+}  // namespace fopid

@@ -1,0 +1,43 @@
+#pragma once
+// The subcommands of fopid_tune: their flags (parsed by CLI11 into plain structs) and their runs.
+#include <CLI/CLI.hpp>
+
+#include <string>
+#include <vector>
+
+#include "fopid/scenario.hpp"
+#include "fopid/simulate.hpp"
+
+namespace fopid::cli {
+
+// Flags shared by every command that simulates: which scenarios, how, and with what cost.
+struct ModelFlags {
+  std::string scenario = "all";
+  std::string robot_file;
+  int substeps = 0;
+  double tau_max = 0.0;
+  std::string criterion = "iae";
+  std::string fractional = "gl";
+  FractionalSettings fractional_settings;
+  double error_cap = 10.0;
+  CLI::Option* substeps_option = nullptr;
+  CLI::Option* tau_max_option = nullptr;
+
+  void add_to(CLI::App& command);
+  // The selected scenarios with --robot, --substeps and --tau-max applied. Throws InputError.
+  std::vector<Scenario> scenarios() const;
+  // Throws InputError for a bad criterion or operator name or value.
+  SimOptions sim_options(const std::vector<Scenario>& scenarios) const;
+  // The settings as recorded in output files.
+  nlohmann::json to_json(const std::vector<Scenario>& scenarios, const SimOptions& options) const;
+};
+
+struct SimulateCommand {
+  ModelFlags model;
+  std::string gains = "paper";
+  std::string out_dir;
+};
+void add_simulate_command(CLI::App& app, SimulateCommand& command);
+int run_simulate(const SimulateCommand& command);
+
+}  // namespace fopid::cli

@@ -1,0 +1,61 @@
+// fopid_tune: the command-line program. It parses flags into the library's option structs and
+// calls the library; every error a user can cause ends with one line on stderr and status 2.
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "fopid/errors.hpp"
+#include "fopid/version.hpp"
+
+namespace {
+
+// Tuning is the default command: `fopid_tune --scenario all` means `fopid_tune tune --scenario all`.
+std::vector<std::string> with_default_command(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  const std::vector<std::string> commands = {"simulate"};
+  const bool top_level_flag =
+      !args.empty() && (args[0] == "--help" || args[0] == "-h" || args[0] == "--version");
+  bool has_command = false;
+  for (const std::string& c : commands) has_command = has_command || (!args.empty() && args[0] == c);
+  if (!has_command && !top_level_flag) args.insert(args.begin(), "simulate");
+  return args;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"fopid_tune: tune fractional-order PI^a D^b computed-torque controllers for a "
+               "differential-drive robot by evolutionary search over closed-loop simulations."};
+  app.set_version_flag("--version", std::string(fopid::version()));
+  app.require_subcommand(1);
+  fopid::cli::SimulateCommand simulate;
+  fopid::cli::add_simulate_command(app, simulate);
+
+  std::vector<std::string> args = with_default_command(argc, argv);
+  std::reverse(args.begin(), args.end());  // CLI11 takes the arguments in reverse order
+  try {
+    app.parse(args);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "fopid_tune: " << e.what() << "\n";
+    return 2;
+  }
+  try {
+    return fopid::cli::run_simulate(simulate);
+  } catch (const fopid::InputError& e) {
+    std::cerr << "fopid_tune: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "fopid_tune: internal error: " << e.what() << "\n";
+    return 1;
+  }
+}

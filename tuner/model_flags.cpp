@@ -1,0 +1,67 @@
+#include "commands.hpp"
+
+#include "fopid/cost.hpp"
+#include "fopid/errors.hpp"
+
+namespace fopid::cli {
+
+void ModelFlags::add_to(CLI::App& command) {
+  command.add_option("--scenario", scenario,
+                     "all, an id (circle, s_shape, lemniscate, line, line_disturbed), a scenario "
+                     ".json file, or a comma-separated list of these")
+      ->capture_default_str();
+  command.add_option("--robot", robot_file, "robot .json file replacing every scenario's robot");
+  substeps_option = command.add_option("--substeps", substeps,
+                                       "RK4 steps per control sample (default: the scenario's, 10)");
+  tau_max_option = command.add_option("--tau-max", tau_max,
+                                      "per-wheel torque limit in N m (default: the robot's, none)");
+  command.add_option("--criterion", criterion, "cost criterion: iae, ise, itae, itse")
+      ->capture_default_str();
+  command.add_option("--fractional", fractional, "fractional operator: gl, gl_short, oustaloup")
+      ->capture_default_str();
+  command.add_option("--memory-length", fractional_settings.memory_length,
+                     "gl_short: samples of memory")
+      ->capture_default_str();
+  command.add_option("--oustaloup-order", fractional_settings.oustaloup_order,
+                     "oustaloup: N (2N+1 sections)")
+      ->capture_default_str();
+  command.add_option("--band-low", fractional_settings.band_low_rad_s, "oustaloup: band low end, rad/s")
+      ->capture_default_str();
+  command.add_option("--band-high", fractional_settings.band_high_rad_s,
+                     "oustaloup: band high end, rad/s")
+      ->capture_default_str();
+  command.add_option("--error-cap", error_cap, "cap on |e| and divergence threshold (m, rad)")
+      ->capture_default_str();
+}
+
+std::vector<Scenario> ModelFlags::scenarios() const {
+  ScenarioOverrides overrides;
+  overrides.robot_file = robot_file;
+  if (substeps_option->count() > 0) overrides.substeps = substeps;
+  if (tau_max_option->count() > 0) overrides.tau_max_N_m = tau_max;
+  std::vector<Scenario> selected = resolve_scenarios(scenario);
+  for (Scenario& s : selected) overrides.apply(s);
+  return selected;
+}
+
+SimOptions ModelFlags::sim_options(const std::vector<Scenario>& selected) const {
+  SimOptions options;
+  options.criterion = criterion_from_string(criterion, "--criterion");
+  options.fractional = fractional_settings;
+  options.fractional.method = fractional_method_from_string(fractional, "--fractional");
+  options.error_cap = error_cap;
+  for (const Scenario& s : selected) options.validate(s.sample_time_s);
+  return options;
+}
+
+nlohmann::json ModelFlags::to_json(const std::vector<Scenario>& selected,
+                                   const SimOptions& options) const {
+  nlohmann::json j = options.to_json();
+  nlohmann::json scenario_settings = nlohmann::json::object();
+  for (const Scenario& s : selected) scenario_settings[s.id] = scenario_to_json(s);
+  j["scenario_selector"] = scenario;
+  j["scenario_definitions"] = scenario_settings;
+  return j;
+}
+
+}  // namespace fopid::cli

@@ -1,0 +1,45 @@
+#include <iostream>
+
+#include "commands.hpp"
+#include "fopid/atomic_file.hpp"
+#include "fopid/gains.hpp"
+#include "fopid/simulation_report.hpp"
+
+namespace fopid::cli {
+
+void add_simulate_command(CLI::App& app, SimulateCommand& command) {
+  CLI::App* sub = app.add_subcommand(
+      "simulate", "simulate the closed loop for given gains; write traces and metrics");
+  command.model.add_to(*sub);
+  sub->add_option("--gains", command.gains,
+                  "paper (Table-1 optimum), initial, Kp=..,Ki=..,Kd=..,a=..,b=.., or a JSON file")
+      ->capture_default_str();
+  sub->add_option("--out", command.out_dir,
+                  "folder for <scenario>.csv and metrics.json (none: print the table only)");
+}
+
+int run_simulate(const SimulateCommand& command) {
+  // Everything is checked and simulated before the first file is written.
+  const Gains gains = parse_gains(command.gains);
+  const std::vector<Scenario> scenarios = command.model.scenarios();
+  const SimOptions base = command.model.sim_options(scenarios);
+  if (!command.out_dir.empty()) ensure_writable_directory(command.out_dir);
+  SimOptions options = base;
+  options.record_trace = !command.out_dir.empty();
+  std::vector<ScenarioRun> runs;
+  for (const Scenario& s : scenarios) {
+    runs.push_back({s.id, simulate(CompiledScenario(s), gains, options)});
+  }
+  if (!command.out_dir.empty()) {
+    for (const ScenarioRun& run : runs) {
+      write_file_atomically(command.out_dir + "/" + run.id + ".csv", trace_csv(run.result.trace));
+    }
+    const nlohmann::json metrics =
+        simulation_metrics_json(gains, command.model.to_json(scenarios, base), runs);
+    write_file_atomically(command.out_dir + "/metrics.json", metrics.dump(2) + "\n");
+  }
+  std::cout << "Gains: " << to_string(gains) << "\n\n" << metrics_table(runs, base.criterion);
+  return 0;
+}
+
+}  // namespace fopid::cli
