@@ -90,7 +90,7 @@ DiscreteSection DiscreteSection::tustin(double zero_rad_s, double pole_rad_s, do
 
 FractionalOperator::FractionalOperator(double alpha, double sample_time_s,
                                        const FractionalSettings& settings, std::size_t max_samples)
-    : alpha_(alpha), settings_(settings) {
+    : settings_(settings) {
   settings.validate(sample_time_s);
   if (settings.method == FractionalMethod::oustaloup) {
     const OustaloupFilter f = OustaloupFilter::design(alpha, settings.oustaloup_order,
@@ -110,9 +110,8 @@ FractionalOperator::FractionalOperator(double alpha, double sample_time_s,
   const std::size_t kept = settings.method == FractionalMethod::gl
                                ? max_samples
                                : std::min<std::size_t>(max_samples, settings.memory_length);
-  scaled_weights_ = grunwald_letnikov_weights(alpha, kept);
-  const double scale = std::pow(sample_time_s, -alpha);
-  for (double& w : scaled_weights_) w *= scale;
+  weights_ = grunwald_letnikov_weights(alpha, kept);
+  scale_ = std::pow(sample_time_s, -alpha);
   history_.reserve(max_samples);
 }
 
@@ -139,10 +138,11 @@ double FractionalOperator::step(double e) {
   }
   history_.push_back(e);
   const std::size_t k = history_.size() - 1;
-  const std::size_t terms = std::min(history_.size(), scaled_weights_.size());
+  const std::size_t terms = std::min(history_.size(), weights_.size());
   double sum = 0.0;
-  for (std::size_t j = 0; j < terms; ++j) sum += scaled_weights_[j] * history_[k - j];
-  return sum;
+  for (std::size_t j = 0; j < terms; ++j) sum += weights_[j] * history_[k - j];
+  // Scaling after the sum keeps orders ±1 exactly the backward difference / rectangle sum.
+  return scale_ * sum;
 }
 
 }  // namespace fopid

@@ -183,11 +183,12 @@ nlohmann::json read_json_file(const std::string& path) {
   if (trim(text).empty()) throw InputError(path + ": file is empty (expected JSON)");
   try {
     return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    // nlohmann's message already says where: "parse error at line 3, column 5: ...".
+  } catch (const nlohmann::json::exception& e) {
+    // nlohmann's message says where ("parse error at line 3, column 5: ...") after an id in
+    // brackets that means nothing to a user.
     std::string what = e.what();
-    const auto pos = what.find("parse error");
-    throw InputError(path + ": not valid JSON: " + (pos == std::string::npos ? what : what.substr(pos)));
+    const auto pos = what.find("] ");
+    throw InputError(path + ": not valid JSON: " + (pos == std::string::npos ? what : what.substr(pos + 2)));
   }
 }
 

@@ -158,7 +158,14 @@ Scenario scenario_from_json(const nlohmann::json& j, const std::string& file) {
   }
   s.description = r.optional_string("description").value_or("");
   s.robot = robot_from_reader(r.object("robot"));
-  s.start = pose_from(r.object("start"));
+  {
+    const ObjectReader start = r.object("start");
+    s.start = {start.number("x_m", NumberRule::any()), start.number("y_m", NumberRule::any()),
+               start.number("theta_rad", NumberRule::any())};
+    s.start_speed_m_s = start.optional_number("v_m_s", NumberRule::any()).value_or(0.0);
+    s.start_yaw_rate_rad_s = start.optional_number("omega_rad_s", NumberRule::any()).value_or(0.0);
+    start.finish();
+  }
   s.horizon_s = r.number("horizon_s", NumberRule::positive());
   s.sample_time_s = r.number("sample_time_s", NumberRule::positive());
   s.substeps = static_cast<int>(r.integer("substeps", 1, 10000));
@@ -182,7 +189,8 @@ nlohmann::json scenario_to_json(const Scenario& s) {
   return {{"id", s.id},
           {"description", s.description},
           {"robot", robot_to_json(s.robot)},
-          {"start", pose_to_json(s.start)},
+          {"start", {{"x_m", s.start.x}, {"y_m", s.start.y}, {"theta_rad", s.start.theta},
+                     {"v_m_s", s.start_speed_m_s}, {"omega_rad_s", s.start_yaw_rate_rad_s}}},
           {"horizon_s", s.horizon_s},
           {"sample_time_s", s.sample_time_s},
           {"substeps", s.substeps},

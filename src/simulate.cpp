@@ -63,7 +63,8 @@ SimResult simulate(const CompiledScenario& compiled, const Gains& gains, const S
   SimResult result;
   if (options.record_trace) result.trace.reserve(n);
 
-  RobotState state{sc.start.x, sc.start.y, sc.start.theta, 0.0, 0.0};
+  RobotState state{sc.start.x, sc.start.y, sc.start.theta, sc.start_speed_m_s,
+                   sc.start_yaw_rate_rad_s};
   for (std::size_t k = 0; k < n; ++k) {
     const ReferencePoint& ref = compiled.reference(k);
     const ChannelValues e = {ref.q[0] - state.x, ref.q[1] - state.y,

@@ -53,9 +53,9 @@ class FractionalOperator {
   void reset();
 
  private:
-  double alpha_;
   FractionalSettings settings_;
-  std::vector<double> scaled_weights_;  // T0^−α w_j (GL methods)
+  std::vector<double> weights_;  // w_j (GL methods)
+  double scale_ = 1.0;           // T0^−α
   std::vector<double> history_;         // e_0 … e_k (GL methods)
   std::vector<double> section_b0_, section_b1_, section_a1_, section_input_, section_output_;
   double oustaloup_gain_ = 1.0;

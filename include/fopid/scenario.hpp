@@ -6,7 +6,7 @@
 //   {"id": "circle", "description": "...",
 //    "robot": {"mass_kg", "inertia_kg_m2", "half_axle_m", "wheel_radius_m", "cg_offset_m",
 //              "tau_max_N_m" (optional, null = unlimited)},
-//    "start": {"x_m", "y_m", "theta_rad"},
+//    "start": {"x_m", "y_m", "theta_rad", "v_m_s" (optional, 0), "omega_rad_s" (optional, 0)},
 //    "horizon_s", "sample_time_s", "substeps",
 //    "reference": {"type": "circle", "center_x_m", "center_y_m", "radius_m", "rate_rad_s", "phase_rad"}
 //               | {"type": "lemniscate", "center_x_m", "center_y_m", "amplitude_x_m", "amplitude_y_m", "period_s"}
@@ -47,6 +47,8 @@ struct Scenario {
   std::string description;
   Robot robot;
   Pose start;
+  double start_speed_m_s = 0.0;        // v(0); optional field "start.v_m_s", default 0 (MODEL §3)
+  double start_yaw_rate_rad_s = 0.0;   // ω(0); optional field "start.omega_rad_s", default 0
   double horizon_s = 0.0;
   double sample_time_s = 0.1;  // T0
   int substeps = 10;           // n_sub: RK4 steps per sample
