@@ -27,8 +27,7 @@ nlohmann::json gains_to_json(const Gains& g) {
 
 namespace {
 
-Gains parse_gains_list(const std::string& text) {
-  const std::string where = "--gains";
+Gains parse_gains_list(const std::string& text, const std::string& where) {
   ParameterVector p{};
   std::array<bool, kParameterCount> given{};
   for (const std::string& item : split(text, ',')) {
@@ -53,13 +52,13 @@ Gains parse_gains_list(const std::string& text) {
 
 }  // namespace
 
-Gains parse_gains(const std::string& text) {
+Gains parse_gains(const std::string& text, const std::string& where) {
   const std::string t = trim(text);
   if (t == "paper") return paper_optimal_gains();
   if (t == "initial") return paper_initial_gains();
-  if (t.find('=') != std::string::npos) return parse_gains_list(t);
+  if (t.find('=') != std::string::npos) return parse_gains_list(t, where);
   if (t.empty()) {
-    throw InputError("--gains = \"\": expected paper, initial, Kp=..,Ki=..,Kd=..,a=..,b=.. or a JSON file");
+    throw InputError(where + " = \"\": expected paper, initial, Kp=..,Ki=..,Kd=..,a=..,b=.. or a JSON file");
   }
   const nlohmann::json j = read_json_file(t);
   // A result file of `fopid_tune tune` carries its optimum in table1.optimal.

@@ -28,7 +28,7 @@ void RunOptions::validate() const {
   }
   for (std::size_t i = 0; i < kParameterCount; ++i) {
     if (!std::isfinite(initial[i])) {
-      throw InputError("initial point " + std::string(kParameterNames[i]) + " = " +
+      throw InputError("--initial " + std::string(kParameterNames[i]) + " = " +
                        format_double(initial[i]) + ": must be a finite number");
     }
   }

@@ -48,6 +48,7 @@ void Bounds::validate(const std::string& where) const {
 
 void Bounds::apply_overrides(const std::string& text) {
   const std::string where = "--bounds";
+  Bounds changed = *this;  // these bounds stay as they are if the text is bad
   if (trim(text).empty()) throw InputError(where + " = \"\": expected NAME=LOW:HIGH[,...]");
   for (const std::string& item : split(text, ',')) {
     const auto eq = item.find('=');
@@ -61,10 +62,11 @@ void Bounds::apply_overrides(const std::string& text) {
     if (colon == std::string::npos) {
       throw InputError(where + " " + name + "=" + range + ": expected LOW:HIGH");
     }
-    lower[index] = parse_double(range.substr(0, colon), where + " " + name + " lower bound");
-    upper[index] = parse_double(range.substr(colon + 1), where + " " + name + " upper bound");
+    changed.lower[index] = parse_double(range.substr(0, colon), where + " " + name + " lower bound");
+    changed.upper[index] = parse_double(range.substr(colon + 1), where + " " + name + " upper bound");
   }
-  validate(where);
+  changed.validate(where);
+  *this = changed;
 }
 
 Problem::Problem(Bounds bounds, std::int64_t budget) : bounds_(bounds), budget_(budget) {}

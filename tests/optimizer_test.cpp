@@ -121,7 +121,7 @@ TEST(RunOptions, InitialPointMustBeFinite) {
   RunOptions options;
   options.initial[2] = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THAT([&] { options.validate(); }, ThrowsMessage<InputError>(HasSubstr(
-                                               "initial point Kd = nan: must be a finite number")));
+                                               "--initial Kd = nan: must be a finite number")));
 }
 
 TEST(RunResult, BriefReportIsOneLineWithTheEssentials) {

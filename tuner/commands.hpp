@@ -2,6 +2,7 @@
 // The subcommands of fopid_tune: their flags (parsed by CLI11 into plain structs) and their runs.
 #include <CLI/CLI.hpp>
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -39,5 +40,22 @@ struct SimulateCommand {
 };
 void add_simulate_command(CLI::App& app, SimulateCommand& command);
 int run_simulate(const SimulateCommand& command);
+
+struct TuneCommand {
+  ModelFlags model;
+  std::int64_t budget = 4000;
+  std::string optimizer = "ea";
+  std::uint64_t seed = 1;
+  int threads = 0;  // 0: all cores
+  std::string out_file = "results/tune.json";
+  std::string markdown_file;
+  std::string bounds;
+  std::string initial = "initial";
+  int population = 0;
+  bool quiet = false;
+};
+void add_tune_command(CLI::App& app, TuneCommand& command);
+// `command_line` is recorded in the result file.
+int run_tune(const TuneCommand& command, const std::string& command_line);
 
 }  // namespace fopid::cli

@@ -16,13 +16,20 @@ namespace {
 // Tuning is the default command: `fopid_tune --scenario all` means `fopid_tune tune --scenario all`.
 std::vector<std::string> with_default_command(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
-  const std::vector<std::string> commands = {"simulate"};
+  const std::vector<std::string> commands = {"tune", "simulate"};
   const bool top_level_flag =
       !args.empty() && (args[0] == "--help" || args[0] == "-h" || args[0] == "--version");
   bool has_command = false;
   for (const std::string& c : commands) has_command = has_command || (!args.empty() && args[0] == c);
-  if (!has_command && !top_level_flag) args.insert(args.begin(), "simulate");
+  if (!has_command && !top_level_flag) args.insert(args.begin(), "tune");
   return args;
+}
+
+// The command as typed, for the result file.
+std::string command_line(int argc, char** argv) {
+  std::string line = "fopid_tune";
+  for (int i = 1; i < argc; ++i) line += std::string(" ") + argv[i];
+  return line;
 }
 
 }  // namespace
@@ -34,6 +41,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   fopid::cli::SimulateCommand simulate;
   fopid::cli::add_simulate_command(app, simulate);
+  fopid::cli::TuneCommand tune;
+  fopid::cli::add_tune_command(app, tune);
 
   std::vector<std::string> args = with_default_command(argc, argv);
   std::reverse(args.begin(), args.end());  // CLI11 takes the arguments in reverse order
@@ -50,7 +59,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    return fopid::cli::run_simulate(simulate);
+    if (app.got_subcommand("simulate")) return fopid::cli::run_simulate(simulate);
+    return fopid::cli::run_tune(tune, command_line(argc, argv));
   } catch (const fopid::InputError& e) {
     std::cerr << "fopid_tune: " << e.what() << "\n";
     return 2;

@@ -40,8 +40,9 @@ nlohmann::json gains_to_json(const Gains& g);
 
 // What `--gains` accepts: "paper" (Table-1 optimum), "initial" (Table-1 initial values), a list
 // "Kp=5.7,Ki=0.1,Kd=3,a=0.9,b=0.4" naming all five, or the path of a JSON file holding one
-// gains object (or a result file, whose table1.optimal is taken). Throws InputError.
-Gains parse_gains(const std::string& text);
+// gains object (or a result file, whose table1.optimal is taken). `where` names the flag in
+// messages. Throws InputError.
+Gains parse_gains(const std::string& text, const std::string& where = "--gains");
 
 // "Kp=5.7632, Ki=0.005596, ..." with enough digits to read back the same doubles.
 std::string to_string(const Gains& g);

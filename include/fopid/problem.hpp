@@ -30,7 +30,7 @@ struct Bounds {
   // parameter, e.g. "--bounds Kp=5:1: lower bound 5 > upper bound 1".
   void validate(const std::string& where) const;
   // Applies "Kp=0:30,a=0.5:1" on top of these bounds; names not given keep their values.
-  // Throws InputError on a bad name, number or pair.
+  // Throws InputError on a bad name, number or pair, leaving these bounds unchanged.
   void apply_overrides(const std::string& text);
 };
 

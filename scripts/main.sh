@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# The main job from a fresh machine: install what is missing, build, and tune the paper's
+# five scenarios with our EA (extra arguments go to fopid_tune, e.g. --optimizer all).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/install-deps.sh
+scripts/build.sh
+build/fopid_tune --scenario all --budget 4000 --out results/tune.json "$@"
