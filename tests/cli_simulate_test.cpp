@@ -55,6 +55,9 @@ struct BadCall {
   std::string arguments;
   std::string message;
 };
+// Readable test names in ctest.
+inline void PrintTo(const BadCall& p, std::ostream* os) { *os << p.arguments; }
+
 
 class CliSimulateBadInput : public ::testing::TestWithParam<BadCall> {};
 

@@ -88,6 +88,9 @@ struct BadTune {
   std::string arguments;
   std::string message;
 };
+// Readable test names in ctest.
+inline void PrintTo(const BadTune& p, std::ostream* os) { *os << p.arguments; }
+
 
 class CliTuneBadInput : public ::testing::TestWithParam<BadTune> {};
 

@@ -75,6 +75,9 @@ struct BadField {
   bool remove;
   std::string message;  // expected part of the error, after the file name
 };
+// Readable test names in ctest.
+inline void PrintTo(const BadField& p, std::ostream* os) { *os << p.pointer; }
+
 
 class BadScenarioField : public ::testing::TestWithParam<BadField> {};
 
