@@ -21,6 +21,10 @@ find_package(NLopt CONFIG REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+# No fused multiply-add contraction: GCC's default for C++ lets it choose per loop, so the scalar
+# and the vectorised (lock-step) simulations could round differently. With it off, every build
+# of the same code computes the same IEEE operations, and simulate_batch equals simulate bit for bit.
+add_compile_options(-ffp-contract=off)
 if(FOPID_NATIVE)
   add_compile_options(-march=native)
 endif()

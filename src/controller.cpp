@@ -20,16 +20,21 @@ FopidController::FopidController(const Robot& robot, const Gains& gains, double 
   const std::size_t length = method_ == FractionalMethod::gl
                                  ? max_samples
                                  : std::min<std::size_t>(max_samples, fractional.memory_length);
+  kernel_reversed_ = fused_gl_kernel(gains, sample_time_s, length);
+  std::reverse(kernel_reversed_.begin(), kernel_reversed_.end());
+  for (auto& h : history_) h.resize(max_samples);
+}
+
+std::vector<double> fused_gl_kernel(const Gains& gains, double sample_time_s, std::size_t length) {
   const std::vector<double> integral = grunwald_letnikov_weights(-gains.a, length);
   const std::vector<double> derivative = grunwald_letnikov_weights(gains.b, length);
   const double integral_scale = gains.Ki * std::pow(sample_time_s, gains.a);
   const double derivative_scale = gains.Kd * std::pow(sample_time_s, -gains.b);
-  kernel_reversed_.resize(length);
+  std::vector<double> kernel(length);
   for (std::size_t j = 0; j < length; ++j) {
-    kernel_reversed_[length - 1 - j] =
-        integral_scale * integral[j] + derivative_scale * derivative[j] + (j == 0 ? gains.Kp : 0.0);
+    kernel[j] = integral_scale * integral[j] + derivative_scale * derivative[j] + (j == 0 ? gains.Kp : 0.0);
   }
-  for (auto& h : history_) h.resize(max_samples);
+  return kernel;
 }
 
 void FopidController::reset() {
@@ -38,15 +43,19 @@ void FopidController::reset() {
   for (auto& op : derivatives_) op.reset();
 }
 
-void FopidController::fractional_terms(const std::array<double, 3>& e) {
+const std::array<double, 3>& FopidController::update(const std::array<double, 3>& e) {
+  if (samples_ >= max_samples_) {
+    throw std::logic_error("FopidController: more samples than max_samples");
+  }
+  ++samples_;
   if (method_ == FractionalMethod::oustaloup) {
     for (std::size_t c = 0; c < 3; ++c) {
       control_[c] = gains_.Kp * e[c] + gains_.Ki * integrals_[c].step(e[c]) +
                     gains_.Kd * derivatives_[c].step(e[c]);
     }
-    return;
+    return control_;
   }
-  const std::size_t k = samples_;
+  const std::size_t k = samples_ - 1;
   for (std::size_t c = 0; c < 3; ++c) history_[c][k] = e[c];
   const std::size_t length = kernel_reversed_.size();
   const std::size_t terms = std::min(k + 1, length);
@@ -64,32 +73,15 @@ void FopidController::fractional_terms(const std::array<double, 3>& e) {
     ut += kernel[i] * ht[i];
   }
   control_ = {ux, uy, ut};
+  return control_;
 }
 
 WheelTorques FopidController::step(const std::array<double, 3>& error, const RobotState& state,
                                    double cos_theta, double sin_theta,
                                    const std::array<double, 3>& reference_acceleration) {
-  if (samples_ >= max_samples_) {
-    throw std::logic_error("FopidController::step: more samples than max_samples");
-  }
-  fractional_terms(error);
-  ++samples_;
-  const double acc_x = reference_acceleration[0] + control_[0];
-  const double acc_y = reference_acceleration[1] + control_[1];
-  const double acc_theta = reference_acceleration[2] + control_[2];
-  const double m = robot_.mass_kg;
-  const double d = robot_.cg_offset_m;
-  const double force = m * (cos_theta * acc_x + sin_theta * acc_y) + m * d * state.omega * state.omega;
-  const double moment = m * d * (sin_theta * acc_x - cos_theta * acc_y) + robot_.inertia_kg_m2 * acc_theta;
-  const double half_radius = 0.5 * robot_.wheel_radius_m;
-  WheelTorques tau{half_radius * (force + moment / robot_.half_axle_m),
-                   half_radius * (force - moment / robot_.half_axle_m)};
-  if (robot_.tau_max_N_m) {
-    const double limit = *robot_.tau_max_N_m;
-    tau.right = std::clamp(tau.right, -limit, limit);
-    tau.left = std::clamp(tau.left, -limit, limit);
-  }
-  return tau;
+  const std::array<double, 3>& u = update(error);
+  return computed_torque(robot_, reference_acceleration[0] + u[0], reference_acceleration[1] + u[1],
+                         reference_acceleration[2] + u[2], cos_theta, sin_theta, state.omega);
 }
 
 }  // namespace fopid

@@ -51,17 +51,23 @@ void parallel_for(std::size_t count, int threads, Body body) {
 
 void TuningProblem::evaluate_batch(std::span<const ParameterVector> points, std::span<double> costs) {
   const std::size_t n_scenarios = scenarios_.size();
-  std::vector<double> pair_costs(points.size() * n_scenarios);
-  // Pairs ordered scenario-major over the longest-first list: all long runs are handed out first.
-  parallel_for(pair_costs.size(), threads_, [&](std::size_t pair) {
-    const std::size_t scenario = longest_first_[pair / points.size()];
-    const std::size_t candidate = pair % points.size();
-    pair_costs[candidate * n_scenarios + scenario] =
-        simulate(scenarios_[scenario], Gains::from_vector(points[candidate]), options_).cost;
+  std::vector<Gains> gains;
+  gains.reserve(points.size());
+  for (const ParameterVector& p : points) gains.push_back(Gains::from_vector(p));
+  // Work items: (group of up to kSimulationLanes candidates, scenario), the longest scenarios
+  // handed out first; each item writes its own slots of `results`.
+  const std::size_t groups = (points.size() + kSimulationLanes - 1) / kSimulationLanes;
+  std::vector<SimResult> results(points.size() * n_scenarios);
+  parallel_for(groups * n_scenarios, threads_, [&](std::size_t item) {
+    const std::size_t scenario = longest_first_[item / groups];
+    const std::size_t first = (item % groups) * kSimulationLanes;
+    const std::size_t count = std::min(kSimulationLanes, points.size() - first);
+    simulate_batch(scenarios_[scenario], std::span<const Gains>(gains).subspan(first, count), options_,
+                   std::span<SimResult>(results).subspan(scenario * points.size() + first, count));
   });
   for (std::size_t c = 0; c < points.size(); ++c) {
     double total = 0.0;
-    for (std::size_t s = 0; s < n_scenarios; ++s) total += pair_costs[c * n_scenarios + s];
+    for (std::size_t s = 0; s < n_scenarios; ++s) total += results[s * points.size() + c].cost;
     costs[c] = total;
   }
 }

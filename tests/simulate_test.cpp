@@ -187,3 +187,49 @@ TEST(Simulate, DisturbanceChangesTheLineOnly) {
 
 }  // namespace
 }  // namespace fopid
+
+namespace fopid {
+namespace {
+
+TEST(SimulateBatch, EqualsSingleRunsBitForBit) {
+  std::vector<Gains> gains;
+  for (int i = 0; i < 13; ++i) {
+    gains.push_back({1.5 * i, 0.37 * i, 0.8 * i, 0.07 * i, 0.95 - 0.07 * i});  // some diverge
+  }
+  gains.push_back(paper_optimal_gains());
+  for (const FractionalMethod method : {FractionalMethod::gl, FractionalMethod::gl_short, FractionalMethod::oustaloup}) {
+    SimOptions options;
+    options.fractional.method = method;
+    options.record_trace = true;
+    for (const std::string& id : {std::string("s_shape"), std::string("line_disturbed")}) {
+      const CompiledScenario compiled(builtin_scenario(id));
+      for (std::size_t count : {std::size_t{1}, std::size_t{7}, std::size_t{8}, gains.size()}) {
+        std::vector<SimResult> batch(count);
+        simulate_batch(compiled, std::span<const Gains>(gains).first(count), options, batch);
+        for (std::size_t i = 0; i < count; ++i) {
+          const SimResult single = simulate(compiled, gains[i], options);
+          EXPECT_EQ(batch[i].cost, single.cost) << id << " " << i;
+          EXPECT_EQ(batch[i].metrics.itse, single.metrics.itse) << id << " " << i;
+          EXPECT_EQ(batch[i].metrics.diverged_at_sample, single.metrics.diverged_at_sample) << id << " " << i;
+          ASSERT_EQ(batch[i].trace.size(), single.trace.size());
+          if (!single.trace.empty()) EXPECT_EQ(batch[i].trace.back().tau_L, single.trace.back().tau_L);
+        }
+      }
+    }
+  }
+}
+
+TEST(SimulateBatch, MixesDivergedAndConvergedLanes) {
+  // Lanes that stop early must not disturb the others.
+  const CompiledScenario compiled(builtin_scenario("circle"));
+  const std::vector<Gains> gains = {paper_initial_gains(), paper_optimal_gains(), paper_initial_gains()};
+  std::vector<SimResult> batch(3);
+  simulate_batch(compiled, gains, {}, batch);
+  EXPECT_TRUE(batch[0].metrics.diverged);
+  EXPECT_FALSE(batch[1].metrics.diverged);
+  EXPECT_EQ(batch[1].cost, simulate(compiled, paper_optimal_gains(), {}).cost);
+  EXPECT_EQ(batch[0].cost, batch[2].cost);
+}
+
+}  // namespace
+}  // namespace fopid

@@ -12,6 +12,7 @@
 // fused into one kernel c_j = Kp δ_j0 + Ki T0^a w_j(−a) + Kd T0^−b w_j(b) and one dot product
 // per channel; with a = b = 1 this is the classic discrete PID (rectangle-rule integral,
 // backward-difference derivative) up to rounding.
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <vector>
@@ -21,6 +22,29 @@
 #include "fopid/robot.hpp"
 
 namespace fopid {
+
+// The fused Grünwald–Letnikov kernel c_0 … c_{length−1} of the gains (c_0 includes Kp).
+std::vector<double> fused_gl_kernel(const Gains& gains, double sample_time_s, std::size_t length);
+
+// The computed-torque law for the commanded acceleration (acc_x, acc_y, acc_θ) at heading
+// (cos θ, sin θ) and yaw rate ω, clipped to ±tau_max if the robot has one. Inline so that the
+// lock-step simulator (simulate.cpp) vectorises it across candidates.
+inline WheelTorques computed_torque(const Robot& robot, double acc_x, double acc_y, double acc_theta,
+                                    double cos_theta, double sin_theta, double omega) {
+  const double m = robot.mass_kg;
+  const double d = robot.cg_offset_m;
+  const double force = m * (cos_theta * acc_x + sin_theta * acc_y) + m * d * omega * omega;
+  const double moment = m * d * (sin_theta * acc_x - cos_theta * acc_y) + robot.inertia_kg_m2 * acc_theta;
+  const double half_radius = 0.5 * robot.wheel_radius_m;
+  WheelTorques tau{half_radius * (force + moment / robot.half_axle_m),
+                   half_radius * (force - moment / robot.half_axle_m)};
+  if (robot.tau_max_N_m) {
+    const double limit = *robot.tau_max_N_m;
+    tau.right = std::clamp(tau.right, -limit, limit);
+    tau.left = std::clamp(tau.left, -limit, limit);
+  }
+  return tau;
+}
 
 class FopidController {
  public:
@@ -37,12 +61,14 @@ class FopidController {
   WheelTorques step(const std::array<double, 3>& error, const RobotState& state, double cos_theta,
                     double sin_theta, const std::array<double, 3>& reference_acceleration);
 
+  // The outer loop alone: feeds e_k and returns u_k (m/s², m/s², rad/s²), without torques.
+  // step() calls it; call one or the other once per sample.
+  const std::array<double, 3>& update(const std::array<double, 3>& error);
+
   // u_k of the last step (m/s², m/s², rad/s²).
   const std::array<double, 3>& last_control() const { return control_; }
 
  private:
-  void fractional_terms(const std::array<double, 3>& error);
-
   Robot robot_;
   Gains gains_;
   FractionalMethod method_;

@@ -5,11 +5,21 @@
 //
 // Speed: RK4 runs on the equivalent system with cos θ and sin θ carried as states
 // (c' = −ω s, s' = ω c) so that no trigonometric call is made inside the stages; they are
-// re-synchronised from θ at the start of every sample (by the caller). This is still a fourth-order method for
-// the same ODE (tests/plant_test.cpp checks the order and energy conservation).
+// re-synchronised from θ at the start of every sample (by the caller). This is still a
+// fourth-order method for the same ODE (tests/plant_test.cpp checks the order and energy
+// conservation). advance_lanes integrates W robots in lock-step with the same arithmetic per
+// lane, so that the compiler can vectorise across robots.
+#include <cstddef>
+
 #include "fopid/robot.hpp"
 
 namespace fopid {
+
+// W robot states as a structure of arrays.
+template <std::size_t W>
+struct StateLanes {
+  double x[W], y[W], theta[W], v[W], omega[W];
+};
 
 class Plant {
  public:
@@ -22,11 +32,18 @@ class Plant {
   void advance(RobotState& state, double cos_theta, double sin_theta, WheelTorques torques,
                const double* disturbance, double h, int n_substeps) const;
 
+  // The same for W robots at once (same disturbance for all); lane l of the result equals
+  // advance() of lane l bit for bit. Instantiated for W = 1 and W = 8.
+  template <std::size_t W>
+  void advance_lanes(StateLanes<W>& state, const double* cos_theta, const double* sin_theta,
+                     const double* torque_right, const double* torque_left,
+                     const double* disturbance, double h, int n_substeps) const;
+
  private:
-  double inverse_mass_radius_;  // 1 / (m r)
-  double cg_offset_;            // d
+  double inverse_mass_radius_;       // 1 / (m r)
+  double cg_offset_;                 // d
   double axle_over_radius_inertia_;  // L / (r I)
-  double coupling_;             // m d / I
+  double coupling_;                  // m d / I
 };
 
 }  // namespace fopid

@@ -4,8 +4,10 @@
 // simulate() is a pure function of its inputs (no globals, thread-safe). Everything about a
 // scenario that does not depend on the gains (the sampled reference, the disturbance at every
 // RK4 stage time) is computed once in CompiledScenario, so the per-sample loop is arithmetic only
-// and allocates nothing.
+// and allocates nothing. simulate_batch() runs several candidates in lock-step with the same
+// arithmetic per candidate, so both give the same results bit for bit.
 #include <cstddef>
+#include <span>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -59,6 +61,15 @@ class CompiledScenario {
 
 // Throws InputError for bad options.
 SimResult simulate(const CompiledScenario& scenario, const Gains& gains, const SimOptions& options);
+
+// How many candidates simulate_batch runs in lock-step (one SIMD register of doubles).
+inline constexpr std::size_t kSimulationLanes = 8;
+
+// results[i] = simulate(scenario, gains[i], options), bit for bit, for any number of gains:
+// groups of kSimulationLanes candidates share one pass over the samples, with the plant and the
+// fractional sums vectorised across candidates. Throws InputError for bad options.
+void simulate_batch(const CompiledScenario& scenario, std::span<const Gains> gains,
+                    const SimOptions& options, std::span<SimResult> results);
 
 nlohmann::json metrics_to_json(const ScenarioMetrics& metrics, double cost);
 

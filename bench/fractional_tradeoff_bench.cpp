@@ -1,0 +1,113 @@
+// The accuracy/speed trade-off of the fractional operators: for each setting, the largest
+// relative cost difference against full-memory GL over the five scenarios, for the paper's gains
+// and for our two optima, and the evaluation throughput (batches of 64 candidates, 2 threads,
+// median of 5 timings). Prints a Markdown table. Run: build/fractional_tradeoff_bench
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "fopid/tuning_problem.hpp"
+
+namespace {
+
+struct Setting {
+  std::string name;
+  fopid::FractionalSettings fractional;
+};
+
+std::vector<Setting> settings() {
+  std::vector<Setting> out;
+  out.push_back({"gl (full memory)", {}});
+  for (int length : {25, 50, 100, 200, 400, 800}) {
+    fopid::FractionalSettings f;
+    f.method = fopid::FractionalMethod::gl_short;
+    f.memory_length = length;
+    out.push_back({"gl_short, " + std::to_string(length) + " samples", f});
+  }
+  for (int order : {2, 4, 6}) {
+    for (double low : {1e-3, 1e-2}) {
+      fopid::FractionalSettings f;
+      f.method = fopid::FractionalMethod::oustaloup;
+      f.oustaloup_order = order;
+      f.band_low_rad_s = low;
+      f.band_high_rad_s = 10.0;
+      char name[80];
+      std::snprintf(name, sizeof name, "oustaloup, N = %d, [%g, 10] rad/s", order, low);
+      out.push_back({name, f});
+    }
+  }
+  return out;
+}
+
+struct GainsCase {
+  const char* name;
+  fopid::Gains gains;
+  bool torque_limited;
+};
+
+const GainsCase kCases[] = {
+    {"paper", fopid::paper_optimal_gains(), false},
+    {"ea optimum", {20, 5, 9.5068304510184056, 3.0943804479733745e-14, 0.67235029850521533}, false},
+    {"ea optimum, tau_max 0.5",
+     {1.8408417196936167, 0.59892012866589139, 9.9954797440901526, 0.3358506451081264, 0.28606808092064229},
+     true},
+};
+
+std::vector<double> scenario_costs(const fopid::Gains& g, const fopid::FractionalSettings& f, bool limited) {
+  fopid::SimOptions options;
+  options.fractional = f;
+  std::vector<double> costs;
+  for (fopid::Scenario s : fopid::resolve_scenarios("all")) {
+    if (limited) s.robot.tau_max_N_m = 0.5;
+    costs.push_back(fopid::simulate(fopid::CompiledScenario(s), g, options).cost);
+  }
+  return costs;
+}
+
+double evaluations_per_second(const fopid::FractionalSettings& f) {
+  std::mt19937_64 rng(42);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const fopid::Bounds box = fopid::Bounds::paper();
+  std::vector<fopid::ParameterVector> points(64);
+  for (auto& p : points) {
+    for (std::size_t i = 0; i < fopid::kParameterCount; ++i) p[i] = box.lower[i] + unit(rng) * (box.upper[i] - box.lower[i]);
+  }
+  fopid::SimOptions options;
+  options.fractional = f;
+  fopid::TuningProblem problem(fopid::resolve_scenarios("all"), options, box, 1'000'000, 2);
+  std::vector<double> costs(points.size());
+  std::vector<double> seconds;
+  for (int rep = 0; rep < 5; ++rep) {
+    const auto start = std::chrono::steady_clock::now();
+    problem.evaluate(points, costs);
+    seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  std::sort(seconds.begin(), seconds.end());
+  return static_cast<double>(points.size()) / seconds[2];
+}
+
+}  // namespace
+
+int main() {
+  std::vector<std::vector<double>> reference;
+  for (const GainsCase& c : kCases) reference.push_back(scenario_costs(c.gains, {}, c.torque_limited));
+  std::printf("| operator setting | max rel. cost error: paper gains | ea optimum | ea optimum, tau_max 0.5 | evaluations/s (64 candidates, 2 threads) |\n");
+  std::printf("|---|---|---|---|---|\n");
+  for (const Setting& s : settings()) {
+    std::printf("| %s", s.name.c_str());
+    for (std::size_t i = 0; i < std::size(kCases); ++i) {
+      const std::vector<double> costs = scenario_costs(kCases[i].gains, s.fractional, kCases[i].torque_limited);
+      double worst = 0.0;
+      for (std::size_t k = 0; k < costs.size(); ++k) {
+        worst = std::max(worst, std::abs(costs[k] - reference[i][k]) / reference[i][k]);
+      }
+      std::printf(" | %.2e", worst);
+    }
+    std::printf(" | %.0f |\n", evaluations_per_second(s.fractional));
+  }
+  return 0;
+}

@@ -1,0 +1,74 @@
+// Batch evaluation throughput: TuningProblem::evaluate on batches of candidates over the five
+// paper scenarios, per fractional operator and thread count. Run: build/tuning_bench.
+#include <benchmark/benchmark.h>
+
+#include <random>
+#include <vector>
+
+#include "fopid/tuning_problem.hpp"
+
+namespace {
+
+using fopid::FractionalMethod;
+
+// Candidates spread over the box, as an EA population is (a few of them diverge).
+std::vector<fopid::ParameterVector> candidates(std::size_t count) {
+  std::mt19937_64 rng(42);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const fopid::Bounds box = fopid::Bounds::paper();
+  std::vector<fopid::ParameterVector> points(count);
+  for (auto& p : points) {
+    for (std::size_t i = 0; i < fopid::kParameterCount; ++i) {
+      p[i] = box.lower[i] + unit(rng) * (box.upper[i] - box.lower[i]);
+    }
+  }
+  points[0] = fopid::paper_optimal_gains().to_vector();
+  return points;
+}
+
+void BM_Batch(benchmark::State& state, FractionalMethod method, int memory_length) {
+  const auto batch = static_cast<std::size_t>(state.range(0));
+  const int threads = static_cast<int>(state.range(1));
+  fopid::SimOptions options;
+  options.fractional.method = method;
+  options.fractional.memory_length = memory_length;
+  const auto points = candidates(batch);
+  std::vector<double> costs(batch);
+  fopid::TuningProblem problem(fopid::resolve_scenarios("all"), options, fopid::Bounds::paper(),
+                               1'000'000'000, threads);
+  for (auto _ : state) {
+    problem.evaluate(points, costs);
+    benchmark::DoNotOptimize(costs.data());
+  }
+  state.counters["evaluations_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations() * batch), benchmark::Counter::kIsRate);
+}
+
+void register_all() {
+  struct Variant {
+    const char* name;
+    FractionalMethod method;
+    int memory_length;
+  };
+  for (const Variant v : {Variant{"gl", FractionalMethod::gl, 0},
+                          Variant{"gl_short_200", FractionalMethod::gl_short, 200},
+                          Variant{"gl_short_50", FractionalMethod::gl_short, 50},
+                          Variant{"oustaloup", FractionalMethod::oustaloup, 0}}) {
+    benchmark::RegisterBenchmark((std::string("batch/") + v.name).c_str(), BM_Batch, v.method,
+                                 v.memory_length > 0 ? v.memory_length : 200)
+        ->ArgsProduct({{40, 64}, {1, 2}})
+        ->ArgNames({"candidates", "threads"})
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  register_all();
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
