@@ -6,10 +6,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <random>
 #include <string>
 #include <vector>
 
+#include "bench_support.hpp"
 #include "fopid/tuning_problem.hpp"
 
 namespace {
@@ -28,15 +28,17 @@ std::vector<Setting> settings() {
     f.memory_length = length;
     out.push_back({"gl_short, " + std::to_string(length) + " samples", f});
   }
-  for (int order : {2, 4, 6}) {
-    for (double low : {1e-3, 1e-2}) {
+  // Oustaloup approximates s^α, not GL's discrete operator: the match depends on the band's
+  // high end relative to the Nyquist frequency (31.4 rad/s here), as the rows show.
+  for (const double high : {10.0, 20.0}) {
+    for (int order : {4, 8, 12}) {
       fopid::FractionalSettings f;
       f.method = fopid::FractionalMethod::oustaloup;
       f.oustaloup_order = order;
-      f.band_low_rad_s = low;
-      f.band_high_rad_s = 10.0;
+      f.band_low_rad_s = 1e-3;
+      f.band_high_rad_s = high;
       char name[80];
-      std::snprintf(name, sizeof name, "oustaloup, N = %d, [%g, 10] rad/s", order, low);
+      std::snprintf(name, sizeof name, "oustaloup, N = %d, [0.001, %g] rad/s", order, high);
       out.push_back({name, f});
     }
   }
@@ -69,13 +71,8 @@ std::vector<double> scenario_costs(const fopid::Gains& g, const fopid::Fractiona
 }
 
 double evaluations_per_second(const fopid::FractionalSettings& f) {
-  std::mt19937_64 rng(42);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const std::vector<fopid::ParameterVector> points = fopid::bench::candidates_in_box(64);
   const fopid::Bounds box = fopid::Bounds::paper();
-  std::vector<fopid::ParameterVector> points(64);
-  for (auto& p : points) {
-    for (std::size_t i = 0; i < fopid::kParameterCount; ++i) p[i] = box.lower[i] + unit(rng) * (box.upper[i] - box.lower[i]);
-  }
   fopid::SimOptions options;
   options.fractional = f;
   fopid::TuningProblem problem(fopid::resolve_scenarios("all"), options, box, 1'000'000, 2);

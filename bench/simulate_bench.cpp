@@ -47,12 +47,46 @@ void BM_FiveScenarios(benchmark::State& state, FractionalMethod method) {
                                                            benchmark::Counter::kIsRate);
 }
 
+// Scenarios with every horizon multiplied by `factor`.
+std::vector<fopid::CompiledScenario> stretched_set(int factor) {
+  std::vector<fopid::CompiledScenario> out;
+  for (const std::string& id : fopid::paper_scenario_ids()) {
+    fopid::Scenario s = fopid::builtin_scenario(id);
+    s.horizon_s *= factor;
+    out.emplace_back(s);
+  }
+  return out;
+}
+
+// Eight candidates in lock-step (the tuner's path), reported per evaluation; `factor` stretches
+// every horizon, to show how the cost grows with it.
+void BM_FiveScenariosBatch(benchmark::State& state, FractionalMethod method, int factor) {
+  const std::vector<fopid::CompiledScenario> set = stretched_set(factor);
+  const fopid::SimOptions options = options_for(method);
+  std::vector<fopid::Gains> gains(fopid::kSimulationLanes, fopid::paper_optimal_gains());
+  for (std::size_t i = 0; i < gains.size(); ++i) gains[i].Kp += 0.1 * static_cast<double>(i);
+  std::vector<fopid::SimResult> results(gains.size());
+  for (auto _ : state) {
+    for (const auto& scenario : set) fopid::simulate_batch(scenario, gains, options, results);
+    benchmark::DoNotOptimize(results.data());
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(gains.size()));
+  state.counters["us_per_evaluation"] = benchmark::Counter(
+      static_cast<double>(state.iterations() * gains.size()) * 1e-6,
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
 void register_all() {
   for (const FractionalMethod method :
        {FractionalMethod::gl, FractionalMethod::gl_short, FractionalMethod::oustaloup}) {
     const std::string name(fopid::to_string(method));
     benchmark::RegisterBenchmark(("five_scenarios/" + name).c_str(), BM_FiveScenarios, method)
         ->Unit(benchmark::kMicrosecond);
+    for (int factor : {1, 2}) {
+      benchmark::RegisterBenchmark(("five_scenarios_batch8/" + name + "/horizon_x" + std::to_string(factor)).c_str(),
+                                   BM_FiveScenariosBatch, method, factor)
+          ->Unit(benchmark::kMillisecond);
+    }
     for (std::size_t i = 0; i < fopid::paper_scenario_ids().size(); ++i) {
       benchmark::RegisterBenchmark(("scenario/" + name + "/" + fopid::paper_scenario_ids()[i]).c_str(),
                                    BM_Scenario, i, method)

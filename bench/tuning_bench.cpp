@@ -2,29 +2,14 @@
 // paper scenarios, per fractional operator and thread count. Run: build/tuning_bench.
 #include <benchmark/benchmark.h>
 
-#include <random>
 #include <vector>
 
+#include "bench_support.hpp"
 #include "fopid/tuning_problem.hpp"
 
 namespace {
 
 using fopid::FractionalMethod;
-
-// Candidates spread over the box, as an EA population is (a few of them diverge).
-std::vector<fopid::ParameterVector> candidates(std::size_t count) {
-  std::mt19937_64 rng(42);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  const fopid::Bounds box = fopid::Bounds::paper();
-  std::vector<fopid::ParameterVector> points(count);
-  for (auto& p : points) {
-    for (std::size_t i = 0; i < fopid::kParameterCount; ++i) {
-      p[i] = box.lower[i] + unit(rng) * (box.upper[i] - box.lower[i]);
-    }
-  }
-  points[0] = fopid::paper_optimal_gains().to_vector();
-  return points;
-}
 
 void BM_Batch(benchmark::State& state, FractionalMethod method, int memory_length) {
   const auto batch = static_cast<std::size_t>(state.range(0));
@@ -32,7 +17,7 @@ void BM_Batch(benchmark::State& state, FractionalMethod method, int memory_lengt
   fopid::SimOptions options;
   options.fractional.method = method;
   options.fractional.memory_length = memory_length;
-  const auto points = candidates(batch);
+  const auto points = fopid::bench::candidates_in_box(batch);
   std::vector<double> costs(batch);
   fopid::TuningProblem problem(fopid::resolve_scenarios("all"), options, fopid::Bounds::paper(),
                                1'000'000'000, threads);
