@@ -113,6 +113,8 @@ void Plant::advance_lanes(StateLanes<W>& state, const double* cos_theta, const d
 
 template void Plant::advance_lanes<1>(StateLanes<1>&, const double*, const double*, const double*,
                                       const double*, const double*, double, int) const;
+template void Plant::advance_lanes<4>(StateLanes<4>&, const double*, const double*, const double*,
+                                      const double*, const double*, double, int) const;
 template void Plant::advance_lanes<8>(StateLanes<8>&, const double*, const double*, const double*,
                                       const double*, const double*, double, int) const;
 

@@ -234,9 +234,12 @@ void simulate_batch(const CompiledScenario& compiled, std::span<const Gains> gai
   options.validate(compiled.scenario().sample_time_s);
   for (std::size_t first = 0; first < gains.size(); first += kSimulationLanes) {
     const std::size_t count = std::min(kSimulationLanes, gains.size() - first);
-    // A lone candidate (NLopt asks for one point at a time) is not worth eight lanes.
+    // A lone candidate (NLopt asks for one point at a time) or a small group (the EA's population
+    // shrinks to 4) is not worth eight lanes.
     if (count == 1) {
       simulate_lanes<1>(compiled, gains.data() + first, 1, options, results.data() + first);
+    } else if (count <= 4) {
+      simulate_lanes<4>(compiled, gains.data() + first, count, options, results.data() + first);
     } else {
       simulate_lanes<kSimulationLanes>(compiled, gains.data() + first, count, options, results.data() + first);
     }

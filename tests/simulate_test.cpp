@@ -203,7 +203,7 @@ TEST(SimulateBatch, EqualsSingleRunsBitForBit) {
     options.record_trace = true;
     for (const std::string& id : {std::string("s_shape"), std::string("line_disturbed")}) {
       const CompiledScenario compiled(builtin_scenario(id));
-      for (std::size_t count : {std::size_t{1}, std::size_t{7}, std::size_t{8}, gains.size()}) {
+      for (std::size_t count : {std::size_t{1}, std::size_t{3}, std::size_t{4}, std::size_t{7}, std::size_t{8}, gains.size()}) {
         std::vector<SimResult> batch(count);
         simulate_batch(compiled, std::span<const Gains>(gains).first(count), options, batch);
         for (std::size_t i = 0; i < count; ++i) {

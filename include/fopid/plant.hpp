@@ -33,7 +33,7 @@ class Plant {
                const double* disturbance, double h, int n_substeps) const;
 
   // The same for W robots at once (same disturbance for all); lane l of the result equals
-  // advance() of lane l bit for bit. Instantiated for W = 1 and W = 8.
+  // advance() of lane l bit for bit. Instantiated for W = 1, 4 and 8.
   template <std::size_t W>
   void advance_lanes(StateLanes<W>& state, const double* cos_theta, const double* sin_theta,
                      const double* torque_right, const double* torque_left,
