@@ -28,6 +28,13 @@ std::vector<Setting> settings() {
     f.memory_length = length;
     out.push_back({"gl_short, " + std::to_string(length) + " samples", f});
   }
+  for (const auto [length, block] : {std::pair{50, 5}, std::pair{100, 10}, std::pair{100, 25}, std::pair{200, 25}}) {
+    fopid::FractionalSettings f;
+    f.method = fopid::FractionalMethod::gl_blocked;
+    f.memory_length = length;
+    f.block_length = block;
+    out.push_back({"gl_blocked, " + std::to_string(length) + " exact + blocks of " + std::to_string(block), f});
+  }
   // Oustaloup approximates s^α, not GL's discrete operator: the match depends on the band's
   // high end relative to the Nyquist frequency (31.4 rad/s here), as the rows show.
   for (const double high : {10.0, 20.0}) {

@@ -11,12 +11,13 @@ namespace {
 
 using fopid::FractionalMethod;
 
-void BM_Batch(benchmark::State& state, FractionalMethod method, int memory_length) {
+void BM_Batch(benchmark::State& state, FractionalMethod method, int memory_length, int block_length) {
   const auto batch = static_cast<std::size_t>(state.range(0));
   const int threads = static_cast<int>(state.range(1));
   fopid::SimOptions options;
   options.fractional.method = method;
   options.fractional.memory_length = memory_length;
+  options.fractional.block_length = block_length;
   const auto points = fopid::bench::candidates_in_box(batch);
   std::vector<double> costs(batch);
   fopid::TuningProblem problem(fopid::resolve_scenarios("all"), options, fopid::Bounds::paper(),
@@ -34,13 +35,17 @@ void register_all() {
     const char* name;
     FractionalMethod method;
     int memory_length;
+    int block_length = 10;
   };
   for (const Variant v : {Variant{"gl", FractionalMethod::gl, 0},
+                          Variant{"gl_short_400", FractionalMethod::gl_short, 400},
                           Variant{"gl_short_200", FractionalMethod::gl_short, 200},
                           Variant{"gl_short_50", FractionalMethod::gl_short, 50},
+                          Variant{"gl_blocked_100_10", FractionalMethod::gl_blocked, 100, 10},
+                          Variant{"gl_blocked_100_25", FractionalMethod::gl_blocked, 100, 25},
                           Variant{"oustaloup", FractionalMethod::oustaloup, 0}}) {
     benchmark::RegisterBenchmark((std::string("batch/") + v.name).c_str(), BM_Batch, v.method,
-                                 v.memory_length > 0 ? v.memory_length : 200)
+                                 v.memory_length > 0 ? v.memory_length : 200, v.block_length)
         ->ArgsProduct({{40, 64}, {1, 2}})
         ->ArgNames({"candidates", "threads"})
         ->Unit(benchmark::kMillisecond)

@@ -20,6 +20,12 @@ FopidController::FopidController(const Robot& robot, const Gains& gains, double 
   const std::size_t length = method_ == FractionalMethod::gl
                                  ? max_samples
                                  : std::min<std::size_t>(max_samples, fractional.memory_length);
+  if (method_ == FractionalMethod::gl_blocked) {
+    const std::vector<double> full = fused_gl_kernel(gains, sample_time_s, max_samples);
+    for (int c = 0; c < 3; ++c) {
+      tails_.emplace_back(full, length, static_cast<std::size_t>(fractional.block_length));
+    }
+  }
   kernel_reversed_ = fused_gl_kernel(gains, sample_time_s, length);
   std::reverse(kernel_reversed_.begin(), kernel_reversed_.end());
   for (auto& h : history_) h.resize(max_samples);
@@ -41,6 +47,7 @@ void FopidController::reset() {
   samples_ = 0;
   for (auto& op : integrals_) op.reset();
   for (auto& op : derivatives_) op.reset();
+  for (auto& tail : tails_) tail.reset();
 }
 
 const std::array<double, 3>& FopidController::update(const std::array<double, 3>& e) {
@@ -73,6 +80,7 @@ const std::array<double, 3>& FopidController::update(const std::array<double, 3>
     ut += kernel[i] * ht[i];
   }
   control_ = {ux, uy, ut};
+  for (std::size_t c = 0; c < tails_.size(); ++c) control_[c] += tails_[c].step(history_[c].data(), k);
   return control_;
 }
 

@@ -13,27 +13,32 @@ std::string_view to_string(FractionalMethod method) {
   switch (method) {
     case FractionalMethod::gl: return "gl";
     case FractionalMethod::gl_short: return "gl_short";
+    case FractionalMethod::gl_blocked: return "gl_blocked";
     case FractionalMethod::oustaloup: return "oustaloup";
   }
   throw std::logic_error("unknown FractionalMethod");
 }
 
 const std::vector<std::string>& fractional_method_names() {
-  static const std::vector<std::string> names = {"gl", "gl_short", "oustaloup"};
+  static const std::vector<std::string> names = {"gl", "gl_short", "gl_blocked", "oustaloup"};
   return names;
 }
 
 FractionalMethod fractional_method_from_string(const std::string& name, const std::string& where) {
   if (name == "gl") return FractionalMethod::gl;
   if (name == "gl_short") return FractionalMethod::gl_short;
+  if (name == "gl_blocked") return FractionalMethod::gl_blocked;
   if (name == "oustaloup") return FractionalMethod::oustaloup;
   throw InputError(where + " = \"" + name +
-                   "\": unknown fractional operator (expected one of: gl, gl_short, oustaloup)");
+                   "\": unknown fractional operator (expected one of: gl, gl_short, gl_blocked, oustaloup)");
 }
 
 void FractionalSettings::validate(double sample_time_s) const {
   if (memory_length < 1) {
     throw InputError("--memory-length = " + std::to_string(memory_length) + ": must be >= 1");
+  }
+  if (block_length < 1) {
+    throw InputError("--block-length = " + std::to_string(block_length) + ": must be >= 1");
   }
   if (oustaloup_order < 1 || oustaloup_order > 20) {
     throw InputError("--oustaloup-order = " + std::to_string(oustaloup_order) +
@@ -88,6 +93,32 @@ DiscreteSection DiscreteSection::tustin(double zero_rad_s, double pole_rad_s, do
   return {(c + zero_rad_s) / norm, (zero_rad_s - c) / norm, (pole_rad_s - c) / norm};
 }
 
+BlockedTail::BlockedTail(const std::vector<double>& kernel, std::size_t memory_length,
+                         std::size_t block_length)
+    : memory_(memory_length), block_(block_length) {
+  for (std::size_t first = memory_length; first < kernel.size(); first += block_length) {
+    const std::size_t last = std::min(first + block_length, kernel.size());
+    double total = 0.0;
+    for (std::size_t j = first; j < last; ++j) total += kernel[j];
+    weights_.push_back(total / static_cast<double>(last - first));
+  }
+  sums_.assign(weights_.size(), 0.0);
+}
+
+void BlockedTail::reset() { std::fill(sums_.begin(), sums_.end(), 0.0); }
+
+double BlockedTail::step(const double* history, std::size_t k) {
+  double total = 0.0;
+  // Block b holds lags [memory + b·block, memory + (b+1)·block): e_{k−first} enters it now and
+  // e_{k−first−block} leaves it.
+  for (std::size_t b = 0, first = memory_; b < weights_.size() && first <= k; ++b, first += block_) {
+    sums_[b] += history[k - first];
+    if (k >= first + block_) sums_[b] -= history[k - first - block_];
+    total += weights_[b] * sums_[b];
+  }
+  return total;
+}
+
 FractionalOperator::FractionalOperator(double alpha, double sample_time_s,
                                        const FractionalSettings& settings, std::size_t max_samples)
     : settings_(settings) {
@@ -110,6 +141,10 @@ FractionalOperator::FractionalOperator(double alpha, double sample_time_s,
   const std::size_t kept = settings.method == FractionalMethod::gl
                                ? max_samples
                                : std::min<std::size_t>(max_samples, settings.memory_length);
+  if (settings.method == FractionalMethod::gl_blocked) {
+    tail_.emplace_back(grunwald_letnikov_weights(alpha, max_samples), kept,
+                       static_cast<std::size_t>(settings.block_length));
+  }
   weights_ = grunwald_letnikov_weights(alpha, kept);
   scale_ = std::pow(sample_time_s, -alpha);
   history_.reserve(max_samples);
@@ -117,6 +152,7 @@ FractionalOperator::FractionalOperator(double alpha, double sample_time_s,
 
 void FractionalOperator::reset() {
   history_.clear();
+  for (BlockedTail& t : tail_) t.reset();
   std::fill(section_input_.begin(), section_input_.end(), 0.0);
   std::fill(section_output_.begin(), section_output_.end(), 0.0);
 }
@@ -141,6 +177,7 @@ double FractionalOperator::step(double e) {
   const std::size_t terms = std::min(history_.size(), weights_.size());
   double sum = 0.0;
   for (std::size_t j = 0; j < terms; ++j) sum += weights_[j] * history_[k - j];
+  for (BlockedTail& t : tail_) sum += t.step(history_.data(), k);
   // Scaling after the sum keeps orders ±1 exactly the backward difference / rectangle sum.
   return scale_ * sum;
 }

@@ -25,6 +25,7 @@ nlohmann::json SimOptions::to_json() const {
   return {{"criterion", std::string(to_string(criterion))},
           {"fractional", std::string(to_string(fractional.method))},
           {"memory_length", fractional.memory_length},
+          {"block_length", fractional.block_length},
           {"oustaloup_order", fractional.oustaloup_order},
           {"band_low_rad_s", fractional.band_low_rad_s},
           {"band_high_rad_s", fractional.band_high_rad_s},
@@ -60,7 +61,8 @@ namespace {
 // The outer loops of W candidates. With the GL methods the fused kernels and the error
 // histories are interleaved by lane (index i·W + l), so each step of the sums is one vector
 // operation across candidates; each lane still sums in the order of the definition (oldest
-// sample first). Other methods keep one scalar FopidController per lane.
+// sample first). gl_blocked adds the block sums of BlockedTail, interleaved the same way.
+// Oustaloup keeps one scalar FopidController per lane.
 template <std::size_t W>
 class LaneControllers {
  public:
@@ -82,6 +84,16 @@ class LaneControllers {
     }
     // Written before read, sample by sample: no need to zero them.
     for (auto& h : history_) h = std::make_unique_for_overwrite<double[]>(n * W);
+    if (options.fractional.method == FractionalMethod::gl_blocked) {
+      block_ = static_cast<std::size_t>(options.fractional.block_length);
+      for (std::size_t l = 0; l < W; ++l) {
+        const BlockedTail tail(fused_gl_kernel(gains[l], sc.sample_time_s, n), length_, block_);
+        const std::vector<double>& weights = tail.block_weights();
+        if (l == 0) block_weights_.assign(weights.size() * W, 0.0);
+        for (std::size_t b = 0; b < weights.size(); ++b) block_weights_[b * W + l] = weights[b];
+      }
+      for (auto& sums : block_sums_) sums.assign(block_weights_.size(), 0.0);
+    }
   }
 
   // u_k for every lane from e_k (channel-major: error[c][l]).
@@ -115,6 +127,27 @@ class LaneControllers {
       u[1][l] = uy[l];
       u[2][l] = ut[l];
     }
+    if (block_weights_.empty()) return;
+    // gl_blocked: block b holds lags [L + b·B, L + (b+1)·B) (the order of BlockedTail::step).
+    const std::size_t blocks = block_weights_.size() / W;
+    for (std::size_t c = 0; c < 3; ++c) {
+      double tail[W] = {};
+      for (std::size_t b = 0, first = length_; b < blocks && first <= k; ++b, first += block_) {
+        double* sums = block_sums_[c].data() + b * W;
+        const double* weights = block_weights_.data() + b * W;
+        const double* entering = history_[c].get() + (k - first) * W;
+#pragma omp simd
+        for (std::size_t l = 0; l < W; ++l) sums[l] += entering[l];
+        if (k >= first + block_) {
+          const double* leaving = history_[c].get() + (k - first - block_) * W;
+#pragma omp simd
+          for (std::size_t l = 0; l < W; ++l) sums[l] -= leaving[l];
+        }
+#pragma omp simd
+        for (std::size_t l = 0; l < W; ++l) tail[l] += weights[l] * sums[l];
+      }
+      for (std::size_t l = 0; l < W; ++l) u[c][l] += tail[l];
+    }
   }
 
  private:
@@ -122,6 +155,9 @@ class LaneControllers {
   std::size_t length_ = 0;
   std::unique_ptr<double[]> kernel_;
   std::array<std::unique_ptr<double[]>, 3> history_;
+  std::size_t block_ = 0;
+  std::vector<double> block_weights_;               // gl_blocked: [block · W + lane]
+  std::array<std::vector<double>, 3> block_sums_;  // gl_blocked: sliding sums, same layout
   std::vector<FopidController> scalar_;
 };
 

@@ -132,6 +132,53 @@ TEST(ShortMemory, ConvergesToFullMemoryAsTheWindowGrows) {
   }
 }
 
+FractionalSettings blocked(int memory_length, int block_length) {
+  FractionalSettings s = settings_for(FractionalMethod::gl_blocked);
+  s.memory_length = memory_length;
+  s.block_length = block_length;
+  return s;
+}
+
+TEST(Blocked, EqualsFullMemoryWhileTheExactWindowHoldsTheHistory) {
+  const auto full = apply(0.6, 0.1, settings_for(FractionalMethod::gl), 100, signal);
+  const auto cut = apply(0.6, 0.1, blocked(100, 10), 100, signal);
+  for (std::size_t k = 0; k < full.size(); ++k) EXPECT_EQ(full[k], cut[k]);
+}
+
+TEST(Blocked, IsExactForAConstantSignalAndForBlocksOfOneLag) {
+  const std::size_t n = 1130;
+  const auto one = [](std::size_t) { return 1.0; };
+  for (double alpha : {-0.893, 0.394}) {
+    const auto full = apply(alpha, 0.1, settings_for(FractionalMethod::gl), n, one);
+    const auto cut = apply(alpha, 0.1, blocked(50, 25), n, one);
+    // A block's mean weight times the sum of equal samples is the block's exact sum, once the
+    // oldest block is full: at k with (k + 1 − 50) a multiple of 25.
+    for (std::size_t k = 74; k < n; k += 25) EXPECT_NEAR(cut[k], full[k], 1e-12 * std::abs(full[k])) << k;
+    const auto full_signal = apply(alpha, 0.1, settings_for(FractionalMethod::gl), n, signal);
+    const auto single_lags = apply(alpha, 0.1, blocked(50, 1), n, signal);
+    for (std::size_t k = 0; k < n; ++k) {
+      EXPECT_NEAR(single_lags[k], full_signal[k], 1e-11 * (1.0 + std::abs(full_signal[k]))) << k;
+    }
+  }
+}
+
+TEST(Blocked, ConvergesToFullMemoryAsBlocksShrink) {
+  const std::size_t n = 1130;
+  const auto slow = [](std::size_t k) { return std::sin(0.02 * static_cast<double>(k)) + 0.3; };
+  for (double alpha : {-0.893, 0.394}) {
+    const auto full = apply(alpha, 0.1, settings_for(FractionalMethod::gl), n, slow);
+    double previous = std::numeric_limits<double>::infinity();
+    for (int block : {50, 20, 5}) {
+      const auto cut = apply(alpha, 0.1, blocked(100, block), n, slow);
+      double worst = 0.0;
+      for (std::size_t k = 0; k < n; ++k) worst = std::max(worst, std::abs(cut[k] - full[k]));
+      EXPECT_LT(worst, previous) << alpha << " block " << block;
+      previous = worst;
+    }
+    EXPECT_LT(previous, 1e-3) << alpha;  // 100 exact samples + blocks of 5
+  }
+}
+
 TEST(Oustaloup, FrequencyResponseMatchesInsideTheBand) {
   for (double alpha : {0.394, -0.893, 0.5}) {
     const OustaloupFilter f = OustaloupFilter::design(alpha, 5, 1e-3, 1e3);
@@ -167,10 +214,14 @@ TEST(FractionalSettings, RejectsBadValuesWithTheirNames) {
   EXPECT_THAT([&] { s.validate(0.1); },
               ThrowsMessage<InputError>(HasSubstr("--memory-length = 0: must be >= 1")));
   s = {};
+  s.block_length = 0;
+  EXPECT_THAT([&] { s.validate(0.1); },
+              ThrowsMessage<InputError>(HasSubstr("--block-length = 0: must be >= 1")));
+  s = {};
   s.band_high_rad_s = 40.0;  // above π / 0.1 ≈ 31.4
   EXPECT_THAT([&] { s.validate(0.1); }, ThrowsMessage<InputError>(HasSubstr("--band-high = 40")));
   EXPECT_THAT([] { fractional_method_from_string("gll", "--fractional"); },
-              ThrowsMessage<InputError>(HasSubstr("expected one of: gl, gl_short, oustaloup")));
+              ThrowsMessage<InputError>(HasSubstr("expected one of: gl, gl_short, gl_blocked, oustaloup")));
   for (const std::string& name : fractional_method_names()) {
     EXPECT_EQ(to_string(fractional_method_from_string(name, "x")), name);
   }

@@ -197,9 +197,11 @@ TEST(SimulateBatch, EqualsSingleRunsBitForBit) {
     gains.push_back({1.5 * i, 0.37 * i, 0.8 * i, 0.07 * i, 0.95 - 0.07 * i});  // some diverge
   }
   gains.push_back(paper_optimal_gains());
-  for (const FractionalMethod method : {FractionalMethod::gl, FractionalMethod::gl_short, FractionalMethod::oustaloup}) {
+  for (const FractionalMethod method : {FractionalMethod::gl, FractionalMethod::gl_short,
+                                        FractionalMethod::gl_blocked, FractionalMethod::oustaloup}) {
     SimOptions options;
     options.fractional.method = method;
+    options.fractional.memory_length = 100;  // so that gl_blocked's blocks are in play
     options.record_trace = true;
     for (const std::string& id : {std::string("s_shape"), std::string("line_disturbed")}) {
       const CompiledScenario compiled(builtin_scenario(id));

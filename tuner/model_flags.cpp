@@ -17,10 +17,13 @@ void ModelFlags::add_to(CLI::App& command) {
                                       "per-wheel torque limit in N m (default: the robot's, none)");
   command.add_option("--criterion", criterion, "cost criterion: iae, ise, itae, itse")
       ->capture_default_str();
-  command.add_option("--fractional", fractional, "fractional operator: gl, gl_short, oustaloup")
+  command.add_option("--fractional", fractional, "fractional operator: gl, gl_short, gl_blocked, oustaloup")
       ->capture_default_str();
   command.add_option("--memory-length", fractional_settings.memory_length,
-                     "gl_short: samples of memory")
+                     "gl_short, gl_blocked: samples summed exactly")
+      ->capture_default_str();
+  command.add_option("--block-length", fractional_settings.block_length,
+                     "gl_blocked: lags per block of the older history")
       ->capture_default_str();
   command.add_option("--oustaloup-order", fractional_settings.oustaloup_order,
                      "oustaloup: N (2N+1 sections)")

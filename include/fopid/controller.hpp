@@ -78,6 +78,8 @@ class FopidController {
   // memory: u_c = Σ_i kernel_reversed[K−1−(k−i)] e_c,i over the last K samples.
   std::vector<double> kernel_reversed_;
   std::array<std::vector<double>, 3> history_;
+  // gl_blocked: the older history of each channel.
+  std::vector<BlockedTail> tails_;
   // Oustaloup: one integral and one derivative operator per channel.
   std::vector<FractionalOperator> integrals_;
   std::vector<FractionalOperator> derivatives_;
