@@ -34,6 +34,7 @@ void write_file_atomically(const std::string& path, std::string_view content, co
   const fs::path target(path);
   std::error_code ec;
   if (fs::is_directory(target, ec)) fail(what, path, "is a folder");
+  if (!target.has_filename()) fail(what, path, "names a folder, not a file");
   create_parent(target, what);
   // The process id keeps concurrent runs that write the same file from sharing a temporary.
   const fs::path temporary = target.string() + ".tmp." + std::to_string(::getpid());
@@ -53,6 +54,21 @@ void write_file_atomically(const std::string& path, std::string_view content, co
     fs::remove(temporary, ignored);
     fail(what, path, ec.message());
   }
+}
+
+void check_writable_file(const std::string& path, const std::string& what) {
+  if (path.empty()) fail(what, "\"\"", "no file name");
+  const fs::path target(path);
+  std::error_code ec;
+  if (fs::is_directory(target, ec)) fail(what, path, "is a folder");
+  if (!target.has_filename()) fail(what, path, "names a folder, not a file");
+  create_parent(target, what);
+  const fs::path probe = target.string() + ".probe." + std::to_string(::getpid());
+  {
+    std::ofstream out(probe, std::ios::binary | std::ios::trunc);
+    if (!out) fail(what, path, std::strerror(errno));
+  }
+  fs::remove(probe, ec);
 }
 
 void ensure_writable_directory(const std::string& dir, const std::string& what) {

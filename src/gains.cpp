@@ -1,5 +1,6 @@
 #include "fopid/gains.hpp"
 
+#include <cmath>
 #include <filesystem>
 
 #include "fopid/errors.hpp"
@@ -67,6 +68,17 @@ Gains parse_gains(const std::string& text, const std::string& where) {
     return gains_from_json(j["table1"]["optimal"], t + ": table1.optimal");
   }
   return gains_from_json(j, t);
+}
+
+void check_simulation_gains(const Gains& g, const std::string& where) {
+  const ParameterVector p = g.to_vector();
+  for (std::size_t i = 0; i < kParameterCount; ++i) {
+    const std::string name =
+        where + " " + std::string(kParameterNames[i]) + " = " + format_double(p[i]);
+    if (!std::isfinite(p[i])) throw InputError(name + ": must be a finite number");
+    if (i < 3 && p[i] < 0) throw InputError(name + ": gains must be >= 0");
+    if (i >= 3 && (p[i] < 0 || p[i] > 2)) throw InputError(name + ": orders must lie in [0, 2]");
+  }
 }
 
 std::string to_string(const Gains& g) {

@@ -13,6 +13,7 @@ namespace fopid {
 namespace {
 constexpr std::int64_t kMaxBudget = 10'000'000;
 constexpr int kMinPopulation = 4;  // differential evolution needs a member and three others
+constexpr int kMaxPopulation = 100'000;
 }  // namespace
 
 void RunOptions::validate() const {
@@ -25,6 +26,11 @@ void RunOptions::validate() const {
     throw InputError("--population = " + std::to_string(population) +
                      ": must be 0 (the optimiser's default) or >= " +
                      std::to_string(kMinPopulation));
+  }
+  if (population > kMaxPopulation || population > budget) {
+    throw InputError("--population = " + std::to_string(population) + ": must be <= " +
+                     std::to_string(kMaxPopulation) + " and <= --budget (" +
+                     std::to_string(budget) + ")");
   }
   for (std::size_t i = 0; i < kParameterCount; ++i) {
     if (!std::isfinite(initial[i])) {

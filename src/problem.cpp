@@ -79,6 +79,46 @@ void Problem::reset(std::int64_t budget) {
   history_.clear();
 }
 
+ProblemState Problem::state() const {
+  return {budget_, evaluations_, best_cost_, best_point_, history_};
+}
+
+std::string problem_state_error(const ProblemState& state) {
+  if (state.budget < 1) return "budget " + std::to_string(state.budget) + " is not >= 1";
+  if (state.evaluations < 0 || state.evaluations > state.budget) {
+    return std::to_string(state.evaluations) + " evaluations lie outside [0, the budget " +
+           std::to_string(state.budget) + "]";
+  }
+  if ((state.evaluations == 0) != state.history.empty()) {
+    return "the history must be empty exactly when no evaluation is done";
+  }
+  for (std::size_t i = 0; i < state.history.size(); ++i) {
+    const HistoryEntry& h = state.history[i];
+    const bool in_order = i == 0 || (h.evaluation > state.history[i - 1].evaluation &&
+                                     h.best_cost < state.history[i - 1].best_cost);
+    if (!in_order || h.evaluation < 1 || h.evaluation > state.evaluations ||
+        !std::isfinite(h.best_cost)) {
+      return "history entry " + std::to_string(i) +
+             " is out of order (evaluations must increase and costs decrease)";
+    }
+  }
+  if (!state.history.empty() && (state.history.back().best_cost != state.best_cost ||
+                                 state.history.back().point != state.best_point)) {
+    return "the best point and cost are not those of the last history entry";
+  }
+  return "";
+}
+
+void Problem::restore(const ProblemState& state) {
+  const std::string error = problem_state_error(state);
+  if (!error.empty()) throw std::logic_error("Problem::restore: " + error);
+  budget_ = state.budget;
+  evaluations_ = state.evaluations;
+  best_cost_ = state.evaluations == 0 ? std::numeric_limits<double>::infinity() : state.best_cost;
+  best_point_ = state.evaluations == 0 ? ParameterVector{} : state.best_point;
+  history_ = state.history;
+}
+
 void Problem::evaluate(std::span<const ParameterVector> points, std::span<double> costs) {
   if (points.size() != costs.size()) {
     throw std::logic_error("Problem::evaluate: " + std::to_string(points.size()) + " points but " +

@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <system_error>
 
 #include "fopid/errors.hpp"
@@ -38,9 +39,12 @@ double parse_double(const std::string& text, const std::string& what) {
   const std::string t = trim(text);
   double value = 0.0;
   const auto result = std::from_chars(t.data(), t.data() + t.size(), value);
-  if (t.empty() || result.ec != std::errc() || result.ptr != t.data() + t.size()) {
+  if (t.empty() || result.ptr != t.data() + t.size() ||
+      (result.ec != std::errc() && result.ec != std::errc::result_out_of_range)) {
     throw InputError(what + " = \"" + text + "\": must be a number");
   }
+  // Out of range is an overflow (refused below) or an underflow to a tiny number or zero.
+  if (result.ec == std::errc::result_out_of_range) value = std::strtod(t.c_str(), nullptr);
   if (!std::isfinite(value)) {
     throw InputError(what + " = \"" + text + "\": must be a finite number");
   }

@@ -10,6 +10,11 @@ namespace fopid {
 void write_file_atomically(const std::string& path, std::string_view content,
                            const std::string& what = "--out");
 
+// Throws InputError "<what> = <path>: cannot write: <reason>" unless a file can be written at
+// `path` (the folders are created, and a probe file beside it is created and removed); leaves
+// an existing file at `path` untouched. Used before long work so that a bad --out fails at once.
+void check_writable_file(const std::string& path, const std::string& what = "--out");
+
 // Throws InputError unless `dir` exists as a folder (or can be created) and a file can be
 // created in it; used before long work so that a bad --out fails at once.
 void ensure_writable_directory(const std::string& dir, const std::string& what = "--out");

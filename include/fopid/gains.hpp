@@ -44,6 +44,11 @@ nlohmann::json gains_to_json(const Gains& g);
 // messages. Throws InputError.
 Gains parse_gains(const std::string& text, const std::string& where = "--gains");
 
+// Gains that can be simulated: any finite Kp, Ki, Kd >= 0 and orders a, b in [0, 2] (the rules
+// of Bounds::validate; the paper's box is not required). Throws InputError naming the parameter,
+// e.g. "--gains Kp = -1: gains must be >= 0".
+void check_simulation_gains(const Gains& g, const std::string& where);
+
 // "Kp=5.7632, Ki=0.005596, ..." with enough digits to read back the same doubles.
 std::string to_string(const Gains& g);
 

@@ -15,8 +15,8 @@ struct RunOptions {
   std::int64_t budget = 4000;              // evaluations; the run uses exactly this many
   std::uint64_t seed = 1;                  // every random choice of the run derives from it
   ParameterVector initial = {1, 1, 1, 0.7, 0.1};  // in the first population / NLopt's start
-  int population = 0;                      // 0: the optimiser's own default
-  void validate() const;                   // throws InputError
+  int population = 0;                      // 0: the optimiser's own default; else in [4, budget]
+  void validate() const;                   // throws InputError (population <= 100000 too)
 };
 
 // Statistics of one batch (a generation of the EA; a block of points for NLopt).

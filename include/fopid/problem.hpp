@@ -41,6 +41,20 @@ struct HistoryEntry {
   ParameterVector point{};
 };
 
+// What a Problem has counted and found so far: what a checkpoint saves and restore() puts back.
+struct ProblemState {
+  std::int64_t budget = 0;
+  std::int64_t evaluations = 0;
+  double best_cost = std::numeric_limits<double>::infinity();  // infinite before any evaluation
+  ParameterVector best_point{};
+  std::vector<HistoryEntry> history;
+};
+
+// "" if `state` is one that a Problem can be in, otherwise what is wrong: evaluations outside
+// [0, budget], a history that is not there exactly when evaluations are, that is not increasing
+// in evaluations and decreasing in finite costs, or whose last entry is not the best point.
+std::string problem_state_error(const ProblemState& state);
+
 // Called after every batch, from the thread that called evaluate.
 struct Progress {
   std::int64_t evaluations = 0;
@@ -72,6 +86,12 @@ class Problem {
 
   // Starts a new run: a fresh budget, no evaluations, no history.
   void reset(std::int64_t budget);
+
+  // The counters, best point and history, and their restoration when a run resumes from a
+  // checkpoint. restore() throws std::logic_error if problem_state_error(state) is not empty;
+  // the points are not checked against the bounds.
+  ProblemState state() const;
+  void restore(const ProblemState& state);
 
   void set_observer(std::function<void(const Progress&)> observer) { observer_ = std::move(observer); }
   // A stop flag that the optimisers poll between batches (set from a signal handler).

@@ -2,7 +2,8 @@
 // The result file of a tuning job (schema "fopid-tune/result/1") and the paper's Table 1.
 //
 // Fields: schema, version, command, scenarios, criterion, fractional, settings, budget, seed,
-// threads, bounds, table1 {initial, initial_cost, optimal, optimal_cost, optimizer},
+// population, optimizers (as asked: the runs list is shorter if interrupted), threads, bounds,
+// table1 {initial, initial_cost, optimal, optimal_cost, optimizer},
 // paper {gains, cost, scenarios}, runs [{optimizer, best_gains, best_cost, evaluations,
 // wall_seconds, stop_reason, nlopt_result_code, history, generations, scenarios}], and
 // scenario_definitions (every scenario as it was run, so the file alone says how it was made).

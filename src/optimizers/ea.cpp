@@ -6,6 +6,7 @@
 #include <numbers>
 #include <numeric>
 #include <span>
+#include <sstream>
 #include <stdexcept>
 
 namespace fopid {
@@ -230,23 +231,113 @@ GenerationStats ea_step(EaState& state, Problem& problem, const EaSettings& sett
   return stats;
 }
 
+std::string ea_state_problem(const EaState& state, const Bounds& bounds, std::int64_t evaluations,
+                             std::int64_t budget, const EaSettings& settings) {
+  const std::size_t size = state.population.size();
+  const auto text = [](std::size_t n) { return std::to_string(n); };
+  if (state.generation < 1) return "generation " + std::to_string(state.generation) + " is not >= 1";
+  if (size < 1 || size > state.initial_population_size) {
+    return "a population of " + text(size) + " does not lie in [1, the initial population " +
+           text(state.initial_population_size) + "]";
+  }
+  // Differential evolution needs a member and three others: only a run whose budget is spent
+  // (the first batch cut to a small budget) has fewer than final_population members.
+  if (evaluations < budget && size < settings.final_population) {
+    return "a population of " + text(size) + " is smaller than " + text(settings.final_population);
+  }
+  if (static_cast<std::int64_t>(size) > evaluations) {
+    return "a population of " + text(size) + " after " + std::to_string(evaluations) +
+           " evaluations";
+  }
+  if (state.costs.size() != size) {
+    return "costs has " + text(state.costs.size()) + " entries for a population of " + text(size);
+  }
+  for (std::size_t i = 0; i < size; ++i) {
+    if (!bounds.contains(state.population[i])) {
+      return "population[" + text(i) + "] lies outside the bounds";
+    }
+    if (!std::isfinite(state.costs[i])) return "costs[" + text(i) + "] is not finite";
+  }
+  const auto capacity = static_cast<std::size_t>(
+      std::lround(settings.archive_rate * static_cast<double>(size)));
+  if (state.archive.size() > capacity) {
+    return "the archive holds " + text(state.archive.size()) + " points, more than its capacity " +
+           text(capacity);
+  }
+  for (std::size_t i = 0; i < state.archive.size(); ++i) {
+    if (!bounds.contains(state.archive[i])) return "archive[" + text(i) + "] lies outside the bounds";
+  }
+  if (state.memory_F.size() != settings.memory_size ||
+      state.memory_CR.size() != settings.memory_size) {
+    return "memory_F and memory_CR must have " + text(settings.memory_size) + " entries";
+  }
+  for (std::size_t i = 0; i < settings.memory_size; ++i) {
+    if (!(state.memory_F[i] > 0.0 && state.memory_F[i] <= 1.0)) {
+      return "memory_F[" + text(i) + "] does not lie in (0, 1]";
+    }
+    if (!(state.memory_CR[i] >= 0.0 && state.memory_CR[i] <= 1.0)) {
+      return "memory_CR[" + text(i) + "] does not lie in [0, 1]";
+    }
+  }
+  if (state.memory_position >= settings.memory_size) {
+    return "memory_position " + text(state.memory_position) + " is not below " +
+           text(settings.memory_size);
+  }
+  // The one state outside the Mersenne Twister's cycle: it gives zeros for ever, and the
+  // rejection loops of uniform_index would never end. Its words are all zero but for the low
+  // 31 bits of the first (std::mt19937_64's r = 31), which the recurrence ignores.
+  std::stringstream words;
+  words << state.engine;
+  std::uint64_t first = 0, word = 0;
+  words >> first;
+  bool degenerate = (first >> 31) == 0;
+  for (std::size_t i = 1; i < std::mt19937_64::state_size && degenerate; ++i) {
+    words >> word;
+    degenerate = word == 0;
+  }
+  if (degenerate) return "the engine's state is all zeros";
+  return "";
+}
+
 RunResult EvolutionaryOptimizer::run(Problem& problem, const RunOptions& options) {
   options.validate();
   if (problem.evaluations() != 0 || problem.budget() != options.budget) {
     throw std::logic_error("EvolutionaryOptimizer::run: the problem must be fresh, "
                            "reset to options.budget");
   }
+  return continue_run(problem, ea_initial_state(problem.bounds(), options, settings_), {});
+}
+
+RunResult EvolutionaryOptimizer::resume(Problem& problem, const RunOptions& options, EaState state,
+                                        std::vector<GenerationStats> generations) {
+  options.validate();
+  if (problem.budget() != options.budget) {
+    throw std::logic_error("EvolutionaryOptimizer::resume: the problem's budget differs from options.budget");
+  }
+  std::string problem_text = ea_state_problem(state, problem.bounds(), problem.evaluations(),
+                                              problem.budget(), settings_);
+  if (problem_text.empty() && generations.size() != static_cast<std::size_t>(state.generation)) {
+    problem_text = std::to_string(generations.size()) + " generation statistics for generation " +
+                   std::to_string(state.generation);
+  }
+  if (!problem_text.empty()) throw std::logic_error("EvolutionaryOptimizer::resume: " + problem_text);
+  return continue_run(problem, std::move(state), std::move(generations));
+}
+
+RunResult EvolutionaryOptimizer::continue_run(Problem& problem, EaState state,
+                                              std::vector<GenerationStats> generations) {
   const auto start = std::chrono::steady_clock::now();
   RunResult result;
   result.optimizer = name();
   result.stop_reason = "budget";
-  EaState state = ea_initial_state(problem.bounds(), options, settings_);
+  result.generations = std::move(generations);
   while (problem.remaining() > 0) {
     if (problem.stop_requested()) {
       result.stop_reason = "interrupted";
       break;
     }
     result.generations.push_back(ea_step(state, problem, settings_));
+    if (hook_) hook_(state, problem, result.generations);
   }
   result.best_point = problem.best_point();
   result.best_cost = problem.best_cost();

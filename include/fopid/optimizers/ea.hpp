@@ -27,6 +27,7 @@
 // libraries): the same seed gives the same run bit for bit.
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <random>
 #include <string>
 #include <vector>
@@ -67,6 +68,13 @@ struct EaState {
 EaState ea_initial_state(const Bounds& bounds, const RunOptions& options,
                          const EaSettings& settings);
 
+// "" if `state` can continue a run on a problem with these bounds that has done `evaluations`
+// of its `budget` evaluations (the state was saved after a generation), otherwise what is
+// wrong with it, e.g. "costs has 3 entries for a population of 40". For checkpoints, which a
+// user could edit: a state that passes cannot make ea_step loop forever or index out of range.
+std::string ea_state_problem(const EaState& state, const Bounds& bounds, std::int64_t evaluations,
+                             std::int64_t budget, const EaSettings& settings);
+
 // Evaluates the next generation as one batch (at most problem.remaining() candidates) and
 // returns its statistics. Throws std::logic_error if the budget is already spent; whatever
 // Problem::evaluate throws passes through (the state is then not to be stepped again).
@@ -80,8 +88,25 @@ class EvolutionaryOptimizer final : public Optimizer {
   // not fresh or its budget differs from options.budget.
   RunResult run(Problem& problem, const RunOptions& options) override;
 
+  // Called after every generation with the state, the problem and the statistics of the
+  // generations so far: what a checkpoint saves (with problem.state()).
+  using GenerationHook = std::function<void(const EaState& state, const Problem& problem,
+                                            const std::vector<GenerationStats>& generations)>;
+  void set_generation_hook(GenerationHook hook) { hook_ = std::move(hook); }
+
+  // Continues a run from what the hook was given: `problem` restored to that problem.state()
+  // (Problem::restore), `state` and `generations` as they were. The result is the one the
+  // uninterrupted run gives, bit for bit, except wall_seconds (this call's time only). Throws
+  // InputError for bad options, std::logic_error if the problem's budget differs from
+  // options.budget or the state does not fit the problem (ea_state_problem).
+  RunResult resume(Problem& problem, const RunOptions& options, EaState state,
+                   std::vector<GenerationStats> generations);
+
  private:
+  RunResult continue_run(Problem& problem, EaState state, std::vector<GenerationStats> generations);
+
   EaSettings settings_;
+  GenerationHook hook_;
 };
 
 }  // namespace fopid
