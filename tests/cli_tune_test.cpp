@@ -111,7 +111,7 @@ INSTANTIATE_TEST_SUITE_P(
                       BadTune{"--optimizer pso", "--optimizer = \"pso\": unknown optimiser (expected one of: ea, crs2, isres, esch)"},
                       BadTune{"--bounds Kp=5:1", "--bounds Kp=5:1: lower bound 5 > upper bound 1"},
                       BadTune{"--initial Kp=30,Ki=1,Kd=1,a=0.7,b=0.1", "--initial Kp = 30: must lie inside the bounds"},
-                      BadTune{"--threads -1", "--threads = -1: must be >= 0"},
+                      BadTune{"--threads -1", "--threads = -1: must be in [0, 1024]"},
                       BadTune{"--population 2", "--population = 2"},
                       BadTune{"--seed x", "--seed"}));
 

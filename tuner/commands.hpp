@@ -53,6 +53,8 @@ struct TuneCommand {
   std::string initial = "initial";
   int population = 0;
   bool quiet = false;
+  std::string checkpoint_file;  // --checkpoint: save the job's state after every EA generation
+  std::string resume_file;      // --resume: go on from this checkpoint
 };
 void add_tune_command(CLI::App& app, TuneCommand& command);
 // `command_line` is recorded in the result file.

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "flag_checks.hpp"
 #include "fopid/errors.hpp"
 #include "fopid/version.hpp"
 
@@ -54,18 +55,22 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
+  } catch (const CLI::ValidationError& e) {
+    std::cerr << "fopid_tune: " << fopid::cli::one_line(fopid::cli::flag_error_message(e.what()))
+              << "\n";
+    return 2;
   } catch (const CLI::ParseError& e) {
-    std::cerr << "fopid_tune: " << e.what() << "\n";
+    std::cerr << "fopid_tune: " << fopid::cli::one_line(e.what()) << "\n";
     return 2;
   }
   try {
     if (app.got_subcommand("simulate")) return fopid::cli::run_simulate(simulate);
     return fopid::cli::run_tune(tune, command_line(argc, argv));
   } catch (const fopid::InputError& e) {
-    std::cerr << "fopid_tune: " << e.what() << "\n";
+    std::cerr << "fopid_tune: " << fopid::cli::one_line(e.what()) << "\n";
     return 2;
   } catch (const std::exception& e) {
-    std::cerr << "fopid_tune: internal error: " << e.what() << "\n";
+    std::cerr << "fopid_tune: internal error: " << fopid::cli::one_line(e.what()) << "\n";
     return 1;
   }
 }

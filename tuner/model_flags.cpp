@@ -1,4 +1,5 @@
 #include "commands.hpp"
+#include "flag_checks.hpp"
 
 #include "fopid/cost.hpp"
 #include "fopid/errors.hpp"
@@ -10,27 +11,35 @@ void ModelFlags::add_to(CLI::App& command) {
                      "all, an id (circle, s_shape, lemniscate, line, line_disturbed), a scenario "
                      ".json file, or a comma-separated list of these")
       ->capture_default_str();
-  command.add_option("--robot", robot_file, "robot .json file replacing every scenario's robot");
+  command.add_option("--robot", robot_file, "robot .json file replacing every scenario's robot")
+      ->check(not_empty());
   substeps_option = command.add_option("--substeps", substeps,
-                                       "RK4 steps per control sample (default: the scenario's, 10)");
+                                       "RK4 steps per control sample (default: the scenario's, 10)")
+                        ->check(whole_number_of<int>());
   tau_max_option = command.add_option("--tau-max", tau_max,
-                                      "per-wheel torque limit in N m (default: the robot's, none)");
+                                      "per-wheel torque limit in N m (default: the robot's, none)")
+                       ->check(finite_number());
   command.add_option("--criterion", criterion, "cost criterion: iae, ise, itae, itse")
       ->capture_default_str();
   command.add_option("--fractional", fractional, "fractional operator: gl, gl_short, oustaloup")
       ->capture_default_str();
   command.add_option("--memory-length", fractional_settings.memory_length,
                      "gl_short: samples of memory")
+      ->check(whole_number_of<int>())
       ->capture_default_str();
   command.add_option("--oustaloup-order", fractional_settings.oustaloup_order,
                      "oustaloup: N (2N+1 sections)")
+      ->check(whole_number_of<int>())
       ->capture_default_str();
   command.add_option("--band-low", fractional_settings.band_low_rad_s, "oustaloup: band low end, rad/s")
+      ->check(finite_number())
       ->capture_default_str();
   command.add_option("--band-high", fractional_settings.band_high_rad_s,
                      "oustaloup: band high end, rad/s")
+      ->check(finite_number())
       ->capture_default_str();
   command.add_option("--error-cap", error_cap, "cap on |e| and divergence threshold (m, rad)")
+      ->check(finite_number())
       ->capture_default_str();
 }
 

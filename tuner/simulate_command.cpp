@@ -1,6 +1,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "flag_checks.hpp"
 #include "fopid/atomic_file.hpp"
 #include "fopid/gains.hpp"
 #include "fopid/simulation_report.hpp"
@@ -15,12 +16,14 @@ void add_simulate_command(CLI::App& app, SimulateCommand& command) {
                   "paper (Table-1 optimum), initial, Kp=..,Ki=..,Kd=..,a=..,b=.., or a JSON file")
       ->capture_default_str();
   sub->add_option("--out", command.out_dir,
-                  "folder for <scenario>.csv and metrics.json (none: print the table only)");
+                  "folder for <scenario>.csv and metrics.json (none: print the table only)")
+      ->check(not_empty());
 }
 
 int run_simulate(const SimulateCommand& command) {
   // Everything is checked and simulated before the first file is written.
   const Gains gains = parse_gains(command.gains);
+  check_simulation_gains(gains, "--gains");  // any gains, not only those in the paper's box
   const std::vector<Scenario> scenarios = command.model.scenarios();
   const SimOptions base = command.model.sim_options(scenarios);
   if (!command.out_dir.empty()) ensure_writable_directory(command.out_dir);

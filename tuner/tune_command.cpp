@@ -1,12 +1,15 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <thread>
 #include <unistd.h>
 
 #include "commands.hpp"
+#include "flag_checks.hpp"
 #include "fopid/atomic_file.hpp"
+#include "fopid/checkpoint.hpp"
 #include "fopid/errors.hpp"
 #include "fopid/optimizer.hpp"
 #include "fopid/results.hpp"
@@ -17,6 +20,13 @@ namespace fopid::cli {
 namespace {
 
 std::atomic<bool> stop_requested{false};
+
+bool same_file(const std::string& a, const std::string& b) {
+  std::error_code ec_a, ec_b;
+  const auto canonical_a = std::filesystem::weakly_canonical(a, ec_a);
+  const auto canonical_b = std::filesystem::weakly_canonical(b, ec_b);
+  return ec_a || ec_b ? a == b : canonical_a == canonical_b;
+}
 
 extern "C" void request_stop(int /*signal*/) { stop_requested.store(true); }
 
@@ -67,20 +77,35 @@ void add_tune_command(CLI::App& app, TuneCommand& command) {
       "tune", "tune (Kp, Ki, Kd, a, b) by evolutionary search (the default command)");
   command.model.add_to(*sub);
   sub->add_option("--budget", command.budget, "evaluations per optimiser run (exactly)")
+      ->check(whole_number_of<std::int64_t>())
       ->capture_default_str();
   sub->add_option("--optimizer", command.optimizer, "ea, crs2, isres, esch, or all")
       ->capture_default_str();
-  sub->add_option("--seed", command.seed, "random seed of every optimiser")->capture_default_str();
-  sub->add_option("--threads", command.threads, "threads for the simulations (0: all cores)")
+  sub->add_option("--seed", command.seed, "random seed of every optimiser")
+      ->check(unsigned_whole_number())
       ->capture_default_str();
-  sub->add_option("--out", command.out_file, "result JSON file")->capture_default_str();
-  sub->add_option("--markdown", command.markdown_file, "also write Table 1 as Markdown to this file");
+  sub->add_option("--threads", command.threads, "threads for the simulations (0: all cores)")
+      ->check(whole_number_of<int>())
+      ->capture_default_str();
+  sub->add_option("--out", command.out_file, "result JSON file")
+      ->check(not_empty())
+      ->capture_default_str();
+  sub->add_option("--markdown", command.markdown_file, "also write Table 1 as Markdown to this file")
+      ->check(not_empty());
   sub->add_option("--bounds", command.bounds,
-                  "change the box, e.g. Kp=0:30,a=0.5:1 (default: the paper's)");
+                  "change the box, e.g. Kp=0:30,a=0.5:1 (default: the paper's)")
+      ->check(not_empty());
+  sub->add_option("--checkpoint", command.checkpoint_file,
+                  "save the job's state to this file after every EA generation (ea and all)")
+      ->check(not_empty());
+  sub->add_option("--resume", command.resume_file,
+                  "go on from this checkpoint; the other flags must describe the same job")
+      ->check(not_empty());
   sub->add_option("--initial", command.initial,
                   "initial gains: initial (the paper's 1,1,1,0.7,0.1), paper, Kp=..,.. or a JSON file")
       ->capture_default_str();
   sub->add_option("--population", command.population, "population size (0: the optimiser's default)")
+      ->check(whole_number_of<int>())
       ->capture_default_str();
   sub->add_flag("--quiet", command.quiet, "no progress line on stderr");
 }
@@ -96,18 +121,30 @@ int run_tune(const TuneCommand& command, const std::string& command_line) {
   job.run.initial = parse_gains(command.initial, "--initial").to_vector();
   job.optimizers = command.optimizer == "all" ? optimizer_names()
                                                : std::vector<std::string>{command.optimizer};
-  if (command.threads < 0) {
-    throw InputError("--threads = " + std::to_string(command.threads) + ": must be >= 0 (0: all cores)");
+  if (command.threads < 0 || command.threads > kMaxThreads) {
+    throw InputError("--threads = " + std::to_string(command.threads) + ": must be in [0, " +
+                     std::to_string(kMaxThreads) + "] (0: all cores)");
   }
   job.threads = command.threads > 0 ? command.threads
                                     : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  job.threads = std::min(job.threads, kMaxThreads);
+  job.checkpoint_file = command.checkpoint_file;
+  Checkpoint resumed;
+  if (!command.resume_file.empty()) {
+    resumed = load_checkpoint(command.resume_file);
+    job.resume_from = &resumed;
+    job.resume_file = command.resume_file;
+  }
   job.validate();
+  if (job.resume_from != nullptr) check_checkpoint_fits(resumed, job, job.resume_file);
   // Fail on a bad --out before the long work, not after it.
-  write_file_atomically(command.out_file + ".probe", "", "--out");
-  std::remove((command.out_file + ".probe").c_str());
-  if (!command.markdown_file.empty()) {
-    write_file_atomically(command.markdown_file + ".probe", "", "--markdown");
-    std::remove((command.markdown_file + ".probe").c_str());
+  check_writable_file(command.out_file, "--out");
+  if (!command.markdown_file.empty()) check_writable_file(command.markdown_file, "--markdown");
+  if (!command.checkpoint_file.empty()) {
+    if (same_file(command.checkpoint_file, command.out_file)) {
+      throw InputError("--checkpoint = " + command.checkpoint_file + ": must differ from --out");
+    }
+    check_writable_file(command.checkpoint_file, "--checkpoint");
   }
 
   ProgressLine progress;
