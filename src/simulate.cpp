@@ -128,25 +128,25 @@ class LaneControllers {
       u[2][l] = ut[l];
     }
     if (block_weights_.empty()) return;
-    // gl_blocked: block b holds lags [L + b·B, L + (b+1)·B) (the order of BlockedTail::step).
+    // gl_blocked: block b holds lags [L + b·B, L + (b+1)·B) (the order of BlockedTail::step:
+    // sum = (sum + entering) − leaving, with a row of zeros for "nothing leaves yet").
     const std::size_t blocks = block_weights_.size() / W;
-    for (std::size_t c = 0; c < 3; ++c) {
-      double tail[W] = {};
-      for (std::size_t b = 0, first = length_; b < blocks && first <= k; ++b, first += block_) {
+    double tail[3][W] = {};
+    for (std::size_t b = 0, first = length_; b < blocks && first <= k; ++b, first += block_) {
+      const double* weights = block_weights_.data() + b * W;
+      for (std::size_t c = 0; c < 3; ++c) {
         double* sums = block_sums_[c].data() + b * W;
-        const double* weights = block_weights_.data() + b * W;
         const double* entering = history_[c].get() + (k - first) * W;
+        const double* leaving = k >= first + block_ ? history_[c].get() + (k - first - block_) * W : zeros_;
 #pragma omp simd
-        for (std::size_t l = 0; l < W; ++l) sums[l] += entering[l];
-        if (k >= first + block_) {
-          const double* leaving = history_[c].get() + (k - first - block_) * W;
-#pragma omp simd
-          for (std::size_t l = 0; l < W; ++l) sums[l] -= leaving[l];
+        for (std::size_t l = 0; l < W; ++l) {
+          sums[l] = (sums[l] + entering[l]) - leaving[l];
+          tail[c][l] += weights[l] * sums[l];
         }
-#pragma omp simd
-        for (std::size_t l = 0; l < W; ++l) tail[l] += weights[l] * sums[l];
       }
-      for (std::size_t l = 0; l < W; ++l) u[c][l] += tail[l];
+    }
+    for (std::size_t c = 0; c < 3; ++c) {
+      for (std::size_t l = 0; l < W; ++l) u[c][l] += tail[c][l];
     }
   }
 
@@ -158,6 +158,7 @@ class LaneControllers {
   std::size_t block_ = 0;
   std::vector<double> block_weights_;               // gl_blocked: [block · W + lane]
   std::array<std::vector<double>, 3> block_sums_;  // gl_blocked: sliding sums, same layout
+  double zeros_[W] = {};
   std::vector<FopidController> scalar_;
 };
 
