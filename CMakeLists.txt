@@ -9,6 +9,7 @@ endif()
 option(FOPID_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FOPID_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(FOPID_NATIVE "Compile for the host CPU (-march=native)" ON)
+option(FOPID_BUILD_EXAMPLES "Build the example programs in examples/" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -56,6 +57,42 @@ file(GLOB FOPID_TUNER_SOURCES CONFIGURE_DEPENDS tuner/*.cpp)
 add_executable(fopid_tune ${FOPID_TUNER_SOURCES})
 target_link_libraries(fopid_tune PRIVATE fopid::fopid CLI11::CLI11)
 
+# ---- installation: headers, library, program, and the CMake package fopid::fopid ---------------
+# A consumer does `find_package(fopid)` and links `fopid::fopid`. Eigen3 and nlohmann_json are
+# PUBLIC (the headers use them); NLopt and OpenMP are PRIVATE, but a static libfopid.a still
+# needs them at the consumer's link step, so fopidConfig.cmake finds them too in that case.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(FOPID_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/fopid)
+get_target_property(FOPID_LIBRARY_TYPE fopid TYPE)
+if(FOPID_LIBRARY_TYPE STREQUAL "STATIC_LIBRARY")
+  set(FOPID_STATIC_LIBRARY ON)
+else()
+  set(FOPID_STATIC_LIBRARY OFF)
+endif()
+install(TARGETS fopid EXPORT fopidTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/fopid DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS fopid_tune RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(EXPORT fopidTargets NAMESPACE fopid:: FILE fopidTargets.cmake
+        DESTINATION ${FOPID_INSTALL_CMAKEDIR})
+configure_package_config_file(cmake/fopidConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/fopidConfig.cmake
+                              INSTALL_DESTINATION ${FOPID_INSTALL_CMAKEDIR})
+# 0.x: a minor version may change the interface.
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/fopidConfigVersion.cmake
+                                 VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/fopidConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/fopidConfigVersion.cmake
+        DESTINATION ${FOPID_INSTALL_CMAKEDIR})
+
+# ---- examples ----------------------------------------------------------------------------------
+if(FOPID_BUILD_EXAMPLES)
+  add_executable(standalone_controller examples/standalone_controller.cpp)
+  target_link_libraries(standalone_controller PRIVATE fopid::fopid)
+endif()
+
 # ---- tests -------------------------------------------------------------------------------------
 if(FOPID_BUILD_TESTS)
   enable_testing()
@@ -65,14 +102,36 @@ if(FOPID_BUILD_TESTS)
   add_executable(fopid_tests ${FOPID_TEST_SOURCES})
   target_link_libraries(fopid_tests PRIVATE fopid::fopid GTest::gmock GTest::gtest_main
                                             OpenMP::OpenMP_CXX)
+  # The C compiler that checks the exported C header (tests/export_test.cpp); "" skips that test.
+  find_program(FOPID_C_COMPILER NAMES gcc cc clang)
+  if(NOT FOPID_C_COMPILER)
+    set(FOPID_C_COMPILER "")
+  endif()
   target_compile_definitions(fopid_tests PRIVATE
     FOPID_TUNE_BINARY="$<TARGET_FILE:fopid_tune>"
-    FOPID_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+    FOPID_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+    FOPID_C_COMPILER="${FOPID_C_COMPILER}")
   add_dependencies(fopid_tests fopid_tune)
   gtest_discover_tests(fopid_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
   add_test(NAME cli_help COMMAND fopid_tune --help)
   add_test(NAME cli_version COMMAND fopid_tune --version)
   set_tests_properties(cli_version PROPERTIES PASS_REGULAR_EXPRESSION "${PROJECT_VERSION}")
+  # Installs into a folder of the build tree and builds tests/consumer/ against the package.
+  add_test(NAME install_consumer
+           COMMAND ${CMAKE_COMMAND} -DFOPID_BUILD_DIR=${CMAKE_BINARY_DIR}
+                   -DFOPID_CONSUMER_SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/tests/consumer
+                   -DFOPID_WORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-consumer-test
+                   -DFOPID_CXX_COMPILER=${CMAKE_CXX_COMPILER}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/consumer/run_consumer_test.cmake)
+  set_tests_properties(install_consumer PROPERTIES TIMEOUT 600)
+  # examples/scipy_de.py driving `fopid_tune eval` for a tiny budget; skipped without SciPy.
+  add_test(NAME example_scipy_de
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/run_scipy_example.sh $<TARGET_FILE:fopid_tune>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/examples/scipy_de.py)
+  set_tests_properties(example_scipy_de PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+  if(FOPID_BUILD_EXAMPLES)
+    add_test(NAME example_standalone_controller COMMAND standalone_controller)
+  endif()
 endif()
 
 # ---- benchmarks --------------------------------------------------------------------------------

@@ -1,15 +1,41 @@
 #!/usr/bin/env bash
-# Regenerates everything committed under results/ (run from a built tree: scripts/build.sh).
+# Regenerates everything committed under results/ (run from a built tree: scripts/build.sh):
+# Table 1 (results/table1*.json, .md), the traces (results/simulate/), the figures
+# (results/figures/, PNG) and the report (results/README.md).
+#   scripts/reproduce-results.sh                 everything
+#   scripts/reproduce-results.sh --report-only   only the figures and the report, from the
+#                                                result files already there
+# FOPID_TUNE=path/to/fopid_tune picks another build of the program (default build/fopid_tune).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-tool=build/fopid_tune
-# Table 1 without a torque limit (the paper's setting) and with tau_max = 0.5 N m per wheel.
-"$tool" --scenario all --budget 4000 --optimizer all --quiet \
-  --out results/table1.json --markdown results/table1.md
-"$tool" --scenario all --budget 4000 --optimizer all --quiet --tau-max 0.5 \
-  --out results/table1_tau_max_0.5.json --markdown results/table1_tau_max_0.5.md
-# Closed-loop traces and metrics of the paper's gains and of our optima.
-"$tool" simulate --scenario all --gains paper --out results/simulate/paper > /dev/null
-"$tool" simulate --scenario all --gains results/table1.json --out results/simulate/optimum > /dev/null
-"$tool" simulate --scenario all --gains results/table1_tau_max_0.5.json --tau-max 0.5 \
-  --out results/simulate/optimum_tau_max_0.5 > /dev/null
+tool=${FOPID_TUNE:-build/fopid_tune}
+report_only=false
+case "${1:-}" in
+  --report-only) report_only=true ;;
+  "") ;;
+  *) echo "usage: $0 [--report-only]" >&2; exit 2 ;;
+esac
+
+if [ "$report_only" = false ]; then
+  # Table 1 without a torque limit (the paper's setting) and with tau_max = 0.5 N m per wheel.
+  "$tool" --scenario all --budget 4000 --optimizer all --quiet \
+    --out results/table1.json --markdown results/table1.md
+  "$tool" --scenario all --budget 4000 --optimizer all --quiet --tau-max 0.5 \
+    --out results/table1_tau_max_0.5.json --markdown results/table1_tau_max_0.5.md
+  # Closed-loop traces and metrics of the paper's gains and of our optima.
+  "$tool" simulate --scenario all --gains paper --out results/simulate/paper > /dev/null
+  "$tool" simulate --scenario all --gains results/table1.json --out results/simulate/optimum > /dev/null
+  "$tool" simulate --scenario all --gains results/table1_tau_max_0.5.json --tau-max 0.5 \
+    --out results/simulate/optimum_tau_max_0.5 > /dev/null
+fi
+
+# The figures of both results, re-simulated from the result files (PNG only: the SVGs and the
+# gnuplot script with its data, which `fopid_tune plot` also leaves, are not committed).
+rm -rf results/figures
+for result in table1 table1_tau_max_0.5; do
+  "$tool" plot "results/$result.json" --out "results/figures/$result" --format png > /dev/null
+  rm -rf "results/figures/$result/data" "results/figures/$result/plots.gp"
+done
+# The report: Table 1, per-scenario costs and errors, the comparison with the paper, the figures.
+"$tool" report results/table1.json results/table1_tau_max_0.5.json \
+  --figures results/figures --out results/README.md > /dev/null

@@ -55,9 +55,50 @@ struct TuneCommand {
   bool quiet = false;
   std::string checkpoint_file;  // --checkpoint: save the job's state after every EA generation
   std::string resume_file;      // --resume: go on from this checkpoint
+  // Outputs made at the end of the run (issue 6): figures, the best gains alone, a C header.
+  std::string plot_dir;
+  std::string gnuplot = "gnuplot";
+  std::string export_file;
+  std::string export_header_file;
+  int export_memory = 200;
 };
 void add_tune_command(CLI::App& app, TuneCommand& command);
+// tune_outputs.cpp: --plot, --gnuplot, --export, --export-header, --export-memory.
+void add_tune_output_flags(CLI::App& tune, TuneCommand& command);
+// Before the run: fails at once on a missing gnuplot, an unwritable target or a bad memory length.
+void check_tune_outputs(const TuneCommand& command, const std::vector<Scenario>& scenarios);
+// After the result file is written: figures, gains JSON, C header; reports them unless --quiet.
+void write_tune_outputs(const TuneCommand& command, const std::vector<Scenario>& scenarios,
+                        const nlohmann::json& result);
 // `command_line` is recorded in the result file.
 int run_tune(const TuneCommand& command, const std::string& command_line);
+
+// `fopid_tune plot RESULT.json --out DIR`: the figures of a result file.
+struct PlotCommand {
+  std::string result_file;
+  std::string out_dir;
+  std::string formats = "png,svg";
+  std::string gnuplot = "gnuplot";
+};
+void add_plot_command(CLI::App& app, PlotCommand& command);
+int run_plot(const PlotCommand& command);
+
+// `fopid_tune eval`: candidate gains as JSON lines on stdin, one JSON answer line per candidate.
+struct EvalCommand {
+  ModelFlags model;
+  int threads = 0;  // 0: all cores
+};
+void add_eval_command(CLI::App& app, EvalCommand& command);
+int run_eval(const EvalCommand& command);
+
+// `fopid_tune report RESULT.json... --figures DIR --out FILE.md`: the Markdown report.
+struct ReportCommand {
+  std::vector<std::string> result_files;
+  std::string figures_dir = "results/figures";
+  std::string out_file = "results/README.md";
+  double settle_time_s = 20.0;
+};
+void add_report_command(CLI::App& app, ReportCommand& command);
+int run_report(const ReportCommand& command);
 
 }  // namespace fopid::cli

@@ -17,7 +17,7 @@ namespace {
 // Tuning is the default command: `fopid_tune --scenario all` means `fopid_tune tune --scenario all`.
 std::vector<std::string> with_default_command(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
-  const std::vector<std::string> commands = {"tune", "simulate"};
+  const std::vector<std::string> commands = {"tune", "simulate", "plot", "eval", "report"};
   const bool top_level_flag =
       !args.empty() && (args[0] == "--help" || args[0] == "-h" || args[0] == "--version");
   bool has_command = false;
@@ -44,6 +44,12 @@ int main(int argc, char** argv) {
   fopid::cli::add_simulate_command(app, simulate);
   fopid::cli::TuneCommand tune;
   fopid::cli::add_tune_command(app, tune);
+  fopid::cli::PlotCommand plot;
+  fopid::cli::add_plot_command(app, plot);
+  fopid::cli::EvalCommand eval;
+  fopid::cli::add_eval_command(app, eval);
+  fopid::cli::ReportCommand report;
+  fopid::cli::add_report_command(app, report);
 
   std::vector<std::string> args = with_default_command(argc, argv);
   std::reverse(args.begin(), args.end());  // CLI11 takes the arguments in reverse order
@@ -65,6 +71,9 @@ int main(int argc, char** argv) {
   }
   try {
     if (app.got_subcommand("simulate")) return fopid::cli::run_simulate(simulate);
+    if (app.got_subcommand("plot")) return fopid::cli::run_plot(plot);
+    if (app.got_subcommand("eval")) return fopid::cli::run_eval(eval);
+    if (app.got_subcommand("report")) return fopid::cli::run_report(report);
     return fopid::cli::run_tune(tune, command_line(argc, argv));
   } catch (const fopid::InputError& e) {
     std::cerr << "fopid_tune: " << fopid::cli::one_line(e.what()) << "\n";

@@ -108,6 +108,7 @@ void add_tune_command(CLI::App& app, TuneCommand& command) {
       ->check(whole_number_of<int>())
       ->capture_default_str();
   sub->add_flag("--quiet", command.quiet, "no progress line on stderr");
+  add_tune_output_flags(*sub, command);
 }
 
 int run_tune(const TuneCommand& command, const std::string& command_line) {
@@ -146,6 +147,7 @@ int run_tune(const TuneCommand& command, const std::string& command_line) {
     }
     check_writable_file(command.checkpoint_file, "--checkpoint");
   }
+  check_tune_outputs(command, job.scenarios);
 
   ProgressLine progress;
   if (!command.quiet) {
@@ -165,13 +167,15 @@ int run_tune(const TuneCommand& command, const std::string& command_line) {
     return 130;
   }
   const std::string table = table1_markdown(job, outcome);
-  write_file_atomically(command.out_file, tune_result_json(job, outcome, command_line).dump(2) + "\n");
+  const nlohmann::json result = tune_result_json(job, outcome, command_line);
+  write_file_atomically(command.out_file, result.dump(2) + "\n");
   if (!command.markdown_file.empty()) write_file_atomically(command.markdown_file, table, "--markdown");
   std::cout << table;
   if (!command.quiet) {
     for (const OptimizerRun& run : outcome.runs) std::cerr << run.result.brief_report() << "\n";
     std::cerr << "wrote " << command.out_file << "\n";
   }
+  write_tune_outputs(command, job.scenarios, result);
   return outcome.interrupted ? 130 : 0;
 }
 

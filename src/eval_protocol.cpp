@@ -1,0 +1,124 @@
+#include "fopid/eval_protocol.hpp"
+
+#include <algorithm>
+#include <exception>
+#include <numeric>
+
+#include "fopid/errors.hpp"
+#include "text.hpp"
+
+namespace fopid {
+
+EvalSession::EvalSession(const std::vector<Scenario>& scenarios, const SimOptions& options, int threads)
+    : options_(options), threads_(threads) {
+  if (scenarios.empty()) throw InputError("--scenario: no scenario selected");
+  if (threads < 1) throw InputError("--threads = " + std::to_string(threads) + ": must be >= 1");
+  for (const Scenario& s : scenarios) {
+    options.validate(s.sample_time_s);
+    scenarios_.emplace_back(s);
+  }
+  options_.record_trace = false;
+}
+
+std::vector<CandidateCost> EvalSession::evaluate(const std::vector<Gains>& gains) const {
+  const std::size_t n_scenarios = scenarios_.size();
+  const std::size_t n_pairs = gains.size() * n_scenarios;
+  std::vector<SimResult> results(n_pairs);
+  // The longest scenarios are handed out first, so no thread is left with a long one at the end.
+  std::vector<std::size_t> order(n_scenarios);
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return scenarios_[a].sample_count() > scenarios_[b].sample_count();
+  });
+  std::exception_ptr error;
+  const long long count = static_cast<long long>(n_pairs);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads_)
+  for (long long pair = 0; pair < count; ++pair) {
+    const std::size_t p = static_cast<std::size_t>(pair);
+    const std::size_t scenario = order[p / gains.size()];
+    const std::size_t candidate = p % gains.size();
+    try {
+      results[candidate * n_scenarios + scenario] =
+          simulate(scenarios_[scenario], gains[candidate], options_);
+    } catch (...) {
+#pragma omp critical(fopid_eval_error)
+      if (!error) error = std::current_exception();
+    }
+  }
+  if (error) std::rethrow_exception(error);
+
+  std::vector<CandidateCost> costs(gains.size());
+  for (std::size_t c = 0; c < gains.size(); ++c) {
+    CandidateCost& out = costs[c];
+    for (std::size_t s = 0; s < n_scenarios; ++s) {
+      const SimResult& r = results[c * n_scenarios + s];
+      out.cost += r.cost;  // in scenario order, as TuningProblem sums
+      out.diverged = out.diverged || r.metrics.diverged;
+      out.scenario_costs.push_back(r.cost);
+    }
+  }
+  return costs;
+}
+
+namespace {
+
+std::string error_line(const std::string& message) {
+  return nlohmann::json({{"error", message}}).dump();
+}
+
+// nlohmann's message without its "[json.exception.parse_error.101] " prefix.
+std::string parse_message(const std::exception& e) {
+  std::string text = e.what();
+  const auto close = text.find("] ");
+  if (!text.empty() && text[0] == '[' && close != std::string::npos) text = text.substr(close + 2);
+  return text;
+}
+
+}  // namespace
+
+std::vector<std::string> EvalSession::answer(std::string_view line, std::int64_t line_number) {
+  const std::string where = "line " + std::to_string(line_number);
+  if (trim(std::string(line)).empty()) return {};
+  nlohmann::json input;
+  try {
+    input = nlohmann::json::parse(line);
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e999
+    return {error_line(where + ": not valid JSON: " + parse_message(e))};
+  }
+  const bool batch = input.is_array();
+  if (!batch && !input.is_object()) {
+    return {error_line(where + ": expected a gains object {\"Kp\":..,\"Ki\":..,\"Kd\":..,\"a\":..,\"b\":..} "
+                               "or an array of them, got " +
+                       std::string(input.type_name()))};
+  }
+  const std::size_t n = batch ? input.size() : 1;
+  std::vector<std::string> answers(n);
+  std::vector<Gains> valid;
+  std::vector<std::size_t> valid_index;
+  for (std::size_t i = 0; i < n; ++i) {
+    const nlohmann::json& item = batch ? input[i] : input;
+    const std::string item_where = batch ? where + "[" + std::to_string(i) + "]" : where;
+    try {
+      valid.push_back(gains_from_json(item, item_where));
+      valid_index.push_back(i);
+    } catch (const InputError& e) {
+      answers[i] = error_line(e.what());
+    }
+  }
+  const std::vector<CandidateCost> costs = evaluate(valid);
+  evaluations_ += static_cast<std::int64_t>(valid.size());
+  for (std::size_t v = 0; v < valid.size(); ++v) {
+    nlohmann::ordered_json scenarios = nlohmann::ordered_json::object();
+    for (std::size_t s = 0; s < scenarios_.size(); ++s) {
+      scenarios[scenarios_[s].scenario().id] = costs[v].scenario_costs[s];
+    }
+    nlohmann::ordered_json out;
+    out["cost"] = costs[v].cost;
+    out["diverged"] = costs[v].diverged;
+    out["scenarios"] = std::move(scenarios);
+    answers[valid_index[v]] = out.dump();
+  }
+  return answers;
+}
+
+}  // namespace fopid

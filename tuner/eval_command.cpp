@@ -1,0 +1,47 @@
+#include <algorithm>
+#include <iostream>
+#include <string>
+#include <thread>
+
+#include "commands.hpp"
+#include "flag_checks.hpp"
+#include "fopid/errors.hpp"
+#include "fopid/eval_protocol.hpp"
+#include "fopid/tuning.hpp"
+
+namespace fopid::cli {
+
+void add_eval_command(CLI::App& app, EvalCommand& command) {
+  CLI::App* sub = app.add_subcommand(
+      "eval",
+      "evaluate candidate gains read as JSON lines on stdin ({\"Kp\":..,\"Ki\":..,\"Kd\":..,\"a\":..,"
+      "\"b\":..} or an array of them per line, a batch); write one JSON line per candidate "
+      "({\"cost\", \"diverged\", \"scenarios\"} or {\"error\"}), flushed after each line");
+  command.model.add_to(*sub);
+  sub->add_option("--threads", command.threads, "threads for the simulations (0: all cores)")
+      ->check(whole_number_of<int>())
+      ->capture_default_str();
+}
+
+int run_eval(const EvalCommand& command) {
+  if (command.threads < 0 || command.threads > kMaxThreads) {
+    throw InputError("--threads = " + std::to_string(command.threads) + ": must be in [0, " +
+                     std::to_string(kMaxThreads) + "] (0: all cores)");
+  }
+  const int threads = std::min(kMaxThreads, command.threads > 0
+                                                ? command.threads
+                                                : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  const std::vector<Scenario> scenarios = command.model.scenarios();
+  EvalSession session(scenarios, command.model.sim_options(scenarios), threads);
+  std::string line;
+  std::int64_t line_number = 0;
+  while (std::getline(std::cin, line)) {
+    ++line_number;
+    for (const std::string& answer : session.answer(line, line_number)) std::cout << answer << '\n';
+    std::cout.flush();
+    if (!std::cout) return 1;  // the reader went away
+  }
+  return 0;
+}
+
+}  // namespace fopid::cli
