@@ -75,8 +75,8 @@ double power_law_error(double alpha, double p, double T0) {
 }
 
 TEST(GrunwaldLetnikov, PowerLawConvergesAtFirstOrder) {
-  for (const auto [alpha, p] : {std::pair{0.5, 2.0}, std::pair{0.394, 1.0}, std::pair{-0.893, 1.5},
-                                std::pair{0.8, 3.0}}) {
+  for (const auto& [alpha, p] : {std::pair{0.5, 2.0}, std::pair{0.394, 1.0}, std::pair{-0.893, 1.5},
+                                 std::pair{0.8, 3.0}}) {
     const double coarse = power_law_error(alpha, p, 0.01);
     const double fine = power_law_error(alpha, p, 0.005);
     const double finest = power_law_error(alpha, p, 0.0025);
@@ -126,7 +126,9 @@ TEST(ShortMemory, ConvergesToFullMemoryAsTheWindowGrows) {
       previous = worst;
     }
     // With 1000 of 1130 samples kept the derivative is within 1e-3 of the full sum.
-    if (alpha > 0) EXPECT_LT(previous, 1e-3);
+    if (alpha > 0) {
+      EXPECT_LT(previous, 1e-3);
+    }
   }
 }
 

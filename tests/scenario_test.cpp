@@ -33,7 +33,8 @@ TEST(Scenario, PaperScenariosHoldTheModelNumbers) {
   EXPECT_TRUE(disturbed.disturbance.active);
   EXPECT_EQ(disturbed.disturbance.at(0.25)[0], 0.01 * std::sin(0.5));
   EXPECT_FALSE(builtin_scenario("line").disturbance.active);
-  const auto& s = std::get<SegmentReference>(builtin_scenario("s_shape").reference);
+  const Scenario s_shape = builtin_scenario("s_shape");
+  const auto& s = std::get<SegmentReference>(s_shape.reference);
   ASSERT_EQ(s.segments.size(), 9u);
   EXPECT_EQ(s.segments[1], (Segment{0.01, 0.1, 5 * std::numbers::pi}));
 }

@@ -78,6 +78,13 @@ CLI::Validator not_empty() {
 }
 
 std::string flag_error_message(const std::string& message) {
+  // Every option that takes a value is checked above, so only a flag given a value ends here.
+  const std::string conversion = "Could not convert: ";
+  const auto equals = message.find(" = ");
+  if (message.rfind(conversion, 0) == 0 && equals != std::string::npos) {
+    return message.substr(conversion.size(), equals - conversion.size()) + " = \"" +
+           message.substr(equals + 3) + "\": a flag is true or false (or given alone)";
+  }
   const auto separator = message.find(": \"");
   if (separator == std::string::npos || message.rfind("--", 0) != 0 ||
       message.find(' ') < separator) {

@@ -31,8 +31,9 @@ CLI::Validator finite_number();
 // Any text but the empty one: for flags whose empty value would otherwise mean "not given".
 CLI::Validator not_empty();
 
-// CLI11's message for a refused value, "--seed: \"-1\": RULE", as "--seed = \"-1\": RULE";
-// every other message as it is.
+// CLI11's message for a refused value, "--seed: \"-1\": RULE", as "--seed = \"-1\": RULE", and
+// for a flag given a value, "Could not convert: --quiet = maybe", with the rule; every other
+// message as it is.
 std::string flag_error_message(const std::string& message);
 
 // The message on one line: a value typed with a newline or another control character in it

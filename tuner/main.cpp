@@ -65,6 +65,10 @@ int main(int argc, char** argv) {
     std::cerr << "fopid_tune: " << fopid::cli::one_line(fopid::cli::flag_error_message(e.what()))
               << "\n";
     return 2;
+  } catch (const CLI::ConversionError& e) {
+    std::cerr << "fopid_tune: " << fopid::cli::one_line(fopid::cli::flag_error_message(e.what()))
+              << "\n";
+    return 2;
   } catch (const CLI::ParseError& e) {
     std::cerr << "fopid_tune: " << fopid::cli::one_line(e.what()) << "\n";
     return 2;
