@@ -201,7 +201,8 @@ std::string errors_figure(const ResultFile& r, const ScenarioTraces& t, const st
   s += "set key top right\nset autoscale xfix\n";
   const std::string tuned = "'data/" + id + "_tuned.csv'";
   const std::string paper = "'data/" + id + "_paper.csv'";
-  const char* labels[] = {"e_x (m)", "e_y (m)", "e_θ (rad)"};
+  // Plain text: some SVG renderers garble sub- and superscripts in rotated labels.
+  const char* labels[] = {"error in x (m)", "error in y (m)", "error in θ (rad)"};
   for (int c = 0; c < 3; ++c) {
     const std::string column = std::to_string(8 + c);
     s += std::string("set ylabel '") + labels[c] + "'\n";
@@ -257,7 +258,7 @@ std::string parameters_figure(const ResultFile& r, const ResultRun& run, const s
   s += "set key outside right top vertical Left reverse\nset autoscale xfix\n"
        "set lmargin at screen 0.10\nset rmargin at screen 0.80\n"
        "set autoscale yfix\nset offsets 0, 0, graph 0.04, graph 0.04\n";
-  s += "set ylabel 'gain (Kp: s^{-2}, Ki: s^{-2-a}, Kd: s^{b-2})'\nunset xlabel\n";
+  s += "set ylabel \"" + literal("gain: Kp (1/s²), Ki (1/s^(2+a)), Kd (1/s^(2−b))") + "\"\nunset xlabel\n";
   const std::string data = "'data/convergence_" + run.optimizer + ".csv'";
   s += "plot " + data + " skip 1 using 1:3 with steps lw 2 lc rgb '" + kParameterColours[0] +
        "' title 'Kp', \\\n     " + data + " skip 1 using 1:4 with steps lw 2 lc rgb '" +
