@@ -76,7 +76,7 @@ double power_law_error(double alpha, double p, double T0) {
 
 TEST(GrunwaldLetnikov, PowerLawConvergesAtFirstOrder) {
   for (const auto& [alpha, p] : {std::pair{0.5, 2.0}, std::pair{0.394, 1.0}, std::pair{-0.893, 1.5},
-                                std::pair{0.8, 3.0}}) {
+                                 std::pair{0.8, 3.0}}) {
     const double coarse = power_law_error(alpha, p, 0.01);
     const double fine = power_law_error(alpha, p, 0.005);
     const double finest = power_law_error(alpha, p, 0.0025);
