@@ -1,5 +1,7 @@
 #include "fopid/export.hpp"
 
+#include "fopid/controller.hpp"
+
 #include <cmath>
 
 #include "fopid/errors.hpp"
@@ -49,18 +51,6 @@ ControllerExport controller_export_for(const std::vector<Scenario>& scenarios, c
   e.tuned_with = tuned_with;
   e.validate();
   return e;
-}
-
-std::vector<double> fused_gl_kernel(const Gains& g, double sample_time_s, std::size_t length) {
-  const std::vector<double> integral = grunwald_letnikov_weights(-g.a, length);
-  const std::vector<double> derivative = grunwald_letnikov_weights(g.b, length);
-  const double integral_scale = g.Ki * std::pow(sample_time_s, g.a);
-  const double derivative_scale = g.Kd * std::pow(sample_time_s, -g.b);
-  std::vector<double> kernel(length);
-  for (std::size_t j = 0; j < length; ++j) {
-    kernel[j] = integral_scale * integral[j] + derivative_scale * derivative[j] + (j == 0 ? g.Kp : 0.0);
-  }
-  return kernel;
 }
 
 std::string gains_json_text(const Gains& gains) { return gains_to_json(gains).dump(2) + "\n"; }

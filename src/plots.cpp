@@ -109,6 +109,10 @@ std::string setting_label(const ResultFile& r) {
     case FractionalMethod::gl_short:
       s += "GL memory " + std::to_string(r.options.fractional.memory_length) + " samples";
       break;
+    case FractionalMethod::gl_blocked:
+      s += "GL " + std::to_string(r.options.fractional.memory_length) + " samples + blocks of " +
+           std::to_string(r.options.fractional.block_length);
+      break;
     case FractionalMethod::oustaloup:
       s += "Oustaloup N=" + std::to_string(r.options.fractional.oustaloup_order);
       break;

@@ -84,6 +84,9 @@ std::string operator_text(const SimOptions& o) {
     case FractionalMethod::gl: return "Grünwald–Letnikov with full memory";
     case FractionalMethod::gl_short:
       return "Grünwald–Letnikov with a memory of " + std::to_string(o.fractional.memory_length) + " samples";
+    case FractionalMethod::gl_blocked:
+      return "Grünwald–Letnikov exact over " + std::to_string(o.fractional.memory_length) +
+             " samples, older history in blocks of " + std::to_string(o.fractional.block_length);
     case FractionalMethod::oustaloup:
       return "Oustaloup, N = " + std::to_string(o.fractional.oustaloup_order) + " over [" +
              g6(o.fractional.band_low_rad_s) + ", " + g6(o.fractional.band_high_rad_s) + "] rad/s";

@@ -31,6 +31,7 @@ SimOptions sim_options_from_json(const nlohmann::json& j, const std::string& whe
   options.fractional.method =
       fractional_method_from_string(reader.string("fractional"), reader.where("fractional"));
   options.fractional.memory_length = static_cast<int>(reader.integer("memory_length", 1, 1 << 30));
+  options.fractional.block_length = static_cast<int>(reader.integer("block_length", 1, 1 << 30));
   options.fractional.oustaloup_order = static_cast<int>(reader.integer("oustaloup_order", 1, 20));
   options.fractional.band_low_rad_s = reader.number("band_low_rad_s", NumberRule::positive());
   options.fractional.band_high_rad_s = reader.number("band_high_rad_s", NumberRule::positive());

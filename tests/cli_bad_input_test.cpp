@@ -203,7 +203,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"--scenario line,line", "--scenario = \"line,line\": scenario id \"line\" appears twice"},
         BadInput{"--scenario line --scenario circle", "--scenario: At Most 1 required but received 2"},
         BadInput{"--criterion iaee", "--criterion = \"iaee\": unknown criterion (expected one of: iae, ise, itae, itse)"},
-        BadInput{"--fractional fft", "--fractional = \"fft\": unknown fractional operator (expected one of: gl, gl_short, oustaloup)"},
+        BadInput{"--fractional fft", "--fractional = \"fft\": unknown fractional operator (expected one of: gl, gl_short, gl_blocked, oustaloup)"},
         BadInput{"--error-cap nan", "--error-cap = \"nan\": must be a finite number"},
         // the command line itself
         BadInput{"--frobnicate 3", "The following arguments were not expected: 3 --frobnicate"},
@@ -283,7 +283,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"--criterion iaee", "--criterion = \"iaee\": unknown criterion (expected one of: iae, ise, itae, itse)"},
         BadInput{"--criterion IAE", "--criterion = \"IAE\": unknown criterion"},
         BadInput{"--criterion ''", "--criterion = \"\": unknown criterion"},
-        BadInput{"--fractional fft", "--fractional = \"fft\": unknown fractional operator (expected one of: gl, gl_short, oustaloup)"},
+        BadInput{"--fractional fft", "--fractional = \"fft\": unknown fractional operator (expected one of: gl, gl_short, gl_blocked, oustaloup)"},
         BadInput{"--fractional ''", "--fractional = \"\": unknown fractional operator"},
         BadInput{"--memory-length 0", "--memory-length = 0: must be >= 1"},
         BadInput{"--memory-length -3", "--memory-length = -3: must be >= 1"},

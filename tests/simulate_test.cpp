@@ -214,7 +214,9 @@ TEST(SimulateBatch, EqualsSingleRunsBitForBit) {
           EXPECT_EQ(batch[i].metrics.itse, single.metrics.itse) << id << " " << i;
           EXPECT_EQ(batch[i].metrics.diverged_at_sample, single.metrics.diverged_at_sample) << id << " " << i;
           ASSERT_EQ(batch[i].trace.size(), single.trace.size());
-          if (!single.trace.empty()) EXPECT_EQ(batch[i].trace.back().tau_L, single.trace.back().tau_L);
+          if (!single.trace.empty()) {
+            EXPECT_EQ(batch[i].trace.back().tau_L, single.trace.back().tau_L);
+          }
         }
       }
     }

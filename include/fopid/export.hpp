@@ -44,8 +44,7 @@ struct ControllerExport {
 ControllerExport controller_export_for(const std::vector<Scenario>& scenarios, const Gains& gains,
                                        std::size_t memory_length, const std::string& tuned_with);
 
-// c_j for j = 0 … length−1, computed as FopidController computes its kernel.
-std::vector<double> fused_gl_kernel(const Gains& gains, double sample_time_s, std::size_t length);
+// The header's kernel is fused_gl_kernel (controller.hpp), as FopidController computes it.
 
 // The gains JSON text (ends with a newline).
 std::string gains_json_text(const Gains& gains);
