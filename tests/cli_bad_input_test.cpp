@@ -288,6 +288,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"--memory-length 0", "--memory-length = 0: must be >= 1"},
         BadInput{"--memory-length -3", "--memory-length = -3: must be >= 1"},
         BadInput{"--memory-length 1e10", "--memory-length = \"1e10\": must be a whole number"},
+        BadInput{"--block-length 0", "--block-length = 0: must be >= 1"},
+        BadInput{"--block-length 2.5", "--block-length = \"2.5\": must be a whole number"},
         BadInput{"--oustaloup-order 0", "--oustaloup-order = 0: must be in [1, 20]"},
         BadInput{"--oustaloup-order 21", "--oustaloup-order = 21: must be in [1, 20]"},
         BadInput{"--band-low 0", "--band-low = 0: must be > 0"},
