@@ -35,6 +35,13 @@ set(compiler_args)
 if(DEFINED FOPID_CXX_COMPILER)
   set(compiler_args -DCMAKE_CXX_COMPILER=${FOPID_CXX_COMPILER})
 endif()
+# A library built with the sanitizers (FOPID_SANITIZE, FOPID_FUZZ) needs their runtime in the
+# consumer too: the flags are the build's own, not part of the package.
+file(STRINGS ${FOPID_BUILD_DIR}/CMakeCache.txt sanitized REGEX "^FOPID_(SANITIZE|FUZZ):BOOL=(ON|TRUE|1)$")
+if(sanitized)
+  list(APPEND compiler_args "-DCMAKE_CXX_FLAGS=-fsanitize=address,undefined"
+       "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined")
+endif()
 run(${CMAKE_COMMAND} -S ${FOPID_CONSUMER_SOURCE} -B ${FOPID_WORK_DIR}/build
     -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release ${compiler_args})
 run(${CMAKE_COMMAND} --build ${FOPID_WORK_DIR}/build)
