@@ -14,9 +14,8 @@ namespace fopid::cli {
 void add_eval_command(CLI::App& app, EvalCommand& command) {
   CLI::App* sub = app.add_subcommand(
       "eval",
-      "evaluate candidate gains read as JSON lines on stdin ({\"Kp\":..,\"Ki\":..,\"Kd\":..,\"a\":..,"
-      "\"b\":..} or an array of them per line, a batch); write one JSON line per candidate "
-      "({\"cost\", \"diverged\", \"scenarios\"} or {\"error\"}), flushed after each line");
+      "evaluate candidate gains given as JSON lines on stdin (a gains object, or an array of them "
+      "for a batch); answer one JSON line per candidate, flushed after each input line");
   command.model.add_to(*sub);
   sub->add_option("--threads", command.threads, "threads for the simulations (0: all cores)")
       ->check(whole_number_of<int>())
