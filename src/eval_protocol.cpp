@@ -99,7 +99,9 @@ std::vector<std::string> EvalSession::answer(std::string_view line, std::int64_t
     const nlohmann::json& item = batch ? input[i] : input;
     const std::string item_where = batch ? where + "[" + std::to_string(i) + "]" : where;
     try {
-      valid.push_back(gains_from_json(item, item_where));
+      const Gains g = gains_from_json(item, item_where);
+      check_simulation_gains(g, item_where);  // the rule of `simulate --gains`
+      valid.push_back(g);
       valid_index.push_back(i);
     } catch (const InputError& e) {
       answers[i] = error_line(e.what());

@@ -79,11 +79,16 @@ TEST(CliEval, BadLinesGetErrorLinesAndTheStreamGoesOn) {
                             "\n" +                                               // blank: skipped
                             "[]\n" +                                             // no candidate
                             R"({"Kp": 1, "Ki": 1, "Kd": 1, "a": 0.5, "b": 0.5, "c": 2})" + "\n" +  // error
-                            kPaper + "\n";                                      // ok
+                            kPaper + "\n" +                                    // ok
+                            R"([{"Kp": -1, "Ki": 1, "Kd": 1, "a": 0.5, "b": 0.5}, {"Kp": 30, "Ki": 1, "Kd": 1, "a": 2.5, "b": 0.5}, {"Kp": 30, "Ki": 9, "Kd": 15, "a": 1.5, "b": 2}])" + "\n";
   const auto r = run_cli("eval --scenario circle", input);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto lines = answer_lines(r.out);
-  ASSERT_EQ(lines.size(), 8u) << r.out;
+  ASSERT_EQ(lines.size(), 11u) << r.out;
+  // The rule of `simulate --gains`; outside the paper's box is fine.
+  EXPECT_THAT(lines[8]["error"].get<std::string>(), HasSubstr("line 9[0] Kp = -1: gains must be >= 0"));
+  EXPECT_THAT(lines[9]["error"].get<std::string>(), HasSubstr("line 9[1] a = 2.5: orders must lie in [0, 2]"));
+  EXPECT_TRUE(lines[10].contains("cost")) << lines[10];
   EXPECT_THAT(lines[0]["error"].get<std::string>(), HasSubstr("line 1: not valid JSON"));
   EXPECT_THAT(lines[1]["error"].get<std::string>(), HasSubstr("line 2: Kd: missing"));
   EXPECT_THAT(lines[2]["error"].get<std::string>(), HasSubstr("line 3"));

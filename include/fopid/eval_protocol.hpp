@@ -5,9 +5,10 @@
 // Input: one JSON value per line,
 //   {"Kp": 5.7, "Ki": 0.01, "Kd": 3.3, "a": 0.9, "b": 0.4}     one candidate, or
 //   [{"Kp": ...}, {"Kp": ...}, ...]                              a batch of candidates.
-// Each candidate needs exactly the five fields, finite numbers; the box of `tune` is not
-// enforced (the caller's optimiser chooses its own). A blank line is skipped; `[]` is a batch
-// of none.
+// Each candidate needs exactly the five fields, finite numbers, with the rule of
+// `simulate --gains` (check_simulation_gains: Kp, Ki, Kd >= 0, a and b in [0, 2]); the box of
+// `tune` is not enforced (the caller's optimiser chooses its own). A blank line is skipped; `[]`
+// is a batch of none.
 //
 // Output: one JSON line per candidate, in input order,
 //   {"cost": 31.35, "diverged": false, "scenarios": {"circle": 3.2, "s_shape": ..., ...}}
