@@ -1,16 +1,15 @@
-// The accuracy/speed trade-off of the fractional operators: for each setting, the largest
+// The accuracy side of the fractional operators' trade-off: for each setting, the largest
 // relative cost difference against full-memory GL over the five scenarios, for the paper's gains
-// and for our two optima, and the evaluation throughput (batches of 64 candidates, 2 threads,
-// median of 5 timings). Prints a Markdown table. Run: build/fractional_tradeoff_bench
+// and for our two optima (deterministic; the speed side is build/tuning_bench). Prints a
+// Markdown table. Run: build/fractional_tradeoff_bench
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
 
-#include "bench_support.hpp"
-#include "fopid/tuning_problem.hpp"
+#include "fopid/scenario.hpp"
+#include "fopid/simulate.hpp"
 
 namespace {
 
@@ -28,7 +27,7 @@ std::vector<Setting> settings() {
     f.memory_length = length;
     out.push_back({"gl_short, " + std::to_string(length) + " samples", f});
   }
-  for (const auto [length, block] : {std::pair{50, 5}, std::pair{100, 10}, std::pair{100, 25}, std::pair{200, 25}}) {
+  for (const auto& [length, block] : {std::pair{50, 5}, std::pair{100, 10}, std::pair{100, 25}, std::pair{200, 25}}) {
     fopid::FractionalSettings f;
     f.method = fopid::FractionalMethod::gl_blocked;
     f.memory_length = length;
@@ -60,6 +59,7 @@ struct GainsCase {
 
 const GainsCase kCases[] = {
     {"paper", fopid::paper_optimal_gains(), false},
+    // The optima as pinned in tests/regression_test.cpp.
     {"ea optimum", {20, 5, 9.5068304510184056, 3.0943804479733745e-14, 0.67235029850521533}, false},
     {"ea optimum, tau_max 0.5",
      {1.8408417196936167, 0.59892012866589139, 9.9954797440901526, 0.3358506451081264, 0.28606808092064229},
@@ -77,30 +77,13 @@ std::vector<double> scenario_costs(const fopid::Gains& g, const fopid::Fractiona
   return costs;
 }
 
-double evaluations_per_second(const fopid::FractionalSettings& f) {
-  const std::vector<fopid::ParameterVector> points = fopid::bench::candidates_in_box(64);
-  const fopid::Bounds box = fopid::Bounds::paper();
-  fopid::SimOptions options;
-  options.fractional = f;
-  fopid::TuningProblem problem(fopid::resolve_scenarios("all"), options, box, 1'000'000, 2);
-  std::vector<double> costs(points.size());
-  std::vector<double> seconds;
-  for (int rep = 0; rep < 5; ++rep) {
-    const auto start = std::chrono::steady_clock::now();
-    problem.evaluate(points, costs);
-    seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-  }
-  std::sort(seconds.begin(), seconds.end());
-  return static_cast<double>(points.size()) / seconds[2];
-}
-
 }  // namespace
 
 int main() {
   std::vector<std::vector<double>> reference;
   for (const GainsCase& c : kCases) reference.push_back(scenario_costs(c.gains, {}, c.torque_limited));
-  std::printf("| operator setting | max rel. cost error: paper gains | ea optimum | ea optimum, tau_max 0.5 | evaluations/s (64 candidates, 2 threads) |\n");
-  std::printf("|---|---|---|---|---|\n");
+  std::printf("| operator setting | max rel. cost error: paper gains | ea optimum | ea optimum, tau_max 0.5 |\n");
+  std::printf("|---|---|---|---|\n");
   for (const Setting& s : settings()) {
     std::printf("| %s", s.name.c_str());
     for (std::size_t i = 0; i < std::size(kCases); ++i) {
@@ -111,7 +94,7 @@ int main() {
       }
       std::printf(" | %.2e", worst);
     }
-    std::printf(" | %.0f |\n", evaluations_per_second(s.fractional));
+    std::printf(" |\n");
   }
   return 0;
 }

@@ -40,9 +40,9 @@ void register_all() {
   for (const Variant v : {Variant{"gl", FractionalMethod::gl, 0},
                           Variant{"gl_short_400", FractionalMethod::gl_short, 400},
                           Variant{"gl_short_200", FractionalMethod::gl_short, 200},
-                          Variant{"gl_short_50", FractionalMethod::gl_short, 50},
                           Variant{"gl_blocked_100_10", FractionalMethod::gl_blocked, 100, 10},
                           Variant{"gl_blocked_100_25", FractionalMethod::gl_blocked, 100, 25},
+                          Variant{"gl_blocked_200_25", FractionalMethod::gl_blocked, 200, 25},
                           Variant{"oustaloup", FractionalMethod::oustaloup, 0}}) {
     benchmark::RegisterBenchmark((std::string("batch/") + v.name).c_str(), BM_Batch, v.method,
                                  v.memory_length > 0 ? v.memory_length : 200, v.block_length)
