@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# Every figure of bench/README.md, in one run (about 5 minutes on the 2-core machine).
+# Usage: bench/run_all.sh [BUILD_DIR=build]. Run it on a quiet machine: the figures are medians,
+# but two cores shared with anything else are not two cores.
+set -euo pipefail
+build=${1:-build}
+here=$(dirname "$0")
+echo "## machine"; nproc; grep -m1 "model name" /proc/cpuinfo; uptime
+echo "## one evaluation, one core"
+"$build/simulate_bench" --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
+  --benchmark_min_time=0.2 2>/dev/null | grep median
+echo "## batches, 1 and 2 threads"
+"$build/tuning_bench" --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
+  --benchmark_min_time=0.2 2>/dev/null | grep median
+echo "## accuracy of the fractional operators"
+"$build/fractional_tradeoff_bench"
+echo "## the main job"
+"$here/whole_run.sh" "$build" 5
