@@ -10,6 +10,8 @@ option(FOPID_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FOPID_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(FOPID_NATIVE "Compile for the host CPU (-march=native)" ON)
 option(FOPID_BUILD_EXAMPLES "Build the example programs in examples/" ON)
+option(FOPID_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (-O1 -g)" OFF)
+option(FOPID_FUZZ "Build the libFuzzer target fopid_fuzz_json (clang only; implies sanitizers)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -24,6 +26,20 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 if(FOPID_NATIVE)
   add_compile_options(-march=native)
+endif()
+# Sanitizers: -O1 (after the build type's flags, so it wins) keeps the checked tests fast enough;
+# any undefined behaviour aborts instead of printing and going on.
+if(FOPID_SANITIZE OR FOPID_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -O1 -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(FOPID_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "FOPID_FUZZ needs clang++ (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # At -O1 with sanitizers clang cannot vectorise the controller's `omp simd` loop, and says so.
+  add_compile_options(-fsanitize=fuzzer-no-link -Wno-pass-failed)
 endif()
 
 # ---- the library -------------------------------------------------------------------------------
@@ -132,6 +148,13 @@ if(FOPID_BUILD_TESTS)
   if(FOPID_BUILD_EXAMPLES)
     add_test(NAME example_standalone_controller COMMAND standalone_controller)
   endif()
+endif()
+
+# ---- fuzzing: the JSON and flag-text loaders (tests/fuzz/, run by .ci/run) ---------------------
+if(FOPID_FUZZ)
+  add_executable(fopid_fuzz_json tests/fuzz/json_loader_fuzzer.cpp)
+  target_link_libraries(fopid_fuzz_json PRIVATE fopid::fopid)
+  target_link_options(fopid_fuzz_json PRIVATE -fsanitize=fuzzer)
 endif()
 
 # ---- benchmarks --------------------------------------------------------------------------------

@@ -15,6 +15,14 @@ namespace {
 // Long enough for the paper's horizons at T0 = 1 ms, short enough that the full-memory history
 // fits in memory.
 constexpr double kMaxSamples = 2e6;
+// RK4 steps of one run (samples x substeps): bounds the time of a run and the memory of the
+// disturbance table, 2 (2 n_sub + 1) doubles per sample, to 20 * 1e7 * 8 B = 1.6 GB at worst.
+constexpr double kMaxSteps = 1e7;
+
+std::string steps_rule(double samples, int substeps) {
+  return "horizon_s / sample_time_s * substeps = " + format_double(samples * substeps) +
+         " RK4 steps must be <= " + format_double(kMaxSteps);
+}
 
 Pose pose_from(const ObjectReader& r) {
   Pose p{r.number("x_m", NumberRule::any()), r.number("y_m", NumberRule::any()),
@@ -179,6 +187,10 @@ Scenario scenario_from_json(const nlohmann::json& j, const std::string& file) {
                             ": must be a whole, non-zero number of sample_time_s (" +
                             format_double(s.sample_time_s) + ")");
   }
+  if (std::round(samples) * s.substeps > kMaxSteps) {
+    r.fail("substeps",
+           " = " + std::to_string(s.substeps) + ": " + steps_rule(std::round(samples), s.substeps));
+  }
   s.reference = reference_from(r.object("reference"));
   s.disturbance = disturbance_from(r.object("disturbance"));
   r.finish();
@@ -244,6 +256,11 @@ void ScenarioOverrides::apply(Scenario& scenario) const {
   if (substeps) {
     if (*substeps < 1 || *substeps > 10000) {
       throw InputError("--substeps = " + std::to_string(*substeps) + ": must be in [1, 10000]");
+    }
+    const auto samples = static_cast<double>(scenario.sample_count());
+    if (samples * *substeps > kMaxSteps) {
+      throw InputError("--substeps = " + std::to_string(*substeps) + ": with scenario " +
+                       scenario.id + ", " + steps_rule(samples, *substeps));
     }
     scenario.substeps = *substeps;
   }

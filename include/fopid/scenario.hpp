@@ -15,6 +15,8 @@
 //    "disturbance": {"type": "none"}
 //                 | {"type": "sinusoid", "amplitude_right_N_m", "amplitude_left_N_m",
 //                    "frequency_rad_s", "phase_rad"}}
+// Limits: horizon_s / sample_time_s a whole number in [1, 2e6], substeps in [1, 10000], and
+// their product (the RK4 steps of one run) <= 1e7, which bounds a run's time and memory.
 // Errors are InputError naming the file, the field, the value and the rule, e.g.
 //   "circle.json: horizon_s = -3: must be > 0".
 #include <array>
@@ -81,7 +83,7 @@ Robot default_robot();
 // Command-line changes applied to every selected scenario.
 struct ScenarioOverrides {
   std::string robot_file;        // --robot: replace the robot (keeping its tau_max unless set)
-  std::optional<int> substeps;   // --substeps: RK4 steps per sample, in [1, 10000]
+  std::optional<int> substeps;   // --substeps: RK4 steps per sample, in [1, 10000], <= 1e7 per run
   std::optional<double> tau_max_N_m;  // --tau-max: per-wheel torque limit, > 0
   // Throws InputError naming the flag.
   void apply(Scenario& scenario) const;

@@ -1,0 +1,89 @@
+// libFuzzer target for everything that reads a user's JSON or flag text: scenario, robot and
+// gains objects, checkpoints, the --gains list and --bounds. An InputError is the expected
+// answer to a bad input; any other exception, a crash, a sanitizer report or a hang is a bug.
+//
+// Build: cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DFOPID_FUZZ=ON, then
+//   build-fuzz/fopid_fuzz_json -max_total_time=60 tests/fuzz/corpus   (see .ci/run).
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "fopid/checkpoint.hpp"
+#include "fopid/errors.hpp"
+#include "fopid/gains.hpp"
+#include "fopid/problem.hpp"
+#include "fopid/scenario.hpp"
+
+namespace {
+
+template <typename Load>
+void expect_only_input_errors(const char* what, Load load) {
+  try {
+    load();
+  } catch (const fopid::InputError&) {
+    // the expected answer to a bad input
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s threw something else than InputError: %s\n", what, e.what());
+    std::abort();
+  } catch (...) {
+    std::fprintf(stderr, "%s threw something else than an exception\n", what);
+    std::abort();
+  }
+}
+
+[[noreturn]] void broken(const char* what) {
+  std::fprintf(stderr, "%s\n", what);
+  std::abort();
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+
+  // The flag parsers that take free text (they read no file when the text has an '=').
+  if (text.find('=') != std::string::npos) {
+    expect_only_input_errors("parse_gains", [&] { fopid::parse_gains(text, "--gains"); });
+  }
+  expect_only_input_errors("Bounds::apply_overrides", [&] {
+    fopid::Bounds bounds = fopid::Bounds::paper();
+    bounds.apply_overrides(text);
+    if (!bounds.contains(bounds.lower) || !bounds.contains(bounds.upper)) broken("bounds accepted but empty");
+  });
+
+  // What read_json_file does with a file's text: parse errors and number overflows are
+  // reported as InputError there.
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception&) {
+    return 0;
+  }
+  expect_only_input_errors("scenario_from_json", [&] {
+    const fopid::Scenario s = fopid::scenario_from_json(j, "fuzz.json");
+    // What is accepted writes out and reads back as the same scenario.
+    if (!(fopid::scenario_from_json(fopid::scenario_to_json(s), "again.json") == s)) {
+      broken("a scenario does not read back as itself");
+    }
+  });
+  expect_only_input_errors("robot_from_json", [&] { fopid::robot_from_json(j, "fuzz.json", ""); });
+  expect_only_input_errors("gains_from_json", [&] {
+    const fopid::Gains g = fopid::gains_from_json(j, "fuzz.json");
+    if (!(fopid::gains_from_json(fopid::gains_to_json(g), "again.json") == g)) {
+      broken("gains do not read back as themselves");
+    }
+  });
+  expect_only_input_errors("checkpoint_from_json", [&] {
+    const fopid::Checkpoint c = fopid::checkpoint_from_json(j, "fuzz.json");
+    if (fopid::checkpoint_to_json(c).dump() !=
+        fopid::checkpoint_to_json(fopid::checkpoint_from_json(fopid::checkpoint_to_json(c), "again.json")).dump()) {
+      broken("a checkpoint does not read back as itself");
+    }
+  });
+  return 0;
+}
