@@ -1,8 +1,5 @@
 #include "fopid/eval_protocol.hpp"
 
-#include <algorithm>
-#include <exception>
-#include <numeric>
 
 #include "fopid/errors.hpp"
 #include "text.hpp"
@@ -10,48 +7,16 @@
 namespace fopid {
 
 EvalSession::EvalSession(const std::vector<Scenario>& scenarios, const SimOptions& options, int threads)
-    : options_(options), threads_(threads) {
-  if (scenarios.empty()) throw InputError("--scenario: no scenario selected");
-  if (threads < 1) throw InputError("--threads = " + std::to_string(threads) + ": must be >= 1");
-  for (const Scenario& s : scenarios) {
-    options.validate(s.sample_time_s);
-    scenarios_.emplace_back(s);
-  }
-  options_.record_trace = false;
-}
+    : problem_(scenarios, options, Bounds::paper(), 0, threads) {}
 
 std::vector<CandidateCost> EvalSession::evaluate(const std::vector<Gains>& gains) const {
-  const std::size_t n_scenarios = scenarios_.size();
-  const std::size_t n_pairs = gains.size() * n_scenarios;
-  std::vector<SimResult> results(n_pairs);
-  // The longest scenarios are handed out first, so no thread is left with a long one at the end.
-  std::vector<std::size_t> order(n_scenarios);
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return scenarios_[a].sample_count() > scenarios_[b].sample_count();
-  });
-  std::exception_ptr error;
-  const long long count = static_cast<long long>(n_pairs);
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads_)
-  for (long long pair = 0; pair < count; ++pair) {
-    const std::size_t p = static_cast<std::size_t>(pair);
-    const std::size_t scenario = order[p / gains.size()];
-    const std::size_t candidate = p % gains.size();
-    try {
-      results[candidate * n_scenarios + scenario] =
-          simulate(scenarios_[scenario], gains[candidate], options_);
-    } catch (...) {
-#pragma omp critical(fopid_eval_error)
-      if (!error) error = std::current_exception();
-    }
-  }
-  if (error) std::rethrow_exception(error);
-
+  const std::vector<SimResult> results = problem_.simulate_batch_all(gains);
+  const std::size_t n_scenarios = problem_.scenarios().size();
   std::vector<CandidateCost> costs(gains.size());
   for (std::size_t c = 0; c < gains.size(); ++c) {
     CandidateCost& out = costs[c];
     for (std::size_t s = 0; s < n_scenarios; ++s) {
-      const SimResult& r = results[c * n_scenarios + s];
+      const SimResult& r = results[s * gains.size() + c];
       out.cost += r.cost;  // in scenario order, as TuningProblem sums
       out.diverged = out.diverged || r.metrics.diverged;
       out.scenario_costs.push_back(r.cost);
@@ -111,8 +76,8 @@ std::vector<std::string> EvalSession::answer(std::string_view line, std::int64_t
   evaluations_ += static_cast<std::int64_t>(valid.size());
   for (std::size_t v = 0; v < valid.size(); ++v) {
     nlohmann::ordered_json scenarios = nlohmann::ordered_json::object();
-    for (std::size_t s = 0; s < scenarios_.size(); ++s) {
-      scenarios[scenarios_[s].scenario().id] = costs[v].scenario_costs[s];
+    for (std::size_t s = 0; s < problem_.scenarios().size(); ++s) {
+      scenarios[problem_.scenarios()[s].scenario().id] = costs[v].scenario_costs[s];
     }
     nlohmann::ordered_json out;
     out["cost"] = costs[v].cost;

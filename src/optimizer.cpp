@@ -47,6 +47,19 @@ std::string RunResult::brief_report() const {
   return optimizer + ": " + numbers + " (" + stop_reason + ")";
 }
 
+void record_run_outcome(RunResult& result, const Problem& problem,
+                        std::chrono::steady_clock::time_point start) {
+  result.best_point = problem.best_point();
+  result.best_cost = problem.best_cost();
+  result.evaluations = problem.evaluations();
+  result.history = problem.history();
+  if (result.evaluations > 0 && result.history.back().evaluation != result.evaluations) {
+    result.history.push_back({result.evaluations, result.best_cost, result.best_point});
+  }
+  result.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
 const std::vector<std::string>& optimizer_names() {
   static const std::vector<std::string> names = {"ea", "crs2", "isres", "esch"};
   return names;

@@ -49,25 +49,29 @@ void parallel_for(std::size_t count, int threads, Body body) {
 
 }  // namespace
 
+std::vector<SimResult> TuningProblem::simulate_batch_all(std::span<const Gains> gains) const {
+  // Work items: (group of up to kSimulationLanes candidates, scenario), the longest scenarios
+  // handed out first; each item writes its own slots of `results`.
+  const std::size_t groups = (gains.size() + kSimulationLanes - 1) / kSimulationLanes;
+  std::vector<SimResult> results(gains.size() * scenarios_.size());
+  parallel_for(groups * scenarios_.size(), threads_, [&](std::size_t item) {
+    const std::size_t scenario = longest_first_[item / groups];
+    const std::size_t first = (item % groups) * kSimulationLanes;
+    const std::size_t count = std::min(kSimulationLanes, gains.size() - first);
+    simulate_batch(scenarios_[scenario], gains.subspan(first, count), options_,
+                   std::span<SimResult>(results).subspan(scenario * gains.size() + first, count));
+  });
+  return results;
+}
+
 void TuningProblem::evaluate_batch(std::span<const ParameterVector> points, std::span<double> costs) {
-  const std::size_t n_scenarios = scenarios_.size();
   std::vector<Gains> gains;
   gains.reserve(points.size());
   for (const ParameterVector& p : points) gains.push_back(Gains::from_vector(p));
-  // Work items: (group of up to kSimulationLanes candidates, scenario), the longest scenarios
-  // handed out first; each item writes its own slots of `results`.
-  const std::size_t groups = (points.size() + kSimulationLanes - 1) / kSimulationLanes;
-  std::vector<SimResult> results(points.size() * n_scenarios);
-  parallel_for(groups * n_scenarios, threads_, [&](std::size_t item) {
-    const std::size_t scenario = longest_first_[item / groups];
-    const std::size_t first = (item % groups) * kSimulationLanes;
-    const std::size_t count = std::min(kSimulationLanes, points.size() - first);
-    simulate_batch(scenarios_[scenario], std::span<const Gains>(gains).subspan(first, count), options_,
-                   std::span<SimResult>(results).subspan(scenario * points.size() + first, count));
-  });
+  const std::vector<SimResult> results = simulate_batch_all(gains);
   for (std::size_t c = 0; c < points.size(); ++c) {
-    double total = 0.0;
-    for (std::size_t s = 0; s < n_scenarios; ++s) total += results[s * points.size() + c].cost;
+    double total = 0.0;  // in scenario order
+    for (std::size_t s = 0; s < scenarios_.size(); ++s) total += results[s * points.size() + c].cost;
     costs[c] = total;
   }
 }

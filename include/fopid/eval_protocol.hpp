@@ -28,6 +28,7 @@
 #include "fopid/gains.hpp"
 #include "fopid/scenario.hpp"
 #include "fopid/simulate.hpp"
+#include "fopid/tuning_problem.hpp"
 
 namespace fopid {
 
@@ -53,9 +54,7 @@ class EvalSession {
   std::int64_t evaluations() const { return evaluations_; }
 
  private:
-  std::vector<CompiledScenario> scenarios_;
-  SimOptions options_;
-  int threads_;
+  TuningProblem problem_;  // only its uncounted simulate_batch_all is used: no budget, no box
   std::int64_t evaluations_ = 0;
 };
 

@@ -1,5 +1,6 @@
 #pragma once
 // The optimiser interface, the result of one run, and the registry of optimisers by name.
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -43,6 +44,11 @@ struct RunResult {
 
   std::string brief_report() const;  // one line: optimiser, best cost, evaluations, time, reason
 };
+
+// The common end of every optimiser's run: best point and cost, evaluations and history (with
+// an entry for the last evaluation) from the problem, and the wall time since `start`.
+void record_run_outcome(RunResult& result, const Problem& problem,
+                        std::chrono::steady_clock::time_point start);
 
 class Optimizer {
  public:

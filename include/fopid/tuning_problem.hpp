@@ -29,6 +29,11 @@ class TuningProblem final : public Problem {
   // (for reports: the paper's gains, the optimum).
   std::vector<SimResult> simulate_all(const Gains& gains, bool record_trace = false) const;
 
+  // Every (candidate, scenario) result of a batch, in parallel and in lock-step, not counted
+  // against the budget and not limited to the box: results[s · gains.size() + c] for scenario s
+  // and candidate c. evaluate() sums these; `fopid_tune eval` reports them.
+  std::vector<SimResult> simulate_batch_all(std::span<const Gains> gains) const;
+
  protected:
   void evaluate_batch(std::span<const ParameterVector> points, std::span<double> costs) override;
 

@@ -339,15 +339,7 @@ RunResult EvolutionaryOptimizer::continue_run(Problem& problem, EaState state,
     result.generations.push_back(ea_step(state, problem, settings_));
     if (hook_) hook_(state, problem, result.generations);
   }
-  result.best_point = problem.best_point();
-  result.best_cost = problem.best_cost();
-  result.evaluations = problem.evaluations();
-  result.history = problem.history();
-  if (result.evaluations > 0 && result.history.back().evaluation != result.evaluations) {
-    result.history.push_back({result.evaluations, result.best_cost, result.best_point});
-  }
-  result.wall_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  record_run_outcome(result, problem, start);
   return result;
 }
 
