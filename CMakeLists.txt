@@ -10,7 +10,7 @@ option(FOPID_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FOPID_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(FOPID_NATIVE "Compile for the host CPU (-march=native)" ON)
 option(FOPID_BUILD_EXAMPLES "Build the example programs in examples/" ON)
-option(FOPID_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (-O1 -g)" OFF)
+option(FOPID_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (-O1 -g1)" OFF)
 option(FOPID_FUZZ "Build the libFuzzer target fopid_fuzz_json (clang only; implies sanitizers)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
@@ -32,10 +32,11 @@ if(FOPID_NATIVE)
   add_compile_options(-march=native)
 endif()
 # Sanitizers: -O1 (after the build type's flags, so it wins) keeps the checked tests fast enough;
+# -g1 (line tables) gives file and line in every report for a third less compile time than -g;
 # any undefined behaviour aborts instead of printing and going on.
 if(FOPID_SANITIZE OR FOPID_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
-                      -fno-omit-frame-pointer -O1 -g)
+                      -fno-omit-frame-pointer -O1 -g1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(FOPID_FUZZ)

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <vector>
 
 #include "fopid/checkpoint.hpp"
 #include "fopid/errors.hpp"
@@ -17,6 +18,19 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::ThrowsMessage;
 using testing_support::TempDir;
+
+// The cases as plain text tables, turned into structs at run time: a long list of struct
+// literals with std::string members takes the compiler (with sanitizers) half a minute.
+template <typename Case, std::size_t N, std::size_t M>
+std::vector<Case> rows(const char* const (&table)[N][M]) {
+  std::vector<Case> out;
+  for (const auto& row : table) {
+    if constexpr (M == 2) out.push_back(Case{row[0], row[1]});
+    if constexpr (M == 3) out.push_back(Case{row[0], row[1], row[2]});
+    if constexpr (M == 4) out.push_back(Case{row[0], row[1], row[2], row[3]});
+  }
+  return out;
+}
 
 TuneJob small_job(std::vector<std::string> optimizers, std::int64_t budget, int threads = 2) {
   TuneJob job;
@@ -165,7 +179,7 @@ TEST_P(CheckpointOfAnotherJob, IsRefusedNamingTheDifference) {
 
 INSTANTIATE_TEST_SUITE_P(
     Catalogue, CheckpointOfAnotherJob,
-    ::testing::Values(
+    ::testing::ValuesIn(std::vector<OtherJob>{
         OtherJob{"budget", [](TuneJob& j) { j.run.budget = 300; }, "budget = 120 there, 300 in this run"},
         OtherJob{"seed", [](TuneJob& j) { j.run.seed = 10; }, "seed = 9 there, 10 in this run"},
         OtherJob{"population", [](TuneJob& j) { j.run.population = 12; }, "population = 0 there, 12 in this run"},
@@ -177,7 +191,7 @@ INSTANTIATE_TEST_SUITE_P(
         OtherJob{"optimizers", [](TuneJob& j) { j.optimizers = {"ea", "crs2"}; }, "optimizers = [\"ea\"] there"},
         OtherJob{"scenarios", [](TuneJob& j) { j.scenarios.pop_back(); }, "scenarios = "},
         OtherJob{"scenario_field", [](TuneJob& j) { j.scenarios[1].robot.tau_max_N_m = 0.5; },
-                 "scenarios[1].robot.tau_max_N_m = null there, 0.5 in this run"}));
+                 "scenarios[1].robot.tau_max_N_m = null there, 0.5 in this run"}}));
 
 // A broken checkpoint file: each change to a good one, and the message it gets.
 struct BrokenCheckpoint {
@@ -207,25 +221,27 @@ TEST_P(BrokenCheckpointFile, IsRefusedNamingTheField) {
               ThrowsMessage<InputError>(HasSubstr(GetParam().message)));
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Catalogue, BrokenCheckpointFile,
-    ::testing::Values(
-        BrokenCheckpoint{"/schema", "\"fopid-tune/result/1\"", "schema = \"fopid-tune/result/1\": not a checkpoint"},
-        BrokenCheckpoint{"/job", "", "job: missing"},
-        BrokenCheckpoint{"/current/costs/0", "\"x\"", "current.costs[0] = \"x\": must be a finite number"},
-        BrokenCheckpoint{"/current/costs", "[1, 2]", "current: costs has 2 entries for a population of"},
-        BrokenCheckpoint{"/current/population/0", "[1, 2]", "current.population[0] = [1,2]: must be an array of 5 numbers"},
-        BrokenCheckpoint{"/current/population/0", "[99, 1, 1, 0.5, 0.5]", "current: population[0] lies outside the bounds"},
-        BrokenCheckpoint{"/current/engine", "\"1 2 3\"", "current.engine = \"1 2 3\": must be the text form of a std::mt19937_64"},
-        BrokenCheckpoint{"/current/memory_position", "99", "current: memory_position 99 is not below 6"},
-        BrokenCheckpoint{"/current/memory_F/0", "0", "current: memory_F[0] does not lie in (0, 1]"},
-        BrokenCheckpoint{"/current/generation", "0", "current.generation = 0: must be in [1,"},
-        BrokenCheckpoint{"/current/problem/evaluations", "100000", "current.problem: 100000 evaluations lie outside [0, the budget 200]"},
-        BrokenCheckpoint{"/current/problem/history", "[]", "current.problem: the history must be empty exactly when no evaluation is done"},
-        BrokenCheckpoint{"/current/problem/best_cost", "0.5", "current.problem: the best point and cost are not those of the last history entry"},
-        BrokenCheckpoint{"/current/wall_seconds", "-1", "current.wall_seconds = -1: must be >= 0"},
-        BrokenCheckpoint{"/current/colour", "1", "current.colour = 1: unknown field"},
-        BrokenCheckpoint{"/completed", "{}", "completed = {}: must be an array"}));
+const char* const kBrokenCheckpointFileCases[][3] = {
+    {"/schema", "\"fopid-tune/result/1\"", "schema = \"fopid-tune/result/1\": not a checkpoint"},
+    {"/job", "", "job: missing"},
+    {"/current/costs/0", "\"x\"", "current.costs[0] = \"x\": must be a finite number"},
+    {"/current/costs", "[1, 2]", "current: costs has 2 entries for a population of"},
+    {"/current/population/0", "[1, 2]", "current.population[0] = [1,2]: must be an array of 5 numbers"},
+    {"/current/population/0", "[99, 1, 1, 0.5, 0.5]", "current: population[0] lies outside the bounds"},
+    {"/current/engine", "\"1 2 3\"", "current.engine = \"1 2 3\": must be the text form of a std::mt19937_64"},
+    {"/current/memory_position", "99", "current: memory_position 99 is not below 6"},
+    {"/current/memory_F/0", "0", "current: memory_F[0] does not lie in (0, 1]"},
+    {"/current/generation", "0", "current.generation = 0: must be in [1,"},
+    {"/current/problem/evaluations", "100000", "current.problem: 100000 evaluations lie outside [0, the budget 200]"},
+    {"/current/problem/history", "[]", "current.problem: the history must be empty exactly when no evaluation is done"},
+    {"/current/problem/best_cost", "0.5", "current.problem: the best point and cost are not those of the last history entry"},
+    {"/current/wall_seconds", "-1", "current.wall_seconds = -1: must be >= 0"},
+    {"/current/colour", "1", "current.colour = 1: unknown field"},
+    {"/completed", "{}", "completed = {}: must be an array"}
+};
+
+INSTANTIATE_TEST_SUITE_P(Catalogue, BrokenCheckpointFile,
+                         ::testing::ValuesIn(rows<BrokenCheckpoint>(kBrokenCheckpointFileCases)));
 
 TEST(Checkpoint, AnEngineStateOfZerosIsRefused) {
   TempDir dir;
