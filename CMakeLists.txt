@@ -11,7 +11,7 @@ option(FOPID_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(FOPID_NATIVE "Compile for the host CPU (-march=native)" ON)
 option(FOPID_BUILD_EXAMPLES "Build the example programs in examples/" ON)
 option(FOPID_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (-O1 -g1)" OFF)
-option(FOPID_FUZZ "Build the libFuzzer target fopid_fuzz_json (clang only; implies sanitizers)" OFF)
+option(FOPID_FUZZ "Also build the libFuzzer target fopid_fuzz_json (clang; implies FOPID_SANITIZE)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -38,6 +38,11 @@ if(FOPID_SANITIZE OR FOPID_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
                       -fno-omit-frame-pointer -O1 -g1)
   add_link_options(-fsanitize=address,undefined)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    # clang fuses a*b+c into one rounding where g++ does not, and some tests compare sums bit
+    # for bit; the checked build rounds as g++ does.
+    add_compile_options(-ffp-contract=off)
+  endif()
 endif()
 if(FOPID_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")

@@ -2,8 +2,8 @@
 // gains objects, checkpoints, the --gains list and --bounds. An InputError is the expected
 // answer to a bad input; any other exception, a crash, a sanitizer report or a hang is a bug.
 //
-// Build: cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DFOPID_FUZZ=ON, then
-//   build-fuzz/fopid_fuzz_json -max_total_time=60 tests/fuzz/corpus   (see .ci/run).
+// Build: cmake -S . -B build-asan -DCMAKE_CXX_COMPILER=clang++ -DFOPID_FUZZ=ON, then
+//   build-asan/fopid_fuzz_json -max_total_time=60 NEW_INPUTS_DIR tests/fuzz/corpus  (.ci/run).
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
