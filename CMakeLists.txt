@@ -11,7 +11,7 @@ option(FOPID_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(FOPID_NATIVE "Compile for the host CPU (-march=native)" ON)
 option(FOPID_BUILD_EXAMPLES "Build the example programs in examples/" ON)
 option(FOPID_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (-O1 -g1)" OFF)
-option(FOPID_FUZZ "Also build the libFuzzer target fopid_fuzz_json (clang; implies FOPID_SANITIZE)" OFF)
+option(FOPID_FUZZ "Also build the libFuzzer target fopid_fuzz_json (clang; implies the above)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -135,7 +135,8 @@ std::vector<ParameterVector> points_from(const ObjectReader& r, const std::strin
 }
 
 double cost_from(const ObjectReader& r, const std::string& key) {
-  return r.optional_number(key, NumberRule::any()).value_or(std::numeric_limits<double>::infinity());
+  const auto cost = r.optional_number(key, NumberRule::any());
+  return cost.value_or(std::numeric_limits<double>::infinity());
 }
 
 std::vector<HistoryEntry> history_from(const ObjectReader& r, const std::string& file,
@@ -160,7 +161,8 @@ std::vector<GenerationStats> generations_from(const ObjectReader& r, const std::
   const json& value = array_field(r, "generations", file, path);
   std::vector<GenerationStats> out;
   for (std::size_t i = 0; i < value.size(); ++i) {
-    const ObjectReader g(value[i], file, child(path, "generations") + "[" + std::to_string(i) + "]");
+    const std::string at = child(path, "generations") + "[" + std::to_string(i) + "]";
+    const ObjectReader g(value[i], file, at);
     GenerationStats stats;
     stats.generation = g.integer("generation", 0, kMaxCount);
     stats.evaluations = g.integer("evaluations", 0, kMaxCount);
@@ -190,7 +192,8 @@ RunResult run_from(const ObjectReader& r, const std::string& file, const std::st
 
 // The standard text form of std::mt19937_64: its 312 words and the position in them, in
 // decimal. Read number by number so that nothing but that form is accepted.
-std::mt19937_64 engine_from(const ObjectReader& r, const std::string& file, const std::string& path) {
+std::mt19937_64 engine_from(const ObjectReader& r, const std::string& file,
+                            const std::string& path) {
   const std::string text = r.string("engine");
   const std::string rule = "must be the text form of a std::mt19937_64 (" +
                            std::to_string(std::mt19937_64::state_size + 1) + " whole numbers)";
@@ -333,7 +336,9 @@ Checkpoint checkpoint_from_json(const json& j, const std::string& file) {
     checkpoint.completed.push_back(run_from(ObjectReader(completed[i], file, at), file, at));
   }
   const json& current = r.field("current");
-  if (!current.is_null()) checkpoint.current = ea_from(ObjectReader(current, file, "current"), file);
+  if (!current.is_null()) {
+    checkpoint.current = ea_from(ObjectReader(current, file, "current"), file);
+  }
   r.finish();
   return checkpoint;
 }

@@ -235,7 +235,9 @@ std::string ea_state_problem(const EaState& state, const Bounds& bounds, std::in
                              std::int64_t budget, const EaSettings& settings) {
   const std::size_t size = state.population.size();
   const auto text = [](std::size_t n) { return std::to_string(n); };
-  if (state.generation < 1) return "generation " + std::to_string(state.generation) + " is not >= 1";
+  if (state.generation < 1) {
+    return "generation " + std::to_string(state.generation) + " is not >= 1";
+  }
   if (size < 1 || size > state.initial_population_size) {
     return "a population of " + text(size) + " does not lie in [1, the initial population " +
            text(state.initial_population_size) + "]";
@@ -265,7 +267,9 @@ std::string ea_state_problem(const EaState& state, const Bounds& bounds, std::in
            text(capacity);
   }
   for (std::size_t i = 0; i < state.archive.size(); ++i) {
-    if (!bounds.contains(state.archive[i])) return "archive[" + text(i) + "] lies outside the bounds";
+    if (!bounds.contains(state.archive[i])) {
+      return "archive[" + text(i) + "] lies outside the bounds";
+    }
   }
   if (state.memory_F.size() != settings.memory_size ||
       state.memory_CR.size() != settings.memory_size) {
@@ -312,7 +316,8 @@ RunResult EvolutionaryOptimizer::resume(Problem& problem, const RunOptions& opti
                                         std::vector<GenerationStats> generations) {
   options.validate();
   if (problem.budget() != options.budget) {
-    throw std::logic_error("EvolutionaryOptimizer::resume: the problem's budget differs from options.budget");
+    throw std::logic_error(
+        "EvolutionaryOptimizer::resume: the problem's budget differs from options.budget");
   }
   std::string problem_text = ea_state_problem(state, problem.bounds(), problem.evaluations(),
                                               problem.budget(), settings_);
@@ -320,7 +325,9 @@ RunResult EvolutionaryOptimizer::resume(Problem& problem, const RunOptions& opti
     problem_text = std::to_string(generations.size()) + " generation statistics for generation " +
                    std::to_string(state.generation);
   }
-  if (!problem_text.empty()) throw std::logic_error("EvolutionaryOptimizer::resume: " + problem_text);
+  if (!problem_text.empty()) {
+    throw std::logic_error("EvolutionaryOptimizer::resume: " + problem_text);
+  }
   return continue_run(problem, std::move(state), std::move(generations));
 }
 
