@@ -92,7 +92,9 @@ std::optional<double> ObjectReader::optional_number(const std::string& key,
 
 long long ObjectReader::integer(const std::string& key, long long min, long long max) const {
   const nlohmann::json& value = require(key);
-  const std::string range = "[" + std::to_string(min) + ", " + std::to_string(max) + "]";
+  // Appended piece by piece: `"[" + std::to_string(min)` trips a false -Wrestrict in g++ 12.
+  std::string range = "[";
+  range.append(std::to_string(min)).append(", ").append(std::to_string(max)).append("]");
   if (!value.is_number()) {
     fail(key, " = " + json_excerpt(value) + ": must be a whole number, got " +
                   json_type_name(value));
