@@ -11,52 +11,14 @@
 #include <gtest/gtest.h>
 
 #include "fopid/errors.hpp"
+#include "test_problems.hpp"
 
 namespace fopid {
 namespace {
 
-using Function = std::function<double(const ParameterVector&)>;
-
-// An analytic problem that records every point it is asked to evaluate.
-class RecordingProblem : public Problem {
- public:
-  RecordingProblem(Bounds bounds, std::int64_t budget, Function function)
-      : Problem(bounds, budget), function_(std::move(function)) {}
-
-  std::vector<ParameterVector> points;
-  std::vector<double> costs;
-
- protected:
-  void evaluate_batch(std::span<const ParameterVector> batch, std::span<double> out) override {
-    for (std::size_t i = 0; i < batch.size(); ++i) {
-      out[i] = function_(batch[i]);
-      points.push_back(batch[i]);
-      costs.push_back(out[i]);
-    }
-  }
-
- private:
-  Function function_;
-};
-
-// Minimum 0 inside the paper's box, at unit coordinates (0.29, 0.11, 0.33, 0.89, 0.39).
-double shifted_sphere(const ParameterVector& x) {
-  const Bounds box = Bounds::paper();
-  const ParameterVector centre = {0.29, 0.11, 0.33, 0.89, 0.39};
-  double sum = 0.0;
-  for (std::size_t j = 0; j < kParameterCount; ++j) {
-    const double z = (x[j] - box.lower[j]) / (box.upper[j] - box.lower[j]);
-    sum += (z - centre[j]) * (z - centre[j]);
-  }
-  return sum;
-}
-
-RunOptions options_with(std::int64_t budget, std::uint64_t seed) {
-  RunOptions options;
-  options.budget = budget;
-  options.seed = seed;
-  return options;
-}
+using testing_support::options_with;
+using testing_support::RecordingProblem;
+using testing_support::shifted_sphere;
 
 NloptAlgorithm algorithm_named(const std::string& name) {
   if (name == "crs2") return NloptAlgorithm::crs2;
