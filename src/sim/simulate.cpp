@@ -2,14 +2,15 @@
 
 #include <algorithm>
 #include <array>
+#include <cassert>
 #include <cmath>
-#include <memory>
 #include <stdexcept>
 
 #include "fopid/control/controller.hpp"
 #include "fopid/model/plant.hpp"
 #include "fopid/support/angles.hpp"
 #include "fopid/support/errors.hpp"
+#include "sim/lane_operators.hpp"
 #include "support/text.hpp"
 
 namespace fopid {
@@ -58,199 +59,189 @@ const double* CompiledScenario::disturbance_at_sample(std::size_t k) const {
 
 namespace {
 
-// The outer loops of W candidates. With the GL methods the fused kernels and the error
-// histories are interleaved by lane (index i·W + l), so each step of the sums is one vector
-// operation across candidates; each lane still sums in the order of the definition (oldest
-// sample first). gl_blocked adds the block sums of BlockedTail, interleaved the same way.
-// Oustaloup keeps one scalar FopidController per lane.
-template <std::size_t W>
-class LaneControllers {
- public:
-  LaneControllers(const Scenario& sc, const Gains* gains, const SimOptions& options, std::size_t n)
-      : gl_(options.fractional.method != FractionalMethod::oustaloup) {
-    if (!gl_) {
-      for (std::size_t l = 0; l < W; ++l) {
-        scalar_.emplace_back(sc.robot, gains[l], sc.sample_time_s, options.fractional, n);
-      }
-      return;
-    }
-    length_ = options.fractional.method == FractionalMethod::gl
-                  ? n
-                  : std::min<std::size_t>(n, static_cast<std::size_t>(options.fractional.memory_length));
-    kernel_ = std::make_unique_for_overwrite<double[]>(length_ * W);
-    for (std::size_t l = 0; l < W; ++l) {
-      const std::vector<double> kernel = fused_gl_kernel(gains[l], sc.sample_time_s, length_);
-      for (std::size_t j = 0; j < length_; ++j) kernel_[(length_ - 1 - j) * W + l] = kernel[j];
-    }
-    // Written before read, sample by sample: no need to zero them.
-    for (auto& h : history_) h = std::make_unique_for_overwrite<double[]>(n * W);
-    if (options.fractional.method == FractionalMethod::gl_blocked) {
-      block_ = static_cast<std::size_t>(options.fractional.block_length);
-      for (std::size_t l = 0; l < W; ++l) {
-        const BlockedTail tail(fused_gl_kernel(gains[l], sc.sample_time_s, n), length_, block_);
-        const std::vector<double>& weights = tail.block_weights();
-        if (l == 0) block_weights_.assign(weights.size() * W, 0.0);
-        for (std::size_t b = 0; b < weights.size(); ++b) block_weights_[b * W + l] = weights[b];
-      }
-      for (auto& sums : block_sums_) sums.assign(block_weights_.size(), 0.0);
-    }
-  }
-
-  // u_k for every lane from e_k (channel-major: error[c][l]).
-  void update(std::size_t k, const double (&error)[3][W], double (&u)[3][W]) {
-    if (!gl_) {
-      for (std::size_t l = 0; l < W; ++l) {
-        const auto& ul = scalar_[l].update({error[0][l], error[1][l], error[2][l]});
-        for (std::size_t c = 0; c < 3; ++c) u[c][l] = ul[c];
-      }
-      return;
-    }
-    for (std::size_t c = 0; c < 3; ++c) {
-      for (std::size_t l = 0; l < W; ++l) history_[c][k * W + l] = error[c][l];
-    }
-    const std::size_t terms = std::min(k + 1, length_);
-    const double* kernel = kernel_.get() + (length_ - terms) * W;
-    const double* hx = history_[0].get() + (k + 1 - terms) * W;
-    const double* hy = history_[1].get() + (k + 1 - terms) * W;
-    const double* ht = history_[2].get() + (k + 1 - terms) * W;
-    double ux[W] = {}, uy[W] = {}, ut[W] = {};
-    for (std::size_t i = 0; i < terms; ++i) {
-#pragma omp simd
-      for (std::size_t l = 0; l < W; ++l) {
-        ux[l] += kernel[i * W + l] * hx[i * W + l];
-        uy[l] += kernel[i * W + l] * hy[i * W + l];
-        ut[l] += kernel[i * W + l] * ht[i * W + l];
-      }
-    }
-    for (std::size_t l = 0; l < W; ++l) {
-      u[0][l] = ux[l];
-      u[1][l] = uy[l];
-      u[2][l] = ut[l];
-    }
-    if (block_weights_.empty()) return;
-    // gl_blocked: block b holds lags [L + b·B, L + (b+1)·B) (the order of BlockedTail::step:
-    // sum = (sum + entering) − leaving, with a row of zeros for "nothing leaves yet").
-    const std::size_t blocks = block_weights_.size() / W;
-    double tail[3][W] = {};
-    for (std::size_t b = 0, first = length_; b < blocks && first <= k; ++b, first += block_) {
-      const double* weights = block_weights_.data() + b * W;
-      for (std::size_t c = 0; c < 3; ++c) {
-        double* sums = block_sums_[c].data() + b * W;
-        const double* entering = history_[c].get() + (k - first) * W;
-        const double* leaving = k >= first + block_ ? history_[c].get() + (k - first - block_) * W : zeros_;
-#pragma omp simd
-        for (std::size_t l = 0; l < W; ++l) {
-          sums[l] = (sums[l] + entering[l]) - leaving[l];
-          tail[c][l] += weights[l] * sums[l];
-        }
-      }
-    }
-    for (std::size_t c = 0; c < 3; ++c) {
-      for (std::size_t l = 0; l < W; ++l) u[c][l] += tail[c][l];
-    }
-  }
-
- private:
-  bool gl_;
-  std::size_t length_ = 0;
-  std::unique_ptr<double[]> kernel_;
-  std::array<std::unique_ptr<double[]>, 3> history_;
-  std::size_t block_ = 0;
-  std::vector<double> block_weights_;               // gl_blocked: [block · W + lane]
-  std::array<std::vector<double>, 3> block_sums_;  // gl_blocked: sliding sums, same layout
-  double zeros_[W] = {};
-  std::vector<FopidController> scalar_;
-};
+using sim::ChannelLanes;
+using sim::kChannels;
 
 bool finite_state(double x, double y, double theta, double v, double omega) {
   return std::isfinite(x) && std::isfinite(y) && std::isfinite(theta) && std::isfinite(v) &&
          std::isfinite(omega);
 }
 
-// Simulates gains[0 … count−1] (count <= W) in lock-step; unused lanes repeat gains[0].
+// One closed-loop run of `count` <= W candidates in lock-step on one scenario, with the lane
+// operator `Operator` (lane_operators.hpp) chosen once for the run. Unused lanes repeat the first
+// candidate. Every sample goes through the same named phases, in this order:
+//
+//   measure → retire diverged lanes → add costs → control → torques → trace → integrate
+//
+// A phase touches only its own part of the state, so that what comes next has one place each:
+// per-lane plant draws live in `integrate` (and the torque limit in `compute_torques`), a
+// measured pose (true pose + noise) feeds `control` and the heading of `compute_torques` while
+// `measure` keeps the true error for the costs and the divergence rule, and another control law
+// (MODEL.md §9) replaces `control` + `compute_torques` as a template parameter like `Operator`.
+template <std::size_t W, class Operator>
+class LaneSimulation {
+ public:
+  LaneSimulation(const CompiledScenario& compiled, const Gains* gains, std::size_t count,
+                 const SimOptions& options)
+      : compiled_(compiled),
+        scenario_(compiled.scenario()),
+        options_(options),
+        samples_(compiled.sample_count()),
+        count_(count),
+        active_count_(count),
+        lane_gains_(lane_gains(gains, count)),
+        controller_({lane_gains_, scenario_.robot, scenario_.sample_time_s, options.fractional, samples_}),
+        plant_(scenario_.robot),
+        costs_(W, CostAccumulator(scenario_.sample_time_s, samples_, options.error_cap)) {
+    assert(count >= 1 && count <= W);
+    assert(samples_ >= 1);
+    for (std::size_t l = 0; l < W; ++l) {
+      active_[l] = l < count;
+      state_.x[l] = scenario_.start.x;
+      state_.y[l] = scenario_.start.y;
+      state_.theta[l] = scenario_.start.theta;
+      state_.v[l] = scenario_.start_speed_m_s;
+      state_.omega[l] = scenario_.start_yaw_rate_rad_s;
+    }
+  }
+
+  // results[0 … count−1]: each lane's metrics, cost and (if options.record_trace) trace.
+  void run(SimResult* results) {
+    if (options_.record_trace) {
+      for (std::size_t l = 0; l < count_; ++l) results[l].trace.reserve(samples_);
+    }
+    for (std::size_t k = 0; k < samples_; ++k) {
+      const ReferencePoint& ref = compiled_.reference(k);
+      measure(ref);
+      retire_diverged(k, ref);
+      if (active_count_ == 0) break;
+      add_costs(k);
+      control(k);
+      compute_torques(ref);
+      if (options_.record_trace) record_trace(k, ref, results);
+      // The state after the last sample enters no cost: that integration is skipped.
+      if (k + 1 < samples_) integrate(k);
+    }
+    for (std::size_t l = 0; l < count_; ++l) {
+      results[l].metrics = costs_[l].metrics();
+      results[l].cost = results[l].metrics.cost(options_.criterion);
+    }
+  }
+
+ private:
+  static std::array<Gains, W> lane_gains(const Gains* gains, std::size_t count) {
+    std::array<Gains, W> out;
+    for (std::size_t l = 0; l < W; ++l) out[l] = gains[l < count ? l : 0];
+    return out;
+  }
+
+  // The posture error e = q_d − q of every lane, θ wrapped to (−π, π].
+  void measure(const ReferencePoint& ref) {
+    for (std::size_t l = 0; l < W; ++l) {
+      error_[0][l] = ref.q[0] - state_.x[l];
+      error_[1][l] = ref.q[1] - state_.y[l];
+      error_[2][l] = wrap_angle(ref.q[2] - state_.theta[l]);
+    }
+  }
+
+  // An active lane whose position error passed e_cap, or whose state is not finite, stops here:
+  // it is charged e_cap for this and every later sample (CostAccumulator::charge_divergence).
+  void retire_diverged(std::size_t k, const ReferencePoint& ref) {
+    const double cap = options_.error_cap;
+    for (std::size_t l = 0; l < W; ++l) {
+      if (!active_[l]) continue;
+      const bool finite = finite_state(state_.x[l], state_.y[l], state_.theta[l], state_.v[l], state_.omega[l]);
+      if (finite && error_[0][l] * error_[0][l] + error_[1][l] * error_[1][l] <= cap * cap) continue;
+      costs_[l].charge_divergence(k);
+      active_[l] = false;
+      --active_count_;
+      // A stopped lane goes on as a harmless copy of the reference, so that no NaN or overflow
+      // enters the vector arithmetic of the other lanes' registers.
+      state_.x[l] = ref.q[0];
+      state_.y[l] = ref.q[1];
+      state_.theta[l] = ref.q[2];
+      state_.v[l] = 0.0;
+      state_.omega[l] = 0.0;
+      for (std::size_t c = 0; c < kChannels; ++c) error_[c][l] = 0.0;
+    }
+  }
+
+  void add_costs(std::size_t k) {
+    for (std::size_t l = 0; l < W; ++l) {
+      if (active_[l]) costs_[l].add(k, {error_[0][l], error_[1][l], error_[2][l]});
+    }
+  }
+
+  // u_k = Kp e_k + Ki I^a[e]_k + Kd D^b[e]_k on every channel.
+  void control(std::size_t k) { controller_.update(k, error_, u_); }
+
+  // The computed-torque law at the measured heading, acc = q_d'' + u.
+  void compute_torques(const ReferencePoint& ref) {
+    for (std::size_t l = 0; l < W; ++l) {
+      cos_theta_[l] = std::cos(state_.theta[l]);
+      sin_theta_[l] = std::sin(state_.theta[l]);
+    }
+    const Robot& robot = scenario_.robot;
+#pragma omp simd
+    for (std::size_t l = 0; l < W; ++l) {
+      const WheelTorques tau = computed_torque(robot, ref.ddq[0] + u_[0][l], ref.ddq[1] + u_[1][l],
+                                               ref.ddq[2] + u_[2][l], cos_theta_[l], sin_theta_[l],
+                                               state_.omega[l]);
+      tau_right_[l] = tau.right;
+      tau_left_[l] = tau.left;
+    }
+  }
+
+  void record_trace(std::size_t k, const ReferencePoint& ref, SimResult* results) const {
+    const double t = static_cast<double>(k) * scenario_.sample_time_s;
+    for (std::size_t l = 0; l < count_; ++l) {
+      if (!active_[l]) continue;
+      results[l].trace.push_back({t, ref.q[0], ref.q[1], ref.q[2], state_.x[l], state_.y[l], state_.theta[l],
+                                  error_[0][l], error_[1][l], error_[2][l], state_.v[l], state_.omega[l],
+                                  tau_right_[l], tau_left_[l]});
+    }
+  }
+
+  // The plant over [t_k, t_k+1] under the held torques (RK4, n_sub steps).
+  void integrate(std::size_t k) {
+    plant_.advance_lanes<W>(state_, cos_theta_, sin_theta_, tau_right_, tau_left_,
+                            compiled_.disturbance_at_sample(k), scenario_.sample_time_s / scenario_.substeps,
+                            scenario_.substeps);
+  }
+
+  const CompiledScenario& compiled_;
+  const Scenario& scenario_;
+  const SimOptions& options_;
+  const std::size_t samples_;
+  const std::size_t count_;  // lanes that carry a candidate: 0 … count_−1
+  std::size_t active_count_;
+  const std::array<Gains, W> lane_gains_;
+  Operator controller_;
+  const Plant plant_;
+  std::vector<CostAccumulator> costs_;  // one per lane
+  bool active_[W];                      // not yet diverged (and carrying a candidate)
+  StateLanes<W> state_;
+  ChannelLanes<W> error_, u_;
+  double cos_theta_[W], sin_theta_[W], tau_right_[W], tau_left_[W];
+};
+
+// The lane operator is chosen here, once per run.
 template <std::size_t W>
 void simulate_lanes(const CompiledScenario& compiled, const Gains* gains, std::size_t count,
                     const SimOptions& options, SimResult* results) {
-  const Scenario& sc = compiled.scenario();
-  const std::size_t n = compiled.sample_count();
-  const double T0 = sc.sample_time_s;
-  const double h = T0 / sc.substeps;
-  Gains lane_gains[W];
-  for (std::size_t l = 0; l < W; ++l) lane_gains[l] = gains[l < count ? l : 0];
-  LaneControllers<W> controllers(sc, lane_gains, options, n);
-  const Plant plant(sc.robot);
-  std::vector<CostAccumulator> costs(W, CostAccumulator(T0, n, options.error_cap));
-  bool active[W];
-  for (std::size_t l = 0; l < W; ++l) {
-    active[l] = l < count;
-    if (options.record_trace && l < count) results[l].trace.reserve(n);
+  switch (options.fractional.method) {
+    case FractionalMethod::gl:
+    case FractionalMethod::gl_short:
+      LaneSimulation<W, sim::GlWindowLanes<W>>(compiled, gains, count, options).run(results);
+      return;
+    case FractionalMethod::gl_blocked:
+      LaneSimulation<W, sim::GlBlockedLanes<W>>(compiled, gains, count, options).run(results);
+      return;
+    case FractionalMethod::oustaloup:
+      LaneSimulation<W, sim::OustaloupLanes<W>>(compiled, gains, count, options).run(results);
+      return;
   }
-  std::size_t active_count = count;
-  StateLanes<W> state;
-  for (std::size_t l = 0; l < W; ++l) {
-    state.x[l] = sc.start.x;
-    state.y[l] = sc.start.y;
-    state.theta[l] = sc.start.theta;
-    state.v[l] = sc.start_speed_m_s;
-    state.omega[l] = sc.start_yaw_rate_rad_s;
-  }
-  double error[3][W], u[3][W], cs[W], sn[W], tau_right[W], tau_left[W];
-  for (std::size_t k = 0; k < n && active_count > 0; ++k) {
-    const ReferencePoint& ref = compiled.reference(k);
-    for (std::size_t l = 0; l < W; ++l) {
-      error[0][l] = ref.q[0] - state.x[l];
-      error[1][l] = ref.q[1] - state.y[l];
-      error[2][l] = wrap_angle(ref.q[2] - state.theta[l]);
-      if (!active[l]) continue;
-      const bool finite = finite_state(state.x[l], state.y[l], state.theta[l], state.v[l], state.omega[l]);
-      if (!finite || error[0][l] * error[0][l] + error[1][l] * error[1][l] >
-                         options.error_cap * options.error_cap) {
-        costs[l].charge_divergence(k);
-        active[l] = false;
-        --active_count;
-        // A stopped lane goes on as a harmless copy of the start so that no NaN or overflow
-        // enters the vector arithmetic of the other lanes' registers.
-        state.x[l] = ref.q[0];
-        state.y[l] = ref.q[1];
-        state.theta[l] = ref.q[2];
-        state.v[l] = 0.0;
-        state.omega[l] = 0.0;
-        error[0][l] = error[1][l] = error[2][l] = 0.0;
-        continue;
-      }
-      costs[l].add(k, {error[0][l], error[1][l], error[2][l]});
-    }
-    if (active_count == 0) break;
-    for (std::size_t l = 0; l < W; ++l) {
-      cs[l] = std::cos(state.theta[l]);
-      sn[l] = std::sin(state.theta[l]);
-    }
-    controllers.update(k, error, u);
-#pragma omp simd
-    for (std::size_t l = 0; l < W; ++l) {
-      const WheelTorques tau = computed_torque(sc.robot, ref.ddq[0] + u[0][l], ref.ddq[1] + u[1][l],
-                                               ref.ddq[2] + u[2][l], cs[l], sn[l], state.omega[l]);
-      tau_right[l] = tau.right;
-      tau_left[l] = tau.left;
-    }
-    if (options.record_trace) {
-      for (std::size_t l = 0; l < count; ++l) {
-        if (!active[l]) continue;
-        results[l].trace.push_back({static_cast<double>(k) * T0, ref.q[0], ref.q[1], ref.q[2],
-                                    state.x[l], state.y[l], state.theta[l], error[0][l], error[1][l],
-                                    error[2][l], state.v[l], state.omega[l], tau_right[l], tau_left[l]});
-      }
-    }
-    // The state after the last sample enters no cost: skip that integration.
-    if (k + 1 < n) {
-      plant.advance_lanes<W>(state, cs, sn, tau_right, tau_left, compiled.disturbance_at_sample(k), h,
-                             sc.substeps);
-    }
-  }
-  for (std::size_t l = 0; l < count; ++l) {
-    results[l].metrics = costs[l].metrics();
-    results[l].cost = results[l].metrics.cost(options.criterion);
-  }
+  throw std::logic_error("simulate_lanes: unknown FractionalMethod");
 }
 
 }  // namespace

@@ -1,0 +1,198 @@
+#pragma once
+// The controller's outer loop u_k = Kp e_k + Ki I^a[e]_k + Kd D^b[e]_k for W candidates in
+// lock-step, one type per fractional operator (internal to src/sim/).
+//
+// Every type has the same shape, which is what LaneSimulation (simulate.cpp) needs of it:
+//
+//   Operator(const LaneOperatorSetup<W>&);                      // all allocation happens here
+//   void update(std::size_t k, const ChannelLanes<W>& error,    // e_k of every lane → u_k,
+//               ChannelLanes<W>& u);                            // for k = 0, 1, … in order
+//
+// and the simulator picks one once per run, so the per-sample loop has no switch and no virtual
+// call. Lane l of the result equals the scalar FopidController of lane l's gains bit for bit
+// (the sums run in the same order), which is what makes simulate_batch equal simulate.
+//
+//  * GlWindowLanes  Grünwald–Letnikov over the latest `window` samples: the whole history for
+//                   `gl` (window = samples), the last memory_length samples for `gl_short`. The
+//                   two are one operator with two window lengths, so they are one type.
+//  * GlBlockedLanes `gl_blocked`: GlWindowLanes over the last memory_length samples plus the
+//                   older history in blocks (BlockedTail's arithmetic, interleaved by lane).
+//  * OustaloupLanes one scalar FopidController per lane (2N+1 recursive sections per operator:
+//                   short sums, nothing to gain from the interleaved layout).
+//
+// Kernels, histories and block sums are LaneMatrix<W> tables (row = sample or lag, lane =
+// candidate). Preconditions (samples fed in order, none past `samples`) are asserted in checked
+// builds.
+#include <algorithm>
+#include <array>
+#include <cassert>
+#include <cstddef>
+#include <vector>
+
+#include "fopid/control/controller.hpp"
+#include "fopid/control/fractional.hpp"
+#include "fopid/control/gains.hpp"
+#include "fopid/model/robot.hpp"
+#include "sim/lane_matrix.hpp"
+
+namespace fopid::sim {
+
+// The controller's channels x, y, θ.
+inline constexpr std::size_t kChannels = 3;
+
+// One value per channel and lane: values[c][l].
+template <std::size_t W>
+using ChannelLanes = double[kChannels][W];
+
+// What every lane operator is built from.
+template <std::size_t W>
+struct LaneOperatorSetup {
+  const std::array<Gains, W>& gains;  // one candidate per lane
+  const Robot& robot;                 // the nominal robot (OustaloupLanes' scalar controllers)
+  double sample_time_s;               // T0
+  const FractionalSettings& fractional;
+  std::size_t samples;                // how many update() calls the run makes; >= 1
+};
+
+template <std::size_t W>
+class GlWindowLanes {
+ public:
+  // The window is the whole run for `gl`, min(samples, memory_length) otherwise.
+  explicit GlWindowLanes(const LaneOperatorSetup<W>& setup)
+      : GlWindowLanes(setup, setup.fractional.method == FractionalMethod::gl
+                                 ? setup.samples
+                                 : std::min<std::size_t>(setup.samples,
+                                                         static_cast<std::size_t>(setup.fractional.memory_length))) {}
+
+  GlWindowLanes(const LaneOperatorSetup<W>& setup, std::size_t window)
+      : samples_(setup.samples), window_(window), kernel_(window) {
+    assert(window >= 1 && window <= setup.samples);
+    // Stored reversed (row window−1−j holds c_j), so the sum over the history runs forward in
+    // memory: u_k = Σ_i kernel[window − terms + i] · e_{k+1−terms+i}, oldest sample first.
+    for (std::size_t l = 0; l < W; ++l) {
+      const std::vector<double> kernel = fused_gl_kernel(setup.gains[l], setup.sample_time_s, window);
+      for (std::size_t j = 0; j < window; ++j) kernel_.at(window - 1 - j, l) = kernel[j];
+    }
+    for (LaneMatrix<W>& h : history_) h = LaneMatrix<W>(samples_);
+  }
+
+  void update(std::size_t k, const ChannelLanes<W>& error, ChannelLanes<W>& u) {
+    assert(k == next_sample_ && k < samples_);
+#ifndef NDEBUG
+    ++next_sample_;
+#endif
+    for (std::size_t c = 0; c < kChannels; ++c) {
+      double* row = history_[c].row(k);
+      for (std::size_t l = 0; l < W; ++l) row[l] = error[c][l];
+    }
+    const std::size_t terms = std::min(k + 1, window_);
+    const double* kernel = kernel_.rows_from(window_ - terms, terms);
+    const double* hx = history_[0].rows_from(k + 1 - terms, terms);
+    const double* hy = history_[1].rows_from(k + 1 - terms, terms);
+    const double* ht = history_[2].rows_from(k + 1 - terms, terms);
+    double ux[W] = {}, uy[W] = {}, ut[W] = {};
+    for (std::size_t i = 0; i < terms; ++i) {
+#pragma omp simd
+      for (std::size_t l = 0; l < W; ++l) {
+        ux[l] += kernel[i * W + l] * hx[i * W + l];
+        uy[l] += kernel[i * W + l] * hy[i * W + l];
+        ut[l] += kernel[i * W + l] * ht[i * W + l];
+      }
+    }
+    for (std::size_t l = 0; l < W; ++l) {
+      u[0][l] = ux[l];
+      u[1][l] = uy[l];
+      u[2][l] = ut[l];
+    }
+  }
+
+  std::size_t window() const { return window_; }
+  // e_i of channel c for every lane, rows 0 … k after update(k).
+  const LaneMatrix<W>& history(std::size_t c) const { return history_[c]; }
+
+ private:
+  std::size_t samples_;
+  std::size_t window_;
+  LaneMatrix<W> kernel_;
+  std::array<LaneMatrix<W>, kChannels> history_;
+#ifndef NDEBUG
+  std::size_t next_sample_ = 0;
+#endif
+};
+
+template <std::size_t W>
+class GlBlockedLanes {
+ public:
+  explicit GlBlockedLanes(const LaneOperatorSetup<W>& setup)
+      : recent_(setup, std::min<std::size_t>(setup.samples,
+                                             static_cast<std::size_t>(setup.fractional.memory_length))),
+        block_(static_cast<std::size_t>(setup.fractional.block_length)),
+        zeros_{} {
+    // Block b holds lags [window + b·B, window + (b+1)·B); its weight is the mean of the fused
+    // kernel over those lags (BlockedTail's, so that lane l equals the scalar controller).
+    for (std::size_t l = 0; l < W; ++l) {
+      const BlockedTail tail(fused_gl_kernel(setup.gains[l], setup.sample_time_s, setup.samples),
+                             recent_.window(), block_);
+      const std::vector<double>& weights = tail.block_weights();
+      if (l == 0) weights_ = LaneMatrix<W>(weights.size());
+      assert(weights.size() == weights_.rows());
+      for (std::size_t b = 0; b < weights.size(); ++b) weights_.at(b, l) = weights[b];
+    }
+    for (LaneMatrix<W>& sums : sums_) sums = LaneMatrix<W>(weights_.rows(), 0.0);
+  }
+
+  void update(std::size_t k, const ChannelLanes<W>& error, ChannelLanes<W>& u) {
+    recent_.update(k, error, u);
+    // The order of BlockedTail::step: sum = (sum + entering) − leaving, a row of zeros standing
+    // for "nothing leaves yet".
+    double tail[kChannels][W] = {};
+    const std::size_t window = recent_.window();
+    for (std::size_t b = 0, first = window; b < weights_.rows() && first <= k; ++b, first += block_) {
+      const double* weights = weights_.row(b);
+      for (std::size_t c = 0; c < kChannels; ++c) {
+        double* sums = sums_[c].row(b);
+        const double* entering = recent_.history(c).row(k - first);
+        const double* leaving = k >= first + block_ ? recent_.history(c).row(k - first - block_) : zeros_;
+#pragma omp simd
+        for (std::size_t l = 0; l < W; ++l) {
+          sums[l] = (sums[l] + entering[l]) - leaving[l];
+          tail[c][l] += weights[l] * sums[l];
+        }
+      }
+    }
+    for (std::size_t c = 0; c < kChannels; ++c) {
+      for (std::size_t l = 0; l < W; ++l) u[c][l] += tail[c][l];
+    }
+  }
+
+ private:
+  GlWindowLanes<W> recent_;  // the last memory_length samples, exact
+  std::size_t block_;
+  LaneMatrix<W> weights_;                      // row b: block b's mean weight
+  std::array<LaneMatrix<W>, kChannels> sums_;  // row b: sliding sum of block b's samples
+  double zeros_[W];
+};
+
+template <std::size_t W>
+class OustaloupLanes {
+ public:
+  explicit OustaloupLanes(const LaneOperatorSetup<W>& setup) {
+    controllers_.reserve(W);
+    for (std::size_t l = 0; l < W; ++l) {
+      controllers_.emplace_back(setup.robot, setup.gains[l], setup.sample_time_s, setup.fractional,
+                                setup.samples);
+    }
+  }
+
+  void update(std::size_t /*k*/, const ChannelLanes<W>& error, ChannelLanes<W>& u) {
+    for (std::size_t l = 0; l < W; ++l) {
+      const std::array<double, 3>& ul = controllers_[l].update({error[0][l], error[1][l], error[2][l]});
+      for (std::size_t c = 0; c < kChannels; ++c) u[c][l] = ul[c];
+    }
+  }
+
+ private:
+  std::vector<FopidController> controllers_;
+};
+
+}  // namespace fopid::sim
