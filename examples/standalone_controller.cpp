@@ -64,7 +64,7 @@ int main(int argc, char** argv) {
       for (std::size_t i = 0; i < 3; ++i) worst[i] = std::fmax(worst[i], std::abs(error[i]));
     }
     // The torques are held for one sample period while the robot moves.
-    plant.advance(state, c, s, tau, nullptr, T0 / substeps, substeps);
+    plant.advance(state, tau, nullptr, T0 / substeps, substeps);
   }
   const bool tracks = worst[0] < 0.01 && worst[1] < 0.05 && worst[2] < 0.02;
   std::printf("after 40 s: |e_x| <= %.4f m, |e_y| <= %.4f m, |e_θ| <= %.4f rad: %s\n", worst[0], worst[1],

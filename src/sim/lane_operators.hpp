@@ -54,15 +54,19 @@ struct LaneOperatorSetup {
   std::size_t samples;                // how many update() calls the run makes; >= 1
 };
 
+// min(samples, memory_length): the exact window of gl_short and gl_blocked.
+template <std::size_t W>
+std::size_t memory_window(const LaneOperatorSetup<W>& setup) {
+  return std::min<std::size_t>(setup.samples, static_cast<std::size_t>(setup.fractional.memory_length));
+}
+
 template <std::size_t W>
 class GlWindowLanes {
  public:
   // The window is the whole run for `gl`, min(samples, memory_length) otherwise.
   explicit GlWindowLanes(const LaneOperatorSetup<W>& setup)
-      : GlWindowLanes(setup, setup.fractional.method == FractionalMethod::gl
-                                 ? setup.samples
-                                 : std::min<std::size_t>(setup.samples,
-                                                         static_cast<std::size_t>(setup.fractional.memory_length))) {}
+      : GlWindowLanes(setup, setup.fractional.method == FractionalMethod::gl ? setup.samples
+                                                                             : memory_window(setup)) {}
 
   GlWindowLanes(const LaneOperatorSetup<W>& setup, std::size_t window)
       : samples_(setup.samples), window_(window), kernel_(window) {
@@ -124,8 +128,7 @@ template <std::size_t W>
 class GlBlockedLanes {
  public:
   explicit GlBlockedLanes(const LaneOperatorSetup<W>& setup)
-      : recent_(setup, std::min<std::size_t>(setup.samples,
-                                             static_cast<std::size_t>(setup.fractional.memory_length))),
+      : recent_(setup, memory_window(setup)),
         block_(static_cast<std::size_t>(setup.fractional.block_length)),
         zeros_{} {
     // Block b holds lags [window + b·B, window + (b+1)·B); its weight is the mean of the fused

@@ -10,6 +10,7 @@
 #include "fopid/model/plant.hpp"
 #include "fopid/support/angles.hpp"
 #include "fopid/support/errors.hpp"
+#include "fopid/support/sincos.hpp"
 #include "sim/lane_operators.hpp"
 #include "support/text.hpp"
 
@@ -150,7 +151,8 @@ class LaneSimulation {
     const double cap = options_.error_cap;
     for (std::size_t l = 0; l < W; ++l) {
       if (!active_[l]) continue;
-      const bool finite = finite_state(state_.x[l], state_.y[l], state_.theta[l], state_.v[l], state_.omega[l]);
+      const bool finite =
+          finite_state(state_.x[l], state_.y[l], state_.theta[l], state_.v[l], state_.omega[l]);
       if (finite && error_[0][l] * error_[0][l] + error_[1][l] * error_[1][l] <= cap * cap) continue;
       costs_[l].charge_divergence(k);
       active_[l] = false;
@@ -177,10 +179,7 @@ class LaneSimulation {
 
   // The computed-torque law at the measured heading, acc = q_d'' + u.
   void compute_torques(const ReferencePoint& ref) {
-    for (std::size_t l = 0; l < W; ++l) {
-      cos_theta_[l] = std::cos(state_.theta[l]);
-      sin_theta_[l] = std::sin(state_.theta[l]);
-    }
+    sin_cos_lanes<W>(state_.theta, sin_theta_, cos_theta_);
     const Robot& robot = scenario_.robot;
 #pragma omp simd
     for (std::size_t l = 0; l < W; ++l) {
@@ -204,9 +203,8 @@ class LaneSimulation {
 
   // The plant over [t_k, t_k+1] under the held torques (RK4, n_sub steps).
   void integrate(std::size_t k) {
-    plant_.advance_lanes<W>(state_, cos_theta_, sin_theta_, tau_right_, tau_left_,
-                            compiled_.disturbance_at_sample(k), scenario_.sample_time_s / scenario_.substeps,
-                            scenario_.substeps);
+    plant_.advance_lanes<W>(state_, tau_right_, tau_left_, compiled_.disturbance_at_sample(k),
+                            scenario_.sample_time_s / scenario_.substeps, scenario_.substeps);
   }
 
   const CompiledScenario& compiled_;

@@ -1,11 +1,19 @@
 // Closed-loop simulation: exact tracking, cost identities, divergence, convergence in h.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
+#include <utility>
+#include <vector>
 
+#include "fopid/control/controller.hpp"
 #include "fopid/model/scenario.hpp"
+#include "fopid/model/trajectory.hpp"
 #include "fopid/sim/simulate.hpp"
+#include "fopid/support/sincos.hpp"
+#include "support/classic_rk4.hpp"
 
 namespace fopid {
 namespace {
@@ -134,6 +142,102 @@ TEST(Simulate, HalvingTheStepChangesCostsByATinyShrinkingAmount) {
   }
 }
 
+// The simulator against test::plain_closed_loop (std::sin and std::cos at every RK4 stage, the
+// scalar FopidController): costs to 1e-12 relative, and every traced state of the first
+// `compared_samples` samples to `state_tolerance` relative.
+void expect_matches_plain_closed_loop(const Scenario& scenario, const Gains& gains, double state_tolerance) {
+  SimOptions options;
+  options.record_trace = true;
+  const SimResult fast = simulate(CompiledScenario(scenario), gains, options);
+  const SimResult plain = test::plain_closed_loop(scenario, gains, options);
+  const std::string what = scenario.id + " " + to_string(gains);
+  EXPECT_NEAR(fast.cost, plain.cost, 1e-12 * plain.cost) << what;
+  EXPECT_EQ(fast.metrics.diverged_at_sample, plain.metrics.diverged_at_sample) << what;
+  ASSERT_EQ(fast.trace.size(), plain.trace.size()) << what;
+  for (std::size_t k = 0; k < fast.trace.size(); ++k) {
+    const TraceRow& a = fast.trace[k];
+    const TraceRow& b = plain.trace[k];
+    const std::pair<double, double> values[] = {{a.x, b.x}, {a.y, b.y}, {a.theta, b.theta}, {a.v, b.v},
+                                                {a.omega, b.omega}, {a.tau_R, b.tau_R}, {a.tau_L, b.tau_L}};
+    for (const auto& [x, y] : values) {
+      ASSERT_NEAR(x, y, state_tolerance * (1.0 + std::abs(y))) << what << " sample " << k;
+    }
+  }
+}
+
+// The pose (x, y, θ) of the first `samples` samples against test::plain_closed_loop.
+void expect_pose_matches_plain_closed_loop(const std::string& id, const Gains& gains, std::size_t samples,
+                                           double tolerance) {
+  SimOptions options;
+  options.record_trace = true;
+  const Scenario scenario = builtin_scenario(id);
+  const SimResult fast = simulate(CompiledScenario(scenario), gains, options);
+  const SimResult plain = test::plain_closed_loop(scenario, gains, options);
+  ASSERT_GE(fast.trace.size(), samples);
+  ASSERT_GE(plain.trace.size(), samples);
+  for (std::size_t k = 0; k < samples; ++k) {
+    const TraceRow& a = fast.trace[k];
+    const TraceRow& b = plain.trace[k];
+    ASSERT_NEAR(a.x, b.x, tolerance * (1.0 + std::abs(b.x))) << id << " sample " << k;
+    ASSERT_NEAR(a.y, b.y, tolerance * (1.0 + std::abs(b.y))) << id << " sample " << k;
+    ASSERT_NEAR(a.theta, b.theta, tolerance * (1.0 + std::abs(b.theta))) << id << " sample " << k;
+  }
+}
+
+TEST(Simulate, EqualsAPlainClassicRk4ClosedLoop) {
+  Scenario limited = builtin_scenario("s_shape");
+  limited.robot.tau_max_N_m = 0.5;
+  expect_matches_plain_closed_loop(limited, {2.60527, 0.631303, 9.99973, 0.329046, 0.296425}, 1e-12);
+  for (const std::string& id : paper_scenario_ids()) {
+    const Scenario scenario = builtin_scenario(id);
+    // Stable loops: every state to 1e-12.
+    expect_matches_plain_closed_loop(scenario, paper_optimal_gains(), 1e-12);
+    expect_matches_plain_closed_loop(scenario, {20, 5, 9.50682, 4.8e-16, 0.67235}, 1e-12);
+    // Unstable loops amplify rounding differences on their way to e_cap (by up to ~1e3 here):
+    // the costs still to 1e-12, the states to 1e-9.
+    expect_matches_plain_closed_loop(scenario, paper_initial_gains(), 1e-9);
+    expect_matches_plain_closed_loop(scenario, {3, 2, 1, 1, 1}, 1e-9);
+  }
+}
+
+TEST(Simulate, HighYawRatesIntegrateAsClassicRk4) {
+  // Issue 9, item 11: with cos θ and sin θ carried as RK4 states these two runs went wrong once
+  // |ω| h passed 2√2, where that scheme multiplies the length of (cos θ, sin θ) at every step:
+  // the circle cost 1551.7 and the disturbed line was flagged diverged (cost 1125.8).
+  //
+  // Both runs spin the robot at 300–490 rad/s (|ω| h up to 4.9) and are chaotic there: under
+  // the plain classic RK4 itself, moving the start by 1 to 29 ulps spreads the circle's cost
+  // over 365–1190 and the line's over 189.7–190.5 (never diverged), and the speeds (where
+  // d ω² reaches 2000 m/s²) and torques lose digits first. So the pose is compared while the
+  // run is still well-conditioned (20 s of the circle, through |ω| h = 3.5; 40 s of the line,
+  // through |ω| h = 4.8; the largest differences there are 1e-9 and 2e-11 relative), and the
+  // costs against that spread.
+  const Gains spinning{0, 5, 0, 1.5, 0.5};
+  const Gains order_two{3, 1, 2, 2, 0};
+  expect_pose_matches_plain_closed_loop("circle", spinning, 200, 1e-8);
+  expect_pose_matches_plain_closed_loop("line_disturbed", order_two, 400, 1e-9);
+  const auto plain_spread = [](const std::string& id, const Gains& g) {
+    std::pair<double, double> range{std::numeric_limits<double>::max(), 0.0};
+    Scenario s = builtin_scenario(id);
+    for (int ulp = 0; ulp < 30; ++ulp, s.start.x = std::nextafter(s.start.x, 10.0)) {
+      const SimResult r = test::plain_closed_loop(s, g, {});
+      EXPECT_EQ(r.metrics.diverged, id == "circle") << ulp;
+      range = {std::min(range.first, r.cost), std::max(range.second, r.cost)};
+    }
+    return range;
+  };
+  const auto [circle_low, circle_high] = plain_spread("circle", spinning);
+  const SimResult circle = run("circle", spinning);
+  EXPECT_TRUE(circle.metrics.diverged);
+  EXPECT_GE(circle.cost, circle_low);
+  EXPECT_LE(circle.cost, circle_high);
+  const auto [line_low, line_high] = plain_spread("line_disturbed", order_two);
+  const SimResult line = run("line_disturbed", order_two);
+  EXPECT_FALSE(line.metrics.diverged);
+  EXPECT_GE(line.cost, line_low);
+  EXPECT_LE(line.cost, line_high);
+}
+
 TEST(Simulate, RerunsAreBitIdentical) {
   for (const std::string& id : paper_scenario_ids()) {
     const SimResult a = run(id, paper_optimal_gains());
@@ -197,6 +301,9 @@ TEST(SimulateBatch, EqualsSingleRunsBitForBit) {
     gains.push_back({1.5 * i, 0.37 * i, 0.8 * i, 0.07 * i, 0.95 - 0.07 * i});  // some diverge
   }
   gains.push_back(paper_optimal_gains());
+  // Yaw rates far above 25 rad/s: the plant's fallback from rotations to sin_cos in some lanes.
+  gains.push_back({0, 5, 0, 1.5, 0.5});
+  gains.push_back({3, 1, 2, 2, 0});
   for (const FractionalMethod method : {FractionalMethod::gl, FractionalMethod::gl_short,
                                         FractionalMethod::gl_blocked, FractionalMethod::oustaloup}) {
     SimOptions options;

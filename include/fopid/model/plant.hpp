@@ -1,14 +1,20 @@
 #pragma once
-// Integration of the robot over one control sample (MODEL.md §3): classic RK4 with a fixed step
-// h = T0 / n_sub, the controller's torques held constant (zero-order hold), the disturbance
-// evaluated at each RK4 stage's own time.
+// Integration of the robot over one control sample (MODEL.md §3): classic RK4 on the state
+// (x, y, θ, v, ω) with a fixed step h = T0 / n_sub, the controller's torques held constant
+// (zero-order hold), the disturbance evaluated at each RK4 stage's own time, and cos θ, sin θ of
+// each stage's own heading.
 //
-// Speed: RK4 runs on the equivalent system with cos θ and sin θ carried as states
-// (c' = −ω s, s' = ω c) so that no trigonometric call is made inside the stages; they are
-// re-synchronised from θ at the start of every sample (by the caller). This is still a
-// fourth-order method for the same ODE (tests/plant_test.cpp checks the order and energy
-// conservation). advance_lanes integrates W robots in lock-step with the same arithmetic per
-// lane, so that the compiler can vectorise across robots.
+// Speed without a trigonometric call per stage: the rates of v and ω do not depend on θ, and
+// each stage's heading is the step's start plus δ = f·ω_stage (f = h/2, h/2, h). So sin and cos
+// are computed once per step at its start (fopid::sin_cos_lanes) and rotated exactly by δ for
+// the other three stages (fopid::sin_cos_shifted_lanes; |δ| > 1/4, a yaw rate above 25 rad/s at
+// h = 0.01 s, gets its own sin_cos instead). This is classic RK4 up to rounding: each stage sees
+// cos and sin of θ + δ within about an ulp, where classic RK4 evaluated with std::cos has the
+// rounding of θ + δ itself (tests/model/plant_test.cpp checks it against a plain classic RK4
+// with std::sin and std::cos, at ordinary and at very high yaw rates, and its order 4).
+//
+// advance_lanes integrates W robots in lock-step with the same arithmetic per lane, so that the
+// compiler vectorises across robots and lane l equals advance() of lane l bit for bit.
 #include <cstddef>
 
 #include "fopid/model/robot.hpp"
@@ -26,17 +32,15 @@ class Plant {
   explicit Plant(const Robot& robot);
 
   // Advances `state` by n_substeps RK4 steps of size h (seconds) under `torques`.
-  // `cos_theta`, `sin_theta` are cos and sin of state.theta (the caller has them already).
   // `disturbance` is null (none) or points to 2 (2 n_substeps + 1) values: the [right, left]
   // disturbance torques at t + i h/2 for i = 0 … 2 n_substeps, t being the sample's start.
-  void advance(RobotState& state, double cos_theta, double sin_theta, WheelTorques torques,
-               const double* disturbance, double h, int n_substeps) const;
+  void advance(RobotState& state, WheelTorques torques, const double* disturbance, double h,
+               int n_substeps) const;
 
   // The same for W robots at once (same disturbance for all); lane l of the result equals
   // advance() of lane l bit for bit. Instantiated for W = 1, 4 and 8.
   template <std::size_t W>
-  void advance_lanes(StateLanes<W>& state, const double* cos_theta, const double* sin_theta,
-                     const double* torque_right, const double* torque_left,
+  void advance_lanes(StateLanes<W>& state, const double* torque_right, const double* torque_left,
                      const double* disturbance, double h, int n_substeps) const;
 
  private:

@@ -1,0 +1,176 @@
+#pragma once
+// sin and cos that round the same in every vector lane and in scalar code.
+//
+// The plant's classic RK4 needs sin and cos of every stage's heading, four times per step, for
+// eight candidates in lock-step (MODEL.md §3). A call into the maths library per lane and stage
+// would stop the compiler from vectorising the plant across candidates, and the library's
+// vector variants (libmvec) round differently from its scalar ones, which would break the rule
+// that a candidate simulated alone and in a group of eight gives the same bits. So these
+// functions are plain arithmetic, written out here: the compiler emits the same IEEE operations
+// whether a loop over lanes runs in vector registers or one lane at a time (the project builds
+// with -ffp-contract=off, so no multiply-add is fused in one place and not in another).
+//
+//  * sin_cos(x): Cody–Waite reduction by π/2 in three parts (exact products for |x| <= 10^6
+//    rad), then the Taylor series of sin to r^17 and of cos to r^18 on |r| <= π/4 (truncation
+//    below 1e-19). Within one ulp of std::sin and std::cos for |x| <= 10 rad, two up to 10^6
+//    rad (tests/support/sincos_test.cpp); beyond that (a run that has long diverged) it falls
+//    back to std::sin and std::cos, which is still the same in every lane because the choice
+//    depends on the lane's own x only.
+//  * sin_cos_shifted(at, θ, δ): sin and cos of θ + δ from those of θ, for the RK4 stages,
+//    whose headings differ from the step's start by δ = f·ω (f = h/2 or h): the exact rotation
+//    by δ, with sin δ and cos δ − 1 from their Taylor series (to δ^11 and δ^12, truncation below
+//    1e-17 relative for |δ| <= 1/4), in 33 operations instead of about 55 for sin_cos. It is
+//    cos(θ + δ) of the exact sum θ + δ, where classic RK4 evaluates cos(fl(θ + δ)): the two
+//    differ by less than the rounding of the sum itself (half an ulp of θ + δ). For |δ| > 1/4
+//    (a yaw rate above 25 rad/s at h = 0.01 s) it is sin_cos(θ + δ).
+//
+// The lane versions work on W values at once (W = 1, 4, 8), with lane l equal to the scalar
+// function of lane l bit for bit.
+#include <bit>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+
+namespace fopid {
+
+struct SinCos {
+  double sin = 0.0;
+  double cos = 1.0;
+};
+
+// |x| up to which sin_cos uses its own reduction (rad); beyond it, std::sin and std::cos.
+inline constexpr double kSinCosReductionLimit = 1e6;
+// |δ| up to which sin_cos_shifted rotates; beyond it, sin_cos(θ + δ).
+inline constexpr double kSinCosShiftLimit = 0.25;
+
+namespace sincos_detail {
+
+// π/2 = kHalfPi1 + kHalfPi2 + kHalfPi3 to 119 bits; the first two have 33 significant bits, so
+// n·kHalfPi1 and n·kHalfPi2 are exact for |n| < 2^20.
+inline constexpr double kHalfPi1 = 0x1.921fb544p+0;
+inline constexpr double kHalfPi2 = 0x1.0b4611a6p-34;
+inline constexpr double kHalfPi3 = 0x1.3198a2e037073p-69;
+inline constexpr double kTwoOverPi = 0x1.45f306dc9c883p-1;
+// Adding and subtracting 1.5·2^52 rounds to the nearest integer (ties to even) for |y| < 2^51,
+// and leaves that integer in the low bits of the sum's representation.
+inline constexpr double kRoundingShift = 0x1.8p52;
+
+// sin and cos of r, |r| <= π/4 (a little beyond is fine): Taylor series in z = r².
+inline SinCos sin_cos_kernel(double r) {
+  const double z = r * r;
+  double s = 1.0 / 355687428096000.0;  // 1/17!
+  s = s * z - 1.0 / 1307674368000.0;   // 1/15!
+  s = s * z + 1.0 / 6227020800.0;      // 1/13!
+  s = s * z - 1.0 / 39916800.0;        // 1/11!
+  s = s * z + 1.0 / 362880.0;          // 1/9!
+  s = s * z - 1.0 / 5040.0;
+  s = s * z + 1.0 / 120.0;
+  s = s * z - 1.0 / 6.0;
+  double c = 1.0 / 6402373705728000.0;  // 1/18!
+  c = c * z - 1.0 / 20922789888000.0;   // 1/16!
+  c = c * z + 1.0 / 87178291200.0;      // 1/14!
+  c = c * z - 1.0 / 479001600.0;        // 1/12!
+  c = c * z + 1.0 / 3628800.0;          // 1/10!
+  c = c * z - 1.0 / 40320.0;
+  c = c * z + 1.0 / 720.0;
+  c = c * z - 1.0 / 24.0;
+  c = c * z + 0.5;
+  // The small corrections are added last, to r and to 1, so that they round once.
+  return {r + r * (z * s), 1.0 - z * c};
+}
+
+// The branch-free part of sin_cos, for |x| <= kSinCosReductionLimit.
+inline SinCos sin_cos_reduced(double x) {
+  const double shifted = x * kTwoOverPi + kRoundingShift;
+  const double n = shifted - kRoundingShift;
+  const double r = ((x - n * kHalfPi1) - n * kHalfPi2) - n * kHalfPi3;
+  const SinCos k = sin_cos_kernel(r);
+  // x = n·π/2 + r: the quadrant n mod 4 swaps and negates.
+  const std::uint64_t quadrant = std::bit_cast<std::uint64_t>(shifted) & 3u;
+  const double sin_r = (quadrant & 1u) != 0 ? k.cos : k.sin;
+  const double cos_r = (quadrant & 1u) != 0 ? k.sin : k.cos;
+  return {(quadrant & 2u) != 0 ? -sin_r : sin_r, ((quadrant + 1u) & 2u) != 0 ? -cos_r : cos_r};
+}
+
+inline bool reducible(double x) { return std::abs(x) <= kSinCosReductionLimit; }
+
+// sin and cos of θ + δ from `at` = (sin θ, cos θ), |δ| <= kSinCosShiftLimit.
+inline SinCos rotate(SinCos at, double delta) {
+  const double z = delta * delta;
+  double s = -1.0 / 39916800.0;  // sin δ = δ + δ z s(z), to δ^11
+  s = s * z + 1.0 / 362880.0;
+  s = s * z - 1.0 / 5040.0;
+  s = s * z + 1.0 / 120.0;
+  s = s * z - 1.0 / 6.0;
+  double c = 1.0 / 479001600.0;  // cos δ − 1 = z c(z), to δ^12
+  c = c * z - 1.0 / 3628800.0;
+  c = c * z + 1.0 / 40320.0;
+  c = c * z - 1.0 / 720.0;
+  c = c * z + 1.0 / 24.0;
+  c = c * z - 0.5;
+  const double cos_minus_one = z * c;
+  const double sin_delta = delta + delta * (z * s);
+  // sin(θ+δ) = sin θ + (sin θ (cos δ − 1) + cos θ sin δ), and likewise cos: the corrections
+  // are small, so adding them to sin θ and cos θ last rounds once.
+  return {at.sin + (at.sin * cos_minus_one + at.cos * sin_delta),
+          at.cos + (at.cos * cos_minus_one - at.sin * sin_delta)};
+}
+
+inline bool shiftable(double delta) { return std::abs(delta) <= kSinCosShiftLimit; }
+
+}  // namespace sincos_detail
+
+// sin x and cos x (x in rad, any value; NaN and ±inf give NaN).
+inline SinCos sin_cos(double x) {
+  if (sincos_detail::reducible(x)) return sincos_detail::sin_cos_reduced(x);
+  return {std::sin(x), std::cos(x)};
+}
+
+// sin and cos of θ + δ, given `at` = sin_cos(θ).
+inline SinCos sin_cos_shifted(SinCos at, double theta, double delta) {
+  if (sincos_detail::shiftable(delta)) return sincos_detail::rotate(at, delta);
+  return sin_cos(theta + delta);
+}
+
+// sin_cos(x[l]) for the W lanes: the arithmetic runs as one vector loop; the rare lanes beyond
+// the reduction limit are redone one by one.
+template <std::size_t W>
+inline void sin_cos_lanes(const double* x, double* sin, double* cos) {
+  bool any_beyond = false;
+#pragma omp simd reduction(|| : any_beyond)
+  for (std::size_t l = 0; l < W; ++l) {
+    const SinCos v = sincos_detail::sin_cos_reduced(x[l]);
+    sin[l] = v.sin;
+    cos[l] = v.cos;
+    any_beyond = any_beyond || !sincos_detail::reducible(x[l]);
+  }
+  if (!any_beyond) return;
+  for (std::size_t l = 0; l < W; ++l) {
+    if (sincos_detail::reducible(x[l])) continue;
+    sin[l] = std::sin(x[l]);
+    cos[l] = std::cos(x[l]);
+  }
+}
+
+// sin_cos_shifted({sin0[l], cos0[l]}, theta[l], delta[l]) for the W lanes.
+template <std::size_t W>
+inline void sin_cos_shifted_lanes(const double* sin0, const double* cos0, const double* theta,
+                                  const double* delta, double* sin, double* cos) {
+  bool any_beyond = false;
+#pragma omp simd reduction(|| : any_beyond)
+  for (std::size_t l = 0; l < W; ++l) {
+    const SinCos v = sincos_detail::rotate({sin0[l], cos0[l]}, delta[l]);
+    sin[l] = v.sin;
+    cos[l] = v.cos;
+    any_beyond = any_beyond || !sincos_detail::shiftable(delta[l]);
+  }
+  if (!any_beyond) return;
+  for (std::size_t l = 0; l < W; ++l) {
+    if (sincos_detail::shiftable(delta[l])) continue;
+    const SinCos v = sin_cos(theta[l] + delta[l]);
+    sin[l] = v.sin;
+    cos[l] = v.cos;
+  }
+}
+
+}  // namespace fopid
