@@ -78,7 +78,7 @@ void Plant::advance_lanes(StateLanes<W>& state, const double* torque_right, cons
       k1.v[l] = state.v[l];
       k1.omega[l] = state.omega[l];
     }
-    sin_cos_lanes<W>(state.theta, k1.sin, k1.cos);
+    if (j == 0) sin_cos_lanes<W>(state.theta, k1.sin, k1.cos);
     rates(k1, S0, D0);
     advance_stage(k1, half, k2);
     rates(k2, Sm, Dm);
@@ -86,14 +86,26 @@ void Plant::advance_lanes(StateLanes<W>& state, const double* torque_right, cons
     rates(k3, Sm, Dm);
     advance_stage(k3, h, k4);
     rates(k4, S1, D1);
+    double theta_start[W];
 #pragma omp simd
     for (std::size_t l = 0; l < W; ++l) {
       state.x[l] += sixth * (k1.x_dot[l] + 2.0 * (k2.x_dot[l] + k3.x_dot[l]) + k4.x_dot[l]);
       state.y[l] += sixth * (k1.y_dot[l] + 2.0 * (k2.y_dot[l] + k3.y_dot[l]) + k4.y_dot[l]);
-      state.theta[l] += sixth * (k1.omega[l] + 2.0 * (k2.omega[l] + k3.omega[l]) + k4.omega[l]);
+      theta_start[l] = state.theta[l];
+      delta[l] = sixth * (k1.omega[l] + 2.0 * (k2.omega[l] + k3.omega[l]) + k4.omega[l]);
+      state.theta[l] += delta[l];
       state.v[l] += sixth * (k1.v_dot[l] + 2.0 * (k2.v_dot[l] + k3.v_dot[l]) + k4.v_dot[l]);
       state.omega[l] +=
           sixth * (k1.omega_dot[l] + 2.0 * (k2.omega_dot[l] + k3.omega_dot[l]) + k4.omega_dot[l]);
+    }
+    // The next step starts at θ + Δ: its sin and cos rotated from this step's.
+    if (j + 1 < n_substeps) {
+      double next_sin[W], next_cos[W];
+      sin_cos_shifted_lanes<W>(k1.sin, k1.cos, theta_start, delta, next_sin, next_cos);
+      for (std::size_t l = 0; l < W; ++l) {
+        k1.sin[l] = next_sin[l];
+        k1.cos[l] = next_cos[l];
+      }
     }
   }
 }

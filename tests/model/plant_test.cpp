@@ -123,7 +123,7 @@ TEST(Plant, EqualsAPlainClassicRk4AtYawRatesWhereCosAndSinAsStatesFail) {
   Robot robot;
   robot.cg_offset_m = 0.0;
   compare_with_plain_rk4(robot, {0.0, 0.0, 0.0, 0.2, 300.0}, {0.01, -0.01}, 20, 10, 1e-12);
-  // From 5 to 100 rad/s: the stage rotations (|δ| <= 1/4) and the fallback to sin_cos (|δ| > 1/4).
+  // From 5 to 100 rad/s: the rotations (|δ| <= 1/8) and the fallback to sin_cos (|δ| > 1/8).
   compare_with_plain_rk4(robot, {0.0, 0.0, 1.0, 0.2, 5.0}, {0.05, -0.05}, 50, 10, 1e-12);
 }
 

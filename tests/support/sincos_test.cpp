@@ -88,7 +88,7 @@ TEST(SinCos, LanesEqualScalarCallsBitForBit) {
   // Eight lanes with values inside and outside both limits, repeated with shifted positions.
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const std::vector<double> x = {0.3, -1e5, 2e6, 7.0, nan, -0.0, 3.14159, 1e6, -2.2, 40.0, 5e-300, -9.0};
-  const std::vector<double> delta = {0.01, -0.25, 0.26, -3.0, 0.2, 0.0, 1e-9, nan, 0.125, -0.1, 0.5, 0.2};
+  const std::vector<double> delta = {0.01, -0.125, 0.13, -3.0, 0.2, 0.0, 1e-9, nan, 0.12, -0.1, 0.5, 0.2};
   for (std::size_t first = 0; first + 8 <= x.size(); ++first) {
     double s[8], c[8], s0[8], c0[8], ss[8], cs[8];
     sin_cos_lanes<8>(x.data() + first, s0, c0);

@@ -5,13 +5,14 @@
 // each stage's own heading.
 //
 // Speed without a trigonometric call per stage: the rates of v and ω do not depend on θ, and
-// each stage's heading is the step's start plus δ = f·ω_stage (f = h/2, h/2, h). So sin and cos
-// are computed once per step at its start (fopid::sin_cos_lanes) and rotated exactly by δ for
-// the other three stages (fopid::sin_cos_shifted_lanes; |δ| > 1/4, a yaw rate above 25 rad/s at
-// h = 0.01 s, gets its own sin_cos instead). This is classic RK4 up to rounding: each stage sees
-// cos and sin of θ + δ within about an ulp, where classic RK4 evaluated with std::cos has the
-// rounding of θ + δ itself (tests/model/plant_test.cpp checks it against a plain classic RK4
-// with std::sin and std::cos, at ordinary and at very high yaw rates, and its order 4).
+// each stage's heading is the step's start plus δ = f·ω_stage (f = h/2, h/2, h), each step's
+// start the previous one's plus its increment Δ. So sin and cos are computed once per sample, at
+// its start (fopid::sin_cos_lanes), and rotated exactly by every δ and Δ
+// (fopid::sin_cos_shifted_lanes; |δ| > 1/8, a yaw rate above 12.5 rad/s over h = 0.01 s, gets
+// its own sin_cos instead). This is classic RK4 up to rounding: each stage sees cos and sin of
+// its heading within a few ulps, where classic RK4 evaluated with std::cos has the rounding of
+// the heading itself (tests/model/plant_test.cpp checks it against a plain classic RK4 with
+// std::sin and std::cos, at ordinary and at very high yaw rates, and its order 4).
 //
 // advance_lanes integrates W robots in lock-step with the same arithmetic per lane, so that the
 // compiler vectorises across robots and lane l equals advance() of lane l bit for bit.

@@ -16,13 +16,13 @@
 //    rad (tests/support/sincos_test.cpp); beyond that (a run that has long diverged) it falls
 //    back to std::sin and std::cos, which is still the same in every lane because the choice
 //    depends on the lane's own x only.
-//  * sin_cos_shifted(at, θ, δ): sin and cos of θ + δ from those of θ, for the RK4 stages,
-//    whose headings differ from the step's start by δ = f·ω (f = h/2 or h): the exact rotation
-//    by δ, with sin δ and cos δ − 1 from their Taylor series (to δ^11 and δ^12, truncation below
-//    1e-17 relative for |δ| <= 1/4), in 33 operations instead of about 55 for sin_cos. It is
-//    cos(θ + δ) of the exact sum θ + δ, where classic RK4 evaluates cos(fl(θ + δ)): the two
-//    differ by less than the rounding of the sum itself (half an ulp of θ + δ). For |δ| > 1/4
-//    (a yaw rate above 25 rad/s at h = 0.01 s) it is sin_cos(θ + δ).
+//  * sin_cos_shifted(at, θ, δ): sin and cos of θ + δ from those of θ, for the RK4 stages and
+//    steps, whose headings differ from the one before by δ = f·ω (f = h/2, h/2, h, and the step's
+//    increment): the exact rotation by δ, with sin δ and cos δ − 1 from their Taylor series (to
+//    δ^9 and δ^10, truncation below 3e-17 relative for |δ| <= 1/8), in 27 operations instead of
+//    about 55 for sin_cos. It is cos(θ + δ) of the exact sum θ + δ, where classic RK4 evaluated
+//    with std::cos has the rounding of θ + δ itself (half an ulp of the sum). For |δ| > 1/8 (a
+//    yaw rate above 12.5 rad/s over a step of h = 0.01 s) it is sin_cos(θ + δ).
 //
 // The lane versions work on W values at once (W = 1, 4, 8), with lane l equal to the scalar
 // function of lane l bit for bit.
@@ -41,7 +41,7 @@ struct SinCos {
 // |x| up to which sin_cos uses its own reduction (rad); beyond it, std::sin and std::cos.
 inline constexpr double kSinCosReductionLimit = 1e6;
 // |δ| up to which sin_cos_shifted rotates; beyond it, sin_cos(θ + δ).
-inline constexpr double kSinCosShiftLimit = 0.25;
+inline constexpr double kSinCosShiftLimit = 0.125;
 
 namespace sincos_detail {
 
@@ -97,13 +97,11 @@ inline bool reducible(double x) { return std::abs(x) <= kSinCosReductionLimit; }
 // sin and cos of θ + δ from `at` = (sin θ, cos θ), |δ| <= kSinCosShiftLimit.
 inline SinCos rotate(SinCos at, double delta) {
   const double z = delta * delta;
-  double s = -1.0 / 39916800.0;  // sin δ = δ + δ z s(z), to δ^11
-  s = s * z + 1.0 / 362880.0;
+  double s = 1.0 / 362880.0;  // sin δ = δ + δ z s(z), to δ^9
   s = s * z - 1.0 / 5040.0;
   s = s * z + 1.0 / 120.0;
   s = s * z - 1.0 / 6.0;
-  double c = 1.0 / 479001600.0;  // cos δ − 1 = z c(z), to δ^12
-  c = c * z - 1.0 / 3628800.0;
+  double c = -1.0 / 3628800.0;  // cos δ − 1 = z c(z), to δ^10
   c = c * z + 1.0 / 40320.0;
   c = c * z - 1.0 / 720.0;
   c = c * z + 1.0 / 24.0;
@@ -136,15 +134,16 @@ inline SinCos sin_cos_shifted(SinCos at, double theta, double delta) {
 // the reduction limit are redone one by one.
 template <std::size_t W>
 inline void sin_cos_lanes(const double* x, double* sin, double* cos) {
-  bool any_beyond = false;
-#pragma omp simd reduction(|| : any_beyond)
+  // An integer flag: GCC does not vectorise a bool || reduction.
+  unsigned beyond = 0;
+#pragma omp simd reduction(| : beyond)
   for (std::size_t l = 0; l < W; ++l) {
     const SinCos v = sincos_detail::sin_cos_reduced(x[l]);
     sin[l] = v.sin;
     cos[l] = v.cos;
-    any_beyond = any_beyond || !sincos_detail::reducible(x[l]);
+    beyond |= sincos_detail::reducible(x[l]) ? 0u : 1u;
   }
-  if (!any_beyond) return;
+  if (beyond == 0) return;
   for (std::size_t l = 0; l < W; ++l) {
     if (sincos_detail::reducible(x[l])) continue;
     sin[l] = std::sin(x[l]);
@@ -152,24 +151,29 @@ inline void sin_cos_lanes(const double* x, double* sin, double* cos) {
   }
 }
 
-// sin_cos_shifted({sin0[l], cos0[l]}, theta[l], delta[l]) for the W lanes.
+// sin_cos_shifted({sin0[l], cos0[l]}, theta[l], delta[l]) for the W lanes; the lanes beyond the
+// shift limit take sin_cos_lanes of θ + δ, computed for all lanes and kept where needed.
 template <std::size_t W>
 inline void sin_cos_shifted_lanes(const double* sin0, const double* cos0, const double* theta,
                                   const double* delta, double* sin, double* cos) {
-  bool any_beyond = false;
-#pragma omp simd reduction(|| : any_beyond)
+  unsigned beyond = 0;
+#pragma omp simd reduction(| : beyond)
   for (std::size_t l = 0; l < W; ++l) {
     const SinCos v = sincos_detail::rotate({sin0[l], cos0[l]}, delta[l]);
     sin[l] = v.sin;
     cos[l] = v.cos;
-    any_beyond = any_beyond || !sincos_detail::shiftable(delta[l]);
+    beyond |= sincos_detail::shiftable(delta[l]) ? 0u : 1u;
   }
-  if (!any_beyond) return;
+  if (beyond == 0) return;
+  double angle[W], far_sin[W], far_cos[W];
+  for (std::size_t l = 0; l < W; ++l) angle[l] = theta[l] + delta[l];
+  sin_cos_lanes<W>(angle, far_sin, far_cos);
+#pragma omp simd
   for (std::size_t l = 0; l < W; ++l) {
-    if (sincos_detail::shiftable(delta[l])) continue;
-    const SinCos v = sin_cos(theta[l] + delta[l]);
-    sin[l] = v.sin;
-    cos[l] = v.cos;
+    if (!sincos_detail::shiftable(delta[l])) {
+      sin[l] = far_sin[l];
+      cos[l] = far_cos[l];
+    }
   }
 }
 
