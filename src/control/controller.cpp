@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "control/summation.hpp"
+
 namespace fopid {
 
 FopidController::FopidController(const Robot& robot, const Gains& gains, double sample_time_s,
@@ -70,16 +72,11 @@ const std::array<double, 3>& FopidController::update(const std::array<double, 3>
   const double* hx = history_[0].data() + (k + 1 - terms);
   const double* hy = history_[1].data() + (k + 1 - terms);
   const double* ht = history_[2].data() + (k + 1 - terms);
-  double ux = 0.0, uy = 0.0, ut = 0.0;
-  // The hot loop of the whole tool. The SIMD reduction order is fixed by the compiled code, so
-  // results do not depend on the thread count.
-#pragma omp simd reduction(+ : ux, uy, ut)
-  for (std::size_t i = 0; i < terms; ++i) {
-    ux += kernel[i] * hx[i];
-    uy += kernel[i] * hy[i];
-    ut += kernel[i] * ht[i];
-  }
-  control_ = {ux, uy, ut};
+  // The simulator's order (summation.hpp), vectorised along the history: this controller gives
+  // the simulator's bits.
+  double u[3][1];
+  interleaved_dot_products<1, 3>(kernel, {hx, hy, ht}, terms, u);
+  control_ = {u[0][0], u[1][0], u[2][0]};
   for (std::size_t c = 0; c < tails_.size(); ++c) control_[c] += tails_[c].step(history_[c].data(), k);
   return control_;
 }

@@ -4,6 +4,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "control/summation.hpp"
 #include "fopid/support/errors.hpp"
 #include "support/text.hpp"
 
@@ -108,15 +109,17 @@ BlockedTail::BlockedTail(const std::vector<double>& kernel, std::size_t memory_l
 void BlockedTail::reset() { std::fill(sums_.begin(), sums_.end(), 0.0); }
 
 double BlockedTail::step(const double* history, std::size_t k) {
-  double total = 0.0;
   // Block b holds lags [memory + b·block, memory + (b+1)·block): e_{k−first} enters it now and
-  // e_{k−first−block} leaves it.
-  for (std::size_t b = 0, first = memory_; b < weights_.size() && first <= k; ++b, first += block_) {
-    sums_[b] += history[k - first];
-    if (k >= first + block_) sums_[b] -= history[k - first - block_];
-    total += weights_[b] * sums_[b];
+  // e_{k−first−block} leaves it. Only the blocks that have begun (first <= k) count.
+  std::size_t begun = 0;
+  for (std::size_t first = memory_; begun < weights_.size() && first <= k; ++begun, first += block_) {
+    const double leaving = k >= first + block_ ? history[k - first - block_] : 0.0;
+    sums_[begun] = (sums_[begun] + history[k - first]) - leaving;
   }
-  return total;
+  // Σ_b weight_b · sum_b in the controller's one summation order (summation.hpp).
+  double total[1][1];
+  interleaved_dot_products<1, 1>(weights_.data(), {sums_.data()}, begun, total);
+  return total[0][0];
 }
 
 FractionalOperator::FractionalOperator(double alpha, double sample_time_s,

@@ -9,8 +9,9 @@
 //               ChannelLanes<W>& u);                            // for k = 0, 1, … in order
 //
 // and the simulator picks one once per run, so the per-sample loop has no switch and no virtual
-// call. Lane l of the result equals the scalar FopidController of lane l's gains bit for bit
-// (the sums run in the same order), which is what makes simulate_batch equal simulate.
+// call. Lane l of the result equals the scalar FopidController of lane l's gains bit for bit:
+// the long sums run in the one order of control/summation.hpp, whatever W is, which is also
+// what makes simulate_batch (8 lanes) equal simulate (1 lane).
 //
 //  * GlWindowLanes  Grünwald–Letnikov over the latest `window` samples: the whole history for
 //                   `gl` (window = samples), the last memory_length samples for `gl_short`. The
@@ -29,6 +30,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "control/summation.hpp"
 #include "fopid/control/controller.hpp"
 #include "fopid/control/fractional.hpp"
 #include "fopid/control/gains.hpp"
@@ -90,24 +92,12 @@ class GlWindowLanes {
       for (std::size_t l = 0; l < W; ++l) row[l] = error[c][l];
     }
     const std::size_t terms = std::min(k + 1, window_);
-    const double* kernel = kernel_.rows_from(window_ - terms, terms);
-    const double* hx = history_[0].rows_from(k + 1 - terms, terms);
-    const double* hy = history_[1].rows_from(k + 1 - terms, terms);
-    const double* ht = history_[2].rows_from(k + 1 - terms, terms);
-    double ux[W] = {}, uy[W] = {}, ut[W] = {};
-    for (std::size_t i = 0; i < terms; ++i) {
-#pragma omp simd
-      for (std::size_t l = 0; l < W; ++l) {
-        ux[l] += kernel[i * W + l] * hx[i * W + l];
-        uy[l] += kernel[i * W + l] * hy[i * W + l];
-        ut[l] += kernel[i * W + l] * ht[i * W + l];
-      }
-    }
-    for (std::size_t l = 0; l < W; ++l) {
-      u[0][l] = ux[l];
-      u[1][l] = uy[l];
-      u[2][l] = ut[l];
-    }
+    const std::size_t oldest = k + 1 - terms;
+    interleaved_dot_products<W, kChannels>(
+        kernel_.rows_from(window_ - terms, terms),
+        {history_[0].rows_from(oldest, terms), history_[1].rows_from(oldest, terms),
+         history_[2].rows_from(oldest, terms)},
+        terms, u);
   }
 
   std::size_t window() const { return window_; }
@@ -146,23 +136,23 @@ class GlBlockedLanes {
 
   void update(std::size_t k, const ChannelLanes<W>& error, ChannelLanes<W>& u) {
     recent_.update(k, error, u);
-    // The order of BlockedTail::step: sum = (sum + entering) − leaving, a row of zeros standing
-    // for "nothing leaves yet".
-    double tail[kChannels][W] = {};
-    const std::size_t window = recent_.window();
-    for (std::size_t b = 0, first = window; b < weights_.rows() && first <= k; ++b, first += block_) {
-      const double* weights = weights_.row(b);
+    // BlockedTail::step's arithmetic: the blocks that have begun (first lag <= k) slide,
+    // sum = (sum + entering) − leaving, a row of zeros standing for "nothing leaves yet"; then
+    // Σ_b weight_b · sum_b in the one summation order.
+    std::size_t begun = 0;
+    for (std::size_t first = recent_.window(); begun < weights_.rows() && first <= k; ++begun, first += block_) {
       for (std::size_t c = 0; c < kChannels; ++c) {
-        double* sums = sums_[c].row(b);
+        double* sums = sums_[c].row(begun);
         const double* entering = recent_.history(c).row(k - first);
         const double* leaving = k >= first + block_ ? recent_.history(c).row(k - first - block_) : zeros_;
 #pragma omp simd
-        for (std::size_t l = 0; l < W; ++l) {
-          sums[l] = (sums[l] + entering[l]) - leaving[l];
-          tail[c][l] += weights[l] * sums[l];
-        }
+        for (std::size_t l = 0; l < W; ++l) sums[l] = (sums[l] + entering[l]) - leaving[l];
       }
     }
+    double tail[kChannels][W];
+    interleaved_dot_products<W, kChannels>(
+        weights_.rows_from(0, begun),
+        {sums_[0].rows_from(0, begun), sums_[1].rows_from(0, begun), sums_[2].rows_from(0, begun)}, begun, tail);
     for (std::size_t c = 0; c < kChannels; ++c) {
       for (std::size_t l = 0; l < W; ++l) u[c][l] += tail[c][l];
     }

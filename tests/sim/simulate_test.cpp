@@ -238,6 +238,34 @@ TEST(Simulate, HighYawRatesIntegrateAsClassicRk4) {
   EXPECT_LE(line.cost, line_high);
 }
 
+TEST(Simulate, TheStandaloneControllerGivesTheSimulatorsTorquesBitForBit) {
+  // FopidController sums in the simulator's order: fed the errors and headings of a simulated
+  // run (cos and sin by fopid::sin_cos, as the simulator computes them), it returns the torques
+  // of the trace exactly, for every fractional operator.
+  for (const FractionalMethod method : {FractionalMethod::gl, FractionalMethod::gl_short,
+                                        FractionalMethod::gl_blocked, FractionalMethod::oustaloup}) {
+    SimOptions options;
+    options.fractional.method = method;
+    options.fractional.memory_length = 100;
+    options.record_trace = true;
+    const Scenario scenario = builtin_scenario("s_shape");
+    const SimResult r = simulate(CompiledScenario(scenario), paper_optimal_gains(), options);
+    const std::vector<ReferencePoint> reference =
+        sample_reference(scenario.reference, scenario.sample_time_s, scenario.sample_count());
+    FopidController controller(scenario.robot, paper_optimal_gains(), scenario.sample_time_s,
+                               options.fractional, scenario.sample_count());
+    ASSERT_EQ(r.trace.size(), scenario.sample_count());
+    for (std::size_t k = 0; k < r.trace.size(); ++k) {
+      const TraceRow& row = r.trace[k];
+      const SinCos heading = sin_cos(row.theta);
+      const WheelTorques tau = controller.step({row.e_x, row.e_y, row.e_theta}, {row.x, row.y, row.theta, row.v, row.omega},
+                                               heading.cos, heading.sin, reference[k].ddq);
+      ASSERT_EQ(tau.right, row.tau_R) << to_string(method) << " sample " << k;
+      ASSERT_EQ(tau.left, row.tau_L) << to_string(method) << " sample " << k;
+    }
+  }
+}
+
 TEST(Simulate, RerunsAreBitIdentical) {
   for (const std::string& id : paper_scenario_ids()) {
     const SimResult a = run(id, paper_optimal_gains());
@@ -301,7 +329,7 @@ TEST(SimulateBatch, EqualsSingleRunsBitForBit) {
     gains.push_back({1.5 * i, 0.37 * i, 0.8 * i, 0.07 * i, 0.95 - 0.07 * i});  // some diverge
   }
   gains.push_back(paper_optimal_gains());
-  // Yaw rates far above 25 rad/s: the plant's fallback from rotations to sin_cos in some lanes.
+  // Yaw rates far above 12.5 rad/s: the plant's fallback from rotations to sin_cos in some lanes.
   gains.push_back({0, 5, 0, 1.5, 0.5});
   gains.push_back({3, 1, 2, 2, 0});
   for (const FractionalMethod method : {FractionalMethod::gl, FractionalMethod::gl_short,

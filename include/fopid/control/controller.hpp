@@ -11,7 +11,9 @@
 // With the Grünwald–Letnikov methods the two fractional sums share the error history, so they are
 // fused into one kernel c_j = Kp δ_j0 + Ki T0^a w_j(−a) + Kd T0^−b w_j(b) and one dot product
 // per channel; with a = b = 1 this is the classic discrete PID (rectangle-rule integral,
-// backward-difference derivative) up to rounding.
+// backward-difference derivative) up to rounding. The dot products are summed in the
+// simulator's order (eight partial sums, src/control/summation.hpp), so this controller's u_k
+// and torques equal those of fopid::simulate bit for bit for the same errors and heading.
 #include <algorithm>
 #include <array>
 #include <cstddef>
