@@ -19,93 +19,84 @@ void Plant::advance(RobotState& state, WheelTorques torques, const double* distu
 
 namespace {
 
-// One RK4 stage of W robots: where it is evaluated and its rates. x, y and θ never feed back
-// into the rates, so only their rates are kept; the stage's heading enters through cos and sin.
-template <std::size_t W>
-struct Stage {
-  double v[W], omega[W], cos[W], sin[W];             // the stage's state
-  double x_dot[W], y_dot[W], v_dot[W], omega_dot[W];  // its rates (θ' is omega)
-};
+constexpr std::size_t kStages = 4;
 
 }  // namespace
 
+// One RK4 step in three passes, each a vector loop over lanes (and stages): the speeds at the four
+// stages, which do not depend on the heading; the sin and cos of the stages' headings and of the
+// next step's start, all rotated from this step's start (one loop over stages × lanes, so that a
+// lone robot vectorises too); the positions and the step's combination.
 template <std::size_t W>
 void Plant::advance_lanes(StateLanes<W>& state, const double* torque_right, const double* torque_left,
                           const double* disturbance, double h, int n_substeps) const {
-  Stage<W> k1, k2, k3, k4;
-  double sum[W], difference[W], delta[W];
+  double sum[W], difference[W];
   for (std::size_t l = 0; l < W; ++l) {
     sum[l] = torque_right[l] + torque_left[l];
     difference[l] = torque_right[l] - torque_left[l];
   }
-  // The rates at stage k with wheel-torque sum and difference (S + dS, D + dD) for every lane.
-  const auto rates = [this, &sum, &difference](Stage<W>& k, double dS, double dD) {
-#pragma omp simd
-    for (std::size_t l = 0; l < W; ++l) {
-      k.x_dot[l] = k.v[l] * k.cos[l];
-      k.y_dot[l] = k.v[l] * k.sin[l];
-      k.v_dot[l] = (sum[l] + dS) * inverse_mass_radius_ - cg_offset_ * k.omega[l] * k.omega[l];
-      k.omega_dot[l] = (difference[l] + dD) * axle_over_radius_inertia_ + coupling_ * k.v[l] * k.omega[l];
-    }
-  };
-  // Stage `next` at z + f·k (speeds), its heading θ + f·ω_k rotated from stage 1's.
-  const auto advance_stage = [&state, &k1, &delta](const Stage<W>& k, double f, Stage<W>& next) {
-#pragma omp simd
-    for (std::size_t l = 0; l < W; ++l) {
-      next.v[l] = state.v[l] + f * k.v_dot[l];
-      next.omega[l] = state.omega[l] + f * k.omega_dot[l];
-      delta[l] = f * k.omega[l];
-    }
-    sin_cos_shifted_lanes<W>(k1.sin, k1.cos, state.theta, delta, next.sin, next.cos);
-  };
-
   const double half = 0.5 * h;
   const double sixth = h / 6.0;
+  const double fraction[kStages] = {0.0, half, half, h};  // stage s is at t_j + fraction[s]
+  // Stage s of lane l: speeds and their rates.
+  double v[kStages][W], omega[kStages][W], v_dot[kStages][W], omega_dot[kStages][W];
+  // Rotation r of lane l, from the step's start: r = 0, 1, 2 to stages 2, 3, 4, r = 3 to the
+  // next step's start.
+  double from_sin[kStages][W], from_cos[kStages][W], from_theta[kStages][W], delta[kStages][W];
+  double to_sin[kStages][W], to_cos[kStages][W];
+  double start_sin[W], start_cos[W];
+  sin_cos_lanes<W>(state.theta, start_sin, start_cos);
   for (int j = 0; j < n_substeps; ++j) {
-    // Disturbance sums and differences at t_j, t_j + h/2 and t_j + h (0 without disturbance:
-    // adding 0.0 leaves every torque bit for bit as it is).
-    double S0 = 0.0, D0 = 0.0, Sm = 0.0, Dm = 0.0, S1 = 0.0, D1 = 0.0;
+    // Disturbance sums and differences at the stages' times t_j, t_j + h/2, t_j + h/2, t_j + h
+    // (0 without disturbance: adding 0.0 leaves every torque bit for bit as it is).
+    double dS[kStages] = {}, dD[kStages] = {};
     if (disturbance != nullptr) {
       const double* at = disturbance + 4 * j;  // [R, L] at t_j, t_j + h/2, t_j + h
-      S0 = at[0] + at[1];
-      D0 = at[0] - at[1];
-      Sm = at[2] + at[3];
-      Dm = at[2] - at[3];
-      S1 = at[4] + at[5];
-      D1 = at[4] - at[5];
+      dS[0] = at[0] + at[1];
+      dD[0] = at[0] - at[1];
+      dS[1] = dS[2] = at[2] + at[3];
+      dD[1] = dD[2] = at[2] - at[3];
+      dS[3] = at[4] + at[5];
+      dD[3] = at[4] - at[5];
     }
-    for (std::size_t l = 0; l < W; ++l) {
-      k1.v[l] = state.v[l];
-      k1.omega[l] = state.omega[l];
+#pragma GCC unroll 4
+    for (std::size_t s = 0; s < kStages; ++s) {
+#pragma omp simd
+      for (std::size_t l = 0; l < W; ++l) {
+        v[s][l] = s == 0 ? state.v[l] : state.v[l] + fraction[s] * v_dot[s - 1][l];
+        omega[s][l] = s == 0 ? state.omega[l] : state.omega[l] + fraction[s] * omega_dot[s - 1][l];
+        v_dot[s][l] = (sum[l] + dS[s]) * inverse_mass_radius_ - cg_offset_ * omega[s][l] * omega[s][l];
+        omega_dot[s][l] =
+            (difference[l] + dD[s]) * axle_over_radius_inertia_ + coupling_ * v[s][l] * omega[s][l];
+      }
     }
-    if (j == 0) sin_cos_lanes<W>(state.theta, k1.sin, k1.cos);
-    rates(k1, S0, D0);
-    advance_stage(k1, half, k2);
-    rates(k2, Sm, Dm);
-    advance_stage(k2, half, k3);
-    rates(k3, Sm, Dm);
-    advance_stage(k3, h, k4);
-    rates(k4, S1, D1);
-    double theta_start[W];
+#pragma GCC unroll 4
+    for (std::size_t r = 0; r < kStages; ++r) {
+#pragma omp simd
+      for (std::size_t l = 0; l < W; ++l) {
+        from_sin[r][l] = start_sin[l];
+        from_cos[r][l] = start_cos[l];
+        from_theta[r][l] = state.theta[l];
+        // Stage r + 1 is at θ + f ω of stage r; the next step at θ + Δ, Δ = h/6 (ω1 + 2ω2 + 2ω3 + ω4).
+        delta[r][l] = r + 1 < kStages
+                          ? fraction[r + 1] * omega[r][l]
+                          : sixth * (omega[0][l] + 2.0 * (omega[1][l] + omega[2][l]) + omega[3][l]);
+      }
+    }
+    sin_cos_shifted_lanes<kStages * W>(&from_sin[0][0], &from_cos[0][0], &from_theta[0][0],
+                                       &delta[0][0], &to_sin[0][0], &to_cos[0][0]);
 #pragma omp simd
     for (std::size_t l = 0; l < W; ++l) {
-      state.x[l] += sixth * (k1.x_dot[l] + 2.0 * (k2.x_dot[l] + k3.x_dot[l]) + k4.x_dot[l]);
-      state.y[l] += sixth * (k1.y_dot[l] + 2.0 * (k2.y_dot[l] + k3.y_dot[l]) + k4.y_dot[l]);
-      theta_start[l] = state.theta[l];
-      delta[l] = sixth * (k1.omega[l] + 2.0 * (k2.omega[l] + k3.omega[l]) + k4.omega[l]);
-      state.theta[l] += delta[l];
-      state.v[l] += sixth * (k1.v_dot[l] + 2.0 * (k2.v_dot[l] + k3.v_dot[l]) + k4.v_dot[l]);
+      state.x[l] += sixth * (v[0][l] * start_cos[l] +
+                             2.0 * (v[1][l] * to_cos[0][l] + v[2][l] * to_cos[1][l]) + v[3][l] * to_cos[2][l]);
+      state.y[l] += sixth * (v[0][l] * start_sin[l] +
+                             2.0 * (v[1][l] * to_sin[0][l] + v[2][l] * to_sin[1][l]) + v[3][l] * to_sin[2][l]);
+      state.theta[l] += delta[3][l];
+      state.v[l] += sixth * (v_dot[0][l] + 2.0 * (v_dot[1][l] + v_dot[2][l]) + v_dot[3][l]);
       state.omega[l] +=
-          sixth * (k1.omega_dot[l] + 2.0 * (k2.omega_dot[l] + k3.omega_dot[l]) + k4.omega_dot[l]);
-    }
-    // The next step starts at θ + Δ: its sin and cos rotated from this step's.
-    if (j + 1 < n_substeps) {
-      double next_sin[W], next_cos[W];
-      sin_cos_shifted_lanes<W>(k1.sin, k1.cos, theta_start, delta, next_sin, next_cos);
-      for (std::size_t l = 0; l < W; ++l) {
-        k1.sin[l] = next_sin[l];
-        k1.cos[l] = next_cos[l];
-      }
+          sixth * (omega_dot[0][l] + 2.0 * (omega_dot[1][l] + omega_dot[2][l]) + omega_dot[3][l]);
+      start_sin[l] = to_sin[3][l];
+      start_cos[l] = to_cos[3][l];
     }
   }
 }
