@@ -140,7 +140,7 @@ TEST(Plant, LanesEqualSingleRobotsBitForBit) {
   std::vector<RobotState> single(8);
   for (std::size_t l = 0; l < 8; ++l) {
     const double i = static_cast<double>(l);
-    single[l] = {0.1 * i, -0.2, l == 5 ? 2e6 : 0.3 * i - 1.0, 0.05 + 0.01 * i, omegas[l]};
+    single[l] = {0.1 * i, -0.2, l == 5 ? 2e8 : 0.3 * i - 1.0, 0.05 + 0.01 * i, omegas[l]};
     lanes.x[l] = single[l].x;
     lanes.y[l] = single[l].y;
     lanes.theta[l] = single[l].theta;

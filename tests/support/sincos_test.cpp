@@ -28,11 +28,11 @@ std::vector<double> random_angles(double limit, int count, unsigned seed) {
   return x;
 }
 
-TEST(SinCos, WithinAnUlpOfTheLibraryForHeadingsUpToAMillionRadians) {
+TEST(SinCos, WithinAnUlpOfTheLibraryForHeadingsUpTo1e8Radians) {
   // The library is within half an ulp of the exact values; a wrong coefficient, quadrant or
   // reduction constant would be off by many ulps (or by whole units). Beyond 10 rad the
-  // reduction's two roundings add up to a second ulp now and then (about 1 angle in 1000).
-  for (const double limit : {1.0, 10.0, 1e3, 1e6}) {
+  // reduction's roundings add up to a second ulp now and then (about 1 angle in 1000).
+  for (const double limit : {1.0, 10.0, 1e3, 1e6, 1e8}) {
     double worst_sin = 0.0, worst_cos = 0.0;
     for (const double x : random_angles(limit, 100000, 3)) {
       const SinCos v = sin_cos(x);
@@ -55,7 +55,7 @@ TEST(SinCos, WithinAnUlpOfTheLibraryForHeadingsUpToAMillionRadians) {
 TEST(SinCos, ExactValuesAndTheFallbackBeyondTheReductionRange) {
   EXPECT_EQ(sin_cos(0.0).sin, 0.0);
   EXPECT_EQ(sin_cos(0.0).cos, 1.0);
-  for (const double x : {2e6, -3.5e9, 1e300}) {
+  for (const double x : {2e8, -3.5e9, 1e300}) {
     EXPECT_EQ(sin_cos(x).sin, std::sin(x)) << x;
     EXPECT_EQ(sin_cos(x).cos, std::cos(x)) << x;
   }
@@ -87,7 +87,7 @@ TEST(SinCos, ShiftedIsTheRotationWithinAnUlpOfSinCosOfTheSum) {
 TEST(SinCos, LanesEqualScalarCallsBitForBit) {
   // Eight lanes with values inside and outside both limits, repeated with shifted positions.
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  const std::vector<double> x = {0.3, -1e5, 2e6, 7.0, nan, -0.0, 3.14159, 1e6, -2.2, 40.0, 5e-300, -9.0};
+  const std::vector<double> x = {0.3, -1e5, 2e8, 7.0, nan, -0.0, 3.14159, 1e8, -2.2, 40.0, 5e-300, -9.0};
   const std::vector<double> delta = {0.01, -0.125, 0.13, -3.0, 0.2, 0.0, 1e-9, nan, 0.12, -0.1, 0.5, 0.2};
   for (std::size_t first = 0; first + 8 <= x.size(); ++first) {
     double s[8], c[8], s0[8], c0[8], ss[8], cs[8];

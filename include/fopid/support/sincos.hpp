@@ -10,12 +10,12 @@
 // whether a loop over lanes runs in vector registers or one lane at a time (the project builds
 // with -ffp-contract=off, so no multiply-add is fused in one place and not in another).
 //
-//  * sin_cos(x): Cody–Waite reduction by π/2 in three parts (exact products for |x| <= 10^6
-//    rad), then the Taylor series of sin to r^17 and of cos to r^18 on |r| <= π/4 (truncation
-//    below 1e-19). Within one ulp of std::sin and std::cos for |x| <= 10 rad, two up to 10^6
-//    rad (tests/support/sincos_test.cpp); beyond that (a run that has long diverged) it falls
-//    back to std::sin and std::cos, which is still the same in every lane because the choice
-//    depends on the lane's own x only.
+//  * sin_cos(x): Cody–Waite reduction by π/2 in four parts (exact products for |x| <= 10^8
+//    rad: a robot spinning at 10^5 rad/s, as unstable gains make it, gets there in 1000 s),
+//    then the Taylor series of sin to r^17 and of cos to r^18 on |r| <= π/4 (truncation below
+//    1e-19). Within one ulp of std::sin and std::cos for |x| <= 10 rad, two up to 10^8 rad
+//    (tests/support/sincos_test.cpp); beyond that it falls back to std::sin and std::cos, which
+//    is still the same in every lane because the choice depends on the lane's own x only.
 //  * sin_cos_shifted(at, θ, δ): sin and cos of θ + δ from those of θ, for the RK4 stages and
 //    steps, whose headings differ from the one before by δ = f·ω (f = h/2, h/2, h, and the step's
 //    increment): the exact rotation by δ, with sin δ and cos δ − 1 from their Taylor series (to
@@ -39,17 +39,18 @@ struct SinCos {
 };
 
 // |x| up to which sin_cos uses its own reduction (rad); beyond it, std::sin and std::cos.
-inline constexpr double kSinCosReductionLimit = 1e6;
+inline constexpr double kSinCosReductionLimit = 1e8;
 // |δ| up to which sin_cos_shifted rotates; beyond it, sin_cos(θ + δ).
 inline constexpr double kSinCosShiftLimit = 0.125;
 
 namespace sincos_detail {
 
-// π/2 = kHalfPi1 + kHalfPi2 + kHalfPi3 to 119 bits; the first two have 33 significant bits, so
-// n·kHalfPi1 and n·kHalfPi2 are exact for |n| < 2^20.
-inline constexpr double kHalfPi1 = 0x1.921fb544p+0;
-inline constexpr double kHalfPi2 = 0x1.0b4611a6p-34;
-inline constexpr double kHalfPi3 = 0x1.3198a2e037073p-69;
+// π/2 = kHalfPi1 + kHalfPi2 + kHalfPi3 + kHalfPi4 to 125 bits; the first three have 24
+// significant bits, so their products with n are exact for |n| < 2^29 (|x| < 8.4·10^8).
+inline constexpr double kHalfPi1 = 0x1.921fb6p+0;
+inline constexpr double kHalfPi2 = -0x1.777a5cp-25;
+inline constexpr double kHalfPi3 = -0x1.ee59dap-50;
+inline constexpr double kHalfPi4 = 0x1.98a2e03707345p-77;
 inline constexpr double kTwoOverPi = 0x1.45f306dc9c883p-1;
 // Adding and subtracting 1.5·2^52 rounds to the nearest integer (ties to even) for |y| < 2^51,
 // and leaves that integer in the low bits of the sum's representation.
@@ -83,7 +84,7 @@ inline SinCos sin_cos_kernel(double r) {
 inline SinCos sin_cos_reduced(double x) {
   const double shifted = x * kTwoOverPi + kRoundingShift;
   const double n = shifted - kRoundingShift;
-  const double r = ((x - n * kHalfPi1) - n * kHalfPi2) - n * kHalfPi3;
+  const double r = (((x - n * kHalfPi1) - n * kHalfPi2) - n * kHalfPi3) - n * kHalfPi4;
   const SinCos k = sin_cos_kernel(r);
   // x = n·π/2 + r: the quadrant n mod 4 swaps and negates.
   const std::uint64_t quadrant = std::bit_cast<std::uint64_t>(shifted) & 3u;
@@ -151,8 +152,10 @@ inline void sin_cos_lanes(const double* x, double* sin, double* cos) {
   }
 }
 
-// sin_cos_shifted({sin0[l], cos0[l]}, theta[l], delta[l]) for the W lanes; the lanes beyond the
-// shift limit take sin_cos_lanes of θ + δ, computed for all lanes and kept where needed.
+// sin_cos_shifted({sin0[l], cos0[l]}, theta[l], delta[l]) for the W lanes. If a lane is beyond
+// the shift limit (a robot spinning fast: common among a population's unstable candidates),
+// sin_cos of θ + δ is computed for all W in one vector loop and kept where needed (gathering the
+// far lanes into a shorter loop measured slower).
 template <std::size_t W>
 inline void sin_cos_shifted_lanes(const double* sin0, const double* cos0, const double* theta,
                                   const double* delta, double* sin, double* cos) {
