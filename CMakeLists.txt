@@ -129,8 +129,10 @@ if(FOPID_BUILD_TESTS)
   include(GoogleTest)
   file(GLOB_RECURSE FOPID_TEST_SOURCES CONFIGURE_DEPENDS tests/*_test.cpp)
   list(FILTER FOPID_TEST_SOURCES EXCLUDE REGEX "/tests/(consumer|fuzz)/")
-  add_executable(fopid_tests ${FOPID_TEST_SOURCES})
-  target_include_directories(fopid_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  # The program's one table from library fields to flags is tested on its own too.
+  add_executable(fopid_tests ${FOPID_TEST_SOURCES} tuner/flag_names.cpp)
+  target_include_directories(fopid_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests
+                                                 ${CMAKE_CURRENT_SOURCE_DIR}/tuner)
   target_link_libraries(fopid_tests PRIVATE fopid::fopid GTest::gmock GTest::gtest_main
                                             OpenMP::OpenMP_CXX)
   # The C compiler that checks the exported C header (tests/control/export_test.cpp); "" skips that test.

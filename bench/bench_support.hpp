@@ -3,6 +3,7 @@
 #include <random>
 #include <vector>
 
+#include "fopid/tuning/paper_problem.hpp"
 #include "fopid/tuning/problem.hpp"
 
 namespace fopid::bench {
@@ -12,7 +13,7 @@ namespace fopid::bench {
 inline std::vector<ParameterVector> candidates_in_box(std::size_t count) {
   std::mt19937_64 rng(42);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  const Bounds box = Bounds::paper();
+  const Bounds box = paper_bounds();
   std::vector<ParameterVector> points(count);
   for (auto& p : points) {
     for (std::size_t i = 0; i < kParameterCount; ++i) p[i] = box.lower[i] + unit(rng) * (box.upper[i] - box.lower[i]);

@@ -10,6 +10,7 @@
 
 #include "fopid/model/scenario.hpp"
 #include "fopid/sim/simulate.hpp"
+#include "fopid/tuning/paper_problem.hpp"
 
 namespace {
 

@@ -6,6 +6,7 @@
 
 #include "fopid/model/scenario.hpp"
 #include "fopid/sim/simulate.hpp"
+#include "fopid/tuning/paper_problem.hpp"
 
 namespace {
 

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "bench_support.hpp"
+#include "fopid/tuning/paper_problem.hpp"
 #include "fopid/tuning/tuning_problem.hpp"
 
 namespace {
@@ -20,7 +21,7 @@ void BM_Batch(benchmark::State& state, FractionalMethod method, int memory_lengt
   options.fractional.block_length = block_length;
   const auto points = fopid::bench::candidates_in_box(batch);
   std::vector<double> costs(batch);
-  fopid::TuningProblem problem(fopid::resolve_scenarios("all"), options, fopid::Bounds::paper(),
+  fopid::TuningProblem problem(fopid::resolve_scenarios("all"), options, fopid::paper_bounds(),
                                1'000'000'000, threads);
   for (auto _ : state) {
     problem.evaluate(points, costs);

@@ -21,6 +21,7 @@
 #include <fopid/control/gains.hpp>
 #include <fopid/model/plant.hpp>
 #include <fopid/model/robot.hpp>
+#include <fopid/tuning/paper_problem.hpp>
 
 int main(int argc, char** argv) {
   fopid::Gains gains = fopid::paper_optimal_gains();

@@ -1,13 +1,9 @@
-#include <algorithm>
 #include <iostream>
 #include <string>
-#include <thread>
 
 #include "commands.hpp"
 #include "flag_checks.hpp"
-#include "fopid/support/errors.hpp"
 #include "fopid/tuning/eval_protocol.hpp"
-#include "fopid/tuning/tuning.hpp"
 
 namespace fopid::cli {
 
@@ -23,15 +19,8 @@ void add_eval_command(CLI::App& app, EvalCommand& command) {
 }
 
 int run_eval(const EvalCommand& command) {
-  if (command.threads < 0 || command.threads > kMaxThreads) {
-    throw InputError("--threads = " + std::to_string(command.threads) + ": must be in [0, " +
-                     std::to_string(kMaxThreads) + "] (0: all cores)");
-  }
-  const int threads = std::min(kMaxThreads, command.threads > 0
-                                                ? command.threads
-                                                : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
   const std::vector<Scenario> scenarios = command.model.scenarios();
-  EvalSession session(scenarios, command.model.sim_options(scenarios), threads);
+  EvalSession session(scenarios, command.model.sim_options(scenarios), command.threads);
   std::string line;
   std::int64_t line_number = 0;
   while (std::getline(std::cin, line)) {

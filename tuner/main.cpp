@@ -9,6 +9,7 @@
 
 #include "commands.hpp"
 #include "flag_checks.hpp"
+#include "flag_names.hpp"
 #include "fopid/support/errors.hpp"
 #include "fopid/support/version.hpp"
 
@@ -80,7 +81,8 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("report")) return fopid::cli::run_report(report);
     return fopid::cli::run_tune(tune, command_line(argc, argv));
   } catch (const fopid::InputError& e) {
-    std::cerr << "fopid_tune: " << fopid::cli::one_line(e.what()) << "\n";
+    // The library names its fields; the user sees the flags that set them.
+    std::cerr << "fopid_tune: " << fopid::cli::one_line(fopid::cli::in_flag_names(e.what())) << "\n";
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "fopid_tune: internal error: " << fopid::cli::one_line(e.what()) << "\n";

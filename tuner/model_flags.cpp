@@ -52,7 +52,7 @@ std::vector<Scenario> ModelFlags::scenarios() const {
   overrides.robot_file = robot_file;
   if (substeps_option->count() > 0) overrides.substeps = substeps;
   if (tau_max_option->count() > 0) overrides.tau_max_N_m = tau_max;
-  std::vector<Scenario> selected = resolve_scenarios(scenario);
+  std::vector<Scenario> selected = resolve_scenarios(scenario, "--scenario");
   for (Scenario& s : selected) overrides.apply(s);
   return selected;
 }

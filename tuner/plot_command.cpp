@@ -26,6 +26,7 @@ int run_plot(const PlotCommand& command) {
   PlotOptions options;
   options.set_formats(command.formats, "--format");
   options.gnuplot = command.gnuplot;
+  options.what = "--out";
   const ResultFile result = read_result_file(command.result_file);
   const std::vector<std::string> files = plot_result(result, command.out_dir, options);
   std::cout << "wrote " << files.size() << " figures to " << command.out_dir << "\n";

@@ -39,7 +39,7 @@ int run_report(const ReportCommand& command) {
   }
   std::vector<ReportInput> inputs;
   for (const std::string& f : command.result_files) inputs.push_back({f, read_result_file(f)});
-  write_file_atomically(command.out_file, results_report(inputs, options));
+  write_file_atomically(command.out_file, results_report(inputs, options), "--out");
   std::cout << "wrote " << command.out_file << "\n";
   return 0;
 }

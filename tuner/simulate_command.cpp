@@ -5,6 +5,7 @@
 #include "fopid/control/gains.hpp"
 #include "fopid/outputs/simulation_report.hpp"
 #include "fopid/support/atomic_file.hpp"
+#include "fopid/tuning/paper_problem.hpp"
 
 namespace fopid::cli {
 
@@ -22,11 +23,11 @@ void add_simulate_command(CLI::App& app, SimulateCommand& command) {
 
 int run_simulate(const SimulateCommand& command) {
   // Everything is checked and simulated before the first file is written.
-  const Gains gains = parse_gains(command.gains);
+  const Gains gains = parse_gains(command.gains, "--gains", paper_gains_names());
   check_simulation_gains(gains, "--gains");  // any gains, not only those in the paper's box
   const std::vector<Scenario> scenarios = command.model.scenarios();
   const SimOptions base = command.model.sim_options(scenarios);
-  if (!command.out_dir.empty()) ensure_writable_directory(command.out_dir);
+  if (!command.out_dir.empty()) ensure_writable_directory(command.out_dir, "--out");
   SimOptions options = base;
   options.record_trace = !command.out_dir.empty();
   std::vector<ScenarioRun> runs;
@@ -35,11 +36,12 @@ int run_simulate(const SimulateCommand& command) {
   }
   if (!command.out_dir.empty()) {
     for (const ScenarioRun& run : runs) {
-      write_file_atomically(command.out_dir + "/" + run.id + ".csv", trace_csv(run.result.trace));
+      write_file_atomically(command.out_dir + "/" + run.id + ".csv", trace_csv(run.result.trace),
+                            "--out");
     }
     const nlohmann::json metrics =
         simulation_metrics_json(gains, command.model.to_json(scenarios, base), runs);
-    write_file_atomically(command.out_dir + "/metrics.json", metrics.dump(2) + "\n");
+    write_file_atomically(command.out_dir + "/metrics.json", metrics.dump(2) + "\n", "--out");
   }
   std::cout << "Gains: " << to_string(gains) << "\n\n" << metrics_table(runs, base.criterion);
   return 0;

@@ -1,9 +1,9 @@
+#include <atomic>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <thread>
 #include <unistd.h>
 
 #include "commands.hpp"
@@ -13,6 +13,8 @@
 #include "fopid/support/errors.hpp"
 #include "fopid/tuning/checkpoint.hpp"
 #include "fopid/tuning/optimizer_registry.hpp"
+#include "fopid/tuning/paper_problem.hpp"
+#include "fopid/tuning/run_observer.hpp"
 #include "fopid/tuning/tuning.hpp"
 
 namespace fopid::cli {
@@ -70,6 +72,25 @@ class ProgressLine {
   std::chrono::steady_clock::time_point start_, last_;
 };
 
+// What `tune` watches its runs for: the progress line (unless --quiet), and Ctrl-C or SIGTERM
+// as a stop request.
+class TuneObserver final : public RunObserver {
+ public:
+  explicit TuneObserver(bool quiet) : quiet_(quiet) {}
+
+  void run_started(const RunStart& start) override { optimizer_ = std::string(start.optimizer); }
+  void batch_evaluated(const Progress& progress) override {
+    if (!quiet_) line_.update(optimizer_, progress);
+  }
+  bool stop_requested() override { return fopid::cli::stop_requested.load(); }
+  void finish() { line_.finish(); }
+
+ private:
+  bool quiet_;
+  std::string optimizer_;
+  ProgressLine line_;
+};
+
 }  // namespace
 
 void add_tune_command(CLI::App& app, TuneCommand& command) {
@@ -115,20 +136,14 @@ int run_tune(const TuneCommand& command, const std::string& command_line) {
   TuneJob job;
   job.scenarios = command.model.scenarios();
   job.simulation = command.model.sim_options(job.scenarios);
-  if (!command.bounds.empty()) job.bounds.apply_overrides(command.bounds);
+  if (!command.bounds.empty()) job.bounds.apply_overrides(command.bounds, "--bounds");
   job.run.budget = command.budget;
   job.run.seed = command.seed;
   job.run.population = command.population;
-  job.run.initial = parse_gains(command.initial, "--initial").to_vector();
+  job.run.initial = parse_gains(command.initial, "--initial", paper_gains_names()).to_vector();
   job.optimizers = command.optimizer == "all" ? optimizer_names()
                                                : std::vector<std::string>{command.optimizer};
-  if (command.threads < 0 || command.threads > kMaxThreads) {
-    throw InputError("--threads = " + std::to_string(command.threads) + ": must be in [0, " +
-                     std::to_string(kMaxThreads) + "] (0: all cores)");
-  }
-  job.threads = command.threads > 0 ? command.threads
-                                    : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  job.threads = std::min(job.threads, kMaxThreads);
+  job.threads = command.threads;  // 0: all cores
   job.checkpoint_file = command.checkpoint_file;
   Checkpoint resumed;
   if (!command.resume_file.empty()) {
@@ -149,18 +164,15 @@ int run_tune(const TuneCommand& command, const std::string& command_line) {
   }
   check_tune_outputs(command, job.scenarios);
 
-  ProgressLine progress;
-  if (!command.quiet) {
-    job.progress = [&](const std::string& name, const Progress& p) { progress.update(name, p); };
-  }
+  TuneObserver observer(command.quiet);
+  job.observer = &observer;
   stop_requested.store(false);
-  job.stop_flag = &stop_requested;
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
   const TuneOutcome outcome = run_tune_job(job);
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
-  progress.finish();
+  observer.finish();
 
   if (outcome.runs.empty()) {
     std::cerr << "fopid_tune: interrupted before any evaluation; nothing written\n";
@@ -168,7 +180,7 @@ int run_tune(const TuneCommand& command, const std::string& command_line) {
   }
   const std::string table = table1_markdown(job, outcome);
   const nlohmann::json result = tune_result_json(job, outcome, command_line);
-  write_file_atomically(command.out_file, result.dump(2) + "\n");
+  write_file_atomically(command.out_file, result.dump(2) + "\n", "--out");
   if (!command.markdown_file.empty()) write_file_atomically(command.markdown_file, table, "--markdown");
   std::cout << table;
   if (!command.quiet) {

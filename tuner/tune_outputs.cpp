@@ -9,7 +9,7 @@
 #include "fopid/outputs/plots.hpp"
 #include "fopid/outputs/result_file.hpp"
 #include "fopid/support/atomic_file.hpp"
-#include "fopid/support/errors.hpp"
+#include "fopid/tuning/paper_problem.hpp"
 
 namespace fopid::cli {
 
@@ -21,12 +21,7 @@ void probe(const std::string& file, const std::string& flag) {
 }
 
 std::size_t memory_length(const TuneCommand& command) {
-  if (command.export_memory < 1 ||
-      static_cast<std::size_t>(command.export_memory) > ControllerExport::kMaxMemoryLength) {
-    throw InputError("--export-memory = " + std::to_string(command.export_memory) + ": must be in [1, " +
-                     std::to_string(ControllerExport::kMaxMemoryLength) + "]");
-  }
-  return static_cast<std::size_t>(command.export_memory);
+  return ControllerExport::checked_memory_length(command.export_memory);
 }
 
 }  // namespace

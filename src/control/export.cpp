@@ -2,6 +2,7 @@
 
 #include "fopid/control/controller.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "fopid/control/fractional.hpp"
@@ -11,35 +12,43 @@
 
 namespace fopid {
 
-void ControllerExport::validate() const {
-  if (memory_length < 1 || memory_length > kMaxMemoryLength) {
-    throw InputError("--export-memory = " + std::to_string(memory_length) + ": must be in [1, " +
-                     std::to_string(kMaxMemoryLength) + "]");
+std::size_t ControllerExport::checked_memory_length(long long requested) {
+  if (requested < 1 || static_cast<unsigned long long>(requested) > kMaxMemoryLength) {
+    throw InputError("ControllerExport::memory_length = " + std::to_string(requested) +
+                     ": must be in [1, " + std::to_string(kMaxMemoryLength) + "]");
   }
+  return static_cast<std::size_t>(requested);
+}
+
+void ControllerExport::validate() const {
+  // Any M above the limit breaks the rule alike; capped, it stays a long long.
+  checked_memory_length(
+      static_cast<long long>(std::min<std::size_t>(memory_length, kMaxMemoryLength + 1)));
   if (!(std::isfinite(sample_time_s) && sample_time_s > 0)) {
-    throw InputError("sample_time_s = " + format_double(sample_time_s) + ": must be > 0");
+    throw InputError("ControllerExport::sample_time_s = " + format_double(sample_time_s) +
+                     ": must be > 0");
   }
   const ParameterVector p = gains.to_vector();
   for (std::size_t i = 0; i < kParameterCount; ++i) {
     if (!std::isfinite(p[i])) {
-      throw InputError(std::string(kParameterNames[i]) + " = " + format_double(p[i]) +
-                       ": must be a finite number");
+      throw InputError("ControllerExport::gains " + std::string(kParameterNames[i]) + " = " +
+                       format_double(p[i]) + ": must be a finite number");
     }
   }
 }
 
 ControllerExport controller_export_for(const std::vector<Scenario>& scenarios, const Gains& gains,
                                        std::size_t memory_length, const std::string& tuned_with) {
-  if (scenarios.empty()) throw InputError("--export-header: no scenario");
+  if (scenarios.empty()) throw InputError("controller_export_for: no scenario given");
   const Scenario& first = scenarios.front();
   for (const Scenario& s : scenarios) {
     if (s.sample_time_s != first.sample_time_s) {
-      throw InputError("--export-header: scenarios " + first.id + " and " + s.id +
+      throw InputError("ControllerExport::sample_time_s: scenarios " + first.id + " and " + s.id +
                        " have different sample times (" + format_double(first.sample_time_s) + " s, " +
                        format_double(s.sample_time_s) + " s): one header is for one T0");
     }
     if (!(s.robot == first.robot)) {
-      throw InputError("--export-header: scenarios " + first.id + " and " + s.id +
+      throw InputError("ControllerExport::robot: scenarios " + first.id + " and " + s.id +
                        " have different robots: one header is for one robot");
     }
   }

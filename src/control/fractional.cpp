@@ -35,22 +35,26 @@ FractionalMethod fractional_method_from_string(const std::string& name, const st
 
 void FractionalSettings::validate(double sample_time_s) const {
   if (memory_length < 1) {
-    throw InputError("--memory-length = " + std::to_string(memory_length) + ": must be >= 1");
+    throw InputError("FractionalSettings::memory_length = " + std::to_string(memory_length) +
+                     ": must be >= 1");
   }
   if (block_length < 1) {
-    throw InputError("--block-length = " + std::to_string(block_length) + ": must be >= 1");
+    throw InputError("FractionalSettings::block_length = " + std::to_string(block_length) +
+                     ": must be >= 1");
   }
-  if (oustaloup_order < 1 || oustaloup_order > 20) {
-    throw InputError("--oustaloup-order = " + std::to_string(oustaloup_order) +
-                     ": must be in [1, 20]");
+  if (oustaloup_order < 1 || oustaloup_order > kMaxOustaloupOrder) {
+    throw InputError("FractionalSettings::oustaloup_order = " + std::to_string(oustaloup_order) +
+                     ": must be in [1, " + std::to_string(kMaxOustaloupOrder) + "]");
   }
   if (!(std::isfinite(band_low_rad_s) && band_low_rad_s > 0)) {
-    throw InputError("--band-low = " + format_double(band_low_rad_s) + ": must be > 0");
+    throw InputError("FractionalSettings::band_low_rad_s = " + format_double(band_low_rad_s) +
+                     ": must be > 0");
   }
   const double nyquist = std::numbers::pi / sample_time_s;
   if (!(std::isfinite(band_high_rad_s) && band_high_rad_s > band_low_rad_s &&
         band_high_rad_s < nyquist)) {
-    throw InputError("--band-high = " + format_double(band_high_rad_s) + ": must be > --band-low (" +
+    throw InputError("FractionalSettings::band_high_rad_s = " + format_double(band_high_rad_s) +
+                     ": must be > FractionalSettings::band_low_rad_s (" +
                      format_double(band_low_rad_s) + ") and < the Nyquist frequency pi/T0 = " +
                      format_double(nyquist) + " rad/s");
   }

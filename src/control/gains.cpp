@@ -16,8 +16,13 @@ std::size_t parameter_index(const std::string& name, const std::string& where) {
   throw InputError(where + ": unknown parameter \"" + name + "\" (expected Kp, Ki, Kd, a, b)");
 }
 
-Gains paper_initial_gains() { return {1.0, 1.0, 1.0, 0.7, 0.1}; }
-Gains paper_optimal_gains() { return {5.7632, 0.005596, 3.296, 0.893, 0.394}; }
+std::string parameter_rule_error(std::size_t index, double value) {
+  if (!std::isfinite(value)) return "must be a finite number";
+  const bool is_gain = index < 3;  // Kp, Ki, Kd; then the orders a and b
+  if (is_gain && value < 0) return "gains must be >= 0";
+  if (!is_gain && (value < 0 || value > 2)) return "orders must lie in [0, 2]";
+  return "";
+}
 
 Gains gains_from_json(const nlohmann::json& j, const std::string& where) {
   const ObjectReader reader(j, where, "");
@@ -60,13 +65,18 @@ Gains parse_gains_list(const std::string& text, const std::string& where) {
 
 }  // namespace
 
-Gains parse_gains(const std::string& text, const std::string& where) {
+Gains parse_gains(const std::string& text, const std::string& where,
+                  std::span<const NamedGains> named) {
   const std::string t = trim(text);
-  if (t == "paper") return paper_optimal_gains();
-  if (t == "initial") return paper_initial_gains();
+  for (const NamedGains& known : named) {
+    if (t == known.name) return known.gains;
+  }
   if (t.find('=') != std::string::npos) return parse_gains_list(t, where);
   if (t.empty()) {
-    throw InputError(where + " = \"\": expected paper, initial, Kp=..,Ki=..,Kd=..,a=..,b=.. or a JSON file");
+    std::string names;
+    for (const NamedGains& known : named) names += std::string(known.name) + ", ";
+    throw InputError(where + " = \"\": expected " + names +
+                     "Kp=..,Ki=..,Kd=..,a=..,b=.. or a JSON file");
   }
   const nlohmann::json j = read_json_file(t);
   // A result file of `fopid_tune tune` carries its optimum in table1.optimal.
@@ -82,9 +92,8 @@ void check_simulation_gains(const Gains& g, const std::string& where) {
   for (std::size_t i = 0; i < kParameterCount; ++i) {
     const std::string name =
         where + " " + std::string(kParameterNames[i]) + " = " + format_double(p[i]);
-    if (!std::isfinite(p[i])) throw InputError(name + ": must be a finite number");
-    if (i < 3 && p[i] < 0) throw InputError(name + ": gains must be >= 0");
-    if (i >= 3 && (p[i] < 0 || p[i] > 2)) throw InputError(name + ": orders must lie in [0, 2]");
+    const std::string broken = parameter_rule_error(i, p[i]);
+    if (!broken.empty()) throw InputError(name + ": " + broken);
   }
 }
 

@@ -176,7 +176,7 @@ Scenario scenario_from_json(const nlohmann::json& j, const std::string& file) {
   }
   s.horizon_s = r.number("horizon_s", NumberRule::positive());
   s.sample_time_s = r.number("sample_time_s", NumberRule::positive());
-  s.substeps = static_cast<int>(r.integer("substeps", 1, 10000));
+  s.substeps = static_cast<int>(r.integer("substeps", 1, kMaxSubsteps));
   const double samples = s.horizon_s / s.sample_time_s;
   if (samples > kMaxSamples) {
     r.fail("horizon_s", " = " + format_double(s.horizon_s) + ": horizon_s / sample_time_s = " +
@@ -237,13 +237,13 @@ std::string valid_ids() {
 
 }  // namespace
 
-Scenario builtin_scenario(const std::string& id) {
+Scenario builtin_scenario(const std::string& id, const std::string& where) {
   for (const std::string& known : paper_scenario_ids()) {
     if (known == id) {
       return scenario_from_json(nlohmann::json::parse(builtin_text(id)), "scenarios/" + id + ".json");
     }
   }
-  throw InputError("--scenario = \"" + id + "\": unknown scenario (expected " + valid_ids() +
+  throw InputError(where + " = \"" + id + "\": unknown scenario (expected " + valid_ids() +
                    ", or the path of a .json file)");
 }
 
@@ -254,35 +254,37 @@ Robot default_robot() {
 void ScenarioOverrides::apply(Scenario& scenario) const {
   if (!robot_file.empty()) scenario.robot = load_robot(robot_file);
   if (substeps) {
-    if (*substeps < 1 || *substeps > 10000) {
-      throw InputError("--substeps = " + std::to_string(*substeps) + ": must be in [1, 10000]");
+    const std::string field = "ScenarioOverrides::substeps = " + std::to_string(*substeps);
+    if (*substeps < 1 || *substeps > kMaxSubsteps) {
+      throw InputError(field + ": must be in [1, " + std::to_string(kMaxSubsteps) + "]");
     }
     const auto samples = static_cast<double>(scenario.sample_count());
     if (samples * *substeps > kMaxSteps) {
-      throw InputError("--substeps = " + std::to_string(*substeps) + ": with scenario " +
+      throw InputError(field + ": with scenario " +
                        scenario.id + ", " + steps_rule(samples, *substeps));
     }
     scenario.substeps = *substeps;
   }
   if (tau_max_N_m) {
     if (!(std::isfinite(*tau_max_N_m) && *tau_max_N_m > 0)) {
-      throw InputError("--tau-max = " + format_double(*tau_max_N_m) + ": must be > 0 (N m)");
+      throw InputError("ScenarioOverrides::tau_max_N_m = " + format_double(*tau_max_N_m) +
+                       ": must be > 0 (N m)");
     }
     scenario.robot.tau_max_N_m = tau_max_N_m;
   }
 }
 
-std::vector<Scenario> resolve_scenarios(const std::string& selector) {
+std::vector<Scenario> resolve_scenarios(const std::string& selector, const std::string& where) {
   std::vector<Scenario> out;
   std::set<std::string> seen;
   const auto add = [&](Scenario s) {
     if (!seen.insert(s.id).second) {
-      throw InputError("--scenario = \"" + selector + "\": scenario id \"" + s.id + "\" appears twice");
+      throw InputError(where + " = \"" + selector + "\": scenario id \"" + s.id + "\" appears twice");
     }
     out.push_back(std::move(s));
   };
   if (trim(selector).empty()) {
-    throw InputError("--scenario = \"\": expected " + valid_ids() + ", or the path of a .json file");
+    throw InputError(where + " = \"\": expected " + valid_ids() + ", or the path of a .json file");
   }
   for (const std::string& raw : split(selector, ',')) {
     const std::string item = trim(raw);
@@ -291,7 +293,7 @@ std::vector<Scenario> resolve_scenarios(const std::string& selector) {
     } else if (item.find('/') != std::string::npos || item.ends_with(".json")) {
       add(load_scenario(item));
     } else {
-      add(builtin_scenario(item));
+      add(builtin_scenario(item, where));
     }
   }
   return out;

@@ -22,7 +22,9 @@ namespace fopid {
 namespace fs = std::filesystem;
 
 void PlotOptions::validate() const {
-  if (!png && !svg) throw InputError("--format: no format selected (expected png, svg or png,svg)");
+  if (!png && !svg) {
+    throw InputError("PlotOptions: PlotOptions::png and PlotOptions::svg are both false (no format)");
+  }
 }
 
 void PlotOptions::set_formats(const std::string& list, const std::string& where) {
@@ -354,9 +356,9 @@ std::string first_lines(const std::string& path, std::size_t count) {
 
 void require_gnuplot(const std::string& program) {
   if (find_program(program).empty()) {
-    throw InputError("gnuplot = \"" + program +
+    throw InputError("PlotOptions::gnuplot = \"" + program +
                      "\": not found (the figures need gnuplot: install the Debian package "
-                     "gnuplot-nox, or name the program with --gnuplot PATH)");
+                     "gnuplot-nox, or name the program by its path)");
   }
 }
 

@@ -15,7 +15,8 @@ namespace fs = std::filesystem;
 
 void ReportOptions::validate() const {
   if (!(std::isfinite(settle_time_s) && settle_time_s >= 0)) {
-    throw InputError("--settle = " + format_double(settle_time_s) + ": must be >= 0");
+    throw InputError("ReportOptions::settle_time_s = " + format_double(settle_time_s) +
+                     ": must be >= 0");
   }
 }
 
@@ -267,7 +268,8 @@ std::string figures(const Section& section, const ReportOptions& options) {
   auto image = [&](const std::string& name, const std::string& alt) {
     const fs::path file = dir / (name + ".png");
     if (!fs::is_regular_file(file)) {
-      throw InputError("--figures: " + file.string() + ": not found (draw the figures first: fopid_tune plot " +
+      throw InputError("ReportOptions::figures_dir: " + file.string() +
+                       ": not found (draw the figures first: fopid_tune plot " +
                        section.input->path + " --out " + dir.string() + ")");
     }
     return "![" + alt + "](" + link(file, report_dir) + ")";

@@ -4,6 +4,7 @@
 
 #include "fopid/outputs/results.hpp"
 #include "fopid/support/errors.hpp"
+#include "fopid/tuning/schema_v1.hpp"
 #include "support/json_reader.hpp"
 
 namespace fopid {
@@ -32,7 +33,8 @@ SimOptions sim_options_from_json(const nlohmann::json& j, const std::string& whe
       fractional_method_from_string(reader.string("fractional"), reader.where("fractional"));
   options.fractional.memory_length = static_cast<int>(reader.integer("memory_length", 1, 1 << 30));
   options.fractional.block_length = static_cast<int>(reader.integer("block_length", 1, 1 << 30));
-  options.fractional.oustaloup_order = static_cast<int>(reader.integer("oustaloup_order", 1, 20));
+  options.fractional.oustaloup_order =
+      static_cast<int>(reader.integer("oustaloup_order", 1, kMaxOustaloupOrder));
   options.fractional.band_low_rad_s = reader.number("band_low_rad_s", NumberRule::positive());
   options.fractional.band_high_rad_s = reader.number("band_high_rad_s", NumberRule::positive());
   options.error_cap = reader.number("error_cap", NumberRule::positive());
@@ -43,10 +45,11 @@ SimOptions sim_options_from_json(const nlohmann::json& j, const std::string& whe
 ResultFile result_file_from_json(const nlohmann::json& j, const std::string& source) {
   const ObjectReader top(j, source, "");
   const std::string schema = top.string("schema");
-  if (schema != kResultSchema) {
+  if (schema != kResultSchema && schema != kResultSchemaV1) {
     top.fail("schema", " = \"" + schema + "\": not a result file of fopid_tune tune (expected \"" +
-                           kResultSchema + "\")");
+                           kResultSchema + "\" or \"" + kResultSchemaV1 + "\")");
   }
+  const bool schema_v1 = schema == kResultSchemaV1;
   ResultFile r;
   r.source = source;
   r.command = top.string("command");
@@ -101,7 +104,20 @@ ResultFile result_file_from_json(const nlohmann::json& j, const std::string& sou
     out.best_gains = read_gains(run, "best_gains");
     out.best_cost = run.number("best_cost", NumberRule::any());
     out.evaluations = run.integer("evaluations", 0, kLargestCount);
-    out.stop_reason = run.string("stop_reason");
+    const std::string reason = run.string("stop_reason");
+    if (schema_v1) {
+      const auto stop = stop_from_schema_v1(reason, out.evaluations, r.budget);
+      if (!stop) run.fail("stop_reason", " = \"" + reason + "\": unknown stop reason");
+      out.stop_reason = stop->reason;
+      out.stop_message = stop->message;
+    } else {
+      const auto stop = stop_reason_from_string(reason);
+      if (!stop) {
+        run.fail("stop_reason", " = \"" + reason + "\": must be one of: " + stop_reason_names());
+      }
+      out.stop_reason = *stop;
+      out.stop_message = run.string("stop_message");
+    }
     const nlohmann::json& history = run.field("history");
     if (!history.is_array()) run.fail("history", " = " + json_excerpt(history) + ": must be an array");
     for (const ObjectReader& entry : run.object_array("history")) {

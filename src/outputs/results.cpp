@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "fopid/support/version.hpp"
+#include "fopid/tuning/paper_problem.hpp"
 
 namespace fopid {
 
@@ -32,16 +33,19 @@ nlohmann::json run_json(const TuneJob& job, const OptimizerRun& run) {
                            {"median", g.median},
                            {"worst", g.worst}});
   }
-  return {{"optimizer", r.optimizer},
-          {"best_gains", gains_to_json(Gains::from_vector(r.best_point))},
-          {"best_cost", r.best_cost},
-          {"evaluations", r.evaluations},
-          {"wall_seconds", r.wall_seconds},
-          {"stop_reason", r.stop_reason},
-          {"nlopt_result_code", r.nlopt_result_code},
-          {"history", history},
-          {"generations", generations},
-          {"scenarios", scenario_metrics(job, run.scenarios)}};
+  nlohmann::json out = {{"optimizer", r.optimizer},
+                        {"best_gains", gains_to_json(Gains::from_vector(r.best_point))},
+                        {"best_cost", r.best_cost},
+                        {"evaluations", r.evaluations},
+                        {"population", r.population},
+                        {"wall_seconds", r.wall_seconds},
+                        {"stop_reason", std::string(to_string(r.stop_reason))},
+                        {"stop_message", r.stop_message},
+                        {"history", history},
+                        {"generations", generations},
+                        {"scenarios", scenario_metrics(job, run.scenarios)}};
+  if (!r.details.empty()) out["details"] = r.details;  // an EA run has none
+  return out;
 }
 
 std::string cell(double value) {
@@ -71,7 +75,7 @@ nlohmann::json tune_result_json(const TuneJob& job, const TuneOutcome& outcome,
   }
   nlohmann::json runs = nlohmann::json::array();
   for (const OptimizerRun& run : outcome.runs) runs.push_back(run_json(job, run));
-  const Gains initial = Gains::from_vector(job.run.initial);
+  const Gains initial = Gains::from_vector(job.run.start_point(job.bounds));
   nlohmann::json table1 = {{"initial", gains_to_json(initial)},
                            {"initial_cost", outcome.initial_cost},
                            {"optimal", nullptr},
@@ -92,9 +96,9 @@ nlohmann::json tune_result_json(const TuneJob& job, const TuneOutcome& outcome,
           {"settings", job.simulation.to_json()},
           {"budget", job.run.budget},
           {"seed", job.run.seed},
-          {"population", job.run.population},
+          {"population", job.run.population > 0 ? nlohmann::json(job.run.population) : nullptr},
           {"optimizers", job.optimizers},
-          {"threads", job.threads},
+          {"threads", outcome.threads},
           {"bounds", bounds},
           {"table1", table1},
           {"paper",
@@ -102,6 +106,7 @@ nlohmann::json tune_result_json(const TuneJob& job, const TuneOutcome& outcome,
             {"cost", outcome.paper_cost},
             {"scenarios", scenario_metrics(job, outcome.paper_scenarios)}}},
           {"runs", runs},
+          {"metric_units", metric_units_json()},
           {"scenario_definitions", definitions}};
 }
 
@@ -110,7 +115,8 @@ std::string table1_markdown(const TuneJob& job, const TuneOutcome& outcome) {
                     std::string(to_string(job.simulation.criterion)) + ", " +
                     std::to_string(job.scenarios.size()) + " scenarios) |\n"
                     "|---|---|---|---|---|---|---|\n";
-  out += row("Initial value", Gains::from_vector(job.run.initial), outcome.initial_cost);
+  out += row("Initial value", Gains::from_vector(job.run.start_point(job.bounds)),
+             outcome.initial_cost);
   for (const OptimizerRun& run : outcome.runs) {
     out += row("Optimal value (" + run.result.optimizer + ")", Gains::from_vector(run.result.best_point),
                run.result.best_cost);

@@ -47,6 +47,44 @@ double ScenarioMetrics::cost(Criterion criterion) const {
   return v[0] + v[1] + v[2];
 }
 
+namespace {
+
+nlohmann::json channels(const ChannelValues& values) {
+  return {{"x", values[0]}, {"y", values[1]}, {"theta", values[2]}};
+}
+
+// x and y errors are in m, the heading error in rad; a criterion squares them or not and
+// integrates over time (s) once or weighted by time (s^2).
+nlohmann::json channel_units(const std::string& square, const std::string& time) {
+  return {{"x", "m" + square + time}, {"y", "m" + square + time}, {"theta", "rad" + square + time}};
+}
+
+}  // namespace
+
+nlohmann::json metrics_to_json(const ScenarioMetrics& m, double cost) {
+  return {{"iae", channels(m.iae)},
+          {"ise", channels(m.ise)},
+          {"itae", channels(m.itae)},
+          {"itse", channels(m.itse)},
+          {"max_abs_error", channels(m.max_abs_error)},
+          {"final_error", channels(m.final_error)},
+          {"diverged", m.diverged},
+          {"diverged_at_sample", m.diverged_at_sample},
+          {"cost", cost}};
+}
+
+nlohmann::json metric_units_json() {
+  return {{"iae", channel_units("", " s")},
+          {"ise", channel_units("^2", " s")},
+          {"itae", channel_units("", " s^2")},
+          {"itse", channel_units("^2", " s^2")},
+          {"max_abs_error", channel_units("", "")},
+          {"final_error", channel_units("", "")},
+          {"diverged_at_sample", "control samples of T0 from t = 0 (-1: none)"},
+          {"cost", "the criterion summed over x, y and theta (m and rad mixed, as the paper's "
+                   "posture error)"}};
+}
+
 CostAccumulator::CostAccumulator(double sample_time_s, std::size_t sample_count, double error_cap)
     : sample_time_s_(sample_time_s), sample_count_(sample_count), error_cap_(error_cap) {}
 

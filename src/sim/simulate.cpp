@@ -17,7 +17,7 @@ namespace fopid {
 void SimOptions::validate(double sample_time_s) const {
   fractional.validate(sample_time_s);
   if (!(std::isfinite(error_cap) && error_cap > 0)) {
-    throw InputError("--error-cap = " + format_double(error_cap) + ": must be > 0");
+    throw InputError("SimOptions::error_cap = " + format_double(error_cap) + ": must be > 0");
   }
 }
 
@@ -281,18 +281,6 @@ void simulate_batch(const CompiledScenario& compiled, std::span<const Gains> gai
       simulate_lanes<kSimulationLanes>(compiled, gains.data() + first, count, options, results.data() + first);
     }
   }
-}
-
-nlohmann::json metrics_to_json(const ScenarioMetrics& m, double cost) {
-  return {{"iae", m.iae},
-          {"ise", m.ise},
-          {"itae", m.itae},
-          {"itse", m.itse},
-          {"max_abs_error", m.max_abs_error},
-          {"final_error", m.final_error},
-          {"diverged", m.diverged},
-          {"diverged_at_sample", m.diverged_at_sample},
-          {"cost", cost}};
 }
 
 }  // namespace fopid

@@ -8,6 +8,7 @@
 #include "fopid/support/atomic_file.hpp"
 #include "fopid/support/errors.hpp"
 #include "fopid/support/version.hpp"
+#include "fopid/tuning/schema_v1.hpp"
 #include "support/json_reader.hpp"
 #include "support/text.hpp"
 
@@ -47,9 +48,11 @@ json run_to_json(const RunResult& r) {
           {"best_point", r.best_point},
           {"best_cost", cost_to_json(r.best_cost)},
           {"evaluations", r.evaluations},
+          {"population", r.population},
           {"wall_seconds", r.wall_seconds},
-          {"stop_reason", r.stop_reason},
-          {"nlopt_result_code", r.nlopt_result_code},
+          {"stop_reason", std::string(to_string(r.stop_reason))},
+          {"stop_message", r.stop_message},
+          {"details", r.details},
           {"history", history_to_json(r.history)},
           {"generations", generations_to_json(r.generations)}};
 }
@@ -79,6 +82,7 @@ json ea_to_json(const EaCheckpoint& c) {
 // ---- reading -----------------------------------------------------------------------------------
 
 constexpr long long kMaxCount = std::numeric_limits<std::int32_t>::max();
+
 
 std::string child(const std::string& path, const std::string& key) {
   return path.empty() ? key : path + "." + key;
@@ -175,15 +179,37 @@ std::vector<GenerationStats> generations_from(const ObjectReader& r, const std::
   return out;
 }
 
-RunResult run_from(const ObjectReader& r, const std::string& file, const std::string& path) {
+// A finished run of the checkpoint; `schema_v1` for a file of schema /1.
+RunResult run_from(const ObjectReader& r, const std::string& file, const std::string& path,
+                   bool schema_v1) {
   RunResult run;
   run.optimizer = r.string("optimizer");
   run.best_point = point_from(r.field("best_point"), file, child(path, "best_point"));
   run.best_cost = cost_from(r, "best_cost");
   run.evaluations = r.integer("evaluations", 0, kMaxCount);
   run.wall_seconds = r.number("wall_seconds", NumberRule::non_negative());
-  run.stop_reason = r.string("stop_reason");
-  run.nlopt_result_code = static_cast<int>(r.integer("nlopt_result_code", -1000, 1000));
+  const std::string reason = r.string("stop_reason");
+  if (schema_v1) {
+    // A finished run spent its budget (or ended on its own): its evaluations are the budget.
+    const auto stop = stop_from_schema_v1(reason, run.evaluations, run.evaluations);
+    if (!stop) fail_at(file, child(path, "stop_reason"), reason, "unknown stop reason");
+    run.stop_reason = stop->reason;
+    run.stop_message = stop->message;
+    run.details =
+        details_from_schema_v1(static_cast<int>(r.integer("nlopt_result_code", -1000, 1000)));
+  } else {
+    const auto stop = stop_reason_from_string(reason);
+    if (!stop) {
+      fail_at(file, child(path, "stop_reason"), reason, "must be one of: " + stop_reason_names());
+    }
+    run.stop_reason = *stop;
+    run.stop_message = r.string("stop_message");
+    run.population = r.integer("population", 1, kMaxCount);
+    run.details = r.field("details");
+    if (!run.details.is_object()) {
+      fail_at(file, child(path, "details"), run.details, "must be a JSON object");
+    }
+  }
   run.history = history_from(r, file, path);
   run.generations = generations_from(r, file, path);
   r.finish();
@@ -306,7 +332,7 @@ json job_identity_json(const TuneJob& job) {
           {"bounds", bounds},
           {"budget", job.run.budget},
           {"seed", job.run.seed},
-          {"initial", gains_to_json(Gains::from_vector(job.run.initial))},
+          {"initial", gains_to_json(Gains::from_vector(job.run.start_point(job.bounds)))},
           {"population", job.run.population},
           {"optimizers", job.optimizers}};
 }
@@ -323,17 +349,19 @@ json checkpoint_to_json(const Checkpoint& checkpoint) {
 Checkpoint checkpoint_from_json(const json& j, const std::string& file) {
   const ObjectReader r(j, file, "");
   const std::string schema = r.string("schema");
-  if (schema != kCheckpointSchema) {
+  if (schema != kCheckpointSchema && schema != kCheckpointSchemaV1) {
     r.fail("schema", " = \"" + schema + "\": not a checkpoint of this program (expected \"" +
-                         kCheckpointSchema + "\")");
+                         kCheckpointSchema + "\" or \"" + kCheckpointSchemaV1 + "\")");
   }
+  const bool schema_v1 = schema == kCheckpointSchemaV1;
   Checkpoint checkpoint;
   checkpoint.job = r.field("job");
   if (!checkpoint.job.is_object()) fail_at(file, "job", checkpoint.job, "must be a JSON object");
   const json& completed = array_field(r, "completed", file, "");
   for (std::size_t i = 0; i < completed.size(); ++i) {
     const std::string at = "completed[" + std::to_string(i) + "]";
-    checkpoint.completed.push_back(run_from(ObjectReader(completed[i], file, at), file, at));
+    checkpoint.completed.push_back(
+        run_from(ObjectReader(completed[i], file, at), file, at, schema_v1));
   }
   const json& current = r.field("current");
   if (!current.is_null()) {
@@ -344,7 +372,8 @@ Checkpoint checkpoint_from_json(const json& j, const std::string& file) {
 }
 
 void save_checkpoint(const std::string& path, const Checkpoint& checkpoint) {
-  write_file_atomically(path, checkpoint_to_json(checkpoint).dump() + "\n", "--checkpoint");
+  write_file_atomically(path, checkpoint_to_json(checkpoint).dump() + "\n",
+                        "TuneJob::checkpoint_file");
 }
 
 Checkpoint load_checkpoint(const std::string& path) {

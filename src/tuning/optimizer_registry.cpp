@@ -11,7 +11,7 @@ const std::vector<std::string>& optimizer_names() {
   return names;
 }
 
-std::unique_ptr<Optimizer> make_optimizer(std::string_view name) {
+std::unique_ptr<Optimizer> make_optimizer(std::string_view name, const std::string& where) {
   if (name == "ea") return std::make_unique<EvolutionaryOptimizer>();
   if (name == "crs2") return std::make_unique<NloptOptimizer>(NloptAlgorithm::crs2);
   if (name == "isres") return std::make_unique<NloptOptimizer>(NloptAlgorithm::isres);
@@ -20,7 +20,7 @@ std::unique_ptr<Optimizer> make_optimizer(std::string_view name) {
   for (const std::string& valid : optimizer_names()) {
     expected += (expected.empty() ? "" : ", ") + valid;
   }
-  throw InputError("--optimizer = \"" + std::string(name) +
+  throw InputError(where + " = \"" + std::string(name) +
                    "\": unknown optimiser (expected one of: " + expected + ")");
 }
 

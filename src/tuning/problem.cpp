@@ -5,11 +5,10 @@
 #include <stdexcept>
 
 #include "fopid/support/errors.hpp"
+#include "fopid/tuning/run_observer.hpp"
 #include "support/text.hpp"
 
 namespace fopid {
-
-Bounds Bounds::paper() { return {{0, 0, 0, 0, 0}, {20, 5, 10, 1, 1}}; }
 
 bool Bounds::contains(const ParameterVector& p) const {
   for (std::size_t i = 0; i < kParameterCount; ++i) {
@@ -37,17 +36,14 @@ void Bounds::validate(const std::string& where) const {
       throw InputError(where + " " + name + "=" + pair + ": lower bound " +
                        format_double(lower[i]) + " > upper bound " + format_double(upper[i]));
     }
-    if (i < 3 && lower[i] < 0) {
-      throw InputError(where + " " + name + "=" + pair + ": gains must be >= 0");
-    }
-    if (i >= 3 && (lower[i] < 0 || upper[i] > 2)) {
-      throw InputError(where + " " + name + "=" + pair + ": orders must lie in [0, 2]");
+    for (const double bound : {lower[i], upper[i]}) {
+      const std::string broken = parameter_rule_error(i, bound);
+      if (!broken.empty()) throw InputError(where + " " + name + "=" + pair + ": " + broken);
     }
   }
 }
 
-void Bounds::apply_overrides(const std::string& text) {
-  const std::string where = "--bounds";
+void Bounds::apply_overrides(const std::string& text, const std::string& where) {
   Bounds changed = *this;  // these bounds stay as they are if the text is bad
   if (trim(text).empty()) throw InputError(where + " = \"\": expected NAME=LOW:HIGH[,...]");
   for (const std::string& item : split(text, ',')) {
@@ -73,6 +69,7 @@ Problem::Problem(Bounds bounds, std::int64_t budget) : bounds_(bounds), budget_(
 
 void Problem::reset(std::int64_t budget) {
   budget_ = budget;
+  stop_seen_ = false;
   evaluations_ = 0;
   best_cost_ = std::numeric_limits<double>::infinity();
   best_point_ = {};
@@ -147,7 +144,17 @@ void Problem::evaluate(std::span<const ParameterVector> points, std::span<double
       history_.push_back({evaluations_, best_cost_, best_point_});
     }
   }
-  if (observer_) observer_({evaluations_, budget_, best_cost_});
+  if (observer_ != nullptr) observer_->batch_evaluated({evaluations_, budget_, best_cost_});
+}
+
+void Problem::set_observer(RunObserver* observer) {
+  observer_ = observer;
+  stop_seen_ = false;
+}
+
+bool Problem::stop_requested() const {
+  if (!stop_seen_ && observer_ != nullptr) stop_seen_ = observer_->stop_requested();
+  return stop_seen_;
 }
 
 double Problem::evaluate(const ParameterVector& point) {

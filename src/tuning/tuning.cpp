@@ -1,39 +1,47 @@
 #include "fopid/tuning/tuning.hpp"
 
 #include <algorithm>
-#include <chrono>
+#include <memory>
+#include <optional>
 
 #include "fopid/support/errors.hpp"
 #include "fopid/tuning/checkpoint.hpp"
+#include "fopid/tuning/checkpoint_writer.hpp"
 #include "fopid/tuning/optimizer_registry.hpp"
-#include "fopid/tuning/optimizers/ea.hpp"
 #include "fopid/tuning/tuning_problem.hpp"
 #include "support/text.hpp"
 
 namespace fopid {
 
 void TuneJob::validate() const {
-  bounds.validate("--bounds");
+  bounds.validate("TuneJob::bounds");
   run.validate();
-  if (optimizers.empty()) throw InputError("--optimizer: no optimiser selected");
-  for (const std::string& name : optimizers) make_optimizer(name);
-  for (std::size_t i = 0; i < kParameterCount; ++i) {
-    if (run.initial[i] < bounds.lower[i] || run.initial[i] > bounds.upper[i]) {
-      throw InputError("--initial " + std::string(kParameterNames[i]) + " = " +
-                       format_double(run.initial[i]) + ": must lie inside the bounds [" +
-                       format_double(bounds.lower[i]) + ", " + format_double(bounds.upper[i]) + "]");
+  if (optimizers.empty()) throw InputError("TuneJob::optimizers: empty (no optimiser to run)");
+  bool can_resume = false;
+  std::string names;
+  for (const std::string& name : optimizers) {
+    can_resume = make_optimizer(name, "TuneJob::optimizers")->can_resume() || can_resume;
+    names += (names.empty() ? "" : ",") + name;
+  }
+  if (run.initial) {
+    for (std::size_t i = 0; i < kParameterCount; ++i) {
+      const double value = (*run.initial)[i];
+      if (value < bounds.lower[i] || value > bounds.upper[i]) {
+        throw InputError("RunOptions::initial " + std::string(kParameterNames[i]) + " = " +
+                         format_double(value) + ": must lie inside the bounds [" +
+                         format_double(bounds.lower[i]) + ", " + format_double(bounds.upper[i]) +
+                         "]");
+      }
     }
   }
-  if (threads < 1 || threads > kMaxThreads) {
-    throw InputError("--threads = " + std::to_string(threads) + ": must be in [1, " +
-                     std::to_string(kMaxThreads) + "]");
-  }
-  const bool with_ea = std::find(optimizers.begin(), optimizers.end(), "ea") != optimizers.end();
-  if ((!checkpoint_file.empty() || resume_from != nullptr) && !with_ea) {
-    throw InputError(std::string(resume_from != nullptr ? "--resume" : "--checkpoint") +
-                     " with --optimizer " + optimizers.front() +
-                     ": NLopt runs cannot be checkpointed or resumed (NLopt's internal state is "
-                     "not accessible); use --optimizer ea or all");
+  resolve_thread_count(threads, "TuneJob::threads");
+  if ((!checkpoint_file.empty() || resume_from != nullptr) && !can_resume) {
+    throw InputError(std::string(resume_from != nullptr ? "TuneJob::resume_from"
+                                                        : "TuneJob::checkpoint_file") +
+                     " with TuneJob::optimizers " + names +
+                     ": none of these runs can be checkpointed or resumed (NLopt keeps its "
+                     "state inside the library, where it cannot be saved): TuneJob::optimizers "
+                     "must include ea");
   }
 }
 
@@ -45,78 +53,55 @@ double total_cost(const std::vector<SimResult>& results) {
   return total;
 }
 
-// The EA's run, from its start or from the checkpoint's current state, writing checkpoints
-// after every generation if the job asks for them.
-RunResult run_ea(const TuneJob& job, TuningProblem& problem, Checkpoint& saved,
-                 const EaCheckpoint* resumed) {
-  EvolutionaryOptimizer ea;
-  const double seconds_before = resumed != nullptr ? resumed->wall_seconds : 0.0;
-  const auto start = std::chrono::steady_clock::now();
-  if (!job.checkpoint_file.empty()) {
-    ea.set_generation_hook([&](const EaState& state, const Problem& p,
-                               const std::vector<GenerationStats>& generations) {
-      const double seconds =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      saved.current = EaCheckpoint{state, p.state(), generations, seconds_before + seconds};
-      save_checkpoint(job.checkpoint_file, saved);
-    });
-  }
-  if (resumed == nullptr) return ea.run(problem, job.run);
-  problem.restore(resumed->problem);
-  RunResult result = ea.resume(problem, job.run, resumed->state, resumed->generations);
-  result.wall_seconds += seconds_before;
-  return result;
-}
-
 }  // namespace
 
 TuneOutcome run_tune_job(const TuneJob& job) {
   job.validate();
   if (job.resume_from != nullptr) check_checkpoint_fits(*job.resume_from, job, job.resume_file);
   TuningProblem problem(job.scenarios, job.simulation, job.bounds, job.run.budget, job.threads);
-  problem.set_stop_flag(job.stop_flag);
   TuneOutcome outcome;
-  outcome.initial_cost = total_cost(problem.simulate_all(Gains::from_vector(job.run.initial)));
+  outcome.threads = problem.threads();
+  outcome.initial_cost =
+      total_cost(problem.simulate_all(Gains::from_vector(job.run.start_point(job.bounds))));
   outcome.paper_scenarios = problem.simulate_all(paper_optimal_gains());
   outcome.paper_cost = total_cost(outcome.paper_scenarios);
-  Checkpoint saved;
-  saved.job = job_identity_json(job);
-  std::size_t first = 0;
-  if (job.resume_from != nullptr) {
-    for (const RunResult& result : job.resume_from->completed) {
-      outcome.runs.push_back({result, problem.simulate_all(Gains::from_vector(result.best_point))});
+
+  std::vector<RunResult> completed;
+  if (job.resume_from != nullptr) completed = job.resume_from->completed;
+  for (RunResult& result : completed) {
+    // A checkpoint of schema /1 does not record the population: the job's options fix it.
+    if (result.population == 0) {
+      result.population = make_optimizer(result.optimizer)->population(job.run, job.bounds);
     }
-    saved.completed = job.resume_from->completed;
-    first = saved.completed.size();
+    outcome.runs.push_back({result, problem.simulate_all(Gains::from_vector(result.best_point))});
   }
-  for (std::size_t index = first; index < job.optimizers.size(); ++index) {
-    const std::string& name = job.optimizers[index];
-    if (problem.stop_requested()) {
+  // Checkpointing is one more observer of the runs, beside the caller's.
+  std::optional<CheckpointWriter> checkpoints;
+  if (!job.checkpoint_file.empty()) {
+    checkpoints.emplace(job.checkpoint_file, job_identity_json(job), completed);
+  }
+  ObserverList observers{job.observer, checkpoints ? &*checkpoints : nullptr};
+
+  for (std::size_t index = completed.size(); index < job.optimizers.size(); ++index) {
+    if (observers.stop_requested()) {
       outcome.interrupted = true;
       break;
     }
     problem.reset(job.run.budget);
-    if (job.progress) {
-      problem.set_observer([&](const Progress& p) { job.progress(name, p); });
-    }
-    const EaCheckpoint* resumed = index == first && job.resume_from != nullptr &&
-                                          job.resume_from->current
-                                      ? &*job.resume_from->current
-                                      : nullptr;
+    const std::unique_ptr<Optimizer> optimizer = make_optimizer(job.optimizers[index]);
+    const bool resumes = index == completed.size() && job.resume_from != nullptr &&
+                         job.resume_from->current.has_value();
     OptimizerRun run;
-    if (name == "ea" && (resumed != nullptr || !job.checkpoint_file.empty())) {
-      run.result = run_ea(job, problem, saved, resumed);
+    if (resumes) {
+      const EaCheckpoint& saved = *job.resume_from->current;
+      run.result = optimizer->resume(problem, job.run, saved.state,
+                                     {saved.problem, saved.generations, saved.wall_seconds},
+                                     &observers);
     } else {
-      run.result = make_optimizer(name)->run(problem, job.run);
+      run.result = optimizer->run(problem, job.run, &observers);
     }
     run.scenarios = problem.simulate_all(Gains::from_vector(run.result.best_point));
-    const bool interrupted = run.result.stop_reason == "interrupted";
-    outcome.interrupted = outcome.interrupted || interrupted;
-    if (!interrupted && !job.checkpoint_file.empty()) {
-      saved.completed.push_back(run.result);
-      saved.current.reset();
-      save_checkpoint(job.checkpoint_file, saved);
-    }
+    outcome.interrupted = outcome.interrupted || run.result.stop_reason == StopReason::interrupted;
     outcome.runs.push_back(std::move(run));
   }
   for (std::size_t i = 1; i < outcome.runs.size(); ++i) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <exception>
 #include <numeric>
+#include <thread>
 
 #include <omp.h>
 
@@ -10,11 +11,22 @@
 
 namespace fopid {
 
+int resolve_thread_count(int requested, const std::string& field) {
+  if (requested < 0 || requested > kMaxThreads) {
+    throw InputError(field + " = " + std::to_string(requested) + ": must be in [0, " +
+                     std::to_string(kMaxThreads) + "] (0: all cores)");
+  }
+  if (requested > 0) return requested;
+  const auto cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return std::min(cores, kMaxThreads);
+}
+
 TuningProblem::TuningProblem(const std::vector<Scenario>& scenarios, const SimOptions& options,
                              Bounds bounds, std::int64_t budget, int threads)
-    : Problem(bounds, budget), options_(options), threads_(threads) {
-  if (scenarios.empty()) throw InputError("--scenario: no scenario selected");
-  if (threads < 1) throw InputError("--threads = " + std::to_string(threads) + ": must be >= 1");
+    : Problem(bounds, budget),
+      options_(options),
+      threads_(resolve_thread_count(threads, "TuningProblem::threads")) {
+  if (scenarios.empty()) throw InputError("TuningProblem: no scenario given");
   for (const Scenario& s : scenarios) {
     options.validate(s.sample_time_s);
     scenarios_.emplace_back(s);

@@ -188,7 +188,8 @@ const char* const kTuneFlagCases[][2] = {
     {"--checkpoint /proc/ck.json", "--checkpoint = /proc/ck.json: cannot write"},
     {"--checkpoint ''", "--checkpoint = \"\": must not be empty"},
     {"--checkpoint {dir}/out.json", "--checkpoint = {dir}/out.json: must differ from --out"},
-    {"--optimizer crs2 --checkpoint {dir}/ck.json", "--checkpoint with --optimizer crs2: NLopt runs cannot be checkpointed or resumed (NLopt's internal state is not accessible); use --optimizer ea or all"},
+    {"--optimizer crs2 --checkpoint {dir}/ck.json", "--checkpoint with --optimizer crs2: none of these runs can be checkpointed or resumed (NLopt keeps its state inside the library, where it cannot be saved): --optimizer must include ea"},
+    {"--optimizer esch --resume {dir}/missing.json", "{dir}/missing.json: file not found"},
     {"--resume {dir}/missing.json", "{dir}/missing.json: file not found"},
     {"--resume {dir}/a_folder", "{dir}/a_folder: is a directory, not a JSON file"},
     {"--resume {dir}/empty.json", "{dir}/empty.json: file is empty (expected JSON)"},
@@ -196,6 +197,8 @@ const char* const kTuneFlagCases[][2] = {
     {"--resume {dir}/garbage.json", "{dir}/garbage.json: not valid JSON: parse error"},
     {"--resume {dir}/result_like.json", "{dir}/result_like.json: schema = \"fopid-tune/result/1\": not a checkpoint of this program"},
     {"--resume ''", "--resume = \"\": must not be empty"},
+    // the thread count, one rule for every command: [0, 1024]
+    {"--threads 1025", "--threads = 1025: must be in [0, 1024] (0: all cores)"},
     // model flags, through tune
     {"--scenario cirle", "--scenario = \"cirle\": unknown scenario (expected all, circle, s_shape, lemniscate, line, line_disturbed, or the path of a .json file)"},
     {"--scenario ''", "--scenario = \"\": expected all, circle"},

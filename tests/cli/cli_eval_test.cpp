@@ -15,6 +15,7 @@
 #include "fopid/model/scenario.hpp"
 #include "fopid/sim/simulate.hpp"
 #include "fopid/tuning/eval_protocol.hpp"
+#include "fopid/tuning/paper_problem.hpp"
 #include "support/test_support.hpp"
 
 namespace fopid {

@@ -97,7 +97,8 @@ TEST(CliInterrupt, ResumeRefusesTheCheckpointOfAnotherJob) {
   const auto nlopt = run_cli("--scenario line --budget 60 --quiet --optimizer isres --resume " +
                              dir.file("ck.json") + " --out " + dir.file("n.json"));
   EXPECT_EQ(nlopt.exit_code, 2);
-  EXPECT_THAT(nlopt.err, HasSubstr("--resume with --optimizer isres: NLopt runs cannot be checkpointed or resumed"));
+  EXPECT_THAT(nlopt.err, HasSubstr("--resume with --optimizer isres: none of these runs can be "
+                                   "checkpointed or resumed"));
 }
 
 struct Interruption {

@@ -33,8 +33,9 @@ TEST(CliSimulate, WritesTracesAndMetricsForAllScenarios) {
   for (const char* id : {"circle", "s_shape", "lemniscate", "line", "line_disturbed"}) {
     const auto& m = metrics["scenarios"][id];
     for (const char* key : {"iae", "ise", "itae", "itse", "max_abs_error", "final_error"}) {
-      ASSERT_TRUE(m[key].is_array()) << id << " " << key;
+      ASSERT_TRUE(m[key].is_object()) << id << " " << key;
       EXPECT_EQ(m[key].size(), 3u);
+      for (const char* channel : {"x", "y", "theta"}) EXPECT_TRUE(m[key][channel].is_number()) << channel;
     }
     EXPECT_TRUE(m["diverged"].is_boolean());
     total += m["cost"].get<double>();

@@ -27,9 +27,9 @@ TEST(CliTune, WritesEveryFieldOfTheResultAndTable1) {
   }
   EXPECT_EQ(testing_support::read_file(dir.file("r/table1.md")), r.out);
   const auto j = nlohmann::json::parse(testing_support::read_file(out));
-  EXPECT_EQ(j["schema"], "fopid-tune/result/1");
+  EXPECT_EQ(j["schema"], "fopid-tune/result/2");
   for (const char* key : {"version", "command", "scenarios", "criterion", "fractional", "budget", "seed",
-                          "threads", "bounds", "table1", "paper", "runs"}) {
+                          "threads", "bounds", "table1", "paper", "runs", "metric_units"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_EQ(j["scenarios"], nlohmann::json({"circle", "s_shape", "lemniscate", "line", "line_disturbed"}));
@@ -41,17 +41,34 @@ TEST(CliTune, WritesEveryFieldOfTheResultAndTable1) {
   EXPECT_EQ(j["table1"]["initial"], nlohmann::json({{"Kp", 1}, {"Ki", 1}, {"Kd", 1}, {"a", 0.7}, {"b", 0.1}}));
   EXPECT_EQ(j["paper"]["gains"]["Kp"], 5.7632);
   EXPECT_TRUE(j["paper"]["cost"].is_number());
-  EXPECT_TRUE(j["paper"]["scenarios"]["circle"]["iae"].is_array());
+  // Every per-channel metric names its channels; metric_units gives their units.
+  EXPECT_EQ(j["paper"]["scenarios"]["circle"]["iae"].size(), 3u);
+  EXPECT_TRUE(j["paper"]["scenarios"]["circle"]["iae"]["theta"].is_number());
+  EXPECT_EQ(j["metric_units"]["iae"], nlohmann::json({{"x", "m s"}, {"y", "m s"}, {"theta", "rad s"}}));
+  EXPECT_EQ(j["metric_units"]["itse"]["y"], "m^2 s^2");
+  EXPECT_EQ(j["metric_units"]["max_abs_error"]["theta"], "rad");
+  EXPECT_TRUE(j["population"].is_null()) << "each optimiser's default";
   ASSERT_EQ(j["runs"].size(), 4u);
   double best = 1e300;
   std::string best_name;
   for (const auto& run : j["runs"]) {
-    for (const char* key : {"optimizer", "best_gains", "best_cost", "evaluations", "wall_seconds",
-                            "stop_reason", "history", "generations", "scenarios"}) {
+    for (const char* key : {"optimizer", "best_gains", "best_cost", "evaluations", "population",
+                            "wall_seconds", "stop_reason", "stop_message", "history", "generations",
+                            "scenarios"}) {
       EXPECT_TRUE(run.contains(key)) << key;
     }
     EXPECT_EQ(run["evaluations"], 120);
     EXPECT_EQ(run["stop_reason"], "budget");
+    EXPECT_EQ(run["stop_message"], "spent the budget of 120 evaluations");
+    EXPECT_FALSE(run.contains("nlopt_result_code"));
+    // The population used, not 0: the EA's 40, NLopt's defaults; NLopt's result apart.
+    const std::string name = run["optimizer"];
+    EXPECT_EQ(run["population"], name == "ea" ? 40 : name == "crs2" ? 60 : name == "isres" ? 120 : 40);
+    if (name == "ea") {
+      EXPECT_FALSE(run.contains("details")) << "the EA has no optimiser-specific details";
+    } else {
+      EXPECT_EQ(run["details"], nlohmann::json({{"nlopt_result", "maxeval_reached"}, {"nlopt_result_code", 5}}));
+    }
     EXPECT_EQ(run["history"].back()["evaluation"], 120);
     for (const auto& h : run["history"]) {
       for (const char* key : {"evaluation", "best_cost", "gains"}) EXPECT_TRUE(h.contains(key));

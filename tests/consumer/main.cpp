@@ -6,6 +6,7 @@
 #include <fopid/control/gains.hpp>
 #include <fopid/model/scenario.hpp>
 #include <fopid/sim/simulate.hpp>
+#include <fopid/tuning/paper_problem.hpp>
 
 int main() {
   const fopid::CompiledScenario circle(fopid::builtin_scenario("circle"));

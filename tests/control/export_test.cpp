@@ -86,7 +86,12 @@ TEST(Export, HeaderHoldsTheLibrarysWeightsAndTheFusedKernel) {
 
 TEST(Export, BadExportsAreInputErrors) {
   EXPECT_THAT([] { controller_c_header(make_export(0)); },
-              ::testing::ThrowsMessage<InputError>(HasSubstr("--export-memory = 0")));
+              ::testing::ThrowsMessage<InputError>(HasSubstr("ControllerExport::memory_length = 0")));
+  EXPECT_EQ(ControllerExport::checked_memory_length(ControllerExport::kMaxMemoryLength),
+            ControllerExport::kMaxMemoryLength);
+  EXPECT_THAT([] { ControllerExport::checked_memory_length(-7); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr(
+                  "ControllerExport::memory_length = -7: must be in [1, 100000]")));
   ControllerExport e = make_export(10);
   e.gains.Kd = std::nan("");
   EXPECT_THAT([&] { controller_c_header(e); }, ::testing::ThrowsMessage<InputError>(HasSubstr("Kd")));

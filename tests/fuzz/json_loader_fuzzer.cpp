@@ -17,6 +17,7 @@
 #include "fopid/model/scenario.hpp"
 #include "fopid/support/errors.hpp"
 #include "fopid/tuning/checkpoint.hpp"
+#include "fopid/tuning/paper_problem.hpp"
 #include "fopid/tuning/problem.hpp"
 
 namespace {
@@ -48,11 +49,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
   // The flag parsers that take free text (they read no file when the text has an '=').
   if (text.find('=') != std::string::npos) {
-    expect_only_input_errors("parse_gains", [&] { fopid::parse_gains(text, "--gains"); });
+    expect_only_input_errors("parse_gains", [&] { fopid::parse_gains(text, "--gains", fopid::paper_gains_names()); });
   }
   expect_only_input_errors("Bounds::apply_overrides", [&] {
-    fopid::Bounds bounds = fopid::Bounds::paper();
-    bounds.apply_overrides(text);
+    fopid::Bounds bounds = fopid::paper_bounds();
+    bounds.apply_overrides(text, "--bounds");
     if (!bounds.contains(bounds.lower) || !bounds.contains(bounds.upper)) broken("bounds accepted but empty");
   });
 

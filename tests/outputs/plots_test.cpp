@@ -11,6 +11,7 @@
 #include "fopid/outputs/plots.hpp"
 #include "fopid/outputs/result_file.hpp"
 #include "fopid/support/errors.hpp"
+#include "fopid/tuning/paper_problem.hpp"
 #include "support/test_support.hpp"
 
 namespace fopid {
@@ -260,7 +261,7 @@ TEST(ResultFile, ReadsTheCommittedTable1AndItsOptimumReSimulatesToItsCost) {
   EXPECT_EQ(r.runs[0].optimizer, "ea");
   EXPECT_EQ(r.runs[0].history.back().evaluation, r.budget);
   EXPECT_EQ(r.paper, paper_optimal_gains());
-  EXPECT_EQ(r.bounds.upper, Bounds::paper().upper);
+  EXPECT_EQ(r.bounds.upper, paper_bounds().upper);
   double tuned = 0.0, paper = 0.0;
   for (const Scenario& s : r.scenarios) {
     const CompiledScenario compiled(s);

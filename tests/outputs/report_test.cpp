@@ -92,7 +92,7 @@ TEST(Report, AMissingFigureIsAnInputErrorNamingThePlotCommand) {
               ::testing::ThrowsMessage<InputError>(HasSubstr("fopid_tune plot")));
   options.settle_time_s = -1;
   EXPECT_THAT([&] { results_report({{path, read_result_file(path)}}, options); },
-              ::testing::ThrowsMessage<InputError>(HasSubstr("--settle")));
+              ::testing::ThrowsMessage<InputError>(HasSubstr("ReportOptions::settle_time_s = -1: must be >= 0")));
 }
 
 TEST(CliReport, WritesTheReportWithLinksRelativeToIt) {

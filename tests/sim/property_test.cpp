@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "fopid/sim/simulate.hpp"
+#include "fopid/tuning/paper_problem.hpp"
 #include "fopid/tuning/problem.hpp"
 
 namespace fopid {
@@ -97,7 +98,7 @@ std::vector<CompiledScenario> paper_scenarios() {
 }
 
 TEST(RobustEvaluation, ThousandsOfRandomGainsOnEveryScenarioGiveSoundCosts) {
-  const Bounds box = Bounds::paper();
+  const Bounds box = paper_bounds();
   std::mt19937_64 engine(2024);
   std::vector<ParameterVector> points;
   for (int i = 0; i < 2000; ++i) points.push_back(random_point(engine, box));
@@ -123,7 +124,7 @@ TEST(RobustEvaluation, ThousandsOfRandomGainsOnEveryScenarioGiveSoundCosts) {
 }
 
 TEST(RobustEvaluation, EveryCriterionAndOperatorGivesSoundCosts) {
-  const Bounds box = Bounds::paper();
+  const Bounds box = paper_bounds();
   std::mt19937_64 engine(77);
   std::vector<ParameterVector> points;
   for (int i = 0; i < 150; ++i) points.push_back(random_point(engine, box));
@@ -145,7 +146,7 @@ TEST(RobustEvaluation, EveryCriterionAndOperatorGivesSoundCosts) {
 }
 
 TEST(RobustEvaluation, TheDivergenceFlagMarksTheFirstSampleBeyondTheCap) {
-  const Bounds box = Bounds::paper();
+  const Bounds box = paper_bounds();
   std::mt19937_64 engine(5);
   std::vector<ParameterVector> points;
   for (int i = 0; i < 100; ++i) points.push_back(random_point(engine, box));
@@ -168,7 +169,7 @@ TEST(RobustEvaluation, TheDivergenceFlagMarksTheFirstSampleBeyondTheCap) {
 }
 
 TEST(RobustEvaluation, ADivergedRunCostsMoreThanTheConvergedRunBesideIt) {
-  const Bounds box = Bounds::paper();
+  const Bounds box = paper_bounds();
   const SimOptions options;
   std::mt19937_64 engine(31);
   for (const CompiledScenario& scenario : paper_scenarios()) {

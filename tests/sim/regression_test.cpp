@@ -8,6 +8,7 @@
 
 #include "fopid/model/scenario.hpp"
 #include "fopid/sim/simulate.hpp"
+#include "fopid/tuning/paper_problem.hpp"
 #include "fopid/tuning/tuning_problem.hpp"
 
 namespace fopid {
@@ -53,7 +54,7 @@ TEST(Regression, BatchEvaluationGivesThePinnedCosts) {
   for (const Pinned& p : kDefaultSettings) points.push_back(p.gains.to_vector());
   for (int threads : {1, 2}) {
     for (std::size_t i = 0; i < 5; ++i) {
-      TuningProblem problem({builtin_scenario(paper_scenario_ids()[i])}, {}, Bounds::paper(), 100, threads);
+      TuningProblem problem({builtin_scenario(paper_scenario_ids()[i])}, {}, paper_bounds(), 100, threads);
       std::vector<double> costs(points.size());
       problem.evaluate(points, costs);
       for (std::size_t j = 0; j < points.size(); ++j) {

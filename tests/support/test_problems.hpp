@@ -1,14 +1,17 @@
 #pragma once
-// Analytic problems for the optimiser tests: a Problem that records what it evaluates, and
-// 5-D test functions over the paper's box.
+// Analytic problems for the optimiser tests: a Problem that records what it evaluates, 5-D test
+// functions over the paper's box, and an observer that records what it is told.
 #include <cstdint>
 #include <functional>
 #include <span>
+#include <string>
 #include <utility>
 #include <vector>
 
 #include "fopid/tuning/optimizer.hpp"
+#include "fopid/tuning/paper_problem.hpp"
 #include "fopid/tuning/problem.hpp"
+#include "fopid/tuning/run_observer.hpp"
 
 namespace fopid::testing_support {
 
@@ -40,7 +43,7 @@ class RecordingProblem : public Problem {
 
 // Coordinates scaled to [0, 1] across the paper's box, so every parameter counts alike.
 inline ParameterVector unit(const ParameterVector& x) {
-  const Bounds box = Bounds::paper();
+  const Bounds box = paper_bounds();
   ParameterVector z{};
   for (std::size_t j = 0; j < kParameterCount; ++j) {
     z[j] = (x[j] - box.lower[j]) / (box.upper[j] - box.lower[j]);
@@ -79,11 +82,42 @@ inline double edge_optimum(const ParameterVector& x) {
          (z[3] - 0.89) * (z[3] - 0.89);
 }
 
+// Starting from the paper's initial point, as the tool's runs do.
 inline RunOptions options_with(std::int64_t budget, std::uint64_t seed) {
-  RunOptions options;
+  RunOptions options = paper_run_options();
   options.budget = budget;
   options.seed = seed;
   return options;
 }
+
+// An observer that stops the run once `stop_when` is true of the progress after a batch, and
+// records what it is told.
+class StoppingObserver : public RunObserver {
+ public:
+  explicit StoppingObserver(std::function<bool(const Progress&)> stop_when = nullptr)
+      : stop_when_(std::move(stop_when)) {}
+
+  void run_started(const RunStart& start) override { starts.push_back(std::string(start.optimizer)); }
+  void batch_evaluated(const Progress& progress) override {
+    batches.push_back(progress);
+    if (stop_when_ && stop_when_(progress)) stop_ = true;
+  }
+  void generation_finished(const GenerationReport& report) override {
+    generations.push_back(report.generations.back());
+    with_state.push_back(report.state != nullptr);
+  }
+  void run_finished(const RunResult& result) override { finished.push_back(result.optimizer); }
+  bool stop_requested() override { return stop_; }
+
+  std::vector<std::string> starts;
+  std::vector<Progress> batches;
+  std::vector<GenerationStats> generations;
+  std::vector<bool> with_state;
+  std::vector<std::string> finished;
+
+ private:
+  std::function<bool(const Progress&)> stop_when_;
+  bool stop_ = false;
+};
 
 }  // namespace fopid::testing_support

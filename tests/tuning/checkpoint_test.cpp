@@ -3,12 +3,14 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <atomic>
+#include <functional>
+#include <string>
 #include <vector>
 
 #include "fopid/outputs/results.hpp"
 #include "fopid/support/errors.hpp"
 #include "fopid/tuning/checkpoint.hpp"
+#include "fopid/tuning/optimizers/nlopt.hpp"
 #include "fopid/tuning/tuning.hpp"
 #include "support/test_support.hpp"
 
@@ -38,13 +40,25 @@ std::string repeatable_part(const TuneJob& job, const TuneOutcome& outcome) {
   return j.dump();
 }
 
+// Asks for a stop once `stop_when` is true after a batch of the optimiser running.
+class StopWhen final : public RunObserver {
+ public:
+  explicit StopWhen(std::function<bool(const std::string&, const Progress&)> stop_when)
+      : stop_when_(std::move(stop_when)) {}
+  void run_started(const RunStart& start) override { optimizer_ = std::string(start.optimizer); }
+  void batch_evaluated(const Progress& p) override { stop_ = stop_ || stop_when_(optimizer_, p); }
+  bool stop_requested() override { return stop_; }
+
+ private:
+  std::function<bool(const std::string&, const Progress&)> stop_when_;
+  std::string optimizer_;
+  bool stop_ = false;
+};
+
 // Runs the job until `stop_when` says so after a batch (then the job stops before the next one).
 TuneOutcome run_and_stop(TuneJob job, const std::function<bool(const std::string&, const Progress&)>& stop_when) {
-  std::atomic<bool> stop{false};
-  job.stop_flag = &stop;
-  job.progress = [&](const std::string& name, const Progress& p) {
-    if (stop_when(name, p)) stop.store(true);
-  };
+  StopWhen observer(stop_when);
+  job.observer = &observer;
   return run_tune_job(job);
 }
 
@@ -75,7 +89,7 @@ TEST_P(EaStoppedAfterGeneration, ResumesToTheUninterruptedResultBitForBit) {
   const TuneOutcome stopped =
       run_and_stop(checkpointed, [&](const std::string&, const Progress&) { return ++batches == stop_after; });
   ASSERT_EQ(stopped.runs.size(), 1u);
-  EXPECT_EQ(stopped.runs[0].result.stop_reason, "interrupted");
+  EXPECT_EQ(stopped.runs[0].result.stop_reason, StopReason::interrupted);
   EXPECT_LT(stopped.runs[0].result.evaluations, 400);
 
   const Checkpoint checkpoint = load_checkpoint(dir.file("ck.json"));
@@ -108,13 +122,82 @@ TEST(Checkpoint, ResumesAJobOfSeveralOptimisersCutInAnNloptRun) {
     return name == "crs2" && p.evaluations == 120;
   });
   ASSERT_EQ(stopped.runs.size(), 2u);
-  EXPECT_EQ(stopped.runs[0].result.stop_reason, "budget");
-  EXPECT_EQ(stopped.runs[1].result.stop_reason, "interrupted");
+  EXPECT_EQ(stopped.runs[0].result.stop_reason, StopReason::budget_spent);
+  EXPECT_EQ(stopped.runs[1].result.stop_reason, StopReason::interrupted);
   const Checkpoint checkpoint = load_checkpoint(dir.file("ck.json"));
   ASSERT_EQ(checkpoint.completed.size(), 1u);  // the EA's run; crs2 is run again from its start
   EXPECT_EQ(checkpoint.completed[0].optimizer, "ea");
   EXPECT_FALSE(checkpoint.current.has_value());
   EXPECT_EQ(repeatable_part(job, resume(job, dir.file("ck.json"))), uninterrupted);
+}
+
+// A checkpoint with two finished runs (ea, crs2), cut in the third (esch).
+struct CutInTheThirdRun {
+  TuneJob job = small_job({"ea", "crs2", "esch"}, 200, 1);
+  TempDir dir;
+  nlohmann::json checkpoint;
+
+  CutInTheThirdRun() {
+    TuneJob checkpointed = job;
+    checkpointed.checkpoint_file = dir.file("ck.json");
+    run_and_stop(checkpointed, [](const std::string& name, const Progress& p) {
+      return name == "esch" && p.evaluations == 120;
+    });
+    checkpoint = nlohmann::json::parse(testing_support::read_file(dir.file("ck.json")));
+  }
+};
+
+TEST(Checkpoint, FinishedRunsKeepTheirClosedStopReasonPopulationAndDetails) {
+  const CutInTheThirdRun cut;
+  const Checkpoint read = checkpoint_from_json(cut.checkpoint, "ck.json");
+  ASSERT_EQ(read.completed.size(), 2u);
+  EXPECT_EQ(read.completed[0].stop_reason, StopReason::budget_spent);
+  EXPECT_EQ(read.completed[0].population, 40);
+  EXPECT_TRUE(read.completed[0].details.empty());
+  EXPECT_EQ(read.completed[1].population, 60);
+  EXPECT_EQ(read.completed[1].stop_message, "spent the budget of 200 evaluations");
+  EXPECT_EQ(NloptDetails::of(read.completed[1]).result_code, 5);
+  // Each field of a finished run is checked.
+  const std::vector<std::pair<std::string, std::string>> broken = {
+      {"stop_reason", "completed[1].stop_reason = \"xtol_reached\": must be one of: budget, interrupted, converged"},
+      {"details", "completed[1].details = []: must be a JSON object"},
+      {"population", "completed[1].population = 0: must be in [1,"}};
+  for (const auto& [field, message] : broken) {
+    nlohmann::json j = cut.checkpoint;
+    j["completed"][1][field] = field == "stop_reason" ? nlohmann::json("xtol_reached")
+                               : field == "details"   ? nlohmann::json::array()
+                                                      : nlohmann::json(0);
+    EXPECT_THAT([&] { checkpoint_from_json(j, "ck.json"); },
+                ThrowsMessage<InputError>(HasSubstr("ck.json: " + message))) << field;
+  }
+}
+
+// A checkpoint as version /1 of the schema wrote it still resumes, to the same result.
+TEST(Checkpoint, SchemaOneIsStillRead) {
+  const CutInTheThirdRun cut;
+  nlohmann::json old = cut.checkpoint;
+  old["schema"] = kCheckpointSchemaV1;
+  for (auto& run : old["completed"]) {
+    run["nlopt_result_code"] = run["details"].value("nlopt_result_code", 0);
+    for (const char* key : {"details", "population", "stop_message"}) run.erase(key);
+  }
+  old["completed"][1]["stop_reason"] = "budget";
+  testing_support::write_file(cut.dir.file("old.json"), old.dump());
+  const Checkpoint read = load_checkpoint(cut.dir.file("old.json"));
+  EXPECT_EQ(read.completed[1].details, checkpoint_from_json(cut.checkpoint, "ck.json").completed[1].details);
+  EXPECT_EQ(read.completed[0].population, 0) << "not in /1: filled in from the job on resume";
+  EXPECT_EQ(repeatable_part(cut.job, resume(cut.job, cut.dir.file("old.json"))),
+            repeatable_part(cut.job, run_tune_job(cut.job)));
+  // /1's NLopt names as stop reasons.
+  old["completed"][1]["stop_reason"] = "failure: a message of NLopt";
+  const Checkpoint failed = checkpoint_from_json(old, "old.json");
+  EXPECT_EQ(failed.completed[1].stop_reason, StopReason::failed);
+  EXPECT_EQ(failed.completed[1].stop_message, "NLopt: a message of NLopt");
+  old["completed"][1]["stop_reason"] = "xtol_reached";
+  EXPECT_EQ(checkpoint_from_json(old, "old.json").completed[1].stop_reason, StopReason::converged);
+  old["completed"][1]["stop_reason"] = "sideways";
+  EXPECT_THAT([&] { checkpoint_from_json(old, "old.json"); },
+              ThrowsMessage<InputError>(HasSubstr("completed[1].stop_reason = \"sideways\": unknown stop reason")));
 }
 
 TEST(Checkpoint, RoundTripsThroughJsonExactly) {
@@ -140,7 +223,14 @@ TEST(Checkpoint, NloptOnlyJobsCannotBeCheckpointed) {
   job.checkpoint_file = "unused.json";
   EXPECT_THAT([&] { job.validate(); },
               ThrowsMessage<InputError>(HasSubstr(
-                  "--checkpoint with --optimizer crs2: NLopt runs cannot be checkpointed or resumed")));
+                  "TuneJob::checkpoint_file with TuneJob::optimizers crs2: none of these runs can "
+                  "be checkpointed or resumed")));
+  job.checkpoint_file.clear();
+  const Checkpoint checkpoint;
+  job.resume_from = &checkpoint;
+  job.optimizers = {"crs2", "esch"};
+  EXPECT_THAT([&] { job.validate(); }, ThrowsMessage<InputError>(HasSubstr(
+                                           "TuneJob::resume_from with TuneJob::optimizers crs2,esch")));
 }
 
 // A checkpoint made for `made`, resumed with `changed`: the message names the first difference.
@@ -171,7 +261,7 @@ INSTANTIATE_TEST_SUITE_P(
         OtherJob{"budget", [](TuneJob& j) { j.run.budget = 300; }, "budget = 120 there, 300 in this run"},
         OtherJob{"seed", [](TuneJob& j) { j.run.seed = 10; }, "seed = 9 there, 10 in this run"},
         OtherJob{"population", [](TuneJob& j) { j.run.population = 12; }, "population = 0 there, 12 in this run"},
-        OtherJob{"initial", [](TuneJob& j) { j.run.initial[1] = 0.5; }, "initial.Ki = 1.0 there, 0.5 in this run"},
+        OtherJob{"initial", [](TuneJob& j) { (*j.run.initial)[1] = 0.5; }, "initial.Ki = 1.0 there, 0.5 in this run"},
         OtherJob{"bounds", [](TuneJob& j) { j.bounds.upper[0] = 30; }, "bounds.Kp[1] = 20.0 there, 30.0 in this run"},
         OtherJob{"criterion", [](TuneJob& j) { j.simulation.criterion = Criterion::ise; },
                  "simulation.criterion = \"iae\" there, \"ise\" in this run"},

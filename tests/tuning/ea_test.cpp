@@ -1,7 +1,6 @@
 #include "fopid/tuning/optimizers/ea.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <functional>
 #include <utility>
 #include <vector>
@@ -12,6 +11,7 @@
 #include "support/test_problems.hpp"
 
 #include "fopid/support/errors.hpp"
+#include "fopid/tuning/paper_problem.hpp"
 
 namespace fopid {
 namespace {
@@ -21,14 +21,16 @@ using testing_support::options_with;
 using testing_support::RecordingProblem;
 using testing_support::rosenbrock;
 using testing_support::shifted_sphere;
+using testing_support::StoppingObserver;
 
-RunResult run_ea(RecordingProblem& problem, const RunOptions& options) {
-  return EvolutionaryOptimizer().run(problem, options);
+RunResult run_ea(RecordingProblem& problem, const RunOptions& options,
+                 RunObserver* observer = nullptr) {
+  return EvolutionaryOptimizer().run(problem, options, observer);
 }
 
 TEST(Ea, ReachesTheMinimumOfAShiftedSphereWithin4000Evaluations) {
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
-    RecordingProblem problem(Bounds::paper(), 4000, shifted_sphere);
+    RecordingProblem problem(paper_bounds(), 4000, shifted_sphere);
     const RunResult result = run_ea(problem, options_with(4000, seed));
     EXPECT_LT(result.best_cost, 1e-12) << "seed " << seed;
   }
@@ -36,7 +38,7 @@ TEST(Ea, ReachesTheMinimumOfAShiftedSphereWithin4000Evaluations) {
 
 TEST(Ea, ReachesTheRosenbrockMinimumWithin4000Evaluations) {
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
-    RecordingProblem problem(Bounds::paper(), 4000, rosenbrock);
+    RecordingProblem problem(paper_bounds(), 4000, rosenbrock);
     const RunResult result = run_ea(problem, options_with(4000, seed));
     EXPECT_LT(result.best_cost, 1e-3) << "seed " << seed;
   }
@@ -45,7 +47,7 @@ TEST(Ea, ReachesTheRosenbrockMinimumWithin4000Evaluations) {
 // Near a bound of 0 the doubles are so dense that Kd = 1e-30 and Kd = 0 cost the same here, so
 // that edge is checked to 1e-12; the repair must still have put points exactly on it.
 TEST(Ea, FindsAMinimumOnTheBoxEdges) {
-  const Bounds box = Bounds::paper();
+  const Bounds box = paper_bounds();
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
     RecordingProblem problem(box, 4000, edge_optimum);
     const RunResult result = run_ea(problem, options_with(4000, seed));
@@ -61,12 +63,14 @@ TEST(Ea, FindsAMinimumOnTheBoxEdges) {
 
 TEST(Ea, SpendsExactlyTheBudgetAlsoWhenItIsNoMultipleOfThePopulation) {
   for (const std::int64_t budget : {1, 7, 39, 40, 41, 4001}) {
-    RecordingProblem problem(Bounds::paper(), budget, shifted_sphere);
+    RecordingProblem problem(paper_bounds(), budget, shifted_sphere);
     const RunResult result = run_ea(problem, options_with(budget, 3));
     EXPECT_EQ(problem.evaluations(), budget);
     EXPECT_EQ(static_cast<std::int64_t>(problem.points.size()), budget);
     EXPECT_EQ(result.evaluations, budget);
-    EXPECT_EQ(result.stop_reason, "budget");
+    EXPECT_EQ(result.stop_reason, StopReason::budget_spent);
+    EXPECT_EQ(result.stop_message, "spent the budget of " + std::to_string(budget) + " evaluations");
+    EXPECT_TRUE(result.details.empty()) << "the EA has no optimiser-specific details";
     ASSERT_FALSE(result.generations.empty());
     EXPECT_EQ(result.generations.back().evaluations, budget);
     ASSERT_FALSE(result.history.empty());
@@ -76,7 +80,7 @@ TEST(Ea, SpendsExactlyTheBudgetAlsoWhenItIsNoMultipleOfThePopulation) {
 }
 
 TEST(Ea, EvaluatesOnlyPointsInsideTheBounds) {
-  Bounds narrow = Bounds::paper();
+  Bounds narrow = paper_bounds();
   narrow.lower = {2, 0.5, 1, 0.2, 0.3};
   narrow.upper = {6, 0.5, 4, 0.6, 0.35};  // Ki fixed; the minimum lies on the upper edges
   RecordingProblem problem(narrow, 2000, edge_optimum);
@@ -95,7 +99,7 @@ TEST(Ea, KeepsEveryPointOnBoundsThatFixEveryParameter) {
 }
 
 TEST(Ea, EvaluatesEachGenerationAsOneBatch) {
-  RecordingProblem problem(Bounds::paper(), 1000, rosenbrock);
+  RecordingProblem problem(paper_bounds(), 1000, rosenbrock);
   const RunResult result = run_ea(problem, options_with(1000, 2));
   ASSERT_EQ(problem.batch_sizes.size(), result.generations.size());
   EXPECT_EQ(problem.batch_sizes.front(), 8 * kParameterCount);
@@ -116,7 +120,7 @@ TEST(Ea, EvaluatesEachGenerationAsOneBatch) {
 }
 
 TEST(Ea, GenerationStatsDescribeTheBatch) {
-  RecordingProblem problem(Bounds::paper(), 40, shifted_sphere);
+  RecordingProblem problem(paper_bounds(), 40, shifted_sphere);
   const RunResult result = run_ea(problem, options_with(40, 4));
   ASSERT_EQ(result.generations.size(), 1u);
   std::vector<double> costs = problem.costs;
@@ -127,7 +131,7 @@ TEST(Ea, GenerationStatsDescribeTheBatch) {
 }
 
 TEST(Ea, PutsTheClampedInitialPointFirstInTheFirstBatch) {
-  RecordingProblem problem(Bounds::paper(), 100, shifted_sphere);
+  RecordingProblem problem(paper_bounds(), 100, shifted_sphere);
   RunOptions options = options_with(100, 1);
   options.initial = {25, 1, -1, 0.7, 0.1};
   run_ea(problem, options);
@@ -136,7 +140,7 @@ TEST(Ea, PutsTheClampedInitialPointFirstInTheFirstBatch) {
 }
 
 TEST(Ea, PopulationOptionSetsTheFirstBatchSize) {
-  RecordingProblem problem(Bounds::paper(), 100, shifted_sphere);
+  RecordingProblem problem(paper_bounds(), 100, shifted_sphere);
   RunOptions options = options_with(100, 1);
   options.population = 12;
   run_ea(problem, options);
@@ -144,8 +148,8 @@ TEST(Ea, PopulationOptionSetsTheFirstBatchSize) {
 }
 
 TEST(Ea, SameSeedGivesTheSameRunBitForBit) {
-  RecordingProblem first(Bounds::paper(), 1500, rosenbrock);
-  RecordingProblem second(Bounds::paper(), 1500, rosenbrock);
+  RecordingProblem first(paper_bounds(), 1500, rosenbrock);
+  RecordingProblem second(paper_bounds(), 1500, rosenbrock);
   const RunResult a = run_ea(first, options_with(1500, 42));
   const RunResult b = run_ea(second, options_with(1500, 42));
   EXPECT_EQ(first.points, second.points);
@@ -159,8 +163,8 @@ TEST(Ea, SameSeedGivesTheSameRunBitForBit) {
 }
 
 TEST(Ea, DifferentSeedsGiveDifferentRuns) {
-  RecordingProblem first(Bounds::paper(), 500, rosenbrock);
-  RecordingProblem second(Bounds::paper(), 500, rosenbrock);
+  RecordingProblem first(paper_bounds(), 500, rosenbrock);
+  RecordingProblem second(paper_bounds(), 500, rosenbrock);
   run_ea(first, options_with(500, 1));
   run_ea(second, options_with(500, 2));
   EXPECT_EQ(first.points.front(), second.points.front());  // both start at the initial point
@@ -168,10 +172,10 @@ TEST(Ea, DifferentSeedsGiveDifferentRuns) {
 }
 
 TEST(Ea, SteppingTheStateByHandReproducesTheRun) {
-  RecordingProblem whole(Bounds::paper(), 700, rosenbrock);
+  RecordingProblem whole(paper_bounds(), 700, rosenbrock);
   run_ea(whole, options_with(700, 9));
 
-  RecordingProblem stepped(Bounds::paper(), 700, rosenbrock);
+  RecordingProblem stepped(paper_bounds(), 700, rosenbrock);
   const EaSettings settings;
   EaState state = ea_initial_state(stepped.bounds(), options_with(700, 9), settings);
   while (stepped.remaining() > 0) ea_step(state, stepped, settings);
@@ -180,26 +184,27 @@ TEST(Ea, SteppingTheStateByHandReproducesTheRun) {
 }
 
 TEST(Ea, StopRequestEndsTheRunAfterTheCurrentGeneration) {
-  std::atomic<bool> stop{false};
-  RecordingProblem problem(Bounds::paper(), 4000, shifted_sphere);
-  problem.set_stop_flag(&stop);
-  problem.set_observer([&](const Progress& progress) {
-    if (progress.evaluations >= 200) stop = true;
-  });
-  const RunResult result = run_ea(problem, options_with(4000, 1));
-  EXPECT_EQ(result.stop_reason, "interrupted");
+  RecordingProblem problem(paper_bounds(), 4000, shifted_sphere);
+  StoppingObserver observer([](const Progress& progress) { return progress.evaluations >= 200; });
+  const RunResult result = run_ea(problem, options_with(4000, 1), &observer);
+  EXPECT_EQ(result.stop_reason, StopReason::interrupted);
+  EXPECT_EQ(result.stop_message, "stopped on request after " + std::to_string(result.evaluations) +
+                                     " of 4000 evaluations");
   EXPECT_GE(result.evaluations, 200);
   EXPECT_LT(result.evaluations, 300);
+  // The stop came after the batch that crossed 200, before the next one.
+  EXPECT_EQ(observer.batches.back().evaluations, result.evaluations);
+  EXPECT_LT(observer.batches[observer.batches.size() - 2].evaluations, 200);
   EXPECT_EQ(result.generations.back().evaluations, result.evaluations);
   EXPECT_EQ(result.history.back().evaluation, result.evaluations);
 }
 
 TEST(Ea, RejectsBadOptionsAndAUsedProblem) {
-  RecordingProblem problem(Bounds::paper(), 10, shifted_sphere);
+  RecordingProblem problem(paper_bounds(), 10, shifted_sphere);
   RunOptions options = options_with(10, 1);
   options.population = 3;
   EXPECT_THAT([&] { run_ea(problem, options); },
-              testing::ThrowsMessage<InputError>(testing::HasSubstr("--population = 3")));
+              testing::ThrowsMessage<InputError>(testing::HasSubstr("RunOptions::population = 3")));
   run_ea(problem, options_with(10, 1));
   EXPECT_THROW(run_ea(problem, options_with(10, 1)), std::logic_error);
 }

@@ -1,7 +1,6 @@
 #include "fopid/tuning/optimizers/nlopt.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <functional>
 #include <string>
 #include <utility>
@@ -11,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "fopid/support/errors.hpp"
+#include "fopid/tuning/paper_problem.hpp"
 #include "support/test_problems.hpp"
 
 namespace fopid {
@@ -19,6 +19,7 @@ namespace {
 using testing_support::options_with;
 using testing_support::RecordingProblem;
 using testing_support::shifted_sphere;
+using testing_support::StoppingObserver;
 
 NloptAlgorithm algorithm_named(const std::string& name) {
   if (name == "crs2") return NloptAlgorithm::crs2;
@@ -28,8 +29,9 @@ NloptAlgorithm algorithm_named(const std::string& name) {
 
 class NloptEach : public testing::TestWithParam<std::string> {
  protected:
-  RunResult run(RecordingProblem& problem, const RunOptions& options) const {
-    return NloptOptimizer(algorithm_named(GetParam())).run(problem, options);
+  RunResult run(RecordingProblem& problem, const RunOptions& options,
+                RunObserver* observer = nullptr) const {
+    return NloptOptimizer(algorithm_named(GetParam())).run(problem, options, observer);
   }
 };
 
@@ -41,19 +43,21 @@ TEST_P(NloptEach, IsNamedAfterItsAlgorithm) {
 
 TEST_P(NloptEach, SpendsExactlyTheBudget) {
   for (const std::int64_t budget : {1, 7, 4001}) {
-    RecordingProblem problem(Bounds::paper(), budget, shifted_sphere);
+    RecordingProblem problem(paper_bounds(), budget, shifted_sphere);
     const RunResult result = run(problem, options_with(budget, 1));
     EXPECT_EQ(problem.evaluations(), budget);
     EXPECT_EQ(result.evaluations, budget);
-    EXPECT_EQ(result.stop_reason, "budget");
-    EXPECT_EQ(result.nlopt_result_code, 5) << "NLOPT_MAXEVAL_REACHED";
+    EXPECT_EQ(result.stop_reason, StopReason::budget_spent);
+    EXPECT_EQ(NloptDetails::of(result).result_code, 5) << "NLOPT_MAXEVAL_REACHED";
+    EXPECT_EQ(result.details, nlohmann::json::parse(
+                                  R"({"nlopt_result": "maxeval_reached", "nlopt_result_code": 5})"));
     ASSERT_FALSE(result.history.empty());
     EXPECT_EQ(result.history.back().evaluation, budget);
   }
 }
 
 TEST_P(NloptEach, ImprovesOnTheInitialPointOfASphere) {
-  RecordingProblem problem(Bounds::paper(), 4000, shifted_sphere);
+  RecordingProblem problem(paper_bounds(), 4000, shifted_sphere);
   const RunResult result = run(problem, options_with(4000, 1));
   EXPECT_LT(result.best_cost, 0.02);  // the initial point costs 0.79
   EXPECT_EQ(result.best_cost, problem.best_cost());
@@ -61,7 +65,7 @@ TEST_P(NloptEach, ImprovesOnTheInitialPointOfASphere) {
 }
 
 TEST_P(NloptEach, EvaluatesOnlyPointsInsideTheBounds) {
-  Bounds narrow = Bounds::paper();
+  Bounds narrow = paper_bounds();
   narrow.lower = {2, 0.5, 1, 0.2, 0.3};
   narrow.upper = {6, 1.5, 4, 0.6, 0.35};
   RecordingProblem problem(narrow, 1000, shifted_sphere);
@@ -71,7 +75,7 @@ TEST_P(NloptEach, EvaluatesOnlyPointsInsideTheBounds) {
 }
 
 TEST_P(NloptEach, EvaluatesTheClampedInitialPointFirst) {
-  RecordingProblem problem(Bounds::paper(), 20, shifted_sphere);
+  RecordingProblem problem(paper_bounds(), 20, shifted_sphere);
   RunOptions options = options_with(20, 1);
   options.initial = {25, 1, -1, 0.7, 0.1};
   run(problem, options);
@@ -80,8 +84,8 @@ TEST_P(NloptEach, EvaluatesTheClampedInitialPointFirst) {
 }
 
 TEST_P(NloptEach, SameSeedGivesTheSameRunBitForBit) {
-  RecordingProblem first(Bounds::paper(), 600, shifted_sphere);
-  RecordingProblem second(Bounds::paper(), 600, shifted_sphere);
+  RecordingProblem first(paper_bounds(), 600, shifted_sphere);
+  RecordingProblem second(paper_bounds(), 600, shifted_sphere);
   const RunResult a = run(first, options_with(600, 17));
   const RunResult b = run(second, options_with(600, 17));
   EXPECT_EQ(first.points, second.points);
@@ -94,15 +98,15 @@ TEST_P(NloptEach, SameSeedGivesTheSameRunBitForBit) {
 }
 
 TEST_P(NloptEach, DifferentSeedsGiveDifferentRuns) {
-  RecordingProblem first(Bounds::paper(), 300, shifted_sphere);
-  RecordingProblem second(Bounds::paper(), 300, shifted_sphere);
+  RecordingProblem first(paper_bounds(), 300, shifted_sphere);
+  RecordingProblem second(paper_bounds(), 300, shifted_sphere);
   run(first, options_with(300, 1));
   run(second, options_with(300, 2));
   EXPECT_NE(first.points, second.points);
 }
 
 TEST_P(NloptEach, GroupsEvaluationsInBlocksOfFifty) {
-  RecordingProblem problem(Bounds::paper(), 120, shifted_sphere);
+  RecordingProblem problem(paper_bounds(), 120, shifted_sphere);
   const RunResult result = run(problem, options_with(120, 1));
   ASSERT_EQ(result.generations.size(), 3u);
   EXPECT_EQ(result.generations[0].evaluations, 50);
@@ -115,18 +119,76 @@ TEST_P(NloptEach, GroupsEvaluationsInBlocksOfFifty) {
   EXPECT_EQ(result.generations[2].best, result.best_cost);
 }
 
+TEST_P(NloptEach, TellsTheObserverOfEveryPointAndEveryBlock) {
+  RecordingProblem problem(paper_bounds(), 120, shifted_sphere);
+  StoppingObserver observer;
+  const RunResult result = run(problem, options_with(120, 1), &observer);
+  EXPECT_EQ(observer.starts, std::vector<std::string>{GetParam()});
+  EXPECT_EQ(observer.finished, std::vector<std::string>{GetParam()});
+  ASSERT_EQ(observer.batches.size(), 120u);  // one point per batch
+  for (std::size_t i = 0; i < observer.batches.size(); ++i) {
+    EXPECT_EQ(observer.batches[i].evaluations, static_cast<std::int64_t>(i) + 1);
+    EXPECT_EQ(observer.batches[i].budget, 120);
+  }
+  ASSERT_EQ(observer.generations.size(), result.generations.size());
+  for (std::size_t g = 0; g < result.generations.size(); ++g) {
+    EXPECT_EQ(observer.generations[g].evaluations, result.generations[g].evaluations);
+    EXPECT_FALSE(observer.with_state[g]) << "NLopt's state cannot be saved";
+  }
+}
+
+TEST_P(NloptEach, RecordsThePopulationItUses) {
+  RunOptions options = options_with(50, 1);
+  RecordingProblem problem(paper_bounds(), 50, shifted_sphere);
+  const NloptOptimizer optimizer(algorithm_named(GetParam()));
+  // NLopt's own defaults for five free parameters: 10 (n + 1), 20 (n + 1), 40 parents.
+  const std::int64_t expected = GetParam() == "crs2" ? 60 : GetParam() == "isres" ? 120 : 40;
+  EXPECT_EQ(run(problem, options).population, expected);
+  options.population = 9;
+  EXPECT_EQ(optimizer.population(options, paper_bounds()), 9);
+  EXPECT_FALSE(optimizer.can_resume());
+}
+
+TEST(Nlopt, DefaultPopulationCountsOnlyTheFreeParameters) {
+  Bounds partly = paper_bounds();
+  partly.lower[1] = partly.upper[1] = 0.25;  // NLopt drops a fixed parameter
+  const RunOptions options = options_with(50, 1);
+  EXPECT_EQ(NloptOptimizer(NloptAlgorithm::crs2).population(options, partly), 50);
+  EXPECT_EQ(NloptOptimizer(NloptAlgorithm::isres).population(options, partly), 100);
+  EXPECT_EQ(NloptOptimizer(NloptAlgorithm::esch).population(options, partly), 40);
+}
+
+TEST(Nlopt, EndingsOfItsOwnAreClosedStopReasons) {
+  EXPECT_EQ(nlopt_search_end(4, "").reason, StopReason::converged);  // NLOPT_XTOL_REACHED
+  EXPECT_EQ(nlopt_search_end(4, "").message, "NLopt returned xtol_reached without a new evaluation");
+  EXPECT_EQ(nlopt_search_end(-4, "").reason, StopReason::roundoff_limited);
+  EXPECT_EQ(nlopt_search_end(-3, "").reason, StopReason::out_of_memory);
+  EXPECT_EQ(nlopt_search_end(-1, "bad luck").reason, StopReason::failed);
+  EXPECT_EQ(nlopt_search_end(-1, "bad luck").message, "NLopt: bad luck");
+  EXPECT_EQ(nlopt_search_end(-5, "").message, "NLopt: forced_stop");
+  EXPECT_EQ(nlopt_result_code_of("maxeval_reached"), 5);
+  EXPECT_EQ(nlopt_result_code_of("budget"), std::nullopt);
+  EXPECT_EQ(NloptDetails{1000}.result_name(), "unknown");
+}
+
+TEST(Nlopt, DetailsOfARunWithoutThemAreALogicError) {
+  RunResult ea_run;
+  ea_run.optimizer = "ea";
+  EXPECT_THROW(NloptDetails::of(ea_run), std::logic_error);
+}
+
 TEST_P(NloptEach, SpendsTheBudgetWhenEveryBoundIsFixed) {
   Bounds fixed;
   fixed.lower = fixed.upper = {5, 0.1, 3, 0.9, 0.4};
   RecordingProblem problem(fixed, 30, shifted_sphere);
   const RunResult result = run(problem, options_with(30, 1));
   EXPECT_EQ(result.evaluations, 30);
-  EXPECT_EQ(result.stop_reason, "budget");
+  EXPECT_EQ(result.stop_reason, StopReason::budget_spent);
   for (const ParameterVector& p : problem.points) EXPECT_EQ(p, fixed.lower);
 }
 
 TEST_P(NloptEach, SpendsTheBudgetWhenSomeBoundsAreFixed) {
-  Bounds partly = Bounds::paper();
+  Bounds partly = paper_bounds();
   partly.lower[1] = partly.upper[1] = 0.25;
   RecordingProblem problem(partly, 333, shifted_sphere);
   const RunResult result = run(problem, options_with(333, 1));
@@ -135,21 +197,18 @@ TEST_P(NloptEach, SpendsTheBudgetWhenSomeBoundsAreFixed) {
 }
 
 TEST_P(NloptEach, StopRequestInterruptsTheRun) {
-  std::atomic<bool> stop{false};
-  RecordingProblem problem(Bounds::paper(), 4000, shifted_sphere);
-  problem.set_stop_flag(&stop);
-  problem.set_observer([&](const Progress& progress) {
-    if (progress.evaluations == 100) stop = true;
-  });
-  const RunResult result = run(problem, options_with(4000, 1));
-  EXPECT_EQ(result.stop_reason, "interrupted");
+  RecordingProblem problem(paper_bounds(), 4000, shifted_sphere);
+  StoppingObserver observer([](const Progress& progress) { return progress.evaluations == 100; });
+  const RunResult result = run(problem, options_with(4000, 1), &observer);
+  EXPECT_EQ(result.stop_reason, StopReason::interrupted);
   EXPECT_EQ(result.evaluations, 100);
-  EXPECT_EQ(result.nlopt_result_code, -5) << "NLOPT_FORCED_STOP";
+  EXPECT_EQ(NloptDetails::of(result).result_code, -5) << "NLOPT_FORCED_STOP";
+  EXPECT_EQ(NloptDetails::of(result).result_name(), "forced_stop");
   EXPECT_EQ(result.history.back().evaluation, 100);
 }
 
 TEST_P(NloptEach, ErrorsOfTheProblemPassThroughUnchanged) {
-  RecordingProblem problem(Bounds::paper(), 100, [](const ParameterVector& x) -> double {
+  RecordingProblem problem(paper_bounds(), 100, [](const ParameterVector& x) -> double {
     if (x[0] > 10) throw InputError("scenario.json: simulated failure");
     return x[0];
   });
@@ -160,7 +219,7 @@ TEST_P(NloptEach, ErrorsOfTheProblemPassThroughUnchanged) {
 }
 
 TEST_P(NloptEach, AcceptsAPopulationOfTheDimensionPlusOne) {
-  RecordingProblem problem(Bounds::paper(), 200, shifted_sphere);
+  RecordingProblem problem(paper_bounds(), 200, shifted_sphere);
   RunOptions options = options_with(200, 1);
   options.population = 6;
   const RunResult result = run(problem, options);
@@ -168,12 +227,13 @@ TEST_P(NloptEach, AcceptsAPopulationOfTheDimensionPlusOne) {
 }
 
 TEST(Nlopt, Crs2RejectsAPopulationSmallerThanASimplex) {
-  RecordingProblem problem(Bounds::paper(), 100, shifted_sphere);
+  RecordingProblem problem(paper_bounds(), 100, shifted_sphere);
   RunOptions options = options_with(100, 1);
   options.population = 4;
   EXPECT_THAT([&] { NloptOptimizer(NloptAlgorithm::crs2).run(problem, options); },
               testing::ThrowsMessage<InputError>(
-                  testing::AllOf(testing::HasSubstr("crs2"), testing::HasSubstr("--population = 4"),
+                  testing::AllOf(testing::HasSubstr("crs2"),
+                                 testing::HasSubstr("RunOptions::population = 4"),
                                  testing::HasSubstr("population 4 should be >= dimension + 1"))));
 }
 

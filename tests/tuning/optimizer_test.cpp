@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "fopid/support/errors.hpp"
+#include "fopid/tuning/paper_problem.hpp"
 
 namespace fopid {
 namespace {
@@ -20,7 +21,7 @@ using testing::ThrowsMessage;
 // Cost = distance of Kp from 3; records every point.
 class RecordingProblem : public Problem {
  public:
-  explicit RecordingProblem(std::int64_t budget) : Problem(Bounds::paper(), budget) {}
+  explicit RecordingProblem(std::int64_t budget) : Problem(paper_bounds(), budget) {}
   std::vector<ParameterVector> points;
 
  protected:
@@ -46,8 +47,10 @@ TEST(OptimizerRegistry, EveryNameMakesAnOptimiserOfThatName) {
 
 TEST(OptimizerRegistry, UnknownNameThrowsWithTheValidNames) {
   EXPECT_THAT([] { make_optimizer("foo"); },
-              ThrowsMessage<InputError>(HasSubstr("--optimizer = \"foo\": unknown optimiser "
+              ThrowsMessage<InputError>(HasSubstr("optimizer = \"foo\": unknown optimiser "
                                                   "(expected one of: ea, crs2, isres, esch)")));
+  EXPECT_THAT([] { make_optimizer("foo", "TuneJob::optimizers"); },
+              ThrowsMessage<InputError>(HasSubstr("TuneJob::optimizers = \"foo\": unknown")));
   EXPECT_THROW(make_optimizer(""), InputError);
   EXPECT_THROW(make_optimizer("EA"), InputError);
 }
@@ -62,7 +65,7 @@ TEST(OptimizerRegistry, EveryOptimiserSpendsExactlyTheBudgetInsideTheBounds) {
       EXPECT_EQ(result.optimizer, name);
       EXPECT_EQ(result.evaluations, budget) << name;
       EXPECT_EQ(static_cast<std::int64_t>(problem.points.size()), budget) << name;
-      EXPECT_EQ(result.stop_reason, "budget") << name;
+      EXPECT_EQ(result.stop_reason, StopReason::budget_spent) << name;
       for (const ParameterVector& p : problem.points) EXPECT_TRUE(problem.bounds().contains(p));
       EXPECT_GE(result.wall_seconds, 0.0);
     }
@@ -79,24 +82,33 @@ TEST(OptimizerRegistry, EveryOptimiserRejectsAProblemThatIsNotFresh) {
   }
 }
 
-TEST(RunOptions, DefaultsAreValid) {
+TEST(RunOptions, DefaultsAreValidAndKnowNothingOfThePaper) {
   const RunOptions options;
   EXPECT_NO_THROW(options.validate());
   EXPECT_EQ(options.budget, 4000);
   EXPECT_EQ(options.population, 0);
+  EXPECT_FALSE(options.initial.has_value());
+  // Without an initial point the search starts at the centre of the box.
+  Bounds box;
+  box.lower = {0, 1, 2, 0, 0.5};
+  box.upper = {2, 1, 4, 1, 0.5};
+  EXPECT_EQ(options.start_point(box), (ParameterVector{1, 1, 3, 0.5, 0.5}));
+  const RunOptions paper = paper_run_options();
+  EXPECT_EQ(paper.initial, paper_initial_gains().to_vector());
+  EXPECT_EQ(paper.start_point(box), (ParameterVector{1, 1, 2, 0.7, 0.5}));  // clamped
 }
 
 TEST(RunOptions, BudgetMustLieBetweenOneAndTenMillion) {
   RunOptions options;
   options.budget = 0;
   EXPECT_THAT([&] { options.validate(); },
-              ThrowsMessage<InputError>(HasSubstr("--budget = 0: must be >= 1")));
+              ThrowsMessage<InputError>(HasSubstr("RunOptions::budget = 0: must be >= 1")));
   options.budget = -5;
   EXPECT_THAT([&] { options.validate(); },
-              ThrowsMessage<InputError>(HasSubstr("--budget = -5: must be >= 1")));
+              ThrowsMessage<InputError>(HasSubstr("RunOptions::budget = -5: must be >= 1")));
   options.budget = 10'000'001;
-  EXPECT_THAT([&] { options.validate(); },
-              ThrowsMessage<InputError>(HasSubstr("--budget = 10000001: must be <= 10000000")));
+  EXPECT_THAT([&] { options.validate(); }, ThrowsMessage<InputError>(HasSubstr(
+                                               "RunOptions::budget = 10000001: must be <= 10000000")));
   options.budget = 1;
   EXPECT_NO_THROW(options.validate());
   options.budget = 10'000'000;
@@ -107,7 +119,7 @@ TEST(RunOptions, PopulationIsZeroOrAtLeastFour) {
   RunOptions options;
   for (const int population : {-1, 1, 3}) {
     options.population = population;
-    const std::string expected = "--population = " + std::to_string(population) +
+    const std::string expected = "RunOptions::population = " + std::to_string(population) +
                                  ": must be 0 (the optimiser's default) or >= 4";
     EXPECT_THAT([&] { options.validate(); }, ThrowsMessage<InputError>(HasSubstr(expected)));
   }
@@ -118,10 +130,10 @@ TEST(RunOptions, PopulationIsZeroOrAtLeastFour) {
 }
 
 TEST(RunOptions, InitialPointMustBeFinite) {
-  RunOptions options;
-  options.initial[2] = std::numeric_limits<double>::quiet_NaN();
+  RunOptions options = paper_run_options();
+  (*options.initial)[2] = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THAT([&] { options.validate(); }, ThrowsMessage<InputError>(HasSubstr(
-                                               "--initial Kd = nan: must be a finite number")));
+                                               "RunOptions::initial Kd = nan: must be a finite number")));
 }
 
 TEST(RunResult, BriefReportIsOneLineWithTheEssentials) {
@@ -130,7 +142,7 @@ TEST(RunResult, BriefReportIsOneLineWithTheEssentials) {
   result.best_cost = 0.0123456789;
   result.evaluations = 4000;
   result.wall_seconds = 12.5;
-  result.stop_reason = "budget";
+  result.stop_reason = StopReason::budget_spent;
   const std::string report = result.brief_report();
   EXPECT_EQ(report, "isres: best cost 0.0123457 after 4000 evaluations in 12.5 s (budget)");
 }

@@ -2,8 +2,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "fopid/outputs/results.hpp"
 #include "fopid/support/errors.hpp"
+#include "fopid/tuning/paper_problem.hpp"
 #include "fopid/tuning/tuning.hpp"
 #include "fopid/tuning/tuning_problem.hpp"
 
@@ -16,7 +19,7 @@ using ::testing::ThrowsMessage;
 std::vector<Scenario> paper_scenarios() { return resolve_scenarios("all"); }
 
 TEST(TuningProblem, BatchCostIsTheSumOfTheScenarioCostsInOrder) {
-  TuningProblem problem(paper_scenarios(), {}, Bounds::paper(), 10, 2);
+  TuningProblem problem(paper_scenarios(), {}, paper_bounds(), 10, 2);
   const std::vector<ParameterVector> points = {paper_optimal_gains().to_vector(),
                                                {10, 0.5, 5, 0.5, 0.5},
                                                paper_initial_gains().to_vector()};
@@ -43,8 +46,8 @@ TEST(TuningProblem, ThreadCountDoesNotChangeAnyCost) {
   std::vector<ParameterVector> points;
   for (int i = 0; i < 13; ++i) points.push_back({1.5 * i, 0.3 * i, 0.7 * i, 0.07 * i, 0.9 - 0.05 * i});
   std::vector<double> one(points.size()), two(points.size());
-  TuningProblem p1(paper_scenarios(), {}, Bounds::paper(), 100, 1);
-  TuningProblem p2(paper_scenarios(), {}, Bounds::paper(), 100, 2);
+  TuningProblem p1(paper_scenarios(), {}, paper_bounds(), 100, 1);
+  TuningProblem p2(paper_scenarios(), {}, paper_bounds(), 100, 2);
   p1.evaluate(points, one);
   p2.evaluate(points, two);
   EXPECT_EQ(one, two);
@@ -109,23 +112,80 @@ TEST(TuneJob, TheEaImprovesOnTheInitialValuesAndReportsThePaperRow) {
 TEST(TuneJob, RejectsAnInitialPointOutsideTheBounds) {
   TuneJob job = small_job(1, {"ea"}, 10);
   job.run.initial = {25, 1, 1, 0.7, 0.1};
-  EXPECT_THAT([&] { job.validate(); },
-              ThrowsMessage<InputError>(HasSubstr("--initial Kp = 25: must lie inside the bounds [0, 20]")));
+  EXPECT_THAT([&] { job.validate(); }, ThrowsMessage<InputError>(HasSubstr(
+                                           "RunOptions::initial Kp = 25: must lie inside the bounds [0, 20]")));
+}
+
+TEST(TuneJob, StartsFromThePapersProblemAndNamesItsFieldsInMessages) {
+  const TuneJob job;
+  EXPECT_EQ(job.bounds.lower, paper_bounds().lower);
+  EXPECT_EQ(job.bounds.upper, paper_bounds().upper);
+  EXPECT_EQ(job.run.initial, paper_initial_gains().to_vector());
+  TuneJob bad = small_job(1, {"ea"}, 10);
+  bad.optimizers = {"ea", "pso"};
+  EXPECT_THAT([&] { bad.validate(); },
+              ThrowsMessage<InputError>(HasSubstr("TuneJob::optimizers = \"pso\": unknown optimiser")));
+  bad.optimizers = {"ea"};
+  bad.bounds.lower[0] = 30;
+  EXPECT_THAT([&] { bad.validate(); }, ThrowsMessage<InputError>(HasSubstr(
+                                           "TuneJob::bounds Kp=30:20: lower bound 30 > upper bound 20")));
+}
+
+// One rule for every thread count: [0, 1024], 0 meaning one thread per core.
+TEST(ThreadCount, OneRuleForTheJobTheProblemAndTheEvalSession) {
+  EXPECT_EQ(resolve_thread_count(3, "x"), 3);
+  EXPECT_EQ(resolve_thread_count(kMaxThreads, "x"), kMaxThreads);
+  EXPECT_GE(resolve_thread_count(0, "x"), 1);
+  EXPECT_LE(resolve_thread_count(0, "x"), kMaxThreads);
+  EXPECT_THAT([] { resolve_thread_count(-1, "X::threads"); },
+              ThrowsMessage<InputError>(HasSubstr("X::threads = -1: must be in [0, 1024] (0: all cores)")));
+  EXPECT_THROW(resolve_thread_count(kMaxThreads + 1, "x"), InputError);
+  TuneJob job = small_job(-1, {"ea"}, 10);
+  EXPECT_THAT([&] { job.validate(); }, ThrowsMessage<InputError>(HasSubstr("TuneJob::threads = -1")));
+  EXPECT_THAT([] { TuningProblem(paper_scenarios(), {}, paper_bounds(), 10, 2000); },
+              ThrowsMessage<InputError>(HasSubstr("TuningProblem::threads = 2000")));
+  const TuningProblem all_cores(paper_scenarios(), {}, paper_bounds(), 10, 0);
+  EXPECT_EQ(all_cores.threads(), resolve_thread_count(0, "x"));
+  // The job records the threads it ran on, not the 0 it was given.
+  job.threads = 0;
+  job.run.budget = 1;
+  EXPECT_EQ(run_tune_job(job).threads, resolve_thread_count(0, "x"));
 }
 
 TEST(Bounds, OverridesAndTheirErrors) {
-  Bounds b = Bounds::paper();
-  b.apply_overrides("Kp=0:30, a=0.5:1");
+  Bounds b = paper_bounds();
+  b.apply_overrides("Kp=0:30, a=0.5:1", "--bounds");
   EXPECT_EQ(b.upper[0], 30);
   EXPECT_EQ(b.lower[3], 0.5);
   EXPECT_EQ(b.upper[2], 10);  // unchanged
-  EXPECT_THAT([&] { b.apply_overrides("Kp=5:1"); },
+  EXPECT_THAT([&] { b.apply_overrides("Kp=5:1", "--bounds"); },
               ThrowsMessage<InputError>(HasSubstr("--bounds Kp=5:1: lower bound 5 > upper bound 1")));
   EXPECT_EQ(b.lower[0], 0);  // a bad override changes nothing
-  EXPECT_THAT([&] { b.apply_overrides("Kx=0:1"); }, ThrowsMessage<InputError>(HasSubstr("unknown parameter \"Kx\"")));
-  EXPECT_THAT([&] { b.apply_overrides("Kp=0"); }, ThrowsMessage<InputError>(HasSubstr("expected LOW:HIGH")));
-  EXPECT_THAT([&] { b.apply_overrides("b=0:3"); }, ThrowsMessage<InputError>(HasSubstr("orders must lie in [0, 2]")));
-  EXPECT_THAT([&] { b.apply_overrides("Kd=-1:3"); }, ThrowsMessage<InputError>(HasSubstr("gains must be >= 0")));
+  EXPECT_THAT([&] { b.apply_overrides("Kx=0:1", "B"); },
+              ThrowsMessage<InputError>(HasSubstr("B: unknown parameter \"Kx\"")));
+  EXPECT_THAT([&] { b.apply_overrides("Kp=0", "B"); }, ThrowsMessage<InputError>(HasSubstr("expected LOW:HIGH")));
+  EXPECT_THAT([&] { b.apply_overrides("b=0:3", "B"); },
+              ThrowsMessage<InputError>(HasSubstr("B b=0:3: orders must lie in [0, 2]")));
+  EXPECT_THAT([&] { b.apply_overrides("Kd=-1:3", "B"); },
+              ThrowsMessage<InputError>(HasSubstr("B Kd=-1:3: gains must be >= 0")));
+}
+
+// Bounds and gains to simulate follow one parameter rule.
+TEST(ParameterRule, BoundsAndSimulationGainsShareIt) {
+  EXPECT_EQ(parameter_rule_error(0, 0.0), "");
+  EXPECT_EQ(parameter_rule_error(0, -0.5), "gains must be >= 0");
+  EXPECT_EQ(parameter_rule_error(2, 1e300), "");
+  EXPECT_EQ(parameter_rule_error(3, 2.0), "");
+  EXPECT_EQ(parameter_rule_error(4, 2.5), "orders must lie in [0, 2]");
+  EXPECT_EQ(parameter_rule_error(3, -0.1), "orders must lie in [0, 2]");
+  EXPECT_EQ(parameter_rule_error(1, std::nan("")), "must be a finite number");
+  Gains g{1, 1, 1, 1, 2.5};
+  EXPECT_THAT([&] { check_simulation_gains(g, "G"); },
+              ThrowsMessage<InputError>(HasSubstr("G b = 2.5: orders must lie in [0, 2]")));
+  Bounds b = paper_bounds();
+  b.upper[4] = 2.5;
+  EXPECT_THAT([&] { b.validate("B"); },
+              ThrowsMessage<InputError>(HasSubstr("B b=0:2.5: orders must lie in [0, 2]")));
 }
 
 }  // namespace

@@ -34,13 +34,18 @@ struct ControllerExport {
   std::string tuned_with;         // one line for the header's comment: how the gains were made
 
   static constexpr std::size_t kMaxMemoryLength = 100000;
-  // Throws InputError: M outside [1, kMaxMemoryLength], T0 not > 0, a gain not finite.
+  // The one rule for M: `requested` in [1, kMaxMemoryLength], returned as a size. Throws
+  // InputError "ControllerExport::memory_length = 0: must be in [1, 100000]".
+  static std::size_t checked_memory_length(long long requested);
+  // Throws InputError naming the field: M outside [1, kMaxMemoryLength], T0 not > 0, a gain
+  // not finite.
   void validate() const;
 };
 
 // The export of `gains` tuned on `scenarios`: the first scenario's robot and T0; `tuned_with`
 // as given. Throws InputError if the scenarios differ in T0 or robot (one header is for one
-// robot and one sample period) or the export is invalid.
+// robot and one sample period: "ControllerExport::robot: scenarios a and b have different
+// robots ...") or the export is invalid.
 ControllerExport controller_export_for(const std::vector<Scenario>& scenarios, const Gains& gains,
                                        std::size_t memory_length, const std::string& tuned_with);
 

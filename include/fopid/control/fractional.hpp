@@ -27,18 +27,23 @@ namespace fopid {
 enum class FractionalMethod { gl, gl_short, gl_blocked, oustaloup };
 
 std::string_view to_string(FractionalMethod method);
-// Throws InputError: "--fractional = "x": unknown operator (expected one of: gl, gl_short, ...)".
+// Throws InputError prefixed by `where`: "<where> = "x": unknown fractional operator (expected
+// one of: gl, gl_short, ...)".
 FractionalMethod fractional_method_from_string(const std::string& name, const std::string& where);
 const std::vector<std::string>& fractional_method_names();
+
+// The largest Oustaloup order N: 2N+1 sections, and far beyond what any accuracy needs.
+inline constexpr int kMaxOustaloupOrder = 20;
 
 struct FractionalSettings {
   FractionalMethod method = FractionalMethod::gl;
   int memory_length = 200;         // gl_short, gl_blocked: samples summed exactly; >= 1
   int block_length = 10;           // gl_blocked: lags per block of the older history; >= 1
-  int oustaloup_order = 4;         // oustaloup: N, 2N+1 sections; in [1, 20]
+  int oustaloup_order = 4;         // oustaloup: N, 2N+1 sections; in [1, kMaxOustaloupOrder]
   double band_low_rad_s = 1e-3;    // oustaloup: ωb > 0
   double band_high_rad_s = 10.0;   // oustaloup: ωh > ωb, below the Nyquist frequency π/T0
-  // Throws InputError naming the field; `sample_time_s` is needed for the Nyquist check.
+  // Throws InputError naming the field, e.g. "FractionalSettings::memory_length = 0: must be
+  // >= 1"; `sample_time_s` is needed for the Nyquist check.
   void validate(double sample_time_s) const;
 };
 

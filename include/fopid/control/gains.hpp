@@ -2,6 +2,7 @@
 // The five tuned parameters of the FOPID controller, u = Kp e + Ki I^a e + Kd D^b e.
 #include <array>
 #include <cstddef>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -31,9 +32,17 @@ struct Gains {
   bool operator==(const Gains&) const = default;
 };
 
-// Table 1 of the paper.
-Gains paper_initial_gains();  // (1, 1, 1, 0.7, 0.1)
-Gains paper_optimal_gains();  // (5.7632, 0.005596, 3.296, 0.893, 0.394)
+// The rule every parameter value follows, in the box of a search as in gains to simulate:
+// gains (Kp, Ki, Kd) >= 0 and orders (a, b) in [0, 2], any finite value. "" if `value` keeps
+// the rule as parameter `index` (kParameterNames order), else the rule it breaks, e.g.
+// "gains must be >= 0" (Bounds::validate and check_simulation_gains both apply it).
+std::string parameter_rule_error(std::size_t index, double value);
+
+// Gains known by a name, for the text forms below (e.g. the paper's Table 1: paper_problem.hpp).
+struct NamedGains {
+  std::string_view name;
+  Gains gains;
+};
 
 // JSON object {"Kp":..,"Ki":..,"Kd":..,"a":..,"b":..}: all five fields, finite numbers, no other
 // key. `where` names the source in error messages (a file name, "--gains", ...).
@@ -41,15 +50,15 @@ Gains paper_optimal_gains();  // (5.7632, 0.005596, 3.296, 0.893, 0.394)
 Gains gains_from_json(const nlohmann::json& j, const std::string& where);
 nlohmann::json gains_to_json(const Gains& g);
 
-// What `--gains` accepts: "paper" (Table-1 optimum), "initial" (Table-1 initial values), a list
+// Gains written as text: one of the `named` gains by its name, a list
 // "Kp=5.7,Ki=0.1,Kd=3,a=0.9,b=0.4" naming all five, or the path of a JSON file holding one
-// gains object (or a result file, whose table1.optimal is taken). `where` names the flag in
-// messages. Throws InputError.
-Gains parse_gains(const std::string& text, const std::string& where = "--gains");
+// gains object (or a result file, whose table1.optimal is taken). `where` names the text's
+// source in messages (a flag, a file). Throws InputError.
+Gains parse_gains(const std::string& text, const std::string& where = "gains",
+                  std::span<const NamedGains> named = {});
 
-// Gains that can be simulated: any finite Kp, Ki, Kd >= 0 and orders a, b in [0, 2] (the rules
-// of Bounds::validate; the paper's box is not required). Throws InputError naming the parameter,
-// e.g. "--gains Kp = -1: gains must be >= 0".
+// Gains that can be simulated: finite, and the rule of parameter_rule_error (any box). Throws
+// InputError prefixed by `where`, naming the parameter, e.g. "gains Kp = -1: gains must be >= 0".
 void check_simulation_gains(const Gains& g, const std::string& where);
 
 // "Kp=5.7632, Ki=0.005596, ..." with enough digits to read back the same doubles.

@@ -76,21 +76,28 @@ Robot load_robot(const std::string& path);
 // The paper's five scenarios, in the order of `--scenario all`.
 const std::vector<std::string>& paper_scenario_ids();
 // A paper scenario by id, from the copy of scenarios/<id>.json compiled into the library.
-Scenario builtin_scenario(const std::string& id);
+// Throws InputError "<where> = "id": unknown scenario (expected all, circle, ...)".
+Scenario builtin_scenario(const std::string& id, const std::string& where = "scenario id");
 // The default robot (scenarios/robot.json).
 Robot default_robot();
 
-// Command-line changes applied to every selected scenario.
+// RK4 steps per control sample, for a scenario file and for ScenarioOverrides::substeps alike.
+inline constexpr int kMaxSubsteps = 10000;
+
+// Changes applied to every selected scenario (the program's --robot, --substeps, --tau-max).
 struct ScenarioOverrides {
-  std::string robot_file;        // --robot: replace the robot (keeping its tau_max unless set)
-  std::optional<int> substeps;   // --substeps: RK4 steps per sample, in [1, 10000], <= 1e7 per run
-  std::optional<double> tau_max_N_m;  // --tau-max: per-wheel torque limit, > 0
-  // Throws InputError naming the flag.
+  std::string robot_file;        // replace the robot (keeping its tau_max unless set)
+  std::optional<int> substeps;   // RK4 steps per sample, in [1, kMaxSubsteps], <= 1e7 per run
+  std::optional<double> tau_max_N_m;  // per-wheel torque limit, > 0
+  // Throws InputError naming the field, e.g. "ScenarioOverrides::substeps = 0: must be in
+  // [1, 10000]".
   void apply(Scenario& scenario) const;
 };
 
-// What `--scenario` accepts: "all", an id, a path to a .json file, or a comma-separated list of
-// these. Throws InputError naming the bad item and the valid ids. Duplicate ids are an error.
-std::vector<Scenario> resolve_scenarios(const std::string& selector);
+// A scenario selector: "all", an id, a path to a .json file, or a comma-separated list of
+// these. Throws InputError prefixed by `where` (what the text came from), naming the bad item
+// and the valid ids. Duplicate ids are an error.
+std::vector<Scenario> resolve_scenarios(const std::string& selector,
+                                        const std::string& where = "scenario selector");
 
 }  // namespace fopid

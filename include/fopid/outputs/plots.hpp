@@ -28,9 +28,9 @@ struct PlotOptions {
   std::string gnuplot = "gnuplot";  // the program: a name looked up on PATH, or a path
   bool png = true;
   bool svg = true;
-  std::string what = "--out";  // the flag that named the folder, for messages
+  std::string what = "plot folder";  // what named the folder (e.g. a flag), for messages
 
-  // Throws InputError if no format is selected.
+  // Throws InputError if no format is selected (png and svg both false).
   void validate() const;
   // "png", "svg" or "png,svg" (either order) into png/svg. Throws InputError naming `where`.
   void set_formats(const std::string& list, const std::string& where);
@@ -40,7 +40,7 @@ struct PlotOptions {
 std::vector<std::string> figure_names(const ResultFile& result);
 
 // Throws InputError unless `program` is an executable path or a name found on PATH; the
-// message names the program and the Debian package gnuplot-nox.
+// message names the program (as PlotOptions::gnuplot) and the Debian package gnuplot-nox.
 void require_gnuplot(const std::string& program);
 
 // Re-simulates, writes data/*.csv and plots.gp into `out_dir` (created if missing), runs gnuplot

@@ -1,6 +1,7 @@
 #pragma once
-// Reading a result file of `fopid_tune tune` (schema "fopid-tune/result/1", see results.hpp)
-// back into the library's types, so that figures and reports can re-simulate what it describes.
+// Reading a result file of `fopid_tune tune` (schema "fopid-tune/result/2", or /1 as earlier
+// versions wrote it: see results.hpp) back into the library's types, so that figures and
+// reports can re-simulate what it describes.
 //
 // The file carries everything needed: every scenario as it was run (`scenario_definitions`,
 // robot and torque limit included), the simulation settings (`settings`), the Table-1 optimum,
@@ -17,6 +18,7 @@
 #include "fopid/model/scenario.hpp"
 #include "fopid/sim/simulate.hpp"
 #include "fopid/tuning/problem.hpp"
+#include "fopid/tuning/run_result.hpp"
 
 namespace fopid {
 
@@ -25,7 +27,8 @@ struct ResultRun {
   Gains best_gains;
   double best_cost = 0.0;
   std::int64_t evaluations = 0;
-  std::string stop_reason;
+  StopReason stop_reason = StopReason::budget_spent;
+  std::string stop_message;           // as /2 writes it, also for a file of schema /1
   std::vector<HistoryEntry> history;  // every improvement, plus the last evaluation
 };
 

@@ -1,14 +1,22 @@
 #pragma once
-// The result file of a tuning job (schema "fopid-tune/result/1") and the paper's Table 1.
+// The result file of a tuning job (schema "fopid-tune/result/2") and the paper's Table 1.
 //
 // Fields: schema, version, command, scenarios, criterion, fractional, settings, budget, seed,
-// population, optimizers (as asked: the runs list is shorter if interrupted), threads, bounds,
-// table1 {initial, initial_cost, optimal, optimal_cost, optimizer},
-// paper {gains, cost, scenarios}, runs [{optimizer, best_gains, best_cost, evaluations,
-// wall_seconds, stop_reason, nlopt_result_code, history, generations, scenarios}], and
-// scenario_definitions (every scenario as it was run, so the file alone says how it was made).
-// Only command, threads and wall_seconds depend on how the run was executed; everything else
-// is the same bit for bit for the same inputs and seed.
+// population (as asked; null: each optimiser's default), optimizers (as asked: the runs list is
+// shorter if interrupted), threads, bounds, table1 {initial, initial_cost, optimal,
+// optimal_cost, optimizer}, paper {gains, cost, scenarios}, runs [{optimizer, best_gains,
+// best_cost, evaluations, population (the one used), wall_seconds, stop_reason, stop_message,
+// details (only if the optimiser has any: NLopt's nlopt_result and nlopt_result_code), history,
+// generations, scenarios}], metric_units (the units of the scenarios' metrics, whose channels
+// are named x, y and theta), and scenario_definitions (every scenario as it was run, so the
+// file alone says how it was made). stop_reason is one of budget, interrupted, converged,
+// roundoff_limited, out_of_memory, failure (run_result.hpp). Only command, threads and
+// wall_seconds depend on how the run was executed; everything else is the same bit for bit for
+// the same inputs and seed.
+//
+// Schema /1 differed in: unnamed metric channels ([x, y, theta] arrays), population 0 for the
+// defaults and none per run, NLopt's own names as stop reasons and nlopt_result_code on every
+// run. result_file.hpp reads both.
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -17,7 +25,8 @@
 
 namespace fopid {
 
-inline constexpr const char* kResultSchema = "fopid-tune/result/1";
+inline constexpr const char* kResultSchema = "fopid-tune/result/2";
+inline constexpr const char* kResultSchemaV1 = "fopid-tune/result/1";  // still read
 
 nlohmann::json tune_result_json(const TuneJob& job, const TuneOutcome& outcome,
                                 const std::string& command);

@@ -12,12 +12,15 @@
 #include <string_view>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 namespace fopid {
 
 enum class Criterion { iae, ise, itae, itse };
 
 std::string_view to_string(Criterion criterion);
-// Throws InputError: "--criterion = "x": unknown criterion (expected one of: iae, ise, itae, itse)".
+// Throws InputError prefixed by `where`: "<where> = "x": unknown criterion (expected one of:
+// iae, ise, itae, itse)".
 Criterion criterion_from_string(const std::string& name, const std::string& where);
 const std::vector<std::string>& criterion_names();
 
@@ -34,6 +37,13 @@ struct ScenarioMetrics {
   // The scenario's cost: the criterion summed over the three channels.
   double cost(Criterion criterion) const;
 };
+
+// The JSON of a scenario's metrics (result files, `simulate`'s metrics.json): each criterion and
+// error as {"x": .., "y": .., "theta": ..}, then diverged, diverged_at_sample and the scenario's
+// cost; metric_units_json names their units.
+nlohmann::json metrics_to_json(const ScenarioMetrics& metrics, double cost);
+// {"iae": {"x": "m s", "y": "m s", "theta": "rad s"}, ..., "max_abs_error": {"x": "m", ...}, ...}
+nlohmann::json metric_units_json();
 
 class CostAccumulator {
  public:

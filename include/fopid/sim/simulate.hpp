@@ -71,6 +71,4 @@ inline constexpr std::size_t kSimulationLanes = 8;
 void simulate_batch(const CompiledScenario& scenario, std::span<const Gains> gains,
                     const SimOptions& options, std::span<SimResult> results);
 
-nlohmann::json metrics_to_json(const ScenarioMetrics& metrics, double cost);
-
 }  // namespace fopid

@@ -1,14 +1,17 @@
 #pragma once
-// Checkpoints of a tuning job (schema "fopid-tune/checkpoint/1"): what `--checkpoint FILE`
-// writes after every generation of the EA and after every finished optimiser run, and what
-// `--resume FILE` continues from.
+// Checkpoints of a tuning job (schema "fopid-tune/checkpoint/2"): what a job with a
+// checkpoint file (the program's --checkpoint) writes after every generation of the EA and
+// after every finished optimiser run (CheckpointWriter, checkpoint_writer.hpp), and what a
+// job resumes from (--resume).
 //
 // A checkpoint holds
 //   job        what the job is (job_identity_json): every scenario as it is run, the simulation
 //              settings, bounds, budget, seed, initial point, population and the optimiser list;
 //              a job resumes only from a checkpoint whose job is the same, field for field
 //              (the thread count may differ: it changes no result);
-//   completed  the finished optimiser runs, in the order of the job's optimisers;
+//   completed  the finished optimiser runs, in the order of the job's optimisers, each as the
+//              result file writes it (stop reason by name, stop message, population, and the
+//              optimiser's details, e.g. NLopt's result code) but with its best point as an array;
 //   current    the EA run in progress, if any: its EaState (the engine in its standard text
 //              form), the Problem's state (counters, best point, history), the statistics of the
 //              generations so far and the wall time spent on it.
@@ -16,6 +19,10 @@
 // resumed run goes on bit for bit. An NLopt run is never "current": NLopt's state is not
 // accessible. An NLopt run cut short is run again from its start on resume, which repeats it
 // bit for bit (every NLopt run seeds NLopt's generator afresh).
+//
+// Schema /1 is still read: its completed runs had NLopt's "nlopt_result_code" on every run
+// and a free-text stop reason (schema_v1.hpp), and no population (run_tune_job fills it in
+// from the job's options).
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,9 +36,11 @@
 
 namespace fopid {
 
-inline constexpr const char* kCheckpointSchema = "fopid-tune/checkpoint/1";
+inline constexpr const char* kCheckpointSchema = "fopid-tune/checkpoint/2";
+inline constexpr const char* kCheckpointSchemaV1 = "fopid-tune/checkpoint/1";  // still read
 
-// An EA run between two generations: what EvolutionaryOptimizer::resume needs.
+// An EA run between two generations: what Optimizer::resume needs (the state, and the rest as
+// a RunSnapshot).
 struct EaCheckpoint {
   EaState state;
   ProblemState problem;
@@ -54,7 +63,8 @@ nlohmann::json checkpoint_to_json(const Checkpoint& checkpoint);
 // throws InputError naming `file` and the field, e.g. "ck.json: current.costs[3] = "x": ...".
 Checkpoint checkpoint_from_json(const nlohmann::json& j, const std::string& file);
 
-// Writes atomically (atomic_file.hpp). Throws InputError "--checkpoint = PATH: cannot write: ...".
+// Writes atomically (atomic_file.hpp). Throws InputError
+// "TuneJob::checkpoint_file = PATH: cannot write: ...".
 void save_checkpoint(const std::string& path, const Checkpoint& checkpoint);
 // Throws InputError (missing file, bad JSON, bad field).
 Checkpoint load_checkpoint(const std::string& path);

@@ -40,7 +40,8 @@ struct CandidateCost {
 
 class EvalSession {
  public:
-  // `threads` >= 1. Throws InputError for bad options or an empty scenario list.
+  // `threads` as resolve_thread_count takes it (0: one per core). Throws InputError for bad
+  // options, a bad thread count or an empty scenario list.
   EvalSession(const std::vector<Scenario>& scenarios, const SimOptions& options, int threads);
 
   // Costs of a batch, in parallel; element i belongs to gains[i].

@@ -10,8 +10,10 @@
 
 namespace fopid {
 
-// "ea", "crs2", "isres", "esch". Throws InputError naming the valid names.
-std::unique_ptr<Optimizer> make_optimizer(std::string_view name);
+// "ea", "crs2", "isres", "esch". Throws InputError prefixed by `where` (what named it),
+// naming the valid names: "optimizer = "pso": unknown optimiser (expected one of: ea, ...)".
+std::unique_ptr<Optimizer> make_optimizer(std::string_view name,
+                                          const std::string& where = "optimizer");
 const std::vector<std::string>& optimizer_names();
 
 }  // namespace fopid

@@ -4,11 +4,10 @@
 // A Problem has box bounds, an evaluation budget and a batch `evaluate`. It checks every batch
 // (sizes, bounds, budget), counts evaluations, and keeps the best point and the history of
 // improvements, so that every optimiser is measured the same way. Subclasses implement
-// `evaluate_batch` only: TuningProblem (problem_tuning.hpp) runs closed-loop simulations; tests
-// plug in analytic functions.
-#include <atomic>
+// `evaluate_batch` only: TuningProblem (tuning_problem.hpp) runs closed-loop simulations; tests
+// plug in analytic functions. The box and the budget are the caller's: the paper's problem is
+// in paper_problem.hpp.
 #include <cstdint>
-#include <functional>
 #include <limits>
 #include <span>
 #include <string>
@@ -22,16 +21,16 @@ struct Bounds {
   ParameterVector lower{};
   ParameterVector upper{};
 
-  // The paper's box: Kp in [0, 20], Ki in [0, 5], Kd in [0, 10], a in [0, 1], b in [0, 1].
-  static Bounds paper();
   bool contains(const ParameterVector& p) const;
   ParameterVector clamp(const ParameterVector& p) const;
-  // Every bound finite, lower <= upper, orders inside [0, 2]. Throws InputError naming the
-  // parameter, e.g. "--bounds Kp=5:1: lower bound 5 > upper bound 1".
+  // Every bound finite, lower <= upper, and the rule of parameter_rule (gains.hpp): gains >= 0,
+  // orders inside [0, 2]. Throws InputError prefixed by `where`, naming the parameter, e.g.
+  // "TuneJob::bounds Kp=5:1: lower bound 5 > upper bound 1".
   void validate(const std::string& where) const;
   // Applies "Kp=0:30,a=0.5:1" on top of these bounds; names not given keep their values.
-  // Throws InputError on a bad name, number or pair, leaving these bounds unchanged.
-  void apply_overrides(const std::string& text);
+  // Throws InputError prefixed by `where` (what the text came from) on a bad name, number or
+  // pair, leaving these bounds unchanged.
+  void apply_overrides(const std::string& text, const std::string& where);
 };
 
 // One improvement of the best cost, as the paper's convergence figures need it.
@@ -55,12 +54,14 @@ struct ProblemState {
 // in evaluations and decreasing in finite costs, or whose last entry is not the best point.
 std::string problem_state_error(const ProblemState& state);
 
-// Called after every batch, from the thread that called evaluate.
+// What the run's observer is told after every batch (RunObserver::batch_evaluated).
 struct Progress {
   std::int64_t evaluations = 0;
   std::int64_t budget = 0;
   double best_cost = 0.0;
 };
+
+class RunObserver;  // run_observer.hpp
 
 class Problem {
  public:
@@ -93,10 +94,9 @@ class Problem {
   ProblemState state() const;
   void restore(const ProblemState& state);
 
-  void set_observer(std::function<void(const Progress&)> observer) { observer_ = std::move(observer); }
-  // A stop flag that the optimisers poll between batches (set from a signal handler).
-  void set_stop_flag(const std::atomic<bool>* flag) { stop_flag_ = flag; }
-  bool stop_requested() const { return stop_flag_ != nullptr && stop_flag_->load(); }
+  // Whether the run's observer asks the run to stop; optimisers poll it before every batch.
+  // Once it has answered true it stays true until reset(): a stopped run stays stopped.
+  bool stop_requested() const;
 
  protected:
   virtual void evaluate_batch(std::span<const ParameterVector> points, std::span<double> costs) = 0;
@@ -108,8 +108,13 @@ class Problem {
   double best_cost_ = std::numeric_limits<double>::infinity();
   ParameterVector best_point_{};
   std::vector<HistoryEntry> history_;
-  std::function<void(const Progress&)> observer_;
-  const std::atomic<bool>* stop_flag_ = nullptr;
+
+  // The observer of the run in progress: told after every batch, asked by stop_requested().
+  // Only Optimizer::run and Optimizer::resume install one, for the length of the run.
+  friend class Optimizer;
+  void set_observer(RunObserver* observer);
+  RunObserver* observer_ = nullptr;
+  mutable bool stop_seen_ = false;
 };
 
 }  // namespace fopid

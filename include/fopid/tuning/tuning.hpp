@@ -1,43 +1,41 @@
 #pragma once
 // The main job: tune the gains with one or more optimisers on the same problem, and evaluate
 // the paper's Table-1 rows beside the results.
-#include <atomic>
-#include <functional>
 #include <string>
 #include <vector>
 
 #include "fopid/model/scenario.hpp"
 #include "fopid/sim/simulate.hpp"
 #include "fopid/tuning/optimizer.hpp"
+#include "fopid/tuning/paper_problem.hpp"
+#include "fopid/tuning/run_observer.hpp"
 
 namespace fopid {
 
 struct Checkpoint;  // checkpoint.hpp
 
-// More threads than this are refused: far more than any machine has cores, and OpenMP crashes
-// when asked for millions.
-inline constexpr int kMaxThreads = 1024;
-
 struct TuneJob {
   std::vector<Scenario> scenarios;
   SimOptions simulation;
-  Bounds bounds = Bounds::paper();
-  RunOptions run;                                // budget, seed, initial point, population
+  Bounds bounds = paper_bounds();
+  RunOptions run = paper_run_options();          // budget, seed, initial point, population
   std::vector<std::string> optimizers = {"ea"};  // each gets its own full budget
-  int threads = 1;                               // in [1, kMaxThreads]
-  const std::atomic<bool>* stop_flag = nullptr;  // set (e.g. by SIGINT) to stop after a batch
-  // Called after every batch of every run.
-  std::function<void(const std::string& optimizer, const Progress&)> progress;
+  int threads = 1;                               // 0: one per core (resolve_thread_count)
+  // Watches every run of the job (run_observer.hpp): progress, and stop requests (e.g. Ctrl-C),
+  // after which the job stops before its next batch. Not owned; may be null.
+  RunObserver* observer = nullptr;
   // Not empty: a checkpoint (checkpoint.hpp) is written to this file after every generation of
-  // the EA and after every finished run. Not null: the job goes on from this checkpoint, which
-  // check_checkpoint_fits must accept (`resume_file` names it in messages). A job without "ea"
-  // among its optimisers can do neither: NLopt's internal state is not accessible.
+  // a resumable run (the EA's) and after every finished run. Not null: the job goes on from
+  // this checkpoint, which check_checkpoint_fits must accept (`resume_file` names it in
+  // messages). A job none of whose optimisers can resume can do neither (NLopt keeps its state
+  // inside the library).
   std::string checkpoint_file;
   const Checkpoint* resume_from = nullptr;
   std::string resume_file;
 
-  // Throws InputError: bad bounds, options, names, an initial point outside the bounds, or a
-  // checkpoint asked for a job without the EA.
+  // Throws InputError naming the field (TuneJob::bounds, RunOptions::budget, ...): bad bounds,
+  // options, optimiser names or thread count, an initial point outside the bounds, or a
+  // checkpoint asked of a job that cannot resume.
   void validate() const;
 };
 
@@ -47,12 +45,13 @@ struct OptimizerRun {
 };
 
 struct TuneOutcome {
-  double initial_cost = 0.0;           // of job.run.initial
+  double initial_cost = 0.0;               // of job.run.start_point(job.bounds)
   std::vector<SimResult> paper_scenarios;  // the paper's Table-1 optimum on this problem
   double paper_cost = 0.0;
-  std::vector<OptimizerRun> runs;      // in the order of job.optimizers (fewer if interrupted)
-  std::size_t best_run = 0;            // index of the run with the lowest best cost
+  std::vector<OptimizerRun> runs;  // in the order of job.optimizers (fewer if interrupted)
+  std::size_t best_run = 0;        // index of the run with the lowest best cost
   bool interrupted = false;
+  int threads = 0;                 // the threads the job ran on (job.threads resolved)
 };
 
 // Runs every optimiser of the job on a fresh TuningProblem with the job's budget and seed.

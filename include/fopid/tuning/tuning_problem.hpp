@@ -7,6 +7,7 @@
 // bit for bit whatever the thread count. evaluate() keeps no state but the counters of Problem:
 // it is the seam where evaluation could later spread over several machines.
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "fopid/model/scenario.hpp"
@@ -15,15 +16,26 @@
 
 namespace fopid {
 
+// More threads than this are refused: far more than any machine has cores, and OpenMP crashes
+// when asked for millions.
+inline constexpr int kMaxThreads = 1024;
+
+// The one rule for a thread count of the library: `requested` in [0, kMaxThreads], where 0
+// means one thread per core (std::thread::hardware_concurrency(), at least 1, at most
+// kMaxThreads). Returns the count to run with, in [1, kMaxThreads]. Throws InputError naming
+// `field`, e.g. "TuneJob::threads = -1: must be in [0, 1024] (0: all cores)".
+int resolve_thread_count(int requested, const std::string& field);
+
 class TuningProblem final : public Problem {
  public:
-  // `threads` >= 1. Throws InputError for bad options or an empty scenario list.
+  // `threads` as resolve_thread_count takes it (0: one per core). Throws InputError for bad
+  // options, a bad thread count or an empty scenario list.
   TuningProblem(const std::vector<Scenario>& scenarios, const SimOptions& options, Bounds bounds,
                 std::int64_t budget, int threads);
 
   const std::vector<CompiledScenario>& scenarios() const { return scenarios_; }
   const SimOptions& options() const { return options_; }
-  int threads() const { return threads_; }
+  int threads() const { return threads_; }  // the count resolved, in [1, kMaxThreads]
 
   // Each scenario's result for one gains vector, in parallel; not counted against the budget
   // (for reports: the paper's gains, the optimum).

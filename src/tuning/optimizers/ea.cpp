@@ -1,7 +1,6 @@
 #include "fopid/tuning/optimizers/ea.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <numbers>
 #include <numeric>
@@ -49,12 +48,6 @@ std::vector<std::size_t> ranking(const std::vector<double>& costs) {
     return costs[a] < costs[b] || (costs[a] == costs[b] && a < b);
   });
   return order;
-}
-
-double median_of(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  const std::size_t middle = values.size() / 2;
-  return values.size() % 2 == 1 ? values[middle] : 0.5 * (values[middle - 1] + values[middle]);
 }
 
 // A mutant coordinate outside [lower, upper] is brought back between the parent and the bound.
@@ -194,7 +187,7 @@ EaState ea_initial_state(const Bounds& bounds, const RunOptions& options,
                                       ? static_cast<std::size_t>(options.population)
                                       : settings.population_per_parameter * kParameterCount;
   state.population.reserve(state.initial_population_size);
-  state.population.push_back(bounds.clamp(options.initial));
+  state.population.push_back(options.start_point(bounds));
   while (state.population.size() < state.initial_population_size) {
     ParameterVector point{};
     for (std::size_t j = 0; j < kParameterCount; ++j) {
@@ -221,12 +214,7 @@ GenerationStats ea_step(EaState& state, Problem& problem, const EaSettings& sett
   } else {
     batch_costs = evolve(state, problem, settings);
   }
-  GenerationStats stats;
-  stats.generation = state.generation;
-  stats.evaluations = problem.evaluations();
-  stats.best = problem.best_cost();
-  stats.worst = *std::max_element(batch_costs.begin(), batch_costs.end());
-  stats.median = median_of(std::move(batch_costs));
+  const GenerationStats stats = generation_stats(state.generation, problem, std::move(batch_costs));
   ++state.generation;
   return stats;
 }
@@ -303,51 +291,41 @@ std::string ea_state_problem(const EaState& state, const Bounds& bounds, std::in
   return "";
 }
 
-RunResult EvolutionaryOptimizer::run(Problem& problem, const RunOptions& options) {
-  options.validate();
-  if (problem.evaluations() != 0 || problem.budget() != options.budget) {
-    throw std::logic_error("EvolutionaryOptimizer::run: the problem must be fresh, "
-                           "reset to options.budget");
-  }
-  return continue_run(problem, ea_initial_state(problem.bounds(), options, settings_), {});
+std::int64_t EvolutionaryOptimizer::population(const RunOptions& options, const Bounds&) const {
+  if (options.population > 0) return options.population;
+  return static_cast<std::int64_t>(settings_.population_per_parameter * kParameterCount);
 }
 
-RunResult EvolutionaryOptimizer::resume(Problem& problem, const RunOptions& options, EaState state,
-                                        std::vector<GenerationStats> generations) {
-  options.validate();
-  if (problem.budget() != options.budget) {
-    throw std::logic_error(
-        "EvolutionaryOptimizer::resume: the problem's budget differs from options.budget");
+SearchEnd EvolutionaryOptimizer::search(Problem& problem, const RunOptions& options,
+                                        GenerationLog& log) {
+  return run_generations(problem, ea_initial_state(problem.bounds(), options, settings_), log);
+}
+
+SearchEnd EvolutionaryOptimizer::resume_search(Problem& problem, const RunOptions&,
+                                               const SearchState& saved, GenerationLog& log) {
+  const auto* state = dynamic_cast<const EaState*>(&saved);
+  if (state == nullptr) {
+    throw std::logic_error("EvolutionaryOptimizer::resume: the state is not an EaState");
   }
-  std::string problem_text = ea_state_problem(state, problem.bounds(), problem.evaluations(),
+  std::string problem_text = ea_state_problem(*state, problem.bounds(), problem.evaluations(),
                                               problem.budget(), settings_);
-  if (problem_text.empty() && generations.size() != static_cast<std::size_t>(state.generation)) {
-    problem_text = std::to_string(generations.size()) + " generation statistics for generation " +
-                   std::to_string(state.generation);
+  if (problem_text.empty() &&
+      log.generations().size() != static_cast<std::size_t>(state->generation)) {
+    problem_text = std::to_string(log.generations().size()) +
+                   " generation statistics for generation " + std::to_string(state->generation);
   }
   if (!problem_text.empty()) {
     throw std::logic_error("EvolutionaryOptimizer::resume: " + problem_text);
   }
-  return continue_run(problem, std::move(state), std::move(generations));
+  return run_generations(problem, *state, log);
 }
 
-RunResult EvolutionaryOptimizer::continue_run(Problem& problem, EaState state,
-                                              std::vector<GenerationStats> generations) {
-  const auto start = std::chrono::steady_clock::now();
-  RunResult result;
-  result.optimizer = name();
-  result.stop_reason = "budget";
-  result.generations = std::move(generations);
-  while (problem.remaining() > 0) {
-    if (problem.stop_requested()) {
-      result.stop_reason = "interrupted";
-      break;
-    }
-    result.generations.push_back(ea_step(state, problem, settings_));
-    if (hook_) hook_(state, problem, result.generations);
+SearchEnd EvolutionaryOptimizer::run_generations(Problem& problem, EaState state,
+                                                 GenerationLog& log) const {
+  while (problem.remaining() > 0 && !problem.stop_requested()) {
+    log.add(ea_step(state, problem, settings_), &state);
   }
-  record_run_outcome(result, problem, start);
-  return result;
+  return {};  // the budget is spent or a stop was requested: the EA never ends on its own
 }
 
 }  // namespace fopid

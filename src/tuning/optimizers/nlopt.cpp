@@ -2,11 +2,13 @@
 #include "fopid/tuning/optimizers/nlopt.hpp"
 
 #include <algorithm>
-#include <chrono>
+#include <array>
 #include <exception>
 #include <limits>
 #include <new>
+#include <optional>
 #include <stdexcept>
+#include <string_view>
 #include <vector>
 
 #include <nlopt.hpp>
@@ -25,21 +27,17 @@ nlopt::algorithm to_nlopt(NloptAlgorithm algorithm) {
   throw std::logic_error("to_nlopt: unknown NloptAlgorithm");
 }
 
-double median_of(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  const std::size_t middle = values.size() / 2;
-  return values.size() % 2 == 1 ? values[middle] : 0.5 * (values[middle - 1] + values[middle]);
-}
-
 // What the objective callback works with; NLopt hands it back as its void* data.
 struct Objective {
-  explicit Objective(Problem& evaluated) : problem(evaluated) {}
+  Objective(Problem& evaluated, GenerationLog& generations)
+      : problem(evaluated), log(generations) {}
 
   Problem& problem;
+  GenerationLog& log;               // where each closed block goes
   nlopt::opt* optimizer = nullptr;  // the NLopt call in progress, to stop it
   std::exception_ptr error;         // thrown by the problem; rethrown once NLopt has returned
   std::vector<double> block_costs;  // costs of the evaluations since the last closed block
-  std::vector<GenerationStats> blocks;
+  std::int64_t blocks = 0;
 
   void record(double cost) {
     block_costs.push_back(cost);
@@ -49,14 +47,8 @@ struct Objective {
   }
   void close_block() {
     if (block_costs.empty()) return;
-    GenerationStats stats;
-    stats.generation = static_cast<std::int64_t>(blocks.size());
-    stats.evaluations = problem.evaluations();
-    stats.best = problem.best_cost();
-    stats.worst = *std::max_element(block_costs.begin(), block_costs.end());
-    stats.median = median_of(std::move(block_costs));
+    log.add(generation_stats(blocks++, problem, std::move(block_costs)), nullptr);
     block_costs.clear();
-    blocks.push_back(stats);
   }
 };
 
@@ -89,22 +81,63 @@ double objective_callback(unsigned count, const double* x, double* /*gradient*/,
   }
 }
 
-std::string failure_reason(nlopt::result code, const std::string& message) {
-  switch (code) {
-    case nlopt::ROUNDOFF_LIMITED: return "roundoff_limited";
-    case nlopt::OUT_OF_MEMORY: return "out_of_memory";
-    case nlopt::FORCED_STOP: return "forced_stop";
-    case nlopt::SUCCESS: return "success";
-    case nlopt::STOPVAL_REACHED: return "stopval_reached";
-    case nlopt::FTOL_REACHED: return "ftol_reached";
-    case nlopt::XTOL_REACHED: return "xtol_reached";
-    case nlopt::MAXEVAL_REACHED: return "maxeval_reached";
-    case nlopt::MAXTIME_REACHED: return "maxtime_reached";
-    default: return "failure: " + message;
-  }
-}
+// NLopt's results and their names (nlopt.h), lower case without the NLOPT_ prefix.
+constexpr std::array<std::pair<nlopt::result, const char*>, 11> kResultNames = {{
+    {nlopt::FAILURE, "failure"},
+    {nlopt::INVALID_ARGS, "invalid_args"},
+    {nlopt::OUT_OF_MEMORY, "out_of_memory"},
+    {nlopt::ROUNDOFF_LIMITED, "roundoff_limited"},
+    {nlopt::FORCED_STOP, "forced_stop"},
+    {nlopt::SUCCESS, "success"},
+    {nlopt::STOPVAL_REACHED, "stopval_reached"},
+    {nlopt::FTOL_REACHED, "ftol_reached"},
+    {nlopt::XTOL_REACHED, "xtol_reached"},
+    {nlopt::MAXEVAL_REACHED, "maxeval_reached"},
+    {nlopt::MAXTIME_REACHED, "maxtime_reached"},
+}};
 
 }  // namespace
+
+SearchEnd nlopt_search_end(int result_code, const std::string& message) {
+  const std::string name = NloptDetails{result_code}.result_name();
+  if (result_code == nlopt::ROUNDOFF_LIMITED) {
+    return {StopReason::roundoff_limited, "NLopt: roundoff errors limited the progress"};
+  }
+  if (result_code == nlopt::OUT_OF_MEMORY) {
+    return {StopReason::out_of_memory, "NLopt: out of memory"};
+  }
+  if (result_code > 0) {
+    return {StopReason::converged, "NLopt returned " + name + " without a new evaluation"};
+  }
+  return {StopReason::failed, "NLopt: " + (message.empty() ? name : message)};
+}
+
+std::optional<int> nlopt_result_code_of(std::string_view name) {
+  for (const auto& [code, known] : kResultNames) {
+    if (name == known) return static_cast<int>(code);
+  }
+  return std::nullopt;
+}
+
+std::string NloptDetails::result_name() const {
+  for (const auto& [code, name] : kResultNames) {
+    if (static_cast<int>(code) == result_code) return name;
+  }
+  return "unknown";
+}
+
+nlohmann::json NloptDetails::to_json() const {
+  return {{"nlopt_result", result_name()}, {"nlopt_result_code", result_code}};
+}
+
+NloptDetails NloptDetails::of(const RunResult& result) {
+  const auto code = result.details.find("nlopt_result_code");
+  if (code == result.details.end() || !code->is_number_integer()) {
+    throw std::logic_error("NloptDetails::of: the " + result.optimizer +
+                           " run has no NLopt details");
+  }
+  return {code->get<int>()};
+}
 
 std::string NloptOptimizer::name() const {
   switch (algorithm_) {
@@ -115,21 +148,30 @@ std::string NloptOptimizer::name() const {
   throw std::logic_error("NloptOptimizer::name: unknown NloptAlgorithm");
 }
 
-RunResult NloptOptimizer::run(Problem& problem, const RunOptions& options) {
-  options.validate();
-  if (problem.evaluations() != 0 || problem.budget() != options.budget) {
-    throw std::logic_error("NloptOptimizer::run: the problem must be fresh, "
-                           "reset to options.budget");
+std::int64_t NloptOptimizer::population(const RunOptions& options, const Bounds& bounds) const {
+  if (options.population > 0) return options.population;
+  std::int64_t free = 0;
+  for (std::size_t i = 0; i < kParameterCount; ++i) {
+    if (bounds.lower[i] < bounds.upper[i]) ++free;
   }
-  const auto start = std::chrono::steady_clock::now();
-  RunResult result;
-  result.optimizer = name();
+  // NLopt's defaults for a population of 0 (its crs.c, isres.c and esch.c).
+  switch (algorithm_) {
+    case NloptAlgorithm::crs2: return 10 * (free + 1);
+    case NloptAlgorithm::isres: return 20 * (free + 1);
+    case NloptAlgorithm::esch: return 40;
+  }
+  throw std::logic_error("NloptOptimizer::population: unknown NloptAlgorithm");
+}
+
+SearchEnd NloptOptimizer::search(Problem& problem, const RunOptions& options, GenerationLog& log) {
   const Bounds& bounds = problem.bounds();
   const std::vector<double> lower(bounds.lower.begin(), bounds.lower.end());
   const std::vector<double> upper(bounds.upper.begin(), bounds.upper.end());
-  ParameterVector start_point = bounds.clamp(options.initial);
-  Objective objective{problem};
+  ParameterVector start_point = options.start_point(bounds);
+  Objective objective{problem, log};
   nlopt::srand(options.seed);
+  nlopt::result code = nlopt::FAILURE;
+  std::string message;
 
   while (true) {
     nlopt::opt optimizer(to_nlopt(algorithm_), static_cast<unsigned>(kParameterCount));
@@ -137,8 +179,8 @@ RunResult NloptOptimizer::run(Problem& problem, const RunOptions& options) {
     std::vector<double> x(start_point.begin(), start_point.end());
     double minimum = 0.0;
     const std::int64_t evaluations_before = problem.evaluations();
-    nlopt::result code = nlopt::FAILURE;
-    std::string message;
+    code = nlopt::FAILURE;
+    message.clear();
     // optimize() reports every ending other than success by an exception.
     try {
       optimizer.set_lower_bounds(lower);
@@ -163,33 +205,24 @@ RunResult NloptOptimizer::run(Problem& problem, const RunOptions& options) {
       message = error.what();
     }
     if (objective.error) std::rethrow_exception(objective.error);
-    result.nlopt_result_code = static_cast<int>(code);
     if (code == nlopt::INVALID_ARGS) {
-      const std::string population = options.population > 0
-                                         ? "--population = " + std::to_string(options.population)
-                                         : "default population";
+      const std::string population =
+          options.population > 0 ? "RunOptions::population = " + std::to_string(options.population)
+                                 : "its default population";
       throw InputError(name() + ": NLopt rejects the settings (" + population + "): " + message);
     }
-    if (problem.remaining() == 0) {
-      result.stop_reason = "budget";
-      break;
-    }
-    if (problem.stop_requested()) {
-      result.stop_reason = "interrupted";
-      break;
-    }
+    if (problem.remaining() == 0 || problem.stop_requested()) break;
     if (static_cast<int>(code) > 0 && problem.evaluations() > evaluations_before) {
       start_point = problem.best_point();
       continue;
     }
-    result.stop_reason = failure_reason(code, message);
     break;
   }
 
   objective.close_block();
-  result.generations = std::move(objective.blocks);
-  record_run_outcome(result, problem, start);
-  return result;
+  SearchEnd end = nlopt_search_end(static_cast<int>(code), message);
+  end.details = NloptDetails{static_cast<int>(code)}.to_json();
+  return end;
 }
 
 }  // namespace fopid

@@ -21,19 +21,20 @@
 //
 // The run spends exactly the problem's budget: the last generation (or the initial population,
 // if the budget is smaller) is truncated to Problem::remaining() candidates. It stops earlier
-// only when Problem::stop_requested() (stop_reason "interrupted"); otherwise the stop_reason is
-// "budget". All randomness comes from one std::mt19937_64 seeded with RunOptions::seed, through
-// the fixed formulas of ea.cpp rather than std::*_distribution (which differ between standard
-// libraries): the same seed gives the same run bit for bit.
+// only when Problem::stop_requested() (StopReason::interrupted); it never ends on its own. All
+// randomness comes from one std::mt19937_64 seeded with RunOptions::seed, through the fixed
+// formulas of ea.cpp rather than std::*_distribution (which differ between standard
+// libraries): the same seed gives the same run bit for bit. After every generation the run's
+// observer gets the EaState, from which Optimizer::resume goes on bit for bit (checkpoints).
 #include <cstddef>
 #include <cstdint>
-#include <functional>
 #include <random>
 #include <string>
 #include <vector>
 
 #include "fopid/tuning/optimizer.hpp"
 #include "fopid/tuning/problem.hpp"
+#include "fopid/tuning/run_observer.hpp"
 
 namespace fopid {
 
@@ -52,7 +53,7 @@ struct EaSettings {
 // The whole state of a run between two generations. A checkpoint that stores these fields
 // (the engine through its standard text form) and the problem's counters resumes the run bit
 // for bit by calling ea_step again.
-struct EaState {
+struct EaState final : SearchState {
   std::int64_t generation = 0;              // batches evaluated so far; 0: none yet
   std::size_t initial_population_size = 0;  // N at generation 0, the start of the reduction
   std::vector<ParameterVector> population;  // inside the bounds
@@ -84,29 +85,21 @@ class EvolutionaryOptimizer final : public Optimizer {
  public:
   explicit EvolutionaryOptimizer(EaSettings settings = {}) : settings_(settings) {}
   std::string name() const override { return "ea"; }
-  // See Optimizer::run. Throws InputError for bad options, std::logic_error if the problem is
-  // not fresh or its budget differs from options.budget.
-  RunResult run(Problem& problem, const RunOptions& options) override;
-
-  // Called after every generation with the state, the problem and the statistics of the
-  // generations so far: what a checkpoint saves (with problem.state()).
-  using GenerationHook = std::function<void(const EaState& state, const Problem& problem,
-                                            const std::vector<GenerationStats>& generations)>;
-  void set_generation_hook(GenerationHook hook) { hook_ = std::move(hook); }
-
-  // Continues a run from what the hook was given: `problem` restored to that problem.state()
-  // (Problem::restore), `state` and `generations` as they were. The result is the one the
-  // uninterrupted run gives, bit for bit, except wall_seconds (this call's time only). Throws
-  // InputError for bad options, std::logic_error if the problem's budget differs from
-  // options.budget or the state does not fit the problem (ea_state_problem).
-  RunResult resume(Problem& problem, const RunOptions& options, EaState state,
-                   std::vector<GenerationStats> generations);
+  // RunOptions::population, or population_per_parameter * kParameterCount (40).
+  std::int64_t population(const RunOptions& options, const Bounds& bounds) const override;
+  // From an EaState: Optimizer::resume also throws std::logic_error if the state is not an
+  // EaState, does not fit the problem (ea_state_problem) or its generation count differs from
+  // the snapshot's statistics.
+  bool can_resume() const override { return true; }
 
  private:
-  RunResult continue_run(Problem& problem, EaState state, std::vector<GenerationStats> generations);
+  SearchEnd search(Problem& problem, const RunOptions& options, GenerationLog& log) override;
+  SearchEnd resume_search(Problem& problem, const RunOptions& options, const SearchState& state,
+                          GenerationLog& log) override;
+  // ea_step until the budget is spent or a stop is requested, every state reported to `log`.
+  SearchEnd run_generations(Problem& problem, EaState state, GenerationLog& log) const;
 
   EaSettings settings_;
-  GenerationHook hook_;
 };
 
 }  // namespace fopid

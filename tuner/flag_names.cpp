@@ -1,0 +1,91 @@
+#include "flag_names.hpp"
+
+#include <array>
+#include <cctype>
+#include <utility>
+
+namespace fopid::cli {
+
+namespace {
+
+// Every library field a flag sets, with that flag. The library's messages name these fields
+// (and only these) with their "Type::member" names.
+constexpr std::array<std::pair<std::string_view, std::string_view>, 23> kFlagOfField = {{
+    {"RunOptions::budget", "--budget"},
+    {"RunOptions::population", "--population"},
+    {"RunOptions::initial", "--initial"},
+    {"TuneJob::bounds", "--bounds"},
+    {"TuneJob::optimizers", "--optimizer"},
+    {"TuneJob::threads", "--threads"},
+    {"TuneJob::checkpoint_file", "--checkpoint"},
+    {"TuneJob::resume_from", "--resume"},
+    {"TuningProblem::threads", "--threads"},
+    {"SimOptions::error_cap", "--error-cap"},
+    {"FractionalSettings::memory_length", "--memory-length"},
+    {"FractionalSettings::block_length", "--block-length"},
+    {"FractionalSettings::oustaloup_order", "--oustaloup-order"},
+    {"FractionalSettings::band_low_rad_s", "--band-low"},
+    {"FractionalSettings::band_high_rad_s", "--band-high"},
+    {"ScenarioOverrides::substeps", "--substeps"},
+    {"ScenarioOverrides::tau_max_N_m", "--tau-max"},
+    {"ControllerExport::memory_length", "--export-memory"},
+    {"ControllerExport::sample_time_s", "--export-header"},
+    {"ControllerExport::robot", "--export-header"},
+    {"PlotOptions::gnuplot", "--gnuplot"},
+    {"ReportOptions::settle_time_s", "--settle"},
+    {"ReportOptions::figures_dir", "--figures"},
+}};
+
+bool is_name_char(char c) {
+  return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_' || c == ':';
+}
+
+}  // namespace
+
+std::string_view flag_of_field(std::string_view field) {
+  for (const auto& [name, flag] : kFlagOfField) {
+    if (name == field) return flag;
+  }
+  return "";
+}
+
+std::string in_flag_names(const std::string& message) {
+  std::string out;
+  out.reserve(message.size());
+  bool quoted = false;
+  std::size_t i = 0;
+  while (i < message.size()) {
+    const char c = message[i];
+    if (quoted) {
+      out += c;
+      if (c == '\\' && i + 1 < message.size()) {
+        out += message[++i];  // an escaped character, e.g. \" inside the value
+      } else if (c == '"') {
+        quoted = false;
+      }
+      ++i;
+      continue;
+    }
+    if (c == '"') {
+      quoted = true;
+      out += c;
+      ++i;
+      continue;
+    }
+    if (!is_name_char(c) || (i > 0 && is_name_char(message[i - 1]))) {
+      out += c;
+      ++i;
+      continue;
+    }
+    std::size_t end = i;
+    while (end < message.size() && is_name_char(message[end])) ++end;
+    while (end > i + 1 && message[end - 1] == ':') --end;  // "TuneJob::bounds: ..." ends the name
+    const std::string_view word(message.data() + i, end - i);
+    const std::string_view flag = flag_of_field(word);
+    out += flag.empty() ? word : flag;
+    i = end;
+  }
+  return out;
+}
+
+}  // namespace fopid::cli
