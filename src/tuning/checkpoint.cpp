@@ -83,7 +83,6 @@ json ea_to_json(const EaCheckpoint& c) {
 
 constexpr long long kMaxCount = std::numeric_limits<std::int32_t>::max();
 
-
 std::string child(const std::string& path, const std::string& key) {
   return path.empty() ? key : path + "." + key;
 }

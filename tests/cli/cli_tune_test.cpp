@@ -66,6 +66,10 @@ TEST(CliTune, WritesEveryFieldOfTheResultAndTable1) {
     EXPECT_EQ(run["population"], name == "ea" ? 40 : name == "crs2" ? 60 : name == "isres" ? 120 : 40);
     if (name == "ea") {
       EXPECT_FALSE(run.contains("details")) << "the EA has no optimiser-specific details";
+    } else if (name == "crs2") {
+      // crs2's local mutation may ask for a point past maxeval, which the objective refuses.
+      EXPECT_THAT(run["details"]["nlopt_result"].get<std::string>(),
+                  testing::AnyOf("maxeval_reached", "forced_stop"));
     } else {
       EXPECT_EQ(run["details"], nlohmann::json({{"nlopt_result", "maxeval_reached"}, {"nlopt_result_code", 5}}));
     }

@@ -212,14 +212,16 @@ TEST(FractionalSettings, RejectsBadValuesWithTheirNames) {
   FractionalSettings s;
   s.memory_length = 0;
   EXPECT_THAT([&] { s.validate(0.1); },
-              ThrowsMessage<InputError>(HasSubstr("--memory-length = 0: must be >= 1")));
+              ThrowsMessage<InputError>(HasSubstr("FractionalSettings::memory_length = 0: must be >= 1")));
   s = {};
   s.block_length = 0;
   EXPECT_THAT([&] { s.validate(0.1); },
-              ThrowsMessage<InputError>(HasSubstr("--block-length = 0: must be >= 1")));
+              ThrowsMessage<InputError>(HasSubstr("FractionalSettings::block_length = 0: must be >= 1")));
   s = {};
   s.band_high_rad_s = 40.0;  // above π / 0.1 ≈ 31.4
-  EXPECT_THAT([&] { s.validate(0.1); }, ThrowsMessage<InputError>(HasSubstr("--band-high = 40")));
+  EXPECT_THAT([&] { s.validate(0.1); }, ThrowsMessage<InputError>(HasSubstr(
+                                            "FractionalSettings::band_high_rad_s = 40: must be > "
+                                            "FractionalSettings::band_low_rad_s (0.001)")));
   EXPECT_THAT([] { fractional_method_from_string("gll", "--fractional"); },
               ThrowsMessage<InputError>(HasSubstr("expected one of: gl, gl_short, gl_blocked, oustaloup")));
   for (const std::string& name : fractional_method_names()) {

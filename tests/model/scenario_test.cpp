@@ -65,9 +65,11 @@ TEST(Scenario, ResolvesIdsListsAndPaths) {
   ASSERT_EQ(two.size(), 2u);
   EXPECT_EQ(two[0].id, "line");
   EXPECT_EQ(resolve_scenarios(testing_support::source_path("scenarios/lemniscate.json"))[0].id, "lemniscate");
-  EXPECT_THAT([] { resolve_scenarios("cirle"); },
+  EXPECT_THAT([] { resolve_scenarios("cirle", "--scenario"); },
               ThrowsMessage<InputError>(HasSubstr("--scenario = \"cirle\": unknown scenario (expected all, circle")));
   EXPECT_THAT([] { resolve_scenarios("circle,circle"); }, ThrowsMessage<InputError>(HasSubstr("appears twice")));
+  EXPECT_THAT([] { resolve_scenarios("cirle"); },  // in the library's words unless told otherwise
+              ThrowsMessage<InputError>(HasSubstr("scenario selector = \"cirle\": unknown scenario")));
 }
 
 struct BadField {
@@ -157,10 +159,10 @@ TEST(ScenarioOverrides, ApplyAndValidate) {
   EXPECT_EQ(s.substeps, 20);
   EXPECT_EQ(s.robot.tau_max_N_m, 0.5);
   o.tau_max_N_m = -1;
-  EXPECT_THAT([&] { o.apply(s); }, ThrowsMessage<InputError>(HasSubstr("--tau-max = -1: must be > 0")));
+  EXPECT_THAT([&] { o.apply(s); }, ThrowsMessage<InputError>(HasSubstr("ScenarioOverrides::tau_max_N_m = -1: must be > 0")));
   o = {};
   o.substeps = 0;
-  EXPECT_THAT([&] { o.apply(s); }, ThrowsMessage<InputError>(HasSubstr("--substeps = 0: must be in [1, 10000]")));
+  EXPECT_THAT([&] { o.apply(s); }, ThrowsMessage<InputError>(HasSubstr("ScenarioOverrides::substeps = 0: must be in [1, 10000]")));
 }
 
 }  // namespace

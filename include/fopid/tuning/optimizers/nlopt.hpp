@@ -20,8 +20,10 @@
 // when Problem::stop_requested() (StopReason::interrupted) or NLopt ends without a new
 // evaluation: converged (a success code), roundoff_limited, out_of_memory, or failed (with
 // NLopt's message). RunResult::details holds NloptDetails: the raw nlopt_result of the last
-// NLopt call (5, NLOPT_MAXEVAL_REACHED, when the budget is spent as planned; -5,
-// NLOPT_FORCED_STOP, after a stop request).
+// NLopt call: 5, NLOPT_MAXEVAL_REACHED, when the budget is spent as planned; -5,
+// NLOPT_FORCED_STOP, after a stop request, and also when crs2's local mutation asks for a point
+// past maxeval (it tries a second point after a failed trial before it checks maxeval), which
+// the objective refuses: the budget is then spent exactly all the same.
 //
 // GenerationStats: the sequential evaluations are grouped in blocks of kEvaluationsPerBlock
 // (the last block may be shorter); each block is one "generation" for the run's observer. NLopt
