@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <limits>
-#include <span>
 #include <string>
 #include <vector>
 
@@ -11,6 +10,7 @@
 
 #include "fopid/support/errors.hpp"
 #include "fopid/tuning/paper_problem.hpp"
+#include "support/test_problems.hpp"
 
 namespace fopid {
 namespace {
@@ -18,20 +18,11 @@ namespace {
 using testing::HasSubstr;
 using testing::ThrowsMessage;
 
-// Cost = distance of Kp from 3; records every point.
-class RecordingProblem : public Problem {
- public:
-  explicit RecordingProblem(std::int64_t budget) : Problem(paper_bounds(), budget) {}
-  std::vector<ParameterVector> points;
-
- protected:
-  void evaluate_batch(std::span<const ParameterVector> batch, std::span<double> out) override {
-    for (std::size_t i = 0; i < batch.size(); ++i) {
-      out[i] = std::abs(batch[i][0] - 3);
-      points.push_back(batch[i]);
-    }
-  }
-};
+// Cost = distance of Kp from 3 over the paper's box; records every point.
+testing_support::RecordingProblem kp_problem(std::int64_t budget) {
+  return testing_support::RecordingProblem(
+      paper_bounds(), budget, [](const ParameterVector& x) { return std::abs(x[0] - 3); });
+}
 
 TEST(OptimizerRegistry, ListsTheFourOptimisers) {
   EXPECT_THAT(optimizer_names(), testing::ElementsAre("ea", "crs2", "isres", "esch"));
@@ -58,7 +49,7 @@ TEST(OptimizerRegistry, UnknownNameThrowsWithTheValidNames) {
 TEST(OptimizerRegistry, EveryOptimiserSpendsExactlyTheBudgetInsideTheBounds) {
   for (const std::string& name : optimizer_names()) {
     for (const std::int64_t budget : {1, 7, 4001}) {
-      RecordingProblem problem(budget);
+      auto problem = kp_problem(budget);
       RunOptions options;
       options.budget = budget;
       const RunResult result = make_optimizer(name)->run(problem, options);
@@ -74,7 +65,7 @@ TEST(OptimizerRegistry, EveryOptimiserSpendsExactlyTheBudgetInsideTheBounds) {
 
 TEST(OptimizerRegistry, EveryOptimiserRejectsAProblemThatIsNotFresh) {
   for (const std::string& name : optimizer_names()) {
-    RecordingProblem problem(10);
+    auto problem = kp_problem(10);
     problem.evaluate(ParameterVector{1, 1, 1, 0.5, 0.5});
     RunOptions options;
     options.budget = 10;
