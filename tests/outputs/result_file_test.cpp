@@ -1,0 +1,105 @@
+// The result file's schema /2 read back, and schema /1 still read: the same runs, stop reasons
+// and messages from both.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "fopid/outputs/result_file.hpp"
+#include "fopid/outputs/results.hpp"
+#include "fopid/support/errors.hpp"
+#include "fopid/tuning/tuning.hpp"
+
+namespace fopid {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
+
+// A small job of the EA and crs2, written as the program writes it (schema /2).
+nlohmann::json written_result() {
+  TuneJob job;
+  job.scenarios = resolve_scenarios("line");
+  job.run.budget = 60;
+  job.run.seed = 4;
+  job.optimizers = {"ea", "crs2"};
+  return tune_result_json(job, run_tune_job(job), "fopid_tune --scenario line --budget 60");
+}
+
+// The same file as schema /1 wrote it: unnamed channels, no per-run population, stop message
+// or details, NLopt's result code on every run.
+nlohmann::json as_schema_v1(nlohmann::json j) {
+  j["schema"] = kResultSchemaV1;
+  j["population"] = 0;
+  j.erase("metric_units");
+  const auto unname = [](nlohmann::json& scenarios) {
+    for (auto& [id, metrics] : scenarios.items()) {
+      for (auto& [key, value] : metrics.items()) {
+        if (value.is_object()) value = nlohmann::json::array({value["x"], value["y"], value["theta"]});
+      }
+    }
+  };
+  unname(j["paper"]["scenarios"]);
+  for (auto& run : j["runs"]) {
+    run["nlopt_result_code"] = run.contains("details") ? run["details"]["nlopt_result_code"] : nlohmann::json(0);
+    for (const char* key : {"details", "population", "stop_message"}) run.erase(key);
+    unname(run["scenarios"]);
+  }
+  return j;
+}
+
+TEST(ResultFile, SchemaTwoReadsBackItsStopReasonsAndMessages) {
+  const nlohmann::json j = written_result();
+  EXPECT_EQ(j["schema"], kResultSchema);
+  const ResultFile r = result_file_from_json(j, "r.json");
+  ASSERT_EQ(r.runs.size(), 2u);
+  for (const ResultRun& run : r.runs) {
+    EXPECT_EQ(run.stop_reason, StopReason::budget_spent) << run.optimizer;
+    EXPECT_EQ(run.stop_message, "spent the budget of 60 evaluations") << run.optimizer;
+    EXPECT_EQ(run.evaluations, 60);
+  }
+  nlohmann::json bad = j;
+  bad["runs"][1]["stop_reason"] = "maxeval_reached";
+  EXPECT_THAT([&] { result_file_from_json(bad, "r.json"); },
+              ThrowsMessage<InputError>(HasSubstr(
+                  "r.json: runs[1].stop_reason = \"maxeval_reached\": must be one of: budget, interrupted")));
+}
+
+TEST(ResultFile, SchemaOneIsStillReadToTheSameRuns) {
+  const nlohmann::json now = written_result();
+  const ResultFile expected = result_file_from_json(now, "r.json");
+  nlohmann::json old = as_schema_v1(now);
+  const ResultFile r = result_file_from_json(old, "old.json");
+  EXPECT_EQ(r.optimal, expected.optimal);
+  EXPECT_EQ(r.optimal_cost, expected.optimal_cost);
+  ASSERT_EQ(r.runs.size(), expected.runs.size());
+  for (std::size_t i = 0; i < r.runs.size(); ++i) {
+    EXPECT_EQ(r.runs[i].optimizer, expected.runs[i].optimizer);
+    EXPECT_EQ(r.runs[i].best_gains, expected.runs[i].best_gains);
+    EXPECT_EQ(r.runs[i].stop_reason, expected.runs[i].stop_reason);
+    EXPECT_EQ(r.runs[i].stop_message, expected.runs[i].stop_message);
+    ASSERT_EQ(r.runs[i].history.size(), expected.runs[i].history.size());
+    EXPECT_EQ(r.runs[i].history.back().point, expected.runs[i].history.back().point);
+  }
+  // NLopt's own names, as /1 wrote them, become the closed reasons with /2's messages.
+  old["runs"][1]["stop_reason"] = "failure: an NLopt message";
+  EXPECT_EQ(result_file_from_json(old, "old.json").runs[1].stop_reason, StopReason::failed);
+  EXPECT_EQ(result_file_from_json(old, "old.json").runs[1].stop_message, "NLopt: an NLopt message");
+  old["runs"][1]["stop_reason"] = "ftol_reached";
+  EXPECT_EQ(result_file_from_json(old, "old.json").runs[1].stop_reason, StopReason::converged);
+  old["runs"][1]["stop_reason"] = "roundoff_limited";
+  EXPECT_EQ(result_file_from_json(old, "old.json").runs[1].stop_reason, StopReason::roundoff_limited);
+  old["runs"][0]["stop_reason"] = "interrupted";
+  EXPECT_EQ(result_file_from_json(old, "old.json").runs[0].stop_message,
+            "stopped on request after 60 of 60 evaluations");
+  old["runs"][1]["stop_reason"] = "sideways";
+  EXPECT_THAT([&] { result_file_from_json(old, "old.json"); },
+              ThrowsMessage<InputError>(HasSubstr("old.json: runs[1].stop_reason = \"sideways\": unknown stop reason")));
+  old["schema"] = "fopid-tune/result/3";
+  EXPECT_THAT([&] { result_file_from_json(old, "old.json"); },
+              ThrowsMessage<InputError>(HasSubstr(
+                  "expected \"fopid-tune/result/2\" or \"fopid-tune/result/1\"")));
+}
+
+}  // namespace
+}  // namespace fopid
