@@ -90,8 +90,9 @@ std::vector<std::filesystem::path> files_under(const std::string& root) {
 const std::set<std::string> kFieldsWithoutFlag = {
     "ControllerExport::gains",       "EvolutionaryOptimizer::resume", "FractionalOperator::step",
     "NloptDetails::of",
-    "NloptOptimizer::name",          "NloptOptimizer::population",    "PlotOptions::png",
-    "PlotOptions::svg",              "Problem::evaluate",             "Problem::restore",
+    "NloptOptimizer::name",          "NloptOptimizer::population",    "OutputFolder::add",
+    "OutputFolder::write",           "PlotOptions::png",              "PlotOptions::svg",
+    "Problem::evaluate",             "Problem::restore",
 };
 
 TEST(FlagNames, EveryFieldALibraryMessageNamesIsKnown) {

@@ -7,6 +7,7 @@
 
 #include "fopid/outputs/result_file.hpp"
 #include "fopid/outputs/results.hpp"
+#include "fopid/outputs/simulation_report.hpp"
 #include "fopid/support/errors.hpp"
 #include "fopid/tuning/tuning.hpp"
 
@@ -99,6 +100,31 @@ TEST(ResultFile, SchemaOneIsStillReadToTheSameRuns) {
   EXPECT_THAT([&] { result_file_from_json(old, "old.json"); },
               ThrowsMessage<InputError>(HasSubstr(
                   "expected \"fopid-tune/result/2\" or \"fopid-tune/result/1\"")));
+}
+
+// simulate's metrics file: /2 names the channels, /1 (arrays) is still read to the same record.
+TEST(SimulationMetrics, SchemaOneIsStillRead) {
+  const std::vector<Scenario> scenarios = resolve_scenarios("line");
+  const SimOptions options;
+  nlohmann::json settings = options.to_json();
+  settings["scenario_definitions"] = {{"line", scenario_to_json(scenarios[0])}};
+  const Gains gains{5, 0.1, 3, 0.9, 0.4};
+  const nlohmann::json now = simulation_metrics_json(
+      gains, settings, {{"line", simulate(CompiledScenario(scenarios[0]), gains, options)}});
+  EXPECT_EQ(now["schema"], kSimulationSchema);
+  EXPECT_TRUE(now["scenarios"]["line"]["iae"]["theta"].is_number());
+  nlohmann::json old = now;
+  old["schema"] = kSimulationSchemaV1;
+  old.erase("metric_units");
+  for (auto& [key, value] : old["scenarios"]["line"].items()) {
+    if (value.is_object()) value = nlohmann::json::array({value["x"], value["y"], value["theta"]});
+  }
+  for (const nlohmann::json& j : {now, old}) {
+    const SimulationRecord record = simulation_record_from_json(j, "metrics.json");
+    EXPECT_EQ(record.gains, gains);
+    ASSERT_EQ(record.scenarios.size(), 1u);
+    EXPECT_EQ(record.scenarios[0], scenarios[0]);
+  }
 }
 
 }  // namespace
