@@ -12,7 +12,13 @@ echo "## one evaluation, one core"
 echo "## batches, 1 and 2 threads"
 "$build/tuning_bench" --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
   --benchmark_min_time=0.2 2>/dev/null | grep median
+echo "## draws of the default uncertainty set"
+"$build/draw_bench" --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
+  --benchmark_min_time=0.2 2>/dev/null | grep median
 echo "## accuracy of the fractional operators"
 "$build/fractional_tradeoff_bench"
+echo "## study statistics"
+"$build/study_statistics_bench" --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
+  2>/dev/null | grep median
 echo "## the main job"
 "$here/whole_run.sh" "$build" 5

@@ -93,6 +93,7 @@ const std::set<std::string> kFieldsWithoutFlag = {
     "NloptOptimizer::name",          "NloptOptimizer::population",    "OutputFolder::add",
     "OutputFolder::write",           "PlotOptions::png",              "PlotOptions::svg",
     "Problem::evaluate",             "Problem::restore",
+    "StudyOptions::best_known",  // no flag sets it yet: the study command will map it
 };
 
 TEST(FlagNames, EveryFieldALibraryMessageNamesIsKnown) {
