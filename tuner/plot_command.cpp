@@ -2,6 +2,7 @@
 
 #include "commands.hpp"
 #include "flag_checks.hpp"
+#include "output_plan.hpp"
 #include "fopid/outputs/plots.hpp"
 #include "fopid/support/errors.hpp"
 #include "fopid/tuning/paper_problem.hpp"
@@ -44,6 +45,9 @@ int run_plot(const PlotCommand& command) {
   options.set_formats(command.formats, "--format");
   options.gnuplot = command.gnuplot;
   options.what = "--out";
+  OutputPlan outputs;  // "-", a device or a file as the folder: refused before any work
+  outputs.folder("--out", command.out_dir, /*create=*/false);  // plot_figures makes it
+  outputs.check();
   const bool from_file = !command.input_file.empty();
   const bool from_gains = !command.gains.empty();
   if (from_file == from_gains) {

@@ -3,8 +3,10 @@
 
 #include "commands.hpp"
 #include "flag_checks.hpp"
+#include "output_plan.hpp"
 #include "fopid/control/gains.hpp"
 #include "fopid/outputs/simulation_report.hpp"
+#include "fopid/support/atomic_file.hpp"
 #include "fopid/support/output_folder.hpp"
 #include "fopid/tuning/paper_problem.hpp"
 #include "stop_signal.hpp"
@@ -40,6 +42,15 @@ int run_simulate(const SimulateCommand& command) {
   check_simulation_gains(gains, "--gains");  // any gains, not only those in the paper's box
   const std::vector<Scenario> scenarios = command.model.scenarios();
   const SimOptions base = command.model.sim_options(scenarios);
+  if (!command.out_dir.empty()) {
+    // "-", a device or a file as the folder, and a device, FIFO or folder where one of its files
+    // goes: refused now, before the simulations (OutputFolder makes the folder).
+    OutputPlan outputs;
+    outputs.folder("--out", command.out_dir, /*create=*/false);
+    outputs.check();
+    for (const Scenario& s : scenarios) check_replaceable_file(command.out_dir + "/" + s.id + ".csv", "--out");
+    check_replaceable_file(command.out_dir + "/metrics.json", "--out");
+  }
   const StopOnSignal stop;  // Ctrl-C: nothing written
   // The folder is checked (and made) before the work, and filled all at once after it; the
   // files an earlier simulate wrote there and this one does not (another scenario selection)

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <set>
 #include <stdexcept>
 
@@ -71,6 +72,13 @@ std::string OutputFolder::manifest_path(const std::string& dir, const std::strin
 OutputFolder::OutputFolder(std::string dir, std::string kind, std::string what)
     : dir_(std::move(dir)), kind_(std::move(kind)), what_(std::move(what)) {
   if (dir_.empty()) fail(what_, "\"\"", "no folder name");
+  // A link to a folder is followed (a dangling one's target is made); a device, a FIFO or a file
+  // is refused (atomic_file.hpp).
+  check_folder_path(dir_, what_);
+  shown_ = dir_;
+  std::string trimmed = dir_;
+  while (trimmed.size() > 1 && trimmed.back() == '/') trimmed.pop_back();
+  dir_ = resolve_output_path(trimmed, what_);
   std::error_code ec;
   // The folders that do not exist yet, to remove them again if nothing is committed.
   fs::path absolute = fs::absolute(dir_, ec).lexically_normal();
@@ -80,13 +88,13 @@ OutputFolder::OutputFolder(std::string dir, std::string kind, std::string what)
     if (p == p.parent_path()) break;
   }
   fs::create_directories(dir_, ec);
-  if (ec) fail(what_, dir_, ec.message());
-  if (!fs::is_directory(dir_, ec)) fail(what_, dir_, "not a folder");
+  if (ec) fail(what_, shown_, ec.message());
+  if (!fs::is_directory(dir_, ec)) fail(what_, shown_, "not a folder");
   std::string pattern = (fs::absolute(dir_) / ".fopid_tune-staging-XXXXXX").string();
   if (::mkdtemp(pattern.data()) == nullptr) {
     const std::string reason = std::strerror(errno);
     discard();
-    fail(what_, dir_, reason);
+    fail(what_, shown_, reason);
   }
   staging_ = pattern;
 }
@@ -120,24 +128,36 @@ void OutputFolder::commit() {
   const SignalsHeld held;
   const fs::path dir(dir_);
   std::error_code ec;
-  // Every target is checked before the first file moves, so that a refusal moves none.
+  // Every target is checked before the first file moves, so that a refusal moves none. A target
+  // that is a link is written through (the link stays); one that is not a regular file (a
+  // folder, a device, a FIFO) is refused rather than replaced.
+  std::vector<fs::path> targets;
   for (const std::string& file : files_) {
-    const fs::path target = dir / file;
-    if (fs::is_directory(fs::symlink_status(target, ec))) fail(what_, dir_, target.string() + " is a folder");
+    const fs::path target = resolve_output_path((dir / file).string(), what_);
+    if (fs::is_directory(target, ec)) fail(what_, shown_, (dir / file).string() + " is a folder");
+    check_replaceable_file(target.string(), what_);
+    targets.push_back(target);
     for (fs::path part = fs::path(file).parent_path(); !part.empty(); part = part.parent_path()) {
       if (fs::exists(dir / part, ec) && !fs::is_directory(dir / part, ec)) {
-        fail(what_, dir_, (dir / part).string() + " is not a folder");
+        fail(what_, shown_, (dir / part).string() + " is not a folder");
       }
     }
   }
   const std::string manifest = manifest_path(dir_, kind_);
   const std::vector<std::string> old_files = read_manifest(manifest);
-  for (const std::string& file : files_) {
-    const fs::path target = dir / file;
+  for (std::size_t i = 0; i < files_.size(); ++i) {
+    const fs::path& target = targets[i];
+    const fs::path staged = fs::path(staging_) / files_[i];
     fs::create_directories(target.parent_path(), ec);
-    if (ec) fail(what_, dir_, "cannot create folder " + target.parent_path().string() + ": " + ec.message());
-    fs::rename(fs::path(staging_) / file, target, ec);
-    if (ec) fail(what_, dir_, target.string() + ": " + ec.message());
+    if (ec) fail(what_, shown_, "cannot create folder " + target.parent_path().string() + ": " + ec.message());
+    fs::rename(staged, target, ec);
+    if (ec == std::errc::cross_device_link) {  // a link to another file system: copied there
+      std::ifstream in(staged, std::ios::binary);
+      const std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      write_file_atomically(target.string(), content, what_);
+      ec.clear();
+    }
+    if (ec) fail(what_, shown_, target.string() + ": " + ec.message());
   }
   std::string text = "# The files fopid_tune " + kind_ +
                      " wrote into this folder. The next fopid_tune " + kind_ +

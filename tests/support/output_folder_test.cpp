@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <optional>
 
+#include <sys/stat.h>
+
 #include "fopid/support/errors.hpp"
 #include "fopid/support/output_folder.hpp"
 #include "support/test_support.hpp"
@@ -121,6 +123,47 @@ TEST(OutputFolder, AFolderThatCannotBeMadeIsAnInputError) {
   EXPECT_THAT([&] { OutputFolder folder(tmp.file("file"), "plot", "--plot"); },
               ::testing::ThrowsMessage<InputError>(HasSubstr("--plot = " + tmp.file("file") + ": cannot write")));
   EXPECT_THAT([&] { OutputFolder folder(tmp.file("file/sub"), "plot"); }, ::testing::Throws<InputError>());
+  EXPECT_EQ(read_file(tmp.file("file")), "x");
+}
+
+// Links and what is not a regular file (issue 9, defect 1): a folder that is a link, and a file
+// of it that is a link, are written through; a FIFO is refused, not replaced, and nothing moves.
+TEST(OutputFolder, WritesThroughLinksAndRefusesAFifo) {
+  TempDir tmp;
+  fs::create_directories(tmp.file("real"));
+  fs::create_directory_symlink(tmp.file("real"), tmp.file("out"));
+  fs::create_directories(tmp.file("elsewhere"));
+  fs::create_symlink(tmp.file("elsewhere/a.csv"), tmp.file("real/a.csv"));  // dangling until written
+  {
+    OutputFolder folder(tmp.file("out"), "simulate");
+    folder.write("a.csv", "1\n");
+    folder.write("b.csv", "2\n");
+    folder.commit();
+  }
+  EXPECT_TRUE(fs::is_symlink(tmp.file("out")));
+  EXPECT_TRUE(fs::is_symlink(tmp.file("real/a.csv")));
+  EXPECT_EQ(read_file(tmp.file("elsewhere/a.csv")), "1\n");
+  EXPECT_EQ(read_file(tmp.file("real/b.csv")), "2\n");
+
+  ASSERT_EQ(::mkfifo(tmp.file("real/c.csv").c_str(), 0644), 0);
+  OutputFolder folder(tmp.file("out"), "simulate");
+  folder.write("b.csv", "changed\n");
+  folder.write("c.csv", "3\n");
+  EXPECT_THAT([&] { folder.commit(); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("is a FIFO (named pipe), not a regular file")));
+  EXPECT_EQ(fs::status(tmp.file("real/c.csv")).type(), fs::file_type::fifo);
+  EXPECT_EQ(read_file(tmp.file("real/b.csv")), "2\n");  // refused before the first file moved
+}
+
+TEST(OutputFolder, AFolderThatIsAFifoOrAFileIsRefused) {
+  TempDir tmp;
+  ASSERT_EQ(::mkfifo(tmp.file("pipe").c_str(), 0644), 0);
+  write_file(tmp.file("file"), "x");
+  EXPECT_THAT([&] { OutputFolder folder(tmp.file("pipe"), "plot"); },
+              ::testing::ThrowsMessage<InputError>(
+                  HasSubstr("output folder = " + tmp.file("pipe") + ": cannot write: is a FIFO (named pipe), not a folder")));
+  EXPECT_THAT([&] { OutputFolder folder(tmp.file("file"), "plot"); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("is a regular file, not a folder")));
   EXPECT_EQ(read_file(tmp.file("file")), "x");
 }
 

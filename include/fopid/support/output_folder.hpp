@@ -14,6 +14,10 @@
 // never deleted. A file of the same name as one written is replaced, as any output is.
 // Commands of different kinds (simulate, plot) keep separate manifests and can share a folder.
 //
+// DIR may be a link to a folder, and a file of DIR a link to a file: both are written through. A
+// device, a FIFO or a file as DIR, and a folder, a device or a FIFO where a file goes, are
+// refused (atomic_file.hpp), never replaced.
+//
 // SIGKILL or a power cut between the start and commit() can leave the staging folder behind.
 #include <string>
 #include <string_view>
@@ -51,7 +55,8 @@ class OutputFolder {
  private:
   void discard() noexcept;
 
-  std::string dir_;
+  std::string dir_;    // the folder, its links resolved
+  std::string shown_;  // the folder as given, for messages
   std::string kind_;
   std::string what_;
   std::string staging_;
