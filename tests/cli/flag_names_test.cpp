@@ -90,7 +90,8 @@ std::vector<std::filesystem::path> files_under(const std::string& root) {
 const std::set<std::string> kFieldsWithoutFlag = {
     "ControllerExport::gains",       "EvolutionaryOptimizer::resume", "FractionalOperator::step",
     "NloptDetails::of",
-    "NloptOptimizer::name",          "NloptOptimizer::population",    "OutputFolder::add",
+    "NloptOptimizer::name",          "NloptOptimizer::population",    "OnlineConvolution::step",
+    "OutputFolder::add",
     "OutputFolder::write",           "PlotOptions::png",              "PlotOptions::svg",
     "Problem::evaluate",             "Problem::restore",
     "StudyOptions::best_known",  // no flag sets it yet: the study command will map it
