@@ -5,6 +5,7 @@
 #include "output_plan.hpp"
 #include "fopid/outputs/plots.hpp"
 #include "fopid/support/errors.hpp"
+#include "fopid/tuning/paper_problem.hpp"
 #include "stop_signal.hpp"
 
 namespace fopid::cli {
@@ -43,6 +44,7 @@ int run_plot(const PlotCommand& command) {
   PlotOptions options;
   options.set_formats(command.formats, "--format");
   options.gnuplot = command.gnuplot;
+  options.what = "--out";
   OutputPlan outputs;  // "-", a device or a file as the folder: refused before any work
   outputs.folder("--out", command.out_dir, /*create=*/false);  // plot_figures makes it
   outputs.check();
@@ -63,7 +65,7 @@ int run_plot(const PlotCommand& command) {
     }
     subject = figures_of_file(command.input_file);
   } else {
-    const Gains gains = parse_gains(command.gains);
+    const Gains gains = parse_gains(command.gains, "--gains", paper_gains_names());
     check_simulation_gains(gains, "--gains");
     const std::vector<Scenario> scenarios = command.model.scenarios();
     subject = figures_of_gains(scenarios, command.model.sim_options(scenarios), gains, "--gains " + command.gains);

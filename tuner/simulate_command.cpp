@@ -8,6 +8,7 @@
 #include "fopid/outputs/simulation_report.hpp"
 #include "fopid/support/atomic_file.hpp"
 #include "fopid/support/output_folder.hpp"
+#include "fopid/tuning/paper_problem.hpp"
 #include "stop_signal.hpp"
 
 namespace fopid::cli {
@@ -37,7 +38,7 @@ int interrupted() {
 
 int run_simulate(const SimulateCommand& command) {
   // Everything is checked and simulated before the first file is written.
-  const Gains gains = parse_gains(command.gains);
+  const Gains gains = parse_gains(command.gains, "--gains", paper_gains_names());
   check_simulation_gains(gains, "--gains");  // any gains, not only those in the paper's box
   const std::vector<Scenario> scenarios = command.model.scenarios();
   const SimOptions base = command.model.sim_options(scenarios);
@@ -55,7 +56,7 @@ int run_simulate(const SimulateCommand& command) {
   // files an earlier simulate wrote there and this one does not (another scenario selection)
   // are removed then.
   std::optional<OutputFolder> folder;
-  if (!command.out_dir.empty()) folder.emplace(command.out_dir, "simulate");
+  if (!command.out_dir.empty()) folder.emplace(command.out_dir, "simulate", "--out");
   SimOptions options = base;
   options.record_trace = !command.out_dir.empty();
   std::vector<ScenarioRun> runs;

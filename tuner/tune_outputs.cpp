@@ -10,6 +10,7 @@
 #include "fopid/outputs/result_export.hpp"
 #include "fopid/outputs/result_file.hpp"
 #include "fopid/support/errors.hpp"
+#include "fopid/tuning/paper_problem.hpp"
 
 namespace fopid::cli {
 
@@ -30,12 +31,7 @@ void report_written(const TuneCommand& command, const std::string& path) {
 }
 
 std::size_t memory_length(const TuneCommand& command) {
-  if (command.export_memory < 1 ||
-      static_cast<std::size_t>(command.export_memory) > ControllerExport::kMaxMemoryLength) {
-    throw InputError("--export-memory = " + std::to_string(command.export_memory) + ": must be in [1, " +
-                     std::to_string(ControllerExport::kMaxMemoryLength) + "]");
-  }
-  return static_cast<std::size_t>(command.export_memory);
+  return ControllerExport::checked_memory_length(command.export_memory);
 }
 
 }  // namespace

@@ -315,7 +315,7 @@ const std::vector<std::string>& builtin_uncertainty_names() {
   return names;
 }
 
-UncertaintySet resolve_uncertainty(const std::string& selector) {
+UncertaintySet resolve_uncertainty(const std::string& selector, const std::string& where) {
   if (selector.find('/') != std::string::npos || selector.ends_with(".json")) {
     return load_uncertainty(selector);
   }
@@ -325,7 +325,7 @@ UncertaintySet resolve_uncertainty(const std::string& selector) {
   }
   std::string names;
   for (const std::string& name : builtin_uncertainty_names()) names += name + ", ";
-  throw InputError("--uncertainty = \"" + selector + "\": unknown uncertainty set (expected " +
+  throw InputError(where + " = \"" + selector + "\": unknown uncertainty set (expected " +
                    names + "or the path of a .json file)");
 }
 

@@ -102,7 +102,7 @@ void run_gnuplot_script(const PlotOptions& options, const std::string& dir, cons
   const std::string log = folder + "/gnuplot.log";
   const int status = run(options, folder, script, log);
   const std::string said = gnuplot_said(log, script);
-  const std::string head = "--gnuplot = " + options.gnuplot + ": ";
+  const std::string head = "PlotOptions::gnuplot = " + options.gnuplot + ": ";
   if (status != 0) {
     throw InputError(head + "failed with status " + std::to_string(status) + " on " + script +
                      (said.empty() ? " and printed nothing" : ": " + said) + "; no figure was written");

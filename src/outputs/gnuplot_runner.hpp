@@ -10,7 +10,7 @@ namespace fopid {
 
 // Runs `options.gnuplot script` with `dir` as its working folder (stdin /dev/null, stdout and
 // stderr into dir/gnuplot.log), then checks that each of `expected_files` (names inside `dir`)
-// exists and is not empty. Throws InputError "--gnuplot = PROGRAM: failed with status N on
+// exists and is not empty. Throws InputError "PlotOptions::gnuplot = PROGRAM: failed with status N on
 // SCRIPT: <gnuplot's first error line>; no figure was written" if it fails or draws nothing,
 // std::runtime_error if it cannot be started, and PlotInterrupted (after ending gnuplot) once
 // options.stop_flag is set.

@@ -19,6 +19,7 @@
 #include "fopid/outputs/simulation_report.hpp"
 #include "fopid/support/errors.hpp"
 #include "fopid/support/output_folder.hpp"
+#include "fopid/tuning/paper_problem.hpp"
 #include "outputs/paper_reference.hpp"
 #include "outputs/wording.hpp"
 #include "support/json_reader.hpp"
@@ -29,7 +30,9 @@ namespace fopid {
 namespace fs = std::filesystem;
 
 void PlotOptions::validate() const {
-  if (!png && !svg) throw InputError("--format: no format selected (expected png, svg or png,svg)");
+  if (!png && !svg) {
+    throw InputError("PlotOptions: PlotOptions::png and PlotOptions::svg are both false (no format)");
+  }
 }
 
 void PlotOptions::set_formats(const std::string& list, const std::string& where) {
@@ -480,7 +483,8 @@ FigureSubject figures_of_gains(std::vector<Scenario> scenarios, const SimOptions
 
 FigureSubject figures_of_file(const std::string& path) {
   const nlohmann::json j = read_json_file(path);
-  if (j.is_object() && j.contains("schema") && j["schema"] == kSimulationSchema) {
+  if (j.is_object() && j.contains("schema") &&
+      (j["schema"] == kSimulationSchema || j["schema"] == kSimulationSchemaV1)) {
     const SimulationRecord record = simulation_record_from_json(j, path);
     return figures_of_gains(record.scenarios, record.options, record.gains, path);
   }
@@ -493,9 +497,9 @@ FigureSubject figures_of_file(const std::string& path) {
 
 void require_gnuplot(const std::string& program) {
   if (find_program(program).empty()) {
-    throw InputError("gnuplot = \"" + program +
+    throw InputError("PlotOptions::gnuplot = \"" + program +
                      "\": not found (the figures need gnuplot: install the Debian package "
-                     "gnuplot-nox, or name the program with --gnuplot PATH)");
+                     "gnuplot-nox, or name the program by its path)");
   }
 }
 
@@ -566,7 +570,7 @@ std::vector<std::string> plot_figures(const FigureSubject& subject, const std::s
   const int status = run_in_directory(program, folder.staging(), "plots.gp", log, options);
   const std::string said = gnuplot_message(log);
   if (status != 0) {
-    throw InputError("--gnuplot = " + options.gnuplot + ": failed with status " + std::to_string(status) +
+    throw InputError("PlotOptions::gnuplot = " + options.gnuplot + ": failed with status " + std::to_string(status) +
                      " on plots.gp" + (said.empty() ? " and printed nothing" : ": " + said) +
                      "; no figure was written");
   }
@@ -576,7 +580,7 @@ std::vector<std::string> plot_figures(const FigureSubject& subject, const std::s
       const std::string file = name + "." + format;
       std::error_code ec;
       if (fs::file_size(fs::path(folder.staging()) / file, ec) == 0 || ec) {
-        throw InputError("--gnuplot = " + options.gnuplot + ": exited with status 0 but did not draw " + file +
+        throw InputError("PlotOptions::gnuplot = " + options.gnuplot + ": exited with status 0 but did not draw " + file +
                          (said.empty() ? "" : ": " + said) + "; no figure was written");
       }
       folder.add(file);

@@ -19,7 +19,8 @@ namespace fs = std::filesystem;
 
 void ReportOptions::validate() const {
   if (!(std::isfinite(settle_time_s) && settle_time_s >= 0)) {
-    throw InputError("--settle = " + format_double(settle_time_s) + ": must be >= 0");
+    throw InputError("ReportOptions::settle_time_s = " + format_double(settle_time_s) +
+                     ": must be >= 0");
   }
 }
 
@@ -249,7 +250,8 @@ std::string figures(const Section& section, const ReportOptions& options) {
   auto image = [&](const std::string& name, const std::string& alt) {
     const fs::path file = dir / (name + ".png");
     if (!fs::is_regular_file(file)) {
-      throw InputError("--figures: " + file.string() + ": not found (draw the figures first: fopid_tune plot " +
+      throw InputError("ReportOptions::figures_dir: " + file.string() +
+                       ": not found (draw the figures first: fopid_tune plot " +
                        section.input->path + " --out " + dir.string() + ")");
     }
     return "![" + alt + "](" + link(file, report_dir) + ")";
@@ -310,7 +312,8 @@ void check_distinct(const std::vector<ReportInput>& inputs) {
       if (anchor_of(stem_of(inputs[i].path)) == anchor_of(stem_of(inputs[j].path))) {
         throw InputError("report: " + inputs[j].path + " and " + inputs[i].path +
                          " have the same name, so their figures would share one folder (" +
-                         stem_of(inputs[i].path) + "/ under --figures): rename one");
+                         stem_of(inputs[i].path) +
+                         "/ under ReportOptions::figures_dir): rename one");
       }
     }
   }

@@ -6,7 +6,7 @@
 
 namespace fopid {
 
-bool run_interrupted(const ResultRun& run) { return run.stop_reason == "interrupted"; }
+bool run_interrupted(const ResultRun& run) { return run.stop_reason == StopReason::interrupted; }
 
 std::vector<std::string> runs_not_started(const ResultFile& result) {
   // The runs are the first optimisers asked for, in order: the rest never started.

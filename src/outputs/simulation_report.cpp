@@ -42,15 +42,16 @@ nlohmann::json simulation_metrics_json(const Gains& gains, const nlohmann::json&
           {"settings", settings},
           {"scenario_ids", ids},
           {"scenarios", scenarios},
+          {"metric_units", metric_units_json()},
           {"total_cost", total}};
 }
 
 SimulationRecord simulation_record_from_json(const nlohmann::json& j, const std::string& source) {
   const ObjectReader top(j, source, "");
   const std::string schema = top.string("schema");
-  if (schema != kSimulationSchema) {
+  if (schema != kSimulationSchema && schema != kSimulationSchemaV1) {
     top.fail("schema", " = \"" + schema + "\": not a metrics file of fopid_tune simulate (expected \"" +
-                           kSimulationSchema + "\")");
+                           kSimulationSchema + "\" or \"" + kSimulationSchemaV1 + "\")");
   }
   SimulationRecord record;
   record.gains = gains_from_json(top.field("gains"), source + ": gains");
@@ -74,6 +75,7 @@ SimulationRecord simulation_record_from_json(const nlohmann::json& j, const std:
     record.options.validate(record.scenarios.back().sample_time_s);
   }
   top.field("scenarios");
+  if (schema == kSimulationSchema) top.field("metric_units");
   top.field("total_cost");
   top.finish();
   return record;

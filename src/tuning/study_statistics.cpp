@@ -280,7 +280,8 @@ std::vector<double> runtime_ecdf(std::span<const StudyRun> runs, std::span<const
 
 void StudyOptions::validate() const {
   if (best_known && !std::isfinite(*best_known)) {
-    throw InputError("--best-known = " + format_double(*best_known) + ": must be a finite number");
+    throw InputError("StudyOptions::best_known = " + format_double(*best_known) +
+                     ": must be a finite number");
   }
   if (precisions.empty()) throw InputError("precisions: at least one is needed");
   for (double p : precisions) {

@@ -11,6 +11,7 @@
 #include "analysis/loop_test_support.hpp"
 #include "fopid/analysis/loop_margins.hpp"
 #include "fopid/support/errors.hpp"
+#include "fopid/tuning/paper_problem.hpp"
 
 namespace fopid {
 namespace {

@@ -12,6 +12,7 @@
 #include "fopid/analysis/loop_margins.hpp"
 #include "fopid/analysis/nyquist.hpp"
 #include "fopid/support/errors.hpp"
+#include "fopid/tuning/paper_problem.hpp"
 
 namespace fopid {
 namespace {

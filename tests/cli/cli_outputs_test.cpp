@@ -14,6 +14,8 @@
 #include <unistd.h>
 
 #include "fopid/outputs/result_file.hpp"
+#include "fopid/outputs/results.hpp"
+#include "fopid/tuning/checkpoint.hpp"
 #include "support/test_support.hpp"
 
 namespace fopid {
@@ -56,9 +58,9 @@ TEST(CliOutputs, EveryFileOutputOfTuneIsWrittenThroughItsLink) {
   for (const std::string& name : names) EXPECT_TRUE(fs::is_symlink(dir.file("links/" + name))) << name;
   EXPECT_EQ(names_in(dir.file("real")), names);  // the targets, and no temporary left
   const auto result = nlohmann::json::parse(read_file(dir.file("real/out.json")));
-  EXPECT_EQ(result["schema"], "fopid-tune/result/1");
+  EXPECT_EQ(result["schema"], kResultSchema);
   EXPECT_EQ(read_file(dir.file("real/t.md")), r.out);
-  EXPECT_EQ(nlohmann::json::parse(read_file(dir.file("real/ck.json")))["schema"], "fopid-tune/checkpoint/1");
+  EXPECT_EQ(nlohmann::json::parse(read_file(dir.file("real/ck.json")))["schema"], kCheckpointSchema);
   EXPECT_EQ(gains_of(dir.file("real/best.json")), result["table1"]["optimal"]);
   EXPECT_THAT(read_file(dir.file("real/h.h")), HasSubstr("#define FOPID_KP"));
 }

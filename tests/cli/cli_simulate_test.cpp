@@ -35,8 +35,9 @@ TEST(CliSimulate, WritesTracesAndMetricsForAllScenarios) {
   for (const char* id : {"circle", "s_shape", "lemniscate", "line", "line_disturbed"}) {
     const auto& m = metrics["scenarios"][id];
     for (const char* key : {"iae", "ise", "itae", "itse", "max_abs_error", "final_error"}) {
-      ASSERT_TRUE(m[key].is_array()) << id << " " << key;
+      ASSERT_TRUE(m[key].is_object()) << id << " " << key;
       EXPECT_EQ(m[key].size(), 3u);
+      for (const char* channel : {"x", "y", "theta"}) EXPECT_TRUE(m[key][channel].is_number()) << channel;
     }
     EXPECT_TRUE(m["diverged"].is_boolean());
     total += m["cost"].get<double>();
@@ -70,8 +71,9 @@ TEST(CliSimulate, MetricsRecordTheSchemaAndTheScenariosInTheOrderRun) {
   TempDir dir;
   ASSERT_EQ(run_cli("simulate --scenario line,circle --out " + dir.file("out")).exit_code, 0);
   const auto metrics = nlohmann::json::parse(testing_support::read_file(dir.file("out/metrics.json")));
-  EXPECT_EQ(metrics["schema"], "fopid-tune/simulation/1");
+  EXPECT_EQ(metrics["schema"], "fopid-tune/simulation/2");
   EXPECT_EQ(metrics["scenario_ids"], nlohmann::json::array({"line", "circle"}));
+  EXPECT_EQ(metrics["metric_units"]["ise"], nlohmann::json({{"x", "m^2 s"}, {"y", "m^2 s"}, {"theta", "rad^2 s"}}));
 }
 
 TEST(CliSimulate, GainsAsFiveBareValuesOrAMetricsFileAreTheSameGains) {

@@ -4,6 +4,7 @@
 
 #include "fopid/control/gains.hpp"
 #include "fopid/support/errors.hpp"
+#include "fopid/tuning/paper_problem.hpp"
 #include "support/test_support.hpp"
 
 namespace fopid {
@@ -16,8 +17,12 @@ using testing_support::write_file;
 const Gains kGains{5, 0, 3, 0.9, 0.4};
 
 TEST(ParseGains, NamesAndTheBareFiveValuesInTheOrderKpKiKdAB) {
-  EXPECT_EQ(parse_gains("paper"), paper_optimal_gains());
-  EXPECT_EQ(parse_gains("initial"), paper_initial_gains());
+  EXPECT_EQ(parse_gains("paper", "--gains", paper_gains_names()), paper_optimal_gains());
+  EXPECT_EQ(parse_gains("initial", "--gains", paper_gains_names()), paper_initial_gains());
+  // The names are the caller's: the control layer knows no paper.
+  EXPECT_THAT([] { parse_gains("paper"); }, ::testing::ThrowsMessage<InputError>(HasSubstr("paper: file not found")));
+  EXPECT_THAT([] { parse_gains(""); }, ::testing::ThrowsMessage<InputError>(HasSubstr(
+                                           "gains = \"\": expected Kp=..,Ki=..,Kd=..,a=..,b=.., five values")));
   EXPECT_EQ(parse_gains("b=0.4,a=0.9,Kd=3,Ki=0,Kp=5"), kGains);
   EXPECT_EQ(parse_gains("5,0,3,0.9,0.4"), kGains);
   EXPECT_EQ(parse_gains(" 5, 0, 3, 0.9, 0.4 "), kGains);
@@ -25,7 +30,7 @@ TEST(ParseGains, NamesAndTheBareFiveValuesInTheOrderKpKiKdAB) {
 }
 
 TEST(ParseGains, ABareListOfAnotherLengthOrWithANonNumberIsRefusedNamingTheRule) {
-  EXPECT_THAT([] { parse_gains("5,0,3,0.9"); },
+  EXPECT_THAT([] { parse_gains("5,0,3,0.9", "--gains"); },
               ::testing::ThrowsMessage<InputError>(
                   HasSubstr("--gains = \"5,0,3,0.9\": expected five values Kp,Ki,Kd,a,b (e.g. 5,0,3,0.9,0.4), got 4")));
   EXPECT_THAT([] { parse_gains("5,0,3,0.9,0.4,1"); }, ::testing::ThrowsMessage<InputError>(HasSubstr("got 6")));

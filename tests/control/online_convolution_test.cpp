@@ -11,6 +11,7 @@
 #include "fopid/control/controller.hpp"
 #include "fopid/control/gains.hpp"
 #include "fopid/control/online_convolution.hpp"
+#include "fopid/tuning/paper_problem.hpp"
 
 namespace fopid {
 namespace {

@@ -232,10 +232,12 @@ TEST(Uncertainty, DrawsMustKeepTheInertiaAboveMdSquared) {
 
 TEST(Uncertainty, BuiltInSetsAreFoundByName) {
   EXPECT_EQ(builtin_uncertainty_names(), std::vector<std::string>{"default"});
-  EXPECT_THAT([] { resolve_uncertainty("defualt"); },
+  EXPECT_THAT([] { resolve_uncertainty("defualt", "--uncertainty"); },
               ::testing::ThrowsMessage<InputError>(
                   "--uncertainty = \"defualt\": unknown uncertainty set (expected default, or the "
                   "path of a .json file)"));
+  EXPECT_THAT([] { resolve_uncertainty("defualt"); },  // the library's words unless told otherwise
+              ::testing::ThrowsMessage<InputError>(HasSubstr("uncertainty selector = \"defualt\"")));
   EXPECT_THAT([] { resolve_uncertainty(""); }, ::testing::ThrowsMessage<InputError>(HasSubstr("unknown uncertainty set")));
   EXPECT_THAT([] { resolve_uncertainty("nothere/u.json"); },
               ::testing::ThrowsMessage<InputError>("nothere/u.json: file not found"));
@@ -255,7 +257,7 @@ TEST(Uncertainty, TheScenarioLoaderIsNotConfusedByTheUncertaintyFile) {
   for (const Scenario& s : resolve_scenarios("all")) all_ids.push_back(s.id);
   EXPECT_EQ(all_ids, paper_scenario_ids());
   EXPECT_THAT([] { resolve_scenarios("uncertainty"); },
-              ::testing::ThrowsMessage<InputError>(HasSubstr("--scenario = \"uncertainty\": unknown scenario")));
+              ::testing::ThrowsMessage<InputError>(HasSubstr("scenario selector = \"uncertainty\": unknown scenario")));
   EXPECT_THAT([] { resolve_scenarios(source_path("scenarios/uncertainty.json")); },
               ::testing::ThrowsMessage<InputError>(HasSubstr(
                   "uncertainty.json: schema = \"fopid-tune/uncertainty/1\": not a scenario file")));

@@ -15,6 +15,7 @@
 #include "fopid/outputs/plots.hpp"
 #include "fopid/outputs/result_file.hpp"
 #include "fopid/support/errors.hpp"
+#include "fopid/tuning/paper_problem.hpp"
 #include "support/figure_checks.hpp"
 #include "support/output_fixtures.hpp"
 
@@ -508,7 +509,7 @@ TEST(ResultFile, ReadsTheCommittedTable1AndItsOptimumReSimulatesToItsCost) {
   EXPECT_EQ(r.runs[0].optimizer, "ea");
   EXPECT_EQ(r.runs[0].history.back().evaluation, r.budget);
   EXPECT_EQ(r.paper, paper_optimal_gains());
-  EXPECT_EQ(r.bounds.upper, Bounds::paper().upper);
+  EXPECT_EQ(r.bounds.upper, paper_bounds().upper);
   double tuned = 0.0, paper = 0.0;
   for (const Scenario& s : r.scenarios) {
     const CompiledScenario compiled(s);

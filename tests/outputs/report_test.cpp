@@ -92,7 +92,7 @@ TEST(Report, AMissingFigureIsAnInputErrorNamingThePlotCommand) {
               ::testing::ThrowsMessage<InputError>(HasSubstr("fopid_tune plot")));
   options.settle_time_s = -1;
   EXPECT_THAT([&] { results_report({{path, read_result_file(path)}}, options); },
-              ::testing::ThrowsMessage<InputError>(HasSubstr("--settle")));
+              ::testing::ThrowsMessage<InputError>(HasSubstr("ReportOptions::settle_time_s = -1: must be >= 0")));
 }
 
 nlohmann::json committed(const std::string& name) { return testing_support::committed_result(name); }
@@ -190,7 +190,7 @@ TEST(ReportInputs, TheSameFileTwiceOrTwoFilesOfOneNameAreRefused) {
               ::testing::ThrowsMessage<InputError>(HasSubstr("report: " + path + " is given twice")));
   EXPECT_THAT([&] { results_report({{path, r}, {dir.file("copy/table1.json"), r}}, options); },
               ::testing::ThrowsMessage<InputError>(HasSubstr("have the same name, so their figures would share one "
-                                                             "folder (table1/ under --figures): rename one")));
+                                                             "folder (table1/ under ReportOptions::figures_dir): rename one")));
   const auto cli = run_cli("report " + path + " " + path + " --figures " + dir.file("figures") + " --out " +
                            dir.file("x.md"));
   EXPECT_EQ(cli.exit_code, 2);

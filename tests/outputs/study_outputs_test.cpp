@@ -225,7 +225,8 @@ TEST(StudyFigures, AFailingGnuplotIsAnInputErrorAndLeavesNothing) {
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()),
-              "--gnuplot = /bin/false: failed with status 1 on study.gp and printed nothing; no figure was "
+              "PlotOptions::gnuplot = /bin/false: failed with status 1 on study.gp and printed nothing; no "
+              "figure was "
               "written");
   }
   EXPECT_FALSE(std::filesystem::exists(dir.file("figs")));

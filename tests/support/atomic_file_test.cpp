@@ -30,7 +30,7 @@ TEST(AtomicFile, WritesThroughASymbolicLinkToItsTargetAndKeepsTheLink) {
   fs::create_directories(dir.file("links"));
   write_file(dir.file("real/target.json"), "old\n");
   fs::create_symlink("../real/target.json", dir.file("links/link.json"));  // relative to its folder
-  write_file_atomically(dir.file("links/link.json"), "new\n");
+  write_file_atomically(dir.file("links/link.json"), "new\n", "--out");
   EXPECT_TRUE(fs::is_symlink(dir.file("links/link.json")));
   EXPECT_EQ(read_file(dir.file("real/target.json")), "new\n");
   // The temporary was made beside the target (one file system, an atomic rename) and is gone.
@@ -42,7 +42,7 @@ TEST(AtomicFile, FollowsAChainOfLinksAndCreatesADanglingLinksTarget) {
   TempDir dir;
   fs::create_symlink(dir.file("b.json"), dir.file("a.json"));
   fs::create_symlink("sub/c.json", dir.file("b.json"));  // c.json and sub/ do not exist yet
-  write_file_atomically(dir.file("a.json"), "through two links\n");
+  write_file_atomically(dir.file("a.json"), "through two links\n", "--out");
   EXPECT_EQ(read_file(dir.file("sub/c.json")), "through two links\n");
   EXPECT_TRUE(fs::is_symlink(dir.file("a.json")));
   EXPECT_TRUE(fs::is_symlink(dir.file("b.json")));
@@ -90,7 +90,7 @@ TEST(AtomicFile, AReplacedFileKeepsItsPermissionBits) {
   TempDir dir;
   write_file(dir.file("private.json"), "old\n");
   fs::permissions(dir.file("private.json"), fs::perms::owner_read | fs::perms::owner_write);
-  write_file_atomically(dir.file("private.json"), "new\n");
+  write_file_atomically(dir.file("private.json"), "new\n", "--out");
   EXPECT_EQ(fs::status(dir.file("private.json")).permissions() & fs::perms::mask,
             fs::perms::owner_read | fs::perms::owner_write);
   EXPECT_EQ(read_file(dir.file("private.json")), "new\n");
@@ -99,10 +99,10 @@ TEST(AtomicFile, AReplacedFileKeepsItsPermissionBits) {
 TEST(AtomicFile, FoldersAndFolderNamesAreRefusedAsFiles) {
   TempDir dir;
   fs::create_directories(dir.file("folder"));
-  EXPECT_THAT([&] { write_file_atomically(dir.file("folder"), "x"); },
+  EXPECT_THAT([&] { write_file_atomically(dir.file("folder"), "x", "--out"); },
               ThrowsMessage<InputError>(HasSubstr("cannot write: is a folder")));
   for (const std::string& name : {dir.file("new/"), dir.file("new/."), dir.file("new/..")}) {
-    EXPECT_THAT([&] { check_writable_file(name); },
+    EXPECT_THAT([&] { check_writable_file(name, "--out"); },
                 ThrowsMessage<InputError>(HasSubstr("cannot write: names a folder, not a file"))) << name;
   }
 }

@@ -113,7 +113,7 @@ TEST(OutputFolder, ATargetThatIsAFolderIsRefusedBeforeAnyFileMoves) {
   folder.write("a.csv", "1");
   folder.write("b.csv", "2");
   EXPECT_THAT([&] { folder.commit(); },
-              ::testing::ThrowsMessage<InputError>(HasSubstr("--out = " + dir + ": cannot write: " + dir + "/b.csv is a folder")));
+              ::testing::ThrowsMessage<InputError>(HasSubstr("output folder = " + dir + ": cannot write: " + dir + "/b.csv is a folder")));
   EXPECT_FALSE(fs::exists(dir + "/a.csv"));
 }
 
@@ -161,7 +161,7 @@ TEST(OutputFolder, AFolderThatIsAFifoOrAFileIsRefused) {
   write_file(tmp.file("file"), "x");
   EXPECT_THAT([&] { OutputFolder folder(tmp.file("pipe"), "plot"); },
               ::testing::ThrowsMessage<InputError>(
-                  HasSubstr("--out = " + tmp.file("pipe") + ": cannot write: is a FIFO (named pipe), not a folder")));
+                  HasSubstr("output folder = " + tmp.file("pipe") + ": cannot write: is a FIFO (named pipe), not a folder")));
   EXPECT_THAT([&] { OutputFolder folder(tmp.file("file"), "plot"); },
               ::testing::ThrowsMessage<InputError>(HasSubstr("is a regular file, not a folder")));
   EXPECT_EQ(read_file(tmp.file("file")), "x");

@@ -13,6 +13,7 @@
 #include "fopid/support/counter_random.hpp"
 #include "fopid/tuning/optimizer_registry.hpp"
 #include "fopid/tuning/study_statistics.hpp"
+#include "fopid/tuning/paper_problem.hpp"
 #include "support/test_problems.hpp"
 
 namespace fopid {
@@ -427,7 +428,7 @@ TEST(StudyFromRunResults, ErtEqualsTheEvaluatedCostSequences) {
   std::vector<StudyRun> runs;
   std::vector<std::vector<double>> evaluated;
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
-    testing_support::RecordingProblem problem(Bounds::paper(), 600, [](const ParameterVector& x) {
+    testing_support::RecordingProblem problem(paper_bounds(), 600, [](const ParameterVector& x) {
       return 1.0 + testing_support::shifted_sphere(x);
     });
     RunOptions options;

@@ -135,6 +135,7 @@ UncertaintySet load_uncertainty(const std::string& path);
 const std::vector<std::string>& builtin_uncertainty_names();
 // What `--uncertainty` accepts: a built-in name or the path of a .json file (it has a '/' or
 // ends with ".json"). Throws InputError naming the text and the valid names.
-UncertaintySet resolve_uncertainty(const std::string& selector);
+UncertaintySet resolve_uncertainty(const std::string& selector,
+                                   const std::string& where = "uncertainty selector");
 
 }  // namespace fopid

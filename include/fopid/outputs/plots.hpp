@@ -69,12 +69,12 @@ struct PlotOptions {
   std::string gnuplot = "gnuplot";  // the program: a name looked up on PATH, or a path
   bool png = true;
   bool svg = true;
-  std::string what = "--out";  // the flag that named the folder, for messages
+  std::string what = "plot folder";  // what named the folder (e.g. a flag), for messages
   // Not null: once set (by SIGINT), plotting stops, gnuplot is ended and PlotInterrupted thrown;
   // nothing is left in the folder.
   const std::atomic<bool>* stop_flag = nullptr;
 
-  // Throws InputError if no format is selected.
+  // Throws InputError if no format is selected (png and svg both false).
   void validate() const;
   // "png", "svg" or "png,svg" (either order) into png/svg. Throws InputError naming `where`.
   void set_formats(const std::string& list, const std::string& where);
@@ -90,7 +90,7 @@ std::vector<std::string> figure_names(const FigureSubject& subject);
 std::vector<std::string> figure_names(const ResultFile& result);
 
 // Throws InputError unless `program` is an executable path or a name found on PATH; the
-// message names the program and the Debian package gnuplot-nox.
+// message names the program (as PlotOptions::gnuplot) and the Debian package gnuplot-nox.
 void require_gnuplot(const std::string& program);
 
 // Re-simulates, writes data/*.csv and plots.gp, runs gnuplot and checks that every figure was
@@ -98,7 +98,8 @@ void require_gnuplot(const std::string& program);
 // written (names inside `out_dir`, e.g. "circle_path.png"). Throws InputError, with nothing
 // written, for a missing gnuplot, an unwritable folder, data with nothing to draw (a scenario
 // that diverges at its first sample, a run without history) and a gnuplot that fails (with its
-// own message: "--gnuplot = PROGRAM: failed with status 1 on plots.gp: ..."); PlotInterrupted
+// own message: "PlotOptions::gnuplot = PROGRAM: failed with status 1 on plots.gp: ...");
+// PlotInterrupted
 // if options.stop_flag is set.
 std::vector<std::string> plot_figures(const FigureSubject& subject, const std::string& out_dir,
                                       const PlotOptions& options = {});

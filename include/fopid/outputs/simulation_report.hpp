@@ -20,9 +20,13 @@ struct ScenarioRun {
 // Header t,x_d,y_d,theta_d,x,y,theta,e_x,e_y,e_theta,v,omega,tau_R,tau_L and one row per sample.
 std::string trace_csv(const std::vector<TraceRow>& trace);
 
-inline constexpr const char* kSimulationSchema = "fopid-tune/simulation/1";
+// /2 names the channels of every metric ({"x": .., "y": .., "theta": ..}, metrics_to_json) and
+// gives their units ("metric_units"); /1 wrote [x, y, theta] arrays. Both are read.
+inline constexpr const char* kSimulationSchema = "fopid-tune/simulation/2";
+inline constexpr const char* kSimulationSchemaV1 = "fopid-tune/simulation/1";
 
 // {"schema", "gains", "settings", "scenario_ids" (in the order run), "scenarios": {id: metrics},
+// "metric_units",
 // "total_cost"}; `settings` is SimOptions::to_json() with "scenario_definitions" (every scenario
 // as run, by id) and may hold other keys ("scenario_selector").
 nlohmann::json simulation_metrics_json(const Gains& gains, const nlohmann::json& settings,

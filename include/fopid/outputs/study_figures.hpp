@@ -37,7 +37,7 @@ std::string study_figure_script(const StudyStatistics& statistics, const PlotOpt
 // an OutputFolder (support/output_folder.hpp, manifest kind "study_plot", so a study's figures
 // can share a folder with `plot`'s): only a complete set is moved into `out_dir`. Returns the
 // figure files (e.g. "study_ecdf.png"). Throws InputError, with nothing written, for no format,
-// a missing gnuplot, an unwritable folder and a gnuplot that fails ("--gnuplot = PROGRAM: failed
+// a missing gnuplot, an unwritable folder and a gnuplot that fails ("PlotOptions::gnuplot = PROGRAM: failed
 // with status 1 on study.gp: ..."); PlotInterrupted if options.stop_flag is set.
 std::vector<std::string> plot_study(const StudyStatistics& statistics, const std::string& out_dir,
                                     const PlotOptions& options = {});

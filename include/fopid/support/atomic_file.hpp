@@ -23,24 +23,26 @@ std::string resolve_output_path(const std::string& path, const std::string& what
 
 // Throws InputError unless `path` (its links followed) is absent or a regular file: what an
 // output may replace. Creates and writes nothing.
-void check_replaceable_file(const std::string& path, const std::string& what = "--out");
+void check_replaceable_file(const std::string& path, const std::string& what);
 
-// Creates missing parent folders of the target.
+// Creates missing parent folders of the target. Throws InputError "<what> = <path>: cannot
+// write: <reason>"; `what` names what the path came from, in every function here (a field, or
+// the program's flag).
 void write_file_atomically(const std::string& path, std::string_view content,
-                           const std::string& what = "--out");
+                           const std::string& what);
 
 // Throws InputError unless a file can be written at `path`: the name is not empty, does not end
 // in '/', the target is absent or a regular file, its folders exist or can be made (they are
 // made), and a probe file can be created (and is removed) beside the target. Leaves an existing
 // file untouched. Used before long work so that a bad output fails at once.
-void check_writable_file(const std::string& path, const std::string& what = "--out");
+void check_writable_file(const std::string& path, const std::string& what);
 
 // Throws InputError if `dir` (its links followed) exists and is not a folder ("is a FIFO (named
 // pipe), not a folder"). Creates nothing.
-void check_folder_path(const std::string& dir, const std::string& what = "--out");
+void check_folder_path(const std::string& dir, const std::string& what);
 
 // Throws InputError unless `dir` is a folder (a link to one is followed) or can be created (it
 // is), and a file can be created in it; used before long work so that a bad output fails at once.
-void ensure_writable_directory(const std::string& dir, const std::string& what = "--out");
+void ensure_writable_directory(const std::string& dir, const std::string& what);
 
 }  // namespace fopid

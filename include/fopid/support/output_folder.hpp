@@ -27,10 +27,11 @@ namespace fopid {
 
 class OutputFolder {
  public:
-  // `kind` names the manifest ("plot", "simulate"); `what` the flag in messages ("--out").
+  // `kind` names the manifest ("plot", "simulate"); `what` names the folder's source in
+  // messages (the program passes its flag, "--out").
   // Creates DIR (and missing parents) and the staging folder. Throws InputError
   // "<what> = <dir>: cannot write: <reason>" if DIR cannot be made or written.
-  OutputFolder(std::string dir, std::string kind, std::string what = "--out");
+  OutputFolder(std::string dir, std::string kind, std::string what = "output folder");
   ~OutputFolder();
   OutputFolder(const OutputFolder&) = delete;
   OutputFolder& operator=(const OutputFolder&) = delete;

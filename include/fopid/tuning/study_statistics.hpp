@@ -78,7 +78,7 @@ struct StudyImprovement {
   double best_cost = 0.0;
 };
 
-// One run of a study. The study fills it from a RunResult (optimizer.hpp) and its seed:
+// One run of a study. The study fills it from a RunResult (run_result.hpp) and its seed:
 //   StudyRun run{r.optimizer, seed, r.evaluations, budget, r.best_cost, r.best_point, {}};
 //   for (const HistoryEntry& h : r.history) run.history.push_back({h.evaluation, h.best_cost});
 // A run that made no evaluation (stopped before its first batch) has nothing to count: leave it
