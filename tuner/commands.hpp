@@ -61,11 +61,15 @@ struct TuneCommand {
   std::string export_file;
   std::string export_header_file;
   int export_memory = 200;
+  CLI::Option* gnuplot_option = nullptr;        // given: --plot must be too
+  CLI::Option* export_memory_option = nullptr;  // given: --export-header must be too
 };
 void add_tune_command(CLI::App& app, TuneCommand& command);
 // tune_outputs.cpp: --plot, --gnuplot, --export, --export-header, --export-memory.
 void add_tune_output_flags(CLI::App& tune, TuneCommand& command);
-// Before the run: fails at once on a missing gnuplot, an unwritable target or a bad memory length.
+// Before the run: fails at once on a missing gnuplot, a bad memory length, a header that cannot
+// be made for these scenarios, or --gnuplot / --export-memory without the output they are for.
+// (The paths themselves are checked by run_tune's OutputPlan.)
 void check_tune_outputs(const TuneCommand& command, const std::vector<Scenario>& scenarios);
 // After the result file is written: figures, gains JSON, C header; reports them unless --quiet.
 void write_tune_outputs(const TuneCommand& command, const std::vector<Scenario>& scenarios,
@@ -73,12 +77,16 @@ void write_tune_outputs(const TuneCommand& command, const std::vector<Scenario>&
 // `command_line` is recorded in the result file.
 int run_tune(const TuneCommand& command, const std::string& command_line);
 
-// `fopid_tune plot RESULT.json --out DIR`: the figures of a result file.
+// `fopid_tune plot FILE --out DIR` (a result file of tune or a metrics file of simulate), or
+// `fopid_tune plot --gains G --scenario ... --out DIR`: the figures.
 struct PlotCommand {
-  std::string result_file;
+  std::string input_file;
+  std::string gains;
+  ModelFlags model;  // with --gains only
   std::string out_dir;
   std::string formats = "png,svg";
   std::string gnuplot = "gnuplot";
+  CLI::App* app = nullptr;  // the subcommand, to tell the model flags given from their defaults
 };
 void add_plot_command(CLI::App& app, PlotCommand& command);
 int run_plot(const PlotCommand& command);

@@ -8,8 +8,9 @@ namespace fopid::cli {
 
 void ModelFlags::add_to(CLI::App& command) {
   command.add_option("--scenario", scenario,
-                     "all, an id (circle, s_shape, lemniscate, line, line_disturbed), a scenario "
-                     ".json file, or a comma-separated list of these")
+                     "all, an id (circle, s_shape, lemniscate, line, line_disturbed; ids are "
+                     "lower-case letters, digits, _ and -), a scenario .json file (an item with a / "
+                     "or ending in .json), or a comma-separated list of these")
       ->capture_default_str();
   command.add_option("--robot", robot_file, "robot .json file replacing every scenario's robot")
       ->check(not_empty());
@@ -52,7 +53,7 @@ std::vector<Scenario> ModelFlags::scenarios() const {
   overrides.robot_file = robot_file;
   if (substeps_option->count() > 0) overrides.substeps = substeps;
   if (tau_max_option->count() > 0) overrides.tau_max_N_m = tau_max;
-  std::vector<Scenario> selected = resolve_scenarios(scenario);
+  std::vector<Scenario> selected = resolve_scenarios(scenario, "--scenario");
   for (Scenario& s : selected) overrides.apply(s);
   return selected;
 }

@@ -159,6 +159,13 @@ nlohmann::json robot_to_json(const Robot& robot) {
 
 Scenario scenario_from_json(const nlohmann::json& j, const std::string& file) {
   const ObjectReader r(j, file, "");
+  // The program's other files (uncertainty sets, results, checkpoints) start with a schema id; a
+  // scenario has none. Say what the file is rather than "id: missing".
+  if (r.has("schema")) {
+    r.fail("schema", " = " + json_excerpt(j["schema"]) +
+                         ": not a scenario file (scenarios have no schema field; this is another "
+                         "kind of fopid_tune file)");
+  }
   Scenario s;
   s.id = r.string("id");
   if (s.id.empty() || s.id.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_-") != std::string::npos) {
@@ -176,7 +183,7 @@ Scenario scenario_from_json(const nlohmann::json& j, const std::string& file) {
   }
   s.horizon_s = r.number("horizon_s", NumberRule::positive());
   s.sample_time_s = r.number("sample_time_s", NumberRule::positive());
-  s.substeps = static_cast<int>(r.integer("substeps", 1, 10000));
+  s.substeps = static_cast<int>(r.integer("substeps", 1, kMaxSubsteps));
   const double samples = s.horizon_s / s.sample_time_s;
   if (samples > kMaxSamples) {
     r.fail("horizon_s", " = " + format_double(s.horizon_s) + ": horizon_s / sample_time_s = " +
@@ -222,13 +229,6 @@ const std::vector<std::string>& paper_scenario_ids() {
 
 namespace {
 
-std::string_view builtin_text(const std::string& name) {
-  for (const detail::BuiltinFile& f : detail::builtin_files()) {
-    if (f.name == name) return f.text;
-  }
-  throw std::logic_error("scenarios/" + name + ".json was not compiled into the library");
-}
-
 std::string valid_ids() {
   std::string list = "all";
   for (const std::string& id : paper_scenario_ids()) list += ", " + id;
@@ -237,52 +237,56 @@ std::string valid_ids() {
 
 }  // namespace
 
-Scenario builtin_scenario(const std::string& id) {
+Scenario builtin_scenario(const std::string& id, const std::string& where) {
   for (const std::string& known : paper_scenario_ids()) {
     if (known == id) {
-      return scenario_from_json(nlohmann::json::parse(builtin_text(id)), "scenarios/" + id + ".json");
+      const std::string file = "scenarios/" + id + ".json";
+      return scenario_from_json(parse_json_text(detail::builtin_text(id), file), file);
     }
   }
-  throw InputError("--scenario = \"" + id + "\": unknown scenario (expected " + valid_ids() +
-                   ", or the path of a .json file)");
+  throw InputError(where + " = \"" + id + "\": unknown scenario (expected " + valid_ids() +
+                   ", or the path of a .json file; ids are lower-case)");
 }
 
 Robot default_robot() {
-  return robot_from_json(nlohmann::json::parse(builtin_text("robot")), "scenarios/robot.json", "");
+  return robot_from_json(parse_json_text(detail::builtin_text("robot"), "scenarios/robot.json"),
+                         "scenarios/robot.json", "");
 }
 
 void ScenarioOverrides::apply(Scenario& scenario) const {
   if (!robot_file.empty()) scenario.robot = load_robot(robot_file);
   if (substeps) {
-    if (*substeps < 1 || *substeps > 10000) {
-      throw InputError("--substeps = " + std::to_string(*substeps) + ": must be in [1, 10000]");
+    const std::string field = "ScenarioOverrides::substeps = " + std::to_string(*substeps);
+    if (*substeps < 1 || *substeps > kMaxSubsteps) {
+      throw InputError(field + ": must be in [1, " + std::to_string(kMaxSubsteps) + "]");
     }
     const auto samples = static_cast<double>(scenario.sample_count());
     if (samples * *substeps > kMaxSteps) {
-      throw InputError("--substeps = " + std::to_string(*substeps) + ": with scenario " +
+      throw InputError(field + ": with scenario " +
                        scenario.id + ", " + steps_rule(samples, *substeps));
     }
     scenario.substeps = *substeps;
   }
   if (tau_max_N_m) {
     if (!(std::isfinite(*tau_max_N_m) && *tau_max_N_m > 0)) {
-      throw InputError("--tau-max = " + format_double(*tau_max_N_m) + ": must be > 0 (N m)");
+      throw InputError("ScenarioOverrides::tau_max_N_m = " + format_double(*tau_max_N_m) +
+                       ": must be > 0 (N m)");
     }
     scenario.robot.tau_max_N_m = tau_max_N_m;
   }
 }
 
-std::vector<Scenario> resolve_scenarios(const std::string& selector) {
+std::vector<Scenario> resolve_scenarios(const std::string& selector, const std::string& where) {
   std::vector<Scenario> out;
   std::set<std::string> seen;
   const auto add = [&](Scenario s) {
     if (!seen.insert(s.id).second) {
-      throw InputError("--scenario = \"" + selector + "\": scenario id \"" + s.id + "\" appears twice");
+      throw InputError(where + " = \"" + selector + "\": scenario id \"" + s.id + "\" appears twice");
     }
     out.push_back(std::move(s));
   };
   if (trim(selector).empty()) {
-    throw InputError("--scenario = \"\": expected " + valid_ids() + ", or the path of a .json file");
+    throw InputError(where + " = \"\": expected " + valid_ids() + ", or the path of a .json file");
   }
   for (const std::string& raw : split(selector, ',')) {
     const std::string item = trim(raw);
@@ -291,7 +295,7 @@ std::vector<Scenario> resolve_scenarios(const std::string& selector) {
     } else if (item.find('/') != std::string::npos || item.ends_with(".json")) {
       add(load_scenario(item));
     } else {
-      add(builtin_scenario(item));
+      add(builtin_scenario(item, where));
     }
   }
   return out;

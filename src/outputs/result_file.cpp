@@ -4,6 +4,7 @@
 
 #include "fopid/outputs/results.hpp"
 #include "fopid/support/errors.hpp"
+#include "fopid/tuning/schema_v1.hpp"
 #include "support/json_reader.hpp"
 
 namespace fopid {
@@ -32,7 +33,8 @@ SimOptions sim_options_from_json(const nlohmann::json& j, const std::string& whe
       fractional_method_from_string(reader.string("fractional"), reader.where("fractional"));
   options.fractional.memory_length = static_cast<int>(reader.integer("memory_length", 1, 1 << 30));
   options.fractional.block_length = static_cast<int>(reader.integer("block_length", 1, 1 << 30));
-  options.fractional.oustaloup_order = static_cast<int>(reader.integer("oustaloup_order", 1, 20));
+  options.fractional.oustaloup_order =
+      static_cast<int>(reader.integer("oustaloup_order", 1, kMaxOustaloupOrder));
   options.fractional.band_low_rad_s = reader.number("band_low_rad_s", NumberRule::positive());
   options.fractional.band_high_rad_s = reader.number("band_high_rad_s", NumberRule::positive());
   options.error_cap = reader.number("error_cap", NumberRule::positive());
@@ -43,10 +45,11 @@ SimOptions sim_options_from_json(const nlohmann::json& j, const std::string& whe
 ResultFile result_file_from_json(const nlohmann::json& j, const std::string& source) {
   const ObjectReader top(j, source, "");
   const std::string schema = top.string("schema");
-  if (schema != kResultSchema) {
+  if (schema != kResultSchema && schema != kResultSchemaV1) {
     top.fail("schema", " = \"" + schema + "\": not a result file of fopid_tune tune (expected \"" +
-                           kResultSchema + "\")");
+                           kResultSchema + "\" or \"" + kResultSchemaV1 + "\")");
   }
+  const bool schema_v1 = schema == kResultSchemaV1;
   ResultFile r;
   r.source = source;
   r.command = top.string("command");
@@ -61,7 +64,7 @@ ResultFile result_file_from_json(const nlohmann::json& j, const std::string& sou
   bounds.finish();
   r.bounds.validate(source + ": bounds");
   r.budget = top.integer("budget", 0, kLargestCount);
-  r.seed = static_cast<std::uint64_t>(top.integer("seed", 0, kLargestCount));
+  r.seed = top.unsigned_integer("seed", std::numeric_limits<std::uint64_t>::max());  // any --seed
 
   const nlohmann::json& ids = top.field("scenarios");
   if (!ids.is_array() || ids.empty()) {
@@ -93,6 +96,15 @@ ResultFile result_file_from_json(const nlohmann::json& j, const std::string& sou
   r.paper = read_gains(paper, "gains");
   r.paper_cost = paper.number("cost", NumberRule::any());
 
+  const nlohmann::json& optimizers = top.field("optimizers");
+  if (!optimizers.is_array() || optimizers.empty()) {
+    top.fail("optimizers", " = " + json_excerpt(optimizers) + ": must be a non-empty array of names");
+  }
+  for (const nlohmann::json& name : optimizers) {
+    if (!name.is_string()) top.fail("optimizers", " = " + json_excerpt(optimizers) + ": names must be strings");
+    r.optimizers.push_back(name.get<std::string>());
+  }
+
   const nlohmann::json& runs = top.field("runs");
   if (!runs.is_array()) top.fail("runs", " = " + json_excerpt(runs) + ": must be an array");
   for (const ObjectReader& run : top.object_array("runs")) {
@@ -101,7 +113,20 @@ ResultFile result_file_from_json(const nlohmann::json& j, const std::string& sou
     out.best_gains = read_gains(run, "best_gains");
     out.best_cost = run.number("best_cost", NumberRule::any());
     out.evaluations = run.integer("evaluations", 0, kLargestCount);
-    out.stop_reason = run.string("stop_reason");
+    const std::string reason = run.string("stop_reason");
+    if (schema_v1) {
+      const auto stop = stop_from_schema_v1(reason, out.evaluations, r.budget);
+      if (!stop) run.fail("stop_reason", " = \"" + reason + "\": unknown stop reason");
+      out.stop_reason = stop->reason;
+      out.stop_message = stop->message;
+    } else {
+      const auto stop = stop_reason_from_string(reason);
+      if (!stop) {
+        run.fail("stop_reason", " = \"" + reason + "\": must be one of: " + stop_reason_names());
+      }
+      out.stop_reason = *stop;
+      out.stop_message = run.string("stop_message");
+    }
     const nlohmann::json& history = run.field("history");
     if (!history.is_array()) run.fail("history", " = " + json_excerpt(history) + ": must be an array");
     for (const ObjectReader& entry : run.object_array("history")) {

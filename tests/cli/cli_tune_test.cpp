@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "support/test_support.hpp"
@@ -27,9 +28,9 @@ TEST(CliTune, WritesEveryFieldOfTheResultAndTable1) {
   }
   EXPECT_EQ(testing_support::read_file(dir.file("r/table1.md")), r.out);
   const auto j = nlohmann::json::parse(testing_support::read_file(out));
-  EXPECT_EQ(j["schema"], "fopid-tune/result/1");
+  EXPECT_EQ(j["schema"], "fopid-tune/result/2");
   for (const char* key : {"version", "command", "scenarios", "criterion", "fractional", "budget", "seed",
-                          "threads", "bounds", "table1", "paper", "runs"}) {
+                          "threads", "bounds", "table1", "paper", "runs", "metric_units"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_EQ(j["scenarios"], nlohmann::json({"circle", "s_shape", "lemniscate", "line", "line_disturbed"}));
@@ -41,17 +42,38 @@ TEST(CliTune, WritesEveryFieldOfTheResultAndTable1) {
   EXPECT_EQ(j["table1"]["initial"], nlohmann::json({{"Kp", 1}, {"Ki", 1}, {"Kd", 1}, {"a", 0.7}, {"b", 0.1}}));
   EXPECT_EQ(j["paper"]["gains"]["Kp"], 5.7632);
   EXPECT_TRUE(j["paper"]["cost"].is_number());
-  EXPECT_TRUE(j["paper"]["scenarios"]["circle"]["iae"].is_array());
+  // Every per-channel metric names its channels; metric_units gives their units.
+  EXPECT_EQ(j["paper"]["scenarios"]["circle"]["iae"].size(), 3u);
+  EXPECT_TRUE(j["paper"]["scenarios"]["circle"]["iae"]["theta"].is_number());
+  EXPECT_EQ(j["metric_units"]["iae"], nlohmann::json({{"x", "m s"}, {"y", "m s"}, {"theta", "rad s"}}));
+  EXPECT_EQ(j["metric_units"]["itse"]["y"], "m^2 s^2");
+  EXPECT_EQ(j["metric_units"]["max_abs_error"]["theta"], "rad");
+  EXPECT_TRUE(j["population"].is_null()) << "each optimiser's default";
   ASSERT_EQ(j["runs"].size(), 4u);
   double best = 1e300;
   std::string best_name;
   for (const auto& run : j["runs"]) {
-    for (const char* key : {"optimizer", "best_gains", "best_cost", "evaluations", "wall_seconds",
-                            "stop_reason", "history", "generations", "scenarios"}) {
+    for (const char* key : {"optimizer", "best_gains", "best_cost", "evaluations", "population",
+                            "wall_seconds", "stop_reason", "stop_message", "history", "generations",
+                            "scenarios"}) {
       EXPECT_TRUE(run.contains(key)) << key;
     }
     EXPECT_EQ(run["evaluations"], 120);
     EXPECT_EQ(run["stop_reason"], "budget");
+    EXPECT_EQ(run["stop_message"], "spent the budget of 120 evaluations");
+    EXPECT_FALSE(run.contains("nlopt_result_code"));
+    // The population used, not 0: the EA's 40, NLopt's defaults; NLopt's result apart.
+    const std::string name = run["optimizer"];
+    EXPECT_EQ(run["population"], name == "ea" ? 40 : name == "crs2" ? 60 : name == "isres" ? 120 : 40);
+    if (name == "ea") {
+      EXPECT_FALSE(run.contains("details")) << "the EA has no optimiser-specific details";
+    } else if (name == "crs2") {
+      // crs2's local mutation may ask for a point past maxeval, which the objective refuses.
+      EXPECT_THAT(run["details"]["nlopt_result"].get<std::string>(),
+                  testing::AnyOf("maxeval_reached", "forced_stop"));
+    } else {
+      EXPECT_EQ(run["details"], nlohmann::json({{"nlopt_result", "maxeval_reached"}, {"nlopt_result_code", 5}}));
+    }
     EXPECT_EQ(run["history"].back()["evaluation"], 120);
     for (const auto& h : run["history"]) {
       for (const char* key : {"evaluation", "best_cost", "gains"}) EXPECT_TRUE(h.contains(key));
@@ -82,6 +104,52 @@ TEST(CliTune, TuneIsTheDefaultCommandAndShowsProgress) {
   EXPECT_EQ(a.out, b.out);
   EXPECT_THAT(a.err, HasSubstr("[ea] 50/50 evaluations"));
   EXPECT_THAT(a.err, HasSubstr("eval/s"));
+}
+
+// The first progress line comes after the first batch, before any speed can be measured: it
+// says so instead of "0 eval/s 0.0 s left"; the later lines have the speed.
+TEST(CliTune, TheProgressLineNeverShowsASpeedItHasNotMeasured) {
+  TempDir dir;
+  const auto r = run_cli("--scenario line --budget 120 --out " + dir.file("r.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::istringstream lines(r.err);
+  std::string first, line, last_progress;
+  std::getline(lines, first);
+  EXPECT_THAT(first, ::testing::MatchesRegex(R"(\[ea\] 40/120 evaluations  best [0-9.e+-]+  \(measuring the speed\))"));
+  for (std::istringstream all(r.err); std::getline(all, line);) {
+    EXPECT_THAT(line, ::testing::Not(HasSubstr(" 0 eval/s"))) << line;
+    if (line.rfind("[ea]", 0) == 0) last_progress = line;
+  }
+  EXPECT_THAT(last_progress, ::testing::MatchesRegex(R"(\[ea\] 120/120 evaluations  best [0-9.e+-]+  [1-9][0-9]* eval/s)"));
+}
+
+// A budget that buys only the first batch searches nothing; a best point that diverges is no
+// controller. Both are said on stderr (even with --quiet), and the run goes on (exit 0).
+TEST(CliTune, WarnsWhenNothingIsSearchedOrTheBestGainsDiverge) {
+  TempDir dir;
+  const std::string out = " --quiet --scenario line --out " + dir.file("r.json");
+  const auto one = run_cli("--budget 1" + out);
+  EXPECT_EQ(one.exit_code, 0) << one.err;
+  EXPECT_THAT(one.err, HasSubstr("fopid_tune: warning: --budget = 1: ea evaluates the initial point only and "
+                                 "searches nothing\n"));
+  const auto population = run_cli("--budget 50 --population 50" + out);
+  EXPECT_EQ(population.exit_code, 0) << population.err;
+  EXPECT_EQ(population.err, "fopid_tune: warning: --budget = 50: not above ea's initial population (50), so it "
+                            "evaluates that population only and searches nothing (raise --budget above 50 or "
+                            "lower --population)\n");
+  const auto nlopt = run_cli("--budget 1 --optimizer crs2" + out);
+  EXPECT_THAT(nlopt.err, HasSubstr("warning: --budget = 1: crs2 evaluates the initial point only"));
+  // One evaluation more than the EA's default population of 40: a search, and no warning.
+  const auto searched = run_cli("--budget 41" + out);
+  EXPECT_EQ(searched.exit_code, 0);
+  EXPECT_EQ(searched.err, "");
+  // Every run diverges at once when the error cap is below the first sample's error.
+  const auto diverged = run_cli("--budget 60 --error-cap 1e-9" + out);
+  EXPECT_EQ(diverged.exit_code, 0) << diverged.err;
+  EXPECT_THAT(diverged.err, ::testing::MatchesRegex("fopid_tune: warning: the best gains found \\(ea, cost "
+                                                    "[0-9.e+-]+\\) diverge on line, so they are no working "
+                                                    "controller \\(.*\\)\n"));
+  EXPECT_TRUE(nlohmann::json::parse(testing_support::read_file(dir.file("r.json")))["runs"].is_array());
 }
 
 struct BadTune {

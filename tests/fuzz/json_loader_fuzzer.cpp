@@ -1,5 +1,5 @@
 // libFuzzer target for everything that reads a user's JSON or flag text: scenario, robot and
-// gains objects, checkpoints, the --gains list and --bounds. An InputError is the expected
+// gains objects, uncertainty sets, checkpoints, the --gains list, --bounds and --risk. An InputError is the expected
 // answer to a bad input; any other exception, a crash, a sanitizer report or a hang is a bug.
 //
 // Build: cmake -S . -B build-asan -DCMAKE_CXX_COMPILER=clang++ -DFOPID_FUZZ=ON, then
@@ -15,9 +15,13 @@
 
 #include "fopid/control/gains.hpp"
 #include "fopid/model/scenario.hpp"
+#include "fopid/model/uncertainty.hpp"
+#include "fopid/sim/risk.hpp"
 #include "fopid/support/errors.hpp"
 #include "fopid/tuning/checkpoint.hpp"
+#include "fopid/tuning/paper_problem.hpp"
 #include "fopid/tuning/problem.hpp"
+#include "support/json_reader.hpp"  // parse_json_text, as read_json_file parses
 
 namespace {
 
@@ -48,20 +52,26 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
   // The flag parsers that take free text (they read no file when the text has an '=').
   if (text.find('=') != std::string::npos) {
-    expect_only_input_errors("parse_gains", [&] { fopid::parse_gains(text, "--gains"); });
+    expect_only_input_errors("parse_gains", [&] { fopid::parse_gains(text, "--gains", fopid::paper_gains_names()); });
   }
   expect_only_input_errors("Bounds::apply_overrides", [&] {
-    fopid::Bounds bounds = fopid::Bounds::paper();
-    bounds.apply_overrides(text);
+    fopid::Bounds bounds = fopid::paper_bounds();
+    bounds.apply_overrides(text, "--bounds");
     if (!bounds.contains(bounds.lower) || !bounds.contains(bounds.upper)) broken("bounds accepted but empty");
+  });
+  expect_only_input_errors("parse_risk", [&] {
+    const fopid::RiskMeasure risk = fopid::parse_risk(text, "--risk");
+    if (!(fopid::parse_risk(risk.to_string(), "--risk") == risk)) broken("a risk measure does not read back as itself");
   });
 
   // What read_json_file does with a file's text: parse errors and number overflows are
-  // reported as InputError there.
+  // reported as InputError there, and a key given twice is one here already.
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(text);
+    j = fopid::parse_json_text(text, "fuzz.json");
   } catch (const nlohmann::json::exception&) {
+    return 0;
+  } catch (const fopid::InputError&) {
     return 0;
   }
   expect_only_input_errors("scenario_from_json", [&] {
@@ -76,6 +86,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const fopid::Gains g = fopid::gains_from_json(j, "fuzz.json");
     if (!(fopid::gains_from_json(fopid::gains_to_json(g), "again.json") == g)) {
       broken("gains do not read back as themselves");
+    }
+  });
+  expect_only_input_errors("uncertainty_from_json", [&] {
+    const fopid::UncertaintySet u = fopid::uncertainty_from_json(j, "fuzz.json");
+    if (!(fopid::uncertainty_from_json(fopid::uncertainty_to_json(u), "again.json") == u)) {
+      broken("an uncertainty set does not read back as itself");
     }
   });
   expect_only_input_errors("checkpoint_from_json", [&] {

@@ -13,6 +13,7 @@
 #include "fopid/model/trajectory.hpp"
 #include "fopid/sim/simulate.hpp"
 #include "fopid/support/sincos.hpp"
+#include "fopid/tuning/paper_problem.hpp"
 #include "support/classic_rk4.hpp"
 
 namespace fopid {

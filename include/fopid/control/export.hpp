@@ -31,16 +31,24 @@ struct ControllerExport {
   Robot robot;
   double sample_time_s = 0.1;     // T0
   std::size_t memory_length = 200;  // M, samples of error history (20 s at T0 = 0.1 s)
-  std::string tuned_with;         // one line for the header's comment: how the gains were made
+  // How the gains were made (the command, shell-quoted), written verbatim as the header's line
+  // "// Tuned with: ..." ("*/" included); control characters, and a final backslash that would
+  // join the next line to the comment, are written as \xNN.
+  std::string tuned_with;
 
   static constexpr std::size_t kMaxMemoryLength = 100000;
-  // Throws InputError: M outside [1, kMaxMemoryLength], T0 not > 0, a gain not finite.
+  // The one rule for M: `requested` in [1, kMaxMemoryLength], returned as a size. Throws
+  // InputError "ControllerExport::memory_length = 0: must be in [1, 100000]".
+  static std::size_t checked_memory_length(long long requested);
+  // Throws InputError naming the field: M outside [1, kMaxMemoryLength], T0 not > 0, a gain
+  // not finite.
   void validate() const;
 };
 
 // The export of `gains` tuned on `scenarios`: the first scenario's robot and T0; `tuned_with`
 // as given. Throws InputError if the scenarios differ in T0 or robot (one header is for one
-// robot and one sample period) or the export is invalid.
+// robot and one sample period: "ControllerExport::robot: scenarios a and b have different
+// robots ...") or the export is invalid.
 ControllerExport controller_export_for(const std::vector<Scenario>& scenarios, const Gains& gains,
                                        std::size_t memory_length, const std::string& tuned_with);
 
