@@ -112,7 +112,7 @@ void BM_LineProbe(benchmark::State& state) {
       }
       const double c = std::cos(s.theta), sn = std::sin(s.theta);
       const fopid::WheelTorques tau = fopid::computed_torque(robot, u[0], u[1], u[2], c, sn, s.omega);
-      plant.advance(s, c, sn, tau, nullptr, kT0 / 10, 10);
+      plant.advance(s, tau, nullptr, kT0 / 10, 10);
     }
     lateral = s.y - 0.9;
   }

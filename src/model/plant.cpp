@@ -1,5 +1,7 @@
 #include "fopid/model/plant.hpp"
 
+#include "fopid/support/sincos.hpp"
+
 namespace fopid {
 
 Plant::Plant(const Robot& robot)
@@ -8,114 +10,102 @@ Plant::Plant(const Robot& robot)
       axle_over_radius_inertia_(robot.half_axle_m / (robot.wheel_radius_m * robot.inertia_kg_m2)),
       coupling_(robot.mass_kg * robot.cg_offset_m / robot.inertia_kg_m2) {}
 
-void Plant::advance(RobotState& state, double cos_theta, double sin_theta, WheelTorques torques,
-                    const double* disturbance, double h, int n_substeps) const {
+void Plant::advance(RobotState& state, WheelTorques torques, const double* disturbance, double h,
+                    int n_substeps) const {
   StateLanes<1> lane{{state.x}, {state.y}, {state.theta}, {state.v}, {state.omega}};
-  advance_lanes<1>(lane, &cos_theta, &sin_theta, &torques.right, &torques.left, disturbance, h,
-                   n_substeps);
+  advance_lanes<1>(lane, &torques.right, &torques.left, disturbance, h, n_substeps);
   state = {lane.x[0], lane.y[0], lane.theta[0], lane.v[0], lane.omega[0]};
 }
 
 namespace {
 
-// The augmented state of W robots; x, y and θ never feed back, so they are only integrated.
-template <std::size_t W>
-struct Augmented {
-  double x[W], y[W], c[W], s[W], theta[W], v[W], omega[W];
-};
+constexpr std::size_t kStages = 4;
 
 }  // namespace
 
+// One RK4 step in three passes, each a vector loop over lanes (and stages): the speeds at the four
+// stages, which do not depend on the heading; the sin and cos of the stages' headings and of the
+// next step's start, all rotated from this step's start (one loop over stages × lanes, so that a
+// lone robot vectorises too); the positions and the step's combination.
 template <std::size_t W>
-void Plant::advance_lanes(StateLanes<W>& state, const double* cos_theta, const double* sin_theta,
-                          const double* torque_right, const double* torque_left,
+void Plant::advance_lanes(StateLanes<W>& state, const double* torque_right, const double* torque_left,
                           const double* disturbance, double h, int n_substeps) const {
-  Augmented<W> z, k1, k2, k3, k4, stage;
   double sum[W], difference[W];
   for (std::size_t l = 0; l < W; ++l) {
-    z.x[l] = state.x[l];
-    z.y[l] = state.y[l];
-    z.c[l] = cos_theta[l];
-    z.s[l] = sin_theta[l];
-    z.theta[l] = state.theta[l];
-    z.v[l] = state.v[l];
-    z.omega[l] = state.omega[l];
     sum[l] = torque_right[l] + torque_left[l];
     difference[l] = torque_right[l] - torque_left[l];
   }
-  // k = f(a) with wheel-torque sum and difference (S + dS, D + dD) for every lane.
-  const auto rate = [this, &sum, &difference](const Augmented<W>& a, Augmented<W>& k, double dS,
-                                             double dD) {
-#pragma omp simd
-    for (std::size_t l = 0; l < W; ++l) {
-      k.x[l] = a.v[l] * a.c[l];
-      k.y[l] = a.v[l] * a.s[l];
-      k.c[l] = -a.omega[l] * a.s[l];
-      k.s[l] = a.omega[l] * a.c[l];
-      k.theta[l] = a.omega[l];
-      k.v[l] = (sum[l] + dS) * inverse_mass_radius_ - cg_offset_ * a.omega[l] * a.omega[l];
-      k.omega[l] = (difference[l] + dD) * axle_over_radius_inertia_ + coupling_ * a.v[l] * a.omega[l];
-    }
-  };
-  // The stage state. The rates read only c, s, v and ω, so x, y and θ are never formed at the
-  // stages: only their rates enter the final combination.
-  const auto plus = [](const Augmented<W>& a, double f, const Augmented<W>& k, Augmented<W>& out) {
-#pragma omp simd
-    for (std::size_t l = 0; l < W; ++l) {
-      out.c[l] = a.c[l] + f * k.c[l];
-      out.s[l] = a.s[l] + f * k.s[l];
-      out.v[l] = a.v[l] + f * k.v[l];
-      out.omega[l] = a.omega[l] + f * k.omega[l];
-    }
-  };
-
   const double half = 0.5 * h;
   const double sixth = h / 6.0;
+  const double fraction[kStages] = {0.0, half, half, h};  // stage s is at t_j + fraction[s]
+  // Stage s of lane l: speeds and their rates.
+  double v[kStages][W], omega[kStages][W], v_dot[kStages][W], omega_dot[kStages][W];
+  // Rotation r of lane l, from the step's start: r = 0, 1, 2 to stages 2, 3, 4, r = 3 to the
+  // next step's start.
+  double from_sin[kStages][W], from_cos[kStages][W], from_theta[kStages][W], delta[kStages][W];
+  double to_sin[kStages][W], to_cos[kStages][W];
+  double start_sin[W], start_cos[W];
+  sin_cos_lanes<W>(state.theta, start_sin, start_cos);
   for (int j = 0; j < n_substeps; ++j) {
-    // Disturbance sums and differences at t_j, t_j + h/2 and t_j + h (0 without disturbance:
-    // adding 0.0 leaves every torque bit for bit as it is).
-    double S0 = 0.0, D0 = 0.0, Sm = 0.0, Dm = 0.0, S1 = 0.0, D1 = 0.0;
+    // Disturbance sums and differences at the stages' times t_j, t_j + h/2, t_j + h/2, t_j + h
+    // (0 without disturbance: adding 0.0 leaves every torque bit for bit as it is).
+    double dS[kStages] = {}, dD[kStages] = {};
     if (disturbance != nullptr) {
       const double* at = disturbance + 4 * j;  // [R, L] at t_j, t_j + h/2, t_j + h
-      S0 = at[0] + at[1];
-      D0 = at[0] - at[1];
-      Sm = at[2] + at[3];
-      Dm = at[2] - at[3];
-      S1 = at[4] + at[5];
-      D1 = at[4] - at[5];
+      dS[0] = at[0] + at[1];
+      dD[0] = at[0] - at[1];
+      dS[1] = dS[2] = at[2] + at[3];
+      dD[1] = dD[2] = at[2] - at[3];
+      dS[3] = at[4] + at[5];
+      dD[3] = at[4] - at[5];
     }
-    rate(z, k1, S0, D0);
-    plus(z, half, k1, stage);
-    rate(stage, k2, Sm, Dm);
-    plus(z, half, k2, stage);
-    rate(stage, k3, Sm, Dm);
-    plus(z, h, k3, stage);
-    rate(stage, k4, S1, D1);
+#pragma GCC unroll 4
+    for (std::size_t s = 0; s < kStages; ++s) {
+#pragma omp simd
+      for (std::size_t l = 0; l < W; ++l) {
+        v[s][l] = s == 0 ? state.v[l] : state.v[l] + fraction[s] * v_dot[s - 1][l];
+        omega[s][l] = s == 0 ? state.omega[l] : state.omega[l] + fraction[s] * omega_dot[s - 1][l];
+        v_dot[s][l] = (sum[l] + dS[s]) * inverse_mass_radius_ - cg_offset_ * omega[s][l] * omega[s][l];
+        omega_dot[s][l] =
+            (difference[l] + dD[s]) * axle_over_radius_inertia_ + coupling_ * v[s][l] * omega[s][l];
+      }
+    }
+#pragma GCC unroll 4
+    for (std::size_t r = 0; r < kStages; ++r) {
+#pragma omp simd
+      for (std::size_t l = 0; l < W; ++l) {
+        from_sin[r][l] = start_sin[l];
+        from_cos[r][l] = start_cos[l];
+        from_theta[r][l] = state.theta[l];
+        // Stage r + 1 is at θ + f ω of stage r; the next step at θ + Δ, Δ = h/6 (ω1 + 2ω2 + 2ω3 + ω4).
+        delta[r][l] = r + 1 < kStages
+                          ? fraction[r + 1] * omega[r][l]
+                          : sixth * (omega[0][l] + 2.0 * (omega[1][l] + omega[2][l]) + omega[3][l]);
+      }
+    }
+    sin_cos_shifted_lanes<kStages * W>(&from_sin[0][0], &from_cos[0][0], &from_theta[0][0],
+                                       &delta[0][0], &to_sin[0][0], &to_cos[0][0]);
 #pragma omp simd
     for (std::size_t l = 0; l < W; ++l) {
-      z.x[l] += sixth * (k1.x[l] + 2.0 * (k2.x[l] + k3.x[l]) + k4.x[l]);
-      z.y[l] += sixth * (k1.y[l] + 2.0 * (k2.y[l] + k3.y[l]) + k4.y[l]);
-      z.c[l] += sixth * (k1.c[l] + 2.0 * (k2.c[l] + k3.c[l]) + k4.c[l]);
-      z.s[l] += sixth * (k1.s[l] + 2.0 * (k2.s[l] + k3.s[l]) + k4.s[l]);
-      z.theta[l] += sixth * (k1.theta[l] + 2.0 * (k2.theta[l] + k3.theta[l]) + k4.theta[l]);
-      z.v[l] += sixth * (k1.v[l] + 2.0 * (k2.v[l] + k3.v[l]) + k4.v[l]);
-      z.omega[l] += sixth * (k1.omega[l] + 2.0 * (k2.omega[l] + k3.omega[l]) + k4.omega[l]);
+      state.x[l] += sixth * (v[0][l] * start_cos[l] +
+                             2.0 * (v[1][l] * to_cos[0][l] + v[2][l] * to_cos[1][l]) + v[3][l] * to_cos[2][l]);
+      state.y[l] += sixth * (v[0][l] * start_sin[l] +
+                             2.0 * (v[1][l] * to_sin[0][l] + v[2][l] * to_sin[1][l]) + v[3][l] * to_sin[2][l]);
+      state.theta[l] += delta[3][l];
+      state.v[l] += sixth * (v_dot[0][l] + 2.0 * (v_dot[1][l] + v_dot[2][l]) + v_dot[3][l]);
+      state.omega[l] +=
+          sixth * (omega_dot[0][l] + 2.0 * (omega_dot[1][l] + omega_dot[2][l]) + omega_dot[3][l]);
+      start_sin[l] = to_sin[3][l];
+      start_cos[l] = to_cos[3][l];
     }
-  }
-  for (std::size_t l = 0; l < W; ++l) {
-    state.x[l] = z.x[l];
-    state.y[l] = z.y[l];
-    state.theta[l] = z.theta[l];
-    state.v[l] = z.v[l];
-    state.omega[l] = z.omega[l];
   }
 }
 
-template void Plant::advance_lanes<1>(StateLanes<1>&, const double*, const double*, const double*,
-                                      const double*, const double*, double, int) const;
-template void Plant::advance_lanes<4>(StateLanes<4>&, const double*, const double*, const double*,
-                                      const double*, const double*, double, int) const;
-template void Plant::advance_lanes<8>(StateLanes<8>&, const double*, const double*, const double*,
-                                      const double*, const double*, double, int) const;
+template void Plant::advance_lanes<1>(StateLanes<1>&, const double*, const double*, const double*, double,
+                                      int) const;
+template void Plant::advance_lanes<4>(StateLanes<4>&, const double*, const double*, const double*, double,
+                                      int) const;
+template void Plant::advance_lanes<8>(StateLanes<8>&, const double*, const double*, const double*, double,
+                                      int) const;
 
 }  // namespace fopid

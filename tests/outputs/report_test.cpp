@@ -127,15 +127,15 @@ TEST(ReportWording, SaysWhatMadeItNotAProjectScriptAndNamesTheFiguresColours) {
   EXPECT_THAT(report, HasSubstr("## Table 1 without a torque limit"));
   EXPECT_THAT(report, HasSubstr(": 5 scenarios (circle, s_shape, lemniscate, line, line_disturbed)"));
   EXPECT_THAT(report, HasSubstr("its Fig. 6 (the optimiser's record: Fig. 6a, b the parameters, Fig. 6c the objective"));
-  EXPECT_THAT(report, HasSubstr("| Initial value | 1 | 1 | 1 | 0.7 | 0.1 | 6770.71 (diverges) |"));
+  EXPECT_THAT(report, HasSubstr("| Initial value | 1 | 1 | 1 | 0.7 | 0.1 | 6770.72 (diverges) |"));
 }
 
 TEST(ReportWording, TheEdgesCountedInTheComparisonAreThoseOfTheFindings) {
   TempDir dir;
   const std::string report =
       report_of(dir, {{"table1", committed("table1")}, {"table1_tau_max_0.5", committed("table1_tau_max_0.5")}});
-  // With the torque limit Kd = 9.99973 is within 1 % of its upper bound 10, and no parameter on one.
-  EXPECT_THAT(report, HasSubstr("Within 1 % of an edge: Kd = 9.99973 (upper bound 10)."));
+  // With the torque limit Kd = 9.9901 is within 1 % of its upper bound 10, and no parameter on one.
+  EXPECT_THAT(report, HasSubstr("Within 1 % of an edge: Kd = 9.9901 (upper bound 10)."));
   EXPECT_THAT(report, HasSubstr("moves the optimum inwards (0 parameters on an edge, 1 within 1 % of one)."));
   // Without it Kp, Ki and a are on their bounds.
   EXPECT_THAT(report, HasSubstr("On an edge of the box: Kp = 20 (upper bound 20), Ki = 5 (upper bound 5), a = "));

@@ -156,7 +156,9 @@ TEST(Checkpoint, FinishedRunsKeepTheirClosedStopReasonPopulationAndDetails) {
   EXPECT_TRUE(read.completed[0].details.empty());
   EXPECT_EQ(read.completed[1].population, 60);
   EXPECT_EQ(read.completed[1].stop_message, "spent the budget of 200 evaluations");
-  EXPECT_EQ(NloptDetails::of(read.completed[1]).result_code, 5);
+  // CRS2 ends at the budget either by NLopt's own count (NLOPT_MAXEVAL_REACHED, 5) or by our
+  // metered door stopping it (NLOPT_FORCED_STOP, -5), depending on where its last batch falls.
+  EXPECT_THAT(NloptDetails::of(read.completed[1]).result_code, ::testing::AnyOf(5, -5));
   // Each field of a finished run is checked.
   const std::vector<std::pair<std::string, std::string>> broken = {
       {"stop_reason", "completed[1].stop_reason = \"xtol_reached\": must be one of: budget, interrupted, converged"},
