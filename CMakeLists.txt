@@ -27,6 +27,9 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 # imported target PkgConfig::FOPID_FFTW3, which fopidConfig.cmake recreates for a consumer.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FOPID_FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+# pagmo2 (Debian libpagmo-dev; its package config finds Boost serialization, TBB is used inside
+# the shared library only): the optimisers of src/tuning/optimizers/pagmo.cpp.
+find_package(pagmo 2.18 REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 # No fused multiply-add contraction: GCC's default for C++ lets it choose per loop, so the scalar
@@ -68,7 +71,7 @@ target_include_directories(fopid PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(fopid PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-                            PRIVATE NLopt::nlopt OpenMP::OpenMP_CXX PkgConfig::FOPID_FFTW3)
+                            PRIVATE NLopt::nlopt Pagmo::pagmo OpenMP::OpenMP_CXX PkgConfig::FOPID_FFTW3)
 target_compile_definitions(fopid PRIVATE FOPID_VERSION="${PROJECT_VERSION}")
 
 # The paper's scenarios are compiled into the library, so `--scenario circle` works from any
@@ -144,7 +147,8 @@ endif()
 # ---- installation: headers, library, program, and the CMake package fopid::fopid ---------------
 # A consumer does `find_package(fopid)` and links `fopid::fopid`. Eigen3 and nlohmann_json are
 # PUBLIC (the headers use them); NLopt, OpenMP and FFTW3 are PRIVATE, but a static libfopid.a still
-# needs them at the consumer's link step, so fopidConfig.cmake finds them too in that case.
+# needs them at the consumer's link step, so fopidConfig.cmake finds them too in that case
+# (pagmo too, PRIVATE as well).
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 set(FOPID_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/fopid)

@@ -39,7 +39,7 @@ _fopid_tune() {
   # The value of the flag before the cursor.
   case "$prev" in
     --optimizer)
-      COMPREPLY=($(compgen -W "ea crs2 isres esch all" -- "$cur"))
+      COMPREPLY=($(compgen -W "ea crs2 isres esch neldermead sbplx cmaes xnes pso sade de1220 gaco nsga2 random all every" -- "$cur"))
       return
       ;;
     --criterion)

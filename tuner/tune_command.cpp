@@ -13,7 +13,7 @@
 #include "fopid/support/errors.hpp"
 #include "fopid/tuning/checkpoint.hpp"
 #include "fopid/tuning/optimizer_registry.hpp"
-#include "fopid/tuning/optimizers/ea.hpp"
+#include "fopid/tuning/optimizers/pagmo.hpp"
 #include "fopid/tuning/paper_problem.hpp"
 #include "fopid/tuning/run_observer.hpp"
 #include "fopid/tuning/tuning.hpp"
@@ -104,17 +104,18 @@ class TuneObserver final : public RunObserver {
 
 void warn(const std::string& message) { std::cerr << "fopid_tune: warning: " << message << "\n"; }
 
-// A budget that only pays for the first batch searches nothing: the EA's first generation is
-// its initial population (the initial point and random points), NLopt's first point the
-// initial one.
+// A budget that only pays for the first batch searches nothing: the first generation of the EA
+// and of pagmo's optimisers is their initial population (the initial point and random points),
+// NLopt's first point the initial one. Random search has nothing else to do.
 void warn_if_nothing_searched(const TuneJob& job) {
   const std::int64_t budget = job.run.budget;
+  const std::vector<std::string>& pagmo = pagmo_optimizer_names();
   for (const std::string& name : job.optimizers) {
-    const bool ea = name == "ea";
+    if (name == "random") continue;
+    const bool population_first =
+        name == "ea" || std::find(pagmo.begin(), pagmo.end(), name) != pagmo.end();
     const std::int64_t first_batch =
-        job.run.population > 0 ? job.run.population
-        : ea ? static_cast<std::int64_t>(EaSettings{}.population_per_parameter * kParameterCount)
-             : 1;
+        population_first ? make_optimizer(name)->population(job.run, job.bounds) : 1;
     if (budget > first_batch) continue;
     if (budget == 1) {
       warn("--budget = 1: " + name + " evaluates the initial point only and searches nothing");
@@ -165,7 +166,9 @@ void add_tune_command(CLI::App& app, TuneCommand& command) {
   sub->add_option("--budget", command.budget, "evaluations per optimiser run (exactly)")
       ->check(whole_number_of<std::int64_t>())
       ->capture_default_str();
-  sub->add_option("--optimizer", command.optimizer, "ea, crs2, isres, esch, or all")
+  sub->add_option("--optimizer", command.optimizer,
+                  "ea, crs2, isres, esch, neldermead, sbplx, cmaes, xnes, pso, sade, de1220, gaco, "
+                  "nsga2, random; all (ea, crs2, isres, esch) or every (all of them)")
       ->capture_default_str();
   sub->add_option("--seed", command.seed, "random seed of every optimiser")
       ->check(unsigned_whole_number())
@@ -207,8 +210,9 @@ int run_tune(const TuneCommand& command, const std::string& command_line) {
   job.run.seed = command.seed;
   job.run.population = command.population;
   job.run.initial = parse_gains(command.initial, "--initial", paper_gains_names()).to_vector();
-  job.optimizers = command.optimizer == "all" ? optimizer_names()
-                                               : std::vector<std::string>{command.optimizer};
+  job.optimizers = command.optimizer == "all"     ? classic_optimizer_names()
+                   : command.optimizer == "every" ? optimizer_names()
+                                                  : std::vector<std::string>{command.optimizer};
   job.threads = command.threads;  // 0: all cores
   job.checkpoint_file = command.checkpoint_file;
   Checkpoint resumed;

@@ -348,9 +348,11 @@ json checkpoint_to_json(const Checkpoint& checkpoint) {
 Checkpoint checkpoint_from_json(const json& j, const std::string& file) {
   const ObjectReader r(j, file, "");
   const std::string schema = r.string("schema");
-  if (schema != kCheckpointSchema && schema != kCheckpointSchemaV1) {
+  if (schema != kCheckpointSchema && schema != kCheckpointSchemaV2 &&
+      schema != kCheckpointSchemaV1) {
     r.fail("schema", " = \"" + schema + "\": not a checkpoint of this program (expected \"" +
-                         kCheckpointSchema + "\" or \"" + kCheckpointSchemaV1 + "\")");
+                         kCheckpointSchema + "\", \"" + kCheckpointSchemaV2 + "\" or \"" +
+                         kCheckpointSchemaV1 + "\")");
   }
   const bool schema_v1 = schema == kCheckpointSchemaV1;
   Checkpoint checkpoint;
@@ -363,6 +365,11 @@ Checkpoint checkpoint_from_json(const json& j, const std::string& file) {
         run_from(ObjectReader(completed[i], file, at), file, at, schema_v1));
   }
   const json& current = r.field("current");
+  if (!current.is_null() && schema != kCheckpointSchema) {
+    r.fail("current", " (schema \"" + schema + "\"): an EA run in progress saved by an earlier " +
+                          "version of the EA, which this EA cannot go on from; run the job again " +
+                          "without --resume");
+  }
   if (!current.is_null()) {
     checkpoint.current = ea_from(ObjectReader(current, file, "current"), file);
   }

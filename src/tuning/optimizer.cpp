@@ -70,6 +70,7 @@ double GenerationLog::wall_seconds() const {
 
 RunResult Optimizer::run(Problem& problem, const RunOptions& options, RunObserver* observer) {
   options.validate();
+  check_options(options, problem.bounds());
   check_fresh(problem, options);
   return execute(problem, options, observer, nullptr, {});
 }
@@ -78,6 +79,7 @@ RunResult Optimizer::resume(Problem& problem, const RunOptions& options, const S
                             const RunSnapshot& from, RunObserver* observer) {
   if (!can_resume()) throw std::logic_error(name() + ": this optimiser cannot resume a run");
   options.validate();
+  check_options(options, problem.bounds());
   check_fresh(problem, options);
   if (from.problem.budget != options.budget) {
     throw std::logic_error(name() + ": the snapshot's budget differs from options.budget");

@@ -3,11 +3,24 @@
 #include "fopid/support/errors.hpp"
 #include "fopid/tuning/optimizers/ea.hpp"
 #include "fopid/tuning/optimizers/nlopt.hpp"
+#include "fopid/tuning/optimizers/pagmo.hpp"
+#include "fopid/tuning/optimizers/random_search.hpp"
 
 namespace fopid {
 
-const std::vector<std::string>& optimizer_names() {
+const std::vector<std::string>& classic_optimizer_names() {
   static const std::vector<std::string> names = {"ea", "crs2", "isres", "esch"};
+  return names;
+}
+
+const std::vector<std::string>& optimizer_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out = classic_optimizer_names();
+    for (const char* local : {"neldermead", "sbplx"}) out.emplace_back(local);
+    for (const std::string& name : pagmo_optimizer_names()) out.push_back(name);
+    out.emplace_back("random");
+    return out;
+  }();
   return names;
 }
 
@@ -16,6 +29,17 @@ std::unique_ptr<Optimizer> make_optimizer(std::string_view name, const std::stri
   if (name == "crs2") return std::make_unique<NloptOptimizer>(NloptAlgorithm::crs2);
   if (name == "isres") return std::make_unique<NloptOptimizer>(NloptAlgorithm::isres);
   if (name == "esch") return std::make_unique<NloptOptimizer>(NloptAlgorithm::esch);
+  if (name == "neldermead") return std::make_unique<NloptOptimizer>(NloptAlgorithm::neldermead);
+  if (name == "sbplx") return std::make_unique<NloptOptimizer>(NloptAlgorithm::sbplx);
+  if (name == "random") return std::make_unique<RandomSearch>();
+  constexpr PagmoAlgorithm kPagmo[] = {PagmoAlgorithm::cmaes, PagmoAlgorithm::xnes,
+                                       PagmoAlgorithm::pso,   PagmoAlgorithm::sade,
+                                       PagmoAlgorithm::de1220, PagmoAlgorithm::gaco,
+                                       PagmoAlgorithm::nsga2};
+  for (const PagmoAlgorithm algorithm : kPagmo) {
+    auto optimizer = std::make_unique<PagmoOptimizer>(algorithm);
+    if (optimizer->name() == name) return optimizer;
+  }
   std::string expected;
   for (const std::string& valid : optimizer_names()) {
     expected += (expected.empty() ? "" : ", ") + valid;

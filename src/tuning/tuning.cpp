@@ -20,7 +20,9 @@ void TuneJob::validate() const {
   bool can_resume = false;
   std::string names;
   for (const std::string& name : optimizers) {
-    can_resume = make_optimizer(name, "TuneJob::optimizers")->can_resume() || can_resume;
+    const std::unique_ptr<Optimizer> optimizer = make_optimizer(name, "TuneJob::optimizers");
+    optimizer->check_options(run, bounds);
+    can_resume = optimizer->can_resume() || can_resume;
     names += (names.empty() ? "" : ",") + name;
   }
   if (run.initial) {
@@ -39,9 +41,10 @@ void TuneJob::validate() const {
     throw InputError(std::string(resume_from != nullptr ? "TuneJob::resume_from"
                                                         : "TuneJob::checkpoint_file") +
                      " with TuneJob::optimizers " + names +
-                     ": none of these runs can be checkpointed or resumed (NLopt keeps its "
-                     "state inside the library, where it cannot be saved): TuneJob::optimizers "
-                     "must include ea");
+                     ": none of these runs can be checkpointed or resumed (only the EA's state "
+                     "can be saved: NLopt keeps its state inside the library, and pagmo's "
+                     "adapted state is not in the checkpoint): TuneJob::optimizers must include "
+                     "ea");
   }
 }
 

@@ -138,7 +138,7 @@ TEST(CliDocs, BashCompletionOffersExactlyTheFlagsOfEachCommand) {
 }
 
 TEST(CliDocs, BashCompletionOffersTheNamesAFlagTakes) {
-  EXPECT_EQ(completions({"--optimizer", ""}), (std::set<std::string>{"ea", "crs2", "isres", "esch", "all"}));
+  EXPECT_EQ(completions({"--optimizer", ""}), (std::set<std::string>{"ea", "crs2", "isres", "esch", "neldermead", "sbplx", "cmaes", "xnes", "pso", "sade", "de1220", "gaco", "nsga2", "random", "all", "every"}));
   EXPECT_EQ(completions({"simulate", "--criterion", ""}), (std::set<std::string>{"iae", "ise", "itae", "itse"}));
   EXPECT_EQ(completions({"eval", "--fractional", "gl_"}), (std::set<std::string>{"gl_short", "gl_blocked"}));
   EXPECT_EQ(completions({"plot", "r.json", "--format", ""}), (std::set<std::string>{"png", "svg", "png,svg"}));

@@ -62,9 +62,9 @@ TEST(CliTune, WritesEveryFieldOfTheResultAndTable1) {
     EXPECT_EQ(run["stop_reason"], "budget");
     EXPECT_EQ(run["stop_message"], "spent the budget of 120 evaluations");
     EXPECT_FALSE(run.contains("nlopt_result_code"));
-    // The population used, not 0: the EA's 40, NLopt's defaults; NLopt's result apart.
+    // The population used, not 0: the EA's 20, NLopt's defaults; NLopt's result apart.
     const std::string name = run["optimizer"];
-    EXPECT_EQ(run["population"], name == "ea" ? 40 : name == "crs2" ? 60 : name == "isres" ? 120 : 40);
+    EXPECT_EQ(run["population"], name == "ea" ? 20 : name == "crs2" ? 60 : name == "isres" ? 120 : 40);
     if (name == "ea") {
       EXPECT_FALSE(run.contains("details")) << "the EA has no optimiser-specific details";
     } else if (name == "crs2") {
@@ -139,8 +139,8 @@ TEST(CliTune, WarnsWhenNothingIsSearchedOrTheBestGainsDiverge) {
                             "lower --population)\n");
   const auto nlopt = run_cli("--budget 1 --optimizer crs2" + out);
   EXPECT_THAT(nlopt.err, HasSubstr("warning: --budget = 1: crs2 evaluates the initial point only"));
-  // One evaluation more than the EA's default population of 40: a search, and no warning.
-  const auto searched = run_cli("--budget 41" + out);
+  // One evaluation more than the EA's default population of 20: a search, and no warning.
+  const auto searched = run_cli("--budget 21" + out);
   EXPECT_EQ(searched.exit_code, 0);
   EXPECT_EQ(searched.err, "");
   // Every run diverges at once when the error cap is below the first sample's error.
@@ -176,7 +176,7 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(BadTune{"--budget 0", "--budget = 0: must be >= 1"},
                       BadTune{"--budget -5", "--budget = -5: must be >= 1"},
                       BadTune{"--budget 100000000000", "--budget = 100000000000: must be <= 10000000"},
-                      BadTune{"--optimizer pso", "--optimizer = \"pso\": unknown optimiser (expected one of: ea, crs2, isres, esch)"},
+                      BadTune{"--optimizer pso2", "--optimizer = \"pso2\": unknown optimiser (expected one of: ea, crs2, isres, esch, neldermead, sbplx, cmaes, xnes, pso, sade, de1220, gaco, nsga2, random)"},
                       BadTune{"--bounds Kp=5:1", "--bounds Kp=5:1: lower bound 5 > upper bound 1"},
                       BadTune{"--initial Kp=30,Ki=1,Kd=1,a=0.7,b=0.1", "--initial Kp = 30: must lie inside the bounds"},
                       BadTune{"--threads -1", "--threads = -1: must be in [0, 1024]"},

@@ -131,6 +131,27 @@ TEST(Checkpoint, ResumesAJobOfSeveralOptimisersCutInAnNloptRun) {
   EXPECT_EQ(repeatable_part(job, resume(job, dir.file("ck.json"))), uninterrupted);
 }
 
+// pagmo's and random search's runs cannot be resumed mid-run either: a cut one is run again from
+// its start (every pagmo seed is set from the run's seed), and the job's result is the same.
+TEST(Checkpoint, ResumesAJobCutInAPagmoRunAndARandomRun) {
+  for (const std::string cut : {"cmaes", "random"}) {
+    const TuneJob job = small_job({"ea", cut, "sade"}, 120, 1);
+    const std::string uninterrupted = repeatable_part(job, run_tune_job(job));
+    TempDir dir;
+    TuneJob checkpointed = job;
+    checkpointed.checkpoint_file = dir.file("ck.json");
+    const TuneOutcome stopped = run_and_stop(checkpointed, [&](const std::string& name, const Progress& p) {
+      return name == cut && p.evaluations >= 60;
+    });
+    ASSERT_EQ(stopped.runs.size(), 2u) << cut;
+    EXPECT_EQ(stopped.runs[1].result.stop_reason, StopReason::interrupted) << cut;
+    const Checkpoint checkpoint = load_checkpoint(dir.file("ck.json"));
+    ASSERT_EQ(checkpoint.completed.size(), 1u) << cut;
+    EXPECT_FALSE(checkpoint.current.has_value()) << cut;
+    EXPECT_EQ(repeatable_part(job, resume(job, dir.file("ck.json"))), uninterrupted) << cut;
+  }
+}
+
 // A checkpoint with two finished runs (ea, crs2), cut in the third (esch).
 struct CutInTheThirdRun {
   TuneJob job = small_job({"ea", "crs2", "esch"}, 200, 1);
@@ -152,7 +173,7 @@ TEST(Checkpoint, FinishedRunsKeepTheirClosedStopReasonPopulationAndDetails) {
   const Checkpoint read = checkpoint_from_json(cut.checkpoint, "ck.json");
   ASSERT_EQ(read.completed.size(), 2u);
   EXPECT_EQ(read.completed[0].stop_reason, StopReason::budget_spent);
-  EXPECT_EQ(read.completed[0].population, 40);
+  EXPECT_EQ(read.completed[0].population, 20);
   EXPECT_TRUE(read.completed[0].details.empty());
   EXPECT_EQ(read.completed[1].population, 60);
   EXPECT_EQ(read.completed[1].stop_message, "spent the budget of 200 evaluations");
@@ -218,6 +239,26 @@ TEST(Checkpoint, RoundTripsThroughJsonExactly) {
   std::mt19937_64 again = checkpoint_from_json(written, "ck.json").current->state.engine;
   EXPECT_EQ(engine(), again());
   EXPECT_EQ(read.job, job_identity_json(job));
+}
+
+// An EA state in progress from a file of schema /2 or /1 was made by the EA before its second
+// version: refused, naming the schema, rather than resumed into a run neither EA makes.
+TEST(Checkpoint, AnEaStateOfAnEarlierSchemaIsRefused) {
+  TempDir dir;
+  TuneJob job = small_job({"ea"}, 150);
+  job.checkpoint_file = dir.file("ck.json");
+  run_and_stop(job, [](const std::string&, const Progress& p) { return p.evaluations >= 100; });
+  nlohmann::json written = nlohmann::json::parse(testing_support::read_file(dir.file("ck.json")));
+  ASSERT_FALSE(written["current"].is_null());
+  EXPECT_NO_THROW(checkpoint_from_json(written, "ck.json"));
+  for (const char* old : {kCheckpointSchemaV2, kCheckpointSchemaV1}) {
+    written["schema"] = old;
+    EXPECT_THAT([&] { checkpoint_from_json(written, "ck.json"); },
+                ThrowsMessage<InputError>(HasSubstr(
+                    "ck.json: current (schema \"" + std::string(old) +
+                    "\"): an EA run in progress saved by an earlier version of the EA, which this "
+                    "EA cannot go on from; run the job again without --resume")));
+  }
 }
 
 TEST(Checkpoint, NloptOnlyJobsCannotBeCheckpointed) {

@@ -62,7 +62,7 @@ TEST(Ea, FindsAMinimumOnTheBoxEdges) {
 }
 
 TEST(Ea, SpendsExactlyTheBudgetAlsoWhenItIsNoMultipleOfThePopulation) {
-  for (const std::int64_t budget : {1, 7, 39, 40, 41, 4001}) {
+  for (const std::int64_t budget : {1, 7, 19, 20, 21, 39, 40, 41, 4001}) {
     RecordingProblem problem(paper_bounds(), budget, shifted_sphere);
     const RunResult result = run_ea(problem, options_with(budget, 3));
     EXPECT_EQ(problem.evaluations(), budget);
@@ -102,7 +102,7 @@ TEST(Ea, EvaluatesEachGenerationAsOneBatch) {
   RecordingProblem problem(paper_bounds(), 1000, rosenbrock);
   const RunResult result = run_ea(problem, options_with(1000, 2));
   ASSERT_EQ(problem.batch_sizes.size(), result.generations.size());
-  EXPECT_EQ(problem.batch_sizes.front(), 8 * kParameterCount);
+  EXPECT_EQ(problem.batch_sizes.front(), 4 * kParameterCount);
   std::int64_t evaluations = 0;
   for (std::size_t g = 0; g < result.generations.size(); ++g) {
     const GenerationStats& stats = result.generations[g];
@@ -120,14 +120,14 @@ TEST(Ea, EvaluatesEachGenerationAsOneBatch) {
 }
 
 TEST(Ea, GenerationStatsDescribeTheBatch) {
-  RecordingProblem problem(paper_bounds(), 40, shifted_sphere);
-  const RunResult result = run_ea(problem, options_with(40, 4));
+  RecordingProblem problem(paper_bounds(), 20, shifted_sphere);
+  const RunResult result = run_ea(problem, options_with(20, 4));
   ASSERT_EQ(result.generations.size(), 1u);
   std::vector<double> costs = problem.costs;
   std::sort(costs.begin(), costs.end());
   EXPECT_EQ(result.generations[0].best, costs.front());
   EXPECT_EQ(result.generations[0].worst, costs.back());
-  EXPECT_EQ(result.generations[0].median, 0.5 * (costs[19] + costs[20]));
+  EXPECT_EQ(result.generations[0].median, 0.5 * (costs[9] + costs[10]));
 }
 
 TEST(Ea, PutsTheClampedInitialPointFirstInTheFirstBatch) {

@@ -24,8 +24,11 @@ testing_support::RecordingProblem kp_problem(std::int64_t budget) {
       paper_bounds(), budget, [](const ParameterVector& x) { return std::abs(x[0] - 3); });
 }
 
-TEST(OptimizerRegistry, ListsTheFourOptimisers) {
-  EXPECT_THAT(optimizer_names(), testing::ElementsAre("ea", "crs2", "isres", "esch"));
+TEST(OptimizerRegistry, ListsEveryOptimiserAndTheClassicFour) {
+  EXPECT_THAT(optimizer_names(),
+              testing::ElementsAre("ea", "crs2", "isres", "esch", "neldermead", "sbplx", "cmaes",
+                                   "xnes", "pso", "sade", "de1220", "gaco", "nsga2", "random"));
+  EXPECT_THAT(classic_optimizer_names(), testing::ElementsAre("ea", "crs2", "isres", "esch"));
 }
 
 TEST(OptimizerRegistry, EveryNameMakesAnOptimiserOfThatName) {
@@ -39,7 +42,9 @@ TEST(OptimizerRegistry, EveryNameMakesAnOptimiserOfThatName) {
 TEST(OptimizerRegistry, UnknownNameThrowsWithTheValidNames) {
   EXPECT_THAT([] { make_optimizer("foo"); },
               ThrowsMessage<InputError>(HasSubstr("optimizer = \"foo\": unknown optimiser "
-                                                  "(expected one of: ea, crs2, isres, esch)")));
+                                                  "(expected one of: ea, crs2, isres, esch, neldermead, "
+                                                  "sbplx, cmaes, xnes, pso, sade, de1220, gaco, "
+                                                  "nsga2, random)")));
   EXPECT_THAT([] { make_optimizer("foo", "TuneJob::optimizers"); },
               ThrowsMessage<InputError>(HasSubstr("TuneJob::optimizers = \"foo\": unknown")));
   EXPECT_THROW(make_optimizer(""), InputError);

@@ -122,9 +122,9 @@ TEST(TuneJob, StartsFromThePapersProblemAndNamesItsFieldsInMessages) {
   EXPECT_EQ(job.bounds.upper, paper_bounds().upper);
   EXPECT_EQ(job.run.initial, paper_initial_gains().to_vector());
   TuneJob bad = small_job(1, {"ea"}, 10);
-  bad.optimizers = {"ea", "pso"};
+  bad.optimizers = {"ea", "PSO"};
   EXPECT_THAT([&] { bad.validate(); },
-              ThrowsMessage<InputError>(HasSubstr("TuneJob::optimizers = \"pso\": unknown optimiser")));
+              ThrowsMessage<InputError>(HasSubstr("TuneJob::optimizers = \"PSO\": unknown optimiser")));
   bad.optimizers = {"ea"};
   bad.bounds.lower[0] = 30;
   EXPECT_THAT([&] { bad.validate(); }, ThrowsMessage<InputError>(HasSubstr(

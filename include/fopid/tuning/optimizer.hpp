@@ -99,6 +99,12 @@ class Optimizer {
   // Whether resume() can go on from a SearchState this optimiser reported.
   virtual bool can_resume() const { return false; }
 
+  // Throws InputError naming the field if this optimiser cannot run with these (valid) options on
+  // this box, e.g. "RunOptions::population = 6: cmaes needs at least 5"; nothing by default.
+  // run() and resume() call it before any evaluation, and a job for each of its optimisers
+  // before its first run.
+  virtual void check_options(const RunOptions& /*options*/, const Bounds& /*bounds*/) const {}
+
   // Runs a search from its start. `problem` must be fresh: no evaluation yet and a budget of
   // options.budget (Problem::reset). `observer` (may be null) watches the run. Throws
   // InputError for bad options, std::logic_error if the problem is not fresh.

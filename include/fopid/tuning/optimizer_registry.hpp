@@ -10,10 +10,15 @@
 
 namespace fopid {
 
-// "ea", "crs2", "isres", "esch". Throws InputError prefixed by `where` (what named it),
-// naming the valid names: "optimizer = "pso": unknown optimiser (expected one of: ea, ...)".
+// Every name of optimizer_names(). Throws InputError prefixed by `where` (what named it),
+// naming the valid names: "optimizer = "foo": unknown optimiser (expected one of: ea, ...)".
 std::unique_ptr<Optimizer> make_optimizer(std::string_view name,
                                           const std::string& where = "optimizer");
+// Every optimiser: our "ea"; NLopt's "crs2", "isres", "esch" (global) and "neldermead", "sbplx"
+// (local); pagmo's "cmaes", "xnes", "pso", "sade", "de1220", "gaco", "nsga2"; and "random".
 const std::vector<std::string>& optimizer_names();
+// The four the tool had first, "ea", "crs2", "isres", "esch": what the program's
+// `--optimizer all` runs (the committed results use it); `--optimizer every` runs them all.
+const std::vector<std::string>& classic_optimizer_names();
 
 }  // namespace fopid

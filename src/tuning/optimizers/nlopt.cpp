@@ -14,6 +14,7 @@
 #include <nlopt.hpp>
 
 #include "fopid/support/errors.hpp"
+#include "fopid/tuning/optimizers/random_search.hpp"
 
 namespace fopid {
 namespace {
@@ -23,6 +24,8 @@ nlopt::algorithm to_nlopt(NloptAlgorithm algorithm) {
     case NloptAlgorithm::crs2: return nlopt::GN_CRS2_LM;
     case NloptAlgorithm::isres: return nlopt::GN_ISRES;
     case NloptAlgorithm::esch: return nlopt::GN_ESCH;
+    case NloptAlgorithm::neldermead: return nlopt::LN_NELDERMEAD;
+    case NloptAlgorithm::sbplx: return nlopt::LN_SBPLX;
   }
   throw std::logic_error("to_nlopt: unknown NloptAlgorithm");
 }
@@ -144,12 +147,18 @@ std::string NloptOptimizer::name() const {
     case NloptAlgorithm::crs2: return "crs2";
     case NloptAlgorithm::isres: return "isres";
     case NloptAlgorithm::esch: return "esch";
+    case NloptAlgorithm::neldermead: return "neldermead";
+    case NloptAlgorithm::sbplx: return "sbplx";
   }
   throw std::logic_error("NloptOptimizer::name: unknown NloptAlgorithm");
 }
 
+bool NloptOptimizer::is_local() const {
+  return algorithm_ == NloptAlgorithm::neldermead || algorithm_ == NloptAlgorithm::sbplx;
+}
+
 std::int64_t NloptOptimizer::population(const RunOptions& options, const Bounds& bounds) const {
-  if (options.population > 0) return options.population;
+  if (options.population > 0 && !is_local()) return options.population;
   std::int64_t free = 0;
   for (std::size_t i = 0; i < kParameterCount; ++i) {
     if (bounds.lower[i] < bounds.upper[i]) ++free;
@@ -159,6 +168,8 @@ std::int64_t NloptOptimizer::population(const RunOptions& options, const Bounds&
     case NloptAlgorithm::crs2: return 10 * (free + 1);
     case NloptAlgorithm::isres: return 20 * (free + 1);
     case NloptAlgorithm::esch: return 40;
+    case NloptAlgorithm::neldermead:
+    case NloptAlgorithm::sbplx: return 1;  // a local search from one point
   }
   throw std::logic_error("NloptOptimizer::population: unknown NloptAlgorithm");
 }
@@ -172,6 +183,7 @@ SearchEnd NloptOptimizer::search(Problem& problem, const RunOptions& options, Ge
   nlopt::srand(options.seed);
   nlopt::result code = nlopt::FAILURE;
   std::string message;
+  std::int64_t restarts = 0;
 
   while (true) {
     nlopt::opt optimizer(to_nlopt(algorithm_), static_cast<unsigned>(kParameterCount));
@@ -186,7 +198,7 @@ SearchEnd NloptOptimizer::search(Problem& problem, const RunOptions& options, Ge
       optimizer.set_lower_bounds(lower);
       optimizer.set_upper_bounds(upper);
       optimizer.set_maxeval(static_cast<int>(problem.remaining()));
-      if (options.population > 0) {
+      if (options.population > 0 && !is_local()) {
         optimizer.set_population(static_cast<unsigned>(options.population));
       }
       optimizer.set_min_objective(objective_callback, &objective);
@@ -212,7 +224,15 @@ SearchEnd NloptOptimizer::search(Problem& problem, const RunOptions& options, Ge
       throw InputError(name() + ": NLopt rejects the settings (" + population + "): " + message);
     }
     if (problem.remaining() == 0 || problem.stop_requested()) break;
-    if (static_cast<int>(code) > 0 && problem.evaluations() > evaluations_before) {
+    const bool made_progress = problem.evaluations() > evaluations_before;
+    if (is_local() && made_progress &&
+        (static_cast<int>(code) > 0 || code == nlopt::ROUNDOFF_LIMITED)) {
+      // A local method that converged would converge there again: a new start elsewhere.
+      // Restart r starts where random search's evaluation r is (random_search.hpp).
+      start_point = RandomSearch::point(bounds, options.seed, ++restarts);
+      continue;
+    }
+    if (static_cast<int>(code) > 0 && made_progress) {
       start_point = problem.best_point();
       continue;
     }
@@ -222,6 +242,7 @@ SearchEnd NloptOptimizer::search(Problem& problem, const RunOptions& options, Ge
   objective.close_block();
   SearchEnd end = nlopt_search_end(static_cast<int>(code), message);
   end.details = NloptDetails{static_cast<int>(code)}.to_json();
+  if (is_local()) end.details["restarts"] = restarts;
   return end;
 }
 

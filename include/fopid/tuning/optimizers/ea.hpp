@@ -38,16 +38,19 @@
 
 namespace fopid {
 
-// The algorithm's constants. The defaults were chosen on 5-D test functions with a budget of
-// 4000 (a larger population or archive converged more slowly there); RunOptions::population,
-// when > 0, replaces the initial population size.
+// The algorithm's constants. Version 2 of the EA (checkpoint schema /3) halves the initial
+// population to 20 and doubles the edge probability to 0.5: measured on the paper's problem
+// (seeds 1-11, budget 4000; bench/compare_optimizers.sh, bench/README.md), the median
+// evaluations to within 0.1 % of the best known cost fell from 1375 to 706, since that optimum
+// lies on three bounds (Kp = 20, Ki = 5, a = 0). Version 1 had 8 per parameter and 0.25.
+// RunOptions::population, when > 0, replaces the initial population size.
 struct EaSettings {
-  std::size_t population_per_parameter = 8;   // initial population = this * kParameterCount
+  std::size_t population_per_parameter = 4;   // initial population = this * kParameterCount
   std::size_t final_population = 4;           // population size when the budget is spent, >= 4
   std::size_t memory_size = 6;                // entries of the F and CR success history, >= 1
   double archive_rate = 1.0;                  // archive capacity = rate * population size
   double pbest_fraction = 0.11;               // pbest from the best max(2, p*N) members
-  double edge_probability = 0.25;             // repair onto the violated bound, in [0, 1]
+  double edge_probability = 0.5;              // repair onto the violated bound, in [0, 1]
 };
 
 // The whole state of a run between two generations. A checkpoint that stores these fields
@@ -85,7 +88,7 @@ class EvolutionaryOptimizer final : public Optimizer {
  public:
   explicit EvolutionaryOptimizer(EaSettings settings = {}) : settings_(settings) {}
   std::string name() const override { return "ea"; }
-  // RunOptions::population, or population_per_parameter * kParameterCount (40).
+  // RunOptions::population, or population_per_parameter * kParameterCount (20).
   std::int64_t population(const RunOptions& options, const Bounds& bounds) const override;
   // From an EaState: Optimizer::resume also throws std::logic_error if the state is not an
   // EaState, does not fit the problem (ea_state_problem) or its generation count differs from

@@ -1,8 +1,17 @@
 #pragma once
-// NLopt's global, derivative-free, stochastic algorithms behind the Optimizer interface:
+// NLopt's derivative-free algorithms behind the Optimizer interface: three global, stochastic ones
 //   "crs2"   GN_CRS2_LM, controlled random search with local mutation (Kaelo & Ali 2006);
 //   "isres"  GN_ISRES, improved stochastic ranking evolution strategy (Runarsson & Yao 2005);
-//   "esch"   GN_ESCH, the evolutionary strategy of da Silva Santos et al. (2010).
+//   "esch"   GN_ESCH, the evolutionary strategy of da Silva Santos et al. (2010);
+// and two local ones, the methods FOMCON tunes with (MATLAB's fminsearch is Nelder-Mead):
+//   "neldermead"  LN_NELDERMEAD, Nelder & Mead's simplex with NLopt's bound handling;
+//   "sbplx"       LN_SBPLX, Rowan's subplex (Nelder-Mead on subspaces).
+// The local ones start from RunOptions::start_point; they have no population (RunResult::population
+// is 1 and RunOptions::population is not used). When one converges before the budget (NLopt
+// returns a success code, or roundoff_limited, after new evaluations), it is started again from
+// a point uniform in the box, RandomSearch::point(bounds, seed, restart number) (random_search.hpp),
+// so the budget is spent exactly and the same seed restarts at the same points; RunResult::details
+// "restarts" counts these restarts.
 //
 // NLopt asks for one point at a time; each goes to Problem::evaluate alone (the problem runs
 // that point's scenarios in parallel). The search box is problem.bounds(); NLopt's points are
@@ -14,9 +23,9 @@
 // RunResult::population records: 10 (n + 1) for crs2 and 20 (n + 1) for isres, n the number of
 // parameters whose bounds differ (NLopt drops the fixed ones), and 40 parents for esch.
 //
-// The run spends exactly the budget: maxeval is the remaining budget, and should NLopt return
-// earlier with success (it does so after one evaluation when every bound is fixed, lower ==
-// upper), it is started again from the best point with what remains. It stops earlier only
+// The run spends exactly the budget: maxeval is the remaining budget, and should a global
+// algorithm return earlier with success (it does so after one evaluation when every bound is
+// fixed, lower == upper), it is started again from the best point with what remains. It stops earlier only
 // when Problem::stop_requested() (StopReason::interrupted) or NLopt ends without a new
 // evaluation: converged (a success code), roundoff_limited, out_of_memory, or failed (with
 // NLopt's message). RunResult::details holds NloptDetails: the raw nlopt_result of the last
@@ -41,7 +50,7 @@
 
 namespace fopid {
 
-enum class NloptAlgorithm { crs2, isres, esch };
+enum class NloptAlgorithm { crs2, isres, esch, neldermead, sbplx };
 
 // What only an NLopt run has: the raw nlopt_result of its last NLopt call. In RunResult::details
 // (and the files) as {"nlopt_result": "maxeval_reached", "nlopt_result_code": 5}.
@@ -69,10 +78,11 @@ class NloptOptimizer final : public Optimizer {
   static constexpr std::int64_t kEvaluationsPerBlock = 50;
 
   explicit NloptOptimizer(NloptAlgorithm algorithm) : algorithm_(algorithm) {}
-  std::string name() const override;  // "crs2", "isres" or "esch"
+  std::string name() const override;  // "crs2", "isres", "esch", "neldermead" or "sbplx"
   std::int64_t population(const RunOptions& options, const Bounds& bounds) const override;
 
  private:
+  bool is_local() const;  // neldermead and sbplx
   // Throws InputError for the settings NLopt rejects (an invalid population), naming
   // RunOptions::population; rethrows whatever Problem::evaluate throws, unchanged.
   SearchEnd search(Problem& problem, const RunOptions& options, GenerationLog& log) override;
