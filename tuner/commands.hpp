@@ -71,8 +71,9 @@ void add_tune_output_flags(CLI::App& tune, TuneCommand& command);
 // be made for these scenarios, or --gnuplot / --export-memory without the output they are for.
 // (The paths themselves are checked by run_tune's OutputPlan.)
 void check_tune_outputs(const TuneCommand& command, const std::vector<Scenario>& scenarios);
-// After the result file is written: figures, gains JSON, C header; reports them unless --quiet.
-void write_tune_outputs(const TuneCommand& command, const std::vector<Scenario>& scenarios,
+// After the result file is written: gains JSON, C header, figures; reports them unless --quiet.
+// False when Ctrl-C stopped the figures (none written; the other outputs are complete).
+bool write_tune_outputs(const TuneCommand& command, const std::vector<Scenario>& scenarios,
                         const nlohmann::json& result);
 // `command_line` is recorded in the result file.
 int run_tune(const TuneCommand& command, const std::string& command_line);

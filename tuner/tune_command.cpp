@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "commands.hpp"
+#include "stop_signal.hpp"
 #include "flag_checks.hpp"
 #include "output_plan.hpp"
 #include "fopid/outputs/results.hpp"
@@ -148,7 +149,7 @@ OutputPlan output_plan(const TuneCommand& command) {
   if (!command.checkpoint_file.empty()) plan.file("--checkpoint", command.checkpoint_file, false);
   if (!command.export_file.empty()) plan.file("--export", command.export_file);
   if (!command.export_header_file.empty()) plan.file("--export-header", command.export_header_file);
-  if (!command.plot_dir.empty()) plan.folder("--plot", command.plot_dir);
+  if (!command.plot_dir.empty()) plan.folder("--plot", command.plot_dir, /*create=*/false);  // drawn at the end
   plan.input("--resume", command.resume_file, "--checkpoint");
   plan.input("--robot", command.model.robot_file);
   plan.input("--initial", command.initial);
@@ -250,8 +251,8 @@ int run_tune(const TuneCommand& command, const std::string& command_line) {
     if (command.out_file != "-") std::cerr << "wrote " << command.out_file << "\n";
   }
   warn_if_best_diverges(job, outcome);
-  write_tune_outputs(command, job.scenarios, result);
-  return outcome.interrupted ? 130 : 0;
+  const bool figures_drawn = write_tune_outputs(command, job.scenarios, result);
+  return outcome.interrupted || !figures_drawn ? kInterruptedStatus : 0;
 }
 
 }  // namespace fopid::cli

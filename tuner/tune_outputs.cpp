@@ -5,6 +5,7 @@
 #include "commands.hpp"
 #include "flag_checks.hpp"
 #include "output_plan.hpp"
+#include "stop_signal.hpp"
 #include "fopid/control/export.hpp"
 #include "fopid/outputs/plots.hpp"
 #include "fopid/outputs/result_export.hpp"
@@ -72,7 +73,7 @@ void check_tune_outputs(const TuneCommand& command, const std::vector<Scenario>&
   }
 }
 
-void write_tune_outputs(const TuneCommand& command, const std::vector<Scenario>& scenarios,
+bool write_tune_outputs(const TuneCommand& command, const std::vector<Scenario>& scenarios,
                         const nlohmann::json& result) {
   const ResultFile parsed = result_file_from_json(result, command.out_file);
   if (!command.export_file.empty()) {
@@ -89,9 +90,19 @@ void write_tune_outputs(const TuneCommand& command, const std::vector<Scenario>&
     PlotOptions options;
     options.gnuplot = command.gnuplot;
     options.what = "--plot";
-    const std::vector<std::string> files = plot_result(parsed, command.plot_dir, options);
-    if (!command.quiet) std::cerr << "wrote " << files.size() << " figures to " << command.plot_dir << "\n";
+    // Ctrl-C while drawing stops gnuplot and leaves no partial figure folder, as `plot` does;
+    // the result file and the exports above are already complete.
+    const StopOnSignal stop;
+    options.stop_flag = &stop.flag();
+    try {
+      const std::vector<std::string> files = plot_result(parsed, command.plot_dir, options);
+      if (!command.quiet) std::cerr << "wrote " << files.size() << " figures to " << command.plot_dir << "\n";
+    } catch (const PlotInterrupted& e) {
+      std::cerr << "fopid_tune: " << e.what() << "\n";
+      return false;
+    }
   }
+  return true;
 }
 
 }  // namespace fopid::cli

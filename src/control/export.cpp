@@ -93,7 +93,7 @@ std::string define(const std::string& name, const std::string& value, const std:
   return line + " /* " + comment + " */\n";
 }
 
-// Everything after the tables: the controller's state and its functions (MODEL.md §2).
+// Everything after the tables: the controller's state and its functions (docs/model.md §2).
 const char* kFunctions = R"(/* The controller's state: the last FOPID_MEMORY_LENGTH posture errors of each channel. */
 typedef struct {
   double history[3][FOPID_MEMORY_LENGTH]; /* ring buffers of e_x (m), e_y (m), e_theta (rad) */

@@ -122,7 +122,7 @@ Robot robot_from_reader(const ObjectReader& r) {
   robot.wheel_radius_m = r.number("wheel_radius_m", NumberRule::positive());
   robot.cg_offset_m = r.number("cg_offset_m", NumberRule::any());
   robot.tau_max_N_m = r.optional_number("tau_max_N_m", NumberRule::positive());
-  // I = Ic + m d² with Ic >= 0 (MODEL errata E1: the paper's 0.36 kg·cm² breaks this).
+  // I = Ic + m d² with Ic >= 0 (errata E1 in docs/errata.md: the paper's 0.36 kg·cm² breaks this).
   const double md2 = robot.mass_kg * robot.cg_offset_m * robot.cg_offset_m;
   if (robot.inertia_kg_m2 < md2) {
     r.fail("inertia_kg_m2", " = " + format_double(robot.inertia_kg_m2) +

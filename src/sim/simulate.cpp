@@ -78,7 +78,7 @@ bool finite_state(double x, double y, double theta, double v, double omega) {
 // per-lane plant draws live in `integrate` (and the torque limit in `compute_torques`), a
 // measured pose (true pose + noise) feeds `control` and the heading of `compute_torques` while
 // `measure` keeps the true error for the costs and the divergence rule, and another control law
-// (MODEL.md §9) replaces `control` + `compute_torques` as a template parameter like `Operator`.
+// (docs/model.md §9) replaces `control` + `compute_torques` as a template parameter like `Operator`.
 template <std::size_t W, class Operator>
 class LaneSimulation {
  public:

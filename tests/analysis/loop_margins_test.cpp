@@ -1,4 +1,4 @@
-// Loop margins of the idealised channel (MODEL.md §10) against closed forms, an independent
+// Loop margins of the idealised channel (docs/model.md §10) against closed forms, an independent
 // computation and the continuous limit of the discrete loop.
 #include <gtest/gtest.h>
 
@@ -87,7 +87,7 @@ TEST(LoopMargins, IntegerPidMatchesItsClosedForms) {
   }
 }
 
-// The bar of issue 11: figures from an independent computation (MODEL.md §10).
+// The bar of issue 11: figures from an independent computation (docs/model.md §10).
 TEST(LoopMargins, PaperAndNominalOptimumMatchTheIndependentComputation) {
   const LoopMargins c = margins(paper_optimal_gains(), LoopDomain::continuous);
   EXPECT_NEAR(*c.crossover_rad_s, 3.237, 0.01 * 3.237);

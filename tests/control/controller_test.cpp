@@ -1,4 +1,4 @@
-// The CT-FOPID controller against a hand-written discrete PID computed-torque law (MODEL.md §2).
+// The CT-FOPID controller against a hand-written discrete PID computed-torque law (docs/model.md §2).
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>

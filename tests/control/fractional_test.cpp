@@ -1,4 +1,4 @@
-// Fractional operators against identities and analytic results (MODEL.md §2).
+// Fractional operators against identities and analytic results (docs/model.md §2).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 

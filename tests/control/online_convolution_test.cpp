@@ -218,7 +218,7 @@ TEST(OnlineConvolution, ResetAndRerunAndThreadsGiveTheSameBits) {
   for (std::size_t t = 0; t < threaded.size(); ++t) EXPECT_EQ(threaded[t], run(kernels[0], {e}, 8 + t)[0]);
 }
 
-// The idealised closed loop of MODEL.md §10 on three channels (a double integrator each, the
+// The idealised closed loop of docs/model.md §10 on three channels (a double integrator each, the
 // acceleration held over the sample), driven by a moving reference and an input disturbance so
 // that every lag of the 36 000-sample kernel matters. The error at each sample depends on every
 // earlier output: only an online convolution can run it.

@@ -1,4 +1,4 @@
-// The robot's dynamics and their RK4 integration (MODEL.md §1, §3).
+// The robot's dynamics and their RK4 integration (docs/model.md §1, §3).
 #include <gtest/gtest.h>
 
 #include <array>

@@ -1,4 +1,4 @@
-// The robot's reduced dynamics with a wheel-radius mismatch (MODEL.md §7):
+// The robot's reduced dynamics with a wheel-radius mismatch (docs/model.md §7):
 //   m̃ (v' + d̃ ω²) = τR/r̃R + τL/r̃L,   Ĩ ω' − m̃ d̃ v ω = L (τR/r̃R − τL/r̃L).
 #include <gtest/gtest.h>
 

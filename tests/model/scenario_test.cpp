@@ -41,7 +41,7 @@ TEST(Scenario, PaperScenariosHoldTheModelNumbers) {
 
 TEST(Scenario, EveryPaperScenarioUsesTheDefaultRobot) {
   const Robot robot = default_robot();
-  EXPECT_EQ(robot, Robot{});  // robot.json holds the defaults of MODEL §1
+  EXPECT_EQ(robot, Robot{});  // robot.json holds the defaults of docs/model.md §1
   for (const std::string& id : paper_scenario_ids()) EXPECT_EQ(builtin_scenario(id).robot, robot) << id;
 }
 

@@ -1,4 +1,4 @@
-// Reference trajectories: analytic derivatives, continuity (MODEL.md §4).
+// Reference trajectories: analytic derivatives, continuity (docs/model.md §4).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -44,7 +44,7 @@ TEST(Trajectory, CircleDerivativesAndPaperValues) {
 TEST(Trajectory, LemniscateDerivativesAndTangentHeading) {
   const Reference ref = LemniscateReference{};
   expect_derivatives_match(ref, 50);
-  // At t = 0 the tangent is (0.75·2π/50, 0.75·4π/50): heading atan 2 (MODEL errata E4).
+  // At t = 0 the tangent is (0.75·2π/50, 0.75·4π/50): heading atan 2 (errata E4 in docs/errata.md).
   EXPECT_NEAR(evaluate_reference(ref, 0).q[2], std::atan(2.0), 1e-15);
 }
 

@@ -1,4 +1,4 @@
-// Uncertainty files: the shipped default set is MODEL.md §7's, round trips are exact, each
+// Uncertainty files: the shipped default set is docs/model.md §7's, round trips are exact, each
 // distribution has the support, mean and variance it should, per-scenario blocks replace the
 // default field by field, and every kind of bad field is refused with one line naming it.
 #include <gmock/gmock.h>
@@ -47,7 +47,7 @@ TEST(Uncertainty, ShippedDefaultIsTheModelsSet) {
   EXPECT_EQ(set, load_uncertainty(source_path("scenarios/uncertainty.json")));
   EXPECT_EQ(set.file, "scenarios/uncertainty.json");
   const UncertaintyBlock& b = set.defaults;
-  // MODEL.md §7: m̃ uniform [0.52, 0.78] kg; Ĩ log-uniform [0.25, 0.50] kg·m²; d̃ uniform
+  // docs/model.md §7: m̃ uniform [0.52, 0.78] kg; Ĩ log-uniform [0.25, 0.50] kg·m²; d̃ uniform
   // [0, 0.02] m; r̃R, r̃L each uniform within ±2 % of the nominal; σ = (1 mm, 1 mm, 5 mrad);
   // τmax = 0.5 N·m.
   EXPECT_EQ(b.mass, (ParameterSpec{UniformRange{0.52, 0.78}, false}));

@@ -4,7 +4,7 @@
 // History of the numbers. First pinned from the straightforward scalar simulator (before any
 // speed work); the lock-step simulator matched them to 1e-12. Re-derived when the plant became
 // classic RK4 (cos and sin of every stage's own heading instead of cos θ and sin θ carried as
-// RK4 states, MODEL.md §3): that is a different fourth-order method, whose truncation error
+// RK4 states, docs/model.md §3): that is a different fourth-order method, whose truncation error
 // differs most where the heading turns fast, so converged runs moved by up to 5.2e-7 relative
 // (our optimum on s_shape), diverged ones by up to 3.8e-6, the τmax, gl_short and Oustaloup
 // rows by up to 8e-9. The new values agree with a plain classic RK4 written with std::sin and

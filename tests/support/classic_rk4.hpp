@@ -1,5 +1,5 @@
 #pragma once
-// The references the fast simulator is checked against, written as plainly as MODEL.md states
+// The references the fast simulator is checked against, written as plainly as docs/model.md states
 // them and sharing none of its speed-ups: classic RK4 on (x, y, θ, v, ω) with std::sin and
 // std::cos of every stage's own heading (§3), and one scalar closed loop (§2, §5) around it.
 #include <array>
@@ -20,7 +20,7 @@ namespace fopid::test {
 
 using DisturbanceAt = std::function<std::array<double, 2>(double t)>;  // [right, left] N·m
 
-// s' = f(t, s) of MODEL.md §1 under the held torques plus the disturbance at t.
+// s' = f(t, s) of docs/model.md §1 under the held torques plus the disturbance at t.
 inline std::array<double, 5> robot_rates(const Robot& robot, const std::array<double, 5>& s,
                                          WheelTorques torques, std::array<double, 2> disturbance) {
   const double m = robot.mass_kg, I = robot.inertia_kg_m2, d = robot.cg_offset_m, L = robot.half_axle_m,
@@ -52,7 +52,7 @@ inline RobotState classic_rk4(const Robot& robot, const RobotState& start, Wheel
   return {s[0], s[1], s[2], s[3], s[4]};
 }
 
-// One closed-loop run of MODEL.md §2–§5 with the plain RK4 above and the library's scalar
+// One closed-loop run of docs/model.md §2–§5 with the plain RK4 above and the library's scalar
 // FopidController: the error, the divergence rule, the controller, the torques, the plant.
 inline SimResult plain_closed_loop(const Scenario& scenario, const Gains& gains, const SimOptions& options) {
   const double T0 = scenario.sample_time_s;

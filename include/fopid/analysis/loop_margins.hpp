@@ -1,5 +1,5 @@
 #pragma once
-// Loop margins of the idealised channel (MODEL.md §10), continuous or discrete (OpenLoop):
+// Loop margins of the idealised channel (docs/model.md §10), continuous or discrete (OpenLoop):
 //   gain crossover ωc      the highest ω where |L| falls through 1 (from above, as ω grows);
 //   phase margin           PM = 180° + ∠L(ωc), wrapped to (−180°, 180°], with ∠L the phase
 //                          followed continuously along ω from the band's bottom (where it starts

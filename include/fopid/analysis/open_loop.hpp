@@ -1,5 +1,5 @@
 #pragma once
-// The open loop of one idealised channel (MODEL.md §10). With exact cancellation every channel of
+// The open loop of one idealised channel (docs/model.md §10). With exact cancellation every channel of
 // the computed-torque law (and of the offset point, §9) is a double integrator driven by the
 // FOPID's output, so the open loop is
 //   continuous  L(s) = C(s) / s²,        C(s) = Kp + Ki s^−a + Kd s^b;

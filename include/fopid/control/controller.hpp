@@ -1,5 +1,5 @@
 #pragma once
-// The digital computed-torque controller with a fractional PI^a D^b outer loop (MODEL.md §2),
+// The digital computed-torque controller with a fractional PI^a D^b outer loop (docs/model.md §2),
 // usable on its own: one sample in (posture error, measured state, reference acceleration),
 // wheel torques out. Call step() once per sample period T0 and hold the torques in between.
 //

@@ -1,5 +1,5 @@
 #pragma once
-// Fractional-order operators on a sampled signal (MODEL.md §2).
+// Fractional-order operators on a sampled signal (docs/model.md §2).
 //
 // D^α for α > 0 is a derivative, α < 0 an integral (I^a = D^−a), α = 0 the identity.
 //

@@ -24,7 +24,7 @@ struct Gains {
   double Kp = 0.0;  // proportional gain, 1/s^2
   double Ki = 0.0;  // integral gain
   double Kd = 0.0;  // derivative gain
-  double a = 1.0;   // integral order (MODEL errata E2)
+  double a = 1.0;   // integral order (errata E2 in docs/errata.md)
   double b = 1.0;   // derivative order
 
   ParameterVector to_vector() const { return {Kp, Ki, Kd, a, b}; }

@@ -1,6 +1,6 @@
 #pragma once
 // An exact, online, fast convolution u_k = Σ_{j=0..k} c_j e_{k−j} (the full-memory
-// Grünwald–Letnikov sum of the controller, MODEL.md §2, with the fused kernel of fused_gl_kernel):
+// Grünwald–Letnikov sum of the controller, docs/model.md §2, with the fused kernel of fused_gl_kernel):
 // u_k is returned by the step() that receives e_k, and the whole run of N samples costs
 // O(N log² N) instead of the direct sum's O(N²).
 //

@@ -1,5 +1,5 @@
 #pragma once
-// One draw of an uncertainty set (MODEL.md §7): the robot as it is, its pose-sensor noise and
+// One draw of an uncertainty set (docs/model.md §7): the robot as it is, its pose-sensor noise and
 // its extra disturbance, for a whole run of every scenario.
 //
 // A draw is a pure function of (seed, stream, index) and the set: the same key gives the same

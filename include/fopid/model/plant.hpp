@@ -1,5 +1,5 @@
 #pragma once
-// Integration of the robot over one control sample (MODEL.md §3): classic RK4 on the state
+// Integration of the robot over one control sample (docs/model.md §3): classic RK4 on the state
 // (x, y, θ, v, ω) with a fixed step h = T0 / n_sub, the controller's torques held constant
 // (zero-order hold), the disturbance evaluated at each RK4 stage's own time, and cos θ, sin θ of
 // each stage's own heading.

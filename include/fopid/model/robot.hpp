@@ -1,5 +1,5 @@
 #pragma once
-// The differential-drive robot of MODEL.md §1: parameters, state and reduced dynamics.
+// The differential-drive robot of docs/model.md §1: parameters, state and reduced dynamics.
 //
 //   m (v' + d ω²)  = (τR + τL) / r
 //   I ω' − m d v ω = L (τR − τL) / r
@@ -11,7 +11,7 @@ namespace fopid {
 
 struct Robot {
   double mass_kg = 0.65;          // m, total mass
-  double inertia_kg_m2 = 0.36;    // I = Ic + m d², yaw inertia about c (MODEL errata E1)
+  double inertia_kg_m2 = 0.36;    // I = Ic + m d², yaw inertia about c (errata E1 in docs/errata.md)
   double half_axle_m = 0.105;     // L, half the distance between the wheels
   double wheel_radius_m = 0.033;  // r
   double cg_offset_m = 0.01;      // d, centre of mass behind c on the heading axis
@@ -44,7 +44,7 @@ struct SpeedRates {
 SpeedRates speed_rates(const Robot& robot, double v, double omega, WheelTorques torques);
 
 // The robot as the plant integrates it when it differs from the model the controller uses
-// (MODEL.md §7): a radius per wheel, every other field as in Robot (the half axle L stays the
+// (docs/model.md §7): a radius per wheel, every other field as in Robot (the half axle L stays the
 // model's). Units as in Robot.
 struct PlantRobot {
   double mass_kg = 0.65;                // m̃
@@ -69,7 +69,7 @@ struct PlantRobot {
   bool operator==(const PlantRobot&) const = default;
 };
 
-// v' and ω' of the mismatched plant (MODEL.md §7):
+// v' and ω' of the mismatched plant (docs/model.md §7):
 //   m̃ (v' + d̃ ω²)     = τR/r̃R + τL/r̃L              (the forward force, N)
 //   Ĩ ω' − m̃ d̃ v ω    = L (τR/r̃R − τL/r̃L)          (the yaw moment, N·m)
 // Bit for bit speed_rates(Robot) of the same robot when r̃R = r̃L.

@@ -1,5 +1,5 @@
 #pragma once
-// A scenario: robot, reference, start pose, horizon, sampling and disturbance (MODEL.md §1–§4),
+// A scenario: robot, reference, start pose, horizon, sampling and disturbance (docs/model.md §1–§4),
 // read from JSON with every field checked.
 //
 // File format (scenarios/circle.json is an example; every field is required unless noted):
@@ -32,7 +32,7 @@
 
 namespace fopid {
 
-// Additive wheel-torque disturbance τd(t) = [A_R, A_L] sin(ω t + φ) (MODEL errata E7).
+// Additive wheel-torque disturbance τd(t) = [A_R, A_L] sin(ω t + φ) (errata E7 in docs/errata.md).
 struct Disturbance {
   bool active = false;  // false: "none"
   double amplitude_right_N_m = 0.0;
@@ -49,7 +49,7 @@ struct Scenario {
   std::string description;
   Robot robot;
   Pose start;
-  double start_speed_m_s = 0.0;        // v(0); optional field "start.v_m_s", default 0 (MODEL §3)
+  double start_speed_m_s = 0.0;        // v(0); optional field "start.v_m_s", default 0 (docs/model.md §3)
   double start_yaw_rate_rad_s = 0.0;   // ω(0); optional field "start.omega_rad_s", default 0
   double horizon_s = 0.0;
   double sample_time_s = 0.1;  // T0

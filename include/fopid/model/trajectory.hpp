@@ -1,5 +1,5 @@
 #pragma once
-// Reference trajectories (MODEL.md §4), each with analytic q_d, q_d', q_d'' (q = [x, y, θ]).
+// Reference trajectories (docs/model.md §4), each with analytic q_d, q_d', q_d'' (q = [x, y, θ]).
 //
 // The heading of a reference is the direction of its velocity, θ_d = atan2(y_d', x_d'), kept
 // continuous in time: circle and segments give it in closed form; the lemniscate's is unwrapped

@@ -1,9 +1,9 @@
 #pragma once
-// Uncertainty sets (MODEL.md §7): how the robot that the controller drives may differ from the
+// Uncertainty sets (docs/model.md §7): how the robot that the controller drives may differ from the
 // scenario's nominal robot, how noisy its pose sensor is, and what extra disturbance it meets.
 // A draw (draw.hpp) turns a set into numbers.
 //
-// File format (scenarios/uncertainty.json, built in as "default", is MODEL.md §7's set):
+// File format (scenarios/uncertainty.json, built in as "default", is docs/model.md §7's set):
 //   {"schema": "fopid-tune/uncertainty/1",
 //    "description": "..."                                   (optional),
 //    "default": BLOCK                                       (for every scenario),
@@ -118,7 +118,7 @@ struct UncertaintySet {
   // Checks the set against the scenarios of a run; throws InputError naming the file and field:
   // a per-scenario block whose id is not among `run` ("scenarios.cirle: no scenario "cirle" in
   // this run (the run has: circle, line)"), and a set whose draws could break I >= m d² (the
-  // inertia about c contains m d²; MODEL errata E1) for a scenario's nominal robot.
+  // inertia about c contains m d²; errata E1 in docs/errata.md) for a scenario's nominal robot.
   void check_for_run(const std::vector<Scenario>& run) const;
 
   // The file's contents: `file` is not compared.

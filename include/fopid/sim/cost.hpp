@@ -1,5 +1,5 @@
 #pragma once
-// Tracking-cost criteria and per-scenario metrics (MODEL.md §5).
+// Tracking-cost criteria and per-scenario metrics (docs/model.md §5).
 //
 // Over the control samples k = 0 … N−1, per channel c ∈ {x, y, θ}:
 //   IAE = T0 Σ |e|,  ISE = T0 Σ e²,  ITAE = T0 Σ t_k |e|,  ITSE = T0 Σ t_k e².

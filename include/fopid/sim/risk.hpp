@@ -1,5 +1,5 @@
 #pragma once
-// Risk measures over the costs of M draws (MODEL.md §7), and the summary of a cost sample.
+// Risk measures over the costs of M draws (docs/model.md §7), and the summary of a cost sample.
 //
 // Here, beside the per-scenario criteria (cost.hpp), because everything that scores gains over
 // draws needs the same definitions: the tuner's robust objective, the held-out validation and

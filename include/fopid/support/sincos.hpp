@@ -2,7 +2,7 @@
 // sin and cos that round the same in every vector lane and in scalar code.
 //
 // The plant's classic RK4 needs sin and cos of every stage's heading, four times per step, for
-// eight candidates in lock-step (MODEL.md §3). A call into the maths library per lane and stage
+// eight candidates in lock-step (docs/model.md §3). A call into the maths library per lane and stage
 // would stop the compiler from vectorising the plant across candidates, and the library's
 // vector variants (libmvec) round differently from its scalar ones, which would break the rule
 // that a candidate simulated alone and in a group of eight gives the same bits. So these
