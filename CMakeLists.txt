@@ -73,6 +73,13 @@ target_include_directories(fopid PUBLIC
 target_link_libraries(fopid PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
                             PRIVATE NLopt::nlopt Pagmo::pagmo OpenMP::OpenMP_CXX PkgConfig::FOPID_FFTW3)
 target_compile_definitions(fopid PRIVATE FOPID_VERSION="${PROJECT_VERSION}")
+# pagmo's classes hold Eigen matrices and are copied and destroyed in our code as well as in
+# libpagmo, which Debian builds for baseline x86-64: with -march=native (AVX-512) Eigen aligns its
+# heap blocks to 64 bytes and frees them its own way, and a block made on one side and freed on
+# the other corrupts the heap. The one file that sees pagmo is built for pagmo's target (the
+# last -march wins).
+set_source_files_properties(src/tuning/optimizers/pagmo.cpp PROPERTIES
+                            COMPILE_OPTIONS "-march=x86-64;-mtune=generic")
 
 # The paper's scenarios are compiled into the library, so `--scenario circle` works from any
 # folder and from an installed binary; scenarios/*.json stay the one source of truth.

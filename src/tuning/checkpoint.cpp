@@ -368,7 +368,7 @@ Checkpoint checkpoint_from_json(const json& j, const std::string& file) {
   if (!current.is_null() && schema != kCheckpointSchema) {
     r.fail("current", " (schema \"" + schema + "\"): an EA run in progress saved by an earlier " +
                           "version of the EA, which this EA cannot go on from; run the job again " +
-                          "without --resume");
+                          "from its start");
   }
   if (!current.is_null()) {
     checkpoint.current = ea_from(ObjectReader(current, file, "current"), file);

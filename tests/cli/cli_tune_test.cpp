@@ -115,7 +115,7 @@ TEST(CliTune, TheProgressLineNeverShowsASpeedItHasNotMeasured) {
   std::istringstream lines(r.err);
   std::string first, line, last_progress;
   std::getline(lines, first);
-  EXPECT_THAT(first, ::testing::MatchesRegex(R"(\[ea\] 40/120 evaluations  best [0-9.e+-]+  \(measuring the speed\))"));
+  EXPECT_THAT(first, ::testing::MatchesRegex(R"(\[ea\] 20/120 evaluations  best [0-9.e+-]+  \(measuring the speed\))"));
   for (std::istringstream all(r.err); std::getline(all, line);) {
     EXPECT_THAT(line, ::testing::Not(HasSubstr(" 0 eval/s"))) << line;
     if (line.rfind("[ea]", 0) == 0) last_progress = line;

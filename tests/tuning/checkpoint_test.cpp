@@ -257,7 +257,7 @@ TEST(Checkpoint, AnEaStateOfAnEarlierSchemaIsRefused) {
                 ThrowsMessage<InputError>(HasSubstr(
                     "ck.json: current (schema \"" + std::string(old) +
                     "\"): an EA run in progress saved by an earlier version of the EA, which this "
-                    "EA cannot go on from; run the job again without --resume")));
+                    "EA cannot go on from; run the job again from its start")));
   }
 }
 

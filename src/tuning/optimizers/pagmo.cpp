@@ -2,6 +2,7 @@
 #include "fopid/tuning/optimizers/pagmo.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <optional>
 #include <span>
 #include <stdexcept>
@@ -50,10 +51,14 @@ unsigned pagmo_seed(std::uint64_t seed, std::uint64_t word, std::int64_t restart
 // the batch evaluated for them.
 class Evaluator {
  public:
-  Evaluator(Problem& problem, const MultiObjectiveProblem* multi)
-      : problem_(problem), multi_(multi) {}
+  // `twice`: the cost is handed to pagmo as two equal objectives (pagmo's nsga2 refuses one;
+  // with two equal objectives, non-domination is the order of the cost).
+  Evaluator(Problem& problem, const MultiObjectiveProblem* multi, bool twice)
+      : problem_(problem), multi_(multi), twice_(twice) {}
 
-  std::size_t objectives() const { return multi_ != nullptr ? multi_->objective_count() : 1; }
+  std::size_t objectives() const {
+    return multi_ != nullptr ? multi_->objective_count() : twice_ ? 2 : 1;
+  }
 
   // The fitness of the first min(points.size(), remaining) points, evaluated as one batch.
   std::vector<vector_double> evaluate(std::span<const ParameterVector> points) {
@@ -67,7 +72,7 @@ class Evaluator {
     const std::size_t width = objectives();
     for (std::size_t i = 0; i < count; ++i) {
       if (multi_ == nullptr) {
-        fitness[i] = {costs[i]};
+        fitness[i] = vector_double(width, costs[i]);
       } else {
         const std::span<const double> row = multi_->last_batch_objectives().subspan(i * width, width);
         fitness[i].assign(row.begin(), row.end());
@@ -138,6 +143,7 @@ class Evaluator {
 
   Problem& problem_;
   const MultiObjectiveProblem* multi_;
+  bool twice_;
   Mode mode_ = Mode::direct;
   std::vector<ParameterVector> recorded_;
   std::vector<vector_double> served_;
@@ -238,13 +244,21 @@ class PagmoRun {
         problem_(problem),
         options_(options),
         size_(size),
-        evaluator_(problem, algorithm == PagmoAlgorithm::nsga2
-                                ? dynamic_cast<const MultiObjectiveProblem*>(&problem)
-                                : nullptr) {
+        evaluator_(problem, nsga2() ? dynamic_cast<const MultiObjectiveProblem*>(&problem) : nullptr,
+                   nsga2()) {
     const Bounds& b = problem.bounds();
-    pagmo_problem_ = {&evaluator_, {to_pagmo(b.lower), to_pagmo(b.upper)}};
+    vector_double upper = to_pagmo(b.upper);
+    if (nsga2()) {
+      // pagmo's nsga2 refuses a fixed parameter (lower == upper): its box is widened by a
+      // rounding's width there, and every point it proposes is clamped back (Evaluator).
+      for (std::size_t j = 0; j < kParameterCount; ++j) {
+        if (b.lower[j] == b.upper[j]) upper[j] = b.upper[j] + std::max(1e-12, std::abs(b.upper[j]) * 1e-12);
+      }
+    }
+    pagmo_problem_ = {&evaluator_, {to_pagmo(b.lower), upper}};
   }
 
+  bool nsga2() const { return algorithm_ == PagmoAlgorithm::nsga2; }
   Evaluator& evaluator() { return evaluator_; }
   std::int64_t restarts() const { return restarts_; }
 

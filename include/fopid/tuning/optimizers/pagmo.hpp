@@ -7,9 +7,12 @@
 //   "sade"    self-adaptive differential evolution (jDE adaptation, DE/rand/1/exp);
 //   "de1220"  pagmo's DE 1220, self-adaptive over 18 DE variants;
 //   "gaco"    extended ant colony optimisation (Schlueter et al.);
-//   "nsga2"   the non-dominated sorting GA II; single-objective on a Problem, multi-objective on a
-//             MultiObjectiveProblem (multi_objective_problem.hpp), where it minimises every
-//             objective (Problem::evaluate's history is still that of the first).
+//   "nsga2"   the non-dominated sorting GA II; single-objective on a Problem (pagmo's nsga2 needs
+//             two objectives: it gets the cost twice, so non-domination is the cost's order),
+//             multi-objective on a MultiObjectiveProblem (multi_objective_problem.hpp), where it
+//             minimises every objective (Problem::evaluate's history is still that of the first).
+//             It refuses a fixed parameter, so its box is widened there by 1e-12 (relative) and
+//             its points are clamped back onto the fixed value.
 //
 // Evaluation. Generation 0, the initial population, is ours: RunOptions::start_point first, then
 // points uniform in the box from counter_random keys of RunOptions::seed, evaluated as one batch
