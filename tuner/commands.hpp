@@ -53,6 +53,7 @@ struct TuneCommand {
   std::string initial = "initial";
   int population = 0;
   bool quiet = false;
+  std::string fix;              // --fix: parameters held at values, e.g. a=1,b=1
   std::string checkpoint_file;  // --checkpoint: save the job's state after every EA generation
   std::string resume_file;      // --resume: go on from this checkpoint
   // Outputs made at the end of the run (issue 6): figures, the best gains alone, a C header.
@@ -76,6 +77,32 @@ void write_tune_outputs(const TuneCommand& command, const std::vector<Scenario>&
                         const nlohmann::json& result);
 // `command_line` is recorded in the result file.
 int run_tune(const TuneCommand& command, const std::string& command_line);
+
+// `fopid_tune study`: K seeds of each optimiser (and variant) with the study statistics.
+struct StudyCommand {
+  ModelFlags model;
+  std::string optimizer = "ea";
+  int seeds = 15;
+  std::uint64_t seed_base = 1;
+  std::int64_t budget = 4000;
+  int threads = 0;  // 0: all cores
+  std::string bounds;
+  std::string initial = "initial";
+  int population = 0;
+  std::string fix;
+  std::string variants;
+  double best_known = 0.0;
+  std::string out_file = "results/study.json";
+  std::string csv_file;
+  std::string plot_dir;
+  std::string gnuplot = "gnuplot";
+  bool quiet = false;
+  CLI::Option* gnuplot_option = nullptr;     // given: --plot must be too
+  CLI::Option* best_known_option = nullptr;  // given or not
+};
+void add_study_command(CLI::App& app, StudyCommand& command);
+// `command_line` is recorded in the study file.
+int run_study(const StudyCommand& command, const std::string& command_line);
 
 // `fopid_tune plot FILE --out DIR` (a result file of tune or a metrics file of simulate), or
 // `fopid_tune plot --gains G --scenario ... --out DIR`: the figures.

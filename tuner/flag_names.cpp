@@ -10,7 +10,7 @@ namespace {
 
 // Every library field a flag sets, with that flag. The library's messages name these fields
 // (and only these) with their "Type::member" names.
-constexpr std::array<std::pair<std::string_view, std::string_view>, 23> kFlagOfField = {{
+constexpr std::array<std::pair<std::string_view, std::string_view>, 30> kFlagOfField = {{
     {"RunOptions::budget", "--budget"},
     {"RunOptions::population", "--population"},
     {"RunOptions::initial", "--initial"},
@@ -34,6 +34,13 @@ constexpr std::array<std::pair<std::string_view, std::string_view>, 23> kFlagOfF
     {"PlotOptions::gnuplot", "--gnuplot"},
     {"ReportOptions::settle_time_s", "--settle"},
     {"ReportOptions::figures_dir", "--figures"},
+    {"StudyJob::seeds", "--seeds"},
+    {"StudyJob::seed_base", "--seed-base"},
+    {"StudyJob::optimizers", "--optimizer"},
+    {"StudyJob::threads", "--threads"},
+    {"StudyJob::fixed", "--fix"},
+    {"StudyJob::variants", "--variants"},
+    {"StudyOptions::best_known", "--best-known"},
 }};
 
 bool is_name_char(char c) {

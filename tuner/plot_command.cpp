@@ -4,6 +4,8 @@
 #include "flag_checks.hpp"
 #include "output_plan.hpp"
 #include "fopid/outputs/plots.hpp"
+#include "fopid/outputs/study_figures.hpp"
+#include "fopid/outputs/study_file.hpp"
 #include "fopid/support/errors.hpp"
 #include "fopid/tuning/paper_problem.hpp"
 #include "stop_signal.hpp"
@@ -17,13 +19,29 @@ const char* const kModelFlags[] = {"--scenario",      "--robot",      "--substep
                                    "--criterion",     "--fractional", "--memory-length",   "--block-length",
                                    "--oustaloup-order", "--band-low", "--band-high",       "--error-cap"};
 
+// The figures of a study file (study_figures.hpp), from its runs.
+int plot_study_file(const PlotCommand& command, PlotOptions& options) {
+  const StudyStatistics statistics = statistics_of(read_study_file(command.input_file));
+  require_gnuplot(options.gnuplot);
+  const StopOnSignal stop;
+  options.stop_flag = &stop.flag();
+  try {
+    const std::vector<std::string> files = plot_study(statistics, command.out_dir, options);
+    std::cout << "wrote " << files.size() << " figures to " << command.out_dir << "\n";
+  } catch (const PlotInterrupted& e) {
+    std::cerr << "fopid_tune: " << e.what() << "\n";
+    return kInterruptedStatus;
+  }
+  return 0;
+}
+
 }  // namespace
 
 void add_plot_command(CLI::App& app, PlotCommand& command) {
   CLI::App* sub = app.add_subcommand(
       "plot", "draw figures with gnuplot: paths and posture errors of the gains of a result file of tune "
               "(and its convergence), of a metrics file of simulate, or of --gains on --scenario");
-  sub->add_option("input", command.input_file, "result JSON file of fopid_tune tune, or metrics.json of simulate")
+  sub->add_option("input", command.input_file, "result JSON file of fopid_tune tune, metrics.json of simulate, or a study JSON file of fopid_tune study")
       ->check(not_empty());
   sub->add_option("--gains", command.gains,
                   "instead of a file: paper, initial, Kp=..,Ki=..,Kd=..,a=..,b=.., Kp,Ki,Kd,a,b, or a JSON file; "
@@ -63,6 +81,7 @@ int run_plot(const PlotCommand& command) {
                          " records the scenarios and settings it was made with)");
       }
     }
+    if (is_study_file(command.input_file)) return plot_study_file(command, options);
     subject = figures_of_file(command.input_file);
   } else {
     const Gains gains = parse_gains(command.gains, "--gains", paper_gains_names());

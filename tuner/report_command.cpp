@@ -1,3 +1,4 @@
+#include <filesystem>
 #include <iostream>
 
 #include "commands.hpp"
@@ -5,14 +6,45 @@
 #include "output_plan.hpp"
 #include "shell_words.hpp"
 #include "fopid/outputs/report.hpp"
+#include "fopid/outputs/study_figures.hpp"
+#include "fopid/outputs/study_file.hpp"
+#include "fopid/outputs/study_report.hpp"
 
 namespace fopid::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// A study file's section: where it comes from, the statistics' tables (study_report.hpp) and the
+// study figures drawn into <figures>/<stem>/ (by `plot STUDY.json` or `study --plot`), if any.
+std::string study_section(const std::string& path, const ReportOptions& options) {
+  const StudyFile file = read_study_file(path);
+  const StudyStatistics statistics = statistics_of(file);
+  std::string out = "# Optimiser study: `" + path + "`\n\n";
+  out += "Made by `" + file.command + "`; " + std::to_string(file.runs.size()) + " runs.";
+  if (file.interrupted) out += " **Interrupted**: only the runs that finished are counted.";
+  out += "\n\n" + study_report_markdown(statistics);
+  const fs::path dir = fs::path(options.figures_dir) / fs::path(path).stem();
+  const fs::path base = fs::absolute(fs::path(options.out_file).parent_path()).lexically_normal();
+  std::string figures;
+  for (const std::string& name : study_figure_names()) {
+    const fs::path png = dir / (name + ".png");
+    if (!fs::is_regular_file(png)) continue;
+    figures += "![" + name + "](" + fs::absolute(png).lexically_normal().lexically_relative(base).generic_string() +
+               ")\n\n";
+  }
+  if (!figures.empty()) out += "\n### Figures\n\n" + figures;
+  return out;
+}
+
+}  // namespace
 
 void add_report_command(CLI::App& app, ReportCommand& command) {
   CLI::App* sub = app.add_subcommand(
       "report", "write the Markdown report of result files: Table 1, per-scenario costs and errors, "
                 "the comparison with the paper and the figures of fopid_tune plot");
-  sub->add_option("results", command.result_files, "result JSON files of fopid_tune tune")
+  sub->add_option("results", command.result_files, "result JSON files of fopid_tune tune, or study JSON files of fopid_tune study")
       ->required()
       ->check(not_empty());
   sub->add_option("--figures", command.figures_dir,
@@ -48,8 +80,17 @@ int run_report(const ReportCommand& command) {
   for (const std::string& f : command.result_files) outputs.input("result file", f);
   outputs.check();
   std::vector<ReportInput> inputs;
-  for (const std::string& f : command.result_files) inputs.push_back({f, read_result_file(f)});
-  write_output(command.out_file, results_report(inputs, options), "--out");
+  std::vector<std::string> studies;
+  for (const std::string& f : command.result_files) {
+    if (is_study_file(f)) {
+      studies.push_back(f);
+    } else {
+      inputs.push_back({f, read_result_file(f)});
+    }
+  }
+  std::string report = inputs.empty() ? "" : results_report(inputs, options);
+  for (const std::string& f : studies) report += (report.empty() ? "" : "\n") + study_section(f, options);
+  write_output(command.out_file, report, "--out");
   if (command.out_file != "-") std::cout << "wrote " << command.out_file << "\n";
   return 0;
 }

@@ -12,6 +12,7 @@
 #include "fopid/outputs/results.hpp"
 #include "fopid/support/errors.hpp"
 #include "fopid/tuning/checkpoint.hpp"
+#include "fopid/tuning/fixed_parameters.hpp"
 #include "fopid/tuning/optimizer_registry.hpp"
 #include "fopid/tuning/optimizers/ea.hpp"
 #include "fopid/tuning/paper_problem.hpp"
@@ -194,6 +195,9 @@ void add_tune_command(CLI::App& app, TuneCommand& command) {
   sub->add_option("--population", command.population, "population size (0: the optimiser's default)")
       ->check(whole_number_of<int>())
       ->capture_default_str();
+  sub->add_option("--fix", command.fix,
+                  "hold parameters at values, e.g. a=1,b=1 (integer PID) or Ki=0,a=1 (PD^b); each inside --bounds")
+      ->check(not_empty());
   sub->add_flag("--quiet", command.quiet, "no progress line on stderr");
   add_tune_output_flags(*sub, command);
 }
@@ -206,7 +210,12 @@ int run_tune(const TuneCommand& command, const std::string& command_line) {
   job.run.budget = command.budget;
   job.run.seed = command.seed;
   job.run.population = command.population;
-  job.run.initial = parse_gains(command.initial, "--initial", paper_gains_names()).to_vector();
+  // A fixed parameter's box collapses to its value (fixed_parameters.hpp says why), and the
+  // initial point takes the value.
+  const FixedParameters fixed = parse_fixed_parameters(command.fix, "--fix");
+  fixed.apply_to_bounds(job.bounds, "--fix");
+  job.run.initial =
+      fixed.apply_to_point(parse_gains(command.initial, "--initial", paper_gains_names()).to_vector());
   job.optimizers = command.optimizer == "all" ? optimizer_names()
                                                : std::vector<std::string>{command.optimizer};
   job.threads = command.threads;  // 0: all cores

@@ -257,6 +257,16 @@ const char* const kTuneFlagCases[][2] = {
     {"--criterion iaee", "--criterion = \"iaee\": unknown criterion (expected one of: iae, ise, itae, itse)"},
     {"--fractional fft", "--fractional = \"fft\": unknown fractional operator (expected one of: gl, gl_short, gl_blocked, oustaloup)"},
     {"--error-cap nan", "--error-cap = \"nan\": must be a finite number"},
+    // --fix: a value outside its bounds (the box collapses to it), a bad name or value
+    {"--fix a=3", "--fix a = 3: must lie inside the bounds [0, 1]"},
+    {"--fix Kp=25", "--fix Kp = 25: must lie inside the bounds [0, 20]"},
+    {"--bounds a=0.5:1 --fix a=0.2", "--fix a = 0.2: must lie inside the bounds [0.5, 1]"},
+    {"--fix Kq=1", "--fix: unknown parameter \"Kq\" (expected Kp, Ki, Kd, a, b)"},
+    {"--fix a", "--fix item \"a\": expected NAME=VALUE (e.g. a=1)"},
+    {"--fix a=1,a=1", "--fix a: given twice"},
+    {"--fix a=nan", "--fix a = \"nan\": must be a finite number"},
+    {"--fix Kd=-1", "--fix Kd = -1: gains must be >= 0"},
+    {"--fix ''", "--fix = \"\": must not be empty"},
     // the command line itself
     {"--frobnicate 3", "The following arguments were not expected: 3 --frobnicate"},
     {"stray", "The following argument was not expected: stray"},
@@ -266,6 +276,47 @@ const char* const kTuneFlagCases[][2] = {
 };
 
 INSTANTIATE_TEST_SUITE_P(Catalogue, TuneFlag, ::testing::ValuesIn(rows<BadInput>(kTuneFlagCases)));
+
+// ---- study -----------------------------------------------------------------------------------
+
+class StudyFlag : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(StudyFlag, OneLineExitTwoOutputsUntouched) {
+  TempDir dir;
+  make_fixtures(dir);
+  const std::string command = with_defaults(
+      "study", {{"--quiet", ""}, {"--scenario", "line"}, {"--budget", "20"}, {"--seeds", "2"},
+                {"--out", "{dir}/out.json"}},
+      GetParam().arguments);
+  expect_refused(dir, command, GetParam().message);
+}
+
+const char* const kStudyFlagCases[][2] = {
+    {"--optimizer ea,pso", "--optimizer = \"pso\": unknown optimiser (expected one of: ea, crs2, isres, esch)"},
+    {"--optimizer ea,ea", "--optimizer: \"ea\" is given twice"},
+    {"--optimizer ea,", "--optimizer = \"\": unknown optimiser"},
+    {"--seeds 0", "--seeds = 0: must be in [1, 100000]"},
+    {"--seeds -3", "--seeds = -3: must be in [1, 100000]"},
+    {"--seeds x", "--seeds = \"x\": must be a whole number"},
+    {"--seed-base -1", "--seed-base = \"-1\": must be a whole number in [0, 18446744073709551615]"},
+    {"--seed-base 18446744073709551615 --seeds 2", "--seed-base = 18446744073709551615: the last seed"},
+    {"--budget 0", "--budget = 0: must be >= 1"},
+    {"--fix a=3", "--fix a = 3: must lie inside the bounds [0, 1]"},
+    {"--variants foo", "--variants = \"foo\": unknown variant (expected NAME:FIXES, e.g. foo:a=1, or one of: fopid, pid, pd_b, pi_a)"},
+    {"--variants 'pid:a=1;pid:b=1'", "--variants variant \"pid\": given twice"},
+    {"--variants 'pid:a=1;;fopid:'", "an empty variant"},
+    {"--variants 'Pid:a=1'", "--variants variant \"Pid\": a name must be lower-case letters, digits and _"},
+    {"--variants 'big:Kp=30'", "--variants big Kp = 30: must lie inside the bounds [0, 20]"},
+    {"--variants 'pid:a=1,b=1' --fix a=1", "--variants pid a: fixed twice"},
+    {"--best-known nan", "--best-known = \"nan\": must be a finite number"},
+    {"--gnuplot gp", "--gnuplot = gp: only used with --plot"},
+    {"--csv {dir}/a_folder", "--csv = {dir}/a_folder: cannot write"},
+    {"--out {dir}/out.json --csv {dir}/out.json", "--csv"},
+    {"--criterion iaee", "--criterion = \"iaee\": unknown criterion"},
+    {"--stray", "The following arguments were not expected"},
+};
+
+INSTANTIATE_TEST_SUITE_P(Catalogue, StudyFlag, ::testing::ValuesIn(rows<BadInput>(kStudyFlagCases)));
 
 // ---- simulate --------------------------------------------------------------------------------
 

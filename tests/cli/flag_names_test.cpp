@@ -94,7 +94,6 @@ const std::set<std::string> kFieldsWithoutFlag = {
     "OutputFolder::add",
     "OutputFolder::write",           "PlotOptions::png",              "PlotOptions::svg",
     "Problem::evaluate",             "Problem::restore",
-    "StudyOptions::best_known",  // no flag sets it yet: the study command will map it
 };
 
 TEST(FlagNames, EveryFieldALibraryMessageNamesIsKnown) {

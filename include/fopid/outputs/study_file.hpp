@@ -1,0 +1,54 @@
+#pragma once
+// The study file of `fopid_tune study` (schema "fopid-tune/study/1") and its reading back for
+// `plot` and `report`.
+//
+// Fields: schema, version, command, threads, parallel_runs, threads_per_run, wall_seconds (the
+// only fields that depend on how the study was executed), scenarios, criterion, fractional,
+// settings, scenario_definitions (every scenario as run), bounds (before any fix), fixed (--fix:
+// {name: value}), variants ([{name, fixed}]; empty without --variants), optimizers, budget,
+// seed_base, seeds, population (null: each optimiser's default), initial, interrupted,
+// planned_runs, runs [{optimizer, variant (null without variants), group (the name the
+// statistics use), seed, best_cost, best_point {Kp, Ki, Kd, a, b}, evaluations, budget,
+// stop_reason, history [{evaluation, best_cost}]}] (the finished runs, in the order optimiser,
+// variant, seed), then the statistics of study_json.hpp at the top level: best_known,
+// best_known_given, bootstrap, ert, fixed_budget, win_rate, rank_sum.
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "fopid/tuning/study.hpp"
+#include "fopid/tuning/study_statistics.hpp"
+
+namespace fopid {
+
+inline constexpr const char* kStudySchema = "fopid-tune/study/1";
+
+// The statistics options of a job: best_known as given (none: the study's best), the bootstrap
+// seeded by seed_base, the rank-sum reference study_reference(job).
+StudyOptions study_options(const StudyJob& job, std::optional<double> best_known);
+
+nlohmann::json study_file_json(const StudyJob& job, const StudyOutcome& outcome,
+                               const StudyStatistics& statistics, const std::string& command,
+                               double wall_seconds);
+
+// Whether `j` is an object whose schema is a study file's.
+bool is_study_json(const nlohmann::json& j);
+// Whether the file holds a study (InputError if it is missing or not JSON).
+bool is_study_file(const std::string& path);
+
+struct StudyFile {
+  std::string source;
+  std::string command;
+  bool interrupted = false;
+  std::vector<StudyRun> runs;  // StudyRun::optimizer = the run's group
+  StudyOptions options;        // as the study computed its statistics with
+};
+
+// Reads the runs and the statistics options (not the statistics: statistics_of recomputes them,
+// the same numbers). Throws InputError naming `source` and the field.
+StudyFile study_file_from_json(const nlohmann::json& j, const std::string& source);
+StudyFile read_study_file(const std::string& path);
+StudyStatistics statistics_of(const StudyFile& file);
+
+}  // namespace fopid

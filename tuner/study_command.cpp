@@ -1,0 +1,196 @@
+// `fopid_tune study`: K seeds of several optimisers (and controller variants) on one problem,
+// with COCO's statistics, the IOHanalyzer CSV and the study figures.
+#include <chrono>
+#include <iostream>
+#include <mutex>
+
+#include "commands.hpp"
+#include "flag_checks.hpp"
+#include "output_plan.hpp"
+#include "stop_signal.hpp"
+#include "fopid/outputs/iohanalyzer_csv.hpp"
+#include "fopid/outputs/study_figures.hpp"
+#include "fopid/outputs/study_file.hpp"
+#include "fopid/support/errors.hpp"
+#include "fopid/tuning/optimizer_registry.hpp"
+#include "fopid/tuning/study.hpp"
+
+namespace fopid::cli {
+
+namespace {
+
+// A line per finished run (unless --quiet), and Ctrl-C or SIGTERM as a stop request. The job
+// serialises the calls (study.hpp).
+class StudyObserver final : public RunObserver {
+ public:
+  StudyObserver(bool quiet, std::int64_t planned, const StopOnSignal& stop)
+      : quiet_(quiet), planned_(planned), stop_(stop) {}
+
+  void run_finished(const RunResult& result) override {
+    if (result.stop_reason == StopReason::interrupted) return;
+    ++finished_;
+    if (quiet_) return;
+    std::cerr << "[study] " << finished_ << "/" << planned_ << " runs  " << result.brief_report() << "\n";
+  }
+  bool stop_requested() override { return stop_.requested(); }
+
+ private:
+  bool quiet_;
+  std::int64_t planned_;
+  std::int64_t finished_ = 0;
+  const StopOnSignal& stop_;
+};
+
+std::vector<std::string> optimizer_list(const std::string& text) {
+  if (text == "all") return optimizer_names();
+  std::vector<std::string> names;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    names.push_back(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    if (comma == std::string::npos) return names;
+    start = comma + 1;
+  }
+}
+
+std::string function_id(const std::vector<Scenario>& scenarios, const SimOptions& options) {
+  std::string id = "fopid_tune_" + std::string(to_string(options.criterion));
+  for (const Scenario& s : scenarios) id += "_" + s.id;
+  return id;
+}
+
+OutputPlan output_plan(const StudyCommand& command) {
+  OutputPlan plan;
+  plan.file("--out", command.out_file);
+  if (!command.csv_file.empty()) plan.file("--csv", command.csv_file);
+  if (!command.plot_dir.empty()) plan.folder("--plot", command.plot_dir, /*create=*/false);
+  plan.input("--robot", command.model.robot_file);
+  plan.input("--initial", command.initial);
+  for (const std::string& file : scenario_files(command.model.scenario)) plan.input("--scenario", file);
+  return plan;
+}
+
+}  // namespace
+
+void add_study_command(CLI::App& app, StudyCommand& command) {
+  CLI::App* sub = app.add_subcommand(
+      "study", "compare optimisers (and controller structures) over K seeds each: ERT with bootstrap "
+               "intervals, fixed-budget quartiles, win rates, rank-sum tests, ECDF; study JSON, "
+               "IOHanalyzer CSV, figures");
+  command.model.add_to(*sub);
+  sub->add_option("--optimizer", command.optimizer, "comma-separated optimisers (e.g. ea,crs2), or all")
+      ->check(not_empty())
+      ->capture_default_str();
+  sub->add_option("--seeds", command.seeds, "K: runs per optimiser (and variant), seeds S ... S+K-1")
+      ->check(whole_number_of<int>())
+      ->capture_default_str();
+  sub->add_option("--seed-base", command.seed_base, "S: the first seed (a study's run with seed s is tune --seed s)")
+      ->check(unsigned_whole_number())
+      ->capture_default_str();
+  sub->add_option("--budget", command.budget, "evaluations per run (exactly)")
+      ->check(whole_number_of<std::int64_t>())
+      ->capture_default_str();
+  sub->add_option("--threads", command.threads, "threads for the runs and their simulations (0: all cores)")
+      ->check(whole_number_of<int>())
+      ->capture_default_str();
+  sub->add_option("--bounds", command.bounds, "change the box, e.g. Kp=0:30,a=0.5:1 (default: the paper's)")
+      ->check(not_empty());
+  sub->add_option("--initial", command.initial,
+                  "initial gains: initial (the paper's 1,1,1,0.7,0.1), paper, Kp=..,.. or a JSON file")
+      ->capture_default_str();
+  sub->add_option("--population", command.population, "population size (0: each optimiser's default)")
+      ->check(whole_number_of<int>())
+      ->capture_default_str();
+  sub->add_option("--fix", command.fix, "hold parameters at values in every run, e.g. a=1,b=1 (integer PID)")
+      ->check(not_empty());
+  sub->add_option("--variants", command.variants,
+                  "controller structures to compare, NAME:FIXES;... e.g. \"pid:a=1,b=1;fopid:;pd_b:Ki=0,a=1\" "
+                  "(a NAME alone: fopid, pid, pd_b, pi_a)")
+      ->check(not_empty());
+  sub->add_option("--best-known", command.best_known,
+                  "the best known cost the targets are relative to (default: the study's best)")
+      ->check(finite_number());
+  sub->add_option("--out", command.out_file, "study JSON file (-: standard output)")
+      ->check(not_empty())
+      ->capture_default_str();
+  sub->add_option("--csv", command.csv_file, "also write the runs as a CSV that IOHanalyzer reads (-: standard output)")
+      ->check(not_empty());
+  sub->add_option("--plot", command.plot_dir, "also draw the study figures into this folder (gnuplot)")
+      ->check(not_empty());
+  command.gnuplot_option =
+      sub->add_option("--gnuplot", command.gnuplot, "the gnuplot program for --plot (a name on PATH or a path)")
+          ->check(not_empty())
+          ->capture_default_str();
+  sub->add_flag("--quiet", command.quiet, "no progress lines on stderr");
+  command.best_known_option = sub->get_option("--best-known");
+}
+
+int run_study(const StudyCommand& command, const std::string& command_line) {
+  StudyJob job;
+  job.scenarios = command.model.scenarios();
+  job.simulation = command.model.sim_options(job.scenarios);
+  if (!command.bounds.empty()) job.bounds.apply_overrides(command.bounds, "--bounds");
+  job.run.budget = command.budget;
+  job.run.population = command.population;
+  job.fixed = parse_fixed_parameters(command.fix, "--fix");
+  job.run.initial =
+      job.fixed.apply_to_point(parse_gains(command.initial, "--initial", paper_gains_names()).to_vector());
+  job.optimizers = optimizer_list(command.optimizer);
+  if (!command.variants.empty()) job.variants = parse_study_variants(command.variants, "--variants");
+  job.seed_base = command.seed_base;
+  job.seeds = command.seeds;
+  job.threads = command.threads;
+  job.validate();
+  std::optional<double> best_known;
+  if (command.best_known_option->count() > 0) best_known = command.best_known;
+  const StudyOptions options = study_options(job, best_known);
+  options.validate();
+  if (command.plot_dir.empty()) {
+    if (command.gnuplot_option->count() > 0) {
+      throw InputError("--gnuplot = " + command.gnuplot +
+                       ": only used with --plot (it sets the program that draws the figures); give --plot too, "
+                       "or leave it out");
+    }
+  } else {
+    require_gnuplot(command.gnuplot);
+  }
+  const OutputPlan outputs = output_plan(command);
+  outputs.check();
+
+  const StopOnSignal stop;
+  StudyObserver observer(command.quiet, job.run_count(), stop);
+  job.observer = &observer;
+  const auto start = std::chrono::steady_clock::now();
+  const StudyOutcome outcome = run_study_job(job);
+  const double wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const std::vector<StudyRun> runs = study_runs(outcome);
+  if (runs.empty()) {
+    std::cerr << "fopid_tune: interrupted before any run finished; nothing written\n";
+    return kInterruptedStatus;
+  }
+  const StudyStatistics statistics = compute_study_statistics(runs, options, "study");
+  const nlohmann::json file = study_file_json(job, outcome, statistics, command_line, wall_seconds);
+  write_output(command.out_file, file.dump(2) + "\n", "--out");
+  if (!command.csv_file.empty()) {
+    write_output(command.csv_file, iohanalyzer_csv(runs, function_id(job.scenarios, job.simulation)), "--csv");
+  }
+  if (!command.quiet) {
+    if (command.out_file != "-") std::cerr << "wrote " << command.out_file << "\n";
+    if (!command.csv_file.empty() && command.csv_file != "-") std::cerr << "wrote " << command.csv_file << "\n";
+  }
+  if (!command.plot_dir.empty() && !outcome.interrupted) {
+    PlotOptions plot;
+    plot.gnuplot = command.gnuplot;
+    plot.what = "--plot";
+    const std::vector<std::string> files = plot_study(statistics, command.plot_dir, plot);
+    if (!command.quiet) std::cerr << "wrote " << files.size() << " figures to " << command.plot_dir << "\n";
+  }
+  if (outcome.interrupted) {
+    std::cerr << "fopid_tune: interrupted: " << outcome.runs.size() << " of " << outcome.planned_runs
+              << " runs finished and written (\"interrupted\": true)\n";
+    return kInterruptedStatus;
+  }
+  return 0;
+}
+
+}  // namespace fopid::cli
