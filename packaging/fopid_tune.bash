@@ -7,13 +7,13 @@ _fopid_tune() {
   local cur="${COMP_WORDS[COMP_CWORD]}"
   local prev=""
   ((COMP_CWORD > 0)) && prev="${COMP_WORDS[COMP_CWORD - 1]}"
-  local commands="tune simulate plot eval report"
+  local commands="tune simulate plot eval report study"
 
   # The command: the first word that is one; none means tune, the default command.
   local command="" i
   for ((i = 1; i < COMP_CWORD; i++)); do
     case "${COMP_WORDS[i]}" in
-      tune | simulate | plot | eval | report)
+      tune | simulate | plot | eval | report | study)
         command="${COMP_WORDS[i]}"
         break
         ;;
@@ -26,8 +26,12 @@ _fopid_tune() {
   case "${command:-tune}" in
     tune)
       flags="$model --budget --optimizer --seed --threads --out --markdown --bounds --checkpoint
-        --resume --initial --population --quiet --plot --gnuplot --export --export-header
+        --resume --initial --population --fix --quiet --plot --gnuplot --export --export-header
         --export-memory"
+      ;;
+    study)
+      flags="$model --optimizer --seeds --seed-base --budget --threads --bounds --initial
+        --population --fix --variants --best-known --out --csv --plot --gnuplot --quiet"
       ;;
     simulate) flags="$model --gains --out" ;;
     eval) flags="$model --threads" ;;
@@ -40,6 +44,10 @@ _fopid_tune() {
   case "$prev" in
     --optimizer)
       COMPREPLY=($(compgen -W "ea crs2 isres esch all" -- "$cur"))
+      return
+      ;;
+    --variants)
+      COMPREPLY=($(compgen -W "fopid pid pd_b pi_a 'pid;fopid;pd_b;pi_a'" -- "$cur"))
       return
       ;;
     --criterion)
@@ -65,7 +73,7 @@ _fopid_tune() {
       COMPREPLY=($(compgen -W "paper initial" -- "$cur") $(compgen -f -- "$cur"))
       return
       ;;
-    --robot | --resume | --markdown | --checkpoint | --export | --export-header)
+    --robot | --resume | --markdown | --checkpoint | --export | --export-header | --csv)
       compopt -o filenames 2>/dev/null
       COMPREPLY=($(compgen -f -- "$cur"))
       return
@@ -90,7 +98,7 @@ _fopid_tune() {
       ;;
     --budget | --seed | --threads | --population | --bounds | --substeps | --tau-max | \
       --memory-length | --block-length | --oustaloup-order | --band-low | --band-high | \
-      --error-cap | --export-memory | --settle)
+      --error-cap | --export-memory | --settle | --seeds | --seed-base | --fix | --best-known)
       return  # a number or a list typed by hand
       ;;
   esac

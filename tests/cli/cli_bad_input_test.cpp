@@ -258,7 +258,8 @@ const char* const kTuneFlagCases[][2] = {
     {"--fractional fft", "--fractional = \"fft\": unknown fractional operator (expected one of: gl, gl_short, gl_blocked, oustaloup)"},
     {"--error-cap nan", "--error-cap = \"nan\": must be a finite number"},
     // --fix: a value outside its bounds (the box collapses to it), a bad name or value
-    {"--fix a=3", "--fix a = 3: must lie inside the bounds [0, 1]"},
+    {"--fix a=1.5", "--fix a = 1.5: must lie inside the bounds [0, 1]"},
+    {"--fix a=3", "--fix a = 3: orders must lie in [0, 2]"},
     {"--fix Kp=25", "--fix Kp = 25: must lie inside the bounds [0, 20]"},
     {"--bounds a=0.5:1 --fix a=0.2", "--fix a = 0.2: must lie inside the bounds [0.5, 1]"},
     {"--fix Kq=1", "--fix: unknown parameter \"Kq\" (expected Kp, Ki, Kd, a, b)"},
@@ -301,7 +302,7 @@ const char* const kStudyFlagCases[][2] = {
     {"--seed-base -1", "--seed-base = \"-1\": must be a whole number in [0, 18446744073709551615]"},
     {"--seed-base 18446744073709551615 --seeds 2", "--seed-base = 18446744073709551615: the last seed"},
     {"--budget 0", "--budget = 0: must be >= 1"},
-    {"--fix a=3", "--fix a = 3: must lie inside the bounds [0, 1]"},
+    {"--fix a=1.5", "--fix a = 1.5: must lie inside the bounds [0, 1]"},
     {"--variants foo", "--variants = \"foo\": unknown variant (expected NAME:FIXES, e.g. foo:a=1, or one of: fopid, pid, pd_b, pi_a)"},
     {"--variants 'pid:a=1;pid:b=1'", "--variants variant \"pid\": given twice"},
     {"--variants 'pid:a=1;;fopid:'", "an empty variant"},
@@ -313,7 +314,7 @@ const char* const kStudyFlagCases[][2] = {
     {"--csv {dir}/a_folder", "--csv = {dir}/a_folder: cannot write"},
     {"--out {dir}/out.json --csv {dir}/out.json", "--csv"},
     {"--criterion iaee", "--criterion = \"iaee\": unknown criterion"},
-    {"--stray", "The following arguments were not expected"},
+    {"--stray", "The following argument was not expected: --stray"},
 };
 
 INSTANTIATE_TEST_SUITE_P(Catalogue, StudyFlag, ::testing::ValuesIn(rows<BadInput>(kStudyFlagCases)));
