@@ -19,20 +19,26 @@ const char* const kModelFlags[] = {"--scenario",      "--robot",      "--substep
                                    "--criterion",     "--fractional", "--memory-length",   "--block-length",
                                    "--oustaloup-order", "--band-low", "--band-high",       "--error-cap"};
 
-// The figures of a study file (study_figures.hpp), from its runs.
-int plot_study_file(const PlotCommand& command, PlotOptions& options) {
-  const StudyStatistics statistics = statistics_of(read_study_file(command.input_file));
+// Draws with `draw(options)` (which returns the figure files), stopping cleanly on Ctrl-C.
+template <typename Draw>
+int draw_figures(const PlotCommand& command, PlotOptions& options, Draw draw) {
   require_gnuplot(options.gnuplot);
   const StopOnSignal stop;
   options.stop_flag = &stop.flag();
   try {
-    const std::vector<std::string> files = plot_study(statistics, command.out_dir, options);
+    const std::vector<std::string> files = draw(options);
     std::cout << "wrote " << files.size() << " figures to " << command.out_dir << "\n";
   } catch (const PlotInterrupted& e) {
     std::cerr << "fopid_tune: " << e.what() << "\n";
     return kInterruptedStatus;
   }
   return 0;
+}
+
+// The figures of a study file (study_figures.hpp), from its runs.
+int plot_study_file(const PlotCommand& command, PlotOptions& options) {
+  const StudyStatistics statistics = statistics_of(read_study_file(command.input_file));
+  return draw_figures(command, options, [&](const PlotOptions& o) { return plot_study(statistics, command.out_dir, o); });
 }
 
 }  // namespace
@@ -89,17 +95,7 @@ int run_plot(const PlotCommand& command) {
     const std::vector<Scenario> scenarios = command.model.scenarios();
     subject = figures_of_gains(scenarios, command.model.sim_options(scenarios), gains, "--gains " + command.gains);
   }
-  require_gnuplot(options.gnuplot);
-  const StopOnSignal stop;
-  options.stop_flag = &stop.flag();
-  try {
-    const std::vector<std::string> files = plot_figures(subject, command.out_dir, options);
-    std::cout << "wrote " << files.size() << " figures to " << command.out_dir << "\n";
-  } catch (const PlotInterrupted& e) {
-    std::cerr << "fopid_tune: " << e.what() << "\n";
-    return kInterruptedStatus;
-  }
-  return 0;
+  return draw_figures(command, options, [&](const PlotOptions& o) { return plot_figures(subject, command.out_dir, o); });
 }
 
 }  // namespace fopid::cli

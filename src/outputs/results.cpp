@@ -4,6 +4,7 @@
 #include "fopid/outputs/table1.hpp"
 #include "fopid/support/version.hpp"
 #include "fopid/tuning/paper_problem.hpp"
+#include "outputs/problem_json.hpp"
 
 namespace fopid {
 
@@ -52,16 +53,9 @@ nlohmann::json run_json(const TuneJob& job, const OptimizerRun& run) {
 
 nlohmann::json tune_result_json(const TuneJob& job, const TuneOutcome& outcome,
                                 const std::string& command) {
-  nlohmann::json ids = nlohmann::json::array();
-  nlohmann::json definitions = nlohmann::json::object();
-  for (const Scenario& s : job.scenarios) {
-    ids.push_back(s.id);
-    definitions[s.id] = scenario_to_json(s);
-  }
-  nlohmann::json bounds = nlohmann::json::object();
-  for (std::size_t i = 0; i < kParameterCount; ++i) {
-    bounds[std::string(kParameterNames[i])] = {job.bounds.lower[i], job.bounds.upper[i]};
-  }
+  const nlohmann::json ids = scenario_ids_json(job.scenarios);
+  const nlohmann::json definitions = scenario_definitions_json(job.scenarios);
+  const nlohmann::json bounds = bounds_json(job.bounds);
   nlohmann::json runs = nlohmann::json::array();
   for (const OptimizerRun& run : outcome.runs) runs.push_back(run_json(job, run));
   const Gains initial = Gains::from_vector(job.run.start_point(job.bounds));

@@ -1,9 +1,9 @@
 #include "fopid/outputs/study_file.hpp"
 
-#include "fopid/model/scenario.hpp"
 #include "fopid/outputs/study_json.hpp"
 #include "fopid/support/errors.hpp"
 #include "fopid/support/version.hpp"
+#include "outputs/problem_json.hpp"
 #include "support/json_reader.hpp"
 
 namespace fopid {
@@ -19,16 +19,6 @@ StudyOptions study_options(const StudyJob& job, std::optional<double> best_known
 nlohmann::json study_file_json(const StudyJob& job, const StudyOutcome& outcome,
                                const StudyStatistics& statistics, const std::string& command,
                                double wall_seconds) {
-  nlohmann::json ids = nlohmann::json::array();
-  nlohmann::json definitions = nlohmann::json::object();
-  for (const Scenario& s : job.scenarios) {
-    ids.push_back(s.id);
-    definitions[s.id] = scenario_to_json(s);
-  }
-  nlohmann::json bounds = nlohmann::json::object();
-  for (std::size_t i = 0; i < kParameterCount; ++i) {
-    bounds[std::string(kParameterNames[i])] = {job.bounds.lower[i], job.bounds.upper[i]};
-  }
   nlohmann::json variants = nlohmann::json::array();
   for (const StudyVariant& v : job.variants) variants.push_back({{"name", v.name}, {"fixed", v.fixed.to_json()}});
   nlohmann::json runs = nlohmann::json::array();
@@ -56,11 +46,11 @@ nlohmann::json study_file_json(const StudyJob& job, const StudyOutcome& outcome,
       {"parallel_runs", outcome.parallel_runs},
       {"threads_per_run", outcome.threads_per_run},
       {"wall_seconds", wall_seconds},
-      {"scenarios", ids},
+      {"scenarios", scenario_ids_json(job.scenarios)},
       {"criterion", std::string(to_string(job.simulation.criterion))},
       {"fractional", std::string(to_string(job.simulation.fractional.method))},
       {"settings", job.simulation.to_json()},
-      {"bounds", bounds},
+      {"bounds", bounds_json(job.bounds)},
       {"fixed", job.fixed.to_json()},
       {"variants", variants},
       {"optimizers", job.optimizers},
@@ -72,7 +62,7 @@ nlohmann::json study_file_json(const StudyJob& job, const StudyOutcome& outcome,
       {"interrupted", outcome.interrupted},
       {"planned_runs", outcome.planned_runs},
       {"runs", runs},
-      {"scenario_definitions", definitions}};
+      {"scenario_definitions", scenario_definitions_json(job.scenarios)}};
   const nlohmann::json statistics_json = study_statistics_json(statistics);
   for (const auto& [key, value] : statistics_json.items()) j[key] = value;
   return j;

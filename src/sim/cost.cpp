@@ -70,6 +70,7 @@ nlohmann::json metrics_to_json(const ScenarioMetrics& m, double cost) {
           {"final_error", channels(m.final_error)},
           {"diverged", m.diverged},
           {"diverged_at_sample", m.diverged_at_sample},
+          {"effort", m.effort},
           {"cost", cost}};
 }
 
@@ -81,6 +82,7 @@ nlohmann::json metric_units_json() {
           {"max_abs_error", channel_units("", "")},
           {"final_error", channel_units("", "")},
           {"diverged_at_sample", "control samples of T0 from t = 0 (-1: none)"},
+          {"effort", "N^2 m^2 s (T0 times the sum of the squared applied wheel torques)"},
           {"cost", "the criterion summed over x, y and theta (m and rad mixed, as the paper's "
                    "posture error)"}};
 }

@@ -119,6 +119,7 @@ class LaneSimulation {
       add_costs(k);
       control(k);
       compute_torques(ref);
+      add_effort();
       if (options_.record_trace) record_trace(k, ref, results);
       // The state after the last sample enters no cost: that integration is skipped.
       if (k + 1 < samples_) integrate(k);
@@ -171,6 +172,12 @@ class LaneSimulation {
   void add_costs(std::size_t k) {
     for (std::size_t l = 0; l < W; ++l) {
       if (active_[l]) costs_[l].add(k, {error_[0][l], error_[1][l], error_[2][l]});
+    }
+  }
+
+  void add_effort() {
+    for (std::size_t l = 0; l < W; ++l) {
+      if (active_[l]) costs_[l].add_effort(tau_right_[l], tau_left_[l]);
     }
   }
 

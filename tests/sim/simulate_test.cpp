@@ -324,6 +324,36 @@ TEST(Simulate, DisturbanceChangesTheLineOnly) {
 namespace fopid {
 namespace {
 
+// docs/model.md §8: E = T0 Σ (τR² + τL²) of the applied torques, summed over the scenarios; the
+// page's values come from an independent implementation (4.19 and 57.4).
+TEST(Simulate, EffortIsTheSumOfTheSquaredAppliedTorques) {
+  const Gains optimum{20, 5, 9.50682, 0, 0.67235};
+  double paper_effort = 0.0;
+  double optimum_effort = 0.0;
+  SimOptions options;
+  options.record_trace = true;
+  for (const Scenario& scenario : resolve_scenarios("all")) {
+    const std::string& id = scenario.id;
+    const SimResult paper = run(id, paper_optimal_gains(), options);
+    double from_trace = 0.0;
+    const double t0 = scenario.sample_time_s;
+    for (const TraceRow& row : paper.trace) from_trace += t0 * (row.tau_R * row.tau_R + row.tau_L * row.tau_L);
+    EXPECT_DOUBLE_EQ(paper.metrics.effort, from_trace) << id;
+    paper_effort += paper.metrics.effort;
+    optimum_effort += run(id, optimum).metrics.effort;
+  }
+  EXPECT_NEAR(paper_effort, 4.19, 0.01);
+  EXPECT_NEAR(optimum_effort, 57.4, 0.1);
+  // A torque limit clips what is applied: less effort than the unlimited optimum's.
+  Scenario limited = builtin_scenario("circle");
+  limited.robot.tau_max_N_m = 0.05;
+  const SimResult clipped = simulate(CompiledScenario(limited), optimum, options);
+  double bound = 0.0;
+  for (std::size_t k = 0; k < clipped.trace.size(); ++k) bound += limited.sample_time_s * 2 * 0.05 * 0.05;
+  EXPECT_LE(clipped.metrics.effort, bound * (1 + 1e-12));
+  EXPECT_GT(clipped.metrics.effort, 0.5 * bound);
+}
+
 TEST(SimulateBatch, EqualsSingleRunsBitForBit) {
   std::vector<Gains> gains;
   for (int i = 0; i < 13; ++i) {
@@ -348,6 +378,7 @@ TEST(SimulateBatch, EqualsSingleRunsBitForBit) {
           const SimResult single = simulate(compiled, gains[i], options);
           EXPECT_EQ(batch[i].cost, single.cost) << id << " " << i;
           EXPECT_EQ(batch[i].metrics.itse, single.metrics.itse) << id << " " << i;
+          EXPECT_EQ(batch[i].metrics.effort, single.metrics.effort) << id << " " << i;
           EXPECT_EQ(batch[i].metrics.diverged_at_sample, single.metrics.diverged_at_sample) << id << " " << i;
           ASSERT_EQ(batch[i].trace.size(), single.trace.size());
           if (!single.trace.empty()) {

@@ -32,6 +32,10 @@ struct ScenarioMetrics {
   ChannelValues final_error{};    // |e| at the last sample (e_cap if diverged)
   bool diverged = false;
   std::int64_t diverged_at_sample = -1;  // first charged sample, −1 if none
+  // Control effort (docs/model.md, "Control effort"): E = T0 Σ_k (τR,k² + τL,k²) in N² m² s,
+  // with the torques applied at each sample (after the torque limit, before the disturbance),
+  // over the samples before a divergence (a diverged run's effort is no controller's).
+  double effort = 0.0;
 
   const ChannelValues& values(Criterion criterion) const;
   // The scenario's cost: the criterion summed over the three channels.
@@ -51,6 +55,10 @@ class CostAccumulator {
 
   // Sample k at t_k = k T0 with posture error e (θ wrapped); |e| is capped here.
   void add(std::size_t k, const ChannelValues& error);
+  // The torques applied over the sample just added (N m), into the effort.
+  void add_effort(double tau_right, double tau_left) {
+    metrics_.effort += sample_time_s_ * (tau_right * tau_right + tau_left * tau_left);
+  }
   // Charges e_cap on every channel for samples k … N−1 and marks the run diverged.
   void charge_divergence(std::size_t k);
 
