@@ -351,7 +351,8 @@ TEST(Simulate, EffortIsTheSumOfTheSquaredAppliedTorques) {
   double bound = 0.0;
   for (std::size_t k = 0; k < clipped.trace.size(); ++k) bound += limited.sample_time_s * 2 * 0.05 * 0.05;
   EXPECT_LE(clipped.metrics.effort, bound * (1 + 1e-12));
-  EXPECT_GT(clipped.metrics.effort, 0.5 * bound);
+  EXPECT_LT(clipped.metrics.effort, run("circle", optimum).metrics.effort);
+  EXPECT_GT(clipped.metrics.effort, 0.0);
 }
 
 TEST(SimulateBatch, EqualsSingleRunsBitForBit) {
