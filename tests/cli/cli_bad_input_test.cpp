@@ -298,7 +298,7 @@ TEST_P(StudyFlag, OneLineExitTwoOutputsUntouched) {
 }
 
 const char* const kStudyFlagCases[][2] = {
-    {"--optimizer ea,pso", "--optimizer = \"pso\": unknown optimiser (expected one of: ea, crs2, isres, esch)"},
+    {"--optimizer ea,pso2", "--optimizer = \"pso2\": unknown optimiser (expected one of: ea, crs2, isres, esch, neldermead, sbplx, cmaes, xnes, pso, sade, de1220, gaco, nsga2, random)"},
     {"--optimizer ea,ea", "--optimizer: \"ea\" is given twice"},
     {"--optimizer ea,", "--optimizer = \"\": unknown optimiser"},
     {"--seeds 0", "--seeds = 0: must be in [1, 100000]"},

@@ -225,7 +225,7 @@ TEST(Study, RefusesBadJobsBeforeAnyWork) {
   StudyJob job = small_study({"ea"}, 0, 80, 0);
   EXPECT_THROW(run_study_job(job), InputError);
   job.seeds = 2;
-  job.optimizers = {"ea", "pso"};
+  job.optimizers = {"ea", "pso2"};
   EXPECT_THROW(job.validate(), InputError);
   job.optimizers = {"ea", "ea"};
   EXPECT_THROW(job.validate(), InputError);
