@@ -13,6 +13,7 @@ option(FOPID_BUILD_EXAMPLES "Build the example programs in examples/" ON)
 option(FOPID_MAN_PAGE "Generate the man page fopid_tune.1 with help2man" ON)
 option(FOPID_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (-O1 -g1)" OFF)
 option(FOPID_FUZZ "Also build the libFuzzer target fopid_fuzz_json (clang; implies the above)" OFF)
+option(FOPID_MPI "Spread batches over MPI ranks under mpirun when MPI is found (OpenMPI)" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -27,6 +28,19 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 # imported target PkgConfig::FOPID_FFTW3, which fopidConfig.cmake recreates for a consumer.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FOPID_FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+# MPI (Debian libopenmpi-dev), through its C API only: the distributed evaluator and the
+# program's start-up. Not found, or FOPID_MPI=OFF: the program runs on one machine's threads.
+set(FOPID_HAVE_MPI OFF)
+if(FOPID_MPI)
+  set(MPI_CXX_SKIP_MPICXX ON)  # the deprecated C++ bindings are not used
+  find_package(MPI COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    set(FOPID_HAVE_MPI ON)
+    find_program(FOPID_MPIEXEC NAMES mpirun mpiexec)
+  else()
+    message(STATUS "MPI not found: fopid_tune runs on one machine only (Debian: libopenmpi-dev)")
+  endif()
+endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 # No fused multiply-add contraction: GCC's default for C++ lets it choose per loop, so the scalar
@@ -59,6 +73,9 @@ endif()
 
 # ---- the library -------------------------------------------------------------------------------
 file(GLOB_RECURSE FOPID_SOURCES CONFIGURE_DEPENDS src/*.cpp)
+if(NOT FOPID_HAVE_MPI)
+  list(FILTER FOPID_SOURCES EXCLUDE REGEX "/src/tuning/mpi_evaluator\\.cpp$")
+endif()
 add_library(fopid ${FOPID_SOURCES})
 add_library(fopid::fopid ALIAS fopid)
 # The public headers use C++20 (std::numbers, std::span, designated initialisers): every
@@ -70,6 +87,10 @@ target_include_directories(fopid PUBLIC
 target_link_libraries(fopid PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
                             PRIVATE NLopt::nlopt OpenMP::OpenMP_CXX PkgConfig::FOPID_FFTW3)
 target_compile_definitions(fopid PRIVATE FOPID_VERSION="${PROJECT_VERSION}")
+if(FOPID_HAVE_MPI)
+  target_link_libraries(fopid PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(fopid PUBLIC FOPID_HAVE_MPI=1)  # mpi_evaluator.hpp is built
+endif()
 
 # The paper's scenarios are compiled into the library, so `--scenario circle` works from any
 # folder and from an installed binary; scenarios/*.json stay the one source of truth.
@@ -90,6 +111,9 @@ find_package(CLI11 REQUIRED)
 file(GLOB FOPID_TUNER_SOURCES CONFIGURE_DEPENDS tuner/*.cpp)
 add_executable(fopid_tune ${FOPID_TUNER_SOURCES})
 target_link_libraries(fopid_tune PRIVATE fopid::fopid CLI11::CLI11)
+if(FOPID_HAVE_MPI)
+  target_link_libraries(fopid_tune PRIVATE MPI::MPI_CXX)  # MPI_Init, the workers, MPI_Finalize
+endif()
 
 # The man pages, made by help2man from the program's own --help and --version, so that they
 # cannot drift from the flags: fopid_tune.1 (the commands, with packaging/fopid_tune.h2m for what

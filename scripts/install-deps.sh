@@ -3,6 +3,7 @@
 set -euo pipefail
 packages=(cmake make g++ libeigen3-dev libnlopt-cxx-dev nlohmann-json3-dev libcli11-dev help2man groff-base
           libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox libfftw3-dev pkgconf
+          libopenmpi-dev openmpi-bin  # MPI: mpirun -np N fopid_tune
           clang libclang-rt-dev libomp-dev)  # clang, its sanitizer runtimes and OpenMP: the fuzzer
 missing=()
 for p in "${packages[@]}"; do

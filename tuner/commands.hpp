@@ -47,6 +47,7 @@ struct TuneCommand {
   std::string optimizer = "ea";
   std::uint64_t seed = 1;
   int threads = 0;  // 0: all cores
+  double rank_timeout_s = 60.0;  // under mpirun (mpi_startup.hpp)
   std::string out_file = "results/tune.json";
   std::string markdown_file;
   std::string bounds;
@@ -95,6 +96,7 @@ int run_plot(const PlotCommand& command);
 struct EvalCommand {
   ModelFlags model;
   int threads = 0;  // 0: all cores
+  double rank_timeout_s = 60.0;  // under mpirun (mpi_startup.hpp)
 };
 void add_eval_command(CLI::App& app, EvalCommand& command);
 int run_eval(const EvalCommand& command);

@@ -3,6 +3,7 @@
 
 #include "commands.hpp"
 #include "flag_checks.hpp"
+#include "mpi_startup.hpp"
 #include "fopid/tuning/eval_protocol.hpp"
 
 namespace fopid::cli {
@@ -16,11 +17,13 @@ void add_eval_command(CLI::App& app, EvalCommand& command) {
   sub->add_option("--threads", command.threads, "threads for the simulations (0: all cores)")
       ->check(whole_number_of<int>())
       ->capture_default_str();
+  add_rank_timeout_flag(*sub, command.rank_timeout_s);
 }
 
 int run_eval(const EvalCommand& command) {
   const std::vector<Scenario> scenarios = command.model.scenarios();
-  EvalSession session(scenarios, command.model.sim_options(scenarios), command.threads);
+  EvalSession session(scenarios, command.model.sim_options(scenarios), command.threads,
+                      job_evaluator(command.threads, command.rank_timeout_s));
   std::string line;
   std::int64_t line_number = 0;
   while (std::getline(std::cin, line)) {

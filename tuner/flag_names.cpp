@@ -10,7 +10,7 @@ namespace {
 
 // Every library field a flag sets, with that flag. The library's messages name these fields
 // (and only these) with their "Type::member" names.
-constexpr std::array<std::pair<std::string_view, std::string_view>, 23> kFlagOfField = {{
+constexpr std::array<std::pair<std::string_view, std::string_view>, 26> kFlagOfField = {{
     {"RunOptions::budget", "--budget"},
     {"RunOptions::population", "--population"},
     {"RunOptions::initial", "--initial"},
@@ -20,6 +20,9 @@ constexpr std::array<std::pair<std::string_view, std::string_view>, 23> kFlagOfF
     {"TuneJob::checkpoint_file", "--checkpoint"},
     {"TuneJob::resume_from", "--resume"},
     {"TuningProblem::threads", "--threads"},
+    {"ThreadEvaluator::threads", "--threads"},
+    {"MpiEvaluator::threads", "--threads"},
+    {"MpiEvaluator::answer_timeout_s", "--rank-timeout"},
     {"SimOptions::error_cap", "--error-cap"},
     {"FractionalSettings::memory_length", "--memory-length"},
     {"FractionalSettings::block_length", "--block-length"},

@@ -10,9 +10,13 @@
 #include "commands.hpp"
 #include "flag_checks.hpp"
 #include "flag_names.hpp"
+#include "mpi_startup.hpp"
 #include "shell_words.hpp"
 #include "fopid/support/errors.hpp"
 #include "fopid/support/version.hpp"
+#if FOPID_HAVE_MPI
+#include "fopid/tuning/mpi_evaluator.hpp"
+#endif
 
 namespace {
 
@@ -33,9 +37,13 @@ std::string command_line(int argc, char** argv) {
   return fopid::cli::shell_command("fopid_tune", std::vector<std::string>(argv + 1, argv + argc));
 }
 
+// The exit status when a rank was lost under mpirun.
+[[maybe_unused]] constexpr int kLostRankStatus = 3;
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  fopid::cli::MpiStartup mpi(argc, argv);
   CLI::App app{"fopid_tune: tune fractional-order PI^a D^b computed-torque controllers for a "
                "differential-drive robot by evolutionary search over closed-loop simulations. "
                "The default command is tune: `fopid_tune --scenario all` is `fopid_tune tune "
@@ -56,38 +64,59 @@ int main(int argc, char** argv) {
 
   std::vector<std::string> args = with_default_command(argc, argv);
   std::reverse(args.begin(), args.end());  // CLI11 takes the arguments in reverse order
+  if (mpi.is_worker()) {
+    // Rank 0 parses the same words and says what is wrong with them; a worker only listens.
+    std::string parse_error;
+    try {
+      app.parse(args);
+    } catch (const CLI::Error& e) {
+      parse_error = std::string("the command line does not parse: ") + e.what();
+    }
+    return mpi.run_worker(app, tune, eval, parse_error);
+  }
+  const auto finish = [&mpi](int status) {
+    mpi.finish(status);
+    return status;
+  };
   try {
     app.parse(args);
   } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
+    return finish(app.exit(e));
   } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
+    return finish(app.exit(e));
   } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
+    return finish(app.exit(e));
   } catch (const CLI::ValidationError& e) {
     std::cerr << "fopid_tune: " << fopid::cli::one_line(fopid::cli::flag_error_message(e.what()))
               << "\n";
-    return 2;
+    return finish(2);
   } catch (const CLI::ConversionError& e) {
     std::cerr << "fopid_tune: " << fopid::cli::one_line(fopid::cli::flag_error_message(e.what()))
               << "\n";
-    return 2;
+    return finish(2);
   } catch (const CLI::ParseError& e) {
     std::cerr << "fopid_tune: " << fopid::cli::one_line(e.what()) << "\n";
-    return 2;
+    return finish(2);
   }
   try {
-    if (app.got_subcommand("simulate")) return fopid::cli::run_simulate(simulate);
-    if (app.got_subcommand("plot")) return fopid::cli::run_plot(plot);
-    if (app.got_subcommand("eval")) return fopid::cli::run_eval(eval);
-    if (app.got_subcommand("report")) return fopid::cli::run_report(report);
-    return fopid::cli::run_tune(tune, command_line(argc, argv));
+    if (app.got_subcommand("simulate")) return finish(fopid::cli::run_simulate(simulate));
+    if (app.got_subcommand("plot")) return finish(fopid::cli::run_plot(plot));
+    if (app.got_subcommand("eval")) return finish(fopid::cli::run_eval(eval));
+    if (app.got_subcommand("report")) return finish(fopid::cli::run_report(report));
+    return finish(fopid::cli::run_tune(tune, command_line(argc, argv)));
+#if FOPID_HAVE_MPI
+  } catch (const fopid::EvaluatorFailure& e) {
+    // A lost rank never reaches MPI_Finalize: every rank ends now. The files written so far
+    // (the last checkpoint) stay as they are.
+    std::cerr << "fopid_tune: " << fopid::cli::one_line(e.what()) << "\n" << std::flush;
+    mpi.abort(kLostRankStatus);
+#endif
   } catch (const fopid::InputError& e) {
     // The library names its fields; the user sees the flags that set them.
     std::cerr << "fopid_tune: " << fopid::cli::one_line(fopid::cli::in_flag_names(e.what())) << "\n";
-    return 2;
+    return finish(2);
   } catch (const std::exception& e) {
     std::cerr << "fopid_tune: internal error: " << fopid::cli::one_line(e.what()) << "\n";
-    return 1;
+    return finish(1);
   }
 }

@@ -8,6 +8,7 @@
 
 #include "commands.hpp"
 #include "flag_checks.hpp"
+#include "mpi_startup.hpp"
 #include "output_plan.hpp"
 #include "fopid/outputs/results.hpp"
 #include "fopid/support/errors.hpp"
@@ -173,6 +174,7 @@ void add_tune_command(CLI::App& app, TuneCommand& command) {
   sub->add_option("--threads", command.threads, "threads for the simulations (0: all cores)")
       ->check(whole_number_of<int>())
       ->capture_default_str();
+  add_rank_timeout_flag(*sub, command.rank_timeout_s);
   sub->add_option("--out", command.out_file, "result JSON file (-: standard output, without Table 1)")
       ->check(not_empty())
       ->capture_default_str();
@@ -224,6 +226,9 @@ int run_tune(const TuneCommand& command, const std::string& command_line) {
   check_tune_outputs(command, job.scenarios);
   const OutputPlan outputs = output_plan(command);
   outputs.check();
+  // Under mpirun the workers' start-up messages are taken here: a rank that cannot build the
+  // problem ends the job before any work.
+  job.evaluator = job_evaluator(command.threads, command.rank_timeout_s);
   warn_if_nothing_searched(job);
 
   TuneObserver observer(command.quiet);

@@ -7,8 +7,9 @@
 
 namespace fopid {
 
-EvalSession::EvalSession(const std::vector<Scenario>& scenarios, const SimOptions& options, int threads)
-    : problem_(scenarios, options, Bounds{}, 0, threads) {}  // no box, no budget: neither is used
+EvalSession::EvalSession(const std::vector<Scenario>& scenarios, const SimOptions& options, int threads,
+                         BatchEvaluator* evaluator)
+    : problem_(scenarios, options, Bounds{}, 0, threads, evaluator) {}  // no box, no budget: neither is used
 
 std::vector<CandidateCost> EvalSession::evaluate(const std::vector<Gains>& gains) const {
   const std::vector<SimResult> results = problem_.simulate_batch_all(gains);

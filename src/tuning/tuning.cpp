@@ -58,9 +58,11 @@ double total_cost(const std::vector<SimResult>& results) {
 TuneOutcome run_tune_job(const TuneJob& job) {
   job.validate();
   if (job.resume_from != nullptr) check_checkpoint_fits(*job.resume_from, job, job.resume_file);
-  TuningProblem problem(job.scenarios, job.simulation, job.bounds, job.run.budget, job.threads);
+  TuningProblem problem(job.scenarios, job.simulation, job.bounds, job.run.budget, job.threads,
+                        job.evaluator);
   TuneOutcome outcome;
   outcome.threads = problem.threads();
+  outcome.ranks = problem.ranks();
   outcome.initial_cost =
       total_cost(problem.simulate_all(Gains::from_vector(job.run.start_point(job.bounds))));
   outcome.paper_scenarios = problem.simulate_all(paper_optimal_gains());

@@ -1,31 +1,22 @@
 #include "fopid/tuning/tuning_problem.hpp"
 
 #include <algorithm>
-#include <exception>
 #include <numeric>
-#include <thread>
-
-#include <omp.h>
 
 #include "fopid/support/errors.hpp"
+#include "tuning/parallel_for.hpp"
+#include "tuning/simulation_batch.hpp"
 
 namespace fopid {
 
-int resolve_thread_count(int requested, const std::string& field) {
-  if (requested < 0 || requested > kMaxThreads) {
-    throw InputError(field + " = " + std::to_string(requested) + ": must be in [0, " +
-                     std::to_string(kMaxThreads) + "] (0: all cores)");
-  }
-  if (requested > 0) return requested;
-  const auto cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  return std::min(cores, kMaxThreads);
-}
-
 TuningProblem::TuningProblem(const std::vector<Scenario>& scenarios, const SimOptions& options,
-                             Bounds bounds, std::int64_t budget, int threads)
+                             Bounds bounds, std::int64_t budget, int threads,
+                             BatchEvaluator* evaluator)
     : Problem(bounds, budget),
       options_(options),
-      threads_(resolve_thread_count(threads, "TuningProblem::threads")) {
+      threads_(resolve_thread_count(threads, "TuningProblem::threads")),
+      own_evaluator_(evaluator == nullptr ? std::make_unique<ThreadEvaluator>(threads_) : nullptr),
+      evaluator_(evaluator == nullptr ? own_evaluator_.get() : evaluator) {
   if (scenarios.empty()) throw InputError("TuningProblem: no scenario given");
   for (const Scenario& s : scenarios) {
     options.validate(s.sample_time_s);
@@ -40,40 +31,15 @@ TuningProblem::TuningProblem(const std::vector<Scenario>& scenarios, const SimOp
   });
 }
 
-namespace {
-
-// Runs body(pair) for pair = 0 … count−1 on `threads` threads; the first exception is rethrown
-// once all threads are done (an exception must not leave an OpenMP region).
-template <typename Body>
-void parallel_for(std::size_t count, int threads, Body body) {
-  std::exception_ptr error;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-  for (std::size_t i = 0; i < count; ++i) {
-    try {
-      body(i);
-    } catch (...) {
-#pragma omp critical(fopid_parallel_error)
-      if (!error) error = std::current_exception();
-    }
-  }
-  if (error) std::rethrow_exception(error);
+std::unique_ptr<WorkBatch> TuningProblem::rebuild(std::span<const double> description) const {
+  return std::make_unique<SimulationBatch>(scenarios_, options_,
+                                           SimulationBatch::gains_from_description(description));
 }
 
-}  // namespace
-
 std::vector<SimResult> TuningProblem::simulate_batch_all(std::span<const Gains> gains) const {
-  // Work items: (group of up to kSimulationLanes candidates, scenario), the longest scenarios
-  // handed out first; each item writes its own slots of `results`.
-  const std::size_t groups = (gains.size() + kSimulationLanes - 1) / kSimulationLanes;
-  std::vector<SimResult> results(gains.size() * scenarios_.size());
-  parallel_for(groups * scenarios_.size(), threads_, [&](std::size_t item) {
-    const std::size_t scenario = longest_first_[item / groups];
-    const std::size_t first = (item % groups) * kSimulationLanes;
-    const std::size_t count = std::min(kSimulationLanes, gains.size() - first);
-    simulate_batch(scenarios_[scenario], gains.subspan(first, count), options_,
-                   std::span<SimResult>(results).subspan(scenario * gains.size() + first, count));
-  });
-  return results;
+  SimulationBatch batch(scenarios_, options_, std::vector<Gains>(gains.begin(), gains.end()));
+  evaluator_->run(batch);
+  return std::move(batch.results());
 }
 
 void TuningProblem::evaluate_batch(std::span<const ParameterVector> points, std::span<double> costs) {
@@ -92,6 +58,8 @@ std::vector<SimResult> TuningProblem::simulate_all(const Gains& gains, bool reco
   std::vector<SimResult> results(scenarios_.size());
   SimOptions options = options_;
   options.record_trace = record_trace;
+  // One candidate's scenarios, on this process's threads: with a trace (reports) they are no
+  // work to send elsewhere.
   parallel_for(scenarios_.size(), threads_, [&](std::size_t i) {
     const std::size_t s = longest_first_[i];
     results[s] = simulate(scenarios_[s], gains, options);

@@ -101,6 +101,7 @@ inline std::string repeatable_result(const std::string& file) {
   nlohmann::json j = nlohmann::json::parse(read_file(file));
   j.erase("command");
   j.erase("threads");
+  j.erase("ranks");
   for (auto& run : j["runs"]) run.erase("wall_seconds");
   return j.dump();
 }

@@ -36,6 +36,7 @@ TuneJob small_job(std::vector<std::string> optimizers, std::int64_t budget, int 
 std::string repeatable_part(const TuneJob& job, const TuneOutcome& outcome) {
   nlohmann::json j = tune_result_json(job, outcome, "");
   j.erase("threads");
+  j.erase("ranks");
   for (auto& run : j["runs"]) run.erase("wall_seconds");
   return j.dump();
 }

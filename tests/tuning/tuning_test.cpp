@@ -66,6 +66,7 @@ TuneJob small_job(int threads, std::vector<std::string> optimizers, std::int64_t
 // The result file without what depends on how the run was executed.
 nlohmann::json repeatable_part(nlohmann::json j) {
   j.erase("threads");
+  j.erase("ranks");
   j.erase("command");
   for (auto& run : j["runs"]) run.erase("wall_seconds");
   return j;

@@ -40,9 +40,11 @@ struct CandidateCost {
 
 class EvalSession {
  public:
-  // `threads` as resolve_thread_count takes it (0: one per core). Throws InputError for bad
-  // options, a bad thread count or an empty scenario list.
-  EvalSession(const std::vector<Scenario>& scenarios, const SimOptions& options, int threads);
+  // `threads` as resolve_thread_count takes it (0: one per core); `evaluator` runs the batches
+  // (not owned; null: this process's threads). Throws InputError for bad options, a bad thread
+  // count or an empty scenario list.
+  EvalSession(const std::vector<Scenario>& scenarios, const SimOptions& options, int threads,
+              BatchEvaluator* evaluator = nullptr);
 
   // Costs of a batch, in parallel; element i belongs to gains[i].
   std::vector<CandidateCost> evaluate(const std::vector<Gains>& gains) const;

@@ -6,6 +6,7 @@
 
 #include "fopid/model/scenario.hpp"
 #include "fopid/sim/simulate.hpp"
+#include "fopid/tuning/batch_evaluator.hpp"
 #include "fopid/tuning/optimizer.hpp"
 #include "fopid/tuning/paper_problem.hpp"
 #include "fopid/tuning/run_observer.hpp"
@@ -21,6 +22,9 @@ struct TuneJob {
   RunOptions run = paper_run_options();          // budget, seed, initial point, population
   std::vector<std::string> optimizers = {"ea"};  // each gets its own full budget
   int threads = 1;                               // 0: one per core (resolve_thread_count)
+  // Runs the problem's batches (batch_evaluator.hpp; e.g. an MpiEvaluator over MPI ranks), not
+  // owned; null: the problem's own OpenMP threads. The result does not depend on it.
+  BatchEvaluator* evaluator = nullptr;
   // Watches every run of the job (run_observer.hpp): progress, and stop requests (e.g. Ctrl-C),
   // after which the job stops before its next batch. Not owned; may be null.
   RunObserver* observer = nullptr;
@@ -52,6 +56,7 @@ struct TuneOutcome {
   std::size_t best_run = 0;        // index of the run with the lowest best cost
   bool interrupted = false;
   int threads = 0;                 // the threads the job ran on (job.threads resolved)
+  int ranks = 1;                   // the processes that evaluated its batches
 };
 
 // Runs every optimiser of the job on a fresh TuningProblem with the job's budget and seed.

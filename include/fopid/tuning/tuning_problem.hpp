@@ -2,48 +2,49 @@
 // The tuning problem: the selected scenarios, the criterion and the box, behind Problem's one door.
 //
 // One evaluation is one candidate over all selected scenarios; its cost is the sum of the
-// scenario costs, in scenario order. A batch runs every (candidate, scenario) pair in parallel
-// with OpenMP and writes each result by index into a pre-sized buffer, so the costs are the same
-// bit for bit whatever the thread count. evaluate() keeps no state but the counters of Problem:
-// it is the seam where evaluation could later spread over several machines.
+// scenario costs, in scenario order. A batch is cut into work items (a group of up to
+// kSimulationLanes candidates × one scenario) that its BatchEvaluator (batch_evaluator.hpp) runs
+// on this process's OpenMP threads or over MPI ranks; each item writes its results by index into
+// a pre-sized buffer, so the costs are the same bit for bit whatever the thread or rank count.
+// evaluate() keeps no state but the counters of Problem. As a WorkSource, the problem rebuilds on
+// an MPI worker the batch that rank 0 sent it (mpi_evaluator.hpp).
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "fopid/model/scenario.hpp"
 #include "fopid/sim/simulate.hpp"
+#include "fopid/tuning/batch_evaluator.hpp"
 #include "fopid/tuning/problem.hpp"
 
 namespace fopid {
 
-// More threads than this are refused: far more than any machine has cores, and OpenMP crashes
-// when asked for millions.
-inline constexpr int kMaxThreads = 1024;
-
-// The one rule for a thread count of the library: `requested` in [0, kMaxThreads], where 0
-// means one thread per core (std::thread::hardware_concurrency(), at least 1, at most
-// kMaxThreads). Returns the count to run with, in [1, kMaxThreads]. Throws InputError naming
-// `field`, e.g. "TuneJob::threads = -1: must be in [0, 1024] (0: all cores)".
-int resolve_thread_count(int requested, const std::string& field);
-
-class TuningProblem final : public Problem {
+class TuningProblem final : public Problem, public WorkSource {
  public:
-  // `threads` as resolve_thread_count takes it (0: one per core). Throws InputError for bad
-  // options, a bad thread count or an empty scenario list.
+  // `threads` as resolve_thread_count takes it (0: one per core). `evaluator` (not owned; it
+  // outlives the problem) runs the batches; null: a ThreadEvaluator on `threads` threads. Throws
+  // InputError for bad options, a bad thread count or an empty scenario list.
   TuningProblem(const std::vector<Scenario>& scenarios, const SimOptions& options, Bounds bounds,
-                std::int64_t budget, int threads);
+                std::int64_t budget, int threads, BatchEvaluator* evaluator = nullptr);
 
   const std::vector<CompiledScenario>& scenarios() const { return scenarios_; }
   const SimOptions& options() const { return options_; }
   int threads() const { return threads_; }  // the count resolved, in [1, kMaxThreads]
+  int ranks() const { return evaluator_->ranks(); }  // processes evaluating the batches
+
+  // The batch of simulate_batch_all for the candidates that `description` lists (5 numbers a
+  // candidate). Throws std::invalid_argument for a count of numbers that is no whole number of
+  // candidates.
+  std::unique_ptr<WorkBatch> rebuild(std::span<const double> description) const override;
 
   // Each scenario's result for one gains vector, in parallel; not counted against the budget
   // (for reports: the paper's gains, the optimum).
   std::vector<SimResult> simulate_all(const Gains& gains, bool record_trace = false) const;
 
-  // Every (candidate, scenario) result of a batch, in parallel and in lock-step, not counted
+  // Every (candidate, scenario) result of a batch, by the evaluator and in lock-step, not counted
   // against the budget and not limited to the box: results[s · gains.size() + c] for scenario s
-  // and candidate c. evaluate() sums these; `fopid_tune eval` reports them.
+  // and candidate c, without traces. evaluate() sums these; `fopid_tune eval` reports them.
   std::vector<SimResult> simulate_batch_all(std::span<const Gains> gains) const;
 
  protected:
@@ -54,6 +55,8 @@ class TuningProblem final : public Problem {
   std::vector<std::size_t> longest_first_;  // scenario indices by decreasing sample count
   SimOptions options_;
   int threads_;
+  std::unique_ptr<ThreadEvaluator> own_evaluator_;  // when none was given
+  BatchEvaluator* evaluator_;
 };
 
 }  // namespace fopid

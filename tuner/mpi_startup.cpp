@@ -1,0 +1,146 @@
+#include "mpi_startup.hpp"
+
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <memory>
+#include <optional>
+
+#include "flag_checks.hpp"
+#include "fopid/support/errors.hpp"
+#include "fopid/tuning/tuning_problem.hpp"
+
+#if FOPID_HAVE_MPI
+#include <mpi.h>
+
+#include "fopid/tuning/mpi_evaluator.hpp"
+#endif
+
+namespace fopid::cli {
+
+namespace {
+
+// Whether an MPI launcher started this process: OpenMPI's mpirun sets OMPI_COMM_WORLD_SIZE,
+// PMIx launchers (srun --mpi=pmix) PMIX_RANK, the older PMI ones PMI_RANK.
+bool launched_by_mpi() {
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK"}) {
+    if (std::getenv(name) != nullptr) return true;
+  }
+  return false;
+}
+
+bool under_mpi = false;
+#if FOPID_HAVE_MPI
+std::unique_ptr<MpiEvaluator> rank0_evaluator;
+#endif
+
+}  // namespace
+
+MpiStartup::MpiStartup([[maybe_unused]] int& argc, [[maybe_unused]] char**& argv) {
+#if FOPID_HAVE_MPI
+  if (!launched_by_mpi()) return;
+  // Only the main thread calls MPI; the OpenMP threads compute.
+  int provided = 0;
+  MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
+  initialized_ = true;
+  under_mpi = true;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+  MPI_Comm_size(MPI_COMM_WORLD, &ranks_);
+  if (rank_ > 0) {
+    // mpirun turns Ctrl-C into SIGTERM to every rank: rank 0 stops after its batch and writes
+    // the interrupted result, for which the workers must still answer that batch.
+    std::signal(SIGINT, SIG_IGN);
+    std::signal(SIGTERM, SIG_IGN);
+  }
+#endif
+}
+
+MpiStartup::~MpiStartup() {
+#if FOPID_HAVE_MPI
+  if (!initialized_) return;
+  rank0_evaluator.reset();
+  MPI_Finalize();
+#endif
+}
+
+int MpiStartup::run_worker([[maybe_unused]] const CLI::App& app,
+                           [[maybe_unused]] const TuneCommand& tune,
+                           [[maybe_unused]] const EvalCommand& eval,
+                           [[maybe_unused]] const std::string& parse_error) {
+#if FOPID_HAVE_MPI
+  // What this rank evaluates: the problem of the command, built as rank 0 builds it. Rank 0
+  // checks the same flags and reports what is wrong; this rank only says that it cannot serve.
+  std::optional<TuningProblem> problem;
+  int threads = 1;
+  std::string setup_error = parse_error;
+  if (setup_error.empty()) {
+    try {
+      const ModelFlags* model = nullptr;
+      if (app.got_subcommand("eval")) {
+        model = &eval.model;
+        threads = eval.threads;
+      } else if (!app.got_subcommand("simulate") && !app.got_subcommand("plot") &&
+                 !app.got_subcommand("report")) {
+        model = &tune.model;
+        threads = tune.threads;
+      }
+      if (model != nullptr) {
+        const std::vector<Scenario> scenarios = model->scenarios();
+        problem.emplace(scenarios, model->sim_options(scenarios), Bounds{}, 0, threads);
+        threads = problem->threads();
+      } else {
+        threads = 1;  // a command with no batches: this rank waits for the end
+      }
+    } catch (const std::exception& e) {
+      setup_error = e.what();
+    }
+  }
+  return serve_mpi_batches(problem ? &*problem : nullptr, threads, setup_error);
+#else
+  return 0;
+#endif
+}
+
+void MpiStartup::finish([[maybe_unused]] int status) {
+#if FOPID_HAVE_MPI
+  if (!initialized_ || rank_ > 0 || finished_) return;
+  finished_ = true;
+  end_mpi_workers(status);
+#endif
+}
+
+void MpiStartup::abort(int status) {
+#if FOPID_HAVE_MPI
+  if (initialized_) MPI_Abort(MPI_COMM_WORLD, status);
+#endif
+  std::exit(status);
+}
+
+BatchEvaluator* job_evaluator([[maybe_unused]] int threads, double rank_timeout_s) {
+  // Checked in a single process too: a command that is wrong under mpirun is wrong without it.
+  if (!(rank_timeout_s > 0.0)) {
+    char value[32];
+    std::snprintf(value, sizeof value, "%g", rank_timeout_s);
+    throw InputError("MpiEvaluator::answer_timeout_s = " + std::string(value) +
+                     ": must be a number of seconds > 0");
+  }
+#if FOPID_HAVE_MPI
+  if (!under_mpi) return nullptr;
+  if (!rank0_evaluator) rank0_evaluator = std::make_unique<MpiEvaluator>(threads, rank_timeout_s);
+  return rank0_evaluator.get();
+#else
+  return nullptr;
+#endif
+}
+
+void add_rank_timeout_flag(CLI::App& command, double& rank_timeout_s) {
+  command
+      .add_option("--rank-timeout", rank_timeout_s,
+                  "under mpirun: end the job if a rank holding work sends nothing for this many "
+                  "seconds")
+      ->check(finite_number())
+      ->capture_default_str();
+}
+
+}  // namespace fopid::cli
