@@ -212,11 +212,13 @@ if(FOPID_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   file(GLOB_RECURSE FOPID_TEST_SOURCES CONFIGURE_DEPENDS tests/*_test.cpp)
-  list(FILTER FOPID_TEST_SOURCES EXCLUDE REGEX "/tests/(consumer|fuzz)/")
+  list(FILTER FOPID_TEST_SOURCES EXCLUDE REGEX "/tests/(consumer|fuzz|mpi)/")
   # The program's one table from library fields to flags is tested on its own too.
   add_executable(fopid_tests ${FOPID_TEST_SOURCES} tuner/flag_names.cpp)
+  # src/: the internal headers some tests check directly (tuning/simulation_batch.hpp).
   target_include_directories(fopid_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests
-                                                 ${CMAKE_CURRENT_SOURCE_DIR}/tuner)
+                                                 ${CMAKE_CURRENT_SOURCE_DIR}/tuner
+                                                 ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_link_libraries(fopid_tests PRIVATE fopid::fopid GTest::gmock GTest::gtest_main
                                             OpenMP::OpenMP_CXX)
   # The C compiler that checks the exported C header (tests/control/export_test.cpp); "" skips that test.
@@ -236,6 +238,21 @@ if(FOPID_BUILD_TESTS)
   target_compile_definitions(fopid_tests PRIVATE FOPID_BUILD_DIR="${CMAKE_BINARY_DIR}"
                                                  FOPID_CMAKE_COMMAND="${CMAKE_COMMAND}")
   gtest_discover_tests(fopid_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # mpirun --oversubscribe -np 3 fopid_tune ... (tests/mpi/): OpenMPI refuses to run as root
+  # without the two variables, and CI runs as root.
+  if(FOPID_HAVE_MPI AND FOPID_MPIEXEC)
+    file(GLOB FOPID_MPI_TEST_SOURCES CONFIGURE_DEPENDS tests/mpi/*_test.cpp)
+    add_executable(fopid_mpi_tests ${FOPID_MPI_TEST_SOURCES})
+    target_include_directories(fopid_mpi_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+    target_link_libraries(fopid_mpi_tests PRIVATE nlohmann_json::nlohmann_json GTest::gmock
+                                                  GTest::gtest_main)
+    target_compile_definitions(fopid_mpi_tests PRIVATE
+      FOPID_TUNE_BINARY="$<TARGET_FILE:fopid_tune>" FOPID_MPIEXEC="${FOPID_MPIEXEC}"
+      FOPID_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+    add_dependencies(fopid_mpi_tests fopid_tune)
+    gtest_discover_tests(fopid_mpi_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
+                         ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  endif()
   # The layer rule of src/ and include/fopid/ (cmake/check_layers.cmake).
   add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DFOPID_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
                                  -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/check_layers.cmake)

@@ -25,12 +25,12 @@ _fopid_tune() {
   local flags
   case "${command:-tune}" in
     tune)
-      flags="$model --budget --optimizer --seed --threads --out --markdown --bounds --checkpoint
+      flags="$model --budget --optimizer --seed --threads --rank-timeout --out --markdown --bounds --checkpoint
         --resume --initial --population --quiet --plot --gnuplot --export --export-header
         --export-memory"
       ;;
     simulate) flags="$model --gains --out" ;;
-    eval) flags="$model --threads" ;;
+    eval) flags="$model --threads --rank-timeout" ;;
     plot) flags="$model --gains --out --format --gnuplot" ;;
     report) flags="--figures --out --settle" ;;
   esac
@@ -90,7 +90,7 @@ _fopid_tune() {
       ;;
     --budget | --seed | --threads | --population | --bounds | --substeps | --tau-max | \
       --memory-length | --block-length | --oustaloup-order | --band-low | --band-high | \
-      --error-cap | --export-memory | --settle)
+      --error-cap | --export-memory | --settle | --rank-timeout)
       return  # a number or a list typed by hand
       ;;
   esac

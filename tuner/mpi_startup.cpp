@@ -52,6 +52,7 @@ MpiStartup::MpiStartup([[maybe_unused]] int& argc, [[maybe_unused]] char**& argv
     // the interrupted result, for which the workers must still answer that batch.
     std::signal(SIGINT, SIG_IGN);
     std::signal(SIGTERM, SIG_IGN);
+    std::signal(SIGUSR1, SIG_IGN);  // `kill -USR1 <mpirun>`: rank 0 stops the job
   }
 #endif
 }
@@ -131,6 +132,23 @@ BatchEvaluator* job_evaluator([[maybe_unused]] int threads, double rank_timeout_
   return rank0_evaluator.get();
 #else
   return nullptr;
+#endif
+}
+
+bool running_under_mpi() { return under_mpi; }
+
+std::string mpi_traffic_summary() {
+#if FOPID_HAVE_MPI
+  if (!rank0_evaluator || rank0_evaluator->traffic().batches == 0) return "";
+  const MpiTraffic& t = rank0_evaluator->traffic();
+  const auto batches = static_cast<double>(t.batches);
+  char line[160];
+  std::snprintf(line, sizeof line, "mpi: %d ranks, %lld batches, %.1f messages and %.1f kB a batch (rank 0's)",
+                rank0_evaluator->ranks(), static_cast<long long>(t.batches),
+                static_cast<double>(t.messages) / batches, static_cast<double>(t.bytes) / batches / 1e3);
+  return line;
+#else
+  return "";
 #endif
 }
 

@@ -49,6 +49,13 @@ class MpiStartup {
 // which takes the workers' start-up messages). Throws InputError as MpiEvaluator does.
 BatchEvaluator* job_evaluator(int threads, double rank_timeout_s);
 
+// Under mpirun, after the work: "mpi: 3 ranks, 101 batches, 6.2 messages and
+// 9.8 kB a batch (rank 0's, sent and received)"; "" in a single process or before any batch.
+std::string mpi_traffic_summary();
+
+// Whether this process is a rank of an MPI job (MpiStartup called MPI_Init).
+bool running_under_mpi();
+
 // --rank-timeout, for the commands that evaluate batches (tune, eval).
 void add_rank_timeout_flag(CLI::App& command, double& rank_timeout_s);
 inline constexpr double kDefaultRankTimeoutS = 60.0;

@@ -236,9 +236,14 @@ int run_tune(const TuneCommand& command, const std::string& command_line) {
   stop_requested.store(false);
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
+  // mpirun passes SIGUSR1 on to every rank and otherwise leaves the job alone, where Ctrl-C
+  // makes it kill the ranks a second after SIGTERM: `kill -USR1 <mpirun>` stops as Ctrl-C
+  // stops one process.
+  if (running_under_mpi()) std::signal(SIGUSR1, request_stop);
   const TuneOutcome outcome = run_tune_job(job);
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
+  if (running_under_mpi()) std::signal(SIGUSR1, SIG_DFL);
   observer.finish();
 
   if (outcome.runs.empty()) {
@@ -252,6 +257,7 @@ int run_tune(const TuneCommand& command, const std::string& command_line) {
   if (!outputs.uses_standard_output()) std::cout << table;
   if (!command.quiet) {
     for (const OptimizerRun& run : outcome.runs) std::cerr << run.result.brief_report() << "\n";
+    if (const std::string traffic = mpi_traffic_summary(); !traffic.empty()) std::cerr << traffic << "\n";
     if (command.out_file != "-") std::cerr << "wrote " << command.out_file << "\n";
   }
   warn_if_best_diverges(job, outcome);

@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <deque>
+#include <list>
 #include <exception>
 #include <thread>
 
@@ -28,7 +30,11 @@ enum Tag : int {
 };
 
 constexpr int kChunksPerWorker = 2;  // in flight: one to run, one waiting, so a worker never idles
-constexpr auto kPollInterval = std::chrono::microseconds(100);  // between probes while waiting
+// Waiting for a message: probes with a yield of the core in between for the first kSpinTime (an
+// answer is usually that close), then with kPollInterval of sleep, so that a rank waiting for
+// long leaves the core to the ranks that compute (an oversubscribed machine, rank 0's optimiser).
+constexpr auto kSpinTime = std::chrono::milliseconds(2);
+constexpr auto kPollInterval = std::chrono::microseconds(200);
 
 bool start_messages_taken = false;
 
@@ -37,13 +43,23 @@ using Clock = std::chrono::steady_clock;
 // Waits for a message from `source` (or any) with `tag` (or any) without spinning a core: MPI's
 // blocking receive polls at full speed, which would take the core an oversubscribed rank's
 // neighbour computes on.
+// Yields the core (while the wait is young) or sleeps: a pause between two probes.
+void pause_since(Clock::time_point waiting_since) {
+  if (Clock::now() - waiting_since < kSpinTime) {
+    std::this_thread::yield();
+  } else {
+    std::this_thread::sleep_for(kPollInterval);
+  }
+}
+
 MPI_Status wait_for_message(int source, int tag) {
   MPI_Status status;
+  const auto start = Clock::now();
   for (;;) {
     int arrived = 0;
     MPI_Iprobe(source, tag, MPI_COMM_WORLD, &arrived, &status);
     if (arrived != 0) return status;
-    std::this_thread::sleep_for(kPollInterval);
+    pause_since(start);
   }
 }
 
@@ -72,9 +88,57 @@ std::vector<std::string> take_start_messages() {
 
 }  // namespace
 
+// Rank 0's sends, without blocking: a blocking send to a rank that stopped waits for ever once
+// the shared-memory queue to it is full, and the timeout could never be checked. Each message's
+// buffer is kept until MPI is done with it.
+class PendingSends {
+ public:
+  PendingSends() = default;
+  PendingSends(const PendingSends&) = delete;
+  PendingSends& operator=(const PendingSends&) = delete;
+  ~PendingSends() {
+    // Only after a failure can a send still be pending: the job is being aborted.
+    for (Send& s : sends_) {
+      int done = 0;
+      MPI_Test(&s.request, &done, MPI_STATUS_IGNORE);
+      if (done == 0) {
+        MPI_Cancel(&s.request);
+        MPI_Request_free(&s.request);
+      }
+    }
+  }
+
+  template <typename T>
+  void send(const std::vector<T>& values, MPI_Datatype type, int destination, int tag) {
+    reap();
+    Send& s = sends_.emplace_back();
+    s.buffer.resize(values.size() * sizeof(T));
+    std::memcpy(s.buffer.data(), values.data(), s.buffer.size());
+    MPI_Isend(s.buffer.data(), static_cast<int>(values.size()), type, destination, tag,
+              MPI_COMM_WORLD, &s.request);
+  }
+
+  // Forgets the sends that MPI has finished.
+  void reap() {
+    for (auto it = sends_.begin(); it != sends_.end();) {
+      int done = 0;
+      MPI_Test(&it->request, &done, MPI_STATUS_IGNORE);
+      it = done != 0 ? sends_.erase(it) : std::next(it);
+    }
+  }
+
+ private:
+  struct Send {
+    MPI_Request request = MPI_REQUEST_NULL;
+    std::vector<unsigned char> buffer;
+  };
+  std::list<Send> sends_;
+};
+
 MpiEvaluator::MpiEvaluator(int threads, double answer_timeout_s)
     : threads_(resolve_thread_count(threads, "MpiEvaluator::threads")),
-      answer_timeout_s_(answer_timeout_s) {
+      answer_timeout_s_(answer_timeout_s),
+      sends_(std::make_unique<PendingSends>()) {
   if (!(answer_timeout_s > 0.0) || !std::isfinite(answer_timeout_s)) {
     throw InputError("MpiEvaluator::answer_timeout_s = " + format_double(answer_timeout_s) +
                      ": must be a finite number of seconds > 0");
@@ -89,15 +153,14 @@ MpiEvaluator::MpiEvaluator(int threads, double answer_timeout_s)
   }
 }
 
-MpiEvaluator::~MpiEvaluator() = default;
+MpiEvaluator::~MpiEvaluator() = default;  // here, where PendingSends is a complete type
 
 void MpiEvaluator::run(WorkBatch& batch) {
   ++traffic_.batches;
   const std::size_t workers = worker_threads_.size();
   const std::vector<double> description = batch.description();
   for (std::size_t w = 0; w < workers; ++w) {
-    MPI_Send(description.data(), static_cast<int>(description.size()), MPI_DOUBLE,
-             static_cast<int>(w + 1), kBatchTag, MPI_COMM_WORLD);
+    sends_->send(description, MPI_DOUBLE, static_cast<int>(w + 1), kBatchTag);
   }
   traffic_.messages += static_cast<std::int64_t>(workers);
   traffic_.bytes += static_cast<std::int64_t>(workers * description.size() * sizeof(double));
@@ -117,8 +180,7 @@ void MpiEvaluator::run(WorkBatch& batch) {
     if (next == order.size()) return;
     std::vector<std::size_t> chunk = take(worker_threads_[w]);
     const std::vector<std::uint64_t> indices(chunk.begin(), chunk.end());
-    MPI_Send(indices.data(), static_cast<int>(indices.size()), MPI_UINT64_T, static_cast<int>(w + 1),
-             kItemsTag, MPI_COMM_WORLD);
+    sends_->send(indices, MPI_UINT64_T, static_cast<int>(w + 1), kItemsTag);
     ++traffic_.messages;
     traffic_.bytes += static_cast<std::int64_t>(indices.size() * sizeof(std::uint64_t));
     if (in_flight[w].empty()) waiting_since[w] = Clock::now();
@@ -161,12 +223,14 @@ void MpiEvaluator::run(WorkBatch& batch) {
   };
 
   std::exception_ptr local_error;
+  Clock::time_point idle_since = Clock::now();
   for (;;) {
     MPI_Status status;
     int arrived = 0;
     MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &arrived, &status);
     if (arrived != 0) {
       receive_answer(status);
+      idle_since = Clock::now();
       continue;
     }
     if (next < order.size()) {
@@ -177,9 +241,11 @@ void MpiEvaluator::run(WorkBatch& batch) {
       } catch (...) {
         if (!local_error) local_error = std::current_exception();
       }
+      idle_since = Clock::now();
       continue;
     }
     if (!answers_pending()) break;
+    sends_->reap();
     const auto now = Clock::now();
     for (std::size_t w = 0; w < workers; ++w) {
       const double silent_s = std::chrono::duration<double>(now - waiting_since[w]).count();
@@ -189,7 +255,7 @@ void MpiEvaluator::run(WorkBatch& batch) {
                                " s (stopped, hung or unreachable): ending the job");
       }
     }
-    std::this_thread::sleep_for(kPollInterval);
+    pause_since(idle_since);
   }
   if (local_error) std::rethrow_exception(local_error);
 }

@@ -160,6 +160,10 @@ const char* const kTuneFlagCases[][2] = {
     {"--threads 100000000", "--threads = 100000000: must be in [0, 1024] (0: all cores)"},
     {"--threads two", "--threads = \"two\": must be a whole number"},
     {"--threads 3000000000", "--threads = \"3000000000\": must be a whole number in [-2147483648, 2147483647]"},
+    // --rank-timeout (checked in one process as under mpirun): not a positive finite number
+    {"--rank-timeout 0", "--rank-timeout = 0: must be a number of seconds > 0"},
+    {"--rank-timeout -5", "--rank-timeout = -5: must be a number of seconds > 0"},
+    {"--rank-timeout nan", "--rank-timeout = \"nan\": must be a finite number"},
     // --population
     {"--population 2", "--population = 2: must be 0 (the optimiser's default) or >= 4"},
     {"--population -1", "--population = -1: must be 0 (the optimiser's default) or >= 4"},

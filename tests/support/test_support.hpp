@@ -110,12 +110,16 @@ inline std::string source_path(const std::string& relative) {
   return std::string(FOPID_SOURCE_DIR) + "/" + relative;
 }
 
-// A fopid_tune process running in the background, its stdout and stderr going to files.
+// A fopid_tune process (or `program`, e.g. mpirun) running in the background, its stdout and
+// stderr going to files.
 class Background {
  public:
   Background(const std::vector<std::string>& arguments, const std::string& out_file,
-             const std::string& err_file) {
-    std::vector<std::string> all = {FOPID_TUNE_BINARY};
+             const std::string& err_file)
+      : Background(FOPID_TUNE_BINARY, arguments, out_file, err_file) {}
+  Background(const std::string& program, const std::vector<std::string>& arguments,
+             const std::string& out_file, const std::string& err_file) {
+    std::vector<std::string> all = {program};
     all.insert(all.end(), arguments.begin(), arguments.end());
     std::vector<char*> argv;
     for (std::string& a : all) argv.push_back(a.data());
@@ -150,6 +154,7 @@ class Background {
     return !finished_;
   }
   void signal(int number) { ::kill(pid_, number); }
+  pid_t pid() const { return pid_; }
   int wait() {
     if (!finished_) {
       ::waitpid(pid_, &status_, 0);

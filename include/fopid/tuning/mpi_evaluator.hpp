@@ -15,6 +15,7 @@
 // EvaluatorFailure naming the rank, and the program ends every rank (MPI_Abort). A rank that dies is
 // seen by mpirun, which ends every rank at once.
 #include <cstdint>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -35,6 +36,8 @@ struct MpiTraffic {
   std::int64_t messages = 0;  // sent and received by rank 0, the start-up's excluded
   std::int64_t bytes = 0;     // their payloads
 };
+
+class PendingSends;  // mpi_evaluator.cpp
 
 class MpiEvaluator final : public BatchEvaluator {
  public:
@@ -57,6 +60,7 @@ class MpiEvaluator final : public BatchEvaluator {
   double answer_timeout_s_;
   std::vector<int> worker_threads_;  // of rank r at r − 1
   MpiTraffic traffic_;
+  std::unique_ptr<PendingSends> sends_;  // rank 0 never blocks in a send
 };
 
 // On a rank > 0: sends rank 0 this rank's thread count, or `setup_error` if it is not empty

@@ -1,0 +1,285 @@
+// `mpirun --oversubscribe -np N fopid_tune ...` (CTest runs these with the variables that let
+// OpenMPI run as root): the result bytes of one process for any rank and thread count, eval's
+// answers, a checkpoint of 3 ranks resumed on 1 and 2, a killed and a stopped rank, bad input.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "support/test_support.hpp"
+
+namespace fopid {
+namespace {
+
+using ::testing::HasSubstr;
+using testing_support::Background;
+using testing_support::read_file;
+using testing_support::repeatable_result;
+using testing_support::run_cli;
+using testing_support::TempDir;
+using testing_support::wait_until;
+
+// `mpirun -q --oversubscribe -np <ranks> fopid_tune <arguments>` through the shell.
+testing_support::CommandResult run_mpi(int ranks, const std::string& arguments,
+                                       const std::string& stdin_text = "") {
+  TempDir dir;
+  testing_support::write_file(dir.file("in"), stdin_text);
+  const std::string command = std::string(FOPID_MPIEXEC) + " -q --oversubscribe -np " +
+                              std::to_string(ranks) + " " + FOPID_TUNE_BINARY + " " + arguments +
+                              " <" + dir.file("in") + " >" + dir.file("out") + " 2>" + dir.file("err");
+  const int status = std::system(command.c_str());
+  testing_support::CommandResult r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = read_file(dir.file("out"));
+  r.err = read_file(dir.file("err"));
+  return r;
+}
+
+std::vector<std::string> mpi_words(int ranks, const std::vector<std::string>& arguments) {
+  std::vector<std::string> all = {"-q", "--oversubscribe", "-np", std::to_string(ranks),
+                                  FOPID_TUNE_BINARY};
+  all.insert(all.end(), arguments.begin(), arguments.end());
+  return all;
+}
+
+int line_count(const std::string& text) { return static_cast<int>(std::count(text.begin(), text.end(), '\n')); }
+
+// The processes whose parent is `parent` (mpirun's ranks), by /proc.
+std::vector<pid_t> children_of(pid_t parent) {
+  std::vector<pid_t> children;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream stat(entry.path() / "stat");
+    std::string text((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
+    const auto close = text.rfind(')');
+    if (close == std::string::npos) continue;
+    std::istringstream rest(text.substr(close + 2));
+    char state = 0;
+    pid_t ppid = 0;
+    rest >> state >> ppid;
+    if (ppid == parent && state != 'Z') children.push_back(static_cast<pid_t>(std::stoi(name)));
+  }
+  return children;
+}
+
+// The rank of a process started by mpirun, from its environment; -1 if unknown.
+int rank_of(pid_t pid) {
+  const std::string env = read_file("/proc/" + std::to_string(pid) + "/environ");
+  const std::string key = std::string("OMPI_COMM_WORLD_RANK=");
+  const auto at = env.find(key);
+  return at == std::string::npos ? -1 : std::stoi(env.substr(at + key.size()));
+}
+
+// Alive and not a zombie.
+bool alive(pid_t pid) {
+  const std::string stat = read_file("/proc/" + std::to_string(pid) + "/stat");
+  if (stat.empty()) return false;
+  const auto close = stat.rfind(')');
+  return close != std::string::npos && stat.size() > close + 2 && stat[close + 2] != 'Z';
+}
+
+std::int64_t checkpoint_generation(const std::string& file) {
+  if (!std::filesystem::exists(file)) return 0;
+  const auto j = nlohmann::json::parse(read_file(file), nullptr, false);
+  if (j.is_discarded() || !j.contains("current") || j["current"].is_null()) return 0;
+  return j["current"]["generation"].get<std::int64_t>();
+}
+
+const std::string kNominal = "--scenario circle,s_shape,line_disturbed --budget 400 --seed 3 --quiet";
+
+TEST(MpiRun, ThreeRanksGiveTheResultBytesOfOneProcessForAnyThreadCount) {
+  TempDir dir;
+  const auto one = run_cli(kNominal + " --threads 1 --out " + dir.file("one.json"));
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  for (const char* threads : {"1", "2"}) {
+    const std::string out = dir.file(std::string("three-") + threads + ".json");
+    const auto three = run_mpi(3, kNominal + " --threads " + threads + " --out " + out);
+    ASSERT_EQ(three.exit_code, 0) << three.err;
+    EXPECT_EQ(repeatable_result(out), repeatable_result(dir.file("one.json"))) << threads << " threads";
+    const auto j = nlohmann::json::parse(read_file(out));
+    EXPECT_EQ(j["ranks"], 3);
+    EXPECT_EQ(j["threads"], std::stoi(threads));
+    EXPECT_EQ(three.out, one.out) << "Table 1 on stdout";
+  }
+  EXPECT_EQ(nlohmann::json::parse(read_file(dir.file("one.json")))["ranks"], 1);
+}
+
+// NLopt's optimisers ask for one candidate a batch: 3 items, one on each rank.
+TEST(MpiRun, NloptRunsGiveTheResultBytesOfOneProcess) {
+  TempDir dir;
+  for (const char* optimizer : {"crs2", "isres"}) {
+    const std::string job = std::string("--scenario circle,s_shape,line_disturbed --budget 150 ") +
+                            "--seed 3 --quiet --threads 1 --optimizer " + optimizer;
+    const auto one = run_cli(job + " --out " + dir.file("one.json"));
+    ASSERT_EQ(one.exit_code, 0) << one.err;
+    const auto three = run_mpi(3, job + " --out " + dir.file("three.json"));
+    ASSERT_EQ(three.exit_code, 0) << three.err;
+    EXPECT_EQ(repeatable_result(dir.file("three.json")), repeatable_result(dir.file("one.json")))
+        << optimizer;
+  }
+}
+
+TEST(MpiRun, EvalAnswersAsOneProcessDoes) {
+  const std::string input =
+      "[{\"Kp\": 5.7, \"Ki\": 0.01, \"Kd\": 3.3, \"a\": 0.9, \"b\": 0.4}, "
+      "{\"Kp\": 1, \"Ki\": 1, \"Kd\": 1, \"a\": 0.7, \"b\": 0.1}, "
+      "{\"Kp\": 200, \"Ki\": 200, \"Kd\": 0, \"a\": 2, \"b\": 0}]\n"
+      "{\"Kp\": 12, \"Ki\": 0.5, \"Kd\": 6, \"a\": 0.8, \"b\": 0.6}\n"
+      "{\"Kp\": -1, \"Ki\": 0.5, \"Kd\": 6, \"a\": 0.8, \"b\": 0.6}\n";
+  const auto one = run_cli("eval --scenario all --threads 1", input);
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  ASSERT_EQ(line_count(one.out), 5);
+  const auto three = run_mpi(3, "eval --scenario all --threads 1", input);
+  ASSERT_EQ(three.exit_code, 0) << three.err;
+  EXPECT_EQ(three.out, one.out);
+}
+
+// A worker killed mid-run: mpirun ends every rank (no orphan), no result is written, and the
+// last checkpoint resumes on 1 process and on 2 ranks to the uninterrupted result bit for bit.
+TEST(MpiRun, KilledRankEndsTheJobAndItsCheckpointResumesOnOtherRankCounts) {
+  TempDir dir;
+  const std::string job = "--scenario circle,line --budget 2000 --seed 4 --quiet --threads 1";
+  const auto whole = run_cli(job + " --out " + dir.file("whole.json"));
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+
+  const std::string checkpoint = dir.file("run.ckpt");
+  std::vector<std::string> words = {"--scenario", "circle,line", "--budget", "2000", "--seed", "4",
+                                    "--quiet", "--threads", "1", "--out", dir.file("killed.json"),
+                                    "--checkpoint", checkpoint};
+  std::vector<pid_t> ranks;
+  {
+    Background mpirun(FOPID_MPIEXEC, mpi_words(3, words), dir.file("killed.out"), dir.file("killed.err"));
+    ASSERT_TRUE(mpirun.started());
+    ASSERT_TRUE(wait_until(mpirun, [&] { return checkpoint_generation(checkpoint) >= 3; }))
+        << read_file(dir.file("killed.err"));
+    ranks = children_of(mpirun.pid());
+    ASSERT_EQ(ranks.size(), 3u);
+    pid_t worker = -1;
+    for (pid_t p : ranks) {
+      if (rank_of(p) == 2) worker = p;
+    }
+    ASSERT_GT(worker, 0);
+    ::kill(worker, SIGKILL);
+    const auto killed_at = std::chrono::steady_clock::now();
+    const int status = mpirun.wait();
+    EXPECT_LT(std::chrono::steady_clock::now() - killed_at, std::chrono::seconds(10));
+    EXPECT_FALSE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "the job went on without a rank";
+  }
+  for (pid_t p : ranks) EXPECT_FALSE(alive(p)) << "rank process " << p << " outlived mpirun";
+  EXPECT_FALSE(std::filesystem::exists(dir.file("killed.json")));
+  const auto saved = nlohmann::json::parse(read_file(checkpoint));
+  EXPECT_LT(saved["current"]["problem"]["evaluations"].get<std::int64_t>(), 2000) << "killed mid-way";
+
+  const std::string resume = " --resume " + checkpoint;
+  const auto on_one = run_cli(job + " --out " + dir.file("one.json") + resume);
+  ASSERT_EQ(on_one.exit_code, 0) << on_one.err;
+  EXPECT_EQ(repeatable_result(dir.file("one.json")), repeatable_result(dir.file("whole.json")));
+  const auto on_two = run_mpi(2, job + " --out " + dir.file("two.json") + resume);
+  ASSERT_EQ(on_two.exit_code, 0) << on_two.err;
+  EXPECT_EQ(repeatable_result(dir.file("two.json")), repeatable_result(dir.file("whole.json")));
+}
+
+// A worker that stops answering (SIGSTOP): rank 0 ends the job after --rank-timeout with one
+// line naming the rank, exit status 3, and mpirun ends the stopped rank too.
+TEST(MpiRun, StoppedRankEndsTheJobAfterTheTimeoutWithOneLine) {
+  TempDir dir;
+  const std::string checkpoint = dir.file("run.ckpt");
+  std::vector<std::string> words = {"--scenario", "circle,line", "--budget", "4000", "--seed", "4",
+                                    "--quiet", "--threads", "1", "--out", dir.file("stopped.json"),
+                                    "--checkpoint", checkpoint, "--rank-timeout", "2"};
+  Background mpirun(FOPID_MPIEXEC, mpi_words(3, words), dir.file("out"), dir.file("err"));
+  ASSERT_TRUE(wait_until(mpirun, [&] { return checkpoint_generation(checkpoint) >= 2; }))
+      << read_file(dir.file("err"));
+  const std::vector<pid_t> ranks = children_of(mpirun.pid());
+  pid_t worker = -1;
+  for (pid_t p : ranks) {
+    if (rank_of(p) == 1) worker = p;
+  }
+  ASSERT_GT(worker, 0);
+  ::kill(worker, SIGSTOP);
+  const auto stopped_at = std::chrono::steady_clock::now();
+  const int status = mpirun.wait();
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - stopped_at).count();
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 3);
+  EXPECT_GE(seconds, 2.0);
+  EXPECT_LT(seconds, 30.0);
+  const std::string err = read_file(dir.file("err"));
+  EXPECT_EQ(line_count(err), 1) << err;
+  EXPECT_THAT(err, HasSubstr("fopid_tune: rank 1 has not answered for 2 s"));
+  EXPECT_FALSE(std::filesystem::exists(dir.file("stopped.json")));
+  EXPECT_GE(checkpoint_generation(checkpoint), 2) << "the last checkpoint stays";
+  for (pid_t p : ranks) EXPECT_FALSE(alive(p)) << "rank process " << p << " outlived mpirun";
+}
+
+// Stopping a job: SIGUSR1 to mpirun reaches every rank, and rank 0 stops after the batch with
+// the interrupted result and exit status 130, as Ctrl-C stops one process. Ctrl-C (SIGINT) to
+// mpirun writes the same interrupted result while the batch takes less than the second mpirun
+// leaves before it kills the ranks, but mpirun itself then ends with status 1.
+struct MpiStop {
+  int signal_number;
+  int mpirun_status;
+};
+
+class MpiRunStop : public ::testing::TestWithParam<MpiStop> {};
+
+TEST_P(MpiRunStop, WritesTheInterruptedResult) {
+  TempDir dir;
+  const std::string out = dir.file("r.json");
+  std::vector<std::string> words = {"--scenario", "circle,line", "--budget", "100000", "--seed", "4",
+                                    "--threads", "1", "--out", out};
+  Background mpirun(FOPID_MPIEXEC, mpi_words(3, words), dir.file("out"), dir.file("err"));
+  // The progress line (not --quiet) shows that the optimiser is under way.
+  ASSERT_TRUE(wait_until(mpirun, [&] { return read_file(dir.file("err")).find("eval/s") != std::string::npos; }))
+      << read_file(dir.file("err"));
+  const std::vector<pid_t> ranks = children_of(mpirun.pid());
+  mpirun.signal(GetParam().signal_number);
+  const int status = mpirun.wait();
+  ASSERT_TRUE(WIFEXITED(status)) << read_file(dir.file("err"));
+  EXPECT_EQ(WEXITSTATUS(status), GetParam().mpirun_status) << read_file(dir.file("err"));
+  ASSERT_TRUE(std::filesystem::exists(out)) << read_file(dir.file("err"));
+  const auto j = nlohmann::json::parse(read_file(out));
+  EXPECT_EQ(j["ranks"], 3);
+  EXPECT_EQ(j["runs"][0]["stop_reason"], "interrupted");
+  EXPECT_LT(j["runs"][0]["evaluations"].get<std::int64_t>(), 100000);
+  for (pid_t p : ranks) EXPECT_FALSE(alive(p)) << "rank process " << p << " outlived mpirun";
+}
+
+INSTANTIATE_TEST_SUITE_P(Signals, MpiRunStop,
+                         ::testing::Values(MpiStop{SIGUSR1, 130}, MpiStop{SIGINT, 1}),
+                         [](const auto& param_info) {
+                           return std::string(param_info.param.signal_number == SIGUSR1 ? "SIGUSR1" : "SIGINT");
+                         });
+
+// Bad input is found on rank 0 before any work: one line, exit status 2 from mpirun, nothing
+// written, whether the flag does not parse, the library refuses it or a file is missing.
+TEST(MpiRun, BadInputGetsOneLineAndStatusTwoBeforeAnyWork) {
+  TempDir dir;
+  const std::string out = " --out " + dir.file("r.json") + " --checkpoint " + dir.file("c.ckpt");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--budget x", "--budget = \"x\""},
+      {"--budget 0", "--budget = 0"},
+      {"--scenario " + dir.file("missing.json"), "missing.json"},
+      {"--rank-timeout 0", "--rank-timeout = 0"},
+      {"--threads -1", "--threads = -1"},
+  };
+  for (const auto& [flags, named] : cases) {
+    const auto r = run_mpi(3, "--quiet " + flags + out);
+    EXPECT_EQ(r.exit_code, 2) << flags << ": " << r.err;
+    EXPECT_EQ(line_count(r.err), 1) << flags << ": " << r.err;
+    EXPECT_THAT(r.err, HasSubstr(named)) << flags;
+    EXPECT_TRUE(std::filesystem::is_empty(dir.path())) << flags << ": something was written";
+  }
+}
+
+}  // namespace
+}  // namespace fopid
