@@ -250,7 +250,10 @@ if(FOPID_BUILD_TESTS)
       FOPID_TUNE_BINARY="$<TARGET_FILE:fopid_tune>" FOPID_MPIEXEC="${FOPID_MPIEXEC}"
       FOPID_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
     add_dependencies(fopid_mpi_tests fopid_tune)
-    gtest_discover_tests(fopid_mpi_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
+    # Listed from the source at configure time (gtest_discover_tests would mangle the
+    # two-variable ENVIRONMENT list).
+    gtest_add_tests(TARGET fopid_mpi_tests SOURCES ${FOPID_MPI_TEST_SOURCES} TEST_LIST FOPID_MPI_TESTS)
+    set_tests_properties(${FOPID_MPI_TESTS} PROPERTIES TIMEOUT 600
                          ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
   endif()
   # The layer rule of src/ and include/fopid/ (cmake/check_layers.cmake).

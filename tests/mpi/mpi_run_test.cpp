@@ -79,6 +79,14 @@ int rank_of(pid_t pid) {
   return at == std::string::npos ? -1 : std::stoi(env.substr(at + key.size()));
 }
 
+// The process among `processes` that is rank `rank`; -1 if none.
+pid_t process_of_rank(const std::vector<pid_t>& processes, int rank) {
+  for (pid_t p : processes) {
+    if (rank_of(p) == rank) return p;
+  }
+  return -1;
+}
+
 // Alive and not a zombie.
 bool alive(pid_t pid) {
   const std::string stat = read_file("/proc/" + std::to_string(pid) + "/stat");
@@ -163,10 +171,7 @@ TEST(MpiRun, KilledRankEndsTheJobAndItsCheckpointResumesOnOtherRankCounts) {
         << read_file(dir.file("killed.err"));
     ranks = children_of(mpirun.pid());
     ASSERT_EQ(ranks.size(), 3u);
-    pid_t worker = -1;
-    for (pid_t p : ranks) {
-      if (rank_of(p) == 2) worker = p;
-    }
+    const pid_t worker = process_of_rank(ranks, 2);
     ASSERT_GT(worker, 0);
     ::kill(worker, SIGKILL);
     const auto killed_at = std::chrono::steady_clock::now();
@@ -200,10 +205,7 @@ TEST(MpiRun, StoppedRankEndsTheJobAfterTheTimeoutWithOneLine) {
   ASSERT_TRUE(wait_until(mpirun, [&] { return checkpoint_generation(checkpoint) >= 2; }))
       << read_file(dir.file("err"));
   const std::vector<pid_t> ranks = children_of(mpirun.pid());
-  pid_t worker = -1;
-  for (pid_t p : ranks) {
-    if (rank_of(p) == 1) worker = p;
-  }
+  const pid_t worker = process_of_rank(ranks, 1);
   ASSERT_GT(worker, 0);
   ::kill(worker, SIGSTOP);
   const auto stopped_at = std::chrono::steady_clock::now();

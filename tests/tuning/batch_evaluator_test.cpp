@@ -131,10 +131,9 @@ class TableBatch final : public WorkBatch {
   void write_result(std::size_t, std::span<double>) const override {}
   void read_result(std::size_t, std::span<const double>) override {}
   std::vector<double> description() const override { return costs_; }
-  std::vector<int> runs_;
 
- private:
-  std::vector<double> costs_;
+  std::vector<double> costs_;  // before runs_, which is sized from it
+  std::vector<int> runs_;      // how often each item ran
 };
 
 TEST(BatchEvaluator, HandsOutTheLongestItemsFirstTiesInIndexOrder) {
