@@ -13,7 +13,7 @@ import sys
 LATENCY_S = {"InfiniBand": 2e-6, "10 GbE": 30e-6}
 BANDWIDTH_B_S = {"InfiniBand": 10e9, "10 GbE": 1.1e9}
 OVERHEAD_S = 5e-6            # rank 0's CPU per message (probe, receive, copy, hand out)
-RESULT_BYTES = 8 * 21 * 8    # an item's answer: 8 candidates x 21 numbers
+RESULT_BYTES = 8 * 22 * 8    # an item's answer: 8 candidates x 22 numbers
 DESCRIPTION_BYTES = 40 * 5 * 8
 
 

@@ -82,7 +82,7 @@ int MpiStartup::run_worker([[maybe_unused]] const CLI::App& app,
         model = &eval.model;
         threads = eval.threads;
       } else if (!app.got_subcommand("simulate") && !app.got_subcommand("plot") &&
-                 !app.got_subcommand("report")) {
+                 !app.got_subcommand("report") && !app.got_subcommand("study")) {
         model = &tune.model;
         threads = tune.threads;
       }
@@ -91,7 +91,7 @@ int MpiStartup::run_worker([[maybe_unused]] const CLI::App& app,
         problem.emplace(scenarios, model->sim_options(scenarios), Bounds{}, 0, threads);
         threads = problem->threads();
       } else {
-        threads = 1;  // a command with no batches: this rank waits for the end
+        threads = 1;  // a command with no batches over ranks (study: not yet): this rank waits
       }
     } catch (const std::exception& e) {
       setup_error = e.what();

@@ -5,6 +5,11 @@
 
 namespace fopid {
 
+// A metric added to ScenarioMetrics must travel between ranks too (write_metrics, read_metrics):
+// this fails to compile until kMetricNumbers and both functions say how.
+static_assert(sizeof(ScenarioMetrics) == (6 * 3 + 3) * sizeof(double),
+              "ScenarioMetrics changed: update write_metrics, read_metrics and kMetricNumbers");
+
 void write_metrics(const SimResult& result, std::span<double> out) {
   const ScenarioMetrics& m = result.metrics;
   std::size_t i = 0;
@@ -14,6 +19,7 @@ void write_metrics(const SimResult& result, std::span<double> out) {
   }
   out[i++] = m.diverged ? 1.0 : 0.0;
   out[i++] = static_cast<double>(m.diverged_at_sample);  // exact: a sample count is below 2^53
+  out[i++] = m.effort;
   out[i] = result.cost;
 }
 
@@ -26,6 +32,7 @@ SimResult read_metrics(std::span<const double> in) {
   }
   m.diverged = in[i++] != 0.0;
   m.diverged_at_sample = static_cast<std::int64_t>(in[i++]);
+  m.effort = in[i++];
   result.cost = in[i];
   return result;
 }

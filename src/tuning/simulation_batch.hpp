@@ -14,8 +14,8 @@
 namespace fopid {
 
 // The numbers of one SimResult without its trace: 6 channel triples, diverged, the sample it
-// diverged at, the cost.
-inline constexpr std::size_t kMetricNumbers = 6 * 3 + 3;
+// diverged at, the effort, the cost.
+inline constexpr std::size_t kMetricNumbers = 6 * 3 + 4;
 
 void write_metrics(const SimResult& result, std::span<double> out);  // kMetricNumbers numbers
 SimResult read_metrics(std::span<const double> in);

@@ -48,6 +48,8 @@ TEST(SimulationBatch, MetricsTravelAsNumbersBitForBit) {
     EXPECT_EQ(back.metrics.diverged, r.metrics.diverged);
     EXPECT_EQ(back.metrics.diverged_at_sample, r.metrics.diverged_at_sample);
     EXPECT_EQ(back.cost, r.cost);
+    EXPECT_EQ(metrics_to_json(back.metrics, back.cost).dump(), metrics_to_json(r.metrics, r.cost).dump())
+        << "every metric a file records";
   }
   EXPECT_TRUE(simulate(compiled, candidates(4)[3], {}).metrics.diverged) << "a diverging case is covered";
 }
