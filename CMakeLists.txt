@@ -13,6 +13,7 @@ option(FOPID_BUILD_EXAMPLES "Build the example programs in examples/" ON)
 option(FOPID_MAN_PAGE "Generate the man page fopid_tune.1 with help2man" ON)
 option(FOPID_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (-O1 -g1)" OFF)
 option(FOPID_FUZZ "Also build the libFuzzer target fopid_fuzz_json (clang; implies the above)" OFF)
+option(FOPID_MPI "Spread batches over MPI ranks under mpirun when MPI is found (OpenMPI)" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -27,6 +28,19 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 # imported target PkgConfig::FOPID_FFTW3, which fopidConfig.cmake recreates for a consumer.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FOPID_FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+# MPI (Debian libopenmpi-dev), through its C API only: the distributed evaluator and the
+# program's start-up. Not found, or FOPID_MPI=OFF: the program runs on one machine's threads.
+set(FOPID_HAVE_MPI OFF)
+if(FOPID_MPI)
+  set(MPI_CXX_SKIP_MPICXX ON)  # the deprecated C++ bindings are not used
+  find_package(MPI COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    set(FOPID_HAVE_MPI ON)
+    find_program(FOPID_MPIEXEC NAMES mpirun mpiexec)
+  else()
+    message(STATUS "MPI not found: fopid_tune runs on one machine only (Debian: libopenmpi-dev)")
+  endif()
+endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 # No fused multiply-add contraction: GCC's default for C++ lets it choose per loop, so the scalar
@@ -59,6 +73,9 @@ endif()
 
 # ---- the library -------------------------------------------------------------------------------
 file(GLOB_RECURSE FOPID_SOURCES CONFIGURE_DEPENDS src/*.cpp)
+if(NOT FOPID_HAVE_MPI)
+  list(FILTER FOPID_SOURCES EXCLUDE REGEX "/src/tuning/mpi_evaluator\\.cpp$")
+endif()
 add_library(fopid ${FOPID_SOURCES})
 add_library(fopid::fopid ALIAS fopid)
 # The public headers use C++20 (std::numbers, std::span, designated initialisers): every
@@ -70,6 +87,10 @@ target_include_directories(fopid PUBLIC
 target_link_libraries(fopid PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
                             PRIVATE NLopt::nlopt OpenMP::OpenMP_CXX PkgConfig::FOPID_FFTW3)
 target_compile_definitions(fopid PRIVATE FOPID_VERSION="${PROJECT_VERSION}")
+if(FOPID_HAVE_MPI)
+  target_link_libraries(fopid PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(fopid PUBLIC FOPID_HAVE_MPI=1)  # mpi_evaluator.hpp is built
+endif()
 
 # The paper's scenarios are compiled into the library, so `--scenario circle` works from any
 # folder and from an installed binary; scenarios/*.json stay the one source of truth.
@@ -90,6 +111,9 @@ find_package(CLI11 REQUIRED)
 file(GLOB FOPID_TUNER_SOURCES CONFIGURE_DEPENDS tuner/*.cpp)
 add_executable(fopid_tune ${FOPID_TUNER_SOURCES})
 target_link_libraries(fopid_tune PRIVATE fopid::fopid CLI11::CLI11)
+if(FOPID_HAVE_MPI)
+  target_link_libraries(fopid_tune PRIVATE MPI::MPI_CXX)  # MPI_Init, the workers, MPI_Finalize
+endif()
 
 # The man pages, made by help2man from the program's own --help and --version, so that they
 # cannot drift from the flags: fopid_tune.1 (the commands, with packaging/fopid_tune.h2m for what
@@ -189,11 +213,13 @@ if(FOPID_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   file(GLOB_RECURSE FOPID_TEST_SOURCES CONFIGURE_DEPENDS tests/*_test.cpp)
-  list(FILTER FOPID_TEST_SOURCES EXCLUDE REGEX "/tests/(consumer|fuzz)/")
+  list(FILTER FOPID_TEST_SOURCES EXCLUDE REGEX "/tests/(consumer|fuzz|mpi)/")
   # The program's one table from library fields to flags is tested on its own too.
   add_executable(fopid_tests ${FOPID_TEST_SOURCES} tuner/flag_names.cpp)
+  # src/: the internal headers some tests check directly (tuning/simulation_batch.hpp).
   target_include_directories(fopid_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests
-                                                 ${CMAKE_CURRENT_SOURCE_DIR}/tuner)
+                                                 ${CMAKE_CURRENT_SOURCE_DIR}/tuner
+                                                 ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_link_libraries(fopid_tests PRIVATE fopid::fopid GTest::gmock GTest::gtest_main
                                             OpenMP::OpenMP_CXX)
   # The C compiler that checks the exported C header (tests/control/export_test.cpp); "" skips that test.
@@ -213,6 +239,24 @@ if(FOPID_BUILD_TESTS)
   target_compile_definitions(fopid_tests PRIVATE FOPID_BUILD_DIR="${CMAKE_BINARY_DIR}"
                                                  FOPID_CMAKE_COMMAND="${CMAKE_COMMAND}")
   gtest_discover_tests(fopid_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # mpirun --oversubscribe -np 3 fopid_tune ... (tests/mpi/): OpenMPI refuses to run as root
+  # without the two variables, and CI runs as root.
+  if(FOPID_HAVE_MPI AND FOPID_MPIEXEC)
+    file(GLOB FOPID_MPI_TEST_SOURCES CONFIGURE_DEPENDS tests/mpi/*_test.cpp)
+    add_executable(fopid_mpi_tests ${FOPID_MPI_TEST_SOURCES})
+    target_include_directories(fopid_mpi_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+    target_link_libraries(fopid_mpi_tests PRIVATE nlohmann_json::nlohmann_json GTest::gmock
+                                                  GTest::gtest_main)
+    target_compile_definitions(fopid_mpi_tests PRIVATE
+      FOPID_TUNE_BINARY="$<TARGET_FILE:fopid_tune>" FOPID_MPIEXEC="${FOPID_MPIEXEC}"
+      FOPID_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+    add_dependencies(fopid_mpi_tests fopid_tune)
+    # Listed from the source at configure time (gtest_discover_tests would mangle the
+    # two-variable ENVIRONMENT list).
+    gtest_add_tests(TARGET fopid_mpi_tests SOURCES ${FOPID_MPI_TEST_SOURCES} TEST_LIST FOPID_MPI_TESTS)
+    set_tests_properties(${FOPID_MPI_TESTS} PROPERTIES TIMEOUT 600
+                         ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  endif()
   # The layer rule of src/ and include/fopid/ (cmake/check_layers.cmake).
   add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DFOPID_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
                                  -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/check_layers.cmake)

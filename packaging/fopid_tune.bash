@@ -25,8 +25,8 @@ _fopid_tune() {
   local flags
   case "${command:-tune}" in
     tune)
-      flags="$model --budget --optimizer --seed --threads --out --markdown --bounds --checkpoint
-        --resume --initial --population --fix --quiet --plot --gnuplot --export --export-header
+      flags="$model --budget --optimizer --seed --threads --rank-timeout --out --markdown --bounds
+        --checkpoint --resume --initial --population --fix --quiet --plot --gnuplot --export --export-header
         --export-memory"
       ;;
     study)
@@ -34,7 +34,7 @@ _fopid_tune() {
         --population --fix --variants --best-known --out --csv --plot --gnuplot --quiet"
       ;;
     simulate) flags="$model --gains --out" ;;
-    eval) flags="$model --threads" ;;
+    eval) flags="$model --threads --rank-timeout" ;;
     plot) flags="$model --gains --out --format --gnuplot" ;;
     report) flags="--figures --out --settle" ;;
   esac
@@ -98,7 +98,8 @@ _fopid_tune() {
       ;;
     --budget | --seed | --threads | --population | --bounds | --substeps | --tau-max | \
       --memory-length | --block-length | --oustaloup-order | --band-low | --band-high | \
-      --error-cap | --export-memory | --settle | --seeds | --seed-base | --fix | --best-known)
+      --error-cap | --export-memory | --settle | --seeds | --seed-base | --fix | --best-known | \
+      --rank-timeout)
       return  # a number or a list typed by hand
       ;;
   esac
