@@ -21,16 +21,16 @@ _fopid_tune() {
   done
 
   local model="--scenario --robot --substeps --tau-max --criterion --fractional --memory-length
-    --block-length --oustaloup-order --band-low --band-high --error-cap"
+    --block-length --oustaloup-order --band-low --band-high --error-cap --uncertainty"
   local flags
   case "${command:-tune}" in
     tune)
       flags="$model --budget --optimizer --seed --threads --out --markdown --bounds --checkpoint
         --resume --initial --population --quiet --plot --gnuplot --export --export-header
-        --export-memory"
+        --export-memory --samples --risk --validate --validate-gains"
       ;;
-    simulate) flags="$model --gains --out" ;;
-    eval) flags="$model --threads" ;;
+    simulate) flags="$model --gains --out --draws --seed --threads" ;;
+    eval) flags="$model --threads --samples --risk --seed" ;;
     plot) flags="$model --gains --out --format --gnuplot" ;;
     report) flags="--figures --out --settle" ;;
   esac
@@ -54,6 +54,15 @@ _fopid_tune() {
       COMPREPLY=($(compgen -W "png svg png,svg" -- "$cur"))
       return
       ;;
+    --risk)
+      COMPREPLY=($(compgen -W "mean cvar:0.9 worst" -- "$cur"))
+      return
+      ;;
+    --uncertainty)
+      compopt -o filenames 2>/dev/null
+      COMPREPLY=($(compgen -W "default" -- "$cur") $(compgen -f -X '!*.json' -- "$cur") $(compgen -d -- "$cur"))
+      return
+      ;;
     --scenario)
       compopt -o filenames 2>/dev/null
       COMPREPLY=($(compgen -W "all circle s_shape lemniscate line line_disturbed" -- "$cur")
@@ -65,7 +74,7 @@ _fopid_tune() {
       COMPREPLY=($(compgen -W "paper initial" -- "$cur") $(compgen -f -- "$cur"))
       return
       ;;
-    --robot | --resume | --markdown | --checkpoint | --export | --export-header)
+    --robot | --resume | --markdown | --checkpoint | --export | --export-header | --validate-gains)
       compopt -o filenames 2>/dev/null
       COMPREPLY=($(compgen -f -- "$cur"))
       return
@@ -90,7 +99,7 @@ _fopid_tune() {
       ;;
     --budget | --seed | --threads | --population | --bounds | --substeps | --tau-max | \
       --memory-length | --block-length | --oustaloup-order | --band-low | --band-high | \
-      --error-cap | --export-memory | --settle)
+      --error-cap | --export-memory | --settle | --samples | --validate | --draws)
       return  # a number or a list typed by hand
       ;;
   esac

@@ -5,18 +5,22 @@
 #   scripts/reproduce-results.sh                 everything
 #   scripts/reproduce-results.sh --report-only   only the figures and the report, from the
 #                                                result files already there
+#   scripts/reproduce-results.sh --robust-only   only the robust Table 1 (it validates the two
+#                                                nominal results already there), then the report
 # FOPID_TUNE=path/to/fopid_tune picks another build of the program (default build/fopid_tune).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tool=${FOPID_TUNE:-build/fopid_tune}
 report_only=false
+robust_only=false
 case "${1:-}" in
   --report-only) report_only=true ;;
+  --robust-only) robust_only=true ;;
   "") ;;
-  *) echo "usage: $0 [--report-only]" >&2; exit 2 ;;
+  *) echo "usage: $0 [--report-only | --robust-only]" >&2; exit 2 ;;
 esac
 
-if [ "$report_only" = false ]; then
+if [ "$report_only" = false ] && [ "$robust_only" = false ]; then
   # Table 1 without a torque limit (the paper's setting) and with tau_max = 0.5 N m per wheel.
   "$tool" --scenario all --budget 4000 --optimizer all --quiet \
     --out results/table1.json --markdown results/table1.md
@@ -28,16 +32,26 @@ if [ "$report_only" = false ]; then
   "$tool" simulate --scenario all --gains results/table1_tau_max_0.5.json --tau-max 0.5 \
     --out results/simulate/optimum_tau_max_0.5 > /dev/null
 fi
+if [ "$report_only" = false ]; then
+  # The robust Table 1 (issue 10): tuned on 16 draws of the default uncertainty set (MODEL.md
+  # section 7), judged on 1000 held-out draws beside the paper's gains and both nominal optima.
+  "$tool" --scenario all --budget 4000 --uncertainty default --quiet \
+    --validate-gains results/table1.json --validate-gains results/table1_tau_max_0.5.json \
+    --out results/table1_robust.json --markdown results/table1_robust.md
+  # Every held-out draw's cost of the robust optimum, and the summary.
+  "$tool" simulate --scenario all --uncertainty default --draws 1000 --gains results/table1_robust.json \
+    --out results/simulate/robust_draws > /dev/null
+fi
 
 # The figures of both results, re-simulated from the result files (PNG only: the SVGs and the
 # gnuplot script with its data, which `fopid_tune plot` also leaves, are not committed, nor the
 # manifest that lists them).
 rm -rf results/figures
-for result in table1 table1_tau_max_0.5; do
+for result in table1 table1_tau_max_0.5 table1_robust; do
   "$tool" plot "results/$result.json" --out "results/figures/$result" --format png > /dev/null
   rm -rf "results/figures/$result/data" "results/figures/$result/plots.gp" \
     "results/figures/$result/.fopid_tune-plot-files"
 done
 # The report: Table 1, per-scenario costs and errors, the comparison with the paper, the figures.
-"$tool" report results/table1.json results/table1_tau_max_0.5.json \
+"$tool" report results/table1.json results/table1_tau_max_0.5.json results/table1_robust.json \
   --figures results/figures --out results/README.md > /dev/null

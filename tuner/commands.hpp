@@ -3,11 +3,14 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "fopid/model/scenario.hpp"
+#include "fopid/model/uncertainty.hpp"
 #include "fopid/sim/simulate.hpp"
+#include "fopid/tuning/robust_settings.hpp"
 
 namespace fopid::cli {
 
@@ -21,6 +24,7 @@ struct ModelFlags {
   std::string fractional = "gl";
   FractionalSettings fractional_settings;
   double error_cap = 10.0;
+  std::string uncertainty;  // --uncertainty: a built-in set's name or a file; empty: the nominal robot
   CLI::Option* substeps_option = nullptr;
   CLI::Option* tau_max_option = nullptr;
 
@@ -31,12 +35,36 @@ struct ModelFlags {
   SimOptions sim_options(const std::vector<Scenario>& scenarios) const;
   // The settings as recorded in output files.
   nlohmann::json to_json(const std::vector<Scenario>& scenarios, const SimOptions& options) const;
+  // The --uncertainty set, checked against the scenarios of the run; none without the flag.
+  // Throws InputError (a bad file or name, a block for a scenario not in the run).
+  std::optional<UncertaintySet> uncertainty_set(const std::vector<Scenario>& scenarios) const;
+};
+
+// --samples and --risk (tune, eval), and with `validation` --validate and --validate-gains (tune):
+// they shape the robust objective, so they need --uncertainty.
+struct RobustFlags {
+  std::int64_t samples = kDefaultRobustSamples;
+  std::string risk = default_robust_risk().to_string();
+  std::int64_t validate = kDefaultValidationDraws;
+  std::vector<std::string> validate_gains;
+  std::vector<CLI::Option*> options;  // every flag added, to refuse them without --uncertainty
+
+  void add_to(CLI::App& command, bool validation);
+  // The settings for `set` (none: then every robust flag given is refused, naming it). Throws
+  // InputError.
+  std::optional<RobustSettings> settings(const std::optional<UncertaintySet>& set) const;
 };
 
 struct SimulateCommand {
   ModelFlags model;
   std::string gains = "paper";
   std::string out_dir;
+  std::int64_t draws = 0;  // --draws N: N validation-stream draws of --uncertainty (0: one nominal run)
+  std::uint64_t seed = 1;  // --seed of the draws
+  int threads = 0;         // with --draws
+  CLI::Option* draws_option = nullptr;
+  CLI::Option* seed_option = nullptr;
+  CLI::Option* threads_option = nullptr;
 };
 void add_simulate_command(CLI::App& app, SimulateCommand& command);
 int run_simulate(const SimulateCommand& command);
@@ -55,6 +83,7 @@ struct TuneCommand {
   bool quiet = false;
   std::string checkpoint_file;  // --checkpoint: save the job's state after every EA generation
   std::string resume_file;      // --resume: go on from this checkpoint
+  RobustFlags robust;           // --samples, --risk, --validate, --validate-gains
   // Outputs made at the end of the run (issue 6): figures, the best gains alone, a C header.
   std::string plot_dir;
   std::string gnuplot = "gnuplot";
@@ -95,6 +124,8 @@ int run_plot(const PlotCommand& command);
 struct EvalCommand {
   ModelFlags model;
   int threads = 0;  // 0: all cores
+  RobustFlags robust;      // --samples, --risk
+  std::uint64_t seed = 1;  // --seed of the training draws (with --uncertainty)
 };
 void add_eval_command(CLI::App& app, EvalCommand& command);
 int run_eval(const EvalCommand& command);

@@ -16,11 +16,19 @@ void add_eval_command(CLI::App& app, EvalCommand& command) {
   sub->add_option("--threads", command.threads, "threads for the simulations (0: all cores)")
       ->check(whole_number_of<int>())
       ->capture_default_str();
+  command.robust.add_to(*sub, /*validation=*/false);
+  command.robust.options.push_back(
+      sub->add_option("--seed", command.seed, "seed of the training draws (with --uncertainty)")
+          ->check(unsigned_whole_number())
+          ->capture_default_str());
 }
 
 int run_eval(const EvalCommand& command) {
   const std::vector<Scenario> scenarios = command.model.scenarios();
-  EvalSession session(scenarios, command.model.sim_options(scenarios), command.threads);
+  const SimOptions options = command.model.sim_options(scenarios);
+  const std::optional<RobustSettings> robust = command.robust.settings(command.model.uncertainty_set(scenarios));
+  EvalSession session = robust ? EvalSession(scenarios, options, command.threads, *robust, command.seed)
+                               : EvalSession(scenarios, options, command.threads);
   std::string line;
   std::int64_t line_number = 0;
   while (std::getline(std::cin, line)) {

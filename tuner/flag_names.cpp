@@ -10,7 +10,7 @@ namespace {
 
 // Every library field a flag sets, with that flag. The library's messages name these fields
 // (and only these) with their "Type::member" names.
-constexpr std::array<std::pair<std::string_view, std::string_view>, 23> kFlagOfField = {{
+constexpr std::array<std::pair<std::string_view, std::string_view>, 28> kFlagOfField = {{
     {"RunOptions::budget", "--budget"},
     {"RunOptions::population", "--population"},
     {"RunOptions::initial", "--initial"},
@@ -34,6 +34,11 @@ constexpr std::array<std::pair<std::string_view, std::string_view>, 23> kFlagOfF
     {"PlotOptions::gnuplot", "--gnuplot"},
     {"ReportOptions::settle_time_s", "--settle"},
     {"ReportOptions::figures_dir", "--figures"},
+    {"RobustSettings::samples", "--samples"},
+    {"RobustSettings::validation_draws", "--validate"},
+    {"RobustSettings::risk", "--risk"},
+    {"TuneJob::validate_gains", "--validate-gains"},
+    {"TuneJob::robust", "--uncertainty"},
 }};
 
 bool is_name_char(char c) {

@@ -46,6 +46,11 @@ void ModelFlags::add_to(CLI::App& command) {
   command.add_option("--error-cap", error_cap, "cap on |e| and divergence threshold (m, rad)")
       ->check(finite_number())
       ->capture_default_str();
+  command.add_option("--uncertainty", uncertainty,
+                     "the robot as it will be (plant mismatch, pose noise, torque limit): default "
+                     "(docs/model.md section 7's set, scenarios/uncertainty.json) or an uncertainty "
+                     ".json file; not given: the nominal robot")
+      ->check(not_empty());
 }
 
 std::vector<Scenario> ModelFlags::scenarios() const {

@@ -15,7 +15,8 @@ namespace {
 // The model flags, which say what to simulate for --gains; a file records its own.
 const char* const kModelFlags[] = {"--scenario",      "--robot",      "--substeps",        "--tau-max",
                                    "--criterion",     "--fractional", "--memory-length",   "--block-length",
-                                   "--oustaloup-order", "--band-low", "--band-high",       "--error-cap"};
+                                   "--oustaloup-order", "--band-low", "--band-high",       "--error-cap",
+                                   "--uncertainty"};
 
 }  // namespace
 
@@ -67,6 +68,11 @@ int run_plot(const PlotCommand& command) {
   } else {
     const Gains gains = parse_gains(command.gains, "--gains", paper_gains_names());
     check_simulation_gains(gains, "--gains");
+    if (!command.model.uncertainty.empty()) {
+      throw InputError("--uncertainty = \"" + command.model.uncertainty +
+                       "\": plot draws the held-out figures of a robust result file (tune --uncertainty); "
+                       "for given gains use simulate --uncertainty --draws");
+    }
     const std::vector<Scenario> scenarios = command.model.scenarios();
     subject = figures_of_gains(scenarios, command.model.sim_options(scenarios), gains, "--gains " + command.gains);
   }

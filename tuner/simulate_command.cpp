@@ -5,10 +5,14 @@
 #include "flag_checks.hpp"
 #include "output_plan.hpp"
 #include "fopid/control/gains.hpp"
+#include "fopid/outputs/draw_report.hpp"
 #include "fopid/outputs/simulation_report.hpp"
 #include "fopid/support/atomic_file.hpp"
+#include "fopid/support/errors.hpp"
 #include "fopid/support/output_folder.hpp"
 #include "fopid/tuning/paper_problem.hpp"
+#include "fopid/tuning/tuning_problem.hpp"
+#include "fopid/tuning/validation.hpp"
 #include "stop_signal.hpp"
 
 namespace fopid::cli {
@@ -25,6 +29,19 @@ void add_simulate_command(CLI::App& app, SimulateCommand& command) {
                   "folder for <scenario>.csv and metrics.json (none: print the table only); the files an "
                   "earlier simulate wrote there and this one does not are removed")
       ->check(not_empty());
+  command.draws_option =
+      sub->add_option("--draws", command.draws,
+                      "with --uncertainty: score the gains on this many held-out draws (the validation "
+                      "stream of --seed) and write draws.csv (every draw's cost) and draws.json (the "
+                      "summary) to --out instead of traces (default with --uncertainty: 1000)")
+          ->check(whole_number_of<std::int64_t>());
+  command.seed_option = sub->add_option("--seed", command.seed, "seed of the draws (with --uncertainty)")
+                            ->check(unsigned_whole_number())
+                            ->capture_default_str();
+  command.threads_option =
+      sub->add_option("--threads", command.threads, "threads for the draws (0: all cores; with --uncertainty)")
+          ->check(whole_number_of<int>())
+          ->capture_default_str();
 }
 
 namespace {
@@ -36,21 +53,66 @@ int interrupted() {
 
 }  // namespace
 
+// The gains on N validation draws: the summary on stdout, draws.csv and draws.json in --out.
+int run_simulate_draws(const SimulateCommand& command, const Gains& gains, const std::vector<Scenario>& scenarios,
+                       const SimOptions& options, const UncertaintySet& set) {
+  const std::int64_t draws = command.draws_option->count() > 0 ? command.draws : kDefaultValidationDraws;
+  if (draws < 1 || draws > kMaxValidationDraws) {
+    throw InputError("--draws = " + std::to_string(draws) + ": must be in [1, " +
+                     std::to_string(kMaxValidationDraws) + "]");
+  }
+  const TuningProblem problem(scenarios, options, Bounds{}, 0, command.threads);
+  const StopOnSignal stop;  // Ctrl-C: nothing written
+  std::optional<OutputFolder> folder;
+  if (!command.out_dir.empty()) folder.emplace(command.out_dir, "simulate", "--out");
+  const GainSetValidation scored =
+      validate_gain_sets(problem, set, command.seed, static_cast<std::size_t>(draws), {{"gains", gains}})[0];
+  if (stop.requested()) return interrupted();
+  if (folder) {
+    folder->write("draws.csv", draw_costs_csv(scored));
+    nlohmann::json settings = command.model.to_json(scenarios, options);
+    folder->write("draws.json", draw_summary_json(scored, set, command.seed, settings).dump(2) + "\n");
+    if (stop.requested()) return interrupted();
+    folder->commit();
+  }
+  std::cout << "Gains: " << to_string(gains) << "\nUncertainty: " << set.file << ", seed " << command.seed
+            << ", validation stream\n\n"
+            << draw_summary_table(scored);
+  return 0;
+}
+
 int run_simulate(const SimulateCommand& command) {
   // Everything is checked and simulated before the first file is written.
   const Gains gains = parse_gains(command.gains, "--gains", paper_gains_names());
   check_simulation_gains(gains, "--gains");  // any gains, not only those in the paper's box
   const std::vector<Scenario> scenarios = command.model.scenarios();
   const SimOptions base = command.model.sim_options(scenarios);
+  const std::optional<UncertaintySet> set = command.model.uncertainty_set(scenarios);
+  if (!set) {
+    for (const CLI::Option* option : {command.draws_option, command.seed_option, command.threads_option}) {
+      if (option->count() > 0) {
+        throw InputError(option->get_name() + " = \"" + option->as<std::string>() +
+                         "\": only used with --uncertainty (the draws are of an uncertainty set); give "
+                         "--uncertainty too, or leave it out");
+      }
+    }
+  }
+  resolve_thread_count(command.threads, "--threads");
   if (!command.out_dir.empty()) {
     // "-", a device or a file as the folder, and a device, FIFO or folder where one of its files
     // goes: refused now, before the simulations (OutputFolder makes the folder).
     OutputPlan outputs;
     outputs.folder("--out", command.out_dir, /*create=*/false);
     outputs.check();
-    for (const Scenario& s : scenarios) check_replaceable_file(command.out_dir + "/" + s.id + ".csv", "--out");
-    check_replaceable_file(command.out_dir + "/metrics.json", "--out");
+    if (set) {
+      check_replaceable_file(command.out_dir + "/draws.csv", "--out");
+      check_replaceable_file(command.out_dir + "/draws.json", "--out");
+    } else {
+      for (const Scenario& s : scenarios) check_replaceable_file(command.out_dir + "/" + s.id + ".csv", "--out");
+      check_replaceable_file(command.out_dir + "/metrics.json", "--out");
+    }
   }
+  if (set) return run_simulate_draws(command, gains, scenarios, base, *set);
   const StopOnSignal stop;  // Ctrl-C: nothing written
   // The folder is checked (and made) before the work, and filled all at once after it; the
   // files an earlier simulate wrote there and this one does not (another scenario selection)

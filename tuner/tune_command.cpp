@@ -152,6 +152,8 @@ OutputPlan output_plan(const TuneCommand& command) {
   plan.input("--resume", command.resume_file, "--checkpoint");
   plan.input("--robot", command.model.robot_file);
   plan.input("--initial", command.initial);
+  plan.input("--uncertainty", command.model.uncertainty);
+  for (const std::string& file : command.robust.validate_gains) plan.input("--validate-gains", file);
   for (const std::string& file : scenario_files(command.model.scenario)) plan.input("--scenario", file);
   return plan;
 }
@@ -195,6 +197,7 @@ void add_tune_command(CLI::App& app, TuneCommand& command) {
       ->check(whole_number_of<int>())
       ->capture_default_str();
   sub->add_flag("--quiet", command.quiet, "no progress line on stderr");
+  command.robust.add_to(*sub, /*validation=*/true);
   add_tune_output_flags(*sub, command);
 }
 
@@ -211,6 +214,12 @@ int run_tune(const TuneCommand& command, const std::string& command_line) {
                                                : std::vector<std::string>{command.optimizer};
   job.threads = command.threads;  // 0: all cores
   job.checkpoint_file = command.checkpoint_file;
+  job.robust = command.robust.settings(command.model.uncertainty_set(job.scenarios));
+  for (const std::string& file : command.robust.validate_gains) {
+    const Gains gains = parse_gains(file, "--validate-gains", {});
+    check_simulation_gains(gains, "--validate-gains " + file);
+    job.validate_gains.push_back({file, gains});
+  }
   Checkpoint resumed;
   if (!command.resume_file.empty()) {
     resumed = load_checkpoint(command.resume_file);

@@ -4,11 +4,20 @@
 
 namespace fopid {
 
-Plant::Plant(const Robot& robot)
-    : inverse_mass_radius_(1.0 / (robot.mass_kg * robot.wheel_radius_m)),
-      cg_offset_(robot.cg_offset_m),
-      axle_over_radius_inertia_(robot.half_axle_m / (robot.wheel_radius_m * robot.inertia_kg_m2)),
-      coupling_(robot.mass_kg * robot.cg_offset_m / robot.inertia_kg_m2) {}
+PlantCoefficients PlantCoefficients::of(const PlantRobot& robot) {
+  const double r = robot.common_radius_m();  // exactly r̃R for equal radii
+  const double g = robot.differential_inverse_radius_per_m();  // exactly 0 then
+  return {1.0 / (robot.mass_kg * r),
+          g / robot.mass_kg,
+          robot.cg_offset_m,
+          robot.half_axle_m / (r * robot.inertia_kg_m2),
+          robot.half_axle_m * g / robot.inertia_kg_m2,
+          robot.mass_kg * robot.cg_offset_m / robot.inertia_kg_m2};
+}
+
+Plant::Plant(const Robot& robot) : Plant(PlantRobot::from(robot)) {}
+
+Plant::Plant(const PlantRobot& robot) : coefficients_(PlantCoefficients::of(robot)) {}
 
 void Plant::advance(RobotState& state, WheelTorques torques, const double* disturbance, double h,
                     int n_substeps) const {
@@ -23,13 +32,27 @@ constexpr std::size_t kStages = 4;
 
 }  // namespace
 
+template <std::size_t W>
+void Plant::advance_lanes(StateLanes<W>& state, const double* torque_right, const double* torque_left,
+                          const double* disturbance, double h, int n_substeps) const {
+  PlantLanes<W> plants;
+  const double* disturbances[W];
+  for (std::size_t l = 0; l < W; ++l) {
+    plants.set(l, coefficients_);
+    disturbances[l] = disturbance;
+  }
+  advance_plant_lanes<W>(plants, state, torque_right, torque_left,
+                         disturbance != nullptr ? disturbances : nullptr, h, n_substeps);
+}
+
 // One RK4 step in three passes, each a vector loop over lanes (and stages): the speeds at the four
 // stages, which do not depend on the heading; the sin and cos of the stages' headings and of the
 // next step's start, all rotated from this step's start (one loop over stages × lanes, so that a
 // lone robot vectorises too); the positions and the step's combination.
 template <std::size_t W>
-void Plant::advance_lanes(StateLanes<W>& state, const double* torque_right, const double* torque_left,
-                          const double* disturbance, double h, int n_substeps) const {
+void advance_plant_lanes(const PlantLanes<W>& plants, StateLanes<W>& state, const double* torque_right,
+                         const double* torque_left, const double* const* disturbance, double h,
+                         int n_substeps) {
   double sum[W], difference[W];
   for (std::size_t l = 0; l < W; ++l) {
     sum[l] = torque_right[l] + torque_left[l];
@@ -49,15 +72,18 @@ void Plant::advance_lanes(StateLanes<W>& state, const double* torque_right, cons
   for (int j = 0; j < n_substeps; ++j) {
     // Disturbance sums and differences at the stages' times t_j, t_j + h/2, t_j + h/2, t_j + h
     // (0 without disturbance: adding 0.0 leaves every torque bit for bit as it is).
-    double dS[kStages] = {}, dD[kStages] = {};
+    double dS[kStages][W] = {}, dD[kStages][W] = {};
     if (disturbance != nullptr) {
-      const double* at = disturbance + 4 * j;  // [R, L] at t_j, t_j + h/2, t_j + h
-      dS[0] = at[0] + at[1];
-      dD[0] = at[0] - at[1];
-      dS[1] = dS[2] = at[2] + at[3];
-      dD[1] = dD[2] = at[2] - at[3];
-      dS[3] = at[4] + at[5];
-      dD[3] = at[4] - at[5];
+      for (std::size_t l = 0; l < W; ++l) {
+        if (disturbance[l] == nullptr) continue;
+        const double* at = disturbance[l] + 4 * j;  // [R, L] at t_j, t_j + h/2, t_j + h
+        dS[0][l] = at[0] + at[1];
+        dD[0][l] = at[0] - at[1];
+        dS[1][l] = dS[2][l] = at[2] + at[3];
+        dD[1][l] = dD[2][l] = at[2] - at[3];
+        dS[3][l] = at[4] + at[5];
+        dD[3][l] = at[4] - at[5];
+      }
     }
 #pragma GCC unroll 4
     for (std::size_t s = 0; s < kStages; ++s) {
@@ -65,9 +91,12 @@ void Plant::advance_lanes(StateLanes<W>& state, const double* torque_right, cons
       for (std::size_t l = 0; l < W; ++l) {
         v[s][l] = s == 0 ? state.v[l] : state.v[l] + fraction[s] * v_dot[s - 1][l];
         omega[s][l] = s == 0 ? state.omega[l] : state.omega[l] + fraction[s] * omega_dot[s - 1][l];
-        v_dot[s][l] = (sum[l] + dS[s]) * inverse_mass_radius_ - cg_offset_ * omega[s][l] * omega[s][l];
-        omega_dot[s][l] =
-            (difference[l] + dD[s]) * axle_over_radius_inertia_ + coupling_ * v[s][l] * omega[s][l];
+        const double S = sum[l] + dS[s][l];
+        const double D = difference[l] + dD[s][l];
+        v_dot[s][l] = S * plants.sum_per_mass_radius[l] + D * plants.difference_per_mass[l] -
+                      plants.cg_offset[l] * omega[s][l] * omega[s][l];
+        omega_dot[s][l] = D * plants.difference_axle_inertia[l] + S * plants.sum_axle_inertia[l] +
+                          plants.coupling[l] * v[s][l] * omega[s][l];
       }
     }
 #pragma GCC unroll 4
@@ -101,6 +130,12 @@ void Plant::advance_lanes(StateLanes<W>& state, const double* torque_right, cons
   }
 }
 
+template void advance_plant_lanes<1>(const PlantLanes<1>&, StateLanes<1>&, const double*, const double*,
+                                     const double* const*, double, int);
+template void advance_plant_lanes<4>(const PlantLanes<4>&, StateLanes<4>&, const double*, const double*,
+                                     const double* const*, double, int);
+template void advance_plant_lanes<8>(const PlantLanes<8>&, StateLanes<8>&, const double*, const double*,
+                                     const double* const*, double, int);
 template void Plant::advance_lanes<1>(StateLanes<1>&, const double*, const double*, const double*, double,
                                       int) const;
 template void Plant::advance_lanes<4>(StateLanes<4>&, const double*, const double*, const double*, double,

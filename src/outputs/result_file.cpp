@@ -23,6 +23,30 @@ Gains read_gains(const ObjectReader& parent, const std::string& key) {
 
 constexpr long long kLargestCount = std::numeric_limits<long long>::max() / 2;
 
+ResultRobust read_robust(const ObjectReader& top, const std::string& source) {
+  const ObjectReader robust = top.object("robust");
+  ResultRobust out;
+  out.uncertainty = uncertainty_from_json(robust.field("uncertainty"), source + ": robust.uncertainty");
+  out.samples = robust.integer("samples", 1, kLargestCount);
+  out.risk = parse_risk(robust.string("risk"), robust.where("risk"));
+  const ObjectReader validation = robust.object("validation");
+  out.validation_draws = validation.integer("draws", 0, kLargestCount);
+  for (const ObjectReader& set : validation.object_array("gain_sets")) {
+    ResultGainSet g;
+    g.label = set.string("label");
+    g.gains = read_gains(set, "gains");
+    g.summary.mean = set.number("mean", NumberRule::any());
+    g.summary.p50 = set.number("p50", NumberRule::any());
+    g.summary.p90 = set.number("p90", NumberRule::any());
+    g.summary.cvar90 = set.number("cvar90", NumberRule::any());
+    g.summary.worst = set.number("worst", NumberRule::any());
+    g.diverged_fraction = set.number("diverged_fraction", NumberRule::closed(0.0, 1.0));
+    set.finish();
+    out.gain_sets.push_back(std::move(g));
+  }
+  return out;
+}
+
 }  // namespace
 
 SimOptions sim_options_from_json(const nlohmann::json& j, const std::string& where) {
@@ -45,9 +69,9 @@ SimOptions sim_options_from_json(const nlohmann::json& j, const std::string& whe
 ResultFile result_file_from_json(const nlohmann::json& j, const std::string& source) {
   const ObjectReader top(j, source, "");
   const std::string schema = top.string("schema");
-  if (schema != kResultSchema && schema != kResultSchemaV1) {
+  if (schema != kResultSchema && schema != kResultSchemaV2 && schema != kResultSchemaV1) {
     top.fail("schema", " = \"" + schema + "\": not a result file of fopid_tune tune (expected \"" +
-                           kResultSchema + "\" or \"" + kResultSchemaV1 + "\")");
+                           kResultSchema + "\", \"" + kResultSchemaV2 + "\" or \"" + kResultSchemaV1 + "\")");
   }
   const bool schema_v1 = schema == kResultSchemaV1;
   ResultFile r;
@@ -138,6 +162,7 @@ ResultFile result_file_from_json(const nlohmann::json& j, const std::string& sou
     }
     r.runs.push_back(std::move(out));
   }
+  if (schema == kResultSchema && !top.field("robust").is_null()) r.robust = read_robust(top, source);
   return r;
 }
 

@@ -48,6 +48,24 @@ nlohmann::json run_json(const TuneJob& job, const OptimizerRun& run) {
   return out;
 }
 
+nlohmann::json robust_json(const TuneJob& job, const TuneOutcome& outcome) {
+  if (!job.robust) return nullptr;
+  nlohmann::json gain_sets = nlohmann::json::array();
+  for (const GainSetValidation& v : outcome.validation) {
+    gain_sets.push_back({{"label", v.label},
+                         {"gains", gains_to_json(v.gains)},
+                         {"mean", v.summary.mean},
+                         {"p50", v.summary.p50},
+                         {"p90", v.summary.p90},
+                         {"cvar90", v.summary.cvar90},
+                         {"worst", v.summary.worst},
+                         {"diverged_fraction", v.diverged_fraction}});
+  }
+  nlohmann::json robust = job.robust->objective_json();
+  robust["validation"] = {{"draws", outcome.validation_draws}, {"gain_sets", gain_sets}};
+  return robust;
+}
+
 }  // namespace
 
 nlohmann::json tune_result_json(const TuneJob& job, const TuneOutcome& outcome,
@@ -95,6 +113,7 @@ nlohmann::json tune_result_json(const TuneJob& job, const TuneOutcome& outcome,
             {"cost", outcome.paper_cost},
             {"scenarios", scenario_metrics(job, outcome.paper_scenarios)}}},
           {"runs", runs},
+          {"robust", robust_json(job, outcome)},
           {"metric_units", metric_units_json()},
           {"scenario_definitions", definitions}};
 }

@@ -4,10 +4,12 @@
 #include <array>
 #include <cassert>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "fopid/control/controller.hpp"
 #include "fopid/model/plant.hpp"
+#include "fopid/sim/drawn_scenario.hpp"
 #include "fopid/support/angles.hpp"
 #include "fopid/support/errors.hpp"
 #include "fopid/support/sincos.hpp"
@@ -74,16 +76,21 @@ bool finite_state(double x, double y, double theta, double v, double omega) {
 //
 //   measure → retire diverged lanes → add costs → control → torques → trace → integrate
 //
-// A phase touches only its own part of the state, so that what comes next has one place each:
-// per-lane plant draws live in `integrate` (and the torque limit in `compute_torques`), a
-// measured pose (true pose + noise) feeds `control` and the heading of `compute_torques` while
-// `measure` keeps the true error for the costs and the divergence rule, and another control law
-// (MODEL.md §9) replaces `control` + `compute_torques` as a template parameter like `Operator`.
+// A phase touches only its own part of the state, so that what comes next has one place each.
+// Each lane may run its own draw of an uncertainty set (MODEL.md §7; `draws` null or one
+// DrawnScenario per lane, a null one the nominal plant): its plant lives in `integrate`, its
+// torque limit in `compute_torques`, and its measured pose (true pose + the draw's noise) feeds
+// `control` and the heading of `compute_torques`, while `measure` keeps the true error for the
+// costs and the divergence rule. A lane without a draw, or with a draw of no spread, no noise and
+// the nominal limit, computes the nominal run's numbers bit for bit: its noise is 0.0 (x + 0.0 =
+// x), its limit the robot's (+∞ for none: clamping to ±∞ changes nothing) and its plant's cross
+// terms ±0. Another control law (MODEL.md §9) replaces `control` + `compute_torques` as a
+// template parameter like `Operator`.
 template <std::size_t W, class Operator>
 class LaneSimulation {
  public:
   LaneSimulation(const CompiledScenario& compiled, const Gains* gains, std::size_t count,
-                 const SimOptions& options)
+                 const SimOptions& options, const DrawnScenario* const* draws)
       : compiled_(compiled),
         scenario_(compiled.scenario()),
         options_(options),
@@ -92,11 +99,25 @@ class LaneSimulation {
         active_count_(count),
         lane_gains_(lane_gains(gains, count)),
         controller_({lane_gains_, scenario_.robot, scenario_.sample_time_s, options.fractional, samples_}),
-        plant_(scenario_.robot),
+        control_robot_(unlimited(scenario_.robot)),
         costs_(W, CostAccumulator(scenario_.sample_time_s, samples_, options.error_cap)) {
     assert(count >= 1 && count <= W);
     assert(samples_ >= 1);
+    const PlantCoefficients nominal = PlantCoefficients::of(PlantRobot::from(scenario_.robot));
+    constexpr double kUnlimited = std::numeric_limits<double>::infinity();
     for (std::size_t l = 0; l < W; ++l) {
+      const DrawnScenario* draw = draws != nullptr ? draws[l < count ? l : 0] : nullptr;
+      assert(draw == nullptr || &draw->compiled() == &compiled);
+      lane_draw_[l] = draw;
+      plants_.set(l, draw != nullptr ? draw->plant() : nominal);
+      const std::optional<double>& limit = draw != nullptr ? draw->tau_max_N_m() : scenario_.robot.tau_max_N_m;
+      tau_limit_[l] = limit.value_or(kUnlimited);
+      // A lane without noise reads the same zeros at every sample: no branch in `measure`.
+      const double* noise = draw != nullptr ? draw->pose_noise_at_sample(0) : nullptr;
+      noise_[l] = noise != nullptr ? noise : kNoNoise;
+      noise_stride_[l] = noise != nullptr ? 3 : 0;
+      disturbed_ = disturbed_ || (draw != nullptr ? draw->disturbance_at_sample(0)
+                                                  : compiled.disturbance_at_sample(0)) != nullptr;
       active_[l] = l < count;
       state_.x[l] = scenario_.start.x;
       state_.y[l] = scenario_.start.y;
@@ -113,7 +134,7 @@ class LaneSimulation {
     }
     for (std::size_t k = 0; k < samples_; ++k) {
       const ReferencePoint& ref = compiled_.reference(k);
-      measure(ref);
+      measure(k, ref);
       retire_diverged(k, ref);
       if (active_count_ == 0) break;
       add_costs(k);
@@ -136,12 +157,24 @@ class LaneSimulation {
     return out;
   }
 
-  // The posture error e = q_d − q of every lane, θ wrapped to (−π, π].
-  void measure(const ReferencePoint& ref) {
+  // The control law's robot: the actuators' clip is each lane's own (tau_limit_).
+  static Robot unlimited(Robot robot) {
+    robot.tau_max_N_m.reset();
+    return robot;
+  }
+
+  // The true posture error e = q_d − q of every lane (costs, divergence), the measured pose
+  // q̂ = q + n and its error ê = q_d − q̂ (the controller's), θ errors wrapped to (−π, π].
+  void measure(std::size_t k, const ReferencePoint& ref) {
     for (std::size_t l = 0; l < W; ++l) {
+      const double* n = noise_[l] + noise_stride_[l] * k;
       error_[0][l] = ref.q[0] - state_.x[l];
       error_[1][l] = ref.q[1] - state_.y[l];
       error_[2][l] = wrap_angle(ref.q[2] - state_.theta[l]);
+      heading_[l] = state_.theta[l] + n[2];
+      measured_error_[0][l] = ref.q[0] - (state_.x[l] + n[0]);
+      measured_error_[1][l] = ref.q[1] - (state_.y[l] + n[1]);
+      measured_error_[2][l] = wrap_angle(ref.q[2] - heading_[l]);
     }
   }
 
@@ -164,7 +197,8 @@ class LaneSimulation {
       state_.theta[l] = ref.q[2];
       state_.v[l] = 0.0;
       state_.omega[l] = 0.0;
-      for (std::size_t c = 0; c < kChannels; ++c) error_[c][l] = 0.0;
+      heading_[l] = ref.q[2];
+      for (std::size_t c = 0; c < kChannels; ++c) error_[c][l] = measured_error_[c][l] = 0.0;
     }
   }
 
@@ -174,20 +208,22 @@ class LaneSimulation {
     }
   }
 
-  // u_k = Kp e_k + Ki I^a[e]_k + Kd D^b[e]_k on every channel.
-  void control(std::size_t k) { controller_.update(k, error_, u_); }
+  // u_k = Kp ê_k + Ki I^a[ê]_k + Kd D^b[ê]_k on every channel, of the measured error.
+  void control(std::size_t k) { controller_.update(k, measured_error_, u_); }
 
-  // The computed-torque law at the measured heading, acc = q_d'' + u.
+  // The computed-torque law (the nominal robot) at the measured heading θ̂ and the true ω,
+  // acc = q_d'' + u, clipped to each lane's actuator limit.
   void compute_torques(const ReferencePoint& ref) {
-    sin_cos_lanes<W>(state_.theta, sin_theta_, cos_theta_);
-    const Robot& robot = scenario_.robot;
+    sin_cos_lanes<W>(heading_, sin_theta_, cos_theta_);
+    const Robot& robot = control_robot_;
 #pragma omp simd
     for (std::size_t l = 0; l < W; ++l) {
       const WheelTorques tau = computed_torque(robot, ref.ddq[0] + u_[0][l], ref.ddq[1] + u_[1][l],
                                                ref.ddq[2] + u_[2][l], cos_theta_[l], sin_theta_[l],
                                                state_.omega[l]);
-      tau_right_[l] = tau.right;
-      tau_left_[l] = tau.left;
+      // min(max(τ, −limit), limit) is std::clamp's value, NaN included.
+      tau_right_[l] = std::min(std::max(tau.right, -tau_limit_[l]), tau_limit_[l]);
+      tau_left_[l] = std::min(std::max(tau.left, -tau_limit_[l]), tau_limit_[l]);
     }
   }
 
@@ -201,11 +237,21 @@ class LaneSimulation {
     }
   }
 
-  // The plant over [t_k, t_k+1] under the held torques (RK4, n_sub steps).
+  // Each lane's plant over [t_k, t_k+1] under the held torques and its disturbance (RK4, n_sub
+  // steps).
   void integrate(std::size_t k) {
-    plant_.advance_lanes<W>(state_, tau_right_, tau_left_, compiled_.disturbance_at_sample(k),
-                            scenario_.sample_time_s / scenario_.substeps, scenario_.substeps);
+    const double* disturbance[W];
+    if (disturbed_) {
+      for (std::size_t l = 0; l < W; ++l) {
+        disturbance[l] = lane_draw_[l] != nullptr ? lane_draw_[l]->disturbance_at_sample(k)
+                                                  : compiled_.disturbance_at_sample(k);
+      }
+    }
+    advance_plant_lanes<W>(plants_, state_, tau_right_, tau_left_, disturbed_ ? disturbance : nullptr,
+                           scenario_.sample_time_s / scenario_.substeps, scenario_.substeps);
   }
+
+  static constexpr double kNoNoise[3] = {0.0, 0.0, 0.0};
 
   const CompiledScenario& compiled_;
   const Scenario& scenario_;
@@ -215,28 +261,36 @@ class LaneSimulation {
   std::size_t active_count_;
   const std::array<Gains, W> lane_gains_;
   Operator controller_;
-  const Plant plant_;
+  const Robot control_robot_;            // the nominal robot without a limit
+  PlantLanes<W> plants_;                 // each lane's plant
+  const DrawnScenario* lane_draw_[W];    // each lane's draw; null: nominal
+  double tau_limit_[W];                  // each lane's clip, N·m (+∞: none)
+  const double* noise_[W];               // each lane's n_0 (kNoNoise without noise) …
+  std::size_t noise_stride_[W];          // … and n_k at noise_[l] + stride · k (0: kNoNoise)
+  bool disturbed_ = false;               // some lane has a disturbance
   std::vector<CostAccumulator> costs_;  // one per lane
   bool active_[W];                      // not yet diverged (and carrying a candidate)
   StateLanes<W> state_;
-  ChannelLanes<W> error_, u_;
+  ChannelLanes<W> error_, measured_error_, u_;  // e (true), ê (measured), u
+  double heading_[W];                           // θ̂ = θ + nθ
   double cos_theta_[W], sin_theta_[W], tau_right_[W], tau_left_[W];
 };
 
 // The lane operator is chosen here, once per run.
 template <std::size_t W>
 void simulate_lanes(const CompiledScenario& compiled, const Gains* gains, std::size_t count,
-                    const SimOptions& options, SimResult* results) {
+                    const SimOptions& options, SimResult* results,
+                    const DrawnScenario* const* draws = nullptr) {
   switch (options.fractional.method) {
     case FractionalMethod::gl:
     case FractionalMethod::gl_short:
-      LaneSimulation<W, sim::GlWindowLanes<W>>(compiled, gains, count, options).run(results);
+      LaneSimulation<W, sim::GlWindowLanes<W>>(compiled, gains, count, options, draws).run(results);
       return;
     case FractionalMethod::gl_blocked:
-      LaneSimulation<W, sim::GlBlockedLanes<W>>(compiled, gains, count, options).run(results);
+      LaneSimulation<W, sim::GlBlockedLanes<W>>(compiled, gains, count, options, draws).run(results);
       return;
     case FractionalMethod::oustaloup:
-      LaneSimulation<W, sim::OustaloupLanes<W>>(compiled, gains, count, options).run(results);
+      LaneSimulation<W, sim::OustaloupLanes<W>>(compiled, gains, count, options, draws).run(results);
       return;
   }
   throw std::logic_error("simulate_lanes: unknown FractionalMethod");
@@ -251,25 +305,65 @@ SimResult simulate(const CompiledScenario& compiled, const Gains& gains, const S
   return result;
 }
 
-void simulate_batch(const CompiledScenario& compiled, std::span<const Gains> gains,
-                    const SimOptions& options, std::span<SimResult> results) {
-  if (gains.size() != results.size()) {
-    throw std::logic_error("simulate_batch: " + std::to_string(gains.size()) + " gains but " +
-                           std::to_string(results.size()) + " result slots");
-  }
-  options.validate(compiled.scenario().sample_time_s);
+namespace {
+
+// Groups of up to kSimulationLanes runs, lane i of a group being gains[i] (on draws[i] if any).
+void simulate_groups(const CompiledScenario& compiled, std::span<const Gains> gains,
+                     const DrawnScenario* const* draws, const SimOptions& options,
+                     std::span<SimResult> results) {
   for (std::size_t first = 0; first < gains.size(); first += kSimulationLanes) {
     const std::size_t count = std::min(kSimulationLanes, gains.size() - first);
+    const DrawnScenario* const* lane_draws = draws != nullptr ? draws + first : nullptr;
     // A lone candidate (NLopt asks for one point at a time) or a small group (the EA's population
     // shrinks to 4) is not worth eight lanes.
     if (count == 1) {
-      simulate_lanes<1>(compiled, gains.data() + first, 1, options, results.data() + first);
+      simulate_lanes<1>(compiled, gains.data() + first, 1, options, results.data() + first, lane_draws);
     } else if (count <= 4) {
-      simulate_lanes<4>(compiled, gains.data() + first, count, options, results.data() + first);
+      simulate_lanes<4>(compiled, gains.data() + first, count, options, results.data() + first, lane_draws);
     } else {
-      simulate_lanes<kSimulationLanes>(compiled, gains.data() + first, count, options, results.data() + first);
+      simulate_lanes<kSimulationLanes>(compiled, gains.data() + first, count, options,
+                                       results.data() + first, lane_draws);
     }
   }
+}
+
+void check_slots(const char* what, std::size_t gains, std::size_t slots) {
+  if (gains != slots) {
+    throw std::logic_error(std::string(what) + ": " + std::to_string(gains) + " gains but " +
+                           std::to_string(slots) + " slots");
+  }
+}
+
+}  // namespace
+
+void simulate_batch(const CompiledScenario& compiled, std::span<const Gains> gains,
+                    const SimOptions& options, std::span<SimResult> results) {
+  check_slots("simulate_batch", gains.size(), results.size());
+  options.validate(compiled.scenario().sample_time_s);
+  simulate_groups(compiled, gains, nullptr, options, results);
+}
+
+SimResult simulate(const CompiledScenario& compiled, const Gains& gains, const DrawnScenario& draw,
+                   const SimOptions& options) {
+  SimResult result;
+  const DrawnScenario* const draws[1] = {&draw};
+  simulate_drawn_batch(compiled, std::span<const Gains>(&gains, 1), draws, options,
+                       std::span<SimResult>(&result, 1));
+  return result;
+}
+
+void simulate_drawn_batch(const CompiledScenario& compiled, std::span<const Gains> gains,
+                          std::span<const DrawnScenario* const> draws, const SimOptions& options,
+                          std::span<SimResult> results) {
+  check_slots("simulate_drawn_batch", gains.size(), results.size());
+  check_slots("simulate_drawn_batch", gains.size(), draws.size());
+  for (const DrawnScenario* draw : draws) {
+    if (draw == nullptr || &draw->compiled() != &compiled) {
+      throw std::logic_error("simulate_drawn_batch: a draw of another scenario, or none");
+    }
+  }
+  options.validate(compiled.scenario().sample_time_s);
+  simulate_groups(compiled, gains, draws.data(), options, results);
 }
 
 }  // namespace fopid

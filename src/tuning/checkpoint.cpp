@@ -325,15 +325,19 @@ json job_identity_json(const TuneJob& job) {
   for (std::size_t i = 0; i < kParameterCount; ++i) {
     bounds[std::string(kParameterNames[i])] = {job.bounds.lower[i], job.bounds.upper[i]};
   }
-  return {{"version", std::string(version())},
-          {"scenarios", scenarios},
-          {"simulation", job.simulation.to_json()},
-          {"bounds", bounds},
-          {"budget", job.run.budget},
-          {"seed", job.run.seed},
-          {"initial", gains_to_json(Gains::from_vector(job.run.start_point(job.bounds)))},
-          {"population", job.run.population},
-          {"optimizers", job.optimizers}};
+  json identity = {{"version", std::string(version())},
+                   {"scenarios", scenarios},
+                   {"simulation", job.simulation.to_json()},
+                   {"bounds", bounds},
+                   {"budget", job.run.budget},
+                   {"seed", job.run.seed},
+                   {"initial", gains_to_json(Gains::from_vector(job.run.start_point(job.bounds)))},
+                   {"population", job.run.population},
+                   {"optimizers", job.optimizers}};
+  // A robust job's objective (the set, M, the risk); the validation does not steer the search, so
+  // it may differ on resume. A nominal job's identity is as before: its checkpoints still fit.
+  if (job.robust) identity["robust"] = job.robust->objective_json();
+  return identity;
 }
 
 json checkpoint_to_json(const Checkpoint& checkpoint) {

@@ -7,13 +7,38 @@
 
 namespace fopid {
 
+// No box, no budget: neither is used.
 EvalSession::EvalSession(const std::vector<Scenario>& scenarios, const SimOptions& options, int threads)
-    : problem_(scenarios, options, Bounds{}, 0, threads) {}  // no box, no budget: neither is used
+    : problem_(std::make_unique<TuningProblem>(scenarios, options, Bounds{}, 0, threads)) {}
+
+EvalSession::EvalSession(const std::vector<Scenario>& scenarios, const SimOptions& options, int threads,
+                         const RobustSettings& robust, std::uint64_t seed)
+    : problem_(std::make_unique<TuningProblem>(scenarios, options, Bounds{}, 0, threads, robust, seed)) {}
 
 std::vector<CandidateCost> EvalSession::evaluate(const std::vector<Gains>& gains) const {
-  const std::vector<SimResult> results = problem_.simulate_batch_all(gains);
-  const std::size_t n_scenarios = problem_.scenarios().size();
+  const std::size_t n_scenarios = problem_->scenarios().size();
   std::vector<CandidateCost> costs(gains.size());
+  if (problem_->robust()) {
+    const DrawSet& draws = problem_->training_draws();
+    const std::size_t D = draws.draws();
+    const std::vector<SimResult> results = problem_->simulate_draws_all(gains, draws);
+    const DrawCosts drawn = problem_->draw_costs(results, gains.size(), D);
+    for (std::size_t c = 0; c < gains.size(); ++c) {
+      CandidateCost& out = costs[c];
+      out.cost = problem_->robust_settings().risk.of(std::span<const double>(drawn.cost).subspan(c * D, D));
+      for (std::size_t s = 0; s < n_scenarios; ++s) {
+        double total = 0.0;  // in draw order
+        for (std::size_t d = 0; d < D; ++d) {
+          const SimResult& r = results[s * gains.size() * D + c * D + d];
+          total += r.cost;
+          out.diverged = out.diverged || r.metrics.diverged;
+        }
+        out.scenario_costs.push_back(total / static_cast<double>(D));
+      }
+    }
+    return costs;
+  }
+  const std::vector<SimResult> results = problem_->simulate_batch_all(gains);
   for (std::size_t c = 0; c < gains.size(); ++c) {
     CandidateCost& out = costs[c];
     for (std::size_t s = 0; s < n_scenarios; ++s) {
@@ -82,8 +107,8 @@ std::vector<std::string> EvalSession::answer(std::string_view line, std::int64_t
   evaluations_ += static_cast<std::int64_t>(valid.size());
   for (std::size_t v = 0; v < valid.size(); ++v) {
     nlohmann::ordered_json scenarios = nlohmann::ordered_json::object();
-    for (std::size_t s = 0; s < problem_.scenarios().size(); ++s) {
-      scenarios[problem_.scenarios()[s].scenario().id] = costs[v].scenario_costs[s];
+    for (std::size_t s = 0; s < problem_->scenarios().size(); ++s) {
+      scenarios[problem_->scenarios()[s].scenario().id] = costs[v].scenario_costs[s];
     }
     nlohmann::ordered_json out;
     out["cost"] = costs[v].cost;

@@ -35,6 +35,13 @@ void TuneJob::validate() const {
     }
   }
   resolve_thread_count(threads, "TuneJob::threads");
+  if (robust) {
+    robust->validate();
+    robust->uncertainty.check_for_run(scenarios);
+  } else if (!validate_gains.empty()) {
+    throw InputError("TuneJob::validate_gains = " + validate_gains.front().label +
+                     ": held-out validation needs an uncertainty set (TuneJob::robust)");
+  }
   if ((!checkpoint_file.empty() || resume_from != nullptr) && !can_resume) {
     throw InputError(std::string(resume_from != nullptr ? "TuneJob::resume_from"
                                                         : "TuneJob::checkpoint_file") +
@@ -47,24 +54,35 @@ void TuneJob::validate() const {
 
 namespace {
 
-double total_cost(const std::vector<SimResult>& results) {
-  double total = 0.0;
-  for (const SimResult& r : results) total += r.cost;
-  return total;
+TuningProblem make_problem(const TuneJob& job) {
+  if (job.robust) {
+    return TuningProblem(job.scenarios, job.simulation, job.bounds, job.run.budget, job.threads, *job.robust,
+                         job.run.seed);
+  }
+  return TuningProblem(job.scenarios, job.simulation, job.bounds, job.run.budget, job.threads);
 }
 
 }  // namespace
 
+std::vector<LabelledGains> validation_gain_sets(const TuneJob& job, const TuneOutcome& outcome) {
+  std::vector<LabelledGains> sets = {{"paper (Table 1)", paper_optimal_gains()},
+                                     {"initial", Gains::from_vector(job.run.start_point(job.bounds))}};
+  for (const OptimizerRun& run : outcome.runs) {
+    sets.push_back({run.result.optimizer + " optimum", Gains::from_vector(run.result.best_point)});
+  }
+  sets.insert(sets.end(), job.validate_gains.begin(), job.validate_gains.end());
+  return sets;
+}
+
 TuneOutcome run_tune_job(const TuneJob& job) {
   job.validate();
   if (job.resume_from != nullptr) check_checkpoint_fits(*job.resume_from, job, job.resume_file);
-  TuningProblem problem(job.scenarios, job.simulation, job.bounds, job.run.budget, job.threads);
+  TuningProblem problem = make_problem(job);
   TuneOutcome outcome;
   outcome.threads = problem.threads();
-  outcome.initial_cost =
-      total_cost(problem.simulate_all(Gains::from_vector(job.run.start_point(job.bounds))));
+  outcome.initial_cost = problem.objective(Gains::from_vector(job.run.start_point(job.bounds)));
   outcome.paper_scenarios = problem.simulate_all(paper_optimal_gains());
-  outcome.paper_cost = total_cost(outcome.paper_scenarios);
+  outcome.paper_cost = problem.objective(paper_optimal_gains());
 
   std::vector<RunResult> completed;
   if (job.resume_from != nullptr) completed = job.resume_from->completed;
@@ -108,6 +126,12 @@ TuneOutcome run_tune_job(const TuneJob& job) {
     if (outcome.runs[i].result.best_cost < outcome.runs[outcome.best_run].result.best_cost) {
       outcome.best_run = i;
     }
+  }
+  if (job.robust && job.robust->validation_draws > 0 && !outcome.interrupted) {
+    outcome.validation_draws = job.robust->validation_draws;
+    outcome.validation =
+        validate_gain_sets(problem, job.robust->uncertainty, job.run.seed,
+                           static_cast<std::size_t>(job.robust->validation_draws), validation_gain_sets(job, outcome));
   }
   return outcome;
 }

@@ -40,6 +40,18 @@ TuningProblem::TuningProblem(const std::vector<Scenario>& scenarios, const SimOp
   });
 }
 
+TuningProblem::TuningProblem(const std::vector<Scenario>& scenarios, const SimOptions& options,
+                             Bounds bounds, std::int64_t budget, int threads,
+                             const RobustSettings& robust, std::uint64_t seed)
+    : TuningProblem(scenarios, options, bounds, budget, threads) {
+  robust.validate();
+  robust.uncertainty.check_for_run(scenarios);
+  robust_ = robust;
+  seed_ = seed;
+  training_ = std::make_unique<DrawSet>(scenarios_, robust_.uncertainty, seed, DrawStream::training, 0,
+                                        static_cast<std::size_t>(robust.samples));
+}
+
 namespace {
 
 // Runs body(pair) for pair = 0 … count−1 on `threads` threads; the first exception is rethrown
@@ -76,16 +88,80 @@ std::vector<SimResult> TuningProblem::simulate_batch_all(std::span<const Gains> 
   return results;
 }
 
+std::vector<SimResult> TuningProblem::simulate_draws_all(std::span<const Gains> gains,
+                                                         const DrawSet& draws) const {
+  // Runs (candidate c, draw d) in the order p = c · D + d, so that a group of lanes holds one
+  // candidate on consecutive draws (or the last draws of one and the first of the next); work
+  // items are (group, scenario), the longest scenarios first. Any grouping gives the same bits.
+  const std::size_t D = draws.draws();
+  const std::size_t runs = gains.size() * D;
+  const std::size_t groups = (runs + kSimulationLanes - 1) / kSimulationLanes;
+  std::vector<SimResult> results(runs * scenarios_.size());
+  parallel_for(groups * scenarios_.size(), threads_, [&](std::size_t item) {
+    const std::size_t scenario = longest_first_[item / groups];
+    const std::size_t first = (item % groups) * kSimulationLanes;
+    const std::size_t count = std::min(kSimulationLanes, runs - first);
+    Gains lane_gains[kSimulationLanes];
+    const DrawnScenario* lane_draws[kSimulationLanes];
+    for (std::size_t i = 0; i < count; ++i) {
+      lane_gains[i] = gains[(first + i) / D];
+      lane_draws[i] = &draws.at((first + i) % D, scenario);
+    }
+    simulate_drawn_batch(scenarios_[scenario], std::span<const Gains>(lane_gains, count),
+                         std::span<const DrawnScenario* const>(lane_draws, count), options_,
+                         std::span<SimResult>(results).subspan(scenario * runs + first, count));
+  });
+  return results;
+}
+
+DrawCosts TuningProblem::draw_costs(std::span<const Gains> gains, const DrawSet& draws) const {
+  return draw_costs(simulate_draws_all(gains, draws), gains.size(), draws.draws());
+}
+
+DrawCosts TuningProblem::draw_costs(std::span<const SimResult> results, std::size_t candidates,
+                                    std::size_t draws) const {
+  const std::size_t runs = candidates * draws;
+  DrawCosts out{draws, std::vector<double>(runs, 0.0), std::vector<char>(runs, 0)};
+  for (std::size_t p = 0; p < runs; ++p) {
+    double total = 0.0;  // in scenario order
+    for (std::size_t s = 0; s < scenarios_.size(); ++s) {
+      total += results[s * runs + p].cost;
+      out.diverged[p] = out.diverged[p] || results[s * runs + p].metrics.diverged;
+    }
+    out.cost[p] = total;
+  }
+  return out;
+}
+
+std::vector<double> TuningProblem::objectives(std::span<const Gains> gains) const {
+  std::vector<double> costs(gains.size(), 0.0);
+  if (training_ != nullptr) {
+    const DrawCosts drawn = draw_costs(gains, *training_);
+    const std::size_t D = drawn.draws;
+    for (std::size_t c = 0; c < gains.size(); ++c) {
+      costs[c] = robust_.risk.of(std::span<const double>(drawn.cost).subspan(c * D, D));
+    }
+    return costs;
+  }
+  const std::vector<SimResult> results = simulate_batch_all(gains);
+  for (std::size_t c = 0; c < gains.size(); ++c) {
+    double total = 0.0;  // in scenario order
+    for (std::size_t s = 0; s < scenarios_.size(); ++s) total += results[s * gains.size() + c].cost;
+    costs[c] = total;
+  }
+  return costs;
+}
+
+double TuningProblem::objective(const Gains& gains) const {
+  return objectives(std::span<const Gains>(&gains, 1))[0];
+}
+
 void TuningProblem::evaluate_batch(std::span<const ParameterVector> points, std::span<double> costs) {
   std::vector<Gains> gains;
   gains.reserve(points.size());
   for (const ParameterVector& p : points) gains.push_back(Gains::from_vector(p));
-  const std::vector<SimResult> results = simulate_batch_all(gains);
-  for (std::size_t c = 0; c < points.size(); ++c) {
-    double total = 0.0;  // in scenario order
-    for (std::size_t s = 0; s < scenarios_.size(); ++s) total += results[s * points.size() + c].cost;
-    costs[c] = total;
-  }
+  const std::vector<double> objective = objectives(gains);
+  std::copy(objective.begin(), objective.end(), costs.begin());
 }
 
 std::vector<SimResult> TuningProblem::simulate_all(const Gains& gains, bool record_trace) const {

@@ -28,11 +28,12 @@ TEST(CliTune, WritesEveryFieldOfTheResultAndTable1) {
   }
   EXPECT_EQ(testing_support::read_file(dir.file("r/table1.md")), r.out);
   const auto j = nlohmann::json::parse(testing_support::read_file(out));
-  EXPECT_EQ(j["schema"], "fopid-tune/result/2");
+  EXPECT_EQ(j["schema"], "fopid-tune/result/3");
   for (const char* key : {"version", "command", "scenarios", "criterion", "fractional", "budget", "seed",
-                          "threads", "bounds", "table1", "paper", "runs", "metric_units"}) {
+                          "threads", "bounds", "table1", "paper", "runs", "robust", "metric_units"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
+  EXPECT_TRUE(j["robust"].is_null());  // a nominal job
   EXPECT_EQ(j["scenarios"], nlohmann::json({"circle", "s_shape", "lemniscate", "line", "line_disturbed"}));
   EXPECT_EQ(j["criterion"], "iae");
   EXPECT_EQ(j["fractional"], "gl");

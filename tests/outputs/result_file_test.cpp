@@ -96,10 +96,10 @@ TEST(ResultFile, SchemaOneIsStillReadToTheSameRuns) {
   old["runs"][1]["stop_reason"] = "sideways";
   EXPECT_THAT([&] { result_file_from_json(old, "old.json"); },
               ThrowsMessage<InputError>(HasSubstr("old.json: runs[1].stop_reason = \"sideways\": unknown stop reason")));
-  old["schema"] = "fopid-tune/result/3";
+  old["schema"] = "fopid-tune/result/4";
   EXPECT_THAT([&] { result_file_from_json(old, "old.json"); },
               ThrowsMessage<InputError>(HasSubstr(
-                  "expected \"fopid-tune/result/2\" or \"fopid-tune/result/1\"")));
+                  "expected \"fopid-tune/result/3\", \"fopid-tune/result/2\" or \"fopid-tune/result/1\"")));
 }
 
 // simulate's metrics file: /2 names the channels, /1 (arrays) is still read to the same record.

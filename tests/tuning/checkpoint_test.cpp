@@ -112,6 +112,35 @@ TEST_P(EaStoppedAfterGeneration, ResumesToTheUninterruptedResultBitForBit) {
 // population has shrunk and the last batch is cut to the remaining budget.
 INSTANTIATE_TEST_SUITE_P(Generations, EaStoppedAfterGeneration, ::testing::Values(1, 2, 7, -2, -1));
 
+TEST(Checkpoint, ARobustJobResumesToTheUninterruptedResultBitForBit) {
+  // The training draws are made again from the seed on resume (and on another thread count):
+  // the resumed search meets the same draws, and the validation too.
+  TuneJob job = small_job({"ea"}, 200);
+  job.scenarios = resolve_scenarios("line");
+  job.robust = RobustSettings{};
+  job.robust->uncertainty = resolve_uncertainty("default");
+  job.robust->samples = 4;
+  job.robust->validation_draws = 16;
+  const std::string uninterrupted = repeatable_part(job, run_tune_job(job));
+  EXPECT_THAT(uninterrupted, HasSubstr("\"paper (Table 1)\""));
+  TempDir dir;
+  TuneJob checkpointed = job;
+  checkpointed.checkpoint_file = dir.file("ck.json");
+  int batches = 0;
+  const TuneOutcome stopped =
+      run_and_stop(checkpointed, [&](const std::string&, const Progress&) { return ++batches == 2; });
+  EXPECT_TRUE(stopped.validation.empty());  // an interrupted job is not validated
+  TuneJob resumed_job = job;
+  resumed_job.threads = 1;
+  EXPECT_EQ(repeatable_part(job, resume(resumed_job, dir.file("ck.json"))), uninterrupted);
+  // Another objective is another job.
+  TuneJob other = job;
+  other.robust->samples = 5;
+  const Checkpoint checkpoint = load_checkpoint(dir.file("ck.json"));
+  EXPECT_THAT([&] { check_checkpoint_fits(checkpoint, other, "ck.json"); },
+              ThrowsMessage<InputError>(HasSubstr("ck.json: checkpoint of another job: robust.samples = 4 there, 5 in this run")));
+}
+
 TEST(Checkpoint, ResumesAJobOfSeveralOptimisersCutInAnNloptRun) {
   const TuneJob job = small_job({"ea", "crs2", "esch"}, 200, 1);
   const std::string uninterrupted = repeatable_part(job, run_tune_job(job));

@@ -15,7 +15,9 @@
 // std::sin and std::cos, at ordinary and at very high yaw rates, and its order 4).
 //
 // advance_lanes integrates W robots in lock-step with the same arithmetic per lane, so that the
-// compiler vectorises across robots and lane l equals advance() of lane l bit for bit.
+// compiler vectorises across robots and lane l equals advance() of lane l bit for bit. Each lane
+// may be its own plant (PlantLanes: a draw of the uncertainty set, MODEL.md §7) under its own
+// disturbance; a lane of the nominal robot gives the same bits whichever form is used.
 #include <cstddef>
 
 #include "fopid/model/robot.hpp"
@@ -28,9 +30,52 @@ struct StateLanes {
   double x[W], y[W], theta[W], v[W], omega[W];
 };
 
+// The coefficients of the speed rates (MODEL.md §7, robot.hpp's speed_rates(PlantRobot)) as the
+// RK4 step uses them, with S = τR + τL and D = τR − τL (disturbance included):
+//   v' = S·sum_per_mass_radius + D·difference_per_mass − cg_offset·ω²
+//   ω' = D·difference_axle_inertia + S·sum_axle_inertia + coupling·v·ω
+// For equal wheel radii the two cross terms are ±0 and change no bit of the nominal plant's rates.
+struct PlantCoefficients {
+  double sum_per_mass_radius = 0.0;      // 1 / (m̃ r_c), 1/(kg m)
+  double difference_per_mass = 0.0;      // g / m̃, 1/(kg m); 0 for equal radii
+  double cg_offset = 0.0;                // d̃, m
+  double difference_axle_inertia = 0.0;  // L / (r_c Ĩ), 1/(kg m²)
+  double sum_axle_inertia = 0.0;         // L g / Ĩ, 1/(kg m²); 0 for equal radii
+  double coupling = 0.0;                 // m̃ d̃ / Ĩ, 1/m
+
+  static PlantCoefficients of(const PlantRobot& robot);
+};
+
+// W plants, one per lane: coefficient c of lane l at c[l].
+template <std::size_t W>
+struct PlantLanes {
+  double sum_per_mass_radius[W], difference_per_mass[W], cg_offset[W], difference_axle_inertia[W],
+      sum_axle_inertia[W], coupling[W];
+
+  void set(std::size_t lane, const PlantCoefficients& c) {
+    sum_per_mass_radius[lane] = c.sum_per_mass_radius;
+    difference_per_mass[lane] = c.difference_per_mass;
+    cg_offset[lane] = c.cg_offset;
+    difference_axle_inertia[lane] = c.difference_axle_inertia;
+    sum_axle_inertia[lane] = c.sum_axle_inertia;
+    coupling[lane] = c.coupling;
+  }
+};
+
+// Advances W robots, lane l being plant l, by n_substeps RK4 steps of size h (seconds) under
+// their torques. `disturbance` is null (no lane has one) or W pointers, lane l's null (none) or
+// 2 (2 n_substeps + 1) values as Plant::advance takes them. Lane l equals Plant::advance of its
+// own plant and disturbance bit for bit. Instantiated for W = 1, 4 and 8.
+template <std::size_t W>
+void advance_plant_lanes(const PlantLanes<W>& plants, StateLanes<W>& state, const double* torque_right,
+                         const double* torque_left, const double* const* disturbance, double h,
+                         int n_substeps);
+
 class Plant {
  public:
   explicit Plant(const Robot& robot);
+  // A mismatched plant (MODEL.md §7); Plant(robot) is Plant(PlantRobot::from(robot)) bit for bit.
+  explicit Plant(const PlantRobot& robot);
 
   // Advances `state` by n_substeps RK4 steps of size h (seconds) under `torques`.
   // `disturbance` is null (none) or points to 2 (2 n_substeps + 1) values: the [right, left]
@@ -45,10 +90,7 @@ class Plant {
                      const double* disturbance, double h, int n_substeps) const;
 
  private:
-  double inverse_mass_radius_;       // 1 / (m r)
-  double cg_offset_;                 // d
-  double axle_over_radius_inertia_;  // L / (r I)
-  double coupling_;                  // m d / I
+  PlantCoefficients coefficients_;
 };
 
 }  // namespace fopid

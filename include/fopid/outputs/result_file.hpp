@@ -1,6 +1,6 @@
 #pragma once
-// Reading a result file of `fopid_tune tune` (schema "fopid-tune/result/2", or /1 as earlier
-// versions wrote it: see results.hpp) back into the library's types, so that figures and
+// Reading a result file of `fopid_tune tune` (schema "fopid-tune/result/3", or /2 and /1 as
+// earlier versions wrote it: see results.hpp) back into the library's types, so that figures and
 // reports can re-simulate what it describes.
 //
 // The file carries everything needed: every scenario as it was run (`scenario_definitions`,
@@ -9,6 +9,7 @@
 // read; each is checked, and a bad one is an InputError naming the file and the field, e.g.
 // "r.json: table1.optimal.Kd: missing (a required field)".
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,8 @@
 
 #include "fopid/control/gains.hpp"
 #include "fopid/model/scenario.hpp"
+#include "fopid/model/uncertainty.hpp"
+#include "fopid/sim/risk.hpp"
 #include "fopid/sim/simulate.hpp"
 #include "fopid/tuning/problem.hpp"
 #include "fopid/tuning/run_result.hpp"
@@ -30,6 +33,23 @@ struct ResultRun {
   StopReason stop_reason = StopReason::budget_spent;
   std::string stop_message;           // as /2 writes it, also for a file of schema /1
   std::vector<HistoryEntry> history;  // every improvement, plus the last evaluation
+};
+
+// The held-out score of one gain set (results.hpp's robust.validation.gain_sets[i]).
+struct ResultGainSet {
+  std::string label;
+  Gains gains;
+  CostSummary summary;
+  double diverged_fraction = 0.0;
+};
+
+// The `robust` object of a robust result.
+struct ResultRobust {
+  UncertaintySet uncertainty;
+  std::int64_t samples = 0;
+  RiskMeasure risk;
+  std::int64_t validation_draws = 0;
+  std::vector<ResultGainSet> gain_sets;
 };
 
 struct ResultFile {
@@ -49,6 +69,7 @@ struct ResultFile {
   double paper_cost = 0.0;
   std::vector<std::string> optimizers;  // as asked (`optimizers`): more than runs if interrupted
   std::vector<ResultRun> runs;  // in the order they were run
+  std::optional<ResultRobust> robust;  // a robust job's (schema /3); none for /1, /2 and nominal jobs
 };
 
 // Throws InputError naming `source` and the field: a wrong schema, a missing or bad field, a

@@ -1,5 +1,5 @@
 #pragma once
-// The result file of a tuning job (schema "fopid-tune/result/2") and the paper's Table 1.
+// The result file of a tuning job (schema "fopid-tune/result/3") and the paper's Table 1.
 //
 // Fields: schema, version, command, scenarios, criterion, fractional, settings, budget, seed,
 // population (as asked; null: each optimiser's default), optimizers (as asked: the runs list is
@@ -14,7 +14,16 @@
 // wall_seconds depend on how the run was executed; everything else is the same bit for bit for
 // the same inputs and seed.
 //
-// Schema /1 differed in: unnamed metric channels ([x, y, theta] arrays), population 0 for the
+// robust (null for a nominal job; issue 10): {uncertainty (the set as run, its file's format),
+// samples (M), risk ("mean", "cvar:Q" or "worst"), validation {draws (N; 0 if not validated),
+// gain_sets [{label, gains {Kp, Ki, Kd, a, b}, mean, p50, p90, cvar90, worst,
+// diverged_fraction}]}}. In a robust file table1.optimal is the robust optimum, and
+// table1.initial_cost, table1.optimal_cost, paper.cost and every run's best_cost and history are
+// the robust objective on the training draws; the per-scenario metrics are of the nominal plant.
+// The paper's gain set is labelled "paper (Table 1)", the initial point "initial", each run's
+// optimum "<optimizer> optimum", and each --validate-gains file by its name.
+//
+// Schema /2 had no `robust` field. Schema /1 differed in: unnamed metric channels ([x, y, theta] arrays), population 0 for the
 // defaults and none per run, NLopt's own names as stop reasons and nlopt_result_code on every
 // run. result_file.hpp reads both.
 #include <string>
@@ -25,7 +34,8 @@
 
 namespace fopid {
 
-inline constexpr const char* kResultSchema = "fopid-tune/result/2";
+inline constexpr const char* kResultSchema = "fopid-tune/result/3";
+inline constexpr const char* kResultSchemaV2 = "fopid-tune/result/2";  // still read
 inline constexpr const char* kResultSchemaV1 = "fopid-tune/result/1";  // still read
 
 nlohmann::json tune_result_json(const TuneJob& job, const TuneOutcome& outcome,

@@ -62,6 +62,8 @@ class CompiledScenario {
 // Throws InputError for bad options.
 SimResult simulate(const CompiledScenario& scenario, const Gains& gains, const SimOptions& options);
 
+class DrawnScenario;  // drawn_scenario.hpp
+
 // How many candidates simulate_batch runs in lock-step (one SIMD register of doubles).
 inline constexpr std::size_t kSimulationLanes = 8;
 
@@ -70,5 +72,19 @@ inline constexpr std::size_t kSimulationLanes = 8;
 // fractional sums vectorised across candidates. Throws InputError for bad options.
 void simulate_batch(const CompiledScenario& scenario, std::span<const Gains> gains,
                     const SimOptions& options, std::span<SimResult> results);
+
+// The robot as it will be (MODEL.md §7): results[i] is the run of gains[i] on the plant, torque
+// limit, extra disturbance and pose noise of draws[i], a draw of `scenario` (DrawnScenario of
+// this very CompiledScenario). The controller sees the measured pose and keeps the nominal robot;
+// the cost and the divergence rule count the true error. Runs are grouped kSimulationLanes at a
+// time in the order given, whatever mixes of candidates and draws the groups hold; every lane
+// gives the same bits as a run of its own. With a draw of no spread, no noise and the nominal
+// limit, the result is simulate(scenario, gains[i], options)'s bit for bit. Throws InputError for
+// bad options, std::logic_error for mismatched sizes or a draw of another scenario.
+void simulate_drawn_batch(const CompiledScenario& scenario, std::span<const Gains> gains,
+                          std::span<const DrawnScenario* const> draws, const SimOptions& options,
+                          std::span<SimResult> results);
+SimResult simulate(const CompiledScenario& scenario, const Gains& gains, const DrawnScenario& draw,
+                   const SimOptions& options);
 
 }  // namespace fopid

@@ -17,10 +17,15 @@
 // instead; a line that is not JSON, or neither an object nor an array, gets one error line.
 // The stream goes on after an error.
 //
+// A robust session (RobustSettings: `eval --uncertainty`) answers the objective `tune` minimises
+// then: `cost` is the risk measure over the M training draws of --seed, `diverged` is true if
+// some scenario diverged on some draw, and each scenario's number is its mean cost over the draws.
+//
 // A batch is evaluated in parallel (every (candidate, scenario) pair, OpenMP), with results
 // written by index, so the answers do not depend on the thread count. Evaluations here are not
 // limited by any budget: the caller decides when to stop.
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -43,6 +48,9 @@ class EvalSession {
   // `threads` as resolve_thread_count takes it (0: one per core). Throws InputError for bad
   // options, a bad thread count or an empty scenario list.
   EvalSession(const std::vector<Scenario>& scenarios, const SimOptions& options, int threads);
+  // The robust session. Throws InputError for bad settings too.
+  EvalSession(const std::vector<Scenario>& scenarios, const SimOptions& options, int threads,
+              const RobustSettings& robust, std::uint64_t seed);
 
   // Costs of a batch, in parallel; element i belongs to gains[i].
   std::vector<CandidateCost> evaluate(const std::vector<Gains>& gains) const;
@@ -55,7 +63,8 @@ class EvalSession {
   std::int64_t evaluations() const { return evaluations_; }
 
  private:
-  TuningProblem problem_;  // only its uncounted simulate_batch_all is used: no budget, no box
+  // Only its uncounted simulate_batch_all and draw costs are used: no budget, no box.
+  std::unique_ptr<TuningProblem> problem_;
   std::int64_t evaluations_ = 0;
 };
 

@@ -1,6 +1,7 @@
 #pragma once
 // The main job: tune the gains with one or more optimisers on the same problem, and evaluate
 // the paper's Table-1 rows beside the results.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -8,7 +9,9 @@
 #include "fopid/sim/simulate.hpp"
 #include "fopid/tuning/optimizer.hpp"
 #include "fopid/tuning/paper_problem.hpp"
+#include "fopid/tuning/robust_settings.hpp"
 #include "fopid/tuning/run_observer.hpp"
+#include "fopid/tuning/validation.hpp"
 
 namespace fopid {
 
@@ -32,27 +35,41 @@ struct TuneJob {
   std::string checkpoint_file;
   const Checkpoint* resume_from = nullptr;
   std::string resume_file;
+  // Set: robust tuning (robust_settings.hpp) on the draws of job.run.seed; the costs of the runs,
+  // of the initial point and of the paper's gains are then the robust objective, and after the
+  // runs the paper's gains, the initial point, every run's optimum and `validate_gains` are
+  // scored on robust->validation_draws held-out draws (none if 0 or if the job was interrupted).
+  std::optional<RobustSettings> robust;
+  std::vector<LabelledGains> validate_gains;  // robust jobs only
 
   // Throws InputError naming the field (TuneJob::bounds, RunOptions::budget, ...): bad bounds,
-  // options, optimiser names or thread count, an initial point outside the bounds, or a
-  // checkpoint asked of a job that cannot resume.
+  // options, optimiser names or thread count, an initial point outside the bounds, a
+  // checkpoint asked of a job that cannot resume, bad robust settings, an uncertainty set that
+  // does not fit the scenarios, or validate_gains without robust.
   void validate() const;
 };
 
 struct OptimizerRun {
   RunResult result;
-  std::vector<SimResult> scenarios;  // per-scenario results of result.best_point
+  std::vector<SimResult> scenarios;  // per-scenario results of result.best_point (nominal plant)
 };
 
 struct TuneOutcome {
-  double initial_cost = 0.0;               // of job.run.start_point(job.bounds)
-  std::vector<SimResult> paper_scenarios;  // the paper's Table-1 optimum on this problem
-  double paper_cost = 0.0;
+  double initial_cost = 0.0;               // of job.run.start_point(job.bounds): the objective
+  std::vector<SimResult> paper_scenarios;  // the paper's Table-1 optimum, nominal plant
+  double paper_cost = 0.0;                 // the paper's gains' objective
   std::vector<OptimizerRun> runs;  // in the order of job.optimizers (fewer if interrupted)
   std::size_t best_run = 0;        // index of the run with the lowest best cost
   bool interrupted = false;
   int threads = 0;                 // the threads the job ran on (job.threads resolved)
+  // Robust jobs: the held-out scores of the paper's gains ("paper (Table 1)"), the initial point
+  // ("initial"), every run's optimum ("<optimizer> optimum") and job.validate_gains, in this order.
+  std::vector<GainSetValidation> validation;
+  std::int64_t validation_draws = 0;  // N as scored (0: not validated)
 };
+
+// The gain sets a robust job's validation scores, labelled, in the order of TuneOutcome::validation.
+std::vector<LabelledGains> validation_gain_sets(const TuneJob& job, const TuneOutcome& outcome);
 
 // Runs every optimiser of the job on a fresh TuningProblem with the job's budget and seed.
 TuneOutcome run_tune_job(const TuneJob& job);

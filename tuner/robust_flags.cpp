@@ -1,0 +1,64 @@
+// --uncertainty (every command that simulates) and the flags of the robust objective.
+#include "commands.hpp"
+#include "flag_checks.hpp"
+
+#include "fopid/sim/risk.hpp"
+#include "fopid/support/errors.hpp"
+
+namespace fopid::cli {
+
+std::optional<UncertaintySet> ModelFlags::uncertainty_set(const std::vector<Scenario>& selected) const {
+  if (uncertainty.empty()) return std::nullopt;
+  UncertaintySet set = resolve_uncertainty(uncertainty, "--uncertainty");
+  set.check_for_run(selected);
+  return set;
+}
+
+void RobustFlags::add_to(CLI::App& command, bool validation) {
+  options.push_back(command
+                        .add_option("--samples", samples,
+                                    "training draws per candidate (with --uncertainty; every candidate "
+                                    "is scored on the same draws)")
+                        ->check(whole_number_of<std::int64_t>())
+                        ->capture_default_str());
+  options.push_back(command
+                        .add_option("--risk", risk,
+                                    "what is minimised over a candidate's draw costs: mean, cvar:Q (the "
+                                    "mean of the worst (1-Q) share) or worst (with --uncertainty)")
+                        ->capture_default_str());
+  if (!validation) return;
+  options.push_back(command
+                        .add_option("--validate", validate,
+                                    "held-out draws that score the paper's gains, the initial point, "
+                                    "every optimum and --validate-gains after tuning (0: none; with "
+                                    "--uncertainty)")
+                        ->check(whole_number_of<std::int64_t>())
+                        ->capture_default_str());
+  options.push_back(command
+                        .add_option("--validate-gains", validate_gains,
+                                    "also validate these gains: a result file of tune (its "
+                                    "table1.optimal) or a gains file; repeatable (with --uncertainty)")
+                        ->check(not_empty()));
+}
+
+std::optional<RobustSettings> RobustFlags::settings(const std::optional<UncertaintySet>& set) const {
+  if (!set) {
+    for (const CLI::Option* option : options) {
+      if (option->count() > 0) {
+        throw InputError(option->get_name() + " = \"" + option->as<std::string>() +
+                         "\": only used with --uncertainty (it shapes the robust objective); give "
+                         "--uncertainty too, or leave it out");
+      }
+    }
+    return std::nullopt;
+  }
+  RobustSettings settings;
+  settings.uncertainty = *set;
+  settings.samples = samples;
+  settings.risk = parse_risk(risk, "--risk");
+  settings.validation_draws = validate;
+  settings.validate();
+  return settings;
+}
+
+}  // namespace fopid::cli
