@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include "fopid/outputs/result_status.hpp"
+#include "fopid/outputs/robust_figures.hpp"
 #include "fopid/outputs/simulation_report.hpp"
 #include "fopid/support/errors.hpp"
 #include "fopid/support/output_folder.hpp"
@@ -436,6 +437,86 @@ std::string gnuplot_message(const std::string& log) {
 }
 
 // Refuses what gnuplot cannot draw, with what caused it.
+// ---- the figures of a robust result (robust_figures.hpp) -----------------------------------------
+
+std::string ecdf_figure(const FigureSubject& subject, const RobustFigureData& data, const std::string& format) {
+  const ResultRobust& robust = *subject.result->robust;
+  std::string s;
+  reset_axes(s);
+  s += terminal(format, 900, 620);
+  s += "set output 'heldout_ecdf." + format + "'\n";
+  s += "set title \"held-out cost distribution: " + std::to_string(robust.validation_draws) + " draws of the uncertainty set of " +
+       literal(robust.uncertainty.file) + " (validation stream, seed " + std::to_string(subject.result->seed) +
+       "), never seen by the search" + subtitle(subject) + "\"\n";
+  s += "set xlabel 'cost of a draw: " + upper(to_string(subject.options.criterion)) +
+       " summed over the scenarios (" + cost_unit(subject.options.criterion) + "), log scale'\n";
+  s += "set ylabel 'fraction of draws costing at most x'\nset logscale x\nset yrange [0:1.02]\n"
+       "set key bottom right opaque\n";
+  s += "plot ";
+  for (std::size_t i = 0; i < data.validation.size(); ++i) {
+    const GainSetValidation& v = data.validation[i];
+    s += (i == 0 ? "" : ", \\\n     ") + std::string("'data/heldout_ecdf_") + std::to_string(i) +
+         ".csv' skip 1 using 1:2 with steps lw " + (i == data.robust_set ? "3" : "2") + " title \"" +
+         literal(v.label) + ": mean " + legend_number(v.summary.mean) + ", CVaR90 " +
+         legend_number(v.summary.cvar90) + "\"";
+  }
+  s += "\nset output\n";
+  return s;
+}
+
+std::string worst_draw_title(const FigureSubject& subject, const RobustFigureData& data, const char* what) {
+  return std::string("set title \"") + what + " on the worst held-out draw of the robust optimum (draw " +
+         std::to_string(data.worst_draw) + ", " + literal(subject.scenarios[data.scenario].id) + ")" +
+         subtitle(subject) + "\"\n";
+}
+
+std::string worst_draw_legend(const RobustFigureData& data, std::size_t set, const SimResult& run) {
+  const GainSetValidation& v = data.validation[set];
+  return literal(v.label) + ": " + gains_label(v.gains) + "; cost " + legend_number(run.cost) +
+         (run.metrics.diverged ? ", diverged" : "");
+}
+
+std::string worst_path_figure(const FigureSubject& subject, const RobustFigureData& data, const std::string& format) {
+  std::string s;
+  reset_axes(s);
+  s += terminal(format, 760, 760);
+  s += "set output 'worst_draw_path." + format + "'\n";
+  s += worst_draw_title(subject, data, "path");
+  s += "set size square\nset xlabel 'x (m)'\nset ylabel 'y (m)'\nset bmargin at screen 0.17\n"
+       "set key at screen 0.06, screen 0.115 left top Left reverse\n"
+       "set offsets graph 0.05, graph 0.05, graph 0.05, graph 0.05\n";
+  s += "plot 'data/worst_draw_robust.csv' skip 1 using 5:6 with lines lw 2 lc rgb '" + std::string(kGainsColour) +
+       "' title \"" + worst_draw_legend(data, data.robust_set, data.robust_run) + "\", \\\n";
+  s += "     'data/worst_draw_nominal.csv' skip 1 using 5:6 with lines lw 2 lc rgb '" + std::string(kPaperColour) +
+       "' title \"" + worst_draw_legend(data, data.nominal_set, data.nominal_run) + "\", \\\n";
+  s += "     'data/worst_draw_robust.csv' skip 1 using 2:3 with lines lw 1 lc rgb '" + std::string(kReferenceColour) +
+       "' title 'reference'\nset output\n";
+  return s;
+}
+
+std::string worst_errors_figure(const FigureSubject& subject, const RobustFigureData& data, const std::string& format) {
+  std::string s;
+  reset_axes(s);
+  s += terminal(format, 800, 820);
+  s += "set output 'worst_draw_errors." + format + "'\n";
+  std::string title = worst_draw_title(subject, data, "true posture errors");
+  s += "set multiplot layout 3,1 title" + title.substr(std::string("set title").size());
+  s += "set key top right opaque\n";
+  const char* labels[] = {"error in x (m)", "error in y (m)", "error in θ (rad)"};
+  for (int c = 0; c < 3; ++c) {
+    const std::string column = std::to_string(8 + c);
+    s += std::string("set ylabel '") + labels[c] + "'\n";
+    s += c == 2 ? "set xlabel 't (s)'\n" : "unset xlabel\n";
+    if (c == 1) s += "unset key\n";
+    s += "plot 'data/worst_draw_robust.csv' skip 1 using 1:" + column + " with lines lw 2 lc rgb '" +
+         std::string(kGainsColour) + "' title \"" + literal(data.validation[data.robust_set].label) + "\", \\\n" +
+         "     'data/worst_draw_nominal.csv' skip 1 using 1:" + column + " with lines lw 2 lc rgb '" +
+         std::string(kPaperColour) + "' title \"" + literal(data.validation[data.nominal_set].label) + "\"\n";
+  }
+  s += "unset multiplot\nset output\n";
+  return s;
+}
+
 void check_drawable(const FigureSubject& subject, const std::vector<ScenarioTraces>& traces) {
   for (const ScenarioTraces& t : traces) {
     if (t.gains.trace.empty()) {
@@ -512,6 +593,9 @@ std::vector<std::string> figure_names(const FigureSubject& subject) {
   if (subject.result) {
     names.push_back("convergence_cost");
     for (const ResultRun& run : subject.result->runs) names.push_back("convergence_parameters_" + run.optimizer);
+    if (has_robust_figures(*subject.result)) {
+      for (const std::string& name : robust_figure_names()) names.push_back(name);
+    }
   }
   return names;
 }
@@ -537,8 +621,18 @@ std::vector<std::string> plot_figures(const FigureSubject& subject, const std::s
     if (stop_requested(options)) throw PlotInterrupted();
   }
   check_drawable(subject, traces);
+  std::optional<RobustFigureData> robust;
+  if (subject.result && has_robust_figures(*subject.result)) robust = robust_figure_data(*subject.result);
+  if (stop_requested(options)) throw PlotInterrupted();
 
   OutputFolder folder(out_dir, "plot", options.what);
+  if (robust) {
+    for (std::size_t i = 0; i < robust->validation.size(); ++i) {
+      folder.write("data/heldout_ecdf_" + std::to_string(i) + ".csv", ecdf_csv(robust->validation[i].costs));
+    }
+    folder.write("data/worst_draw_robust.csv", trace_csv(robust->robust_run.trace));
+    folder.write("data/worst_draw_nominal.csv", trace_csv(robust->nominal_run.trace));
+  }
   for (const ScenarioTraces& t : traces) {
     folder.write("data/" + t.scenario.id + "_gains.csv", trace_csv(t.gains.trace));
     if (t.paper) folder.write("data/" + t.scenario.id + "_paper.csv", trace_csv(t.paper->trace));
@@ -562,6 +656,11 @@ std::vector<std::string> plot_figures(const FigureSubject& subject, const std::s
     if (subject.result) {
       script += cost_figure(subject, format);
       for (const ResultRun& run : subject.result->runs) script += parameters_figure(subject, run, format);
+    }
+    if (robust) {
+      script += ecdf_figure(subject, *robust, format);
+      script += worst_path_figure(subject, *robust, format);
+      script += worst_errors_figure(subject, *robust, format);
     }
   }
   folder.write("plots.gp", script);

@@ -1,6 +1,7 @@
 #include "fopid/outputs/report.hpp"
 
 #include <algorithm>
+#include <functional>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -10,6 +11,7 @@
 #include "fopid/outputs/table1.hpp"
 #include "fopid/support/errors.hpp"
 #include "outputs/paper_reference.hpp"
+#include "outputs/robust_report.hpp"
 #include "outputs/wording.hpp"
 #include "support/text.hpp"
 
@@ -243,19 +245,26 @@ std::string findings(const Section& section, double settle, bool& lemniscate_pos
   return out;
 }
 
-std::string figures(const Section& section, const ReportOptions& options) {
-  const ResultFile& r = section.input->result;
+// The Markdown of figure `name` of the section's figure folder; throws if it is not drawn yet.
+std::function<std::string(const std::string&, const std::string&)> image_of(const Section& section,
+                                                                            const ReportOptions& options) {
   const fs::path dir = fs::path(options.figures_dir) / section.stem;
   const fs::path report_dir = fs::path(options.out_file).parent_path();
-  auto image = [&](const std::string& name, const std::string& alt) {
+  const std::string path = section.input->path;
+  return [dir, report_dir, path](const std::string& name, const std::string& alt) {
     const fs::path file = dir / (name + ".png");
     if (!fs::is_regular_file(file)) {
       throw InputError("ReportOptions::figures_dir: " + file.string() +
-                       ": not found (draw the figures first: fopid_tune plot " +
-                       section.input->path + " --out " + dir.string() + ")");
+                       ": not found (draw the figures first: fopid_tune plot " + path + " --out " +
+                       dir.string() + ")");
     }
     return "![" + alt + "](" + link(file, report_dir) + ")";
   };
+}
+
+std::string figures(const Section& section, const ReportOptions& options) {
+  const ResultFile& r = section.input->result;
+  const auto image = image_of(section, options);
   std::string out = "| path of the robot | posture errors |\n|---|---|\n";
   for (const Scenario& s : r.scenarios) {
     out += "| " + image(s.id + "_path", s.id + ": path") + " | " + image(s.id + "_errors", s.id + ": errors") + " |\n";
@@ -360,6 +369,7 @@ std::string results_report(const std::vector<ReportInput>& inputs, const ReportO
              "before the stop, not the results of the searches asked for.\n\n";
     }
     out += table1_markdown(r) + "\n";
+    out += robust_report_section(r, image_of(s, options));
     out += "Per scenario: the cost (" + upper(to_string(r.options.criterion)) +
            " over x, y, θ) and the largest errors after the transient.\n\n";
     out += scenario_table(s, options.settle_time_s) + "\n";

@@ -27,6 +27,7 @@ ResultRobust read_robust(const ObjectReader& top, const std::string& source) {
   const ObjectReader robust = top.object("robust");
   ResultRobust out;
   out.uncertainty = uncertainty_from_json(robust.field("uncertainty"), source + ": robust.uncertainty");
+  out.uncertainty.file = source;  // the set as the result file records it
   out.samples = robust.integer("samples", 1, kLargestCount);
   out.risk = parse_risk(robust.string("risk"), robust.where("risk"));
   const ObjectReader validation = robust.object("validation");

@@ -39,8 +39,12 @@ std::string table1_markdown(const ResultFile& r) {
     return number + (diverges[row_index] ? " (diverges)" : "");
   };
 
+  // A robust result's costs are its objective: the risk measure over the training draws.
+  const std::string robust =
+      r.robust ? "; " + r.robust->risk.to_string() + " over " + std::to_string(r.robust->samples) + " draws"
+               : "";
   std::string out = "| Parameter | Kp | Ki | Kd | a | b | cost (" + upper(to_string(r.options.criterion)) + ", " +
-                    count_of(r.scenarios.size(), "scenario") + ") |\n|---|---|---|---|---|---|---|\n";
+                    count_of(r.scenarios.size(), "scenario") + robust + ") |\n|---|---|---|---|---|---|---|\n";
   out += row("Initial value", r.initial, cost(r.initial_cost, 0, false));
   for (std::size_t i = 0; i < r.runs.size(); ++i) {
     const ResultRun& run = r.runs[i];

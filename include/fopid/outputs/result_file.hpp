@@ -45,7 +45,7 @@ struct ResultGainSet {
 
 // The `robust` object of a robust result.
 struct ResultRobust {
-  UncertaintySet uncertainty;
+  UncertaintySet uncertainty;  // its `file` is the result file's path: the set as recorded there
   std::int64_t samples = 0;
   RiskMeasure risk;
   std::int64_t validation_draws = 0;
