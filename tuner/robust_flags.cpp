@@ -46,8 +46,8 @@ std::optional<RobustSettings> RobustFlags::settings(const std::optional<Uncertai
     for (const CLI::Option* option : options) {
       if (option->count() > 0) {
         throw InputError(option->get_name() + " = \"" + option->as<std::string>() +
-                         "\": only used with --uncertainty (it shapes the robust objective); give "
-                         "--uncertainty too, or leave it out");
+                         "\": only used with --uncertainty (robust tuning); give --uncertainty too, "
+                         "or leave it out");
       }
     }
     return std::nullopt;

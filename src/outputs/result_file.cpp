@@ -32,6 +32,10 @@ ResultRobust read_robust(const ObjectReader& top, const std::string& source) {
   out.risk = parse_risk(robust.string("risk"), robust.where("risk"));
   const ObjectReader validation = robust.object("validation");
   out.validation_draws = validation.integer("draws", 0, kLargestCount);
+  const nlohmann::json& sets = validation.field("gain_sets");
+  if (!sets.is_array()) validation.fail("gain_sets", " = " + json_excerpt(sets) + ": must be an array");
+  // Empty when nothing was validated (--validate 0, or an interrupted job).
+  if (sets.empty()) return out;
   for (const ObjectReader& set : validation.object_array("gain_sets")) {
     ResultGainSet g;
     g.label = set.string("label");

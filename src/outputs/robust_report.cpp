@@ -28,7 +28,7 @@ std::string robust_report_section(const ResultFile& result,
          "` of the draw costs (a draw's cost is the criterion summed over the scenarios). The Table-1 costs above "
          "are that objective; the per-scenario numbers below are of the nominal robot.\n\n";
   if (robust.validation_draws == 0 || robust.gain_sets.empty()) {
-    return out + "The run was not validated (`--validate 0`, or it was interrupted).\n\n";
+    return out + "The run was not validated (no held-out draws were asked for, or it was interrupted).\n\n";
   }
   out += "Judged afterwards on " + std::to_string(robust.validation_draws) +
          " held-out draws of the validation stream (never seen by the search), every gain set on the same draws:\n\n";

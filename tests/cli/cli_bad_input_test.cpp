@@ -67,6 +67,13 @@ void make_fixtures(const TempDir& dir) {
   write_file(dir.file("robot.json"), read_file(source_path("scenarios/robot.json")));
   write_file(dir.file("line.json"), read_file(source_path("scenarios/line.json")));
   write_file(dir.file("gains_ok.json"), R"({"Kp": 1, "Ki": 1, "Kd": 1, "a": 0.7, "b": 0.1})");
+  // Uncertainty files, one per class of bad field (the library's catalogue: uncertainty_test.cpp).
+  const std::string u = R"({"schema": "fopid-tune/uncertainty/1", )";
+  write_file(dir.file("u_typo.json"), u + R"("default": {"mass_kgg": {"type": "fixed", "value": 1}}})");
+  write_file(dir.file("u_inverted.json"), u + R"("default": {"mass_kg": {"type": "uniform", "low": 0.78, "high": 0.52}}})");
+  write_file(dir.file("u_negative.json"), u + R"("default": {"pose_noise": {"x_m": -0.001, "y_m": 0, "theta_rad": 0}}})");
+  write_file(dir.file("u_type.json"), u + R"("default": {"mass_kg": "heavy"}})");
+  write_file(dir.file("u_scenario.json"), u + R"("default": {}, "scenarios": {"cirle": {}}})");
   // A key twice: JSON leaves it undefined, and "last one wins" silently changed the robot.
   write_file(dir.file("gains_dup.json"), R"({"Kp": 1, "Ki": 1, "Kd": 1, "a": 0.5, "b": 0.5, "Kp": 2})");
   write_file(dir.file("robot_dup.json"), replace_all(read_file(source_path("scenarios/robot.json")),
@@ -194,6 +201,27 @@ const char* const kTuneFlagCases[][2] = {
     {"--initial {dir}/gains_negative.json", "--initial Kp = -2: must lie inside the bounds [0, 20]"},
     {"--initial {dir}/gains_dup.json", "{dir}/gains_dup.json: Kp: key given twice in one object (each key must appear once; JSON readers disagree on which one counts)"},
     {"--robot {dir}/robot_dup.json", "{dir}/robot_dup.json: mass_kg: key given twice in one object"},
+    // --uncertainty and the robust flags: every class of bad file field, unknown set, flags of
+    // the robust objective without a set, values out of range
+    {"--uncertainty {dir}/u_typo.json", "{dir}/u_typo.json: default.mass_kgg = {\"type\":\"fixed\",\"value\":1}: unknown field"},
+    {"--uncertainty {dir}/u_inverted.json", "{dir}/u_inverted.json: default.mass_kg.high = 0.52: must be > low (0.78)"},
+    {"--uncertainty {dir}/u_negative.json", "{dir}/u_negative.json: default.pose_noise.x_m = -0.001: must be >= 0"},
+    {"--uncertainty {dir}/u_type.json", "{dir}/u_type.json: default.mass_kg = \"heavy\": must be a JSON object, got string"},
+    {"--uncertainty {dir}/u_scenario.json", "{dir}/u_scenario.json: scenarios.cirle: no scenario \"cirle\" in this run (the run has: line)"},
+    {"--uncertainty {dir}/missing.json", "{dir}/missing.json: file not found"},
+    {"--uncertainty nominal", "--uncertainty = \"nominal\": unknown uncertainty set (expected default, or the path of a .json file)"},
+    {"--uncertainty ''", "--uncertainty = \"\": must not be empty"},
+    {"--samples 5", "--samples = \"5\": only used with --uncertainty (robust tuning)"},
+    {"--risk mean", "--risk = \"mean\": only used with --uncertainty"},
+    {"--validate 10", "--validate = \"10\": only used with --uncertainty"},
+    {"--validate-gains {dir}/gains_ok.json", "--validate-gains = \"{dir}/gains_ok.json\": only used with --uncertainty"},
+    {"--uncertainty default --samples 0", "--samples = 0: must be in [1, 100000]"},
+    {"--uncertainty default --samples x", "--samples = \"x\": must be a whole number"},
+    {"--uncertainty default --risk cvar:1.5", "--risk = \"cvar:1.5\": Q = 1.5 must be in (0, 1)"},
+    {"--uncertainty default --risk median", "--risk = \"median\": unknown risk measure (expected one of: mean, cvar:Q with Q in (0, 1), worst)"},
+    {"--uncertainty default --validate -1", "--validate = -1: must be in [0, 1000000]"},
+    {"--uncertainty default --validate-gains {dir}/missing.json", "{dir}/missing.json: file not found"},
+    {"--uncertainty default --validate-gains {dir}/gains_typo.json", "{dir}/gains_typo.json: c = 1: unknown field"},
     // --out and --markdown: a folder, under a regular file, unwritable, empty, a folder name
     {"--out {dir}/a_folder", "--out = {dir}/a_folder: cannot write: is a folder"},
     {"--out {dir}/a_file/r.json", "--out = {dir}/a_file/r.json: cannot write: cannot create folder {dir}/a_file"},
@@ -280,6 +308,14 @@ TEST_P(SimulateFlag, OneLineExitTwoOutputsUntouched) {
 }
 
 const char* const kSimulateFlagCases[][2] = {
+    // --draws, --seed, --threads: of the draws of an uncertainty set only
+    {"--draws 5", "--draws = \"5\": only used with --uncertainty (the draws are of an uncertainty set)"},
+    {"--seed 3", "--seed = \"3\": only used with --uncertainty"},
+    {"--threads 2", "--threads = \"2\": only used with --uncertainty"},
+    {"--uncertainty default --draws 0", "--draws = 0: must be in [1, 1000000]"},
+    {"--uncertainty default --draws x", "--draws = \"x\": must be a whole number"},
+    {"--uncertainty default --threads -1", "--threads = -1: must be in [0, 1024] (0: all cores)"},
+    {"--uncertainty {dir}/u_inverted.json", "{dir}/u_inverted.json: default.mass_kg.high = 0.52: must be > low (0.78)"},
     // --gains: any finite gains >= 0 with orders in [0, 2] can be simulated, nothing else
     {"--gains Kp=-1,Ki=1,Kd=1,a=1,b=1", "--gains Kp = -1: gains must be >= 0"},
     {"--gains Kp=1,Ki=1,Kd=1,a=2.5,b=1", "--gains a = 2.5: orders must lie in [0, 2]"},

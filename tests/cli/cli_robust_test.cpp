@@ -1,0 +1,100 @@
+// Robust tuning from the command line (issue 10): tune --uncertainty end to end (the same bytes
+// for any --threads, the robust object, a validated gains file), simulate --draws (every draw's
+// cost and the summary agree with the library), eval --uncertainty.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "fopid/sim/risk.hpp"
+#include "support/test_support.hpp"
+
+namespace fopid {
+namespace {
+
+using ::testing::HasSubstr;
+using testing_support::read_file;
+using testing_support::run_cli;
+using testing_support::TempDir;
+using testing_support::write_file;
+
+TEST(CliRobust, TuneWritesTheRobustObjectTheSameForAnyThreadCount) {
+  TempDir dir;
+  write_file(dir.file("given.json"), R"({"Kp": 2.61, "Ki": 0.631, "Kd": 10.0, "a": 0.329, "b": 0.296})");
+  const std::string common = "--scenario line,circle --budget 60 --uncertainty default --samples 4 --risk mean "
+                             "--validate 12 --validate-gains " + dir.file("given.json") + " --quiet";
+  const auto one = run_cli(common + " --threads 1 --out " + dir.file("one.json"));
+  const auto two = run_cli(common + " --threads 2 --out " + dir.file("two.json"));
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  nlohmann::json a = nlohmann::json::parse(read_file(dir.file("one.json")));
+  nlohmann::json b = nlohmann::json::parse(read_file(dir.file("two.json")));
+  for (nlohmann::json* j : {&a, &b}) {
+    j->erase("command");
+    j->erase("threads");
+    for (auto& run : (*j)["runs"]) run.erase("wall_seconds");
+  }
+  EXPECT_EQ(a.dump(), b.dump());
+  const nlohmann::json& robust = a["robust"];
+  EXPECT_EQ(robust["samples"], 4);
+  EXPECT_EQ(robust["risk"], "mean");
+  EXPECT_EQ(robust["uncertainty"]["schema"], "fopid-tune/uncertainty/1");
+  EXPECT_EQ(robust["validation"]["draws"], 12);
+  const nlohmann::json& sets = robust["validation"]["gain_sets"];
+  ASSERT_EQ(sets.size(), 4u);
+  EXPECT_THAT(sets[0]["label"].get<std::string>(), HasSubstr("paper"));
+  EXPECT_EQ(sets[2]["gains"], a["table1"]["optimal"]);  // the robust optimum
+  EXPECT_EQ(sets[3]["label"], dir.file("given.json"));
+  for (const auto& set : sets) {
+    for (const char* key : {"label", "gains", "mean", "p50", "p90", "cvar90", "worst", "diverged_fraction"}) {
+      EXPECT_TRUE(set.contains(key)) << key;
+    }
+    EXPECT_LE(set["p50"].get<double>(), set["p90"].get<double>());
+    EXPECT_LE(set["p90"].get<double>(), set["cvar90"].get<double>());
+    EXPECT_LE(set["cvar90"].get<double>(), set["worst"].get<double>());
+  }
+  EXPECT_THAT(one.out, HasSubstr("mean over 4 draws"));
+  // simulate --draws with the same seed and draws scores the robust optimum as the validation did.
+  const auto sim = run_cli("simulate --scenario line,circle --uncertainty default --draws 12 --gains " +
+                           dir.file("one.json") + " --out " + dir.file("draws"));
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  const nlohmann::json summary = nlohmann::json::parse(read_file(dir.file("draws/draws.json")));
+  EXPECT_EQ(summary["mean"], sets[2]["mean"]);
+  EXPECT_EQ(summary["cvar90"], sets[2]["cvar90"]);
+  EXPECT_EQ(summary["worst"], sets[2]["worst"]);
+  // Every draw's cost, in draw order; the summary is theirs.
+  std::istringstream csv(read_file(dir.file("draws/draws.csv")));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "draw,cost,diverged");
+  std::vector<double> costs;
+  while (std::getline(csv, line)) costs.push_back(std::stod(line.substr(line.find(',') + 1)));
+  ASSERT_EQ(costs.size(), 12u);
+  EXPECT_EQ(summarize_costs(costs).cvar90, summary["cvar90"].get<double>());
+  EXPECT_EQ(mean_cost(costs), summary["mean"].get<double>());
+}
+
+TEST(CliRobust, EvalAnswersTheRobustObjective) {
+  // eval --uncertainty answers what tune minimises: the paper's gains' cost equals the robust
+  // result's paper.cost for the same set, samples, risk and seed.
+  TempDir dir;
+  const auto tuned = run_cli("--scenario line --budget 60 --uncertainty default --samples 3 --validate 0 "
+                             "--seed 7 --quiet --out " + dir.file("r.json"));
+  ASSERT_EQ(tuned.exit_code, 0) << tuned.err;
+  const nlohmann::json r = nlohmann::json::parse(read_file(dir.file("r.json")));
+  const auto eval = run_cli("eval --scenario line --uncertainty default --samples 3 --seed 7",
+                            R"({"Kp": 5.7632, "Ki": 0.005596, "Kd": 3.296, "a": 0.893, "b": 0.394})" "\n");
+  ASSERT_EQ(eval.exit_code, 0) << eval.err;
+  const nlohmann::json answer = nlohmann::json::parse(eval.out);
+  EXPECT_EQ(answer["cost"], r["paper"]["cost"]);
+  EXPECT_EQ(r["robust"]["validation"]["draws"], 0);
+  // Another seed, other draws.
+  const auto other = run_cli("eval --scenario line --uncertainty default --samples 3 --seed 8",
+                             R"({"Kp": 5.7632, "Ki": 0.005596, "Kd": 3.296, "a": 0.893, "b": 0.394})" "\n");
+  EXPECT_NE(nlohmann::json::parse(other.out)["cost"], answer["cost"]);
+}
+
+}  // namespace
+}  // namespace fopid
