@@ -33,7 +33,7 @@ if [ "$report_only" = false ] && [ "$robust_only" = false ]; then
     --out results/simulate/optimum_tau_max_0.5 > /dev/null
 fi
 if [ "$report_only" = false ]; then
-  # The robust Table 1 (issue 10): tuned on 16 draws of the default uncertainty set (MODEL.md
+  # The robust Table 1 (issue 10): tuned on 16 draws of the default uncertainty set (docs/model.md
   # section 7), judged on 1000 held-out draws beside the paper's gains and both nominal optima.
   "$tool" --scenario all --budget 4000 --uncertainty default --quiet \
     --validate-gains results/table1.json --validate-gains results/table1_tau_max_0.5.json \

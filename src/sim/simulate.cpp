@@ -77,14 +77,14 @@ bool finite_state(double x, double y, double theta, double v, double omega) {
 //   measure → retire diverged lanes → add costs → control → torques → trace → integrate
 //
 // A phase touches only its own part of the state, so that what comes next has one place each.
-// Each lane may run its own draw of an uncertainty set (MODEL.md §7; `draws` null or one
+// Each lane may run its own draw of an uncertainty set (docs/model.md §7; `draws` null or one
 // DrawnScenario per lane, a null one the nominal plant): its plant lives in `integrate`, its
 // torque limit in `compute_torques`, and its measured pose (true pose + the draw's noise) feeds
 // `control` and the heading of `compute_torques`, while `measure` keeps the true error for the
 // costs and the divergence rule. A lane without a draw, or with a draw of no spread, no noise and
 // the nominal limit, computes the nominal run's numbers bit for bit: its noise is 0.0 (x + 0.0 =
 // x), its limit the robot's (+∞ for none: clamping to ±∞ changes nothing) and its plant's cross
-// terms ±0. Another control law (MODEL.md §9) replaces `control` + `compute_torques` as a
+// terms ±0. Another control law (docs/model.md §9) replaces `control` + `compute_torques` as a
 // template parameter like `Operator`.
 template <std::size_t W, class Operator>
 class LaneSimulation {

@@ -1,4 +1,4 @@
-// The simulator on draws of an uncertainty set (MODEL.md §7): per-lane plants, torque limits,
+// The simulator on draws of an uncertainty set (docs/model.md §7): per-lane plants, torque limits,
 // extra disturbances and pose noise; nominal numbers bit for bit when nothing is spread.
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 #pragma once
-// Integration of the robot over one control sample (MODEL.md §3): classic RK4 on the state
+// Integration of the robot over one control sample (docs/model.md §3): classic RK4 on the state
 // (x, y, θ, v, ω) with a fixed step h = T0 / n_sub, the controller's torques held constant
 // (zero-order hold), the disturbance evaluated at each RK4 stage's own time, and cos θ, sin θ of
 // each stage's own heading.
@@ -16,7 +16,7 @@
 //
 // advance_lanes integrates W robots in lock-step with the same arithmetic per lane, so that the
 // compiler vectorises across robots and lane l equals advance() of lane l bit for bit. Each lane
-// may be its own plant (PlantLanes: a draw of the uncertainty set, MODEL.md §7) under its own
+// may be its own plant (PlantLanes: a draw of the uncertainty set, docs/model.md §7) under its own
 // disturbance; a lane of the nominal robot gives the same bits whichever form is used.
 #include <cstddef>
 
@@ -30,7 +30,7 @@ struct StateLanes {
   double x[W], y[W], theta[W], v[W], omega[W];
 };
 
-// The coefficients of the speed rates (MODEL.md §7, robot.hpp's speed_rates(PlantRobot)) as the
+// The coefficients of the speed rates (docs/model.md §7, robot.hpp's speed_rates(PlantRobot)) as the
 // RK4 step uses them, with S = τR + τL and D = τR − τL (disturbance included):
 //   v' = S·sum_per_mass_radius + D·difference_per_mass − cg_offset·ω²
 //   ω' = D·difference_axle_inertia + S·sum_axle_inertia + coupling·v·ω
@@ -74,7 +74,7 @@ void advance_plant_lanes(const PlantLanes<W>& plants, StateLanes<W>& state, cons
 class Plant {
  public:
   explicit Plant(const Robot& robot);
-  // A mismatched plant (MODEL.md §7); Plant(robot) is Plant(PlantRobot::from(robot)) bit for bit.
+  // A mismatched plant (docs/model.md §7); Plant(robot) is Plant(PlantRobot::from(robot)) bit for bit.
   explicit Plant(const PlantRobot& robot);
 
   // Advances `state` by n_substeps RK4 steps of size h (seconds) under `torques`.

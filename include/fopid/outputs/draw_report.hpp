@@ -1,6 +1,6 @@
 #pragma once
 // What `fopid_tune simulate --uncertainty U --draws N` writes: every draw's cost as CSV, and the
-// summary (MODEL.md §7's risk measures, sim/risk.hpp) as JSON and as a Markdown table.
+// summary (docs/model.md §7's risk measures, sim/risk.hpp) as JSON and as a Markdown table.
 #include <cstdint>
 #include <string>
 

@@ -1,7 +1,7 @@
 #pragma once
 // One draw of an uncertainty set (model/draw.hpp) prepared for the simulator on one compiled
 // scenario: what every candidate's run on this (draw, scenario) shares, made once and read by
-// every lane that runs it (MODEL.md §7).
+// every lane that runs it (docs/model.md §7).
 //
 // - the plant's coefficients (the mismatched robot) and its torque limit;
 // - the disturbance at every RK4 stage time: the scenario's own (CompiledScenario's table, shared,

@@ -73,7 +73,7 @@ inline constexpr std::size_t kSimulationLanes = 8;
 void simulate_batch(const CompiledScenario& scenario, std::span<const Gains> gains,
                     const SimOptions& options, std::span<SimResult> results);
 
-// The robot as it will be (MODEL.md §7): results[i] is the run of gains[i] on the plant, torque
+// The robot as it will be (docs/model.md §7): results[i] is the run of gains[i] on the plant, torque
 // limit, extra disturbance and pose noise of draws[i], a draw of `scenario` (DrawnScenario of
 // this very CompiledScenario). The controller sees the measured pose and keeps the nominal robot;
 // the cost and the divergence rule count the true error. Runs are grouped kSimulationLanes at a

@@ -1,5 +1,5 @@
 #pragma once
-// What makes a tuning job robust (issue 10, MODEL.md §7): the uncertainty set, how many training
+// What makes a tuning job robust (issue 10, docs/model.md §7): the uncertainty set, how many training
 // draws score each candidate, the risk measure over their costs, and how many held-out draws
 // judge the results afterwards.
 //
