@@ -42,7 +42,7 @@ void BM_Objective(benchmark::State& state, bool robust) {
     problem->evaluate(points, costs);
     benchmark::DoNotOptimize(costs.data());
   }
-  const double runs = static_cast<double>(state.iterations() * kCandidates) * (robust ? samples : 1);
+  const double runs = static_cast<double>(state.iterations() * kCandidates) * static_cast<double>(robust ? samples : 1);
   state.counters[robust ? "simulations_per_s" : "evaluations_per_s"] =
       benchmark::Counter(runs, benchmark::Counter::kIsRate);
 }
