@@ -294,6 +294,12 @@ bool paper_scenarios_only(const ResultFile& r) {
 
 // A section's heading: "Table 1" for the paper's scenarios (the table the paper's Table 1 is).
 std::string heading(const ResultFile& r) {
+  // A robust result's robot is the uncertainty set's (its draws' limits), not the nominal one's.
+  if (r.robust) {
+    return std::string(paper_scenarios_only(r) ? "Robust Table 1" : "Robust tuned gains") +
+           ": for the robot as it will be (an uncertainty set, " + r.robust->risk.to_string() + " over " +
+           std::to_string(r.robust->samples) + " draws)";
+  }
   return (paper_scenarios_only(r) ? "Table 1 " : "Tuned gains ") + limit_text(r);
 }
 
@@ -374,7 +380,7 @@ std::string results_report(const std::vector<ReportInput>& inputs, const ReportO
            " over x, y, θ) and the largest errors after the transient.\n\n";
     out += scenario_table(s, options.settle_time_s) + "\n";
     out += "Findings:\n\n" + findings(s, options.settle_time_s, lemniscate_position_missed) + "\n";
-    out += "### Figures " + limit_text(r) + "\n\n";
+    out += "### Figures " + (r.robust ? std::string("of the nominal robot") : limit_text(r)) + "\n\n";
     out += std::string("Tuned gains (") + kGainsColourName + ") beside the paper's gains (" + kPaperColourName +
            ") on the same axes; the reference in thin black. Paths are drawn to scale, except those more than " +
            g6(kFreeAspectRatio) + " times longer one way than the other (such as a straight line), whose short side is "
