@@ -10,7 +10,7 @@ namespace {
 
 // Every library field a flag sets, with that flag. The library's messages name these fields
 // (and only these) with their "Type::member" names.
-constexpr std::array<std::pair<std::string_view, std::string_view>, 28> kFlagOfField = {{
+constexpr std::array<std::pair<std::string_view, std::string_view>, 35> kFlagOfField = {{
     {"RunOptions::budget", "--budget"},
     {"RunOptions::population", "--population"},
     {"RunOptions::initial", "--initial"},
@@ -39,6 +39,13 @@ constexpr std::array<std::pair<std::string_view, std::string_view>, 28> kFlagOfF
     {"RobustSettings::risk", "--risk"},
     {"TuneJob::validate_gains", "--validate-gains"},
     {"TuneJob::robust", "--uncertainty"},
+    {"StudyJob::seeds", "--seeds"},
+    {"StudyJob::seed_base", "--seed-base"},
+    {"StudyJob::optimizers", "--optimizer"},
+    {"StudyJob::threads", "--threads"},
+    {"StudyJob::fixed", "--fix"},
+    {"StudyJob::variants", "--variants"},
+    {"StudyOptions::best_known", "--best-known"},
 }};
 
 bool is_name_char(char c) {
