@@ -18,12 +18,22 @@ void add_eval_command(CLI::App& app, EvalCommand& command) {
       ->check(whole_number_of<int>())
       ->capture_default_str();
   add_rank_timeout_flag(*sub, command.rank_timeout_s);
+  command.robust.add_to(*sub, /*validation=*/false);
+  command.robust.options.push_back(
+      sub->add_option("--seed", command.seed, "seed of the training draws (with --uncertainty)")
+          ->check(unsigned_whole_number())
+          ->capture_default_str());
 }
 
 int run_eval(const EvalCommand& command) {
   const std::vector<Scenario> scenarios = command.model.scenarios();
-  EvalSession session(scenarios, command.model.sim_options(scenarios), command.threads,
-                      job_evaluator(command.threads, command.rank_timeout_s));
+  const SimOptions options = command.model.sim_options(scenarios);
+  const std::optional<RobustSettings> robust = command.robust.settings(command.model.uncertainty_set(scenarios));
+  // A robust session runs its draws on this process's threads; nominal batches go to the
+  // job's evaluator (MPI ranks under mpirun).
+  EvalSession session = robust ? EvalSession(scenarios, options, command.threads, *robust, command.seed)
+                               : EvalSession(scenarios, options, command.threads,
+                                             job_evaluator(command.threads, command.rank_timeout_s));
   std::string line;
   std::int64_t line_number = 0;
   while (std::getline(std::cin, line)) {
