@@ -1,31 +1,22 @@
 #include "fopid/tuning/tuning_problem.hpp"
 
 #include <algorithm>
-#include <exception>
 #include <numeric>
-#include <thread>
-
-#include <omp.h>
 
 #include "fopid/support/errors.hpp"
+#include "tuning/parallel_for.hpp"
+#include "tuning/simulation_batch.hpp"
 
 namespace fopid {
 
-int resolve_thread_count(int requested, const std::string& field) {
-  if (requested < 0 || requested > kMaxThreads) {
-    throw InputError(field + " = " + std::to_string(requested) + ": must be in [0, " +
-                     std::to_string(kMaxThreads) + "] (0: all cores)");
-  }
-  if (requested > 0) return requested;
-  const auto cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  return std::min(cores, kMaxThreads);
-}
-
 TuningProblem::TuningProblem(const std::vector<Scenario>& scenarios, const SimOptions& options,
-                             Bounds bounds, std::int64_t budget, int threads)
+                             Bounds bounds, std::int64_t budget, int threads,
+                             BatchEvaluator* evaluator)
     : Problem(bounds, budget),
       options_(options),
-      threads_(resolve_thread_count(threads, "TuningProblem::threads")) {
+      threads_(resolve_thread_count(threads, "TuningProblem::threads")),
+      own_evaluator_(evaluator == nullptr ? std::make_unique<ThreadEvaluator>(threads_) : nullptr),
+      evaluator_(evaluator == nullptr ? own_evaluator_.get() : evaluator) {
   if (scenarios.empty()) throw InputError("TuningProblem: no scenario given");
   for (const Scenario& s : scenarios) {
     options.validate(s.sample_time_s);
@@ -40,58 +31,111 @@ TuningProblem::TuningProblem(const std::vector<Scenario>& scenarios, const SimOp
   });
 }
 
-namespace {
-
-// Runs body(pair) for pair = 0 … count−1 on `threads` threads; the first exception is rethrown
-// once all threads are done (an exception must not leave an OpenMP region).
-template <typename Body>
-void parallel_for(std::size_t count, int threads, Body body) {
-  std::exception_ptr error;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-  for (std::size_t i = 0; i < count; ++i) {
-    try {
-      body(i);
-    } catch (...) {
-#pragma omp critical(fopid_parallel_error)
-      if (!error) error = std::current_exception();
-    }
-  }
-  if (error) std::rethrow_exception(error);
+TuningProblem::TuningProblem(const std::vector<Scenario>& scenarios, const SimOptions& options,
+                             Bounds bounds, std::int64_t budget, int threads,
+                             const RobustSettings& robust, std::uint64_t seed)
+    : TuningProblem(scenarios, options, bounds, budget, threads) {
+  robust.validate();
+  robust.uncertainty.check_for_run(scenarios);
+  robust_ = robust;
+  seed_ = seed;
+  training_ = std::make_unique<DrawSet>(scenarios_, robust_.uncertainty, seed, DrawStream::training, 0,
+                                        static_cast<std::size_t>(robust.samples));
 }
 
-}  // namespace
+std::unique_ptr<WorkBatch> TuningProblem::rebuild(std::span<const double> description) const {
+  return std::make_unique<SimulationBatch>(scenarios_, options_,
+                                           SimulationBatch::gains_from_description(description));
+}
 
 std::vector<SimResult> TuningProblem::simulate_batch_all(std::span<const Gains> gains) const {
-  // Work items: (group of up to kSimulationLanes candidates, scenario), the longest scenarios
-  // handed out first; each item writes its own slots of `results`.
-  const std::size_t groups = (gains.size() + kSimulationLanes - 1) / kSimulationLanes;
-  std::vector<SimResult> results(gains.size() * scenarios_.size());
+  SimulationBatch batch(scenarios_, options_, std::vector<Gains>(gains.begin(), gains.end()));
+  evaluator_->run(batch);
+  return std::move(batch.results());
+}
+
+std::vector<SimResult> TuningProblem::simulate_draws_all(std::span<const Gains> gains,
+                                                         const DrawSet& draws) const {
+  // Runs (candidate c, draw d) in the order p = c · D + d, so that a group of lanes holds one
+  // candidate on consecutive draws (or the last draws of one and the first of the next); work
+  // items are (group, scenario), the longest scenarios first. Any grouping gives the same bits.
+  const std::size_t D = draws.draws();
+  const std::size_t runs = gains.size() * D;
+  const std::size_t groups = (runs + kSimulationLanes - 1) / kSimulationLanes;
+  std::vector<SimResult> results(runs * scenarios_.size());
   parallel_for(groups * scenarios_.size(), threads_, [&](std::size_t item) {
     const std::size_t scenario = longest_first_[item / groups];
     const std::size_t first = (item % groups) * kSimulationLanes;
-    const std::size_t count = std::min(kSimulationLanes, gains.size() - first);
-    simulate_batch(scenarios_[scenario], gains.subspan(first, count), options_,
-                   std::span<SimResult>(results).subspan(scenario * gains.size() + first, count));
+    const std::size_t count = std::min(kSimulationLanes, runs - first);
+    Gains lane_gains[kSimulationLanes];
+    const DrawnScenario* lane_draws[kSimulationLanes];
+    for (std::size_t i = 0; i < count; ++i) {
+      lane_gains[i] = gains[(first + i) / D];
+      lane_draws[i] = &draws.at((first + i) % D, scenario);
+    }
+    simulate_drawn_batch(scenarios_[scenario], std::span<const Gains>(lane_gains, count),
+                         std::span<const DrawnScenario* const>(lane_draws, count), options_,
+                         std::span<SimResult>(results).subspan(scenario * runs + first, count));
   });
   return results;
+}
+
+DrawCosts TuningProblem::draw_costs(std::span<const Gains> gains, const DrawSet& draws) const {
+  return draw_costs(simulate_draws_all(gains, draws), gains.size(), draws.draws());
+}
+
+DrawCosts TuningProblem::draw_costs(std::span<const SimResult> results, std::size_t candidates,
+                                    std::size_t draws) const {
+  const std::size_t runs = candidates * draws;
+  DrawCosts out{draws, std::vector<double>(runs, 0.0), std::vector<char>(runs, 0)};
+  for (std::size_t p = 0; p < runs; ++p) {
+    double total = 0.0;  // in scenario order
+    for (std::size_t s = 0; s < scenarios_.size(); ++s) {
+      total += results[s * runs + p].cost;
+      out.diverged[p] = out.diverged[p] || results[s * runs + p].metrics.diverged;
+    }
+    out.cost[p] = total;
+  }
+  return out;
+}
+
+std::vector<double> TuningProblem::objectives(std::span<const Gains> gains) const {
+  std::vector<double> costs(gains.size(), 0.0);
+  if (training_ != nullptr) {
+    const DrawCosts drawn = draw_costs(gains, *training_);
+    const std::size_t D = drawn.draws;
+    for (std::size_t c = 0; c < gains.size(); ++c) {
+      costs[c] = robust_.risk.of(std::span<const double>(drawn.cost).subspan(c * D, D));
+    }
+    return costs;
+  }
+  const std::vector<SimResult> results = simulate_batch_all(gains);
+  for (std::size_t c = 0; c < gains.size(); ++c) {
+    double total = 0.0;  // in scenario order
+    for (std::size_t s = 0; s < scenarios_.size(); ++s) total += results[s * gains.size() + c].cost;
+    costs[c] = total;
+  }
+  return costs;
+}
+
+double TuningProblem::objective(const Gains& gains) const {
+  return objectives(std::span<const Gains>(&gains, 1))[0];
 }
 
 void TuningProblem::evaluate_batch(std::span<const ParameterVector> points, std::span<double> costs) {
   std::vector<Gains> gains;
   gains.reserve(points.size());
   for (const ParameterVector& p : points) gains.push_back(Gains::from_vector(p));
-  const std::vector<SimResult> results = simulate_batch_all(gains);
-  for (std::size_t c = 0; c < points.size(); ++c) {
-    double total = 0.0;  // in scenario order
-    for (std::size_t s = 0; s < scenarios_.size(); ++s) total += results[s * points.size() + c].cost;
-    costs[c] = total;
-  }
+  const std::vector<double> objective = objectives(gains);
+  std::copy(objective.begin(), objective.end(), costs.begin());
 }
 
 std::vector<SimResult> TuningProblem::simulate_all(const Gains& gains, bool record_trace) const {
   std::vector<SimResult> results(scenarios_.size());
   SimOptions options = options_;
   options.record_trace = record_trace;
+  // One candidate's scenarios, on this process's threads: with a trace (reports) they are no
+  // work to send elsewhere.
   parallel_for(scenarios_.size(), threads_, [&](std::size_t i) {
     const std::size_t s = longest_first_[i];
     results[s] = simulate(scenarios_[s], gains, options);
