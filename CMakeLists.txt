@@ -28,6 +28,10 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 # imported target PkgConfig::FOPID_FFTW3, which fopidConfig.cmake recreates for a consumer.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FOPID_FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+# pagmo2 (Debian libpagmo-dev; its package config finds Boost serialization, TBB is used inside
+# the shared library only): the optimisers of src/tuning/optimizers/pagmo.cpp.
+find_package(pagmo 2.18 REQUIRED)
+
 # MPI (Debian libopenmpi-dev), through its C API only: the distributed evaluator and the
 # program's start-up. Not found, or FOPID_MPI=OFF: the program runs on one machine's threads.
 set(FOPID_HAVE_MPI OFF)
@@ -85,8 +89,16 @@ target_include_directories(fopid PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(fopid PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-                            PRIVATE NLopt::nlopt OpenMP::OpenMP_CXX PkgConfig::FOPID_FFTW3)
+                            PRIVATE NLopt::nlopt Pagmo::pagmo OpenMP::OpenMP_CXX PkgConfig::FOPID_FFTW3)
 target_compile_definitions(fopid PRIVATE FOPID_VERSION="${PROJECT_VERSION}")
+# pagmo's classes hold Eigen matrices and are copied and destroyed in our code as well as in
+# libpagmo, which Debian builds for baseline x86-64: with -march=native (AVX-512) Eigen aligns its
+# heap blocks to 64 bytes and frees them its own way, and a block made on one side and freed on
+# the other corrupts the heap. The one file that sees pagmo is built for pagmo's target (the
+# last -march wins).
+set_source_files_properties(src/tuning/optimizers/pagmo.cpp PROPERTIES
+                            COMPILE_OPTIONS "-march=x86-64;-mtune=generic")
+
 if(FOPID_HAVE_MPI)
   target_link_libraries(fopid PRIVATE MPI::MPI_CXX)
   target_compile_definitions(fopid PUBLIC FOPID_HAVE_MPI=1)  # mpi_evaluator.hpp is built
@@ -169,7 +181,8 @@ endif()
 # ---- installation: headers, library, program, and the CMake package fopid::fopid ---------------
 # A consumer does `find_package(fopid)` and links `fopid::fopid`. Eigen3 and nlohmann_json are
 # PUBLIC (the headers use them); NLopt, OpenMP and FFTW3 are PRIVATE, but a static libfopid.a still
-# needs them at the consumer's link step, so fopidConfig.cmake finds them too in that case.
+# needs them at the consumer's link step, so fopidConfig.cmake finds them too in that case
+# (pagmo too, PRIVATE as well).
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 set(FOPID_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/fopid)

@@ -178,7 +178,11 @@ const char* const kTuneFlagCases[][2] = {
     {"--budget 200000 --population 100001", "--population = 100001: must be <= 100000"},
     {"--population x", "--population = \"x\": must be a whole number"},
     // --optimizer
-    {"--optimizer pso", "--optimizer = \"pso\": unknown optimiser (expected one of: ea, crs2, isres, esch)"},
+    {"--optimizer pso2", "--optimizer = \"pso2\": unknown optimiser (expected one of: ea, crs2, isres, esch, neldermead, sbplx, cmaes, xnes, pso, sade, de1220, gaco, nsga2, random)"},
+    {"--optimizer ea,cmaes", "--optimizer = \"ea,cmaes\": unknown optimiser"},
+    {"--optimizer cmaes --population 4", "--population = 4: cmaes needs at least 5"},
+    {"--optimizer every --population 6", "--population = 6: sade needs at least 7"},
+    {"--optimizer nsga2 --population 10", "--population = 10: nsga2 needs a multiple of 4 of at least 8"},
     {"--optimizer EA", "--optimizer = \"EA\": unknown optimiser"},
     {"--optimizer ''", "--optimizer = \"\": unknown optimiser"},
     {"--optimizer", "--optimizer: 1 required TEXT missing"},
@@ -269,7 +273,8 @@ const char* const kTuneFlagCases[][2] = {
     {"--checkpoint /proc/ck.json", "--checkpoint = /proc/ck.json: cannot write"},
     {"--checkpoint ''", "--checkpoint = \"\": must not be empty"},
     {"--checkpoint {dir}/out.json", "--checkpoint = {dir}/out.json: the same file as --out = {dir}/out.json (every output needs a path of its own)"},
-    {"--optimizer crs2 --checkpoint {dir}/ck.json", "--checkpoint with --optimizer crs2: none of these runs can be checkpointed or resumed (NLopt keeps its state inside the library, where it cannot be saved): --optimizer must include ea"},
+    {"--optimizer crs2 --checkpoint {dir}/ck.json", "--checkpoint with --optimizer crs2: none of these runs can be checkpointed or resumed (only the EA's state can be saved: NLopt keeps its state inside the library, and pagmo's adapted state is not in the checkpoint): --optimizer must include ea"},
+    {"--optimizer random --checkpoint {dir}/ck.json", "--checkpoint with --optimizer random: none of these runs can be checkpointed or resumed"},
     {"--optimizer esch --resume {dir}/missing.json", "{dir}/missing.json: file not found"},
     {"--resume {dir}/missing.json", "{dir}/missing.json: file not found"},
     {"--resume {dir}/a_folder", "{dir}/a_folder: is a directory, not a JSON file"},
@@ -325,7 +330,7 @@ TEST_P(StudyFlag, OneLineExitTwoOutputsUntouched) {
 }
 
 const char* const kStudyFlagCases[][2] = {
-    {"--optimizer ea,pso", "--optimizer = \"pso\": unknown optimiser (expected one of: ea, crs2, isres, esch)"},
+    {"--optimizer ea,pso2", "--optimizer = \"pso2\": unknown optimiser (expected one of: ea, crs2, isres, esch, neldermead, sbplx, cmaes, xnes, pso, sade, de1220, gaco, nsga2, random)"},
     {"--optimizer ea,ea", "--optimizer: \"ea\" is given twice"},
     {"--optimizer ea,", "--optimizer = \"\": unknown optimiser"},
     {"--seeds 0", "--seeds = 0: must be in [1, 100000]"},
