@@ -55,5 +55,5 @@ done
 # The report: Table 1, per-scenario costs and errors, the comparison with the paper, the figures.
 "$tool" report results/table1.json results/table1_tau_max_0.5.json results/table1_robust.json \
   --figures results/figures --out results/README.md > /dev/null
-# The optimiser and controller-structure studies (results/study/).
-scripts/reproduce-study.sh "$@"
+# The optimiser and controller-structure studies (results/study/) are a separate, longer job:
+# scripts/reproduce-study.sh (4 studies of 15 seeds each; not committed yet).
