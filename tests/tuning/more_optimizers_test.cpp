@@ -212,7 +212,9 @@ TEST(PagmoOptimizers, RestartWhenTheirOwnStoppingTestEndsTheSearch) {
 TEST(PagmoOptimizers, RefuseAPopulationTheirAlgorithmCannotHaveBeforeEvaluating) {
   const std::vector<std::pair<std::string, int>> refused = {
       {"cmaes", 4}, {"xnes", 4}, {"sade", 6}, {"de1220", 6}, {"nsga2", 6}, {"nsga2", 10}};
-  for (const auto& [name, population] : refused) {
+  for (const auto& refusal : refused) {
+    const std::string& name = refusal.first;  // not a structured binding: clang 14 cannot capture one
+    const int population = refusal.second;
     RecordingProblem problem(paper_bounds(), 100, shifted_sphere);
     RunOptions options = options_with(100, 1);
     options.population = population;
