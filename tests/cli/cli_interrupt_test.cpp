@@ -35,7 +35,10 @@ std::int64_t checkpoint_generation(const std::string& file) {
   return j["current"]["generation"].get<std::int64_t>();
 }
 
-const std::vector<std::string> kJob = {"--scenario", "circle,line", "--budget", "2000",
+// Long enough (50 generations in Release) for the kill to land mid-run; the sanitizer build runs
+// 15-20 times slower, so 15 generations are as long there.
+const std::string kBudget = std::to_string(testing_support::sized_for_build(2000, 600));
+const std::vector<std::string> kJob = {"--scenario", "circle,line", "--budget", kBudget,
                                        "--seed", "4", "--quiet"};
 
 std::vector<std::string> job_with(std::vector<std::string> extra) {
@@ -60,14 +63,14 @@ TEST(CliInterrupt, KilledRunResumesToTheUninterruptedResultBitForBit) {
   }
   EXPECT_FALSE(std::filesystem::exists(dir.file("killed.json")));
   const auto saved = nlohmann::json::parse(read_file(checkpoint));
-  EXPECT_LT(saved["current"]["problem"]["evaluations"].get<std::int64_t>(), 2000) << "killed mid-way";
+  EXPECT_LT(saved["current"]["problem"]["evaluations"].get<std::int64_t>(), std::stoll(kBudget)) << "killed mid-way";
   EXPECT_GE(saved["current"]["generation"].get<std::int64_t>(), generation_at_kill);
 
   const auto resumed = run_cli(
-      "--scenario circle,line --budget 2000 --seed 4 --quiet --threads 2 --resume " + checkpoint +
+      "--scenario circle,line --budget " + kBudget + " --seed 4 --quiet --threads 2 --resume " + checkpoint +
       " --checkpoint " + checkpoint + " --out " + dir.file("resumed.json"));
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
-  const auto whole = run_cli("--scenario circle,line --budget 2000 --seed 4 --quiet --threads 1 --out " +
+  const auto whole = run_cli("--scenario circle,line --budget " + kBudget + " --seed 4 --quiet --threads 1 --out " +
                              dir.file("whole.json"));
   ASSERT_EQ(whole.exit_code, 0) << whole.err;
   EXPECT_EQ(repeatable_result(dir.file("resumed.json")), repeatable_result(dir.file("whole.json")));

@@ -25,6 +25,8 @@
 #include "fopid/tuning/paper_problem.hpp"
 #include "fopid/tuning/problem.hpp"
 
+#include "support/test_support.hpp"
+
 namespace fopid {
 namespace {
 
@@ -101,7 +103,7 @@ TEST(RobustEvaluation, ThousandsOfRandomGainsOnEveryScenarioGiveSoundCosts) {
   const Bounds box = paper_bounds();
   std::mt19937_64 engine(2024);
   std::vector<ParameterVector> points;
-  for (int i = 0; i < 2000; ++i) points.push_back(random_point(engine, box));
+  for (int i = 0; i < testing_support::sized_for_build(2000, 300); ++i) points.push_back(random_point(engine, box));
   // The box's corners too: all gains 0, all at their upper bounds, orders 0 and 1.
   for (unsigned corner = 0; corner < 32; ++corner) {
     ParameterVector p{};
@@ -174,7 +176,7 @@ TEST(RobustEvaluation, ADivergedRunCostsMoreThanTheConvergedRunBesideIt) {
   std::mt19937_64 engine(31);
   for (const CompiledScenario& scenario : paper_scenarios()) {
     int pairs = 0;
-    while (pairs < 12) {
+    while (pairs < testing_support::sized_for_build(12, 3)) {
       ParameterVector a = random_point(engine, box), b = random_point(engine, box);
       SimResult ra = simulate(scenario, Gains::from_vector(a), options);
       SimResult rb = simulate(scenario, Gains::from_vector(b), options);

@@ -1,6 +1,6 @@
 #pragma once
 // The helpers shared by the test files: temporary folders, reading and writing files, running
-// the CLI (to the end, or in the background), and case tables as text.
+// the CLI (to the end, or in the background), case tables as text, and short scenarios.
 #include <algorithm>
 #include <chrono>
 #include <csignal>
@@ -15,6 +15,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "fopid/model/scenario.hpp"
+
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -22,7 +24,28 @@
 
 extern char** environ;
 
+#if defined(__SANITIZE_ADDRESS__)  // g++ -fsanitize=address
+#define FOPID_TEST_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)  // clang++ -fsanitize=address
+#define FOPID_TEST_SANITIZED 1
+#endif
+#endif
+
 namespace fopid::testing_support {
+
+// How much work a test takes (random cases, a budget): `full` in every build but the sanitizer one
+// (FOPID_SANITIZE), where the simulator runs 15-20 times slower and `sanitized` of them look for
+// memory errors and undefined behaviour on the same code paths; the Release run keeps the reach.
+constexpr int sized_for_build(int full, int sanitized) {
+#ifdef FOPID_TEST_SANITIZED
+  (void)full;
+  return sanitized;
+#else
+  (void)sanitized;
+  return full;
+#endif
+}
 
 // A fresh, empty folder removed at the end of the test.
 class TempDir {
@@ -108,6 +131,17 @@ inline std::string repeatable_result(const std::string& file) {
 
 inline std::string source_path(const std::string& relative) {
   return std::string(FOPID_SOURCE_DIR) + "/" + relative;
+}
+
+// The scenarios of `selector` (as --scenario takes it: "all", ids, files) cut to their first
+// `horizon_s` seconds. For the tests of mechanisms whose property holds at any horizon (exact
+// budgets, checkpoints and resume, thread-count independence, studies): with the exact GL memory
+// a run costs the square of its length, so the five paper scenarios cut to 12 s cost about a
+// fortieth of the whole ones, which keeps the suite and its sanitizer run in CI short.
+inline std::vector<Scenario> shortened_scenarios(const std::string& selector, double horizon_s = 12.0) {
+  std::vector<Scenario> scenarios = resolve_scenarios(selector);
+  for (Scenario& scenario : scenarios) scenario.horizon_s = std::min(scenario.horizon_s, horizon_s);
+  return scenarios;
 }
 
 // A fopid_tune process (or `program`, e.g. mpirun) running in the background, its stdout and

@@ -24,7 +24,7 @@ using testing_support::TempDir;
 
 TuneJob small_job(std::vector<std::string> optimizers, std::int64_t budget, int threads = 2) {
   TuneJob job;
-  job.scenarios = resolve_scenarios("line,circle");
+  job.scenarios = testing_support::shortened_scenarios("line,circle");
   job.run.budget = budget;
   job.run.seed = 9;
   job.optimizers = std::move(optimizers);
@@ -117,7 +117,7 @@ TEST(Checkpoint, ARobustJobResumesToTheUninterruptedResultBitForBit) {
   // The training draws are made again from the seed on resume (and on another thread count):
   // the resumed search meets the same draws, and the validation too.
   TuneJob job = small_job({"ea"}, 200);
-  job.scenarios = resolve_scenarios("line");
+  job.scenarios = testing_support::shortened_scenarios("line");
   job.robust = RobustSettings{};
   job.robust->uncertainty = resolve_uncertainty("default");
   job.robust->samples = 4;

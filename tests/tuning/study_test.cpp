@@ -11,6 +11,7 @@
 #include "fopid/tuning/fixed_parameters.hpp"
 #include "fopid/tuning/study.hpp"
 #include "fopid/tuning/tuning.hpp"
+#include "support/test_support.hpp"
 
 namespace fopid {
 namespace {
@@ -19,7 +20,7 @@ using ::testing::HasSubstr;
 
 StudyJob small_study(std::vector<std::string> optimizers, int seeds, std::int64_t budget, int threads) {
   StudyJob job;
-  job.scenarios = resolve_scenarios("line,circle");
+  job.scenarios = testing_support::shortened_scenarios("line,circle");
   job.run.budget = budget;
   job.optimizers = std::move(optimizers);
   job.seeds = seeds;

@@ -9,6 +9,7 @@
 #include "fopid/tuning/paper_problem.hpp"
 #include "fopid/tuning/tuning.hpp"
 #include "fopid/tuning/tuning_problem.hpp"
+#include "support/test_support.hpp"
 
 namespace fopid {
 namespace {
@@ -72,9 +73,16 @@ nlohmann::json repeatable_part(nlohmann::json j) {
   return j;
 }
 
+// The five scenarios, cut short: a lone candidate's scenarios still spread over the threads.
+TuneJob short_job(int threads, std::vector<std::string> optimizers, std::int64_t budget) {
+  TuneJob job = small_job(threads, std::move(optimizers), budget);
+  job.scenarios = testing_support::shortened_scenarios("all");
+  return job;
+}
+
 TEST(TuneJob, SameSeedGivesTheSameResultWithOneAndTwoThreads) {
-  const TuneJob job1 = small_job(1, {"ea", "crs2", "isres"}, 240);
-  const TuneJob job2 = small_job(2, {"ea", "crs2", "isres"}, 240);
+  const TuneJob job1 = short_job(1, {"ea", "crs2", "isres"}, 240);
+  const TuneJob job2 = short_job(2, {"ea", "crs2", "isres"}, 240);
   const nlohmann::json a = tune_result_json(job1, run_tune_job(job1), "a");
   const nlohmann::json b = tune_result_json(job2, run_tune_job(job2), "b");
   EXPECT_EQ(repeatable_part(a).dump(), repeatable_part(b).dump());
@@ -83,7 +91,7 @@ TEST(TuneJob, SameSeedGivesTheSameResultWithOneAndTwoThreads) {
 
 TEST(TuneJob, EveryOptimiserSpendsExactlyTheBudget) {
   for (std::int64_t budget : {1, 57, 301}) {
-    const TuneJob job = small_job(2, {"ea", "crs2", "isres", "esch"}, budget);
+    const TuneJob job = short_job(2, {"ea", "crs2", "isres", "esch"}, budget);
     const TuneOutcome outcome = run_tune_job(job);
     ASSERT_EQ(outcome.runs.size(), 4u);
     for (const OptimizerRun& run : outcome.runs) {
