@@ -62,9 +62,11 @@ struct SimulateCommand {
   std::int64_t draws = 0;  // --draws N: N validation-stream draws of --uncertainty (0: one nominal run)
   std::uint64_t seed = 1;  // --seed of the draws
   int threads = 0;         // with --draws
+  double rank_timeout_s = 60.0;  // with --draws, under mpirun (mpi_startup.hpp)
   CLI::Option* draws_option = nullptr;
   CLI::Option* seed_option = nullptr;
   CLI::Option* threads_option = nullptr;
+  CLI::Option* rank_timeout_option = nullptr;
 };
 void add_simulate_command(CLI::App& app, SimulateCommand& command);
 int run_simulate(const SimulateCommand& command);

@@ -29,11 +29,10 @@ int run_eval(const EvalCommand& command) {
   const std::vector<Scenario> scenarios = command.model.scenarios();
   const SimOptions options = command.model.sim_options(scenarios);
   const std::optional<RobustSettings> robust = command.robust.settings(command.model.uncertainty_set(scenarios));
-  // A robust session runs its draws on this process's threads; nominal batches go to the
-  // job's evaluator (MPI ranks under mpirun).
-  EvalSession session = robust ? EvalSession(scenarios, options, command.threads, *robust, command.seed)
-                               : EvalSession(scenarios, options, command.threads,
-                                             job_evaluator(command.threads, command.rank_timeout_s));
+  // Every batch, nominal or of draws, goes to the job's evaluator (MPI ranks under mpirun).
+  BatchEvaluator* evaluator = job_evaluator(command.threads, command.rank_timeout_s);
+  EvalSession session = robust ? EvalSession(scenarios, options, command.threads, *robust, command.seed, evaluator)
+                               : EvalSession(scenarios, options, command.threads, evaluator);
   std::string line;
   std::int64_t line_number = 0;
   while (std::getline(std::cin, line)) {

@@ -68,10 +68,13 @@ MpiStartup::~MpiStartup() {
 int MpiStartup::run_worker([[maybe_unused]] const CLI::App& app,
                            [[maybe_unused]] const TuneCommand& tune,
                            [[maybe_unused]] const EvalCommand& eval,
+                           [[maybe_unused]] const SimulateCommand& simulate,
                            [[maybe_unused]] const std::string& parse_error) {
 #if FOPID_HAVE_MPI
-  // What this rank evaluates: the problem of the command, built as rank 0 builds it. Rank 0
-  // checks the same flags and reports what is wrong; this rank only says that it cannot serve.
+  // What this rank evaluates: the problem of the command, built as rank 0 builds it, with the
+  // command's uncertainty set if it has one (the batches name their draws by their keys, and
+  // this rank makes them again). Rank 0 checks the same flags and reports what is wrong; this
+  // rank only says that it cannot serve.
   std::optional<TuningProblem> problem;
   int threads = 1;
   std::string setup_error = parse_error;
@@ -81,17 +84,27 @@ int MpiStartup::run_worker([[maybe_unused]] const CLI::App& app,
       if (app.got_subcommand("eval")) {
         model = &eval.model;
         threads = eval.threads;
-      } else if (!app.got_subcommand("simulate") && !app.got_subcommand("plot") &&
-                 !app.got_subcommand("report") && !app.got_subcommand("study")) {
+      } else if (app.got_subcommand("simulate")) {
+        // Only simulate --uncertainty has batches (its draws); one nominal run has none.
+        if (!simulate.model.uncertainty.empty()) model = &simulate.model;
+        threads = simulate.threads;
+      } else if (!app.got_subcommand("plot") && !app.got_subcommand("report") &&
+                 !app.got_subcommand("study")) {
         model = &tune.model;
         threads = tune.threads;
       }
       if (model != nullptr) {
         const std::vector<Scenario> scenarios = model->scenarios();
-        problem.emplace(scenarios, model->sim_options(scenarios), Bounds{}, 0, threads);
+        const SimOptions options = model->sim_options(scenarios);
+        const std::optional<UncertaintySet> set = model->uncertainty_set(scenarios);
+        if (set) {
+          problem.emplace(scenarios, options, threads, *set);
+        } else {
+          problem.emplace(scenarios, options, Bounds{}, 0, threads);
+        }
         threads = problem->threads();
       } else {
-        threads = 1;  // a command with no batches over ranks (study: not yet): this rank waits
+        threads = 1;  // a command with no batches over ranks: this rank waits for the end
       }
     } catch (const std::exception& e) {
       setup_error = e.what();
@@ -152,8 +165,8 @@ std::string mpi_traffic_summary() {
 #endif
 }
 
-void add_rank_timeout_flag(CLI::App& command, double& rank_timeout_s) {
-  command
+CLI::Option* add_rank_timeout_flag(CLI::App& command, double& rank_timeout_s) {
+  return command
       .add_option("--rank-timeout", rank_timeout_s,
                   "under mpirun: end the job if a rank holding work sends nothing for this many "
                   "seconds")

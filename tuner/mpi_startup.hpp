@@ -28,10 +28,11 @@ class MpiStartup {
   bool is_worker() const { return rank_ > 0; }
   int ranks() const { return ranks_; }
 
-  // On a worker: the rank's part of the command (`tune`, `eval`, ...) that `app` parsed, or
-  // `parse_error` if the parse failed; returns the exit status rank 0 ended with.
+  // On a worker: the rank's part of the command (`tune`, `eval`, `simulate --uncertainty`, ...)
+  // that `app` parsed, or `parse_error` if the parse failed; returns the exit status rank 0
+  // ended with.
   int run_worker(const CLI::App& app, const TuneCommand& tune, const EvalCommand& eval,
-                 const std::string& parse_error);
+                 const SimulateCommand& simulate, const std::string& parse_error);
   // On rank 0 at the end, with the command's exit status: the workers end with it too.
   void finish(int status);
   // On rank 0 when a rank was lost (EvaluatorFailure): every rank ends now with `status`.
@@ -56,8 +57,8 @@ std::string mpi_traffic_summary();
 // Whether this process is a rank of an MPI job (MpiStartup called MPI_Init).
 bool running_under_mpi();
 
-// --rank-timeout, for the commands that evaluate batches (tune, eval).
-void add_rank_timeout_flag(CLI::App& command, double& rank_timeout_s);
+// --rank-timeout, for the commands that evaluate batches (tune, eval, simulate --draws).
+CLI::Option* add_rank_timeout_flag(CLI::App& command, double& rank_timeout_s);
 inline constexpr double kDefaultRankTimeoutS = 60.0;
 
 }  // namespace fopid::cli

@@ -13,6 +13,7 @@
 #include "fopid/tuning/paper_problem.hpp"
 #include "fopid/tuning/tuning_problem.hpp"
 #include "fopid/tuning/validation.hpp"
+#include "mpi_startup.hpp"
 #include "stop_signal.hpp"
 
 namespace fopid::cli {
@@ -42,6 +43,7 @@ void add_simulate_command(CLI::App& app, SimulateCommand& command) {
       sub->add_option("--threads", command.threads, "threads for the draws (0: all cores; with --uncertainty)")
           ->check(whole_number_of<int>())
           ->capture_default_str();
+  command.rank_timeout_option = add_rank_timeout_flag(*sub, command.rank_timeout_s);
 }
 
 namespace {
@@ -61,12 +63,13 @@ int run_simulate_draws(const SimulateCommand& command, const Gains& gains, const
     throw InputError("--draws = " + std::to_string(draws) + ": must be in [1, " +
                      std::to_string(kMaxValidationDraws) + "]");
   }
-  const TuningProblem problem(scenarios, options, Bounds{}, 0, command.threads);
+  const TuningProblem problem(scenarios, options, command.threads, set,
+                              job_evaluator(command.threads, command.rank_timeout_s));
   const StopOnSignal stop;  // Ctrl-C: nothing written
   std::optional<OutputFolder> folder;
   if (!command.out_dir.empty()) folder.emplace(command.out_dir, "simulate", "--out");
   const GainSetValidation scored =
-      validate_gain_sets(problem, set, command.seed, static_cast<std::size_t>(draws), {{"gains", gains}})[0];
+      validate_gain_sets(problem, command.seed, static_cast<std::size_t>(draws), {{"gains", gains}})[0];
   if (stop.requested()) return interrupted();
   if (folder) {
     folder->write("draws.csv", draw_costs_csv(scored));
@@ -89,7 +92,8 @@ int run_simulate(const SimulateCommand& command) {
   const SimOptions base = command.model.sim_options(scenarios);
   const std::optional<UncertaintySet> set = command.model.uncertainty_set(scenarios);
   if (!set) {
-    for (const CLI::Option* option : {command.draws_option, command.seed_option, command.threads_option}) {
+    for (const CLI::Option* option : {command.draws_option, command.seed_option, command.threads_option,
+                                        command.rank_timeout_option}) {
       if (option->count() > 0) {
         throw InputError(option->get_name() + " = \"" + option->as<std::string>() +
                          "\": only used with --uncertainty (the draws are of an uncertainty set); give "

@@ -38,9 +38,8 @@ RobustFigureData robust_figure_data(const ResultFile& result, int threads) {
     }
   }
   if (!found_given) data.nominal_set = 0;  // the paper's gains come first
-  const TuningProblem problem(result.scenarios, result.options, Bounds{}, 0, threads);
-  data.validation = validate_gain_sets(problem, robust.uncertainty, result.seed,
-                                       static_cast<std::size_t>(robust.validation_draws), sets);
+  const TuningProblem problem(result.scenarios, result.options, threads, robust.uncertainty);
+  data.validation = validate_gain_sets(problem, result.seed, static_cast<std::size_t>(robust.validation_draws), sets);
   data.worst_draw = data.validation[data.robust_set].worst_draw;
   const DrawSet draw(problem.scenarios(), robust.uncertainty, result.seed, DrawStream::validation, data.worst_draw, 1);
   SimOptions options = result.options;

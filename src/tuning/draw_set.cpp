@@ -4,7 +4,7 @@ namespace fopid {
 
 DrawSet::DrawSet(const std::vector<CompiledScenario>& scenarios, const UncertaintySet& set,
                  std::uint64_t seed, DrawStream stream, std::size_t first, std::size_t count)
-    : first_(first), count_(count), scenarios_(scenarios.size()) {
+    : seed_(seed), stream_(stream), first_(first), count_(count), scenarios_(scenarios.size()) {
   drawn_.reserve(count * scenarios.size());
   for (std::size_t d = 0; d < count; ++d) {
     const DrawKey key{seed, stream, first + d};

@@ -13,8 +13,8 @@ EvalSession::EvalSession(const std::vector<Scenario>& scenarios, const SimOption
     : problem_(std::make_unique<TuningProblem>(scenarios, options, Bounds{}, 0, threads, evaluator)) {}
 
 EvalSession::EvalSession(const std::vector<Scenario>& scenarios, const SimOptions& options, int threads,
-                         const RobustSettings& robust, std::uint64_t seed)
-    : problem_(std::make_unique<TuningProblem>(scenarios, options, Bounds{}, 0, threads, robust, seed)) {}
+                         const RobustSettings& robust, std::uint64_t seed, BatchEvaluator* evaluator)
+    : problem_(std::make_unique<TuningProblem>(scenarios, options, Bounds{}, 0, threads, robust, seed, evaluator)) {}
 
 std::vector<CandidateCost> EvalSession::evaluate(const std::vector<Gains>& gains) const {
   const std::size_t n_scenarios = problem_->scenarios().size();
@@ -22,17 +22,17 @@ std::vector<CandidateCost> EvalSession::evaluate(const std::vector<Gains>& gains
   if (problem_->robust()) {
     const DrawSet& draws = problem_->training_draws();
     const std::size_t D = draws.draws();
-    const std::vector<SimResult> results = problem_->simulate_draws_all(gains, draws);
-    const DrawCosts drawn = problem_->draw_costs(results, gains.size(), D);
+    const std::vector<DrawRun> runs = problem_->simulate_draws_all(gains, draws);
+    const DrawCosts drawn = problem_->draw_costs(runs, gains.size(), D);
     for (std::size_t c = 0; c < gains.size(); ++c) {
       CandidateCost& out = costs[c];
       out.cost = problem_->robust_settings().risk.of(std::span<const double>(drawn.cost).subspan(c * D, D));
       for (std::size_t s = 0; s < n_scenarios; ++s) {
         double total = 0.0;  // in draw order
         for (std::size_t d = 0; d < D; ++d) {
-          const SimResult& r = results[s * gains.size() * D + c * D + d];
+          const DrawRun& r = runs[s * gains.size() * D + c * D + d];
           total += r.cost;
-          out.diverged = out.diverged || r.metrics.diverged;
+          out.diverged = out.diverged || r.diverged;
         }
         out.scenario_costs.push_back(total / static_cast<double>(D));
       }

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "tuning/batch_kind.hpp"
+
 namespace fopid {
 
 // A metric added to ScenarioMetrics must travel between ranks too (write_metrics, read_metrics):
@@ -83,8 +85,8 @@ void SimulationBatch::read_result(std::size_t item, std::span<const double> in) 
 }
 
 std::vector<double> SimulationBatch::description() const {
-  std::vector<double> numbers;
-  numbers.reserve(gains_.size() * kParameterCount);
+  std::vector<double> numbers = {static_cast<double>(BatchKind::nominal)};
+  numbers.reserve(1 + gains_.size() * kParameterCount);
   for (const Gains& g : gains_) {
     for (double v : g.to_vector()) numbers.push_back(v);
   }

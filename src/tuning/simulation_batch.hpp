@@ -1,9 +1,9 @@
 #pragma once
 // TuningProblem's batch as work items: every (group of up to kSimulationLanes candidates,
 // scenario) pair is one item, which runs simulate_batch on its lanes and writes its candidates'
-// results by index. A worker rebuilds the same batch from the candidates' parameters (5 numbers
-// each, description()), and an item's results travel as kMetricNumbers numbers a candidate: the
-// metrics and the cost, never a trace.
+// results by index. A worker rebuilds the same batch from the candidates' parameters (the kind,
+// BatchKind::nominal, then 5 numbers a candidate: description()), and an item's results travel
+// as kMetricNumbers numbers a candidate: the metrics and the cost, never a trace.
 #include <cstddef>
 #include <span>
 #include <vector>
@@ -34,7 +34,8 @@ class SimulationBatch final : public WorkBatch {
   void read_result(std::size_t item, std::span<const double> in) override;
   std::vector<double> description() const override;
 
-  // Throws std::invalid_argument if the count of numbers is not a multiple of 5.
+  // The candidates of a description without its kind (5 numbers each). Throws
+  // std::invalid_argument if the count of numbers is not a multiple of 5.
   static std::vector<Gains> gains_from_description(std::span<const double> description);
 
   // results()[s · candidates + c] for scenario s and candidate c.

@@ -57,12 +57,10 @@ void TuneJob::validate() const {
 
 namespace {
 
-// A robust problem runs its draws on this process's threads (job.evaluator serves nominal
-// batches only), so a robust job records one rank.
 TuningProblem make_problem(const TuneJob& job) {
   if (job.robust) {
     return TuningProblem(job.scenarios, job.simulation, job.bounds, job.run.budget, job.threads, *job.robust,
-                         job.run.seed);
+                         job.run.seed, job.evaluator);
   }
   return TuningProblem(job.scenarios, job.simulation, job.bounds, job.run.budget, job.threads, job.evaluator);
 }
@@ -136,8 +134,7 @@ TuneOutcome run_tune_job(const TuneJob& job) {
   if (job.robust && job.robust->validation_draws > 0 && !outcome.interrupted) {
     outcome.validation_draws = job.robust->validation_draws;
     outcome.validation =
-        validate_gain_sets(problem, job.robust->uncertainty, job.run.seed,
-                           static_cast<std::size_t>(job.robust->validation_draws), validation_gain_sets(job, outcome));
+        validate_gain_sets(problem, job.run.seed, static_cast<std::size_t>(job.robust->validation_draws), validation_gain_sets(job, outcome));
   }
   return outcome;
 }

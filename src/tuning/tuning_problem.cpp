@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <numeric>
+#include <stdexcept>
 
 #include "fopid/support/errors.hpp"
+#include "tuning/batch_kind.hpp"
+#include "tuning/draw_batch.hpp"
 #include "tuning/parallel_for.hpp"
 #include "tuning/simulation_batch.hpp"
 
@@ -33,19 +36,42 @@ TuningProblem::TuningProblem(const std::vector<Scenario>& scenarios, const SimOp
 
 TuningProblem::TuningProblem(const std::vector<Scenario>& scenarios, const SimOptions& options,
                              Bounds bounds, std::int64_t budget, int threads,
-                             const RobustSettings& robust, std::uint64_t seed)
-    : TuningProblem(scenarios, options, bounds, budget, threads) {
+                             const RobustSettings& robust, std::uint64_t seed, BatchEvaluator* evaluator)
+    : TuningProblem(scenarios, options, bounds, budget, threads, evaluator) {
   robust.validate();
   robust.uncertainty.check_for_run(scenarios);
   robust_ = robust;
   seed_ = seed;
+  uncertainty_ = robust.uncertainty;
   training_ = std::make_unique<DrawSet>(scenarios_, robust_.uncertainty, seed, DrawStream::training, 0,
                                         static_cast<std::size_t>(robust.samples));
 }
 
+TuningProblem::TuningProblem(const std::vector<Scenario>& scenarios, const SimOptions& options, int threads,
+                             const UncertaintySet& set, BatchEvaluator* evaluator)
+    : TuningProblem(scenarios, options, Bounds{}, 0, threads, evaluator) {
+  set.check_for_run(scenarios);
+  uncertainty_ = set;
+}
+
 std::unique_ptr<WorkBatch> TuningProblem::rebuild(std::span<const double> description) const {
-  return std::make_unique<SimulationBatch>(scenarios_, options_,
-                                           SimulationBatch::gains_from_description(description));
+  if (!description.empty() && description[0] == static_cast<double>(BatchKind::nominal)) {
+    return std::make_unique<SimulationBatch>(scenarios_, options_,
+                                             SimulationBatch::gains_from_description(description.subspan(1)));
+  }
+  DrawBatchKey key = DrawBatch::key_from_description(description);
+  if (!uncertainty_) {
+    throw std::invalid_argument("TuningProblem: a batch of draws, but this problem has no uncertainty set");
+  }
+  if (training_ != nullptr && training_->holds(key.seed, key.stream, key.first, key.count)) {
+    return std::make_unique<DrawBatch>(scenarios_, options_, std::move(key.gains), *training_);
+  }
+  std::shared_ptr<const DrawSet>& kept = rebuilt_draws_[key.stream == DrawStream::training ? 0 : 1];
+  if (kept == nullptr || !kept->holds(key.seed, key.stream, key.first, key.count)) {
+    kept.reset();  // the old draws go before the new ones are made: memory stays at one set a stream
+    kept = std::make_shared<const DrawSet>(scenarios_, *uncertainty_, key.seed, key.stream, key.first, key.count);
+  }
+  return std::make_unique<DrawBatch>(scenarios_, options_, std::move(key.gains), *kept, kept);
 }
 
 std::vector<SimResult> TuningProblem::simulate_batch_all(std::span<const Gains> gains) const {
@@ -54,45 +80,26 @@ std::vector<SimResult> TuningProblem::simulate_batch_all(std::span<const Gains> 
   return std::move(batch.results());
 }
 
-std::vector<SimResult> TuningProblem::simulate_draws_all(std::span<const Gains> gains,
-                                                         const DrawSet& draws) const {
-  // Runs (candidate c, draw d) in the order p = c · D + d, so that a group of lanes holds one
-  // candidate on consecutive draws (or the last draws of one and the first of the next); work
-  // items are (group, scenario), the longest scenarios first. Any grouping gives the same bits.
-  const std::size_t D = draws.draws();
-  const std::size_t runs = gains.size() * D;
-  const std::size_t groups = (runs + kSimulationLanes - 1) / kSimulationLanes;
-  std::vector<SimResult> results(runs * scenarios_.size());
-  parallel_for(groups * scenarios_.size(), threads_, [&](std::size_t item) {
-    const std::size_t scenario = longest_first_[item / groups];
-    const std::size_t first = (item % groups) * kSimulationLanes;
-    const std::size_t count = std::min(kSimulationLanes, runs - first);
-    Gains lane_gains[kSimulationLanes];
-    const DrawnScenario* lane_draws[kSimulationLanes];
-    for (std::size_t i = 0; i < count; ++i) {
-      lane_gains[i] = gains[(first + i) / D];
-      lane_draws[i] = &draws.at((first + i) % D, scenario);
-    }
-    simulate_drawn_batch(scenarios_[scenario], std::span<const Gains>(lane_gains, count),
-                         std::span<const DrawnScenario* const>(lane_draws, count), options_,
-                         std::span<SimResult>(results).subspan(scenario * runs + first, count));
-  });
-  return results;
+std::vector<DrawRun> TuningProblem::simulate_draws_all(std::span<const Gains> gains, const DrawSet& draws) const {
+  if (!uncertainty_) throw std::logic_error("TuningProblem::simulate_draws_all: no uncertainty set");
+  DrawBatch batch(scenarios_, options_, std::vector<Gains>(gains.begin(), gains.end()), draws);
+  evaluator_->run(batch);
+  return std::move(batch.runs());
 }
 
 DrawCosts TuningProblem::draw_costs(std::span<const Gains> gains, const DrawSet& draws) const {
   return draw_costs(simulate_draws_all(gains, draws), gains.size(), draws.draws());
 }
 
-DrawCosts TuningProblem::draw_costs(std::span<const SimResult> results, std::size_t candidates,
+DrawCosts TuningProblem::draw_costs(std::span<const DrawRun> runs_by_scenario, std::size_t candidates,
                                     std::size_t draws) const {
   const std::size_t runs = candidates * draws;
   DrawCosts out{draws, std::vector<double>(runs, 0.0), std::vector<char>(runs, 0)};
   for (std::size_t p = 0; p < runs; ++p) {
     double total = 0.0;  // in scenario order
     for (std::size_t s = 0; s < scenarios_.size(); ++s) {
-      total += results[s * runs + p].cost;
-      out.diverged[p] = out.diverged[p] || results[s * runs + p].metrics.diverged;
+      total += runs_by_scenario[s * runs + p].cost;
+      out.diverged[p] = out.diverged[p] || runs_by_scenario[s * runs + p].diverged;
     }
     out.cost[p] = total;
   }

@@ -12,10 +12,12 @@ constexpr std::size_t kChunkDraws = 128;
 
 }  // namespace
 
-std::vector<GainSetValidation> validate_gain_sets(const TuningProblem& problem, const UncertaintySet& set,
-                                                  std::uint64_t seed, std::size_t draws,
+std::vector<GainSetValidation> validate_gain_sets(const TuningProblem& problem, std::uint64_t seed,
+                                                  std::size_t draws,
                                                   const std::vector<LabelledGains>& gain_sets) {
   if (draws == 0) throw std::logic_error("validate_gain_sets: no draws");
+  if (problem.uncertainty() == nullptr) throw std::logic_error("validate_gain_sets: no uncertainty set");
+  const UncertaintySet& set = *problem.uncertainty();
   std::vector<Gains> gains;
   for (const LabelledGains& g : gain_sets) gains.push_back(g.gains);
   std::vector<GainSetValidation> out(gain_sets.size());

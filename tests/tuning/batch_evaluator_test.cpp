@@ -11,6 +11,8 @@
 #include "fopid/tuning/batch_evaluator.hpp"
 #include "fopid/tuning/paper_problem.hpp"
 #include "fopid/tuning/tuning_problem.hpp"
+#include "fopid/tuning/validation.hpp"
+#include "tuning/draw_batch.hpp"
 #include "tuning/simulation_batch.hpp"
 
 namespace fopid {
@@ -103,6 +105,90 @@ TEST(BatchEvaluator, ItemsRunElsewhereGiveTheCostsOfTheThreadsBitForBit) {
   EXPECT_EQ(via_loopback.best_point(), on_threads.best_point());
 }
 
+RobustSettings default_robust(std::int64_t samples) {
+  RobustSettings settings;
+  settings.uncertainty = resolve_uncertainty("default");
+  settings.samples = samples;
+  settings.risk = parse_risk("cvar:0.9", "risk");
+  return settings;
+}
+
+std::uint64_t bits(double v) { return std::bit_cast<std::uint64_t>(v); }
+
+// A robust batch run elsewhere: the other process has only the scenarios and the uncertainty
+// set (what an MPI worker builds from the command line) and makes the draws again from the keys
+// in the description; every cost, the risk over the draws and the validation are the threads'
+// own bit for bit.
+TEST(BatchEvaluator, DrawsRunElsewhereGiveTheCostsOfTheThreadsBitForBit) {
+  const auto scenarios = resolve_scenarios("all");
+  const RobustSettings settings = default_robust(6);
+  const std::uint64_t seed = 0xfedcba9876543210u;  // both 32-bit halves matter
+  const TuningProblem worker(scenarios, {}, 1, settings.uncertainty);
+  LoopbackEvaluator loopback(worker);
+  TuningProblem via_loopback(scenarios, {}, paper_bounds(), 100, 1, settings, seed, &loopback);
+  TuningProblem on_threads(scenarios, {}, paper_bounds(), 100, 3, settings, seed);
+  EXPECT_EQ(via_loopback.ranks(), 2);
+
+  std::vector<ParameterVector> points;
+  for (const Gains& g : candidates(7)) points.push_back(paper_bounds().clamp(g.to_vector()));
+  std::vector<double> a(points.size()), b(points.size());
+  via_loopback.evaluate(points, a);
+  on_threads.evaluate(points, b);
+  for (std::size_t i = 0; i < points.size(); ++i) EXPECT_EQ(bits(a[i]), bits(b[i])) << i;
+  // 7 candidates × 6 draws = 42 runs: groups of 8 (6 of them), on each of the 5 scenarios.
+  EXPECT_EQ(loopback.items(), 30u);
+
+  const std::vector<LabelledGains> sets = {{"paper", paper_optimal_gains()}, {"diverging", candidates(4)[3]}};
+  const auto far = validate_gain_sets(via_loopback, seed, 150, sets);  // two chunks: 128 + 22
+  const auto near = validate_gain_sets(on_threads, seed, 150, sets);
+  for (std::size_t g = 0; g < sets.size(); ++g) {
+    ASSERT_EQ(far[g].costs.size(), 150u);
+    for (std::size_t d = 0; d < 150; ++d) {
+      EXPECT_EQ(bits(far[g].costs[d]), bits(near[g].costs[d])) << g << ", draw " << d;
+      EXPECT_EQ(far[g].diverged[d], near[g].diverged[d]) << g << ", draw " << d;
+    }
+  }
+  EXPECT_GT(std::count(near[1].diverged.begin(), near[1].diverged.end(), 1), 0) << "a diverging run is covered";
+}
+
+TEST(DrawBatch, ADescriptionNamesTheDrawsAndCandidatesExactly) {
+  const auto scenarios = resolve_scenarios("circle,line");
+  std::vector<CompiledScenario> compiled(scenarios.begin(), scenarios.end());
+  const UncertaintySet set = resolve_uncertainty("default");
+  const std::uint64_t seed = UINT64_MAX;
+  const DrawSet draws(compiled, set, seed, DrawStream::validation, 1000, 3);
+  const std::vector<Gains> gains = candidates(3);
+  const DrawBatch batch(compiled, {}, gains, draws);
+  EXPECT_EQ(batch.item_count(), 2u * 2u) << "9 runs: groups of 8 and 1, on 2 scenarios";
+  const DrawBatchKey key = DrawBatch::key_from_description(batch.description());
+  EXPECT_EQ(key.seed, seed);
+  EXPECT_EQ(key.stream, DrawStream::validation);
+  EXPECT_EQ(key.first, 1000u);
+  EXPECT_EQ(key.count, 3u);
+  EXPECT_EQ(key.gains, gains);
+
+  const std::vector<double> good = batch.description();
+  const auto refused = [&](std::size_t at, double value) {
+    std::vector<double> numbers = good;
+    numbers[at] = value;
+    EXPECT_THROW((void)DrawBatch::key_from_description(numbers), std::invalid_argument) << at << " = " << value;
+  };
+  refused(0, 1.0);           // the nominal kind
+  refused(1, 4294967296.0);  // a seed half beyond 32 bits
+  refused(2, 0.5);           // not whole
+  refused(3, 3.0);           // no stream
+  refused(5, 0.0);           // no draws
+  refused(4, -1.0);
+  std::vector<double> short_candidate = good;
+  short_candidate.pop_back();
+  EXPECT_THROW((void)DrawBatch::key_from_description(short_candidate), std::invalid_argument);
+  // A process without an uncertainty set cannot make the draws.
+  const TuningProblem nominal(scenarios, {}, Bounds{}, 0, 1);
+  EXPECT_THROW((void)nominal.rebuild(good), std::invalid_argument);
+  const TuningProblem with_set(scenarios, {}, 1, set);
+  EXPECT_EQ(with_set.rebuild(good)->item_count(), batch.item_count());
+}
+
 TEST(BatchEvaluator, ResultsDoNotDependOnTheThreadCount) {
   const auto scenarios = resolve_scenarios("circle,line_disturbed");
   const std::vector<Gains> gains = candidates(11);
@@ -154,10 +240,14 @@ TEST(ThreadEvaluator, RunsEveryItemOnceAndRethrowsAFailureAfterTheRest) {
 
 TEST(TuningProblem, RebuildRefusesADescriptionThatIsNoWholeNumberOfCandidates) {
   const TuningProblem problem(resolve_scenarios("circle"), {}, Bounds{}, 0, 1);
-  const std::vector<double> seven(7, 1.0);
+  std::vector<double> seven(8, 1.0);  // the kind (nominal), then 7 numbers
   EXPECT_THROW((void)problem.rebuild(seven), std::invalid_argument);
-  const std::vector<double> two_candidates(10, 0.5);
+  std::vector<double> two_candidates(11, 0.5);
+  two_candidates[0] = 1.0;  // nominal
   EXPECT_EQ(problem.rebuild(two_candidates)->item_count(), 1u) << "one group of 2 on one scenario";
+  EXPECT_THROW((void)problem.rebuild({}), std::invalid_argument) << "no kind";
+  two_candidates[0] = 7.0;
+  EXPECT_THROW((void)problem.rebuild(two_candidates), std::invalid_argument) << "an unknown kind";
 }
 
 }  // namespace

@@ -136,14 +136,14 @@ TEST(Validation, TheHeldOutStreamIsNotTheTrainingStream) {
     EXPECT_NE(validation.at(d, 0).draw().plant.mass_kg, problem.training_draws().at(d, 0).draw().plant.mass_kg);
   }
   const std::vector<GainSetValidation> scored =
-      validate_gain_sets(problem, settings.uncertainty, 5, 8, {{"paper", paper_optimal_gains()}});
+      validate_gain_sets(problem, 5, 8, {{"paper", paper_optimal_gains()}});
   const DrawCosts training = problem.draw_costs(std::vector<Gains>{paper_optimal_gains()}, problem.training_draws());
   ASSERT_EQ(scored[0].costs.size(), 8u);
   EXPECT_NE(scored[0].costs, training.cost);
   // The held-out draws are the validation stream's, whatever the chunking: scoring 200 draws
   // agrees with 8 on the first 8.
   const std::vector<GainSetValidation> more =
-      validate_gain_sets(problem, settings.uncertainty, 5, 200, {{"paper", paper_optimal_gains()}});
+      validate_gain_sets(problem, 5, 200, {{"paper", paper_optimal_gains()}});
   EXPECT_TRUE(std::equal(scored[0].costs.begin(), scored[0].costs.end(), more[0].costs.begin()));
   EXPECT_EQ(more[0].summary, summarize_costs(more[0].costs));
   EXPECT_EQ(more[0].costs[more[0].worst_draw], more[0].summary.worst);
@@ -156,7 +156,7 @@ TEST(Validation, DivergedFractionCountsDrawsOnWhichSomeScenarioDiverged) {
   tight.error_cap = 0.05;  // most runs of the weak initial gains pass 5 cm somewhere
   const TuningProblem problem(scenarios, tight, paper_bounds(), 100, 2, settings, 5);
   const std::vector<GainSetValidation> scored =
-      validate_gain_sets(problem, settings.uncertainty, 5, 20, {{"initial", paper_initial_gains()}});
+      validate_gain_sets(problem, 5, 20, {{"initial", paper_initial_gains()}});
   const auto diverged = std::count(scored[0].diverged.begin(), scored[0].diverged.end(), 1);
   EXPECT_GT(diverged, 0);
   EXPECT_EQ(scored[0].diverged_fraction, static_cast<double>(diverged) / 20.0);
@@ -199,7 +199,7 @@ TEST(RobustJob, ValidatesThePapersGainsTheInitialPointEveryOptimumAndTheGivenSet
   EXPECT_EQ(outcome.paper_cost, problem.objective(paper_optimal_gains()));
   EXPECT_EQ(outcome.runs[0].result.best_cost, problem.objective(outcome.validation[2].gains));
   const std::vector<GainSetValidation> again =
-      validate_gain_sets(problem, job.robust->uncertainty, 3, 10, validation_gain_sets(job, outcome));
+      validate_gain_sets(problem, 3, 10, validation_gain_sets(job, outcome));
   for (std::size_t i = 0; i < again.size(); ++i) EXPECT_EQ(again[i].costs, outcome.validation[i].costs);
 }
 

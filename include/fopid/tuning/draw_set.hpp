@@ -21,10 +21,18 @@ class DrawSet {
 
   std::size_t draws() const { return count_; }
   std::size_t first() const { return first_; }
+  std::uint64_t seed() const { return seed_; }
+  DrawStream stream() const { return stream_; }
+  // Whether this set holds exactly draws first … first + count − 1 of `stream` under `seed`.
+  bool holds(std::uint64_t seed, DrawStream stream, std::size_t first, std::size_t count) const {
+    return seed == seed_ && stream == stream_ && first == first_ && count == count_;
+  }
   // Draw first + d of scenario s.
   const DrawnScenario& at(std::size_t d, std::size_t s) const { return drawn_[d * scenarios_ + s]; }
 
  private:
+  std::uint64_t seed_;
+  DrawStream stream_;
   std::size_t first_, count_, scenarios_;
   std::vector<DrawnScenario> drawn_;  // d · scenarios + s
 };

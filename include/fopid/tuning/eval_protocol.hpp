@@ -21,8 +21,9 @@
 // then: `cost` is the risk measure over the M training draws of --seed, `diverged` is true if
 // some scenario diverged on some draw, and each scenario's number is its mean cost over the draws.
 //
-// A batch is evaluated in parallel (every (candidate, scenario) pair, OpenMP), with results
-// written by index, so the answers do not depend on the thread count. Evaluations here are not
+// A batch is evaluated in parallel (every (candidate, scenario) pair, or (candidates on draws,
+// scenario) group, on the session's evaluator: OpenMP threads or MPI ranks), with results
+// written by index, so the answers do not depend on the thread or rank count. Evaluations here are not
 // limited by any budget: the caller decides when to stop.
 #include <cstdint>
 #include <memory>
@@ -50,9 +51,9 @@ class EvalSession {
   // count or an empty scenario list.
   EvalSession(const std::vector<Scenario>& scenarios, const SimOptions& options, int threads,
               BatchEvaluator* evaluator = nullptr);
-  // The robust session (on this process's threads). Throws InputError for bad settings too.
+  // The robust session. Throws InputError for bad settings too.
   EvalSession(const std::vector<Scenario>& scenarios, const SimOptions& options, int threads,
-              const RobustSettings& robust, std::uint64_t seed);
+              const RobustSettings& robust, std::uint64_t seed, BatchEvaluator* evaluator = nullptr);
 
   // Costs of a batch, in parallel; element i belongs to gains[i].
   std::vector<CandidateCost> evaluate(const std::vector<Gains>& gains) const;

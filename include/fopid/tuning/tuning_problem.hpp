@@ -13,10 +13,13 @@
 // its uncertainty set instead (the same M for every candidate: common random numbers): one
 // draw's cost is the sum over the scenarios, the candidate's the risk measure of its M draw
 // costs. Problem::evaluate still counts candidates, not draws: a budget of 4000 is 4000
-// candidates, 4000 · M · scenarios simulations. Robust batches run on this process's threads
-// only (not yet through the BatchEvaluator, so not over MPI ranks).
+// candidates, 4000 · M · scenarios simulations. Its batches of (candidate × draw × scenario)
+// items go through the same BatchEvaluator, so over MPI ranks too: a batch of draws describes
+// the draws by their keys (seed, stream, first, count), and the problem on another rank, built
+// with the same uncertainty set, makes the same draws again from them.
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,6 +40,12 @@ struct DrawCosts {
   std::vector<char> diverged;
 };
 
+// One candidate's run on one draw of one scenario.
+struct DrawRun {
+  double cost = 0.0;
+  bool diverged = false;
+};
+
 class TuningProblem final : public Problem, public WorkSource {
  public:
   // `threads` as resolve_thread_count takes it (0: one per core). `evaluator` (not owned; it
@@ -48,9 +57,18 @@ class TuningProblem final : public Problem, public WorkSource {
   // InputError for bad settings too, or an uncertainty set that does not fit the scenarios
   // (UncertaintySet::check_for_run).
   TuningProblem(const std::vector<Scenario>& scenarios, const SimOptions& options, Bounds bounds,
-                std::int64_t budget, int threads, const RobustSettings& robust, std::uint64_t seed);
+                std::int64_t budget, int threads, const RobustSettings& robust, std::uint64_t seed,
+                BatchEvaluator* evaluator = nullptr);
+  // A problem that scores given gains on draws of `set` (draw_costs; validate_gain_sets), with
+  // the nominal objective, no budget and no box: `simulate --draws`, `plot` of a robust result,
+  // and an MPI worker's problem under --uncertainty, which rebuilds the batches of draws rank 0
+  // sends. Throws InputError as the nominal problem does, or for a set that does not fit.
+  TuningProblem(const std::vector<Scenario>& scenarios, const SimOptions& options, int threads,
+                const UncertaintySet& set, BatchEvaluator* evaluator = nullptr);
 
   bool robust() const { return training_ != nullptr; }
+  // The set whose draws draw_costs takes; null: none (a nominal problem).
+  const UncertaintySet* uncertainty() const { return uncertainty_ ? &*uncertainty_ : nullptr; }
   const RobustSettings& robust_settings() const { return robust_; }  // robust() only
   std::uint64_t seed() const { return seed_; }
 
@@ -58,13 +76,15 @@ class TuningProblem final : public Problem, public WorkSource {
   // not counted against the budget and not limited to the box.
   double objective(const Gains& gains) const;
 
-  // Every candidate on every draw of `draws` (a DrawSet of this problem's scenarios), in parallel
-  // and in lock-step, not counted and not limited to the box.
+  // Every candidate on every draw of `draws` (a DrawSet of this problem's scenarios and of
+  // uncertainty(), which another rank makes again from the keys), by the evaluator and in
+  // lock-step, not counted and not limited to the box. Throws std::logic_error without
+  // uncertainty().
   DrawCosts draw_costs(std::span<const Gains> gains, const DrawSet& draws) const;
-  // The same from simulate_draws_all's results for `candidates` candidates on `draws` draws.
-  DrawCosts draw_costs(std::span<const SimResult> results, std::size_t candidates, std::size_t draws) const;
-  // Every (candidate, draw, scenario) result: results[s · gains.size() · D + c · D + d].
-  std::vector<SimResult> simulate_draws_all(std::span<const Gains> gains, const DrawSet& draws) const;
+  // The same from simulate_draws_all's runs for `candidates` candidates on `draws` draws.
+  DrawCosts draw_costs(std::span<const DrawRun> runs, std::size_t candidates, std::size_t draws) const;
+  // Every (candidate, draw, scenario) run: runs[s · gains.size() · D + c · D + d].
+  std::vector<DrawRun> simulate_draws_all(std::span<const Gains> gains, const DrawSet& draws) const;
   // The training draws (robust() only).
   const DrawSet& training_draws() const { return *training_; }
 
@@ -73,9 +93,11 @@ class TuningProblem final : public Problem, public WorkSource {
   int threads() const { return threads_; }  // the count resolved, in [1, kMaxThreads]
   int ranks() const { return evaluator_->ranks(); }  // processes evaluating the batches
 
-  // The batch of simulate_batch_all for the candidates that `description` lists (5 numbers a
-  // candidate). Throws std::invalid_argument for a count of numbers that is no whole number of
-  // candidates.
+  // The batch that `description` describes: simulate_batch_all's for the candidates it lists, or
+  // simulate_draws_all's for its candidates on the draws it names (made again here from
+  // uncertainty(), and kept for the next batch on the same draws: a run's training draws are
+  // made once). Throws std::invalid_argument for numbers that are no description, or draws
+  // without uncertainty(). Not thread-safe (an MPI worker's main thread calls it).
   std::unique_ptr<WorkBatch> rebuild(std::span<const double> description) const override;
 
   // Each scenario's result for one gains vector, in parallel; not counted against the budget
@@ -101,7 +123,10 @@ class TuningProblem final : public Problem, public WorkSource {
   BatchEvaluator* evaluator_;
   RobustSettings robust_;
   std::uint64_t seed_ = 0;
+  std::optional<UncertaintySet> uncertainty_;
   std::unique_ptr<DrawSet> training_;  // null: the nominal problem
+  // rebuild's draws, the last of each stream (training, validation): shared with the batch.
+  mutable std::shared_ptr<const DrawSet> rebuilt_draws_[2];
 };
 
 }  // namespace fopid

@@ -28,12 +28,13 @@ struct GainSetValidation {
   std::size_t worst_draw = 0;      // the index of the highest cost (the first, for ties)
 };
 
-// Scores every gain set on draws 0 … draws − 1 of `set`'s validation stream under `seed`, with
-// `problem`'s scenarios, options and threads (uncounted). The draws are made in chunks, so memory
-// stays bounded for any N; the numbers do not depend on the chunking or the thread count.
-// draws >= 1.
-std::vector<GainSetValidation> validate_gain_sets(const TuningProblem& problem, const UncertaintySet& set,
-                                                  std::uint64_t seed, std::size_t draws,
+// Scores every gain set on draws 0 … draws − 1 of the validation stream of `problem`'s
+// uncertainty set under `seed`, with `problem`'s scenarios, options and evaluator (its threads,
+// or MPI ranks; uncounted). The draws are made in chunks (a batch each), so memory stays
+// bounded for any N; the numbers do not depend on the chunking, the thread or the rank count.
+// draws >= 1, and problem.uncertainty() set.
+std::vector<GainSetValidation> validate_gain_sets(const TuningProblem& problem, std::uint64_t seed,
+                                                  std::size_t draws,
                                                   const std::vector<LabelledGains>& gain_sets);
 
 }  // namespace fopid
