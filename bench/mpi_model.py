@@ -1,23 +1,28 @@
 #!/usr/bin/env python3
 """Parallel efficiency of the MPI evaluator at P ranks, modelled from measured item costs.
 
-Usage: bench/mpi_model.py C_CIRCLE C_S_SHAPE C_LEMNISCATE C_LINE C_LINE_DISTURBED (ms an item,
-from bench/item_costs.sh). A batch of items is scheduled longest first onto the least loaded rank
-(what the dynamic scheduler does); rank 0 also spends OVERHEAD_US of CPU on every message it sends
-or receives, and a batch pays two latencies (the description out, the last answer back) and its
-bytes over the bandwidth. Efficiency = one rank's time / (P x the batch's time on P ranks).
+Usage: bench/mpi_model.py C_CIRCLE C_S_SHAPE C_LEMNISCATE C_LINE C_LINE_DISTURBED
+                          [R_CIRCLE R_S_SHAPE R_LEMNISCATE R_LINE R_LINE_DISTURBED]
+(ms an item, from bench/item_costs.sh: C nominal items, R robust items; without R the robust job
+is modelled with the nominal costs). A batch of items is scheduled longest first onto the least
+loaded rank (what the dynamic scheduler does); rank 0 also spends OVERHEAD_US of CPU on every
+message it sends or receives, and a batch pays two latencies (the description out, the last
+answer back) and its bytes over the bandwidth. Efficiency = one rank's time / (P x the batch's
+time on P ranks).
 """
 import heapq
 import sys
 
 LATENCY_S = {"InfiniBand": 2e-6, "10 GbE": 30e-6}
 BANDWIDTH_B_S = {"InfiniBand": 10e9, "10 GbE": 1.1e9}
-OVERHEAD_S = 5e-6            # rank 0's CPU per message (probe, receive, copy, hand out)
-RESULT_BYTES = 8 * 22 * 8    # an item's answer: 8 candidates x 22 numbers
-DESCRIPTION_BYTES = 40 * 5 * 8
+OVERHEAD_S = 5e-6  # rank 0's CPU per message (probe, receive, copy, hand out)
+# An item's answer: its count, then 8 candidates x 22 numbers (nominal) or 8 runs x 2 (robust).
+RESULT_BYTES = {"nominal": 8 + 8 * 22 * 8, "robust": 8 + 8 * 2 * 8}
+# The description: the kind and 5 numbers a candidate (+ 5 for the draws' keys if robust).
+DESCRIPTION_BYTES = {"nominal": 8 * (1 + 40 * 5), "robust": 8 * (6 + 40 * 5)}
 
 
-def batch_time(costs, ranks, threads, network):
+def batch_time(costs, ranks, threads, network, kind):
     """Seconds for one batch of items with these costs (s) on `ranks` ranks of `threads` threads."""
     slots = [(0.0, r) for r in range(ranks * threads)]
     heapq.heapify(slots)
@@ -30,24 +35,26 @@ def batch_time(costs, ranks, threads, network):
     remote_items = len(costs) * (ranks - 1) / ranks
     chunks = remote_items / threads
     messages = (ranks - 1) + 2 * chunks
-    bytes_ = (ranks - 1) * DESCRIPTION_BYTES + remote_items * (RESULT_BYTES + 8)
+    description = DESCRIPTION_BYTES[kind]
+    bytes_ = (ranks - 1) * description + remote_items * (RESULT_BYTES[kind] + 8)
     lat, bw = LATENCY_S[network], BANDWIDTH_B_S[network]
     return max(makespan, messages * OVERHEAD_S) + 2 * lat + bytes_ / bw / max(1, ranks - 1) + \
-        (ranks - 1) * DESCRIPTION_BYTES / bw
+        (ranks - 1) * description / bw
 
 
 def main():
     c = [float(x) * 1e-3 for x in sys.argv[1:6]]
-    jobs = {"nominal (40 candidates: 25 items)": [x for x in c for _ in range(5)],
-            "robust M=64 (40 x 64 x 5 runs: 1600 items)": [x for x in c for _ in range(320)]}
-    for job, costs in jobs.items():
+    r = [float(x) * 1e-3 for x in sys.argv[6:11]] or c
+    jobs = {"nominal (40 candidates: 25 items)": ("nominal", [x for x in c for _ in range(5)]),
+            "robust M=64 (40 x 64 x 5 runs: 1600 items)": ("robust", [x for x in r for _ in range(320)])}
+    for job, (kind, costs) in jobs.items():
         print(f"## {job}: one rank {sum(costs) * 1e3:.1f} ms a batch")
         for threads in (1, 16):
             for network in LATENCY_S:
-                one = batch_time(costs, 1, threads, network)
+                one = batch_time(costs, 1, threads, network, kind)
                 row = []
                 for ranks in (8, 64, 512):
-                    t = batch_time(costs, ranks, threads, network)
+                    t = batch_time(costs, ranks, threads, network, kind)
                     row.append(f"{ranks:>3} ranks: {one / (ranks * t):5.2f} ({t * 1e3:7.2f} ms)")
                 print(f"  {threads:>2} threads a rank, {network:<10}  " + "   ".join(row))
 

@@ -30,10 +30,10 @@ _fopid_tune() {
         --export-memory --samples --risk --validate --validate-gains"
       ;;
     study)
-      flags="$model --optimizer --seeds --seed-base --budget --threads --bounds --initial
+      flags="$model --optimizer --seeds --seed-base --budget --threads --rank-timeout --bounds --initial
         --population --fix --variants --best-known --out --csv --plot --gnuplot --quiet"
       ;;
-    simulate) flags="$model --gains --out --draws --seed --threads" ;;
+    simulate) flags="$model --gains --out --draws --seed --threads --rank-timeout" ;;
     eval) flags="$model --threads --rank-timeout --samples --risk --seed" ;;
     plot) flags="$model --gains --out --format --gnuplot" ;;
     report) flags="--figures --out --settle" ;;

@@ -11,6 +11,7 @@
 #include "fopid/model/uncertainty.hpp"
 #include "fopid/sim/simulate.hpp"
 #include "fopid/tuning/robust_settings.hpp"
+#include "fopid/tuning/study.hpp"
 
 namespace fopid::cli {
 
@@ -119,6 +120,7 @@ struct StudyCommand {
   std::uint64_t seed_base = 1;
   std::int64_t budget = 4000;
   int threads = 0;  // 0: all cores
+  double rank_timeout_s = 60.0;  // under mpirun (mpi_startup.hpp)
   std::string bounds;
   std::string initial = "initial";
   int population = 0;
@@ -134,6 +136,9 @@ struct StudyCommand {
   CLI::Option* best_known_option = nullptr;  // given or not
 };
 void add_study_command(CLI::App& app, StudyCommand& command);
+// The job the flags describe, checked (StudyJob::validate); without observer or evaluator. Throws
+// InputError. (An MPI worker builds its job so too.)
+StudyJob study_job(const StudyCommand& command);
 // `command_line` is recorded in the study file.
 int run_study(const StudyCommand& command, const std::string& command_line);
 

@@ -74,7 +74,7 @@ int main(int argc, char** argv) {
     } catch (const CLI::Error& e) {
       parse_error = std::string("the command line does not parse: ") + e.what();
     }
-    return mpi.run_worker(app, tune, eval, simulate, parse_error);
+    return mpi.run_worker(app, tune, eval, simulate, study, parse_error);
   }
   const auto finish = [&mpi](int status) {
     mpi.finish(status);

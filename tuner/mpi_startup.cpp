@@ -6,9 +6,11 @@
 #include <exception>
 #include <memory>
 #include <optional>
+#include <unistd.h>
 
 #include "flag_checks.hpp"
 #include "fopid/support/errors.hpp"
+#include "fopid/tuning/study.hpp"
 #include "fopid/tuning/tuning_problem.hpp"
 
 #if FOPID_HAVE_MPI
@@ -69,13 +71,14 @@ int MpiStartup::run_worker([[maybe_unused]] const CLI::App& app,
                            [[maybe_unused]] const TuneCommand& tune,
                            [[maybe_unused]] const EvalCommand& eval,
                            [[maybe_unused]] const SimulateCommand& simulate,
+                           [[maybe_unused]] const StudyCommand& study,
                            [[maybe_unused]] const std::string& parse_error) {
 #if FOPID_HAVE_MPI
   // What this rank evaluates: the problem of the command, built as rank 0 builds it, with the
   // command's uncertainty set if it has one (the batches name their draws by their keys, and
   // this rank makes them again). Rank 0 checks the same flags and reports what is wrong; this
-  // rank only says that it cannot serve.
-  std::optional<TuningProblem> problem;
+  // rank only says that it cannot serve. A study's ranks run whole runs instead (study.hpp).
+  std::unique_ptr<WorkSource> source;
   int threads = 1;
   std::string setup_error = parse_error;
   if (setup_error.empty()) {
@@ -88,8 +91,10 @@ int MpiStartup::run_worker([[maybe_unused]] const CLI::App& app,
         // Only simulate --uncertainty has batches (its draws); one nominal run has none.
         if (!simulate.model.uncertainty.empty()) model = &simulate.model;
         threads = simulate.threads;
-      } else if (!app.got_subcommand("plot") && !app.got_subcommand("report") &&
-                 !app.got_subcommand("study")) {
+      } else if (app.got_subcommand("study")) {
+        threads = resolve_thread_count(study.threads, "--threads");
+        source = std::make_unique<StudyWorkSource>(study_job(study));
+      } else if (!app.got_subcommand("plot") && !app.got_subcommand("report")) {
         model = &tune.model;
         threads = tune.threads;
       }
@@ -97,20 +102,18 @@ int MpiStartup::run_worker([[maybe_unused]] const CLI::App& app,
         const std::vector<Scenario> scenarios = model->scenarios();
         const SimOptions options = model->sim_options(scenarios);
         const std::optional<UncertaintySet> set = model->uncertainty_set(scenarios);
-        if (set) {
-          problem.emplace(scenarios, options, threads, *set);
-        } else {
-          problem.emplace(scenarios, options, Bounds{}, 0, threads);
-        }
+        auto problem = set ? std::make_unique<TuningProblem>(scenarios, options, threads, *set)
+                           : std::make_unique<TuningProblem>(scenarios, options, Bounds{}, 0, threads);
         threads = problem->threads();
-      } else {
+        source = std::move(problem);
+      } else if (source == nullptr) {
         threads = 1;  // a command with no batches over ranks: this rank waits for the end
       }
     } catch (const std::exception& e) {
       setup_error = e.what();
     }
   }
-  return serve_mpi_batches(problem ? &*problem : nullptr, threads, setup_error);
+  return serve_mpi_batches(source.get(), threads, setup_error);
 #else
   return 0;
 #endif
@@ -149,6 +152,16 @@ BatchEvaluator* job_evaluator([[maybe_unused]] int threads, double rank_timeout_
 }
 
 bool running_under_mpi() { return under_mpi; }
+
+void note_stop_signal(int signal_number) {
+  static volatile std::sig_atomic_t noted = 0;
+  if (!under_mpi || signal_number != SIGTERM || noted != 0) return;
+  noted = 1;
+  static const char line[] =
+      "fopid_tune: SIGTERM from mpirun (a rank ended, or Ctrl-C to mpirun): stopping; the last "
+      "checkpoint stays\n";
+  [[maybe_unused]] const ssize_t written = ::write(STDERR_FILENO, line, sizeof line - 1);
+}
 
 std::string mpi_traffic_summary() {
 #if FOPID_HAVE_MPI

@@ -32,7 +32,8 @@ class MpiStartup {
   // that `app` parsed, or `parse_error` if the parse failed; returns the exit status rank 0
   // ended with.
   int run_worker(const CLI::App& app, const TuneCommand& tune, const EvalCommand& eval,
-                 const SimulateCommand& simulate, const std::string& parse_error);
+                 const SimulateCommand& simulate, const StudyCommand& study,
+                 const std::string& parse_error);
   // On rank 0 at the end, with the command's exit status: the workers end with it too.
   void finish(int status);
   // On rank 0 when a rank was lost (EvaluatorFailure): every rank ends now with `status`.
@@ -57,7 +58,14 @@ std::string mpi_traffic_summary();
 // Whether this process is a rank of an MPI job (MpiStartup called MPI_Init).
 bool running_under_mpi();
 
-// --rank-timeout, for the commands that evaluate batches (tune, eval, simulate --draws).
+// For the stop handlers of rank 0 (async-signal-safe): under mpirun, the first SIGTERM writes
+// one line to stderr. mpirun sends SIGTERM to every rank when a rank died (and SIGKILL a second
+// later), and when it got Ctrl-C: without this line a job that lost a rank would end in
+// silence, since `mpirun -q` prints nothing then. Does nothing in a single process or for
+// other signals.
+void note_stop_signal(int signal_number);
+
+// --rank-timeout, for the commands that evaluate batches (tune, eval, simulate --draws, study).
 CLI::Option* add_rank_timeout_flag(CLI::App& command, double& rank_timeout_s);
 inline constexpr double kDefaultRankTimeoutS = 60.0;
 

@@ -1,7 +1,7 @@
 #pragma once
-// SIGINT and SIGTERM turned into a flag while a StopOnSignal lives (the previous handlers come
-// back after it), for commands that stop cleanly and leave no partial output (`plot`,
-// `simulate`). One at a time.
+// SIGINT and SIGTERM (and SIGUSR1 under mpirun) turned into a flag while a StopOnSignal lives
+// (the previous handlers come back after it), for commands that stop cleanly and leave no partial
+// output (`plot`, `simulate`) or keep what finished (`study`). One at a time.
 #include <atomic>
 
 namespace fopid::cli {

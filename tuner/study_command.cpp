@@ -6,6 +6,7 @@
 
 #include "commands.hpp"
 #include "flag_checks.hpp"
+#include "mpi_startup.hpp"
 #include "output_plan.hpp"
 #include "stop_signal.hpp"
 #include "fopid/outputs/iohanalyzer_csv.hpp"
@@ -93,6 +94,7 @@ void add_study_command(CLI::App& app, StudyCommand& command) {
   sub->add_option("--threads", command.threads, "threads for the runs and their simulations (0: all cores)")
       ->check(whole_number_of<int>())
       ->capture_default_str();
+  add_rank_timeout_flag(*sub, command.rank_timeout_s);
   sub->add_option("--bounds", command.bounds, "change the box, e.g. Kp=0:30,a=0.5:1 (default: the paper's)")
       ->check(not_empty());
   sub->add_option("--initial", command.initial,
@@ -125,7 +127,7 @@ void add_study_command(CLI::App& app, StudyCommand& command) {
   command.best_known_option = sub->get_option("--best-known");
 }
 
-int run_study(const StudyCommand& command, const std::string& command_line) {
+StudyJob study_job(const StudyCommand& command) {
   StudyJob job;
   job.scenarios = command.model.scenarios();
   job.simulation = command.model.sim_options(job.scenarios);
@@ -141,6 +143,11 @@ int run_study(const StudyCommand& command, const std::string& command_line) {
   job.seeds = command.seeds;
   job.threads = command.threads;
   job.validate();
+  return job;
+}
+
+int run_study(const StudyCommand& command, const std::string& command_line) {
+  StudyJob job = study_job(command);
   std::optional<double> best_known;
   if (command.best_known_option->count() > 0) best_known = command.best_known;
   const StudyOptions options = study_options(job, best_known);
@@ -156,6 +163,9 @@ int run_study(const StudyCommand& command, const std::string& command_line) {
   }
   const OutputPlan outputs = output_plan(command);
   outputs.check();
+  // Under mpirun the runs go over the ranks (the workers' start-up messages are taken here: a
+  // rank that cannot build the job ends it before any work).
+  job.evaluator = job_evaluator(command.threads, command.rank_timeout_s);
 
   const StopOnSignal stop;
   StudyObserver observer(command.quiet, job.run_count(), stop);

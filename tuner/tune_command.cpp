@@ -27,7 +27,10 @@ namespace {
 
 std::atomic<bool> stop_requested{false};
 
-extern "C" void request_stop(int /*signal*/) { stop_requested.store(true); }
+extern "C" void request_stop(int signal_number) {
+  stop_requested.store(true);
+  note_stop_signal(signal_number);
+}
 
 // "evaluations done / budget, best cost, evaluations per second, time left", redrawn in place
 // on a terminal at most 5 times a second, and once a second otherwise. The speed is measured

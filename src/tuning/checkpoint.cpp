@@ -423,4 +423,10 @@ void check_checkpoint_fits(const Checkpoint& checkpoint, const TuneJob& job,
   }
 }
 
+nlohmann::json run_result_to_json(const RunResult& run) { return run_to_json(run); }
+
+RunResult run_result_from_json(const nlohmann::json& j, const std::string& source) {
+  return run_from(ObjectReader(j, source, ""), source, "", /*schema_v1=*/false);
+}
+
 }  // namespace fopid

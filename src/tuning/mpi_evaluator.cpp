@@ -24,7 +24,7 @@ enum Tag : int {
   kStartTag = 1,    // worker → 0: "<threads>" or "!<why this rank cannot build its problem>"
   kBatchTag = 2,    // 0 → worker: the batch's description (doubles)
   kItemsTag = 3,    // 0 → worker: a chunk of item indices (uint64)
-  kResultsTag = 4,  // worker → 0: the chunk's results, item after item (doubles)
+  kResultsTag = 4,  // worker → 0: the chunk's results, item after item, each after its count (doubles)
   kFailedTag = 5,   // worker → 0: why an item of the chunk failed (chars)
   kEndTag = 6,      // 0 → worker: the exit status to end with (int)
 };
@@ -177,6 +177,7 @@ void MpiEvaluator::run(WorkBatch& batch) {
   std::vector<std::deque<std::vector<std::size_t>>> in_flight(workers);
   std::vector<Clock::time_point> waiting_since(workers);
   auto hand_out = [&](std::size_t w) {
+    if (batch.cancelled()) next = order.size();
     if (next == order.size()) return;
     std::vector<std::size_t> chunk = take(worker_threads_[w]);
     const std::vector<std::uint64_t> indices(chunk.begin(), chunk.end());
@@ -207,13 +208,17 @@ void MpiEvaluator::run(WorkBatch& batch) {
     in_flight[w].pop_front();
     std::size_t offset = 0;
     for (std::size_t item : chunk) {
-      const std::size_t size = batch.result_size(item);
-      if (offset + size > numbers.size()) {
+      // Each item's numbers follow their count: a batch may not know the size of an item's
+      // results before it ran (a study's run has a history of its own length).
+      const double count_read = offset < numbers.size() ? numbers[offset] : -1.0;
+      const bool counted = count_read >= 0.0 && count_read <= static_cast<double>(numbers.size());
+      const std::size_t size = counted ? static_cast<std::size_t>(count_read) : 0;
+      if (!counted || offset + 1 + size > numbers.size()) {
         throw EvaluatorFailure("rank " + std::to_string(w + 1) + " answered " +
                                std::to_string(numbers.size()) + " numbers, fewer than its items need");
       }
-      batch.read_result(item, std::span<const double>(numbers).subspan(offset, size));
-      offset += size;
+      batch.read_result(item, std::span<const double>(numbers).subspan(offset + 1, size));
+      offset += 1 + size;
     }
     waiting_since[w] = Clock::now();
     hand_out(w);
@@ -233,6 +238,7 @@ void MpiEvaluator::run(WorkBatch& batch) {
       idle_since = Clock::now();
       continue;
     }
+    if (batch.cancelled()) next = order.size();
     if (next < order.size()) {
       // Rank 0 computes too, a chunk at a time, while the workers run the chunks they hold.
       const std::vector<std::size_t> chunk = take(threads_);
@@ -292,13 +298,14 @@ int serve_mpi_batches(const WorkSource* source, int threads, const std::string& 
       continue;
     }
     std::size_t total = 0;
-    for (std::size_t item : chunk) total += batch->result_size(item);
+    for (std::size_t item : chunk) total += 1 + batch->result_size(item);
     numbers.resize(total);
     std::size_t offset = 0;
     for (std::size_t item : chunk) {
       const std::size_t size = batch->result_size(item);
-      batch->write_result(item, std::span<double>(numbers).subspan(offset, size));
-      offset += size;
+      numbers[offset] = static_cast<double>(size);  // exact: a count below 2^53
+      batch->write_result(item, std::span<double>(numbers).subspan(offset + 1, size));
+      offset += 1 + size;
     }
     MPI_Send(numbers.data(), static_cast<int>(numbers.size()), MPI_DOUBLE, 0, kResultsTag,
              MPI_COMM_WORLD);

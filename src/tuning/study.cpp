@@ -5,9 +5,11 @@
 #include <cctype>
 #include <exception>
 #include <mutex>
+#include <stdexcept>
 #include <thread>
 
 #include "fopid/support/errors.hpp"
+#include "fopid/tuning/checkpoint.hpp"
 #include "fopid/tuning/optimizer_registry.hpp"
 #include "fopid/tuning/tuning.hpp"
 #include "fopid/tuning/tuning_problem.hpp"
@@ -166,11 +168,127 @@ class SerialisedObserver final : public RunObserver {
   std::mutex& mutex_;
 };
 
+// A run's result as numbers for the way between ranks: the checkpoint's JSON text of a finished
+// run (every field bit for bit), its byte count first, then 6 bytes a number (a double holds any
+// whole number below 2^53 exactly).
+constexpr std::size_t kBytesPerNumber = 6;
+
+std::vector<double> pack_text(const std::string& text) {
+  std::vector<double> numbers = {static_cast<double>(text.size())};
+  for (std::size_t i = 0; i < text.size(); i += kBytesPerNumber) {
+    std::uint64_t word = 0;
+    for (std::size_t b = 0; b < kBytesPerNumber && i + b < text.size(); ++b) {
+      word |= static_cast<std::uint64_t>(static_cast<unsigned char>(text[i + b])) << (8 * b);
+    }
+    numbers.push_back(static_cast<double>(word));
+  }
+  return numbers;
+}
+
+std::string unpack_text(std::span<const double> numbers) {
+  const double bytes = numbers[0];
+  const bool in_range = bytes >= 0.0 && bytes <= static_cast<double>(numbers.size() * kBytesPerNumber);
+  const std::size_t size = in_range ? static_cast<std::size_t>(bytes) : 0;
+  if (!in_range || numbers.size() != 1 + (size + kBytesPerNumber - 1) / kBytesPerNumber) {
+    throw std::invalid_argument("study: a run's answer has " + std::to_string(numbers.size()) +
+                                " numbers, not those of " + std::to_string(size) + " bytes");
+  }
+  std::string text(size, '\0');
+  for (std::size_t i = 0; i < size; ++i) {
+    const auto word = static_cast<std::uint64_t>(numbers[1 + i / kBytesPerNumber]);
+    text[i] = static_cast<char>((word >> (8 * (i % kBytesPerNumber))) & 0xffu);
+  }
+  return text;
+}
+
+// The study's runs as work items (work_batch.hpp): item i is plan[i], run on one thread on its
+// own TuningProblem. A run cut short by a stop, or not started after it, has no result.
+class StudyBatch final : public WorkBatch {
+ public:
+  StudyBatch(const StudyJob& job, const std::vector<StudyRunSpec>& plan, RunObserver* observer)
+      : job_(job), plan_(plan), observer_(observer), results_(plan.size()) {}
+
+  std::size_t item_count() const override { return plan_.size(); }
+  double estimated_cost(std::size_t item) const override { return static_cast<double>(plan_[item].run.budget); }
+  void run(std::size_t item) override {
+    if (cancelled()) return;
+    const StudyRunSpec& spec = plan_[item];
+    TuningProblem problem(job_.scenarios, job_.simulation, spec.bounds, spec.run.budget, 1);
+    RunResult result = make_optimizer(spec.optimizer)->run(problem, spec.run, observer_);
+    if (result.stop_reason == StopReason::interrupted) {
+      stopped_.store(true);
+      return;
+    }
+    results_[item] = std::move(result);
+  }
+  std::size_t result_size(std::size_t item) const override { return text_of(item).size(); }
+  void write_result(std::size_t item, std::span<double> out) const override {
+    const std::vector<double> numbers = text_of(item);
+    std::copy(numbers.begin(), numbers.end(), out.begin());
+  }
+  void read_result(std::size_t item, std::span<const double> in) override {
+    if (in.empty()) return;  // the run did not finish there
+    results_[item] = run_result_from_json(nlohmann::json::parse(unpack_text(in)), "study run " + std::to_string(item));
+    if (observer_ != nullptr) observer_->run_finished(*results_[item]);
+  }
+  std::vector<double> description() const override { return {static_cast<double>(plan_.size())}; }
+  bool cancelled() const override {
+    return stopped_.load() || (observer_ != nullptr && observer_->stop_requested());
+  }
+
+  std::vector<std::optional<RunResult>>& results() { return results_; }
+
+ private:
+  std::vector<double> text_of(std::size_t item) const {
+    return results_[item] ? pack_text(run_result_to_json(*results_[item]).dump()) : std::vector<double>{};
+  }
+
+  const StudyJob& job_;
+  const std::vector<StudyRunSpec>& plan_;
+  RunObserver* observer_;
+  std::vector<std::optional<RunResult>> results_;
+  std::atomic<bool> stopped_{false};
+};
+
+// The study over job.evaluator (MPI ranks): every run one item.
+StudyOutcome run_study_over_evaluator(const StudyJob& job, const std::vector<StudyRunSpec>& plan) {
+  StudyOutcome outcome;
+  outcome.planned_runs = static_cast<std::int64_t>(plan.size());
+  outcome.threads = job.evaluator->threads();
+  outcome.ranks = job.evaluator->ranks();
+  outcome.parallel_runs = static_cast<int>(
+      std::min<std::int64_t>(static_cast<std::int64_t>(outcome.threads) * outcome.ranks, outcome.planned_runs));
+  outcome.threads_per_run = 1;
+  std::mutex observer_mutex;
+  SerialisedObserver observer(job.observer, observer_mutex);
+  StudyBatch batch(job, plan, &observer);
+  job.evaluator->run(batch);
+  for (std::size_t i = 0; i < plan.size(); ++i) {
+    if (batch.results()[i]) outcome.runs.push_back({plan[i], std::move(*batch.results()[i])});
+  }
+  outcome.interrupted = outcome.runs.size() < plan.size();
+  return outcome;
+}
+
 }  // namespace
+
+StudyWorkSource::StudyWorkSource(StudyJob job) : job_(std::move(job)), plan_(plan_study(job_)) {
+  job_.observer = nullptr;  // a worker's runs answer to rank 0, which stops handing them out
+  job_.evaluator = nullptr;
+}
+
+std::unique_ptr<WorkBatch> StudyWorkSource::rebuild(std::span<const double> description) const {
+  if (description.size() != 1 || description[0] != static_cast<double>(plan_.size())) {
+    throw std::invalid_argument("study: rank 0's study is not the one this rank planned (" +
+                                std::to_string(plan_.size()) + " runs)");
+  }
+  return std::make_unique<StudyBatch>(job_, plan_, nullptr);
+}
 
 StudyOutcome run_study_job(const StudyJob& job) {
   job.validate();
   const std::vector<StudyRunSpec> plan = plan_study(job);
+  if (job.evaluator != nullptr) return run_study_over_evaluator(job, plan);
   StudyOutcome outcome;
   outcome.planned_runs = static_cast<std::int64_t>(plan.size());
   outcome.threads = resolve_thread_count(job.threads, "StudyJob::threads");

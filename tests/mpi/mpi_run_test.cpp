@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "mpi/mpi_test_support.hpp"
 #include "support/test_support.hpp"
 
 namespace fopid {
@@ -26,81 +27,7 @@ using testing_support::repeatable_result;
 using testing_support::run_cli;
 using testing_support::TempDir;
 using testing_support::wait_until;
-
-// `mpirun -q --oversubscribe -np <ranks> fopid_tune <arguments>` through the shell.
-testing_support::CommandResult run_mpi(int ranks, const std::string& arguments,
-                                       const std::string& stdin_text = "") {
-  TempDir dir;
-  testing_support::write_file(dir.file("in"), stdin_text);
-  const std::string command = std::string(FOPID_MPIEXEC) + " -q --oversubscribe -np " +
-                              std::to_string(ranks) + " " + FOPID_TUNE_BINARY + " " + arguments +
-                              " <" + dir.file("in") + " >" + dir.file("out") + " 2>" + dir.file("err");
-  const int status = std::system(command.c_str());
-  testing_support::CommandResult r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = read_file(dir.file("out"));
-  r.err = read_file(dir.file("err"));
-  return r;
-}
-
-std::vector<std::string> mpi_words(int ranks, const std::vector<std::string>& arguments) {
-  std::vector<std::string> all = {"-q", "--oversubscribe", "-np", std::to_string(ranks),
-                                  FOPID_TUNE_BINARY};
-  all.insert(all.end(), arguments.begin(), arguments.end());
-  return all;
-}
-
-int line_count(const std::string& text) { return static_cast<int>(std::count(text.begin(), text.end(), '\n')); }
-
-// The processes whose parent is `parent` (mpirun's ranks), by /proc.
-std::vector<pid_t> children_of(pid_t parent) {
-  std::vector<pid_t> children;
-  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
-    const std::string name = entry.path().filename().string();
-    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
-    std::ifstream stat(entry.path() / "stat");
-    std::string text((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
-    const auto close = text.rfind(')');
-    if (close == std::string::npos) continue;
-    std::istringstream rest(text.substr(close + 2));
-    char state = 0;
-    pid_t ppid = 0;
-    rest >> state >> ppid;
-    if (ppid == parent && state != 'Z') children.push_back(static_cast<pid_t>(std::stoi(name)));
-  }
-  return children;
-}
-
-// The rank of a process started by mpirun, from its environment; -1 if unknown.
-int rank_of(pid_t pid) {
-  const std::string env = read_file("/proc/" + std::to_string(pid) + "/environ");
-  const std::string key = std::string("OMPI_COMM_WORLD_RANK=");
-  const auto at = env.find(key);
-  return at == std::string::npos ? -1 : std::stoi(env.substr(at + key.size()));
-}
-
-// The process among `processes` that is rank `rank`; -1 if none.
-pid_t process_of_rank(const std::vector<pid_t>& processes, int rank) {
-  for (pid_t p : processes) {
-    if (rank_of(p) == rank) return p;
-  }
-  return -1;
-}
-
-// Alive and not a zombie.
-bool alive(pid_t pid) {
-  const std::string stat = read_file("/proc/" + std::to_string(pid) + "/stat");
-  if (stat.empty()) return false;
-  const auto close = stat.rfind(')');
-  return close != std::string::npos && stat.size() > close + 2 && stat[close + 2] != 'Z';
-}
-
-std::int64_t checkpoint_generation(const std::string& file) {
-  if (!std::filesystem::exists(file)) return 0;
-  const auto j = nlohmann::json::parse(read_file(file), nullptr, false);
-  if (j.is_discarded() || !j.contains("current") || j["current"].is_null()) return 0;
-  return j["current"]["generation"].get<std::int64_t>();
-}
+using namespace mpi_testing;
 
 const std::string kNominal = "--scenario circle,s_shape,line_disturbed --budget 400 --seed 3 --quiet";
 
@@ -149,6 +76,30 @@ TEST(MpiRun, EvalAnswersAsOneProcessDoes) {
   const auto three = run_mpi(3, "eval --scenario all --threads 1", input);
   ASSERT_EQ(three.exit_code, 0) << three.err;
   EXPECT_EQ(three.out, one.out);
+}
+
+// A study over ranks: every run is one item, run on one thread of some rank and sent back whole;
+// the study file and the CSV are the single process's, but for how the runs were spread.
+TEST(MpiRun, StudyOverThreeRanksWritesTheStudyOfOneProcess) {
+  TempDir dir;
+  const std::string job = "study --scenario circle,line --optimizer ea,crs2 --seeds 3 --budget 100 --quiet";
+  const auto one = run_cli(job + " --threads 2 --out " + dir.file("one.json") + " --csv " + dir.file("one.csv"));
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  const auto three = run_mpi(3, job + " --threads 1 --out " + dir.file("three.json") + " --csv " + dir.file("three.csv"));
+  ASSERT_EQ(three.exit_code, 0) << three.err;
+  const auto repeatable = [](const std::string& file) {
+    nlohmann::json j = nlohmann::json::parse(read_file(file));
+    for (const char* key : {"command", "threads", "ranks", "parallel_runs", "threads_per_run", "wall_seconds"}) {
+      j.erase(key);
+    }
+    return j.dump();
+  };
+  EXPECT_EQ(repeatable(dir.file("three.json")), repeatable(dir.file("one.json")));
+  EXPECT_EQ(read_file(dir.file("three.csv")), read_file(dir.file("one.csv")));
+  const auto j = nlohmann::json::parse(read_file(dir.file("three.json")));
+  EXPECT_EQ(j["ranks"], 3);
+  EXPECT_EQ(j["runs"].size(), 6u);
+  EXPECT_EQ(nlohmann::json::parse(read_file(dir.file("one.json")))["ranks"], 1);
 }
 
 // A worker killed mid-run: mpirun ends every rank (no orphan), no result is written, and the

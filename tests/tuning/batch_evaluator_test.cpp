@@ -14,9 +14,12 @@
 #include "fopid/tuning/validation.hpp"
 #include "tuning/draw_batch.hpp"
 #include "tuning/simulation_batch.hpp"
+#include "support/loopback_evaluator.hpp"
 
 namespace fopid {
 namespace {
+
+using testing_support::LoopbackEvaluator;
 
 std::vector<Gains> candidates(std::size_t count) {
   // Stable and diverging gains mixed, so that some lanes stop early.
@@ -55,33 +58,6 @@ TEST(SimulationBatch, MetricsTravelAsNumbersBitForBit) {
   }
   EXPECT_TRUE(simulate(compiled, candidates(4)[3], {}).metrics.diverged) << "a diverging case is covered";
 }
-
-// What an MPI worker does, within one process: rebuild the batch from its description, run an
-// item there, send its numbers back. The costs equal the threads' own, bit for bit.
-class LoopbackEvaluator final : public BatchEvaluator {
- public:
-  explicit LoopbackEvaluator(const WorkSource& remote) : remote_(remote) {}
-  void run(WorkBatch& batch) override {
-    const std::unique_ptr<WorkBatch> there = remote_.rebuild(batch.description());
-    ASSERT_EQ(there->item_count(), batch.item_count());
-    std::vector<std::size_t> order = longest_first(batch);
-    std::reverse(order.begin(), order.end());  // any order gives the same results
-    for (std::size_t item : order) {
-      there->run(item);
-      std::vector<double> numbers(there->result_size(item));
-      there->write_result(item, numbers);
-      batch.read_result(item, numbers);
-      ++items_;
-    }
-  }
-  int threads() const override { return 1; }
-  int ranks() const override { return 2; }
-  std::size_t items() const { return items_; }
-
- private:
-  const WorkSource& remote_;
-  std::size_t items_ = 0;
-};
 
 TEST(BatchEvaluator, ItemsRunElsewhereGiveTheCostsOfTheThreadsBitForBit) {
   const auto scenarios = resolve_scenarios("all");

@@ -10,7 +10,9 @@
 #include "fopid/support/errors.hpp"
 #include "fopid/tuning/fixed_parameters.hpp"
 #include "fopid/tuning/study.hpp"
+#include "fopid/tuning/checkpoint.hpp"
 #include "fopid/tuning/tuning.hpp"
+#include "support/loopback_evaluator.hpp"
 
 namespace fopid {
 namespace {
@@ -73,8 +75,69 @@ TEST(Study, EveryRunIsTheTuneRunOfItsSeed) {
 
 // The study file without what depends on how it was executed.
 nlohmann::json repeatable_part(nlohmann::json j) {
-  for (const char* key : {"threads", "parallel_runs", "threads_per_run", "wall_seconds", "command"}) j.erase(key);
+  for (const char* key : {"threads", "ranks", "parallel_runs", "threads_per_run", "wall_seconds", "command"}) {
+    j.erase(key);
+  }
   return j;
+}
+
+// Over ranks every run is one work item, rebuilt from the job on the other side (what an MPI
+// worker does: StudyWorkSource) and carried back whole: every field of every run, and the study
+// file, are the threads' own bit for bit.
+TEST(Study, RunsElsewhereGiveTheStudyOfTheThreadsBitForBit) {
+  const StudyJob job = small_study({"ea", "crs2"}, 3, 90, 2);
+  const StudyOutcome on_threads = run_study_job(job);
+  const StudyWorkSource worker(job);
+  testing_support::LoopbackEvaluator loopback(worker);
+  StudyJob over_ranks = job;
+  over_ranks.evaluator = &loopback;
+  const StudyOutcome far = run_study_job(over_ranks);
+  EXPECT_EQ(loopback.items(), 6u) << "one item a run";
+  EXPECT_EQ(far.ranks, 2);
+  EXPECT_EQ(far.threads_per_run, 1);
+  ASSERT_EQ(far.runs.size(), on_threads.runs.size());
+  for (std::size_t i = 0; i < far.runs.size(); ++i) {
+    SCOPED_TRACE(i);
+    expect_same_run(far.runs[i].result, on_threads.runs[i].result);
+    nlohmann::json a = run_result_to_json(far.runs[i].result), b = run_result_to_json(on_threads.runs[i].result);
+    a.erase("wall_seconds");
+    b.erase("wall_seconds");
+    EXPECT_EQ(a.dump(), b.dump()) << "every field of the run";
+  }
+  const auto file_of = [&](const StudyOutcome& outcome) {
+    const StudyStatistics statistics = compute_study_statistics(study_runs(outcome), study_options(job, {}));
+    return study_file_json(job, outcome, statistics, "", 0.0);
+  };
+  EXPECT_EQ(file_of(far)["ranks"], 2);
+  EXPECT_EQ(repeatable_part(file_of(far)).dump(), repeatable_part(file_of(on_threads)).dump());
+  // A worker refuses another study's batch.
+  EXPECT_THROW((void)StudyWorkSource(small_study({"ea"}, 2, 90, 1)).rebuild(std::vector<double>{6.0}),
+               std::invalid_argument);
+}
+
+// A stop over ranks: no run is handed out after it, and the runs that finished are kept.
+TEST(Study, AStopOverRanksHandsOutNoMoreRuns) {
+  class StopAfter final : public RunObserver {
+   public:
+    explicit StopAfter(int runs) : runs_(runs) {}
+    void run_finished(const RunResult& /*result*/) override { ++finished_; }
+    bool stop_requested() override { return finished_ >= runs_; }
+
+   private:
+    int runs_;
+    int finished_ = 0;
+  };
+  StudyJob job = small_study({"ea"}, 5, 60, 1);
+  const StudyWorkSource worker(job);
+  testing_support::LoopbackEvaluator loopback(worker);
+  StopAfter observer(2);
+  job.evaluator = &loopback;
+  job.observer = &observer;
+  const StudyOutcome outcome = run_study_job(job);
+  EXPECT_EQ(outcome.runs.size(), 2u);
+  EXPECT_EQ(loopback.items(), 2u);
+  EXPECT_TRUE(outcome.interrupted);
+  EXPECT_EQ(outcome.planned_runs, 5);
 }
 
 TEST(Study, TheSameStudyBitForBitWhateverTheThreadCount) {

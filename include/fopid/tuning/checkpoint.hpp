@@ -67,6 +67,12 @@ nlohmann::json checkpoint_to_json(const Checkpoint& checkpoint);
 // throws InputError naming `file` and the field, e.g. "ck.json: current.costs[3] = "x": ...".
 Checkpoint checkpoint_from_json(const nlohmann::json& j, const std::string& file);
 
+// A finished run as the checkpoint's `completed` list holds it, and back, every field bit for
+// bit (numbers are written shortest round-trip). The study sends its runs between MPI ranks so.
+// run_result_from_json throws InputError naming `source` and the field.
+nlohmann::json run_result_to_json(const RunResult& run);
+RunResult run_result_from_json(const nlohmann::json& j, const std::string& source);
+
 // Writes atomically (atomic_file.hpp). Throws InputError
 // "TuneJob::checkpoint_file = PATH: cannot write: ...".
 void save_checkpoint(const std::string& path, const Checkpoint& checkpoint);

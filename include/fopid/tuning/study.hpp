@@ -13,6 +13,12 @@
 // only one work item per scenario; the EA's batches of 40 have 25); within a run, a batch's costs
 // are the same bits for any thread count (tuning_problem.hpp), so every run, and the study, is
 // the same whatever `threads` is.
+//
+// Over MPI ranks (StudyJob::evaluator, an MpiEvaluator): each planned run is one work item, which
+// rank 0 hands out through the evaluator's dynamic scheduler, and every rank runs one run on each
+// of its threads (one thread a run); a run's result travels back whole (as a checkpoint's
+// finished run: checkpoint.hpp), so the study is again the same, whatever the rank count. The
+// other ranks build the same job from the command line and serve it (StudyWorkSource).
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -20,6 +26,7 @@
 
 #include "fopid/model/scenario.hpp"
 #include "fopid/sim/simulate.hpp"
+#include "fopid/tuning/batch_evaluator.hpp"
 #include "fopid/tuning/fixed_parameters.hpp"
 #include "fopid/tuning/optimizer.hpp"
 #include "fopid/tuning/paper_problem.hpp"
@@ -56,9 +63,13 @@ struct StudyJob {
   int seeds = 1;                         // K >= 1
   int threads = 0;                       // 0: one per core
   // Told stop_requested() (polled before every batch of every run, from several threads at once,
-  // serialised by the job) and run_finished() after each run, also serialised. Not owned; may be
-  // null.
+  // serialised by the job) and run_finished() after each run, also serialised (over ranks: for a
+  // run of another rank, when its result arrives). Not owned; may be null.
   RunObserver* observer = nullptr;
+  // Not null: the runs go through it, one item each (over MPI ranks); after a stop it hands out
+  // no more runs, and the runs other ranks hold finish (they are kept). Null: this process's
+  // threads, as above. Not owned.
+  BatchEvaluator* evaluator = nullptr;
 
   // Throws InputError naming the field (StudyJob::seeds, StudyJob::optimizers, TuneJob::bounds,
   // RunOptions::..., --fix values outside the bounds, ...) before any work.
@@ -94,13 +105,27 @@ struct StudyOutcome {
   std::int64_t planned_runs = 0;
   bool interrupted = false;           // a stop was requested: some runs are missing
   int threads = 0;                    // job.threads resolved
-  int parallel_runs = 0;              // P above
-  int threads_per_run = 0;
+  int parallel_runs = 0;              // P above (over ranks: threads × ranks, at most the runs)
+  int threads_per_run = 0;            // over ranks: 1
+  int ranks = 1;                      // the processes that ran the runs
 };
 
 // Runs the study. A run that a stop cut short is left out (its statistics would count a shorter
 // run), as are the runs not started. What Problem::evaluate throws passes through.
 StudyOutcome run_study_job(const StudyJob& job);
+
+// On an MPI worker: the runs of the study rank 0 hands out (the job as rank 0 built it from the
+// same command line), each on one thread.
+class StudyWorkSource final : public WorkSource {
+ public:
+  explicit StudyWorkSource(StudyJob job);
+  // Throws std::invalid_argument unless `description` is this job's (its planned run count).
+  std::unique_ptr<WorkBatch> rebuild(std::span<const double> description) const override;
+
+ private:
+  StudyJob job_;
+  std::vector<StudyRunSpec> plan_;
+};
 
 // The runs as the statistics take them (StudyRun::optimizer = the group name).
 std::vector<StudyRun> study_runs(const StudyOutcome& outcome);

@@ -26,15 +26,21 @@ class WorkBatch {
   // different threads. May throw (InputError for bad options).
   virtual void run(std::size_t item) = 0;
 
-  // How many numbers an item's results take, and their transport: write_result after run(item)
-  // on one process, read_result into the same item of the same batch on another, and the
-  // results are as if run(item) had run there.
+  // How many numbers an item's results take once run(item) ran on this process, and their
+  // transport: write_result after run(item) on one process, read_result of those numbers into
+  // the same item of the same batch on another, and the results are as if run(item) had run
+  // there. (The size may depend on the run, e.g. a history's length: the evaluator carries it.)
   virtual std::size_t result_size(std::size_t item) const = 0;
   virtual void write_result(std::size_t item, std::span<double> out) const = 0;
   virtual void read_result(std::size_t item, std::span<const double> in) = 0;
 
   // The numbers a WorkSource needs to rebuild this batch on another process.
   virtual std::vector<double> description() const = 0;
+
+  // True once the batch wants no more items run (e.g. its job was asked to stop): an evaluator
+  // then hands out no more, and waits only for the items already running. The items not run
+  // keep no results, which the batch must allow for. Never true for a tuning problem's batches.
+  virtual bool cancelled() const { return false; }
 };
 
 // What builds, on another process, the batch that description() described: the problem that
