@@ -25,15 +25,13 @@ run() {  # label, command...
   awk '{ printf "%.3f\n", $1 }' "$out/time" >> "$out/$label.times"
   awk '{ printf "%.3f\n", $2 + $3 }' "$out/time" >> "$out/$label.cpu"
 }
-# Each rank of the 2-rank run times itself, so that the split of the work shows.
-ranked() {
-  mpirun -q -np 2 sh -c '/usr/bin/time -f "%U %S" -o "$0.$OMPI_COMM_WORLD_RANK" "$@"' "$out/rank" "$@"
-  for r in 0 1; do awk '{ printf "%.3f\n", $1 + $2 }' "$out/rank.$r" >> "$out/rank$r.cpu"; done
-}
 for i in $(seq 1 "$reps"); do
   run 1x1 "$build/fopid_tune" "${job[@]}" --threads 1 --out "$out/a.json"
   run 1x2 "$build/fopid_tune" "${job[@]}" --threads 2 --out "$out/b.json"
-  run 2x1 ranked "$build/fopid_tune" "${job[@]}" --threads 1 --out "$out/c.json"
+  # Each rank of the 2-rank run times itself too, so that the split of the work shows.
+  run 2x1 mpirun -q -np 2 sh -c '/usr/bin/time -f "%U %S" -o "$0.$OMPI_COMM_WORLD_RANK" "$@"' "$out/rank" \
+    "$build/fopid_tune" "${job[@]}" --threads 1 --out "$out/c.json"
+  for r in 0 1; do awk '{ printf "%.3f\n", $1 + $2 }' "$out/rank.$r" >> "$out/rank$r.cpu"; done
 done
 median() { sort -g "$1" | sed -n "$(( (reps + 1) / 2 ))p"; }
 for label in 1x1 1x2 2x1; do

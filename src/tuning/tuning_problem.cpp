@@ -68,7 +68,7 @@ std::unique_ptr<WorkBatch> TuningProblem::rebuild(std::span<const double> descri
   }
   std::shared_ptr<const DrawSet>& kept = rebuilt_draws_[key.stream == DrawStream::training ? 0 : 1];
   if (kept == nullptr || !kept->holds(key.seed, key.stream, key.first, key.count)) {
-    kept.reset();  // the old draws go before the new ones are made: memory stays at one set a stream
+    kept.reset();  // let the old draws go with their last batch, before the new ones are made
     kept = std::make_shared<const DrawSet>(scenarios_, *uncertainty_, key.seed, key.stream, key.first, key.count);
   }
   return std::make_unique<DrawBatch>(scenarios_, options_, std::move(key.gains), *kept, kept);

@@ -7,8 +7,6 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <chrono>
-#include <csignal>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -22,12 +20,10 @@ namespace fopid {
 namespace {
 
 using ::testing::HasSubstr;
-using testing_support::Background;
 using testing_support::read_file;
 using testing_support::repeatable_result;
 using testing_support::run_cli;
 using testing_support::TempDir;
-using testing_support::wait_until;
 using namespace mpi_testing;
 
 const std::string kRobust =
@@ -107,42 +103,11 @@ TEST(MpiRobust, KilledRankEndsTheJobInOneLineAndItsCheckpointResumesOnOtherRankC
   ASSERT_EQ(whole.exit_code, 0) << whole.err;
 
   const std::string checkpoint = dir.file("run.ckpt");
-  std::vector<std::string> words = {"--scenario", "circle,line", "--budget", "2000", "--seed", "4",
-                                    "--quiet", "--threads", "1", "--uncertainty", "default",
-                                    "--samples", "4", "--validate", "100",
-                                    "--out", dir.file("killed.json"), "--checkpoint", checkpoint};
-  std::vector<pid_t> ranks;
-  {
-    Background mpirun(FOPID_MPIEXEC, mpi_words(3, words), dir.file("killed.out"), dir.file("killed.err"));
-    ASSERT_TRUE(mpirun.started());
-    ASSERT_TRUE(wait_until(mpirun, [&] { return checkpoint_generation(checkpoint) >= 3; }))
-        << read_file(dir.file("killed.err"));
-    ranks = children_of(mpirun.pid());
-    ASSERT_EQ(ranks.size(), 3u);
-    const pid_t worker = process_of_rank(ranks, 2);
-    ASSERT_GT(worker, 0);
-    ::kill(worker, SIGKILL);
-    const auto killed_at = std::chrono::steady_clock::now();
-    const int status = mpirun.wait();
-    EXPECT_LT(std::chrono::steady_clock::now() - killed_at, std::chrono::seconds(10));
-    EXPECT_FALSE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "the job went on without a rank";
-  }
-  for (pid_t p : ranks) EXPECT_FALSE(alive(p)) << "rank process " << p << " outlived mpirun";
-  const std::string err = read_file(dir.file("killed.err"));
+  std::string err;
+  ASSERT_NO_FATAL_FAILURE(kill_a_worker_midway(dir, job, checkpoint, 2000, err));
   EXPECT_EQ(line_count(err), 1) << err;
   EXPECT_THAT(err, HasSubstr("fopid_tune: SIGTERM from mpirun (a rank ended"));
-  EXPECT_FALSE(std::filesystem::exists(dir.file("killed.json")));
-  const auto saved = nlohmann::json::parse(read_file(checkpoint));
-  EXPECT_LT(saved["current"]["problem"]["evaluations"].get<std::int64_t>(), 2000) << "killed mid-way";
-
-  const std::string resume = " --resume " + checkpoint;
-  const auto on_one = run_cli(job + " --out " + dir.file("one.json") + resume);
-  ASSERT_EQ(on_one.exit_code, 0) << on_one.err;
-  EXPECT_EQ(repeatable_result(dir.file("one.json")), repeatable_result(dir.file("whole.json")));
-  const auto on_two = run_mpi(2, job + " --out " + dir.file("two.json") + resume);
-  ASSERT_EQ(on_two.exit_code, 0) << on_two.err;
-  EXPECT_EQ(repeatable_result(dir.file("two.json")), repeatable_result(dir.file("whole.json")));
-  EXPECT_EQ(nlohmann::json::parse(read_file(dir.file("two.json")))["ranks"], 2);
+  expect_resumes_on_other_rank_counts(dir, job, checkpoint, dir.file("whole.json"));
 }
 
 }  // namespace

@@ -13,7 +13,11 @@
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <csignal>
 
 #include "support/test_support.hpp"
 
@@ -95,6 +99,62 @@ inline std::int64_t checkpoint_generation(const std::string& file) {
   const auto j = nlohmann::json::parse(read_file(file), nullptr, false);
   if (j.is_discarded() || !j.contains("current") || j["current"].is_null()) return 0;
   return j["current"]["generation"].get<std::int64_t>();
+}
+
+// The words of a command line without quotes ("--scenario circle,line --budget 10").
+inline std::vector<std::string> words_of(const std::string& text) {
+  std::istringstream in(text);
+  std::vector<std::string> words;
+  for (std::string w; in >> w;) words.push_back(w);
+  return words;
+}
+
+// `mpirun -np 3 fopid_tune JOB --out dir/killed.json --checkpoint CHECKPOINT` with rank 2 killed
+// (SIGKILL) once the checkpoint holds generation 3 of the EA's run of BUDGET evaluations. Checks
+// that mpirun ends within 10 s with a failure, that no rank outlives it, that no result was
+// written and that the checkpoint stopped mid-way. `err` gets mpirun's stderr.
+inline void kill_a_worker_midway(const TempDir& dir, const std::string& job, const std::string& checkpoint,
+                                 std::int64_t budget, std::string& err) {
+  std::vector<std::string> words = words_of(job);
+  for (const std::string& w : {std::string("--out"), dir.file("killed.json"), std::string("--checkpoint"), checkpoint}) {
+    words.push_back(w);
+  }
+  std::vector<pid_t> ranks;
+  {
+    testing_support::Background mpirun(FOPID_MPIEXEC, mpi_words(3, words), dir.file("killed.out"),
+                                       dir.file("killed.err"));
+    ASSERT_TRUE(mpirun.started());
+    ASSERT_TRUE(testing_support::wait_until(mpirun, [&] { return checkpoint_generation(checkpoint) >= 3; }))
+        << read_file(dir.file("killed.err"));
+    ranks = children_of(mpirun.pid());
+    ASSERT_EQ(ranks.size(), 3u);
+    const pid_t worker = process_of_rank(ranks, 2);
+    ASSERT_GT(worker, 0);
+    ::kill(worker, SIGKILL);
+    const auto killed_at = std::chrono::steady_clock::now();
+    const int status = mpirun.wait();
+    EXPECT_LT(std::chrono::steady_clock::now() - killed_at, std::chrono::seconds(10));
+    EXPECT_FALSE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "the job went on without a rank";
+  }
+  for (pid_t p : ranks) EXPECT_FALSE(alive(p)) << "rank process " << p << " outlived mpirun";
+  EXPECT_FALSE(std::filesystem::exists(dir.file("killed.json")));
+  const auto saved = nlohmann::json::parse(read_file(checkpoint));
+  EXPECT_LT(saved["current"]["problem"]["evaluations"].get<std::int64_t>(), budget) << "killed mid-way";
+  err = read_file(dir.file("killed.err"));
+}
+
+// JOB resumed from CHECKPOINT in one process and on 2 ranks gives the result of WHOLE (the
+// uninterrupted run) bit for bit, but for command, threads, ranks and wall_seconds.
+inline void expect_resumes_on_other_rank_counts(const TempDir& dir, const std::string& job,
+                                                const std::string& checkpoint, const std::string& whole) {
+  const std::string resume = " --resume " + checkpoint;
+  const auto on_one = testing_support::run_cli(job + " --out " + dir.file("one.json") + resume);
+  ASSERT_EQ(on_one.exit_code, 0) << on_one.err;
+  EXPECT_EQ(testing_support::repeatable_result(dir.file("one.json")), testing_support::repeatable_result(whole));
+  const auto on_two = run_mpi(2, job + " --out " + dir.file("two.json") + resume);
+  ASSERT_EQ(on_two.exit_code, 0) << on_two.err;
+  EXPECT_EQ(testing_support::repeatable_result(dir.file("two.json")), testing_support::repeatable_result(whole));
+  EXPECT_EQ(nlohmann::json::parse(read_file(dir.file("two.json")))["ranks"], 2);
 }
 
 }  // namespace fopid::mpi_testing
