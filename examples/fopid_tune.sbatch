@@ -1,13 +1,16 @@
 #!/bin/bash
-# A tuning job on a Slurm cluster: 4 nodes, one MPI rank a node, every core of a node as that
-# rank's OpenMP threads. Submit with `sbatch examples/fopid_tune.sbatch`; stop it cleanly with
+# A robust tuning job on a Slurm cluster (the kind of job a cluster helps: 64 draws a candidate,
+# 1600 work items a batch; a nominal job's 25 items a batch fill one machine, see
+# bench/README.md): 4 nodes, one MPI rank a node, every core of a node as that rank's OpenMP
+# threads. Submit with `sbatch examples/fopid_tune.sbatch`; stop it cleanly with
 # `scancel --signal=USR1 --batch JOBID` (rank 0 stops after its batch and writes the interrupted
 # result), resume by submitting it again (the checkpoint is read if it exists).
 #
 # What keeps the result reproducible: the same fopid_tune version on every node (one build on a
 # shared file system), the same flags on every rank (they are: mpirun gives each the same command
-# line), the input files (--scenario FILE, --robot, --initial) readable on every node, and the
-# seed fixed. The number of nodes, ranks and threads does not change the result bytes (only
+# line), the input files (--scenario FILE, --robot, --initial, --uncertainty FILE) readable on
+# every node, and the seed fixed (every rank makes the draws it simulates from the seed and the
+# draw's index). The number of nodes, ranks and threads does not change the result bytes (only
 # "command", "threads", "ranks" and "wall_seconds"), and a checkpoint written on 4 nodes resumes
 # on any other count.
 #SBATCH --job-name=fopid-tune
@@ -28,5 +31,6 @@ mkdir -p results
 # rank's OpenMP threads use every core Slurm gave it.
 mpirun -q --bind-to none -np "$SLURM_NTASKS" \
   fopid_tune tune --scenario all --budget 20000 --seed 1 --optimizer ea \
+  --uncertainty default --samples 64 --risk cvar:0.9 --validate 1000 \
   --threads "$SLURM_CPUS_PER_TASK" --rank-timeout 300 \
   --checkpoint "$checkpoint" "${resume[@]}" --out "$result" --quiet

@@ -93,7 +93,7 @@ const std::set<std::string> kFieldsWithoutFlag = {
     "NloptOptimizer::name",          "NloptOptimizer::population",    "OnlineConvolution::step",
     "OutputFolder::add",
     "OutputFolder::write",           "PlotOptions::png",              "PlotOptions::svg",
-    "Problem::evaluate",             "Problem::restore",
+    "Problem::evaluate",             "Problem::restore",              "TuningProblem::simulate_draws_all",
 };
 
 TEST(FlagNames, EveryFieldALibraryMessageNamesIsKnown) {
