@@ -4,9 +4,10 @@
 // and runs exactly as a build without MPI does.
 //
 // Every rank parses the same command line. Rank 0 runs the command as one process would, with
-// an MpiEvaluator behind its TuningProblem (job_evaluator), and writes every file; the other
-// ranks build the same problem from the flags and evaluate the items rank 0 hands them, and end
-// with rank 0's exit status. Only rank 0 prints.
+// an MpiEvaluator behind its TuningProblem or study (job_evaluator), and writes every file; the
+// other ranks build the same problem (with the command's uncertainty set, if any) or study from
+// the flags and evaluate the items rank 0 hands them, and end with rank 0's exit status. Only
+// rank 0 prints.
 #include <string>
 
 #include <CLI/CLI.hpp>

@@ -102,6 +102,30 @@ TEST(MpiRun, StudyOverThreeRanksWritesTheStudyOfOneProcess) {
   EXPECT_EQ(nlohmann::json::parse(read_file(dir.file("one.json")))["ranks"], 1);
 }
 
+// SIGUSR1 to mpirun stops a study over ranks: rank 0 hands out no more runs, the runs the ranks
+// hold finish, and the study of the finished runs is written, interrupted, with exit status 130.
+TEST(MpiRun, StudyStoppedBySigusr1KeepsTheFinishedRuns) {
+  TempDir dir;
+  const std::string out = dir.file("study.json");
+  const std::vector<std::string> words = {"study", "--scenario", "circle,line", "--seeds", "60", "--budget",
+                                          "400", "--threads", "1", "--out", out};
+  Background mpirun(FOPID_MPIEXEC, mpi_words(3, words), dir.file("out"), dir.file("err"));
+  ASSERT_TRUE(wait_until(mpirun, [&] { return read_file(dir.file("err")).find("[study] 3/60") != std::string::npos; }))
+      << read_file(dir.file("err"));
+  const std::vector<pid_t> ranks = children_of(mpirun.pid());
+  mpirun.signal(SIGUSR1);
+  const int status = mpirun.wait();
+  ASSERT_TRUE(WIFEXITED(status)) << read_file(dir.file("err"));
+  EXPECT_EQ(WEXITSTATUS(status), 130) << read_file(dir.file("err"));
+  const auto j = nlohmann::json::parse(read_file(out));
+  EXPECT_TRUE(j["interrupted"].get<bool>());
+  EXPECT_EQ(j["ranks"], 3);
+  EXPECT_GE(j["runs"].size(), 3u);
+  EXPECT_LT(j["runs"].size(), 60u) << "the stop came before the end";
+  for (const auto& run : j["runs"]) EXPECT_EQ(run["evaluations"], 400) << "only whole runs are kept";
+  for (pid_t p : ranks) EXPECT_FALSE(alive(p)) << "rank process " << p << " outlived mpirun";
+}
+
 // A worker killed mid-run: mpirun ends every rank (no orphan), rank 0 says so in one line, no
 // result is written, and the last checkpoint resumes on 1 process and on 2 ranks to the
 // uninterrupted result bit for bit.

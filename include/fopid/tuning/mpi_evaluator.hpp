@@ -3,13 +3,15 @@
 // FOPID_HAVE_MPI is 1). Rank 0 runs the optimisers and owns an MpiEvaluator; every other rank
 // builds the same problem from the same command line and runs serve_mpi_batches.
 //
-// Per batch, rank 0 sends the batch's description (WorkBatch::description: 5 numbers a
-// candidate) to every worker, then hands out item indices longest first through a dynamic
-// scheduler: each worker holds up to two chunks (one item per thread of that worker) so that it
-// never waits for the next, and rank 0 runs chunks of its own between answers. A worker runs a
-// chunk on its OpenMP threads and answers with the items' results (WorkBatch::write_result),
-// which rank 0 reads into the same items: results land by index, so the batch's results are
-// the same bit for bit for any number of ranks and threads.
+// Per batch, rank 0 sends the batch's description (WorkBatch::description: e.g. the batch's kind
+// and 5 numbers a candidate, or a study's run count) to every worker, then hands out item
+// indices longest first through a dynamic scheduler: each worker holds up to two chunks (one
+// item per thread of that worker) so that it never waits for the next, and rank 0 runs chunks of
+// its own between answers; once the batch is cancelled (WorkBatch::cancelled) no more are handed
+// out. A worker runs a chunk on its OpenMP threads and answers with the items' results
+// (WorkBatch::write_result), each after its count of numbers, which rank 0 reads into the same
+// items: results land by index, so the batch's results are the same bit for bit for any number
+// of ranks and threads.
 //
 // A worker that holds work and sends nothing for `answer_timeout_s` ends the job: run() throws
 // EvaluatorFailure naming the rank, and the program ends every rank (MPI_Abort). A rank that dies is
