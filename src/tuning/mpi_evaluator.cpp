@@ -29,7 +29,14 @@ enum Tag : int {
   kEndTag = 6,      // 0 → worker: the exit status to end with (int)
 };
 
-constexpr int kChunksPerWorker = 2;  // in flight: one to run, one waiting, so a worker never idles
+// Chunks in flight a worker: one to run and one waiting, so that a worker never idles while its
+// answer waits for rank 0 (busy with an item of its own). A batch with many items a thread (a
+// robust batch: hundreds) keeps four in flight, which bench/mpi_scale.sh measured 5 % faster on
+// 2 ranks; a small batch (a nominal one: 25 items) keeps two, since the items queued on a worker
+// at a batch's end are its tail (four made the nominal job 20 % slower).
+constexpr int kChunksPerWorker = 2;
+constexpr int kChunksPerWorkerOfLargeBatches = 4;
+constexpr std::size_t kLargeBatchItemsPerThread = 16;
 // Waiting for a message: probes with a yield of the core in between for the first kSpinTime (an
 // answer is usually that close), then with kPollInterval of sleep, so that a rank waiting for
 // long leaves the core to the ranks that compute (an oversubscribed machine, rank 0's optimiser).
@@ -187,7 +194,12 @@ void MpiEvaluator::run(WorkBatch& batch) {
     if (in_flight[w].empty()) waiting_since[w] = Clock::now();
     in_flight[w].push_back(std::move(chunk));
   };
-  for (int round = 0; round < kChunksPerWorker; ++round) {
+  int all_threads = threads_;
+  for (int t : worker_threads_) all_threads += t;
+  const int depth = order.size() >= kLargeBatchItemsPerThread * static_cast<std::size_t>(all_threads)
+                        ? kChunksPerWorkerOfLargeBatches
+                        : kChunksPerWorker;
+  for (int round = 0; round < depth; ++round) {
     for (std::size_t w = 0; w < workers; ++w) hand_out(w);
   }
 

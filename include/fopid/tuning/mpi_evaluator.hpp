@@ -6,7 +6,8 @@
 // Per batch, rank 0 sends the batch's description (WorkBatch::description: e.g. the batch's kind
 // and 5 numbers a candidate, or a study's run count) to every worker, then hands out item
 // indices longest first through a dynamic scheduler: each worker holds up to two chunks (one
-// item per thread of that worker) so that it never waits for the next, and rank 0 runs chunks of
+// item per thread of that worker; four when the batch has many items a thread) so that it never
+// waits for the next, and rank 0 runs chunks of
 // its own between answers; once the batch is cancelled (WorkBatch::cancelled) no more are handed
 // out. A worker runs a chunk on its OpenMP threads and answers with the items' results
 // (WorkBatch::write_result), each after its count of numbers, which rank 0 reads into the same
