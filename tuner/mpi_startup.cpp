@@ -6,9 +6,11 @@
 #include <exception>
 #include <memory>
 #include <optional>
+#include <unistd.h>
 
 #include "flag_checks.hpp"
 #include "fopid/support/errors.hpp"
+#include "fopid/tuning/study.hpp"
 #include "fopid/tuning/tuning_problem.hpp"
 
 #if FOPID_HAVE_MPI
@@ -68,11 +70,15 @@ MpiStartup::~MpiStartup() {
 int MpiStartup::run_worker([[maybe_unused]] const CLI::App& app,
                            [[maybe_unused]] const TuneCommand& tune,
                            [[maybe_unused]] const EvalCommand& eval,
+                           [[maybe_unused]] const SimulateCommand& simulate,
+                           [[maybe_unused]] const StudyCommand& study,
                            [[maybe_unused]] const std::string& parse_error) {
 #if FOPID_HAVE_MPI
-  // What this rank evaluates: the problem of the command, built as rank 0 builds it. Rank 0
-  // checks the same flags and reports what is wrong; this rank only says that it cannot serve.
-  std::optional<TuningProblem> problem;
+  // What this rank evaluates: the problem of the command, built as rank 0 builds it, with the
+  // command's uncertainty set if it has one (the batches name their draws by their keys, and
+  // this rank makes them again). Rank 0 checks the same flags and reports what is wrong; this
+  // rank only says that it cannot serve. A study's ranks run whole runs instead (study.hpp).
+  std::unique_ptr<WorkSource> source;
   int threads = 1;
   std::string setup_error = parse_error;
   if (setup_error.empty()) {
@@ -81,23 +87,33 @@ int MpiStartup::run_worker([[maybe_unused]] const CLI::App& app,
       if (app.got_subcommand("eval")) {
         model = &eval.model;
         threads = eval.threads;
-      } else if (!app.got_subcommand("simulate") && !app.got_subcommand("plot") &&
-                 !app.got_subcommand("report") && !app.got_subcommand("study")) {
+      } else if (app.got_subcommand("simulate")) {
+        // Only simulate --uncertainty has batches (its draws); one nominal run has none.
+        if (!simulate.model.uncertainty.empty()) model = &simulate.model;
+        threads = simulate.threads;
+      } else if (app.got_subcommand("study")) {
+        threads = resolve_thread_count(study.threads, "--threads");
+        source = std::make_unique<StudyWorkSource>(study_job(study));
+      } else if (!app.got_subcommand("plot") && !app.got_subcommand("report")) {
         model = &tune.model;
         threads = tune.threads;
       }
       if (model != nullptr) {
         const std::vector<Scenario> scenarios = model->scenarios();
-        problem.emplace(scenarios, model->sim_options(scenarios), Bounds{}, 0, threads);
+        const SimOptions options = model->sim_options(scenarios);
+        const std::optional<UncertaintySet> set = model->uncertainty_set(scenarios);
+        auto problem = set ? std::make_unique<TuningProblem>(scenarios, options, threads, *set)
+                           : std::make_unique<TuningProblem>(scenarios, options, Bounds{}, 0, threads);
         threads = problem->threads();
-      } else {
-        threads = 1;  // a command with no batches over ranks (study: not yet): this rank waits
+        source = std::move(problem);
+      } else if (source == nullptr) {
+        threads = 1;  // a command with no batches over ranks: this rank waits for the end
       }
     } catch (const std::exception& e) {
       setup_error = e.what();
     }
   }
-  return serve_mpi_batches(problem ? &*problem : nullptr, threads, setup_error);
+  return serve_mpi_batches(source.get(), threads, setup_error);
 #else
   return 0;
 #endif
@@ -137,6 +153,16 @@ BatchEvaluator* job_evaluator([[maybe_unused]] int threads, double rank_timeout_
 
 bool running_under_mpi() { return under_mpi; }
 
+void note_stop_signal(int signal_number) {
+  static volatile std::sig_atomic_t noted = 0;
+  if (!under_mpi || signal_number != SIGTERM || noted != 0) return;
+  noted = 1;
+  static const char line[] =
+      "fopid_tune: SIGTERM from mpirun (a rank ended, or Ctrl-C to mpirun): stopping; the last "
+      "checkpoint stays\n";
+  [[maybe_unused]] const ssize_t written = ::write(STDERR_FILENO, line, sizeof line - 1);
+}
+
 std::string mpi_traffic_summary() {
 #if FOPID_HAVE_MPI
   if (!rank0_evaluator || rank0_evaluator->traffic().batches == 0) return "";
@@ -152,8 +178,8 @@ std::string mpi_traffic_summary() {
 #endif
 }
 
-void add_rank_timeout_flag(CLI::App& command, double& rank_timeout_s) {
-  command
+CLI::Option* add_rank_timeout_flag(CLI::App& command, double& rank_timeout_s) {
+  return command
       .add_option("--rank-timeout", rank_timeout_s,
                   "under mpirun: end the job if a rank holding work sends nothing for this many "
                   "seconds")

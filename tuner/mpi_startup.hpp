@@ -4,9 +4,10 @@
 // and runs exactly as a build without MPI does.
 //
 // Every rank parses the same command line. Rank 0 runs the command as one process would, with
-// an MpiEvaluator behind its TuningProblem (job_evaluator), and writes every file; the other
-// ranks build the same problem from the flags and evaluate the items rank 0 hands them, and end
-// with rank 0's exit status. Only rank 0 prints.
+// an MpiEvaluator behind its TuningProblem or study (job_evaluator), and writes every file; the
+// other ranks build the same problem (with the command's uncertainty set, if any) or study from
+// the flags and evaluate the items rank 0 hands them, and end with rank 0's exit status. Only
+// rank 0 prints.
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -28,9 +29,11 @@ class MpiStartup {
   bool is_worker() const { return rank_ > 0; }
   int ranks() const { return ranks_; }
 
-  // On a worker: the rank's part of the command (`tune`, `eval`, ...) that `app` parsed, or
-  // `parse_error` if the parse failed; returns the exit status rank 0 ended with.
+  // On a worker: the rank's part of the command (`tune`, `eval`, `simulate --uncertainty`, ...)
+  // that `app` parsed, or `parse_error` if the parse failed; returns the exit status rank 0
+  // ended with.
   int run_worker(const CLI::App& app, const TuneCommand& tune, const EvalCommand& eval,
+                 const SimulateCommand& simulate, const StudyCommand& study,
                  const std::string& parse_error);
   // On rank 0 at the end, with the command's exit status: the workers end with it too.
   void finish(int status);
@@ -56,8 +59,15 @@ std::string mpi_traffic_summary();
 // Whether this process is a rank of an MPI job (MpiStartup called MPI_Init).
 bool running_under_mpi();
 
-// --rank-timeout, for the commands that evaluate batches (tune, eval).
-void add_rank_timeout_flag(CLI::App& command, double& rank_timeout_s);
+// For the stop handlers of rank 0 (async-signal-safe): under mpirun, the first SIGTERM writes
+// one line to stderr. mpirun sends SIGTERM to every rank when a rank died (and SIGKILL a second
+// later), and when it got Ctrl-C: without this line a job that lost a rank would end in
+// silence, since `mpirun -q` prints nothing then. Does nothing in a single process or for
+// other signals.
+void note_stop_signal(int signal_number);
+
+// --rank-timeout, for the commands that evaluate batches (tune, eval, simulate --draws, study).
+CLI::Option* add_rank_timeout_flag(CLI::App& command, double& rank_timeout_s);
 inline constexpr double kDefaultRankTimeoutS = 60.0;
 
 }  // namespace fopid::cli

@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "mpi/mpi_test_support.hpp"
 #include "support/test_support.hpp"
 
 namespace fopid {
@@ -26,81 +27,7 @@ using testing_support::repeatable_result;
 using testing_support::run_cli;
 using testing_support::TempDir;
 using testing_support::wait_until;
-
-// `mpirun -q --oversubscribe -np <ranks> fopid_tune <arguments>` through the shell.
-testing_support::CommandResult run_mpi(int ranks, const std::string& arguments,
-                                       const std::string& stdin_text = "") {
-  TempDir dir;
-  testing_support::write_file(dir.file("in"), stdin_text);
-  const std::string command = std::string(FOPID_MPIEXEC) + " -q --oversubscribe -np " +
-                              std::to_string(ranks) + " " + FOPID_TUNE_BINARY + " " + arguments +
-                              " <" + dir.file("in") + " >" + dir.file("out") + " 2>" + dir.file("err");
-  const int status = std::system(command.c_str());
-  testing_support::CommandResult r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = read_file(dir.file("out"));
-  r.err = read_file(dir.file("err"));
-  return r;
-}
-
-std::vector<std::string> mpi_words(int ranks, const std::vector<std::string>& arguments) {
-  std::vector<std::string> all = {"-q", "--oversubscribe", "-np", std::to_string(ranks),
-                                  FOPID_TUNE_BINARY};
-  all.insert(all.end(), arguments.begin(), arguments.end());
-  return all;
-}
-
-int line_count(const std::string& text) { return static_cast<int>(std::count(text.begin(), text.end(), '\n')); }
-
-// The processes whose parent is `parent` (mpirun's ranks), by /proc.
-std::vector<pid_t> children_of(pid_t parent) {
-  std::vector<pid_t> children;
-  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
-    const std::string name = entry.path().filename().string();
-    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
-    std::ifstream stat(entry.path() / "stat");
-    std::string text((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
-    const auto close = text.rfind(')');
-    if (close == std::string::npos) continue;
-    std::istringstream rest(text.substr(close + 2));
-    char state = 0;
-    pid_t ppid = 0;
-    rest >> state >> ppid;
-    if (ppid == parent && state != 'Z') children.push_back(static_cast<pid_t>(std::stoi(name)));
-  }
-  return children;
-}
-
-// The rank of a process started by mpirun, from its environment; -1 if unknown.
-int rank_of(pid_t pid) {
-  const std::string env = read_file("/proc/" + std::to_string(pid) + "/environ");
-  const std::string key = std::string("OMPI_COMM_WORLD_RANK=");
-  const auto at = env.find(key);
-  return at == std::string::npos ? -1 : std::stoi(env.substr(at + key.size()));
-}
-
-// The process among `processes` that is rank `rank`; -1 if none.
-pid_t process_of_rank(const std::vector<pid_t>& processes, int rank) {
-  for (pid_t p : processes) {
-    if (rank_of(p) == rank) return p;
-  }
-  return -1;
-}
-
-// Alive and not a zombie.
-bool alive(pid_t pid) {
-  const std::string stat = read_file("/proc/" + std::to_string(pid) + "/stat");
-  if (stat.empty()) return false;
-  const auto close = stat.rfind(')');
-  return close != std::string::npos && stat.size() > close + 2 && stat[close + 2] != 'Z';
-}
-
-std::int64_t checkpoint_generation(const std::string& file) {
-  if (!std::filesystem::exists(file)) return 0;
-  const auto j = nlohmann::json::parse(read_file(file), nullptr, false);
-  if (j.is_discarded() || !j.contains("current") || j["current"].is_null()) return 0;
-  return j["current"]["generation"].get<std::int64_t>();
-}
+using namespace mpi_testing;
 
 const std::string kNominal = "--scenario circle,s_shape,line_disturbed --budget 400 --seed 3 --quiet";
 
@@ -151,8 +78,57 @@ TEST(MpiRun, EvalAnswersAsOneProcessDoes) {
   EXPECT_EQ(three.out, one.out);
 }
 
-// A worker killed mid-run: mpirun ends every rank (no orphan), no result is written, and the
-// last checkpoint resumes on 1 process and on 2 ranks to the uninterrupted result bit for bit.
+// A study over ranks: every run is one item, run on one thread of some rank and sent back whole;
+// the study file and the CSV are the single process's, but for how the runs were spread.
+TEST(MpiRun, StudyOverThreeRanksWritesTheStudyOfOneProcess) {
+  TempDir dir;
+  const std::string job = "study --scenario circle,line --optimizer ea,crs2 --seeds 3 --budget 100 --quiet";
+  const auto one = run_cli(job + " --threads 2 --out " + dir.file("one.json") + " --csv " + dir.file("one.csv"));
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  const auto three = run_mpi(3, job + " --threads 1 --out " + dir.file("three.json") + " --csv " + dir.file("three.csv"));
+  ASSERT_EQ(three.exit_code, 0) << three.err;
+  const auto repeatable = [](const std::string& file) {
+    nlohmann::json j = nlohmann::json::parse(read_file(file));
+    for (const char* key : {"command", "threads", "ranks", "parallel_runs", "threads_per_run", "wall_seconds"}) {
+      j.erase(key);
+    }
+    return j.dump();
+  };
+  EXPECT_EQ(repeatable(dir.file("three.json")), repeatable(dir.file("one.json")));
+  EXPECT_EQ(read_file(dir.file("three.csv")), read_file(dir.file("one.csv")));
+  const auto j = nlohmann::json::parse(read_file(dir.file("three.json")));
+  EXPECT_EQ(j["ranks"], 3);
+  EXPECT_EQ(j["runs"].size(), 6u);
+  EXPECT_EQ(nlohmann::json::parse(read_file(dir.file("one.json")))["ranks"], 1);
+}
+
+// SIGUSR1 to mpirun stops a study over ranks: rank 0 hands out no more runs, the runs the ranks
+// hold finish, and the study of the finished runs is written, interrupted, with exit status 130.
+TEST(MpiRun, StudyStoppedBySigusr1KeepsTheFinishedRuns) {
+  TempDir dir;
+  const std::string out = dir.file("study.json");
+  const std::vector<std::string> words = {"study", "--scenario", "circle,line", "--seeds", "60", "--budget",
+                                          "400", "--threads", "1", "--out", out};
+  Background mpirun(FOPID_MPIEXEC, mpi_words(3, words), dir.file("out"), dir.file("err"));
+  ASSERT_TRUE(wait_until(mpirun, [&] { return read_file(dir.file("err")).find("[study] 3/60") != std::string::npos; }))
+      << read_file(dir.file("err"));
+  const std::vector<pid_t> ranks = children_of(mpirun.pid());
+  mpirun.signal(SIGUSR1);
+  const int status = mpirun.wait();
+  ASSERT_TRUE(WIFEXITED(status)) << read_file(dir.file("err"));
+  EXPECT_EQ(WEXITSTATUS(status), 130) << read_file(dir.file("err"));
+  const auto j = nlohmann::json::parse(read_file(out));
+  EXPECT_TRUE(j["interrupted"].get<bool>());
+  EXPECT_EQ(j["ranks"], 3);
+  EXPECT_GE(j["runs"].size(), 3u);
+  EXPECT_LT(j["runs"].size(), 60u) << "the stop came before the end";
+  for (const auto& run : j["runs"]) EXPECT_EQ(run["evaluations"], 400) << "only whole runs are kept";
+  for (pid_t p : ranks) EXPECT_FALSE(alive(p)) << "rank process " << p << " outlived mpirun";
+}
+
+// A worker killed mid-run: mpirun ends every rank (no orphan), rank 0 says so in one line, no
+// result is written, and the last checkpoint resumes on 1 process and on 2 ranks to the
+// uninterrupted result bit for bit.
 TEST(MpiRun, KilledRankEndsTheJobAndItsCheckpointResumesOnOtherRankCounts) {
   TempDir dir;
   const std::string job = "--scenario circle,line --budget 2000 --seed 4 --quiet --threads 1";
@@ -160,37 +136,10 @@ TEST(MpiRun, KilledRankEndsTheJobAndItsCheckpointResumesOnOtherRankCounts) {
   ASSERT_EQ(whole.exit_code, 0) << whole.err;
 
   const std::string checkpoint = dir.file("run.ckpt");
-  std::vector<std::string> words = {"--scenario", "circle,line", "--budget", "2000", "--seed", "4",
-                                    "--quiet", "--threads", "1", "--out", dir.file("killed.json"),
-                                    "--checkpoint", checkpoint};
-  std::vector<pid_t> ranks;
-  {
-    Background mpirun(FOPID_MPIEXEC, mpi_words(3, words), dir.file("killed.out"), dir.file("killed.err"));
-    ASSERT_TRUE(mpirun.started());
-    ASSERT_TRUE(wait_until(mpirun, [&] { return checkpoint_generation(checkpoint) >= 3; }))
-        << read_file(dir.file("killed.err"));
-    ranks = children_of(mpirun.pid());
-    ASSERT_EQ(ranks.size(), 3u);
-    const pid_t worker = process_of_rank(ranks, 2);
-    ASSERT_GT(worker, 0);
-    ::kill(worker, SIGKILL);
-    const auto killed_at = std::chrono::steady_clock::now();
-    const int status = mpirun.wait();
-    EXPECT_LT(std::chrono::steady_clock::now() - killed_at, std::chrono::seconds(10));
-    EXPECT_FALSE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "the job went on without a rank";
-  }
-  for (pid_t p : ranks) EXPECT_FALSE(alive(p)) << "rank process " << p << " outlived mpirun";
-  EXPECT_FALSE(std::filesystem::exists(dir.file("killed.json")));
-  const auto saved = nlohmann::json::parse(read_file(checkpoint));
-  EXPECT_LT(saved["current"]["problem"]["evaluations"].get<std::int64_t>(), 2000) << "killed mid-way";
-
-  const std::string resume = " --resume " + checkpoint;
-  const auto on_one = run_cli(job + " --out " + dir.file("one.json") + resume);
-  ASSERT_EQ(on_one.exit_code, 0) << on_one.err;
-  EXPECT_EQ(repeatable_result(dir.file("one.json")), repeatable_result(dir.file("whole.json")));
-  const auto on_two = run_mpi(2, job + " --out " + dir.file("two.json") + resume);
-  ASSERT_EQ(on_two.exit_code, 0) << on_two.err;
-  EXPECT_EQ(repeatable_result(dir.file("two.json")), repeatable_result(dir.file("whole.json")));
+  std::string err;
+  ASSERT_NO_FATAL_FAILURE(kill_a_worker_midway(dir, job, checkpoint, 2000, err));
+  EXPECT_EQ(line_count(err), 1) << "rank 0's line on mpirun's SIGTERM: " << err;
+  expect_resumes_on_other_rank_counts(dir, job, checkpoint, dir.file("whole.json"));
 }
 
 // A worker that stops answering (SIGSTOP): rank 0 ends the job after --rank-timeout with one
