@@ -119,7 +119,8 @@ if(FOPID_MAN_PAGE)
       "simulate|simulate the closed loop for given gains"
       "plot|draw the figures of a result file with gnuplot"
       "eval|evaluate candidate gains read as JSON lines on standard input"
-      "report|write the Markdown report of result files")
+      "report|write the Markdown report of result files"
+      "analyze|loop margins and the long-horizon probe of given gains")
   foreach(entry ${FOPID_COMMAND_NAMES})
     string(REPLACE "|" ";" entry "${entry}")
     list(GET entry 0 command)

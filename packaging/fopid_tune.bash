@@ -7,13 +7,13 @@ _fopid_tune() {
   local cur="${COMP_WORDS[COMP_CWORD]}"
   local prev=""
   ((COMP_CWORD > 0)) && prev="${COMP_WORDS[COMP_CWORD - 1]}"
-  local commands="tune simulate plot eval report"
+  local commands="tune simulate plot eval report analyze"
 
   # The command: the first word that is one; none means tune, the default command.
   local command="" i
   for ((i = 1; i < COMP_CWORD; i++)); do
     case "${COMP_WORDS[i]}" in
-      tune | simulate | plot | eval | report)
+      tune | simulate | plot | eval | report | analyze)
         command="${COMP_WORDS[i]}"
         break
         ;;
@@ -21,18 +21,19 @@ _fopid_tune() {
   done
 
   local model="--scenario --robot --substeps --tau-max --criterion --fractional --memory-length
-    --block-length --oustaloup-order --band-low --band-high --error-cap"
+    --block-length --oustaloup-order --band-low --band-high --controller --lookahead --error-cap"
   local flags
   case "${command:-tune}" in
     tune)
       flags="$model --budget --optimizer --seed --threads --out --markdown --bounds --checkpoint
         --resume --initial --population --quiet --plot --gnuplot --export --export-header
-        --export-memory"
+        --export-memory --require-stable --min-phase-margin --max-sensitivity --probe-horizon"
       ;;
     simulate) flags="$model --gains --out" ;;
     eval) flags="$model --threads" ;;
     plot) flags="$model --gains --out --format --gnuplot" ;;
     report) flags="--figures --out --settle" ;;
+    analyze) flags="$model --gains --probe-horizon --threads --out --markdown" ;;
   esac
   flags="--help $flags"
 
@@ -47,7 +48,11 @@ _fopid_tune() {
       return
       ;;
     --fractional)
-      COMPREPLY=($(compgen -W "gl gl_short gl_blocked oustaloup" -- "$cur"))
+      COMPREPLY=($(compgen -W "gl gl_short gl_blocked gl_fft oustaloup" -- "$cur"))
+      return
+      ;;
+    --controller)
+      COMPREPLY=($(compgen -W "paper offset_point" -- "$cur"))
       return
       ;;
     --format)
@@ -90,7 +95,8 @@ _fopid_tune() {
       ;;
     --budget | --seed | --threads | --population | --bounds | --substeps | --tau-max | \
       --memory-length | --block-length | --oustaloup-order | --band-low | --band-high | \
-      --error-cap | --export-memory | --settle)
+      --error-cap | --export-memory | --settle | --lookahead | --probe-horizon | --min-phase-margin | \
+      --max-sensitivity)
       return  # a number or a list typed by hand
       ;;
   esac

@@ -21,6 +21,8 @@ struct ModelFlags {
   std::string fractional = "gl";
   FractionalSettings fractional_settings;
   double error_cap = 10.0;
+  std::string controller = "paper";
+  double lookahead_m = 0.2;
   CLI::Option* substeps_option = nullptr;
   CLI::Option* tau_max_option = nullptr;
 
@@ -61,6 +63,14 @@ struct TuneCommand {
   std::string export_file;
   std::string export_header_file;
   int export_memory = 200;
+  // Stability constraints (issue 11).
+  bool require_stable = false;
+  double min_phase_margin_deg = 0.0;
+  double max_sensitivity = 0.0;
+  double probe_horizon_s = 3600.0;
+  CLI::Option* min_phase_margin_option = nullptr;
+  CLI::Option* max_sensitivity_option = nullptr;
+  CLI::Option* probe_horizon_option = nullptr;   // given: --require-stable must be too
   CLI::Option* gnuplot_option = nullptr;        // given: --plot must be too
   CLI::Option* export_memory_option = nullptr;  // given: --export-header must be too
 };
@@ -98,6 +108,19 @@ struct EvalCommand {
 };
 void add_eval_command(CLI::App& app, EvalCommand& command);
 int run_eval(const EvalCommand& command);
+
+// `fopid_tune analyze --gains G [model flags] --out FILE`: loop margins and long-horizon probes.
+struct AnalyzeCommand {
+  ModelFlags model;
+  std::string gains = "paper";
+  double probe_horizon_s = 3600.0;
+  int threads = 0;  // 0: all cores
+  std::string out_file;
+  std::string markdown_file;
+};
+void add_analyze_command(CLI::App& app, AnalyzeCommand& command);
+// `command_line` is recorded in the analysis file.
+int run_analyze(const AnalyzeCommand& command, const std::string& command_line);
 
 // `fopid_tune report RESULT.json... --figures DIR --out FILE.md`: the Markdown report.
 struct ReportCommand {

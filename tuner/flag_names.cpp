@@ -10,7 +10,7 @@ namespace {
 
 // Every library field a flag sets, with that flag. The library's messages name these fields
 // (and only these) with their "Type::member" names.
-constexpr std::array<std::pair<std::string_view, std::string_view>, 23> kFlagOfField = {{
+constexpr std::array<std::pair<std::string_view, std::string_view>, 28> kFlagOfField = {{
     {"RunOptions::budget", "--budget"},
     {"RunOptions::population", "--population"},
     {"RunOptions::initial", "--initial"},
@@ -21,6 +21,11 @@ constexpr std::array<std::pair<std::string_view, std::string_view>, 23> kFlagOfF
     {"TuneJob::resume_from", "--resume"},
     {"TuningProblem::threads", "--threads"},
     {"SimOptions::error_cap", "--error-cap"},
+    {"ControllerSettings::lookahead_m", "--lookahead"},
+    {"ProbeSettings::horizon_s", "--probe-horizon"},
+    {"StabilityConstraints::min_phase_margin_deg", "--min-phase-margin"},
+    {"StabilityConstraints::max_sensitivity", "--max-sensitivity"},
+    {"StabilityConstraints::probe_horizon_s", "--probe-horizon"},
     {"FractionalSettings::memory_length", "--memory-length"},
     {"FractionalSettings::block_length", "--block-length"},
     {"FractionalSettings::oustaloup_order", "--oustaloup-order"},

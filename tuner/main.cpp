@@ -19,7 +19,7 @@ namespace {
 // Tuning is the default command: `fopid_tune --scenario all` means `fopid_tune tune --scenario all`.
 std::vector<std::string> with_default_command(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
-  const std::vector<std::string> commands = {"tune", "simulate", "plot", "eval", "report"};
+  const std::vector<std::string> commands = {"tune", "simulate", "plot", "eval", "report", "analyze"};
   const bool top_level_flag =
       !args.empty() && (args[0] == "--help" || args[0] == "-h" || args[0] == "--version");
   bool has_command = false;
@@ -53,6 +53,8 @@ int main(int argc, char** argv) {
   fopid::cli::add_eval_command(app, eval);
   fopid::cli::ReportCommand report;
   fopid::cli::add_report_command(app, report);
+  fopid::cli::AnalyzeCommand analyze;
+  fopid::cli::add_analyze_command(app, analyze);
 
   std::vector<std::string> args = with_default_command(argc, argv);
   std::reverse(args.begin(), args.end());  // CLI11 takes the arguments in reverse order
@@ -81,6 +83,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("plot")) return fopid::cli::run_plot(plot);
     if (app.got_subcommand("eval")) return fopid::cli::run_eval(eval);
     if (app.got_subcommand("report")) return fopid::cli::run_report(report);
+    if (app.got_subcommand("analyze")) return fopid::cli::run_analyze(analyze, command_line(argc, argv));
     return fopid::cli::run_tune(tune, command_line(argc, argv));
   } catch (const fopid::InputError& e) {
     // The library names its fields; the user sees the flags that set them.

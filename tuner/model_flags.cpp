@@ -43,6 +43,13 @@ void ModelFlags::add_to(CLI::App& command) {
                      "oustaloup: band high end, rad/s")
       ->check(finite_number())
       ->capture_default_str();
+  command.add_option("--controller", controller,
+                     "control law: paper (the paper's computed torque on the axle point) or "
+                     "offset_point (exact linearisation of a point --lookahead ahead of the axle)")
+      ->capture_default_str();
+  command.add_option("--lookahead", lookahead_m, "offset_point: look-ahead l in m, > 0")
+      ->check(finite_number())
+      ->capture_default_str();
   command.add_option("--error-cap", error_cap, "cap on |e| and divergence threshold (m, rad)")
       ->check(finite_number())
       ->capture_default_str();
@@ -64,6 +71,8 @@ SimOptions ModelFlags::sim_options(const std::vector<Scenario>& selected) const 
   options.fractional = fractional_settings;
   options.fractional.method = fractional_method_from_string(fractional, "--fractional");
   options.error_cap = error_cap;
+  options.controller.structure = control_structure_from_string(controller, "--controller");
+  options.controller.lookahead_m = lookahead_m;
   for (const Scenario& s : selected) options.validate(s.sample_time_s);
   return options;
 }

@@ -195,6 +195,20 @@ void add_tune_command(CLI::App& app, TuneCommand& command) {
       ->check(whole_number_of<int>())
       ->capture_default_str();
   sub->add_flag("--quiet", command.quiet, "no progress line on stderr");
+  sub->add_flag("--require-stable", command.require_stable,
+                "every scenario's long-horizon probe must be stable (a probe per candidate: slow)");
+  command.min_phase_margin_option =
+      sub->add_option("--min-phase-margin", command.min_phase_margin_deg,
+                      "smallest discrete phase margin in degrees, in (0, 90]")
+          ->check(finite_number());
+  command.max_sensitivity_option =
+      sub->add_option("--max-sensitivity", command.max_sensitivity, "largest discrete Ms, in (1, 1000]")
+          ->check(finite_number());
+  command.probe_horizon_option =
+      sub->add_option("--probe-horizon", command.probe_horizon_s,
+                      "--require-stable: seconds of each probe, in [100, 100000]")
+          ->check(finite_number())
+          ->capture_default_str();
   add_tune_output_flags(*sub, command);
 }
 
@@ -210,6 +224,15 @@ int run_tune(const TuneCommand& command, const std::string& command_line) {
   job.optimizers = command.optimizer == "all" ? optimizer_names()
                                                : std::vector<std::string>{command.optimizer};
   job.threads = command.threads;  // 0: all cores
+  job.constraints.require_stable = command.require_stable;
+  if (command.min_phase_margin_option->count() > 0) job.constraints.min_phase_margin_deg = command.min_phase_margin_deg;
+  if (command.max_sensitivity_option->count() > 0) job.constraints.max_sensitivity = command.max_sensitivity;
+  job.constraints.probe_horizon_s = command.probe_horizon_s;
+  if (command.probe_horizon_option->count() > 0 && !command.require_stable) {
+    throw InputError("--probe-horizon = " + command.probe_horizon_option->as<std::string>() +
+                     ": only used with --require-stable (it sets the probes' horizon); give --require-stable too, "
+                     "or leave it out");
+  }
   job.checkpoint_file = command.checkpoint_file;
   Checkpoint resumed;
   if (!command.resume_file.empty()) {

@@ -19,6 +19,11 @@ FopidController::FopidController(const Robot& robot, const Gains& gains, double 
     }
     return;
   }
+  if (method_ == FractionalMethod::gl_fft) {
+    const std::vector<std::vector<double>> kernels{fused_gl_kernel(gains, sample_time_s, max_samples)};
+    fft_.emplace_back(kernels, 3, max_samples);
+    return;
+  }
   const std::size_t length = method_ == FractionalMethod::gl
                                  ? max_samples
                                  : std::min<std::size_t>(max_samples, fractional.memory_length);
@@ -50,6 +55,7 @@ void FopidController::reset() {
   for (auto& op : integrals_) op.reset();
   for (auto& op : derivatives_) op.reset();
   for (auto& tail : tails_) tail.reset();
+  for (auto& fft : fft_) fft.reset();
 }
 
 const std::array<double, 3>& FopidController::update(const std::array<double, 3>& e) {
@@ -62,6 +68,10 @@ const std::array<double, 3>& FopidController::update(const std::array<double, 3>
       control_[c] = gains_.Kp * e[c] + gains_.Ki * integrals_[c].step(e[c]) +
                     gains_.Kd * derivatives_[c].step(e[c]);
     }
+    return control_;
+  }
+  if (method_ == FractionalMethod::gl_fft) {
+    fft_.front().step(e, control_);
     return control_;
   }
   const std::size_t k = samples_ - 1;

@@ -15,13 +15,14 @@ std::string_view to_string(FractionalMethod method) {
     case FractionalMethod::gl: return "gl";
     case FractionalMethod::gl_short: return "gl_short";
     case FractionalMethod::gl_blocked: return "gl_blocked";
+    case FractionalMethod::gl_fft: return "gl_fft";
     case FractionalMethod::oustaloup: return "oustaloup";
   }
   throw std::logic_error("unknown FractionalMethod");
 }
 
 const std::vector<std::string>& fractional_method_names() {
-  static const std::vector<std::string> names = {"gl", "gl_short", "gl_blocked", "oustaloup"};
+  static const std::vector<std::string> names = {"gl", "gl_short", "gl_blocked", "gl_fft", "oustaloup"};
   return names;
 }
 
@@ -29,9 +30,10 @@ FractionalMethod fractional_method_from_string(const std::string& name, const st
   if (name == "gl") return FractionalMethod::gl;
   if (name == "gl_short") return FractionalMethod::gl_short;
   if (name == "gl_blocked") return FractionalMethod::gl_blocked;
+  if (name == "gl_fft") return FractionalMethod::gl_fft;
   if (name == "oustaloup") return FractionalMethod::oustaloup;
   throw InputError(where + " = \"" + name +
-                   "\": unknown fractional operator (expected one of: gl, gl_short, gl_blocked, oustaloup)");
+                   "\": unknown fractional operator (expected one of: gl, gl_short, gl_blocked, gl_fft, oustaloup)");
 }
 
 void FractionalSettings::validate(double sample_time_s) const {
@@ -145,8 +147,8 @@ FractionalOperator::FractionalOperator(double alpha, double sample_time_s,
     section_output_.assign(f.zeros.size(), 0.0);
     return;
   }
-  const std::size_t kept = settings.method == FractionalMethod::gl
-                               ? max_samples
+  const bool full_memory = settings.method == FractionalMethod::gl || settings.method == FractionalMethod::gl_fft;
+  const std::size_t kept = full_memory ? max_samples
                                : std::min<std::size_t>(max_samples, settings.memory_length);
   if (settings.method == FractionalMethod::gl_blocked) {
     tail_.emplace_back(grunwald_letnikov_weights(alpha, max_samples), kept,

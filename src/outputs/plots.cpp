@@ -100,6 +100,7 @@ std::string setting_label(const FigureSubject& subject) {
   std::string s = upper(to_string(o.criterion)) + ", ";
   switch (o.fractional.method) {
     case FractionalMethod::gl: s += "GL full memory"; break;
+    case FractionalMethod::gl_fft: s += "GL full memory (FFT)"; break;
     case FractionalMethod::gl_short:
       s += "GL memory " + std::to_string(o.fractional.memory_length) + " samples";
       break;
@@ -110,6 +111,9 @@ std::string setting_label(const FigureSubject& subject) {
     case FractionalMethod::oustaloup:
       s += "Oustaloup N=" + std::to_string(o.fractional.oustaloup_order);
       break;
+  }
+  if (o.controller.structure == ControlStructure::offset_point) {
+    s += ", offset point l=" + format_double(o.controller.lookahead_m) + " m";
   }
   const auto& limit = subject.scenarios.front().robot.tau_max_N_m;
   bool same_limit = true;

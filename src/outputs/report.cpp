@@ -72,6 +72,7 @@ Resimulated resimulate(const ResultFile& r) {
 std::string operator_text(const SimOptions& o) {
   switch (o.fractional.method) {
     case FractionalMethod::gl: return "Grünwald–Letnikov with full memory";
+    case FractionalMethod::gl_fft: return "Grünwald–Letnikov with full memory (online FFT convolution)";
     case FractionalMethod::gl_short:
       return "Grünwald–Letnikov with a memory of " + std::to_string(o.fractional.memory_length) + " samples";
     case FractionalMethod::gl_blocked:
@@ -82,6 +83,14 @@ std::string operator_text(const SimOptions& o) {
              g6(o.fractional.band_low_rad_s) + ", " + g6(o.fractional.band_high_rad_s) + "] rad/s";
   }
   return "";
+}
+
+// Which control law the result tuned (MODEL.md §2 or §9).
+std::string controller_text(const SimOptions& o) {
+  if (o.controller.structure == ControlStructure::offset_point) {
+    return "the offset-point controller (look-ahead " + g6(o.controller.lookahead_m) + " m, MODEL §9)";
+  }
+  return "the paper's computed-torque controller";
 }
 
 // "without a torque limit" / "with a torque limit of 0.5 N·m per wheel".
@@ -353,7 +362,8 @@ std::string results_report(const std::vector<ReportInput>& inputs, const ReportO
            (result_interrupted(r) ? " (interrupted)" : "") + "\n\n";
     out += "From `" + s.input->path + "`, made by `" + r.command + "`: " + count_of(r.scenarios.size(), "scenario") +
            " (" + ids_text(r) + "), cost " + upper(to_string(r.options.criterion)) +
-           " summed over x, y, θ and the scenarios, fractional operator " + operator_text(r.options) + ", budget " +
+           " summed over x, y, θ and the scenarios, " + controller_text(r.options) + ", fractional operator " +
+           operator_text(r.options) + ", budget " +
            std::to_string(r.budget) + " evaluations per optimiser, seed " + std::to_string(r.seed) + ".\n\n";
     if (result_interrupted(r)) {
       out += "**" + interruption_text(r) + "** The rows of the runs it stopped are the best points found "

@@ -38,6 +38,10 @@ SimOptions sim_options_from_json(const nlohmann::json& j, const std::string& whe
   options.fractional.band_low_rad_s = reader.number("band_low_rad_s", NumberRule::positive());
   options.fractional.band_high_rad_s = reader.number("band_high_rad_s", NumberRule::positive());
   options.error_cap = reader.number("error_cap", NumberRule::positive());
+  // Files written before the offset point (issue 11) have no "controller": the paper's law.
+  if (reader.has("controller")) {
+    options.controller = ControllerSettings::from_json(reader.field("controller"), reader.where("controller"));
+  }
   reader.finish();
   return options;
 }

@@ -45,6 +45,7 @@ nlohmann::json run_json(const TuneJob& job, const OptimizerRun& run) {
                         {"generations", generations},
                         {"scenarios", scenario_metrics(job, run.scenarios)}};
   if (!r.details.empty()) out["details"] = r.details;  // an EA run has none
+  if (job.constraints.any()) out["constraints"] = constraint_check_to_json(run.constraints);
   return out;
 }
 
@@ -76,7 +77,7 @@ nlohmann::json tune_result_json(const TuneJob& job, const TuneOutcome& outcome,
     table1["optimal_cost"] = best.best_cost;
     table1["optimizer"] = best.optimizer;
   }
-  return {{"schema", kResultSchema},
+  nlohmann::json result = {{"schema", kResultSchema},
           {"version", std::string(version())},
           {"command", command},
           {"scenarios", ids},
@@ -97,6 +98,17 @@ nlohmann::json tune_result_json(const TuneJob& job, const TuneOutcome& outcome,
           {"runs", runs},
           {"metric_units", metric_units_json()},
           {"scenario_definitions", definitions}};
+  if (job.constraints.any()) {
+    nlohmann::json constraints = job.constraints.to_json();
+    constraints["rule"] =
+        "a candidate that breaks a constraint costs ceiling + 1 + violation (ceiling: every sample charged "
+        "e_cap), after every feasible one; isres also takes them as NLopt inequality constraints";
+    constraints["ceiling"] = cost_ceiling(job.scenarios, job.simulation);
+    constraints["optimum_meets_them"] =
+        outcome.runs.empty() ? nlohmann::json(nullptr) : nlohmann::json(outcome.runs[outcome.best_run].constraints.met);
+    result["constraints"] = constraints;
+  }
+  return result;
 }
 
 std::string table1_markdown(const TuneJob& job, const TuneOutcome& outcome) {

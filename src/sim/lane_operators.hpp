@@ -18,6 +18,9 @@
 //                   two are one operator with two window lengths, so they are one type.
 //  * GlBlockedLanes `gl_blocked`: GlWindowLanes over the last memory_length samples plus the
 //                   older history in blocks (BlockedTail's arithmetic, interleaved by lane).
+//  * GlFftLanes     `gl_fft`: the full-memory sum of `gl` by one OnlineConvolution of W kernels
+//                   × 3 channels (its lane layout, channel-major, is ChannelLanes' own), exact
+//                   to rounding, O(log² N) per sample.
 //  * OustaloupLanes one scalar FopidController per lane (2N+1 recursive sections per operator:
 //                   short sums, nothing to gain from the interleaved layout).
 //
@@ -28,12 +31,14 @@
 #include <array>
 #include <cassert>
 #include <cstddef>
+#include <span>
 #include <vector>
 
 #include "control/summation.hpp"
 #include "fopid/control/controller.hpp"
 #include "fopid/control/fractional.hpp"
 #include "fopid/control/gains.hpp"
+#include "fopid/control/online_convolution.hpp"
 #include "fopid/model/robot.hpp"
 #include "sim/lane_matrix.hpp"
 
@@ -164,6 +169,27 @@ class GlBlockedLanes {
   LaneMatrix<W> weights_;                      // row b: block b's mean weight
   std::array<LaneMatrix<W>, kChannels> sums_;  // row b: sliding sum of block b's samples
   double zeros_[W];
+};
+
+template <std::size_t W>
+class GlFftLanes {
+ public:
+  explicit GlFftLanes(const LaneOperatorSetup<W>& setup) : convolution_(kernels(setup), kChannels, setup.samples) {}
+
+  void update(std::size_t /*k*/, const ChannelLanes<W>& error, ChannelLanes<W>& u) {
+    // ChannelLanes<W> is double[3][W]: lane c·W + l, the convolution's channel-major layout.
+    convolution_.step(std::span<const double>(&error[0][0], kChannels * W), std::span<double>(&u[0][0], kChannels * W));
+  }
+
+ private:
+  static std::vector<std::vector<double>> kernels(const LaneOperatorSetup<W>& setup) {
+    std::vector<std::vector<double>> out;
+    out.reserve(W);
+    for (std::size_t l = 0; l < W; ++l) out.push_back(fused_gl_kernel(setup.gains[l], setup.sample_time_s, setup.samples));
+    return out;
+  }
+
+  OnlineConvolution convolution_;
 };
 
 template <std::size_t W>

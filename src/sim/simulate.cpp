@@ -11,12 +11,14 @@
 #include "fopid/support/angles.hpp"
 #include "fopid/support/errors.hpp"
 #include "fopid/support/sincos.hpp"
+#include "sim/lane_laws.hpp"
 #include "sim/lane_operators.hpp"
 #include "support/text.hpp"
 
 namespace fopid {
 
 void SimOptions::validate(double sample_time_s) const {
+  controller.validate();
   fractional.validate(sample_time_s);
   if (!(std::isfinite(error_cap) && error_cap > 0)) {
     throw InputError("SimOptions::error_cap = " + format_double(error_cap) + ": must be > 0");
@@ -31,7 +33,8 @@ nlohmann::json SimOptions::to_json() const {
           {"oustaloup_order", fractional.oustaloup_order},
           {"band_low_rad_s", fractional.band_low_rad_s},
           {"band_high_rad_s", fractional.band_high_rad_s},
-          {"error_cap", error_cap}};
+          {"error_cap", error_cap},
+          {"controller", controller.to_json()}};
 }
 
 CompiledScenario::CompiledScenario(Scenario scenario) : scenario_(std::move(scenario)) {
@@ -69,7 +72,8 @@ bool finite_state(double x, double y, double theta, double v, double omega) {
 }
 
 // One closed-loop run of `count` <= W candidates in lock-step on one scenario, with the lane
-// operator `Operator` (lane_operators.hpp) chosen once for the run. Unused lanes repeat the first
+// operator `Operator` (lane_operators.hpp) and the control law `Law` (lane_laws.hpp) chosen once
+// for the run. Unused lanes repeat the first
 // candidate. Every sample goes through the same named phases, in this order:
 //
 //   measure → retire diverged lanes → add costs → control → torques → trace → integrate
@@ -77,9 +81,10 @@ bool finite_state(double x, double y, double theta, double v, double omega) {
 // A phase touches only its own part of the state, so that what comes next has one place each:
 // per-lane plant draws live in `integrate` (and the torque limit in `compute_torques`), a
 // measured pose (true pose + noise) feeds `control` and the heading of `compute_torques` while
-// `measure` keeps the true error for the costs and the divergence rule, and another control law
-// (MODEL.md §9) replaces `control` + `compute_torques` as a template parameter like `Operator`.
-template <std::size_t W, class Operator>
+// `measure` keeps the true error for the costs and the divergence rule, and the control law
+// (MODEL.md §2 or §9) is what `control` feeds the operator and what `compute_torques` does with
+// its output.
+template <std::size_t W, class Operator, class Law>
 class LaneSimulation {
  public:
   LaneSimulation(const CompiledScenario& compiled, const Gains* gains, std::size_t count,
@@ -92,6 +97,7 @@ class LaneSimulation {
         active_count_(count),
         lane_gains_(lane_gains(gains, count)),
         controller_({lane_gains_, scenario_.robot, scenario_.sample_time_s, options.fractional, samples_}),
+        law_(options.controller, scenario_.robot),
         plant_(scenario_.robot),
         costs_(W, CostAccumulator(scenario_.sample_time_s, samples_, options.error_cap)) {
     assert(count >= 1 && count <= W);
@@ -117,7 +123,7 @@ class LaneSimulation {
       retire_diverged(k, ref);
       if (active_count_ == 0) break;
       add_costs(k);
-      control(k);
+      control(k, ref);
       compute_torques(ref);
       if (options_.record_trace) record_trace(k, ref, results);
       // The state after the last sample enters no cost: that integration is skipped.
@@ -174,22 +180,13 @@ class LaneSimulation {
     }
   }
 
-  // u_k = Kp e_k + Ki I^a[e]_k + Kd D^b[e]_k on every channel.
-  void control(std::size_t k) { controller_.update(k, error_, u_); }
-
-  // The computed-torque law at the measured heading, acc = q_d'' + u.
-  void compute_torques(const ReferencePoint& ref) {
-    sin_cos_lanes<W>(state_.theta, sin_theta_, cos_theta_);
-    const Robot& robot = scenario_.robot;
-#pragma omp simd
-    for (std::size_t l = 0; l < W; ++l) {
-      const WheelTorques tau = computed_torque(robot, ref.ddq[0] + u_[0][l], ref.ddq[1] + u_[1][l],
-                                               ref.ddq[2] + u_[2][l], cos_theta_[l], sin_theta_[l],
-                                               state_.omega[l]);
-      tau_right_[l] = tau.right;
-      tau_left_[l] = tau.left;
-    }
+  // u_k = Kp e_k + Ki I^a[e]_k + Kd D^b[e]_k on every channel of the law's error.
+  void control(std::size_t k, const ReferencePoint& ref) {
+    controller_.update(k, law_.controller_error(ref, state_, error_), u_);
   }
+
+  // The law's torques for u_k at the measured state.
+  void compute_torques(const ReferencePoint& ref) { law_.torques(ref, state_, u_, tau_right_, tau_left_); }
 
   void record_trace(std::size_t k, const ReferencePoint& ref, SimResult* results) const {
     const double t = static_cast<double>(k) * scenario_.sample_time_s;
@@ -215,31 +212,49 @@ class LaneSimulation {
   std::size_t active_count_;
   const std::array<Gains, W> lane_gains_;
   Operator controller_;
+  Law law_;
   const Plant plant_;
   std::vector<CostAccumulator> costs_;  // one per lane
   bool active_[W];                      // not yet diverged (and carrying a candidate)
   StateLanes<W> state_;
   ChannelLanes<W> error_, u_;
-  double cos_theta_[W], sin_theta_[W], tau_right_[W], tau_left_[W];
+  double tau_right_[W], tau_left_[W];
 };
 
-// The lane operator is chosen here, once per run.
-template <std::size_t W>
-void simulate_lanes(const CompiledScenario& compiled, const Gains* gains, std::size_t count,
-                    const SimOptions& options, SimResult* results) {
+// The lane operator and the control law are chosen here, once per run.
+template <std::size_t W, class Law>
+void simulate_lanes_with(const CompiledScenario& compiled, const Gains* gains, std::size_t count,
+                         const SimOptions& options, SimResult* results) {
   switch (options.fractional.method) {
     case FractionalMethod::gl:
     case FractionalMethod::gl_short:
-      LaneSimulation<W, sim::GlWindowLanes<W>>(compiled, gains, count, options).run(results);
+      LaneSimulation<W, sim::GlWindowLanes<W>, Law>(compiled, gains, count, options).run(results);
       return;
     case FractionalMethod::gl_blocked:
-      LaneSimulation<W, sim::GlBlockedLanes<W>>(compiled, gains, count, options).run(results);
+      LaneSimulation<W, sim::GlBlockedLanes<W>, Law>(compiled, gains, count, options).run(results);
+      return;
+    case FractionalMethod::gl_fft:
+      LaneSimulation<W, sim::GlFftLanes<W>, Law>(compiled, gains, count, options).run(results);
       return;
     case FractionalMethod::oustaloup:
-      LaneSimulation<W, sim::OustaloupLanes<W>>(compiled, gains, count, options).run(results);
+      LaneSimulation<W, sim::OustaloupLanes<W>, Law>(compiled, gains, count, options).run(results);
       return;
   }
   throw std::logic_error("simulate_lanes: unknown FractionalMethod");
+}
+
+template <std::size_t W>
+void simulate_lanes(const CompiledScenario& compiled, const Gains* gains, std::size_t count,
+                    const SimOptions& options, SimResult* results) {
+  switch (options.controller.structure) {
+    case ControlStructure::paper:
+      simulate_lanes_with<W, sim::PaperLaw<W>>(compiled, gains, count, options, results);
+      return;
+    case ControlStructure::offset_point:
+      simulate_lanes_with<W, sim::OffsetPointLaw<W>>(compiled, gains, count, options, results);
+      return;
+  }
+  throw std::logic_error("simulate_lanes: unknown ControlStructure");
 }
 
 }  // namespace

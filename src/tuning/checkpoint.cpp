@@ -325,7 +325,7 @@ json job_identity_json(const TuneJob& job) {
   for (std::size_t i = 0; i < kParameterCount; ++i) {
     bounds[std::string(kParameterNames[i])] = {job.bounds.lower[i], job.bounds.upper[i]};
   }
-  return {{"version", std::string(version())},
+  json identity = {{"version", std::string(version())},
           {"scenarios", scenarios},
           {"simulation", job.simulation.to_json()},
           {"bounds", bounds},
@@ -334,6 +334,9 @@ json job_identity_json(const TuneJob& job) {
           {"initial", gains_to_json(Gains::from_vector(job.run.start_point(job.bounds)))},
           {"population", job.run.population},
           {"optimizers", job.optimizers}};
+  // A job without constraints keeps the identity it had before they existed.
+  if (job.constraints.any()) identity["constraints"] = job.constraints.to_json();
+  return identity;
 }
 
 json checkpoint_to_json(const Checkpoint& checkpoint) {

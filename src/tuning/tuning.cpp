@@ -35,6 +35,7 @@ void TuneJob::validate() const {
     }
   }
   resolve_thread_count(threads, "TuneJob::threads");
+  constraints.validate(scenarios);
   if ((!checkpoint_file.empty() || resume_from != nullptr) && !can_resume) {
     throw InputError(std::string(resume_from != nullptr ? "TuneJob::resume_from"
                                                         : "TuneJob::checkpoint_file") +
@@ -59,6 +60,7 @@ TuneOutcome run_tune_job(const TuneJob& job) {
   job.validate();
   if (job.resume_from != nullptr) check_checkpoint_fits(*job.resume_from, job, job.resume_file);
   TuningProblem problem(job.scenarios, job.simulation, job.bounds, job.run.budget, job.threads);
+  if (job.constraints.any()) problem.set_constraints(job.constraints);
   TuneOutcome outcome;
   outcome.threads = problem.threads();
   outcome.initial_cost =
@@ -73,7 +75,8 @@ TuneOutcome run_tune_job(const TuneJob& job) {
     if (result.population == 0) {
       result.population = make_optimizer(result.optimizer)->population(job.run, job.bounds);
     }
-    outcome.runs.push_back({result, problem.simulate_all(Gains::from_vector(result.best_point))});
+    const Gains best = Gains::from_vector(result.best_point);
+    outcome.runs.push_back({result, problem.simulate_all(best), problem.check(best)});
   }
   // Checkpointing is one more observer of the runs, beside the caller's.
   std::optional<CheckpointWriter> checkpoints;
@@ -101,6 +104,7 @@ TuneOutcome run_tune_job(const TuneJob& job) {
       run.result = optimizer->run(problem, job.run, &observers);
     }
     run.scenarios = problem.simulate_all(Gains::from_vector(run.result.best_point));
+    run.constraints = problem.check(Gains::from_vector(run.result.best_point));
     outcome.interrupted = outcome.interrupted || run.result.stop_reason == StopReason::interrupted;
     outcome.runs.push_back(std::move(run));
   }

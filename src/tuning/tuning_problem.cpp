@@ -31,6 +31,7 @@ TuningProblem::TuningProblem(const std::vector<Scenario>& scenarios, const SimOp
     options.validate(s.sample_time_s);
     scenarios_.emplace_back(s);
   }
+  plain_scenarios_ = scenarios;
   options_.record_trace = false;
   longest_first_.resize(scenarios_.size());
   std::iota(longest_first_.begin(), longest_first_.end(), 0);
@@ -86,6 +87,62 @@ void TuningProblem::evaluate_batch(std::span<const ParameterVector> points, std:
     for (std::size_t s = 0; s < scenarios_.size(); ++s) total += results[s * points.size() + c].cost;
     costs[c] = total;
   }
+  if (!constraints_.any()) return;
+  const std::vector<ConstraintCheck> checks = check_all(gains);
+  latest_constraints_.clear();
+  for (std::size_t c = 0; c < points.size(); ++c) {
+    costs[c] = penalised_cost(costs[c], checks[c], cost_ceiling_);
+    latest_constraints_.emplace_back(points[c], checks[c].values);
+  }
+}
+
+void TuningProblem::set_constraints(const StabilityConstraints& constraints) {
+  constraints.validate(plain_scenarios_);
+  if (constraints.any()) common_sample_time(plain_scenarios_, "StabilityConstraints");
+  constraints_ = constraints;
+  cost_ceiling_ = cost_ceiling(plain_scenarios_, options_);
+  latest_constraints_.clear();
+}
+
+std::vector<ConstraintCheck> TuningProblem::check_all(std::span<const Gains> gains) const {
+  // The margins of every candidate, then the probes of those that meet them, each (candidate,
+  // scenario) pair in parallel and written by index: the same checks whatever the thread count.
+  std::vector<ConstraintCheck> checks(gains.size());
+  std::vector<char> probe(gains.size(), 0);
+  const double T0 = plain_scenarios_.front().sample_time_s;
+  parallel_for(gains.size(), threads_, [&](std::size_t c) {
+    checks[c].margins = stability_margins(gains[c], T0);
+    probe[c] = check_margin_constraints(constraints_, checks[c]) ? 1 : 0;
+  });
+  std::vector<std::size_t> probed;
+  for (std::size_t c = 0; c < gains.size(); ++c) {
+    if (probe[c] != 0) probed.push_back(c);
+  }
+  const std::size_t count = plain_scenarios_.size();
+  std::vector<ProbeResult> probes(probed.size() * count);
+  parallel_for(probes.size(), threads_, [&](std::size_t item) {
+    probes[item] = probe_scenario(plain_scenarios_[item % count], gains[probed[item / count]], options_,
+                                  {constraints_.probe_horizon_s});
+  });
+  for (std::size_t i = 0; i < probed.size(); ++i) {
+    checks[probed[i]].probes.assign(probes.begin() + i * count, probes.begin() + (i + 1) * count);
+  }
+  for (ConstraintCheck& check : checks) add_probe_constraints(constraints_, check, count);
+  return checks;
+}
+
+ConstraintCheck TuningProblem::check(const Gains& gains) const {
+  if (!constraints_.any()) return {};
+  return check_all(std::span<const Gains>(&gains, 1)).front();
+}
+
+bool TuningProblem::constraint_values(const ParameterVector& point, std::span<double> values) const {
+  for (const auto& [evaluated, g] : latest_constraints_) {
+    if (evaluated != point || g.size() != values.size()) continue;
+    std::copy(g.begin(), g.end(), values.begin());
+    return true;
+  }
+  return false;
 }
 
 std::vector<SimResult> TuningProblem::simulate_all(const Gains& gains, bool record_trace) const {

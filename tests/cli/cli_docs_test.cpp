@@ -26,7 +26,7 @@ using testing_support::source_path;
 using testing_support::TempDir;
 using testing_support::write_file;
 
-const std::vector<std::string> kCommands = {"tune", "simulate", "plot", "eval", "report"};
+const std::vector<std::string> kCommands = {"tune", "simulate", "plot", "eval", "report", "analyze"};
 
 // The flags a command's --help lists ("--budget", ...), without -h/--help.
 std::set<std::string> help_flags(const std::string& command) {
@@ -140,7 +140,8 @@ TEST(CliDocs, BashCompletionOffersExactlyTheFlagsOfEachCommand) {
 TEST(CliDocs, BashCompletionOffersTheNamesAFlagTakes) {
   EXPECT_EQ(completions({"--optimizer", ""}), (std::set<std::string>{"ea", "crs2", "isres", "esch", "all"}));
   EXPECT_EQ(completions({"simulate", "--criterion", ""}), (std::set<std::string>{"iae", "ise", "itae", "itse"}));
-  EXPECT_EQ(completions({"eval", "--fractional", "gl_"}), (std::set<std::string>{"gl_short", "gl_blocked"}));
+  EXPECT_EQ(completions({"eval", "--fractional", "gl_"}), (std::set<std::string>{"gl_short", "gl_blocked", "gl_fft"}));
+  EXPECT_EQ(completions({"analyze", "--controller", ""}), (std::set<std::string>{"paper", "offset_point"}));
   EXPECT_EQ(completions({"plot", "r.json", "--format", ""}), (std::set<std::string>{"png", "svg", "png,svg"}));
   EXPECT_EQ(completions({"--scenario", "line"}), (std::set<std::string>{"line", "line_disturbed"}));
   EXPECT_EQ(completions({"simulate", "--gains", "pa"}), std::set<std::string>{"paper"});

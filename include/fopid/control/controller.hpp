@@ -21,6 +21,7 @@
 
 #include "fopid/control/fractional.hpp"
 #include "fopid/control/gains.hpp"
+#include "fopid/control/online_convolution.hpp"
 #include "fopid/model/robot.hpp"
 
 namespace fopid {
@@ -82,6 +83,8 @@ class FopidController {
   std::array<std::vector<double>, 3> history_;
   // gl_blocked: the older history of each channel.
   std::vector<BlockedTail> tails_;
+  // gl_fft: the fused kernel over the whole run, convolved online with the three channels.
+  std::vector<OnlineConvolution> fft_;
   // Oustaloup: one integral and one derivative operator per channel.
   std::vector<FractionalOperator> integrals_;
   std::vector<FractionalOperator> derivatives_;

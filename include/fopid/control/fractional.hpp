@@ -14,6 +14,11 @@
 //              by a sliding sum (updated in O(1) per sample). Exact for a signal that is
 //              constant over each block (once the oldest block is full); with blocks of one lag
 //              it is full-memory GL. Cost O(memory_length + k / block_length) per sample.
+//  * gl_fft    full-memory GL, the same sum as `gl`, computed by an exact online FFT convolution
+//              (OnlineConvolution, online_convolution.hpp): O(log² N) per sample instead of O(k),
+//              agreeing with `gl` to ~1e-14 relative per output (rounding only). For long
+//              horizons (the long-horizon probe uses it for `gl`). FractionalOperator, the
+//              reference of the tests, sums it directly as `gl`.
 //  * oustaloup Oustaloup's recursive approximation of s^α over the band [ωb, ωh] with 2N+1
 //              first-order sections, each discretised at T0 by the bilinear (Tustin) transform.
 //              Cost O(N) per sample.
@@ -24,7 +29,7 @@
 
 namespace fopid {
 
-enum class FractionalMethod { gl, gl_short, gl_blocked, oustaloup };
+enum class FractionalMethod { gl, gl_short, gl_blocked, gl_fft, oustaloup };
 
 std::string_view to_string(FractionalMethod method);
 // Throws InputError prefixed by `where`: "<where> = "x": unknown fractional operator (expected

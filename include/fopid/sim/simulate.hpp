@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "fopid/control/control_structure.hpp"
 #include "fopid/control/fractional.hpp"
 #include "fopid/control/gains.hpp"
 #include "fopid/model/scenario.hpp"
@@ -21,6 +22,7 @@
 namespace fopid {
 
 struct SimOptions {
+  ControllerSettings controller;  // the paper's law (default) or the offset point, MODEL.md §9
   FractionalSettings fractional;
   Criterion criterion = Criterion::iae;
   double error_cap = 10.0;    // e_cap: |e| cap and divergence threshold (m or rad); > 0

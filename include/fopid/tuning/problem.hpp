@@ -94,6 +94,14 @@ class Problem {
   ProblemState state() const;
   void restore(const ProblemState& state);
 
+  // Inequality constraints g_i(point) <= 0 for optimisers that take them natively (ISRES):
+  // how many, and their values at a point of the latest batch (false for any other point, or
+  // when there are none). Costs already rank infeasible points last (TuningProblem's rule).
+  virtual std::size_t constraint_count() const { return 0; }
+  virtual bool constraint_values(const ParameterVector& /*point*/, std::span<double> /*values*/) const {
+    return false;
+  }
+
   // Whether the run's observer asks the run to stop; optimisers poll it before every batch.
   // Once it has answered true it stays true until reset(): a stopped run stays stopped.
   bool stop_requested() const;

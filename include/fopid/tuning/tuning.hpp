@@ -9,6 +9,7 @@
 #include "fopid/tuning/optimizer.hpp"
 #include "fopid/tuning/paper_problem.hpp"
 #include "fopid/tuning/run_observer.hpp"
+#include "fopid/tuning/stability_constraints.hpp"
 
 namespace fopid {
 
@@ -21,6 +22,8 @@ struct TuneJob {
   RunOptions run = paper_run_options();          // budget, seed, initial point, population
   std::vector<std::string> optimizers = {"ea"};  // each gets its own full budget
   int threads = 1;                               // 0: one per core (resolve_thread_count)
+  // Stability constraints every optimiser respects (stability_constraints.hpp); none by default.
+  StabilityConstraints constraints;
   // Watches every run of the job (run_observer.hpp): progress, and stop requests (e.g. Ctrl-C),
   // after which the job stops before its next batch. Not owned; may be null.
   RunObserver* observer = nullptr;
@@ -42,6 +45,7 @@ struct TuneJob {
 struct OptimizerRun {
   RunResult result;
   std::vector<SimResult> scenarios;  // per-scenario results of result.best_point
+  ConstraintCheck constraints;       // of result.best_point, when the job has constraints
 };
 
 struct TuneOutcome {

@@ -13,6 +13,7 @@
 #include "fopid/model/scenario.hpp"
 #include "fopid/sim/simulate.hpp"
 #include "fopid/tuning/problem.hpp"
+#include "fopid/tuning/stability_constraints.hpp"
 
 namespace fopid {
 
@@ -41,6 +42,15 @@ class TuningProblem final : public Problem {
   // (for reports: the paper's gains, the optimum).
   std::vector<SimResult> simulate_all(const Gains& gains, bool record_trace = false) const;
 
+  // Stability constraints (stability_constraints.hpp): from now on a candidate that breaks them
+  // is charged the penalised cost. Throws InputError for bad constraints.
+  void set_constraints(const StabilityConstraints& constraints);
+  const StabilityConstraints& constraints() const { return constraints_; }
+  // The check of one gain set, its probes in parallel; not counted against the budget.
+  ConstraintCheck check(const Gains& gains) const;
+  std::size_t constraint_count() const override { return constraints_.count(); }
+  bool constraint_values(const ParameterVector& point, std::span<double> values) const override;
+
   // Every (candidate, scenario) result of a batch, in parallel and in lock-step, not counted
   // against the budget and not limited to the box: results[s · gains.size() + c] for scenario s
   // and candidate c. evaluate() sums these; `fopid_tune eval` reports them.
@@ -54,6 +64,13 @@ class TuningProblem final : public Problem {
   std::vector<std::size_t> longest_first_;  // scenario indices by decreasing sample count
   SimOptions options_;
   int threads_;
+  StabilityConstraints constraints_;
+  std::vector<Scenario> plain_scenarios_;  // for the probes
+  double cost_ceiling_ = 0.0;
+  // The latest batch's points and their constraint values (constraint_values).
+  std::vector<std::pair<ParameterVector, std::vector<double>>> latest_constraints_;
+
+  std::vector<ConstraintCheck> check_all(std::span<const Gains> gains) const;
 };
 
 }  // namespace fopid

@@ -81,6 +81,27 @@ double objective_callback(unsigned count, const double* x, double* /*gradient*/,
   }
 }
 
+// One inequality constraint g_i(x) <= 0 of the problem (ISRES takes them natively), NLopt's
+// void* data of constraint_callback.
+struct Constraint {
+  const Problem* problem;
+  std::size_t index;
+  std::size_t count;
+};
+
+// ISRES evaluates the objective at a point, then its constraints there: the problem has the
+// values of its latest batch. A point it did not evaluate (the budget was spent, or a stop) is
+// called feasible; NLopt is being stopped then anyway.
+double constraint_callback(unsigned count, const double* x, double* /*gradient*/, void* data) {
+  const auto& constraint = *static_cast<const Constraint*>(data);
+  if (count != kParameterCount) return 0.0;
+  ParameterVector point{};
+  std::copy(x, x + kParameterCount, point.begin());
+  std::vector<double> values(constraint.count);
+  if (!constraint.problem->constraint_values(constraint.problem->bounds().clamp(point), values)) return 0.0;
+  return values[constraint.index];
+}
+
 // NLopt's results and their names (nlopt.h), lower case without the NLOPT_ prefix.
 constexpr std::array<std::pair<nlopt::result, const char*>, 11> kResultNames = {{
     {nlopt::FAILURE, "failure"},
@@ -172,6 +193,14 @@ SearchEnd NloptOptimizer::search(Problem& problem, const RunOptions& options, Ge
   nlopt::srand(options.seed);
   nlopt::result code = nlopt::FAILURE;
   std::string message;
+  // Native constraints for ISRES (the only one of the three that takes them); the others, and
+  // ISRES as well, see the problem's penalised costs.
+  std::vector<Constraint> constraints;
+  if (algorithm_ == NloptAlgorithm::isres) {
+    for (std::size_t i = 0; i < problem.constraint_count(); ++i) {
+      constraints.push_back({&problem, i, problem.constraint_count()});
+    }
+  }
 
   while (true) {
     nlopt::opt optimizer(to_nlopt(algorithm_), static_cast<unsigned>(kParameterCount));
@@ -190,6 +219,9 @@ SearchEnd NloptOptimizer::search(Problem& problem, const RunOptions& options, Ge
         optimizer.set_population(static_cast<unsigned>(options.population));
       }
       optimizer.set_min_objective(objective_callback, &objective);
+      for (Constraint& constraint : constraints) {
+        optimizer.add_inequality_constraint(constraint_callback, &constraint, 0.0);
+      }
       code = optimizer.optimize(x, minimum);
     } catch (const nlopt::roundoff_limited&) {
       code = nlopt::ROUNDOFF_LIMITED;

@@ -1,0 +1,145 @@
+// The long-horizon probe (MODEL.md §10): the envelope fit on signals of known growth, and the
+// lateral mode of the paper's law (σ = m d v / I, erratum E8) against the offset point's.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "fopid/analysis/probe.hpp"
+#include "fopid/analysis/stability.hpp"
+#include "fopid/model/scenario.hpp"
+#include "fopid/support/errors.hpp"
+#include "fopid/tuning/paper_problem.hpp"
+
+namespace fopid {
+namespace {
+
+struct Signal {
+  std::vector<double> t, e;
+};
+
+// A e^{σ t} sin(ω t) sampled at 0.1 s for `horizon` seconds.
+Signal oscillation(double sigma, double horizon, double omega = 0.7) {
+  Signal s;
+  for (int k = 0; k < static_cast<int>(horizon * 10); ++k) {
+    const double t = 0.1 * k;
+    s.t.push_back(t);
+    s.e.push_back(1e-3 * std::exp(sigma * t) * std::sin(omega * t + 0.3));
+  }
+  return s;
+}
+
+TEST(EnvelopeFit, RecoversTheGrowthRateOfAnOscillation) {
+  for (const double sigma : {-3e-3, -1e-4, 0.0, 5e-4, 1.8e-3}) {
+    const Signal s = oscillation(sigma, 3600);
+    const EnvelopeFit fit = fit_envelope_growth(s.t, s.e, 3600);
+    ASSERT_TRUE(fit.growth_rate_per_s);
+    EXPECT_NEAR(*fit.growth_rate_per_s, sigma, 1e-6) << sigma;
+    EXPECT_EQ(fit.windows, 27u);
+  }
+}
+
+TEST(EnvelopeFit, AFewOutlyingWindowsDoNotMoveIt) {
+  Signal s = oscillation(1e-3, 3600);
+  // Three windows with a spike 1000 times the envelope (a turn, a disturbance).
+  for (const double at : {1000.0, 2000.0, 3500.0}) s.e[static_cast<std::size_t>(at * 10)] *= 1e3 * 1e3;
+  const EnvelopeFit fit = fit_envelope_growth(s.t, s.e, 3600);
+  ASSERT_TRUE(fit.growth_rate_per_s);
+  EXPECT_NEAR(*fit.growth_rate_per_s, 1e-3, 5e-5);
+}
+
+TEST(EnvelopeFit, ATraceThatEndsInTheTransientHasNoFit) {
+  const Signal s = oscillation(1e-3, 500);  // a run that diverged at 500 s of 3600
+  EXPECT_FALSE(fit_envelope_growth(s.t, s.e, 3600).growth_rate_per_s);
+}
+
+TEST(ProbeSettings, RefusesHorizonsOutOfRange) {
+  const Scenario line = builtin_scenario("line");
+  for (const double h : {0.0, -5.0, 99.0, 1e6, std::nan(""), 3600.05}) {
+    EXPECT_THROW((ProbeSettings{h}.validate(line)), InputError) << h;
+  }
+  EXPECT_NO_THROW((ProbeSettings{3600}.validate(line)));
+  EXPECT_NEAR((ProbeSettings{3600}.stable_tolerance_per_s()), std::numbers::ln2 / 7200, 1e-18);
+}
+
+TEST(Probe, ThePapersLineDriftsAtTheRateOfErratumE8) {
+  // σ = m d v / I = 0.65 · 0.01 · 0.1 / 0.36 = 1.8056e-3 /s for the paper's gains, the nominal
+  // optimum and a plain PID alike (issue 11: within 10 %; it is within 2 %).
+  const Scenario line = builtin_scenario("line");
+  const double predicted = 0.65 * 0.01 * 0.1 / 0.36;
+  for (const Gains& g : {paper_optimal_gains(), Gains{20, 5, 9.51, 0, 0.672}, Gains{6, 0.2, 3, 1, 1}}) {
+    const ProbeResult p = probe_scenario(line, g, {}, {});
+    ASSERT_TRUE(p.growth_rate_per_s) << to_string(g);
+    EXPECT_NEAR(*p.growth_rate_per_s, predicted, 0.02 * predicted) << to_string(g);
+    EXPECT_FALSE(p.stable);
+    ASSERT_TRUE(p.predicted_growth_rate_per_s);
+    EXPECT_NEAR(*p.predicted_growth_rate_per_s, predicted, 1e-15);
+    ASSERT_TRUE(p.doubling_time_s);
+    EXPECT_NEAR(*p.doubling_time_s, std::numbers::ln2 / *p.growth_rate_per_s, 1e-9);
+  }
+}
+
+TEST(Probe, TwiceTheSpeedDriftsTwiceAsFastAndNoOffsetHoldsStill) {
+  Scenario fast = builtin_scenario("line");
+  std::get<SegmentReference>(fast.reference).segments[0].v_m_s = 0.2;
+  const ProbeResult p = probe_scenario(fast, paper_optimal_gains(), {}, {});
+  ASSERT_TRUE(p.growth_rate_per_s);
+  EXPECT_NEAR(*p.growth_rate_per_s, 2 * 0.65 * 0.01 * 0.1 / 0.36, 0.04 * 2 * 0.65 * 0.01 * 0.1 / 0.36);
+  // d = 0: m d v ω vanishes and nothing grows; d < 0: the mode decays.
+  Scenario centred = builtin_scenario("line");
+  centred.robot.cg_offset_m = 0;
+  const ProbeResult still = probe_scenario(centred, paper_optimal_gains(), {}, {});
+  EXPECT_TRUE(still.stable);
+  Scenario ahead = builtin_scenario("line");
+  ahead.robot.cg_offset_m = -0.01;
+  const ProbeResult decays = probe_scenario(ahead, paper_optimal_gains(), {}, {});
+  ASSERT_TRUE(decays.growth_rate_per_s);
+  EXPECT_LT(*decays.growth_rate_per_s, -1e-3);
+  EXPECT_TRUE(decays.stable);
+}
+
+TEST(Probe, TheOffsetPointHoldsTheLineAndTheCircle) {
+  SimOptions options;
+  options.controller.structure = ControlStructure::offset_point;
+  for (const std::string id : {"line", "circle"}) {
+    const ProbeResult p = probe_scenario(builtin_scenario(id), Gains{4, 0.5, 4, 0.9, 0.8}, options, {});
+    EXPECT_TRUE(p.stable) << id;
+    EXPECT_FALSE(p.diverged) << id;
+    EXPECT_FALSE(p.predicted_growth_rate_per_s) << id;  // the paper's structure only
+    EXPECT_LT(p.last_envelope_m, 1e-6) << id;
+  }
+}
+
+TEST(Stability, AnalysisRecordsTheIssuesFields) {
+  const std::vector<Scenario> scenarios = {builtin_scenario("line")};
+  const StabilityAnalysis a = analyze_stability(scenarios, paper_optimal_gains(), {}, {}, true);
+  const nlohmann::json j = stability_to_json(a);
+  for (const char* domain : {"continuous", "discrete"}) {
+    for (const char* key : {"crossover_rad_s", "phase_margin_deg", "gain_margin_upper_db", "gain_margin_lower_db",
+                            "max_sensitivity", "phase_slope_deg_per_decade"}) {
+      EXPECT_TRUE(j["margins"][domain].contains(key)) << domain << " " << key;
+    }
+  }
+  ASSERT_EQ(j["probes"].size(), 1u);
+  for (const char* key : {"scenario", "horizon_s", "growth_rate_per_s", "doubling_time_s", "stable",
+                          "predicted_growth_rate_per_s"}) {
+    EXPECT_TRUE(j["probes"][0].contains(key)) << key;
+  }
+  // MODEL.md §10's independent computation: discrete ωc 3.245 rad/s, PM 5.8°, Ms 9.96;
+  // continuous ωc 3.237 rad/s, PM 16.8°, Ms 3.44.
+  EXPECT_NEAR(*a.discrete.crossover_rad_s, 3.245, 0.01 * 3.245);
+  EXPECT_NEAR(*a.discrete.phase_margin_deg, 5.8, 0.5);
+  EXPECT_NEAR(a.discrete.max_sensitivity, 9.96, 0.03 * 9.96);
+  EXPECT_NEAR(*a.continuous.crossover_rad_s, 3.237, 0.01 * 3.237);
+  EXPECT_NEAR(*a.continuous.phase_margin_deg, 16.8, 0.5);
+  EXPECT_NEAR(a.continuous.max_sensitivity, 3.44, 0.03 * 3.44);
+  // Scenarios with different sample times have no one discrete loop.
+  Scenario other = builtin_scenario("circle");
+  other.sample_time_s = 0.05;
+  other.horizon_s = 63;
+  EXPECT_THROW(common_sample_time({scenarios[0], other}, "x"), InputError);
+}
+
+}  // namespace
+}  // namespace fopid

@@ -1,0 +1,77 @@
+#include <iostream>
+
+#include "commands.hpp"
+#include "flag_checks.hpp"
+#include "output_plan.hpp"
+#include "fopid/analysis/stability.hpp"
+#include "fopid/control/gains.hpp"
+#include "fopid/outputs/stability_report.hpp"
+#include "fopid/support/version.hpp"
+#include "fopid/tuning/paper_problem.hpp"
+#include "fopid/tuning/tuning_problem.hpp"
+#include "stop_signal.hpp"
+
+namespace fopid::cli {
+
+void add_analyze_command(CLI::App& app, AnalyzeCommand& command) {
+  CLI::App* sub = app.add_subcommand(
+      "analyze", "loop margins (continuous and discrete) and the long-horizon probe of given gains");
+  command.model.add_to(*sub);
+  sub->add_option("--gains", command.gains,
+                  "paper (Table-1 optimum), initial, Kp=..,Ki=..,Kd=..,a=..,b=.., the five values Kp,Ki,Kd,a,b, "
+                  "or a JSON file (gains, a result of tune, or a metrics file of simulate)")
+      ->capture_default_str();
+  sub->add_option("--probe-horizon", command.probe_horizon_s,
+                  "seconds each scenario's reference is continued for the probe, in [100, 100000]")
+      ->check(finite_number())
+      ->capture_default_str();
+  sub->add_option("--threads", command.threads, "threads for the probes (0: all cores)")
+      ->check(whole_number_of<int>())
+      ->capture_default_str();
+  sub->add_option("--out", command.out_file, "analysis JSON file (-: standard output)")->check(not_empty());
+  sub->add_option("--markdown", command.markdown_file, "also write the tables as Markdown (-: standard output)")
+      ->check(not_empty());
+}
+
+int run_analyze(const AnalyzeCommand& command, const std::string& command_line) {
+  // Everything is checked before the probes run, and the files are written after them.
+  const Gains gains = parse_gains(command.gains, "--gains", paper_gains_names());
+  check_simulation_gains(gains, "--gains");
+  const std::vector<Scenario> scenarios = command.model.scenarios();
+  const SimOptions options = command.model.sim_options(scenarios);
+  ProbeSettings probe;
+  probe.horizon_s = command.probe_horizon_s;
+  for (const Scenario& s : scenarios) probe.validate(s);
+  const int threads = resolve_thread_count(command.threads, "TuningProblem::threads");
+  common_sample_time(scenarios, "--scenario");
+  OutputPlan outputs;
+  if (!command.out_file.empty()) outputs.file("--out", command.out_file);
+  if (!command.markdown_file.empty()) outputs.file("--markdown", command.markdown_file);
+  outputs.input("--gains", command.gains);
+  outputs.input("--robot", command.model.robot_file);
+  for (const std::string& file : scenario_files(command.model.scenario)) outputs.input("--scenario", file);
+  outputs.check();
+
+  const StopOnSignal stop;  // Ctrl-C: nothing written
+  const StabilityAnalysis analysis = analyze_stability(scenarios, gains, options, probe, true, threads);
+  if (stop.requested()) {
+    std::cerr << "fopid_tune: interrupted; nothing written\n";
+    return kInterruptedStatus;
+  }
+  nlohmann::json result = stability_to_json(analysis);
+  result["schema"] = kAnalysisSchema;
+  result["version"] = std::string(version());
+  result["command"] = command_line;
+  result["gains"] = gains_to_json(gains);
+  result["controller"] = options.controller.to_json();
+  result["sample_time_s"] = analysis.sample_time_s;
+  result["probe_horizon_s"] = probe.horizon_s;
+  result["settings"] = command.model.to_json(scenarios, options);
+  const std::string markdown = stability_markdown(analysis, options);
+  if (!command.out_file.empty()) write_output(command.out_file, result.dump(2) + "\n", "--out");
+  if (!command.markdown_file.empty()) write_output(command.markdown_file, markdown, "--markdown");
+  if (!outputs.uses_standard_output()) std::cout << markdown;
+  return 0;
+}
+
+}  // namespace fopid::cli
