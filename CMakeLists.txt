@@ -234,6 +234,7 @@ if(FOPID_BUILD_TESTS)
   set_tests_properties(example_scipy_de PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
   if(FOPID_BUILD_EXAMPLES)
     add_test(NAME example_standalone_controller COMMAND standalone_controller)
+    add_test(NAME example_standalone_offset_point COMMAND standalone_controller --offset-point)
   endif()
 endif()
 

@@ -4,6 +4,7 @@
 
 #include <vector>
 
+#include "fopid/analysis/probe.hpp"
 #include "fopid/model/scenario.hpp"
 #include "fopid/sim/simulate.hpp"
 #include "fopid/tuning/paper_problem.hpp"
@@ -77,13 +78,31 @@ void BM_FiveScenariosBatch(benchmark::State& state, FractionalMethod method, int
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
+// The long-horizon probe of one scenario (3600 s: 36 000 samples, the trace kept and fitted), as
+// `fopid_tune analyze` runs it: full-memory GL by the FFT convolution (gl_fft), one gain set.
+void BM_Probe(benchmark::State& state, const char* id, fopid::ControlStructure structure) {
+  const fopid::Scenario scenario = fopid::builtin_scenario(id);
+  fopid::SimOptions options;
+  options.controller.structure = structure;
+  const fopid::Gains gains =
+      structure == fopid::ControlStructure::paper ? fopid::paper_optimal_gains() : fopid::Gains{4, 0.5, 4, 0.9, 0.8};
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(fopid::probe_scenario(scenario, gains, options, {3600.0}).growth_rate_per_s);
+  }
+}
+
 void register_all() {
-  for (const FractionalMethod method :
-       {FractionalMethod::gl, FractionalMethod::gl_short, FractionalMethod::oustaloup}) {
+  benchmark::RegisterBenchmark("probe_3600s/paper/line", BM_Probe, "line", fopid::ControlStructure::paper)
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("probe_3600s/offset_point/line", BM_Probe, "line",
+                               fopid::ControlStructure::offset_point)
+      ->Unit(benchmark::kMillisecond);
+  for (const FractionalMethod method : {FractionalMethod::gl, FractionalMethod::gl_fft, FractionalMethod::gl_short,
+                                        FractionalMethod::oustaloup}) {
     const std::string name(fopid::to_string(method));
     benchmark::RegisterBenchmark(("five_scenarios/" + name).c_str(), BM_FiveScenarios, method)
         ->Unit(benchmark::kMicrosecond);
-    for (int factor : {1, 2}) {
+    for (int factor : {1, 2, 4}) {
       benchmark::RegisterBenchmark(("five_scenarios_batch8/" + name + "/horizon_x" + std::to_string(factor)).c_str(),
                                    BM_FiveScenariosBatch, method, factor)
           ->Unit(benchmark::kMillisecond);

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Regenerates everything committed under results/ (run from a built tree: scripts/build.sh):
-# Table 1 (results/table1*.json, .md), the traces (results/simulate/), the figures
-# (results/figures/, PNG) and the report (results/README.md).
+# Table 1 (results/table1*.json, .md) for the paper's controller and for the offset point
+# (results/offset_point*.json, .md), the traces (results/simulate/), the stability analyses
+# (results/analysis/: loop margins and long-horizon probes), the figures (results/figures/, PNG)
+# and the report (results/README.md).
 #   scripts/reproduce-results.sh                 everything
 #   scripts/reproduce-results.sh --report-only   only the figures and the report, from the
 #                                                result files already there
@@ -27,17 +29,35 @@ if [ "$report_only" = false ]; then
   "$tool" simulate --scenario all --gains results/table1.json --out results/simulate/optimum > /dev/null
   "$tool" simulate --scenario all --gains results/table1_tau_max_0.5.json --tau-max 0.5 \
     --out results/simulate/optimum_tau_max_0.5 > /dev/null
+  # Table 1 for the offset-point controller (MODEL §9, look-ahead 0.2 m), without and with the limit.
+  "$tool" --scenario all --budget 4000 --optimizer all --quiet --controller offset_point \
+    --out results/offset_point.json --markdown results/offset_point.md
+  "$tool" --scenario all --budget 4000 --optimizer all --quiet --controller offset_point --tau-max 0.5 \
+    --out results/offset_point_tau_max_0.5.json --markdown results/offset_point_tau_max_0.5.md
+  # Loop margins and 3600 s probes of the paper's gains, both nominal optima and the offset-point optima.
+  mkdir -p results/analysis
+  "$tool" analyze --gains paper --out results/analysis/paper.json > /dev/null
+  "$tool" analyze --gains results/table1.json --out results/analysis/optimum.json > /dev/null
+  "$tool" analyze --gains results/table1_tau_max_0.5.json --tau-max 0.5 \
+    --out results/analysis/optimum_tau_max_0.5.json > /dev/null
+  "$tool" analyze --gains results/offset_point.json --controller offset_point \
+    --out results/analysis/offset_point.json > /dev/null
+  "$tool" analyze --gains results/offset_point_tau_max_0.5.json --controller offset_point --tau-max 0.5 \
+    --out results/analysis/offset_point_tau_max_0.5.json > /dev/null
 fi
 
 # The figures of both results, re-simulated from the result files (PNG only: the SVGs and the
 # gnuplot script with its data, which `fopid_tune plot` also leaves, are not committed, nor the
 # manifest that lists them).
 rm -rf results/figures
-for result in table1 table1_tau_max_0.5; do
+for result in table1 table1_tau_max_0.5 offset_point offset_point_tau_max_0.5; do
   "$tool" plot "results/$result.json" --out "results/figures/$result" --format png > /dev/null
   rm -rf "results/figures/$result/data" "results/figures/$result/plots.gp" \
     "results/figures/$result/.fopid_tune-plot-files"
 done
 # The report: Table 1, per-scenario costs and errors, the comparison with the paper, the figures.
 "$tool" report results/table1.json results/table1_tau_max_0.5.json \
+  results/offset_point.json results/offset_point_tau_max_0.5.json \
+  results/analysis/paper.json results/analysis/optimum.json results/analysis/optimum_tau_max_0.5.json \
+  results/analysis/offset_point.json results/analysis/offset_point_tau_max_0.5.json \
   --figures results/figures --out results/README.md > /dev/null

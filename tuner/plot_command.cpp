@@ -3,6 +3,7 @@
 #include "commands.hpp"
 #include "flag_checks.hpp"
 #include "output_plan.hpp"
+#include "fopid/outputs/loop_figures.hpp"
 #include "fopid/outputs/plots.hpp"
 #include "fopid/support/errors.hpp"
 #include "fopid/tuning/paper_problem.hpp"
@@ -15,7 +16,8 @@ namespace {
 // The model flags, which say what to simulate for --gains; a file records its own.
 const char* const kModelFlags[] = {"--scenario",      "--robot",      "--substeps",        "--tau-max",
                                    "--criterion",     "--fractional", "--memory-length",   "--block-length",
-                                   "--oustaloup-order", "--band-low", "--band-high",       "--error-cap"};
+                                   "--oustaloup-order", "--band-low", "--band-high",       "--error-cap",
+                                   "--controller",    "--lookahead"};
 
 }  // namespace
 
@@ -23,7 +25,9 @@ void add_plot_command(CLI::App& app, PlotCommand& command) {
   CLI::App* sub = app.add_subcommand(
       "plot", "draw figures with gnuplot: paths and posture errors of the gains of a result file of tune "
               "(and its convergence), of a metrics file of simulate, or of --gains on --scenario");
-  sub->add_option("input", command.input_file, "result JSON file of fopid_tune tune, or metrics.json of simulate")
+  sub->add_option("input", command.input_file,
+                  "result JSON file of fopid_tune tune, metrics.json of simulate, or an analysis file of analyze "
+                  "(its Bode and Nyquist figures)")
       ->check(not_empty());
   sub->add_option("--gains", command.gains,
                   "instead of a file: paper, initial, Kp=..,Ki=..,Kd=..,a=..,b=.., Kp,Ki,Kd,a,b, or a JSON file; "
@@ -62,6 +66,20 @@ int run_plot(const PlotCommand& command) {
         throw InputError(std::string(flag) + ": only with --gains (" + command.input_file +
                          " records the scenarios and settings it was made with)");
       }
+    }
+    if (is_analysis_file(command.input_file)) {
+      // An analysis of `analyze`: the Bode and Nyquist figures of its gains.
+      require_gnuplot(options.gnuplot);
+      const StopOnSignal stop;
+      options.stop_flag = &stop.flag();
+      try {
+        const std::vector<std::string> files = plot_analysis_path(command.input_file, command.out_dir, options);
+        std::cout << "wrote " << files.size() << " figures to " << command.out_dir << "\n";
+      } catch (const PlotInterrupted& e) {
+        std::cerr << "fopid_tune: " << e.what() << "\n";
+        return kInterruptedStatus;
+      }
+      return 0;
     }
     subject = figures_of_file(command.input_file);
   } else {

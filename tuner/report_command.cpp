@@ -12,7 +12,9 @@ void add_report_command(CLI::App& app, ReportCommand& command) {
   CLI::App* sub = app.add_subcommand(
       "report", "write the Markdown report of result files: Table 1, per-scenario costs and errors, "
                 "the comparison with the paper and the figures of fopid_tune plot");
-  sub->add_option("results", command.result_files, "result JSON files of fopid_tune tune")
+  sub->add_option("results", command.result_files,
+                  "result JSON files of fopid_tune tune, and analysis files of fopid_tune analyze (a "
+                  "section on stability)")
       ->required()
       ->check(not_empty());
   sub->add_option("--figures", command.figures_dir,
@@ -48,7 +50,7 @@ int run_report(const ReportCommand& command) {
   for (const std::string& f : command.result_files) outputs.input("result file", f);
   outputs.check();
   std::vector<ReportInput> inputs;
-  for (const std::string& f : command.result_files) inputs.push_back({f, read_result_file(f)});
+  for (const std::string& f : command.result_files) add_report_file(f, inputs, options);
   write_output(command.out_file, results_report(inputs, options), "--out");
   if (command.out_file != "-") std::cout << "wrote " << command.out_file << "\n";
   return 0;

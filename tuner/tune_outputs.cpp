@@ -81,7 +81,8 @@ void write_tune_outputs(const TuneCommand& command, const std::vector<Scenario>&
   }
   if (!command.export_header_file.empty()) {
     const ControllerExport e =
-        controller_export_for(scenarios, parsed.optimal, memory_length(command), tuned_with_line(parsed));
+        controller_export_for(scenarios, parsed.optimal, memory_length(command), tuned_with_line(parsed),
+                              parsed.options.controller);
     write_output(command.export_header_file, controller_c_header(e), "--export-header");
     report_written(command, command.export_header_file);
   }

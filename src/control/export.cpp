@@ -25,6 +25,7 @@ void ControllerExport::validate() const {
   // Any M above the limit breaks the rule alike; capped, it stays a long long.
   checked_memory_length(
       static_cast<long long>(std::min<std::size_t>(memory_length, kMaxMemoryLength + 1)));
+  controller.validate();
   if (!(std::isfinite(sample_time_s) && sample_time_s > 0)) {
     throw InputError("ControllerExport::sample_time_s = " + format_double(sample_time_s) +
                      ": must be > 0");
@@ -39,7 +40,8 @@ void ControllerExport::validate() const {
 }
 
 ControllerExport controller_export_for(const std::vector<Scenario>& scenarios, const Gains& gains,
-                                       std::size_t memory_length, const std::string& tuned_with) {
+                                       std::size_t memory_length, const std::string& tuned_with,
+                                       const ControllerSettings& controller) {
   if (scenarios.empty()) throw InputError("controller_export_for: no scenario given");
   const Scenario& first = scenarios.front();
   for (const Scenario& s : scenarios) {
@@ -59,6 +61,7 @@ ControllerExport controller_export_for(const std::vector<Scenario>& scenarios, c
   e.sample_time_s = first.sample_time_s;
   e.memory_length = memory_length;
   e.tuned_with = tuned_with;
+  e.controller = controller;
   e.validate();
   return e;
 }
@@ -175,6 +178,59 @@ static inline void fopid_step(fopid_controller *c, const double error[3], double
   fopid_torques(u, reference_acceleration, cos(theta), sin(theta), omega, tau_right, tau_left);
 }
 
+/* The offset point (FOPID_OFFSET_POINT 1; MODEL.md section 9): the point P = (x + l cos theta,
+   y + l sin theta) at l = FOPID_LOOKAHEAD_M ahead of the axle is linearised exactly. From the
+   reference q_d, q_d', q_d'' (x, y, theta each) and the measured pose: error = P_d - P on x and
+   y (error[2] = 0: the theta channel is not used) and P_d'' (m/s^2). */
+static inline void fopid_offset_point_error(const double q_d[3], const double dq_d[3], const double ddq_d[3],
+                                            double x, double y, double theta, double error[3],
+                                            double reference_acceleration[2]) {
+  const double l = FOPID_LOOKAHEAD_M;
+  const double c = cos(q_d[2]), s = sin(q_d[2]), w2 = dq_d[2] * dq_d[2];
+  error[0] = (q_d[0] + l * c) - (x + l * cos(theta));
+  error[1] = (q_d[1] + l * s) - (y + l * sin(theta));
+  error[2] = 0.0;
+  reference_acceleration[0] = ddq_d[0] - l * (ddq_d[2] * s + w2 * c);
+  reference_acceleration[1] = ddq_d[1] + l * (ddq_d[2] * c - w2 * s);
+}
+
+/* The offset point's torques for a_P = P_d'' + u: v'_cmd = cos a_x + sin a_y + l omega^2,
+   omega'_cmd = (-sin a_x + cos a_y - v omega) / l, F = m (v'_cmd + d omega^2),
+   N = I omega'_cmd - m d v omega, tau = (r/2)(F +- N/L), clipped like fopid_torques. */
+static inline void fopid_offset_point_torques(const double u[3], const double reference_acceleration[2],
+                                              double cos_theta, double sin_theta, double v, double omega,
+                                              double *tau_right, double *tau_left) {
+  const double m = FOPID_MASS_KG, d = FOPID_CG_OFFSET_M, l = FOPID_LOOKAHEAD_M;
+  const double acc_x = reference_acceleration[0] + u[0];
+  const double acc_y = reference_acceleration[1] + u[1];
+  const double v_dot = cos_theta * acc_x + sin_theta * acc_y + l * omega * omega;
+  const double omega_dot = (-sin_theta * acc_x + cos_theta * acc_y - v * omega) / l;
+  const double force = m * (v_dot + d * omega * omega);
+  const double moment = FOPID_INERTIA_KG_M2 * omega_dot - m * d * v * omega;
+  const double half_radius = 0.5 * FOPID_WHEEL_RADIUS_M;
+  double right = half_radius * (force + moment / FOPID_HALF_AXLE_M);
+  double left = half_radius * (force - moment / FOPID_HALF_AXLE_M);
+#if FOPID_HAS_TAU_MAX
+  if (right > FOPID_TAU_MAX_N_M) right = FOPID_TAU_MAX_N_M;
+  if (right < -FOPID_TAU_MAX_N_M) right = -FOPID_TAU_MAX_N_M;
+  if (left > FOPID_TAU_MAX_N_M) left = FOPID_TAU_MAX_N_M;
+  if (left < -FOPID_TAU_MAX_N_M) left = -FOPID_TAU_MAX_N_M;
+#endif
+  *tau_right = right;
+  *tau_left = left;
+}
+
+/* One sample of the offset-point controller, every FOPID_T0_S seconds: the reference q_d, q_d',
+   q_d'' and the measured pose x, y, theta, speed v (m/s) and yaw rate omega (rad/s). */
+static inline void fopid_offset_point_step(fopid_controller *c, const double q_d[3], const double dq_d[3],
+                                           const double ddq_d[3], double x, double y, double theta,
+                                           double v, double omega, double *tau_right, double *tau_left) {
+  double error[3], reference_acceleration[2], u[3];
+  fopid_offset_point_error(q_d, dq_d, ddq_d, x, y, theta, error, reference_acceleration);
+  fopid_control(c, error, u);
+  fopid_offset_point_torques(u, reference_acceleration, cos(theta), sin(theta), v, omega, tau_right, tau_left);
+}
+
 #endif /* FOPID_CONTROLLER_H */
 )";
 
@@ -213,6 +269,9 @@ std::string controller_c_header(const ControllerExport& e) {
        " *   static fopid_controller c;  fopid_reset(&c);\n"
        " *   each sample: e = q_d - q (e[2] = fopid_wrap_angle(theta_d - theta));\n"
        " *                fopid_step(&c, e, theta, omega, qdd_d, &tau_right, &tau_left);\n"
+       " *   or, with FOPID_OFFSET_POINT 1 (the offset-point law the gains were tuned for):\n"
+       " *                fopid_offset_point_step(&c, q_d, qd_d, qdd_d, x, y, theta, v, omega,\n"
+       " *                                        &tau_right, &tau_left);\n"
        " *\n"
        " * u = Kp e + Ki I^a e + Kd D^b e on x, y and theta, with Grunwald-Letnikov sums over the\n"
        " * last FOPID_MEMORY_LENGTH samples, fused into one kernel:\n"
@@ -232,6 +291,9 @@ std::string controller_c_header(const ControllerExport& e) {
   h += define("FOPID_B", c_double(g.b), "derivative order b");
   h += define("FOPID_T0_S", c_double(e.sample_time_s), "sample period T0, s");
   h += define("FOPID_MEMORY_LENGTH", std::to_string(M), "samples of error history");
+  h += define("FOPID_OFFSET_POINT", e.controller.structure == ControlStructure::offset_point ? "1" : "0",
+              "1: tuned for fopid_offset_point_step, 0: for fopid_step");
+  h += define("FOPID_LOOKAHEAD_M", c_double(e.controller.lookahead_m), "l, the offset point's look-ahead, m");
   h += "\n/* The robot the computed torque is for. */\n";
   h += define("FOPID_MASS_KG", c_double(e.robot.mass_kg), "m");
   h += define("FOPID_INERTIA_KG_M2", c_double(e.robot.inertia_kg_m2), "I, yaw inertia about c");

@@ -1,5 +1,8 @@
 #include "fopid/outputs/report.hpp"
 
+#include "fopid/outputs/stability_report.hpp"
+#include "support/json_reader.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -330,6 +333,16 @@ void check_distinct(const std::vector<ReportInput>& inputs) {
 
 }  // namespace
 
+void add_report_file(const std::string& path, std::vector<ReportInput>& inputs, ReportOptions& options) {
+  const nlohmann::json j = read_json_file(path);
+  if (j.is_object() && j.value("schema", nlohmann::json()) == kAnalysisSchema) {
+    options.analysis_files.push_back(path);
+    options.analyses.push_back(j);
+    return;
+  }
+  inputs.push_back({path, result_file_from_json(j, path)});
+}
+
 std::string results_report(const std::vector<ReportInput>& inputs, const ReportOptions& options) {
   options.validate();
   if (inputs.empty()) throw InputError("report: no result file given");
@@ -433,6 +446,10 @@ std::string results_report(const std::vector<ReportInput>& inputs, const ReportO
            "`<scenario>_path` and `<scenario>_errors` figures above; its Fig. 6 (the optimiser's record: ") +
            kPaperParametersFigure + " the parameters, " + kPaperCostFigure +
            " the objective, which its text calls Fig. 8) to the convergence figures.\n";
+  }
+  if (!options.analyses.empty()) {
+    out += "\n<a id=\"stability\"></a>\n\n## Stability: loop margins and long-horizon probes\n\n";
+    out += stability_section(options.analysis_files, options.analyses);
   }
   return out;
 }

@@ -25,7 +25,8 @@ std::string exported_gains_json(const ResultFile& r) {
                           {"criterion", std::string(to_string(r.options.criterion))},
                           {"evaluations", run.evaluations},
                           {"budget", r.budget},
-                          {"interrupted", result_interrupted(r)}};
+                          {"interrupted", result_interrupted(r)},
+                          {"controller", r.options.controller.to_json()}};
   if (result_interrupted(r)) tuned["note"] = interruption_text(r);
   j["tuned"] = tuned;
   return j.dump(2) + "\n";
@@ -34,7 +35,12 @@ std::string exported_gains_json(const ResultFile& r) {
 std::string tuned_with_line(const ResultFile& r) {
   std::string line = r.command + " (best run " + r.optimal_optimizer + ", cost " + six_digits(r.optimal_cost) +
                      ", criterion " + std::string(to_string(r.options.criterion)) + ", operator " +
-                     std::string(to_string(r.options.fractional.method)) + ")";
+                     std::string(to_string(r.options.fractional.method)) + ", controller " +
+                     std::string(to_string(r.options.controller.structure)) +
+                     (r.options.controller.structure == ControlStructure::offset_point
+                          ? " l=" + six_digits(r.options.controller.lookahead_m) + " m"
+                          : std::string()) +
+                     ")";
   if (result_interrupted(r)) {
     line += "; INTERRUPTED: " + interruption_details(r) + "; these gains are the best found so far";
   }

@@ -1,8 +1,10 @@
 #include "fopid/outputs/stability_report.hpp"
 
+#include <cmath>
 #include <optional>
 
 #include "outputs/wording.hpp"
+#include "support/json_reader.hpp"
 
 namespace fopid {
 
@@ -19,13 +21,6 @@ std::string margins_row(const char* domain, const LoopMargins& m) {
 std::string stable_text(const ProbeResult& p) {
   if (p.diverged) return "no (diverged at " + cell(p.diverged_at_s) + " s)";
   return p.stable ? "yes" : "no";
-}
-
-const ProbeResult* line_probe(const StabilityAnalysis& a) {
-  for (const ProbeResult& p : a.probes) {
-    if (p.scenario == "line") return &p;
-  }
-  return a.probes.empty() ? nullptr : &a.probes.front();
 }
 
 }  // namespace
@@ -59,18 +54,79 @@ std::string stability_markdown(const StabilityAnalysis& a, const SimOptions& opt
   return out;
 }
 
-std::string stability_summary_header() {
-  return "| gains | discrete PM (°) | discrete Ms | continuous PM (°) | line σ (1/s) | m d v / I (1/s) | "
-         "every probe stable |\n|---|---|---|---|---|---|---|\n";
-}
+namespace {
 
-std::string stability_summary_row(const std::string& label, const StabilityAnalysis& a) {
-  const ProbeResult* line = line_probe(a);
-  bool all_stable = !a.probes.empty();
-  for (const ProbeResult& p : a.probes) all_stable = all_stable && p.stable;
-  return "| " + label + " | " + cell(a.discrete.phase_margin_deg) + " | " + six_digits(a.discrete.max_sensitivity) +
-         " | " + cell(a.continuous.phase_margin_deg) + " | " + (line ? cell(line->growth_rate_per_s) : "—") + " | " +
-         (line ? cell(line->predicted_growth_rate_per_s) : "—") + " | " + (all_stable ? "yes" : "no") + " |\n";
+std::string json_cell(const nlohmann::json& v) { return v.is_number() ? six_digits(v.get<double>()) : "—"; }
+
+}  // namespace
+
+std::string stability_section(const std::vector<std::string>& paths, const std::vector<nlohmann::json>& analyses) {
+  std::string rows;
+  bool paper_line_drifts = false, offset_point_holds = false;
+  double sigma_seen = 0.0, predicted_seen = 0.0;
+  for (std::size_t i = 0; i < analyses.size(); ++i) {
+    const std::string source = paths[i];
+    const ObjectReader top(analyses[i], source, "");
+    if (top.string("schema") != kAnalysisSchema) {
+      top.fail("schema", " = \"" + top.string("schema") + "\": not an analysis file of fopid_tune analyze (expected \"" +
+                             kAnalysisSchema + "\")");
+    }
+    const Gains gains = gains_from_json(top.field("gains"), source + ": gains");
+    const ControllerSettings controller = ControllerSettings::from_json(top.field("controller"), source + ": controller");
+    const nlohmann::json& margins = top.field("margins");
+    const nlohmann::json& probes = top.field("probes");
+    if (!margins.contains("discrete") || !margins.contains("continuous") || !probes.is_array()) {
+      top.fail("margins", ": must hold continuous and discrete margins, and probes an array");
+    }
+    const nlohmann::json& d = margins["discrete"];
+    const nlohmann::json& c = margins["continuous"];
+    std::string line_sigma = "—", line_predicted = "—", stable = probes.empty() ? "—" : "yes";
+    for (const nlohmann::json& p : probes) {
+      if (!p.value("stable", false)) stable = "no";
+      if (p.value("scenario", "") != "line") continue;
+      line_sigma = json_cell(p.value("growth_rate_per_s", nlohmann::json()));
+      line_predicted = json_cell(p.value("predicted_growth_rate_per_s", nlohmann::json()));
+      const nlohmann::json sigma = p.value("growth_rate_per_s", nlohmann::json());
+      const nlohmann::json predicted = p.value("predicted_growth_rate_per_s", nlohmann::json());
+      if (controller.structure == ControlStructure::paper && sigma.is_number() && predicted.is_number() &&
+          !p.value("stable", true) &&
+          std::abs(sigma.get<double>() - predicted.get<double>()) <= 0.1 * predicted.get<double>()) {
+        paper_line_drifts = true;
+        sigma_seen = sigma.get<double>();
+        predicted_seen = predicted.get<double>();
+      }
+      if (controller.structure == ControlStructure::offset_point && p.value("stable", false)) offset_point_holds = true;
+    }
+    const std::string law = controller.structure == ControlStructure::offset_point
+                                ? "offset point (l = " + six_digits(controller.lookahead_m) + " m)"
+                                : std::string("paper's");
+    rows += "| `" + source + "` | " + law + " | " + to_string(gains) + " | " + json_cell(d.value("phase_margin_deg", nlohmann::json())) +
+            " | " + json_cell(d.value("max_sensitivity", nlohmann::json())) + " | " +
+            json_cell(c.value("phase_margin_deg", nlohmann::json())) + " | " + line_sigma + " | " + line_predicted + " | " +
+            stable + " |\n";
+  }
+  std::string out =
+      "Loop margins of the idealised channel and the long-horizon probes (`fopid_tune analyze`, MODEL §10): "
+      "the discrete phase margin and Ms as the controller runs at T0, the continuous phase margin, the growth "
+      "rate σ of the line's lateral error over the probe, the paper-structure prediction m d v / I, and whether "
+      "every scenario's probe is stable.\n\n"
+      "| analysis | controller | gains | discrete PM (°) | discrete Ms | continuous PM (°) | line σ (1/s) | "
+      "m d v / I (1/s) | every probe stable |\n|---|---|---|---|---|---|---|---|---|\n" +
+      rows + "\n";
+  if (paper_line_drifts) {
+    out += "**What the paper's controller cannot do.** It cannot hold a straight line for long: its lateral error "
+           "grows like e^{σt} with σ = " + six_digits(sigma_seen) + " /s (m d v / I = " + six_digits(predicted_seen) +
+           " /s), doubling every " + six_digits(std::log(2.0) / sigma_seen) +
+           " s, whatever the gains. Why: its computed torque leaves the term m d v ω uncancelled and reaches "
+           "a lateral error only through the CG offset d (erratum E8), so the mode s = m d v / I is not "
+           "moved by the gains at all; the paper's 60 s horizons hide it.";
+    if (offset_point_holds) {
+      out += " What to use instead: `--controller offset_point` (MODEL §9), which linearises a point ahead of "
+             "the axle exactly: its line probe above is stable, the lateral error decaying.";
+    }
+    out += "\n";
+  }
+  return out;
 }
 
 }  // namespace fopid

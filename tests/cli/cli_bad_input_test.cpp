@@ -255,8 +255,21 @@ const char* const kTuneFlagCases[][2] = {
     {"--scenario line,line", "--scenario = \"line,line\": scenario id \"line\" appears twice"},
     {"--scenario line --scenario circle", "--scenario: At Most 1 required but received 2"},
     {"--criterion iaee", "--criterion = \"iaee\": unknown criterion (expected one of: iae, ise, itae, itse)"},
-    {"--fractional fft", "--fractional = \"fft\": unknown fractional operator (expected one of: gl, gl_short, gl_blocked, oustaloup)"},
+    {"--fractional fft", "--fractional = \"fft\": unknown fractional operator (expected one of: gl, gl_short, gl_blocked, gl_fft, oustaloup)"},
     {"--error-cap nan", "--error-cap = \"nan\": must be a finite number"},
+    {"--controller pid", "--controller = \"pid\": unknown controller (expected one of: paper, offset_point)"},
+    {"--controller offset_point --lookahead 0", "--lookahead = 0: must be a finite number > 0"},
+    // stability constraints (issue 11)
+    {"--min-phase-margin 0", "--min-phase-margin = 0: must be in (0, 90] degrees"},
+    {"--min-phase-margin 95", "--min-phase-margin = 95: must be in (0, 90] degrees"},
+    {"--min-phase-margin nan", "--min-phase-margin = \"nan\": must be a finite number"},
+    {"--max-sensitivity 1", "--max-sensitivity = 1: must be in (1, 1000]"},
+    {"--max-sensitivity 0.5", "--max-sensitivity = 0.5: must be in (1, 1000]"},
+    {"--max-sensitivity 1e999", "--max-sensitivity = \"1e999\": must be a finite number"},
+    {"--require-stable --probe-horizon 10", "--probe-horizon = 10: must be a finite number in [100, 100000] s"},
+    {"--require-stable --probe-horizon 1e6", "--probe-horizon = 1000000: must be a finite number in [100, 100000] s"},
+    {"--require-stable --probe-horizon 1000.05", "--probe-horizon = 1000.05: must be a whole number of samples of scenario line (T0 = 0.1 s)"},
+    {"--probe-horizon 1000", "--probe-horizon = 1000: only used with --require-stable (it sets the probes' horizon); give --require-stable too, or leave it out"},
     // the command line itself
     {"--frobnicate 3", "The following arguments were not expected: 3 --frobnicate"},
     {"stray", "The following argument was not expected: stray"},
@@ -343,7 +356,7 @@ const char* const kSimulateFlagCases[][2] = {
     {"--criterion iaee", "--criterion = \"iaee\": unknown criterion (expected one of: iae, ise, itae, itse)"},
     {"--criterion IAE", "--criterion = \"IAE\": unknown criterion"},
     {"--criterion ''", "--criterion = \"\": unknown criterion"},
-    {"--fractional fft", "--fractional = \"fft\": unknown fractional operator (expected one of: gl, gl_short, gl_blocked, oustaloup)"},
+    {"--fractional fft", "--fractional = \"fft\": unknown fractional operator (expected one of: gl, gl_short, gl_blocked, gl_fft, oustaloup)"},
     {"--fractional ''", "--fractional = \"\": unknown fractional operator"},
     {"--memory-length 0", "--memory-length = 0: must be >= 1"},
     {"--memory-length -3", "--memory-length = -3: must be >= 1"},
@@ -361,12 +374,53 @@ const char* const kSimulateFlagCases[][2] = {
     {"--error-cap -1", "--error-cap = -1: must be > 0"},
     {"--error-cap inf", "--error-cap = \"inf\": must be a finite number"},
     {"--error-cap 1e999", "--error-cap = \"1e999\": must be a finite number"},
+    {"--controller pid", "--controller = \"pid\": unknown controller (expected one of: paper, offset_point)"},
+    {"--controller ''", "--controller = \"\": unknown controller"},
+    {"--controller Paper", "--controller = \"Paper\": unknown controller"},
+    {"--controller offset_point --lookahead 0", "--lookahead = 0: must be a finite number > 0"},
+    {"--controller offset_point --lookahead -0.2", "--lookahead = -0.2: must be a finite number > 0"},
+    {"--lookahead nan", "--lookahead = \"nan\": must be a finite number"},
+    {"--lookahead inf", "--lookahead = \"inf\": must be a finite number"},
+    {"--lookahead ''", "--lookahead = \"\": must be a finite number"},
     {"--budget 3", "The following arguments were not expected: 3 --budget"},
     {"--frobnicate", "The following argument was not expected: --frobnicate"}
 };
 
 INSTANTIATE_TEST_SUITE_P(Catalogue, SimulateFlag,
                          ::testing::ValuesIn(rows<BadInput>(kSimulateFlagCases)));
+
+// ---- analyze -----------------------------------------------------------------------------------
+
+class AnalyzeFlag : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(AnalyzeFlag, OneLineExitTwoOutputsUntouched) {
+  TempDir dir;
+  make_fixtures(dir);
+  const std::string command = with_defaults(
+      "analyze", {{"--scenario", "line"}, {"--out", "{dir}/an.json"}}, GetParam().arguments);
+  expect_refused(dir, command, GetParam().message);
+}
+
+const char* const kAnalyzeFlagCases[][2] = {
+    {"--probe-horizon 0", "--probe-horizon = 0: must be a finite number in [100, 100000] s"},
+    {"--probe-horizon 99.9", "--probe-horizon = 99.9: must be a finite number in [100, 100000] s"},
+    {"--probe-horizon 100001", "--probe-horizon = 100001: must be a finite number in [100, 100000] s"},
+    {"--probe-horizon nan", "--probe-horizon = \"nan\": must be a finite number"},
+    {"--probe-horizon 3600.01", "--probe-horizon = 3600.01: must be a whole number of samples of scenario line (T0 = 0.1 s)"},
+    {"--scenario line --substeps 1000 --probe-horizon 20000", "--probe-horizon = 20000: scenario line would take 2e+08 RK4 steps (at most 1e7)"},
+    {"--controller offset", "--controller = \"offset\": unknown controller (expected one of: paper, offset_point)"},
+    {"--lookahead 0", "--lookahead = 0: must be a finite number > 0"},
+    {"--gains Kp=-1,Ki=1,Kd=1,a=1,b=1", "--gains Kp = -1: gains must be >= 0"},
+    {"--gains {dir}/missing.json", "{dir}/missing.json: file not found"},
+    {"--threads -1", "--threads = -1: must be in [0, 1024] (0: all cores)"},
+    {"--out {dir}/a_folder", "--out = {dir}/a_folder: cannot write: is a folder"},
+    {"--out {dir}/an.json --markdown {dir}/an.json", "--markdown = {dir}/an.json: the same file as --out = {dir}/an.json"},
+    {"--robot {dir}/robot.json --out {dir}/robot.json", "--out = {dir}/robot.json: would replace the input --robot = {dir}/robot.json"},
+    {"--out ''", "--out = \"\": must not be empty"},
+    {"--budget 3", "The following arguments were not expected: 3 --budget"},
+};
+
+INSTANTIATE_TEST_SUITE_P(Catalogue, AnalyzeFlag, ::testing::ValuesIn(rows<BadInput>(kAnalyzeFlagCases)));
 
 // ---- plot and report: their outputs ----------------------------------------------------------
 

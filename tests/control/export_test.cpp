@@ -3,7 +3,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <numbers>
 #include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -11,6 +13,7 @@
 #include <sstream>
 #include <vector>
 
+#include "fopid/control/control_structure.hpp"
 #include "fopid/control/controller.hpp"
 #include "fopid/control/export.hpp"
 #include "fopid/control/fractional.hpp"
@@ -188,6 +191,64 @@ INSTANTIATE_TEST_SUITE_P(Memories, ExportCompiles,
                          ::testing::Values(std::make_pair(std::size_t{30}, std::optional<double>{}),
                                            std::make_pair(std::size_t{200}, std::optional<double>{}),
                                            std::make_pair(std::size_t{30}, std::optional<double>{0.002})));
+
+// The offset point (FOPID_OFFSET_POINT): a reference on a circle, a pose beside it.
+const char* kOffsetPointDriver = R"(#include <stdio.h>
+#include <math.h>
+#include "fopid_controller.h"
+
+int main(void) {
+  static fopid_controller c;
+  int k;
+  fopid_reset(&c);
+  for (k = 0; k < 120; ++k) {
+    const double t = 0.1 * k;
+    const double q_d[3] = {cos(0.1 * t), sin(0.1 * t), 1.5707963267948966 + 0.1 * t};
+    const double dq_d[3] = {-0.1 * sin(0.1 * t), 0.1 * cos(0.1 * t), 0.1};
+    const double ddq_d[3] = {-0.01 * cos(0.1 * t), -0.01 * sin(0.1 * t), 0.0};
+    double tau_right, tau_left;
+    fopid_offset_point_step(&c, q_d, dq_d, ddq_d, q_d[0] + 0.05 * cos(t), q_d[1] - 0.03, q_d[2] + 0.2 * sin(t),
+                            0.1 + 0.01 * t, 0.1 * cos(t), &tau_right, &tau_left);
+    printf("%.17g %.17g\n", tau_right, tau_left);
+  }
+  return FOPID_OFFSET_POINT == 1 ? 0 : 1;
+}
+)";
+
+TEST(Export, OffsetPointHeaderMatchesTheLibrarysLaw) {
+  const std::string compiler = FOPID_C_COMPILER;
+  if (compiler.empty()) GTEST_SKIP() << "no C compiler found at configure time (gcc or cc)";
+  ControllerExport e = make_export(50, 0.05);
+  e.controller = {ControlStructure::offset_point, 0.15};
+  TempDir dir;
+  testing_support::write_file(dir.file("fopid_controller.h"), controller_c_header(e));
+  testing_support::write_file(dir.file("driver.c"), kOffsetPointDriver);
+  const std::string command = compiler + " -std=c99 -Wall -Wextra -Wpedantic -Wconversion -Werror -O1 -o " +
+                              dir.file("driver") + " " + dir.file("driver.c") + " -lm 2>" + dir.file("cc.err") +
+                              " && " + dir.file("driver") + " >" + dir.file("out.txt");
+  ASSERT_EQ(std::system(command.c_str()), 0) << read_file(dir.file("cc.err"));
+  FractionalSettings settings;
+  settings.method = FractionalMethod::gl_short;
+  settings.memory_length = 50;
+  FopidController controller(e.robot, kGains, 0.1, settings, 120);
+  std::istringstream in(read_file(dir.file("out.txt")));
+  for (int k = 0; k < 120; ++k) {
+    const double t = 0.1 * k;
+    const std::array<double, 3> q = {std::cos(0.1 * t), std::sin(0.1 * t), std::numbers::pi / 2 + 0.1 * t};
+    const std::array<double, 3> dq = {-0.1 * std::sin(0.1 * t), 0.1 * std::cos(0.1 * t), 0.1};
+    const std::array<double, 3> ddq = {-0.01 * std::cos(0.1 * t), -0.01 * std::sin(0.1 * t), 0.0};
+    const double x = q[0] + 0.05 * std::cos(t), y = q[1] - 0.03, theta = q[2] + 0.2 * std::sin(t);
+    const OffsetPointReference p = offset_point_reference(q, dq, ddq, 0.15);
+    const std::array<double, 3>& u =
+        controller.update({p.x - (x + 0.15 * std::cos(theta)), p.y - (y + 0.15 * std::sin(theta)), 0.0});
+    const WheelTorques tau = offset_point_torque(e.robot, 0.15, p.ddx + u[0], p.ddy + u[1], std::cos(theta),
+                                                 std::sin(theta), 0.1 + 0.01 * t, 0.1 * std::cos(t));
+    double right = 0, left = 0;
+    ASSERT_TRUE(in >> right >> left) << k;
+    EXPECT_NEAR(right, tau.right, 1e-12) << k;
+    EXPECT_NEAR(left, tau.left, 1e-12) << k;
+  }
+}
 
 TEST(CliExport, TuneWritesTheGainsAndTheHeader) {
   TempDir dir;

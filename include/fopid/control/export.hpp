@@ -11,7 +11,9 @@
 //      fopid_kernel[j] = Kp δ_j0 + Ki T0^a w_j(−a) + Kd T0^−b w_j(b)   (the fused form)
 //      u_c,k = Σ_{j=0..min(k, M−1)} fopid_kernel[j] e_c,k−j          (c = x, y, θ)
 //
-//    then the computed torque of controller.hpp. Both weight sets are there to check or re-scale
+//    then the computed torque of controller.hpp, or (FOPID_OFFSET_POINT 1, a controller tuned
+//    with the offset point, MODEL.md §9) the offset point's error and torques of
+//    control_structure.hpp (fopid_offset_point_step; both laws are in every header). Both weight sets are there to check or re-scale
 //    the gains on the target; the functions use the fused kernel only (one dot product per
 //    channel). This is the `gl_short` operator with memory_length M (controller.hpp), which is
 //    the full-memory `gl` one for the first M samples; a controller tuned with another operator
@@ -20,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "fopid/control/control_structure.hpp"
 #include "fopid/control/gains.hpp"
 #include "fopid/model/robot.hpp"
 #include "fopid/model/scenario.hpp"
@@ -31,6 +34,7 @@ struct ControllerExport {
   Robot robot;
   double sample_time_s = 0.1;     // T0
   std::size_t memory_length = 200;  // M, samples of error history (20 s at T0 = 0.1 s)
+  ControllerSettings controller;    // the law the gains were tuned for (and its look-ahead)
   // How the gains were made (the command, shell-quoted), written verbatim as the header's line
   // "// Tuned with: ..." ("*/" included); control characters, and a final backslash that would
   // join the next line to the comment, are written as \xNN.
@@ -45,12 +49,13 @@ struct ControllerExport {
   void validate() const;
 };
 
-// The export of `gains` tuned on `scenarios`: the first scenario's robot and T0; `tuned_with`
-// as given. Throws InputError if the scenarios differ in T0 or robot (one header is for one
+// The export of `gains` tuned on `scenarios` with `controller`: the first scenario's robot and
+// T0; `tuned_with` as given. Throws InputError if the scenarios differ in T0 or robot (one header is for one
 // robot and one sample period: "ControllerExport::robot: scenarios a and b have different
 // robots ...") or the export is invalid.
 ControllerExport controller_export_for(const std::vector<Scenario>& scenarios, const Gains& gains,
-                                       std::size_t memory_length, const std::string& tuned_with);
+                                       std::size_t memory_length, const std::string& tuned_with,
+                                       const ControllerSettings& controller = {});
 
 // The header's kernel is fused_gl_kernel (controller.hpp), as FopidController computes it.
 

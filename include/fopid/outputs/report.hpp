@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "fopid/outputs/result_file.hpp"
 
 namespace fopid {
@@ -22,6 +24,10 @@ struct ReportOptions {
   std::string out_file = "results/README.md";
   double settle_time_s = 20.0;  // steady errors are the largest |e| from this time on
   std::string command;          // how to regenerate the report, quoted in its header
+  // Analysis files of `fopid_tune analyze` (paths and their JSON): a section on stability at the
+  // end (stability_report.hpp); none: no such section.
+  std::vector<std::string> analysis_files;
+  std::vector<nlohmann::json> analyses;
   // Throws InputError naming the field (settle time negative or not finite).
   void validate() const;
 };
@@ -30,6 +36,11 @@ struct ReportInput {
   std::string path;  // the result file as named on the command line (for the text and figures)
   ResultFile result;
 };
+
+// Reads one file named to `report`: an analysis file of `fopid_tune analyze` (its schema) goes
+// to options.analysis_files/analyses, any other file is read as a result file into `inputs`.
+// Throws InputError naming the file.
+void add_report_file(const std::string& path, std::vector<ReportInput>& inputs, ReportOptions& options);
 
 // Throws InputError if a figure a section needs is missing (run `fopid_tune plot` first) or an
 // option is bad.
