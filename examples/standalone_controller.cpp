@@ -5,7 +5,7 @@
 //   standalone_controller [--offset-point] [GAINS.json]
 //       GAINS.json: default the paper's gains (with --offset-point: (4, 0.5, 4, 0.9, 0.8));
 //       e.g. a file written by fopid_tune --export.
-//       --offset-point: the offset-point law (MODEL.md §9, look-ahead 0.2 m) instead of the
+//       --offset-point: the offset-point law (docs/model.md §9, look-ahead 0.2 m) instead of the
 //       paper's computed torque: the FOPID on the error of a point 0.2 m ahead of the axle.
 //
 // The robot starts 10 cm beside a straight reference line, turned by 0.3 rad and at rest; the
@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
   const bool offset_point = argc > 1 && std::strcmp(argv[1], "--offset-point") == 0;
   if (offset_point) {
     ++first;
-    // The paper's gains were tuned for its own law and diverge under this one (MODEL.md §9):
+    // The paper's gains were tuned for its own law and diverge under this one (docs/model.md §9):
     // untuned gains that hold the line.
     gains = fopid::Gains{4, 0.5, 4, 0.9, 0.8};
   }

@@ -29,7 +29,7 @@ if [ "$report_only" = false ]; then
   "$tool" simulate --scenario all --gains results/table1.json --out results/simulate/optimum > /dev/null
   "$tool" simulate --scenario all --gains results/table1_tau_max_0.5.json --tau-max 0.5 \
     --out results/simulate/optimum_tau_max_0.5 > /dev/null
-  # Table 1 for the offset-point controller (MODEL §9, look-ahead 0.2 m), without and with the limit.
+  # Table 1 for the offset-point controller (docs/model.md §9, look-ahead 0.2 m), without and with the limit.
   "$tool" --scenario all --budget 4000 --optimizer all --quiet --controller offset_point \
     --out results/offset_point.json --markdown results/offset_point.md
   "$tool" --scenario all --budget 4000 --optimizer all --quiet --controller offset_point --tau-max 0.5 \

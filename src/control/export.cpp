@@ -96,7 +96,7 @@ std::string define(const std::string& name, const std::string& value, const std:
   return line + " /* " + comment + " */\n";
 }
 
-// Everything after the tables: the controller's state and its functions (MODEL.md §2).
+// Everything after the tables: the controller's state and its functions (docs/model.md §2).
 const char* kFunctions = R"(/* The controller's state: the last FOPID_MEMORY_LENGTH posture errors of each channel. */
 typedef struct {
   double history[3][FOPID_MEMORY_LENGTH]; /* ring buffers of e_x (m), e_y (m), e_theta (rad) */
@@ -178,7 +178,7 @@ static inline void fopid_step(fopid_controller *c, const double error[3], double
   fopid_torques(u, reference_acceleration, cos(theta), sin(theta), omega, tau_right, tau_left);
 }
 
-/* The offset point (FOPID_OFFSET_POINT 1; MODEL.md section 9): the point P = (x + l cos theta,
+/* The offset point (FOPID_OFFSET_POINT 1; docs/model.md section 9): the point P = (x + l cos theta,
    y + l sin theta) at l = FOPID_LOOKAHEAD_M ahead of the axle is linearised exactly. From the
    reference q_d, q_d', q_d'' (x, y, theta each) and the measured pose: error = P_d - P on x and
    y (error[2] = 0: the theta channel is not used) and P_d'' (m/s^2). */

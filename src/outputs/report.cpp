@@ -88,10 +88,10 @@ std::string operator_text(const SimOptions& o) {
   return "";
 }
 
-// Which control law the result tuned (MODEL.md §2 or §9).
+// Which control law the result tuned (docs/model.md §2 or §9).
 std::string controller_text(const SimOptions& o) {
   if (o.controller.structure == ControlStructure::offset_point) {
-    return "the offset-point controller (look-ahead " + g6(o.controller.lookahead_m) + " m, MODEL §9)";
+    return "the offset-point controller (look-ahead " + g6(o.controller.lookahead_m) + " m, docs/model.md §9)";
   }
   return "the paper's computed-torque controller";
 }

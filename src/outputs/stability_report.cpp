@@ -106,7 +106,7 @@ std::string stability_section(const std::vector<std::string>& paths, const std::
             stable + " |\n";
   }
   std::string out =
-      "Loop margins of the idealised channel and the long-horizon probes (`fopid_tune analyze`, MODEL §10): "
+      "Loop margins of the idealised channel and the long-horizon probes (`fopid_tune analyze`, docs/model.md §10): "
       "the discrete phase margin and Ms as the controller runs at T0, the continuous phase margin, the growth "
       "rate σ of the line's lateral error over the probe, the paper-structure prediction m d v / I, and whether "
       "every scenario's probe is stable.\n\n"
@@ -121,7 +121,7 @@ std::string stability_section(const std::vector<std::string>& paths, const std::
            "a lateral error only through the CG offset d (erratum E8), so the mode s = m d v / I is not "
            "moved by the gains at all; the paper's 60 s horizons hide it.";
     if (offset_point_holds) {
-      out += " What to use instead: `--controller offset_point` (MODEL §9), which linearises a point ahead of "
+      out += " What to use instead: `--controller offset_point` (docs/model.md §9), which linearises a point ahead of "
              "the axle exactly: its line probe above is stable, the lateral error decaying.";
     }
     out += "\n";

@@ -27,7 +27,7 @@
 
 namespace fopid::sim {
 
-// MODEL.md §2: the FOPID on the pose error of c, acc = q_d'' + u, computed torque.
+// docs/model.md §2: the FOPID on the pose error of c, acc = q_d'' + u, computed torque.
 template <std::size_t W>
 class PaperLaw {
  public:
@@ -56,7 +56,7 @@ class PaperLaw {
   double cos_theta_[W], sin_theta_[W];
 };
 
-// MODEL.md §9: the FOPID on the offset point's error e_P (channels x, y; the θ channel is fed
+// docs/model.md §9: the FOPID on the offset point's error e_P (channels x, y; the θ channel is fed
 // zeros and its output unused), a_P = P_d'' + u, exact linearisation of P.
 template <std::size_t W>
 class OffsetPointLaw {

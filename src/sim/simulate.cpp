@@ -82,7 +82,7 @@ bool finite_state(double x, double y, double theta, double v, double omega) {
 // per-lane plant draws live in `integrate` (and the torque limit in `compute_torques`), a
 // measured pose (true pose + noise) feeds `control` and the heading of `compute_torques` while
 // `measure` keeps the true error for the costs and the divergence rule, and the control law
-// (MODEL.md §2 or §9) is what `control` feeds the operator and what `compute_torques` does with
+// (docs/model.md §2 or §9) is what `control` feeds the operator and what `compute_torques` does with
 // its output.
 template <std::size_t W, class Operator, class Law>
 class LaneSimulation {

@@ -1,4 +1,4 @@
-// The long-horizon probe (MODEL.md §10): the envelope fit on signals of known growth, and the
+// The long-horizon probe (docs/model.md §10): the envelope fit on signals of known growth, and the
 // lateral mode of the paper's law (σ = m d v / I, erratum E8) against the offset point's.
 #include <gtest/gtest.h>
 
@@ -126,7 +126,7 @@ TEST(Stability, AnalysisRecordsTheIssuesFields) {
                           "predicted_growth_rate_per_s"}) {
     EXPECT_TRUE(j["probes"][0].contains(key)) << key;
   }
-  // MODEL.md §10's independent computation: discrete ωc 3.245 rad/s, PM 5.8°, Ms 9.96;
+  // docs/model.md §10's independent computation: discrete ωc 3.245 rad/s, PM 5.8°, Ms 9.96;
   // continuous ωc 3.237 rad/s, PM 16.8°, Ms 3.44.
   EXPECT_NEAR(*a.discrete.crossover_rad_s, 3.245, 0.01 * 3.245);
   EXPECT_NEAR(*a.discrete.phase_margin_deg, 5.8, 0.5);

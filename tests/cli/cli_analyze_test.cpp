@@ -1,4 +1,4 @@
-// `fopid_tune analyze`: the fields, the margins of MODEL.md §10's independent
+// `fopid_tune analyze`: the fields, the margins of docs/model.md §10's independent
 // computation, the line probe at m d v / I, the offset point holding the line, and the analysis
 // file through `plot` (Bode and Nyquist figures) and `report` (the stability section).
 #include <gmock/gmock.h>

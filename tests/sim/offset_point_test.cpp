@@ -1,4 +1,4 @@
-// The offset-point controller (MODEL.md §9): exact linearisation, a hand-derived first sample,
+// The offset-point controller (docs/model.md §9): exact linearisation, a hand-derived first sample,
 // the lateral error and the heading on a 2000 s line, lanes, and the fast GL (gl_fft) agreeing
 // with the direct sum.
 #include <gtest/gtest.h>
@@ -24,7 +24,7 @@ SimOptions offset_point(double lookahead_m = 0.2) {
   return options;
 }
 
-// MODEL.md §9's untuned gains.
+// docs/model.md §9's untuned gains.
 const Gains kUntuned{4, 0.5, 4, 0.9, 0.8};
 
 TEST(OffsetPoint, AccelerationOfThePointEqualsTheCommandUnderExactCancellation) {

@@ -1,5 +1,5 @@
 #pragma once
-// The long-horizon probe (MODEL.md §10): a scenario's reference continued for a long horizon
+// The long-horizon probe (docs/model.md §10): a scenario's reference continued for a long horizon
 // (default 3600 s) under given gains, and the growth rate of the lateral error's envelope.
 //
 // The scenario is run as it is, with its horizon set to horizon_s: a segment reference goes on
@@ -17,7 +17,7 @@
 // over the whole probe (9.6e-5 /s at 3600 s): a slower mode needs more than twice the horizon to
 // double and is not told apart from the fit's own spread over that horizon, while the paper's
 // lateral mode (m d v / I = 1.8e-3 /s on the line) is 19 times faster. A run that diverges (the
-// divergence rule of MODEL.md §5) is unstable whatever the fit, and is fitted over the windows
+// divergence rule of docs/model.md §5) is unstable whatever the fit, and is fitted over the windows
 // before it (none if it diverges in the transient).
 //
 // With full-memory GL (`gl`) the probe runs `gl_fft`, the same sum by an exact FFT convolution

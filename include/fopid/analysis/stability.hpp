@@ -1,9 +1,9 @@
 #pragma once
-// The stability analysis of one gain set (`fopid_tune analyze`, MODEL.md §10): the loop margins
+// The stability analysis of one gain set (`fopid_tune analyze`, docs/model.md §10): the loop margins
 // of the idealised channel, continuous and discrete, and the long-horizon probe of every scenario.
 //
 // The margins depend on the gains and T0 only: the idealised channel is a double integrator
-// under either structure (exact in continuous time for the offset point, MODEL.md §9; for the
+// under either structure (exact in continuous time for the offset point, docs/model.md §9; for the
 // paper's law it leaves out the m d v ω term, erratum E8, which is what the probe measures). The
 // discrete form further assumes the commanded acceleration is held over each sample (the torques
 // are). T0 is the scenarios' (they must agree).

@@ -1,12 +1,12 @@
 #pragma once
-// Which control law turns the FOPID's output into wheel torques (MODEL.md §2 and §9).
+// Which control law turns the FOPID's output into wheel torques (docs/model.md §2 and §9).
 //
-//  * paper         the paper's computed-torque law on the axle point c (MODEL.md §2): three
+//  * paper         the paper's computed-torque law on the axle point c (docs/model.md §2): three
 //                  channels x, y, θ, acc = q_d'' + u, torques by Sᵀ-projection. It leaves
 //                  m d v ω uncancelled, and on a straight line the lateral error grows like
 //                  e^{(m d v / I) t} for any gains (erratum E8).
 //  * offset_point  exact linearisation of the point P = (x + l cosθ, y + l sinθ) a look-ahead l
-//                  ahead of the axle (MODEL.md §9): two channels (P's x and y), a_P = P_d'' + u,
+//                  ahead of the axle (docs/model.md §9): two channels (P's x and y), a_P = P_d'' + u,
 //                  and torques from the nominal dynamics that cancel every term, so that P'' = a_P
 //                  exactly on the nominal robot; the heading is internal and settles for forward
 //                  motion.

@@ -12,7 +12,7 @@
 //      u_c,k = Σ_{j=0..min(k, M−1)} fopid_kernel[j] e_c,k−j          (c = x, y, θ)
 //
 //    then the computed torque of controller.hpp, or (FOPID_OFFSET_POINT 1, a controller tuned
-//    with the offset point, MODEL.md §9) the offset point's error and torques of
+//    with the offset point, docs/model.md §9) the offset point's error and torques of
 //    control_structure.hpp (fopid_offset_point_step; both laws are in every header). Both weight sets are there to check or re-scale
 //    the gains on the target; the functions use the fused kernel only (one dot product per
 //    channel). This is the `gl_short` operator with memory_length M (controller.hpp), which is

@@ -1,6 +1,6 @@
 #pragma once
 // The loop figures of an analysis (`fopid_tune plot ANALYSIS.json --out DIR`), drawn with
-// gnuplot: the Bode and Nyquist plots of the idealised channel's open loop L (MODEL.md §10),
+// gnuplot: the Bode and Nyquist plots of the idealised channel's open loop L (docs/model.md §10),
 // continuous and discrete, each as PNG and/or SVG:
 //
 //   bode_continuous, bode_discrete        |L| (dB) and ∠L (°) against ω (rad/s, log axis), the

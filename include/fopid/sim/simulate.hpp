@@ -22,7 +22,7 @@
 namespace fopid {
 
 struct SimOptions {
-  ControllerSettings controller;  // the paper's law (default) or the offset point, MODEL.md §9
+  ControllerSettings controller;  // the paper's law (default) or the offset point, docs/model.md §9
   FractionalSettings fractional;
   Criterion criterion = Criterion::iae;
   double error_cap = 10.0;    // e_cap: |e| cap and divergence threshold (m or rad); > 0

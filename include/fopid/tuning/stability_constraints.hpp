@@ -6,7 +6,7 @@
 // constraint keeps its cost; one that breaks any is charged
 //     penalised cost = ceiling + 1 + violation,
 // where `ceiling` is the sum over the scenarios of the largest cost a run can have (every sample
-// charged e_cap on every channel, MODEL.md §5: no run costs more) and `violation` > 0 measures by
+// charged e_cap on every channel, docs/model.md §5: no run costs more) and `violation` > 0 measures by
 // how much the constraints are broken (the sum of the terms below). So every infeasible candidate
 // ranks after every feasible one, and infeasible ones rank by their violation. The terms:
 //   phase margin   max(0, min PM − PM) in degrees (PM of the discrete loop; a loop with no gain
