@@ -30,8 +30,9 @@ double median(std::vector<double> values) {
 void ProbeSettings::validate(const Scenario& scenario) const {
   const std::string field = "ProbeSettings::horizon_s = " + format_double(horizon_s);
   if (!(std::isfinite(horizon_s) && horizon_s >= kMinProbeHorizon_s && horizon_s <= kMaxProbeHorizon_s)) {
-    throw InputError(field + ": must be a finite number in [" + format_double(kMinProbeHorizon_s) + ", " +
-                     format_double(kMaxProbeHorizon_s) + "] s");
+    throw InputError(field + ": must be a finite number in [" +
+                     std::to_string(static_cast<long long>(kMinProbeHorizon_s)) + ", " +
+                     std::to_string(static_cast<long long>(kMaxProbeHorizon_s)) + "] s");
   }
   const double samples = horizon_s / scenario.sample_time_s;
   if (std::abs(samples - std::round(samples)) > 1e-9 * samples) {

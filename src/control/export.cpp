@@ -143,17 +143,9 @@ static inline void fopid_control(fopid_controller *c, const double error[3], dou
   }
 }
 
-/* The computed torque for the commanded acceleration q_d'' + u, each wheel clipped to
-   +-FOPID_TAU_MAX_N_M if the robot has a limit. omega: measured yaw rate (rad/s). N m. */
-static inline void fopid_torques(const double u[3], const double reference_acceleration[3],
-                                 double cos_theta, double sin_theta, double omega,
-                                 double *tau_right, double *tau_left) {
-  const double m = FOPID_MASS_KG, d = FOPID_CG_OFFSET_M;
-  const double acc_x = reference_acceleration[0] + u[0];
-  const double acc_y = reference_acceleration[1] + u[1];
-  const double acc_theta = reference_acceleration[2] + u[2];
-  const double force = m * (cos_theta * acc_x + sin_theta * acc_y) + m * d * omega * omega;
-  const double moment = m * d * (sin_theta * acc_x - cos_theta * acc_y) + FOPID_INERTIA_KG_M2 * acc_theta;
+/* The wheel torques (r/2)(F +- N/L) of a forward force F (N) and a yaw moment N (N m), each
+   clipped to +-FOPID_TAU_MAX_N_M if the robot has a limit. */
+static inline void fopid_wheel_torques(double force, double moment, double *tau_right, double *tau_left) {
   const double half_radius = 0.5 * FOPID_WHEEL_RADIUS_M;
   double right = half_radius * (force + moment / FOPID_HALF_AXLE_M);
   double left = half_radius * (force - moment / FOPID_HALF_AXLE_M);
@@ -165,6 +157,20 @@ static inline void fopid_torques(const double u[3], const double reference_accel
 #endif
   *tau_right = right;
   *tau_left = left;
+}
+
+/* The computed torque for the commanded acceleration q_d'' + u, each wheel clipped to
+   +-FOPID_TAU_MAX_N_M if the robot has a limit. omega: measured yaw rate (rad/s). N m. */
+static inline void fopid_torques(const double u[3], const double reference_acceleration[3],
+                                 double cos_theta, double sin_theta, double omega,
+                                 double *tau_right, double *tau_left) {
+  const double m = FOPID_MASS_KG, d = FOPID_CG_OFFSET_M;
+  const double acc_x = reference_acceleration[0] + u[0];
+  const double acc_y = reference_acceleration[1] + u[1];
+  const double acc_theta = reference_acceleration[2] + u[2];
+  const double force = m * (cos_theta * acc_x + sin_theta * acc_y) + m * d * omega * omega;
+  const double moment = m * d * (sin_theta * acc_x - cos_theta * acc_y) + FOPID_INERTIA_KG_M2 * acc_theta;
+  fopid_wheel_torques(force, moment, tau_right, tau_left);
 }
 
 /* One control sample, every FOPID_T0_S seconds (hold the torques in between):
@@ -207,17 +213,7 @@ static inline void fopid_offset_point_torques(const double u[3], const double re
   const double omega_dot = (-sin_theta * acc_x + cos_theta * acc_y - v * omega) / l;
   const double force = m * (v_dot + d * omega * omega);
   const double moment = FOPID_INERTIA_KG_M2 * omega_dot - m * d * v * omega;
-  const double half_radius = 0.5 * FOPID_WHEEL_RADIUS_M;
-  double right = half_radius * (force + moment / FOPID_HALF_AXLE_M);
-  double left = half_radius * (force - moment / FOPID_HALF_AXLE_M);
-#if FOPID_HAS_TAU_MAX
-  if (right > FOPID_TAU_MAX_N_M) right = FOPID_TAU_MAX_N_M;
-  if (right < -FOPID_TAU_MAX_N_M) right = -FOPID_TAU_MAX_N_M;
-  if (left > FOPID_TAU_MAX_N_M) left = FOPID_TAU_MAX_N_M;
-  if (left < -FOPID_TAU_MAX_N_M) left = -FOPID_TAU_MAX_N_M;
-#endif
-  *tau_right = right;
-  *tau_left = left;
+  fopid_wheel_torques(force, moment, tau_right, tau_left);
 }
 
 /* One sample of the offset-point controller, every FOPID_T0_S seconds: the reference q_d, q_d',

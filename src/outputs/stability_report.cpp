@@ -121,8 +121,9 @@ std::string stability_section(const std::vector<std::string>& paths, const std::
            "a lateral error only through the CG offset d (erratum E8), so the mode s = m d v / I is not "
            "moved by the gains at all; the paper's 60 s horizons hide it.";
     if (offset_point_holds) {
-      out += " What to use instead: `--controller offset_point` (docs/model.md §9), which linearises a point ahead of "
-             "the axle exactly: its line probe above is stable, the lateral error decaying.";
+      out += " What to use instead: the offset-point controller (controller type `offset_point`, docs/model.md §9), "
+             "which linearises a point ahead of the axle exactly: its line probe above is stable, the lateral error "
+             "decaying.";
     }
     out += "\n";
   }

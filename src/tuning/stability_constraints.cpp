@@ -17,8 +17,6 @@ constexpr double kProbeFailure = 10.0;
 constexpr double kUnstableLoop = 180.0;
 constexpr double kInfiniteSensitivity = 1000.0;
 
-const std::string kWhere = "StabilityConstraints::";
-
 }  // namespace
 
 std::size_t StabilityConstraints::count() const {
@@ -29,14 +27,14 @@ void StabilityConstraints::validate(const std::vector<Scenario>& scenarios) cons
   if (min_phase_margin_deg) {
     const double pm = *min_phase_margin_deg;
     if (!(std::isfinite(pm) && pm > 0 && pm <= kMaxPhaseMarginDeg)) {
-      throw InputError(kWhere + "min_phase_margin_deg = " + format_double(pm) + ": must be in (0, " +
+      throw InputError("StabilityConstraints::min_phase_margin_deg = " + format_double(pm) + ": must be in (0, " +
                        format_double(kMaxPhaseMarginDeg) + "] degrees");
     }
   }
   if (max_sensitivity) {
     const double ms = *max_sensitivity;
     if (!(std::isfinite(ms) && ms > 1 && ms <= kMaxSensitivityLimit)) {
-      throw InputError(kWhere + "max_sensitivity = " + format_double(ms) + ": must be in (1, " +
+      throw InputError("StabilityConstraints::max_sensitivity = " + format_double(ms) + ": must be in (1, " +
                        format_double(kMaxSensitivityLimit) + "] (Ms >= 1 for every loop of relative degree 2)");
     }
   }
@@ -47,7 +45,9 @@ void StabilityConstraints::validate(const std::vector<Scenario>& scenarios) cons
     } catch (const InputError& e) {
       std::string message = e.what();
       const std::string field = "ProbeSettings::horizon_s";
-      if (message.rfind(field, 0) == 0) message = kWhere + "probe_horizon_s" + message.substr(field.size());
+      if (message.rfind(field, 0) == 0) {
+        message = "StabilityConstraints::probe_horizon_s" + message.substr(field.size());
+      }
       throw InputError(message);
     }
   }

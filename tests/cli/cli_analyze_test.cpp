@@ -80,7 +80,7 @@ TEST(CliAnalyze, OffsetPointHoldsTheLineAndPlotAndReportTakeTheFile) {
   const std::string text = read_file(dir.file("README.md"));
   EXPECT_THAT(text, HasSubstr("## Stability: loop margins and long-horizon probes"));
   EXPECT_THAT(text, HasSubstr("**What the paper's controller cannot do.**"));
-  EXPECT_THAT(text, HasSubstr("--controller offset_point"));
+  EXPECT_THAT(text, HasSubstr("controller type `offset_point`"));
 }
 
 }  // namespace

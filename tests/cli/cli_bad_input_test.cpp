@@ -267,7 +267,7 @@ const char* const kTuneFlagCases[][2] = {
     {"--max-sensitivity 0.5", "--max-sensitivity = 0.5: must be in (1, 1000]"},
     {"--max-sensitivity 1e999", "--max-sensitivity = \"1e999\": must be a finite number"},
     {"--require-stable --probe-horizon 10", "--probe-horizon = 10: must be a finite number in [100, 100000] s"},
-    {"--require-stable --probe-horizon 1e6", "--probe-horizon = 1000000: must be a finite number in [100, 100000] s"},
+    {"--require-stable --probe-horizon 1e6", "--probe-horizon = 1e+06: must be a finite number in [100, 100000] s"},
     {"--require-stable --probe-horizon 1000.05", "--probe-horizon = 1000.05: must be a whole number of samples of scenario line (T0 = 0.1 s)"},
     {"--probe-horizon 1000", "--probe-horizon = 1000: only used with --require-stable (it sets the probes' horizon); give --require-stable too, or leave it out"},
     // the command line itself

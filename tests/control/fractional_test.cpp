@@ -223,7 +223,7 @@ TEST(FractionalSettings, RejectsBadValuesWithTheirNames) {
                                             "FractionalSettings::band_high_rad_s = 40: must be > "
                                             "FractionalSettings::band_low_rad_s (0.001)")));
   EXPECT_THAT([] { fractional_method_from_string("gll", "--fractional"); },
-              ThrowsMessage<InputError>(HasSubstr("expected one of: gl, gl_short, gl_blocked, oustaloup")));
+              ThrowsMessage<InputError>(HasSubstr("expected one of: gl, gl_short, gl_blocked, gl_fft, oustaloup")));
   for (const std::string& name : fractional_method_names()) {
     EXPECT_EQ(to_string(fractional_method_from_string(name, "x")), name);
   }

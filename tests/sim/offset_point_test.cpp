@@ -12,6 +12,7 @@
 #include "fopid/model/robot.hpp"
 #include "fopid/model/scenario.hpp"
 #include "fopid/sim/simulate.hpp"
+#include "fopid/support/errors.hpp"
 #include "fopid/tuning/paper_problem.hpp"
 
 namespace fopid {
@@ -101,7 +102,10 @@ TEST(OffsetPoint, LateralErrorDecaysAndHeadingSettlesOnA2000sLine) {
   const auto heading = [](const TraceRow& row) { return row.e_theta; };
   // The paper's law grows the lateral error to ~0.09 m by 2000 s (issue 11); this one decays.
   EXPECT_LT(largest(1500, 2000, lateral), 1e-6);
-  EXPECT_LT(largest(1500, 2000, lateral), 1e-2 * largest(200, 500, lateral) + 1e-12);
+  // It decays from window to window (about e^{−0.0009 t}, docs/model.md §10's probe).
+  EXPECT_LT(largest(1500, 2000, lateral), 0.1 * largest(200, 500, lateral));
+  EXPECT_LT(largest(1500, 2000, lateral), largest(1000, 1500, lateral));
+  EXPECT_LT(largest(1000, 1500, lateral), largest(500, 1000, lateral));
   EXPECT_LT(largest(1500, 2000, heading), 1e-6);
   // Along the line the point leads: c settles on the line, at the reference's position.
   EXPECT_LT(largest(1500, 2000, [](const TraceRow& row) { return row.e_x; }), 1e-6);
