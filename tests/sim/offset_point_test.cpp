@@ -111,6 +111,22 @@ TEST(OffsetPoint, LateralErrorDecaysAndHeadingSettlesOnA2000sLine) {
   EXPECT_LT(largest(1500, 2000, [](const TraceRow& row) { return row.e_x; }), 1e-6);
 }
 
+TEST(OffsetPoint, UntunedGainsCostWhatAnIndependentModelGives) {
+  // docs/model.md §9: an implementation independent of the tool (full-memory GL, IAE) gives 15.79
+  // for (4, 0.5, 4, 0.9, 0.8) at l = 0.2 m over the five scenarios (printed to four digits).
+  double total = 0;
+  for (const std::string& id : paper_scenario_ids()) {
+    total += simulate(CompiledScenario(builtin_scenario(id)), kUntuned, offset_point()).cost;
+  }
+  EXPECT_NEAR(total, 15.79, 1e-3 * 15.79);
+  // And at l = 0.05 m the same gains diverge on at least one scenario.
+  bool diverged = false;
+  for (const std::string& id : paper_scenario_ids()) {
+    diverged = diverged || simulate(CompiledScenario(builtin_scenario(id)), kUntuned, offset_point(0.05)).metrics.diverged;
+  }
+  EXPECT_TRUE(diverged);
+}
+
 TEST(OffsetPoint, TheRecordedControllerRoundTrips) {
   const ControllerSettings s{ControlStructure::offset_point, 0.35};
   EXPECT_EQ(s.to_json(), (nlohmann::json{{"type", "offset_point"}, {"lookahead_m", 0.35}}));
