@@ -120,6 +120,7 @@ if(FOPID_MAN_PAGE)
       "plot|draw the figures of a result file with gnuplot"
       "eval|evaluate candidate gains read as JSON lines on standard input"
       "report|write the Markdown report of result files"
+      "study|compare optimisers and controller structures over K seeds each"
       "analyze|loop margins and the long-horizon probe of given gains")
   foreach(entry ${FOPID_COMMAND_NAMES})
     string(REPLACE "|" ";" entry "${entry}")

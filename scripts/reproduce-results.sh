@@ -61,3 +61,5 @@ done
   results/analysis/paper.json results/analysis/optimum.json results/analysis/optimum_tau_max_0.5.json \
   results/analysis/offset_point.json results/analysis/offset_point_tau_max_0.5.json \
   --figures results/figures --out results/README.md > /dev/null
+# The optimiser and controller-structure studies (results/study/).
+scripts/reproduce-study.sh "$@"

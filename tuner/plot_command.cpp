@@ -5,6 +5,8 @@
 #include "output_plan.hpp"
 #include "fopid/outputs/loop_figures.hpp"
 #include "fopid/outputs/plots.hpp"
+#include "fopid/outputs/study_figures.hpp"
+#include "fopid/outputs/study_file.hpp"
 #include "fopid/support/errors.hpp"
 #include "fopid/tuning/paper_problem.hpp"
 #include "stop_signal.hpp"
@@ -19,6 +21,28 @@ const char* const kModelFlags[] = {"--scenario",      "--robot",      "--substep
                                    "--oustaloup-order", "--band-low", "--band-high",       "--error-cap",
                                    "--controller",    "--lookahead"};
 
+// Draws with `draw(options)` (which returns the figure files), stopping cleanly on Ctrl-C.
+template <typename Draw>
+int draw_figures(const PlotCommand& command, PlotOptions& options, Draw draw) {
+  require_gnuplot(options.gnuplot);
+  const StopOnSignal stop;
+  options.stop_flag = &stop.flag();
+  try {
+    const std::vector<std::string> files = draw(options);
+    std::cout << "wrote " << files.size() << " figures to " << command.out_dir << "\n";
+  } catch (const PlotInterrupted& e) {
+    std::cerr << "fopid_tune: " << e.what() << "\n";
+    return kInterruptedStatus;
+  }
+  return 0;
+}
+
+// The figures of a study file (study_figures.hpp), from its runs.
+int plot_study_file(const PlotCommand& command, PlotOptions& options) {
+  const StudyStatistics statistics = statistics_of(read_study_file(command.input_file));
+  return draw_figures(command, options, [&](const PlotOptions& o) { return plot_study(statistics, command.out_dir, o); });
+}
+
 }  // namespace
 
 void add_plot_command(CLI::App& app, PlotCommand& command) {
@@ -26,8 +50,8 @@ void add_plot_command(CLI::App& app, PlotCommand& command) {
       "plot", "draw figures with gnuplot: paths and posture errors of the gains of a result file of tune "
               "(and its convergence), of a metrics file of simulate, or of --gains on --scenario");
   sub->add_option("input", command.input_file,
-                  "result JSON file of fopid_tune tune, metrics.json of simulate, or an analysis file of analyze "
-                  "(its Bode and Nyquist figures)")
+                  "result JSON file of fopid_tune tune, metrics.json of simulate, a study JSON file of fopid_tune "
+                  "study, or an analysis file of analyze (its Bode and Nyquist figures)")
       ->check(not_empty());
   sub->add_option("--gains", command.gains,
                   "instead of a file: paper, initial, Kp=..,Ki=..,Kd=..,a=..,b=.., Kp,Ki,Kd,a,b, or a JSON file; "
@@ -67,19 +91,11 @@ int run_plot(const PlotCommand& command) {
                          " records the scenarios and settings it was made with)");
       }
     }
+    if (is_study_file(command.input_file)) return plot_study_file(command, options);
     if (is_analysis_file(command.input_file)) {
       // An analysis of `analyze`: the Bode and Nyquist figures of its gains.
-      require_gnuplot(options.gnuplot);
-      const StopOnSignal stop;
-      options.stop_flag = &stop.flag();
-      try {
-        const std::vector<std::string> files = plot_analysis_path(command.input_file, command.out_dir, options);
-        std::cout << "wrote " << files.size() << " figures to " << command.out_dir << "\n";
-      } catch (const PlotInterrupted& e) {
-        std::cerr << "fopid_tune: " << e.what() << "\n";
-        return kInterruptedStatus;
-      }
-      return 0;
+      return draw_figures(command, options,
+                          [&](const PlotOptions& o) { return plot_analysis_path(command.input_file, command.out_dir, o); });
     }
     subject = figures_of_file(command.input_file);
   } else {
@@ -88,17 +104,7 @@ int run_plot(const PlotCommand& command) {
     const std::vector<Scenario> scenarios = command.model.scenarios();
     subject = figures_of_gains(scenarios, command.model.sim_options(scenarios), gains, "--gains " + command.gains);
   }
-  require_gnuplot(options.gnuplot);
-  const StopOnSignal stop;
-  options.stop_flag = &stop.flag();
-  try {
-    const std::vector<std::string> files = plot_figures(subject, command.out_dir, options);
-    std::cout << "wrote " << files.size() << " figures to " << command.out_dir << "\n";
-  } catch (const PlotInterrupted& e) {
-    std::cerr << "fopid_tune: " << e.what() << "\n";
-    return kInterruptedStatus;
-  }
-  return 0;
+  return draw_figures(command, options, [&](const PlotOptions& o) { return plot_figures(subject, command.out_dir, o); });
 }
 
 }  // namespace fopid::cli
