@@ -9,6 +9,7 @@
 #include "commands.hpp"
 #include "stop_signal.hpp"
 #include "flag_checks.hpp"
+#include "mpi_startup.hpp"
 #include "output_plan.hpp"
 #include "fopid/outputs/results.hpp"
 #include "fopid/support/errors.hpp"
@@ -175,6 +176,7 @@ void add_tune_command(CLI::App& app, TuneCommand& command) {
   sub->add_option("--threads", command.threads, "threads for the simulations (0: all cores)")
       ->check(whole_number_of<int>())
       ->capture_default_str();
+  add_rank_timeout_flag(*sub, command.rank_timeout_s);
   sub->add_option("--out", command.out_file, "result JSON file (-: standard output, without Table 1)")
       ->check(not_empty())
       ->capture_default_str();
@@ -257,6 +259,9 @@ int run_tune(const TuneCommand& command, const std::string& command_line) {
   check_tune_outputs(command, job.scenarios);
   const OutputPlan outputs = output_plan(command);
   outputs.check();
+  // Under mpirun the workers' start-up messages are taken here: a rank that cannot build the
+  // problem ends the job before any work.
+  job.evaluator = job_evaluator(command.threads, command.rank_timeout_s);
   warn_if_nothing_searched(job);
 
   TuneObserver observer(command.quiet);
@@ -264,9 +269,14 @@ int run_tune(const TuneCommand& command, const std::string& command_line) {
   stop_requested.store(false);
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
+  // mpirun passes SIGUSR1 on to every rank and otherwise leaves the job alone, where Ctrl-C
+  // makes it kill the ranks a second after SIGTERM: `kill -USR1 <mpirun>` stops as Ctrl-C
+  // stops one process.
+  if (running_under_mpi()) std::signal(SIGUSR1, request_stop);
   const TuneOutcome outcome = run_tune_job(job);
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
+  if (running_under_mpi()) std::signal(SIGUSR1, SIG_DFL);
   observer.finish();
 
   if (outcome.runs.empty()) {
@@ -280,6 +290,7 @@ int run_tune(const TuneCommand& command, const std::string& command_line) {
   if (!outputs.uses_standard_output()) std::cout << table;
   if (!command.quiet) {
     for (const OptimizerRun& run : outcome.runs) std::cerr << run.result.brief_report() << "\n";
+    if (const std::string traffic = mpi_traffic_summary(); !traffic.empty()) std::cerr << traffic << "\n";
     if (command.out_file != "-") std::cerr << "wrote " << command.out_file << "\n";
   }
   warn_if_best_diverges(job, outcome);

@@ -6,6 +6,7 @@
 
 #include "fopid/model/scenario.hpp"
 #include "fopid/sim/simulate.hpp"
+#include "fopid/tuning/batch_evaluator.hpp"
 #include "fopid/tuning/optimizer.hpp"
 #include "fopid/tuning/paper_problem.hpp"
 #include "fopid/tuning/run_observer.hpp"
@@ -24,6 +25,9 @@ struct TuneJob {
   int threads = 1;                               // 0: one per core (resolve_thread_count)
   // Stability constraints every optimiser respects (stability_constraints.hpp); none by default.
   StabilityConstraints constraints;
+  // Runs the problem's batches (batch_evaluator.hpp; e.g. an MpiEvaluator over MPI ranks), not
+  // owned; null: the problem's own OpenMP threads. The result does not depend on it.
+  BatchEvaluator* evaluator = nullptr;
   // Watches every run of the job (run_observer.hpp): progress, and stop requests (e.g. Ctrl-C),
   // after which the job stops before its next batch. Not owned; may be null.
   RunObserver* observer = nullptr;
@@ -56,6 +60,7 @@ struct TuneOutcome {
   std::size_t best_run = 0;        // index of the run with the lowest best cost
   bool interrupted = false;
   int threads = 0;                 // the threads the job ran on (job.threads resolved)
+  int ranks = 1;                   // the processes that evaluated its batches
 };
 
 // Runs every optimiser of the job on a fresh TuningProblem with the job's budget and seed.
