@@ -19,7 +19,7 @@ namespace {
 const char* const kModelFlags[] = {"--scenario",      "--robot",      "--substeps",        "--tau-max",
                                    "--criterion",     "--fractional", "--memory-length",   "--block-length",
                                    "--oustaloup-order", "--band-low", "--band-high",       "--error-cap",
-                                   "--controller",    "--lookahead"};
+                                   "--controller",    "--lookahead",  "--uncertainty"};
 
 // Draws with `draw(options)` (which returns the figure files), stopping cleanly on Ctrl-C.
 template <typename Draw>
@@ -101,6 +101,11 @@ int run_plot(const PlotCommand& command) {
   } else {
     const Gains gains = parse_gains(command.gains, "--gains", paper_gains_names());
     check_simulation_gains(gains, "--gains");
+    if (!command.model.uncertainty.empty()) {
+      throw InputError("--uncertainty = \"" + command.model.uncertainty +
+                       "\": plot draws the held-out figures of a robust result file (tune --uncertainty); "
+                       "for given gains use simulate --uncertainty --draws");
+    }
     const std::vector<Scenario> scenarios = command.model.scenarios();
     subject = figures_of_gains(scenarios, command.model.sim_options(scenarios), gains, "--gains " + command.gains);
   }

@@ -16,7 +16,7 @@
 #include "fopid/tuning/checkpoint.hpp"
 #include "fopid/tuning/fixed_parameters.hpp"
 #include "fopid/tuning/optimizer_registry.hpp"
-#include "fopid/tuning/optimizers/ea.hpp"
+#include "fopid/tuning/optimizers/pagmo.hpp"
 #include "fopid/tuning/paper_problem.hpp"
 #include "fopid/tuning/run_observer.hpp"
 #include "fopid/tuning/tuning.hpp"
@@ -107,17 +107,18 @@ class TuneObserver final : public RunObserver {
 
 void warn(const std::string& message) { std::cerr << "fopid_tune: warning: " << message << "\n"; }
 
-// A budget that only pays for the first batch searches nothing: the EA's first generation is
-// its initial population (the initial point and random points), NLopt's first point the
-// initial one.
+// A budget that only pays for the first batch searches nothing: the first generation of the EA
+// and of pagmo's optimisers is their initial population (the initial point and random points),
+// NLopt's first point the initial one. Random search has nothing else to do.
 void warn_if_nothing_searched(const TuneJob& job) {
   const std::int64_t budget = job.run.budget;
+  const std::vector<std::string>& pagmo = pagmo_optimizer_names();
   for (const std::string& name : job.optimizers) {
-    const bool ea = name == "ea";
+    if (name == "random") continue;
+    const bool population_first =
+        name == "ea" || std::find(pagmo.begin(), pagmo.end(), name) != pagmo.end();
     const std::int64_t first_batch =
-        job.run.population > 0 ? job.run.population
-        : ea ? static_cast<std::int64_t>(EaSettings{}.population_per_parameter * kParameterCount)
-             : 1;
+        population_first ? make_optimizer(name)->population(job.run, job.bounds) : 1;
     if (budget > first_batch) continue;
     if (budget == 1) {
       warn("--budget = 1: " + name + " evaluates the initial point only and searches nothing");
@@ -155,6 +156,8 @@ OutputPlan output_plan(const TuneCommand& command) {
   plan.input("--resume", command.resume_file, "--checkpoint");
   plan.input("--robot", command.model.robot_file);
   plan.input("--initial", command.initial);
+  plan.input("--uncertainty", command.model.uncertainty);
+  for (const std::string& file : command.robust.validate_gains) plan.input("--validate-gains", file);
   for (const std::string& file : scenario_files(command.model.scenario)) plan.input("--scenario", file);
   return plan;
 }
@@ -168,7 +171,9 @@ void add_tune_command(CLI::App& app, TuneCommand& command) {
   sub->add_option("--budget", command.budget, "evaluations per optimiser run (exactly)")
       ->check(whole_number_of<std::int64_t>())
       ->capture_default_str();
-  sub->add_option("--optimizer", command.optimizer, "ea, crs2, isres, esch, or all")
+  sub->add_option("--optimizer", command.optimizer,
+                  "ea, crs2, isres, esch, neldermead, sbplx, cmaes, xnes, pso, sade, de1220, gaco, "
+                  "nsga2, random; all (ea, crs2, isres, esch) or every (all of them)")
       ->capture_default_str();
   sub->add_option("--seed", command.seed, "random seed of every optimiser")
       ->check(unsigned_whole_number())
@@ -202,6 +207,7 @@ void add_tune_command(CLI::App& app, TuneCommand& command) {
                   "hold parameters at values, e.g. a=1,b=1 (integer PID) or Ki=0,a=1 (PD^b); each inside --bounds")
       ->check(not_empty());
   sub->add_flag("--quiet", command.quiet, "no progress line on stderr");
+  command.robust.add_to(*sub, /*validation=*/true);
   sub->add_flag("--require-stable", command.require_stable,
                 "every scenario's long-horizon probe must be stable (a probe per candidate: slow)");
   command.min_phase_margin_option =
@@ -233,8 +239,9 @@ int run_tune(const TuneCommand& command, const std::string& command_line) {
   fixed.apply_to_bounds(job.bounds, "--fix");
   job.run.initial =
       fixed.apply_to_point(parse_gains(command.initial, "--initial", paper_gains_names()).to_vector());
-  job.optimizers = command.optimizer == "all" ? optimizer_names()
-                                               : std::vector<std::string>{command.optimizer};
+  job.optimizers = command.optimizer == "all"     ? classic_optimizer_names()
+                   : command.optimizer == "every" ? optimizer_names()
+                                                  : std::vector<std::string>{command.optimizer};
   job.threads = command.threads;  // 0: all cores
   job.constraints.require_stable = command.require_stable;
   if (command.min_phase_margin_option->count() > 0) job.constraints.min_phase_margin_deg = command.min_phase_margin_deg;
@@ -246,6 +253,12 @@ int run_tune(const TuneCommand& command, const std::string& command_line) {
                      "or leave it out");
   }
   job.checkpoint_file = command.checkpoint_file;
+  job.robust = command.robust.settings(command.model.uncertainty_set(job.scenarios));
+  for (const std::string& file : command.robust.validate_gains) {
+    const Gains gains = parse_gains(file, "--validate-gains", {});
+    check_simulation_gains(gains, "--validate-gains " + file);
+    job.validate_gains.push_back({file, gains});
+  }
   Checkpoint resumed;
   if (!command.resume_file.empty()) {
     resumed = load_checkpoint(command.resume_file);

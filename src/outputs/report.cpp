@@ -4,6 +4,7 @@
 #include "support/json_reader.hpp"
 
 #include <algorithm>
+#include <functional>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -13,6 +14,7 @@
 #include "fopid/outputs/table1.hpp"
 #include "fopid/support/errors.hpp"
 #include "outputs/paper_reference.hpp"
+#include "outputs/robust_report.hpp"
 #include "outputs/wording.hpp"
 #include "support/text.hpp"
 
@@ -255,19 +257,26 @@ std::string findings(const Section& section, double settle, bool& lemniscate_pos
   return out;
 }
 
-std::string figures(const Section& section, const ReportOptions& options) {
-  const ResultFile& r = section.input->result;
+// The Markdown of figure `name` of the section's figure folder; throws if it is not drawn yet.
+std::function<std::string(const std::string&, const std::string&)> image_of(const Section& section,
+                                                                            const ReportOptions& options) {
   const fs::path dir = fs::path(options.figures_dir) / section.stem;
   const fs::path report_dir = fs::path(options.out_file).parent_path();
-  auto image = [&](const std::string& name, const std::string& alt) {
+  const std::string path = section.input->path;
+  return [dir, report_dir, path](const std::string& name, const std::string& alt) {
     const fs::path file = dir / (name + ".png");
     if (!fs::is_regular_file(file)) {
       throw InputError("ReportOptions::figures_dir: " + file.string() +
-                       ": not found (draw the figures first: fopid_tune plot " +
-                       section.input->path + " --out " + dir.string() + ")");
+                       ": not found (draw the figures first: fopid_tune plot " + path + " --out " +
+                       dir.string() + ")");
     }
     return "![" + alt + "](" + link(file, report_dir) + ")";
   };
+}
+
+std::string figures(const Section& section, const ReportOptions& options) {
+  const ResultFile& r = section.input->result;
+  const auto image = image_of(section, options);
   std::string out = "| path of the robot | posture errors |\n|---|---|\n";
   for (const Scenario& s : r.scenarios) {
     out += "| " + image(s.id + "_path", s.id + ": path") + " | " + image(s.id + "_errors", s.id + ": errors") + " |\n";
@@ -297,6 +306,12 @@ bool paper_scenarios_only(const ResultFile& r) {
 
 // A section's heading: "Table 1" for the paper's scenarios (the table the paper's Table 1 is).
 std::string heading(const ResultFile& r) {
+  // A robust result's robot is the uncertainty set's (its draws' limits), not the nominal one's.
+  if (r.robust) {
+    return std::string(paper_scenarios_only(r) ? "Robust Table 1" : "Robust tuned gains") +
+           ": for the robot as it will be (an uncertainty set, " + r.robust->risk.to_string() + " over " +
+           std::to_string(r.robust->samples) + " draws)";
+  }
   return (paper_scenarios_only(r) ? "Table 1 " : "Tuned gains ") + limit_text(r);
 }
 
@@ -383,11 +398,12 @@ std::string results_report(const std::vector<ReportInput>& inputs, const ReportO
              "before the stop, not the results of the searches asked for.\n\n";
     }
     out += table1_markdown(r) + "\n";
+    out += robust_report_section(r, image_of(s, options));
     out += "Per scenario: the cost (" + upper(to_string(r.options.criterion)) +
            " over x, y, θ) and the largest errors after the transient.\n\n";
     out += scenario_table(s, options.settle_time_s) + "\n";
     out += "Findings:\n\n" + findings(s, options.settle_time_s, lemniscate_position_missed) + "\n";
-    out += "### Figures " + limit_text(r) + "\n\n";
+    out += "### Figures " + (r.robust ? std::string("of the nominal robot") : limit_text(r)) + "\n\n";
     out += std::string("Tuned gains (") + kGainsColourName + ") beside the paper's gains (" + kPaperColourName +
            ") on the same axes; the reference in thin black. Paths are drawn to scale, except those more than " +
            g6(kFreeAspectRatio) + " times longer one way than the other (such as a straight line), whose short side is "

@@ -4,10 +4,12 @@
 #include <array>
 #include <cassert>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "fopid/control/controller.hpp"
 #include "fopid/model/plant.hpp"
+#include "fopid/sim/drawn_scenario.hpp"
 #include "fopid/support/angles.hpp"
 #include "fopid/support/errors.hpp"
 #include "fopid/support/sincos.hpp"
@@ -73,22 +75,26 @@ bool finite_state(double x, double y, double theta, double v, double omega) {
 
 // One closed-loop run of `count` <= W candidates in lock-step on one scenario, with the lane
 // operator `Operator` (lane_operators.hpp) and the control law `Law` (lane_laws.hpp) chosen once
-// for the run. Unused lanes repeat the first
-// candidate. Every sample goes through the same named phases, in this order:
+// for the run. Unused lanes repeat the first candidate. Every sample goes through the same named phases, in this order:
 //
 //   measure → retire diverged lanes → add costs → control → torques → trace → integrate
 //
-// A phase touches only its own part of the state, so that what comes next has one place each:
-// per-lane plant draws live in `integrate` (and the torque limit in `compute_torques`), a
-// measured pose (true pose + noise) feeds `control` and the heading of `compute_torques` while
-// `measure` keeps the true error for the costs and the divergence rule, and the control law
-// (docs/model.md §2 or §9) is what `control` feeds the operator and what `compute_torques` does with
-// its output.
+// A phase touches only its own part of the state, so that what comes next has one place each.
+// Each lane may run its own draw of an uncertainty set (docs/model.md §7; `draws` null or one
+// DrawnScenario per lane, a null one the nominal plant): its plant lives in `integrate`, its
+// torque limit in `compute_torques`, and its measured pose (true pose + the draw's noise) feeds
+// `control` and `compute_torques`, while `measure` keeps the true error for the costs and the
+// divergence rule. A lane without a draw, or with a draw of no spread, no noise and the nominal
+// limit, computes the nominal run's numbers bit for bit: its noise is 0.0 (x + 0.0 = x), its
+// limit the robot's (+∞ for none: clamping to ±∞ changes nothing) and its plant's cross terms ±0.
+// The control law `Law` (docs/model.md §2 or §9) is what `control` feeds the operator and what
+// `compute_torques` makes of its output, both from the measured pose; the clip to each lane's
+// limit is the simulator's (the actuators'), the same for every law.
 template <std::size_t W, class Operator, class Law>
 class LaneSimulation {
  public:
   LaneSimulation(const CompiledScenario& compiled, const Gains* gains, std::size_t count,
-                 const SimOptions& options)
+                 const SimOptions& options, const DrawnScenario* const* draws)
       : compiled_(compiled),
         scenario_(compiled.scenario()),
         options_(options),
@@ -97,12 +103,26 @@ class LaneSimulation {
         active_count_(count),
         lane_gains_(lane_gains(gains, count)),
         controller_({lane_gains_, scenario_.robot, scenario_.sample_time_s, options.fractional, samples_}),
-        law_(options.controller, scenario_.robot),
-        plant_(scenario_.robot),
+        control_robot_(unlimited(scenario_.robot)),
+        law_(options.controller, control_robot_),
         costs_(W, CostAccumulator(scenario_.sample_time_s, samples_, options.error_cap)) {
     assert(count >= 1 && count <= W);
     assert(samples_ >= 1);
+    const PlantCoefficients nominal = PlantCoefficients::of(PlantRobot::from(scenario_.robot));
+    constexpr double kUnlimited = std::numeric_limits<double>::infinity();
     for (std::size_t l = 0; l < W; ++l) {
+      const DrawnScenario* draw = draws != nullptr ? draws[l < count ? l : 0] : nullptr;
+      assert(draw == nullptr || &draw->compiled() == &compiled);
+      lane_draw_[l] = draw;
+      plants_.set(l, draw != nullptr ? draw->plant() : nominal);
+      const std::optional<double>& limit = draw != nullptr ? draw->tau_max_N_m() : scenario_.robot.tau_max_N_m;
+      tau_limit_[l] = limit.value_or(kUnlimited);
+      // A lane without noise reads the same zeros at every sample: no branch in `measure`.
+      const double* noise = draw != nullptr ? draw->pose_noise_at_sample(0) : nullptr;
+      noise_[l] = noise != nullptr ? noise : kNoNoise;
+      noise_stride_[l] = noise != nullptr ? 3 : 0;
+      disturbed_ = disturbed_ || (draw != nullptr ? draw->disturbance_at_sample(0)
+                                                  : compiled.disturbance_at_sample(0)) != nullptr;
       active_[l] = l < count;
       state_.x[l] = scenario_.start.x;
       state_.y[l] = scenario_.start.y;
@@ -119,7 +139,7 @@ class LaneSimulation {
     }
     for (std::size_t k = 0; k < samples_; ++k) {
       const ReferencePoint& ref = compiled_.reference(k);
-      measure(ref);
+      measure(k, ref);
       retire_diverged(k, ref);
       if (active_count_ == 0) break;
       add_costs(k);
@@ -143,12 +163,26 @@ class LaneSimulation {
     return out;
   }
 
-  // The posture error e = q_d − q of every lane, θ wrapped to (−π, π].
-  void measure(const ReferencePoint& ref) {
+  // The control law's robot: the actuators' clip is each lane's own (tau_limit_).
+  static Robot unlimited(Robot robot) {
+    robot.tau_max_N_m.reset();
+    return robot;
+  }
+
+  // The true posture error e = q_d − q of every lane (costs, divergence), the measured pose
+  // q̂ = q + n and its error ê = q_d − q̂ (the controller's), θ errors wrapped to (−π, π].
+  void measure(std::size_t k, const ReferencePoint& ref) {
     for (std::size_t l = 0; l < W; ++l) {
+      const double* n = noise_[l] + noise_stride_[l] * k;
       error_[0][l] = ref.q[0] - state_.x[l];
       error_[1][l] = ref.q[1] - state_.y[l];
       error_[2][l] = wrap_angle(ref.q[2] - state_.theta[l]);
+      pose_.x[l] = state_.x[l] + n[0];
+      pose_.y[l] = state_.y[l] + n[1];
+      pose_.theta[l] = state_.theta[l] + n[2];
+      measured_error_[0][l] = ref.q[0] - pose_.x[l];
+      measured_error_[1][l] = ref.q[1] - pose_.y[l];
+      measured_error_[2][l] = wrap_angle(ref.q[2] - pose_.theta[l]);
     }
   }
 
@@ -171,7 +205,10 @@ class LaneSimulation {
       state_.theta[l] = ref.q[2];
       state_.v[l] = 0.0;
       state_.omega[l] = 0.0;
-      for (std::size_t c = 0; c < kChannels; ++c) error_[c][l] = 0.0;
+      pose_.x[l] = ref.q[0];
+      pose_.y[l] = ref.q[1];
+      pose_.theta[l] = ref.q[2];
+      for (std::size_t c = 0; c < kChannels; ++c) error_[c][l] = measured_error_[c][l] = 0.0;
     }
   }
 
@@ -187,13 +224,24 @@ class LaneSimulation {
     }
   }
 
-  // u_k = Kp e_k + Ki I^a[e]_k + Kd D^b[e]_k on every channel of the law's error.
+  // u_k = Kp ê_k + Ki I^a[ê]_k + Kd D^b[ê]_k on every channel of the law's error, which it
+  // forms from the measured pose.
   void control(std::size_t k, const ReferencePoint& ref) {
-    controller_.update(k, law_.controller_error(ref, state_, error_), u_);
+    sin_cos_lanes<W>(pose_.theta, pose_.sin_theta, pose_.cos_theta);
+    controller_.update(k, law_.controller_error(ref, pose_, measured_error_), u_);
   }
 
-  // The law's torques for u_k at the measured state.
-  void compute_torques(const ReferencePoint& ref) { law_.torques(ref, state_, u_, tau_right_, tau_left_); }
+  // The law's torques (the nominal robot, no limit) for u_k at the measured pose and the true
+  // v, ω, clipped to each lane's actuator limit.
+  void compute_torques(const ReferencePoint& ref) {
+    law_.torques(ref, pose_, state_, u_, tau_right_, tau_left_);
+#pragma omp simd
+    for (std::size_t l = 0; l < W; ++l) {
+      // min(max(τ, −limit), limit) is std::clamp's value, NaN included.
+      tau_right_[l] = std::min(std::max(tau_right_[l], -tau_limit_[l]), tau_limit_[l]);
+      tau_left_[l] = std::min(std::max(tau_left_[l], -tau_limit_[l]), tau_limit_[l]);
+    }
+  }
 
   void record_trace(std::size_t k, const ReferencePoint& ref, SimResult* results) const {
     const double t = static_cast<double>(k) * scenario_.sample_time_s;
@@ -205,11 +253,21 @@ class LaneSimulation {
     }
   }
 
-  // The plant over [t_k, t_k+1] under the held torques (RK4, n_sub steps).
+  // Each lane's plant over [t_k, t_k+1] under the held torques and its disturbance (RK4, n_sub
+  // steps).
   void integrate(std::size_t k) {
-    plant_.advance_lanes<W>(state_, tau_right_, tau_left_, compiled_.disturbance_at_sample(k),
-                            scenario_.sample_time_s / scenario_.substeps, scenario_.substeps);
+    const double* disturbance[W];
+    if (disturbed_) {
+      for (std::size_t l = 0; l < W; ++l) {
+        disturbance[l] = lane_draw_[l] != nullptr ? lane_draw_[l]->disturbance_at_sample(k)
+                                                  : compiled_.disturbance_at_sample(k);
+      }
+    }
+    advance_plant_lanes<W>(plants_, state_, tau_right_, tau_left_, disturbed_ ? disturbance : nullptr,
+                           scenario_.sample_time_s / scenario_.substeps, scenario_.substeps);
   }
+
+  static constexpr double kNoNoise[3] = {0.0, 0.0, 0.0};
 
   const CompiledScenario& compiled_;
   const Scenario& scenario_;
@@ -219,32 +277,39 @@ class LaneSimulation {
   std::size_t active_count_;
   const std::array<Gains, W> lane_gains_;
   Operator controller_;
+  const Robot control_robot_;            // the nominal robot without a limit (the law's)
   Law law_;
-  const Plant plant_;
+  PlantLanes<W> plants_;                 // each lane's plant
+  const DrawnScenario* lane_draw_[W];    // each lane's draw; null: nominal
+  double tau_limit_[W];                  // each lane's clip, N·m (+∞: none)
+  const double* noise_[W];               // each lane's n_0 (kNoNoise without noise) …
+  std::size_t noise_stride_[W];          // … and n_k at noise_[l] + stride · k (0: kNoNoise)
+  bool disturbed_ = false;               // some lane has a disturbance
   std::vector<CostAccumulator> costs_;  // one per lane
   bool active_[W];                      // not yet diverged (and carrying a candidate)
   StateLanes<W> state_;
-  ChannelLanes<W> error_, u_;
+  sim::MeasuredPoseLanes<W> pose_;               // q̂ = q + n and θ̂'s sine and cosine
+  ChannelLanes<W> error_, measured_error_, u_;  // e (true), ê (measured), u
   double tau_right_[W], tau_left_[W];
 };
 
 // The lane operator and the control law are chosen here, once per run.
 template <std::size_t W, class Law>
 void simulate_lanes_with(const CompiledScenario& compiled, const Gains* gains, std::size_t count,
-                         const SimOptions& options, SimResult* results) {
+                         const SimOptions& options, SimResult* results, const DrawnScenario* const* draws) {
   switch (options.fractional.method) {
     case FractionalMethod::gl:
     case FractionalMethod::gl_short:
-      LaneSimulation<W, sim::GlWindowLanes<W>, Law>(compiled, gains, count, options).run(results);
+      LaneSimulation<W, sim::GlWindowLanes<W>, Law>(compiled, gains, count, options, draws).run(results);
       return;
     case FractionalMethod::gl_blocked:
-      LaneSimulation<W, sim::GlBlockedLanes<W>, Law>(compiled, gains, count, options).run(results);
+      LaneSimulation<W, sim::GlBlockedLanes<W>, Law>(compiled, gains, count, options, draws).run(results);
       return;
     case FractionalMethod::gl_fft:
-      LaneSimulation<W, sim::GlFftLanes<W>, Law>(compiled, gains, count, options).run(results);
+      LaneSimulation<W, sim::GlFftLanes<W>, Law>(compiled, gains, count, options, draws).run(results);
       return;
     case FractionalMethod::oustaloup:
-      LaneSimulation<W, sim::OustaloupLanes<W>, Law>(compiled, gains, count, options).run(results);
+      LaneSimulation<W, sim::OustaloupLanes<W>, Law>(compiled, gains, count, options, draws).run(results);
       return;
   }
   throw std::logic_error("simulate_lanes: unknown FractionalMethod");
@@ -252,13 +317,14 @@ void simulate_lanes_with(const CompiledScenario& compiled, const Gains* gains, s
 
 template <std::size_t W>
 void simulate_lanes(const CompiledScenario& compiled, const Gains* gains, std::size_t count,
-                    const SimOptions& options, SimResult* results) {
+                    const SimOptions& options, SimResult* results,
+                    const DrawnScenario* const* draws = nullptr) {
   switch (options.controller.structure) {
     case ControlStructure::paper:
-      simulate_lanes_with<W, sim::PaperLaw<W>>(compiled, gains, count, options, results);
+      simulate_lanes_with<W, sim::PaperLaw<W>>(compiled, gains, count, options, results, draws);
       return;
     case ControlStructure::offset_point:
-      simulate_lanes_with<W, sim::OffsetPointLaw<W>>(compiled, gains, count, options, results);
+      simulate_lanes_with<W, sim::OffsetPointLaw<W>>(compiled, gains, count, options, results, draws);
       return;
   }
   throw std::logic_error("simulate_lanes: unknown ControlStructure");
@@ -273,25 +339,65 @@ SimResult simulate(const CompiledScenario& compiled, const Gains& gains, const S
   return result;
 }
 
-void simulate_batch(const CompiledScenario& compiled, std::span<const Gains> gains,
-                    const SimOptions& options, std::span<SimResult> results) {
-  if (gains.size() != results.size()) {
-    throw std::logic_error("simulate_batch: " + std::to_string(gains.size()) + " gains but " +
-                           std::to_string(results.size()) + " result slots");
-  }
-  options.validate(compiled.scenario().sample_time_s);
+namespace {
+
+// Groups of up to kSimulationLanes runs, lane i of a group being gains[i] (on draws[i] if any).
+void simulate_groups(const CompiledScenario& compiled, std::span<const Gains> gains,
+                     const DrawnScenario* const* draws, const SimOptions& options,
+                     std::span<SimResult> results) {
   for (std::size_t first = 0; first < gains.size(); first += kSimulationLanes) {
     const std::size_t count = std::min(kSimulationLanes, gains.size() - first);
+    const DrawnScenario* const* lane_draws = draws != nullptr ? draws + first : nullptr;
     // A lone candidate (NLopt asks for one point at a time) or a small group (the EA's population
     // shrinks to 4) is not worth eight lanes.
     if (count == 1) {
-      simulate_lanes<1>(compiled, gains.data() + first, 1, options, results.data() + first);
+      simulate_lanes<1>(compiled, gains.data() + first, 1, options, results.data() + first, lane_draws);
     } else if (count <= 4) {
-      simulate_lanes<4>(compiled, gains.data() + first, count, options, results.data() + first);
+      simulate_lanes<4>(compiled, gains.data() + first, count, options, results.data() + first, lane_draws);
     } else {
-      simulate_lanes<kSimulationLanes>(compiled, gains.data() + first, count, options, results.data() + first);
+      simulate_lanes<kSimulationLanes>(compiled, gains.data() + first, count, options,
+                                       results.data() + first, lane_draws);
     }
   }
+}
+
+void check_slots(const char* what, std::size_t gains, std::size_t slots) {
+  if (gains != slots) {
+    throw std::logic_error(std::string(what) + ": " + std::to_string(gains) + " gains but " +
+                           std::to_string(slots) + " slots");
+  }
+}
+
+}  // namespace
+
+void simulate_batch(const CompiledScenario& compiled, std::span<const Gains> gains,
+                    const SimOptions& options, std::span<SimResult> results) {
+  check_slots("simulate_batch", gains.size(), results.size());
+  options.validate(compiled.scenario().sample_time_s);
+  simulate_groups(compiled, gains, nullptr, options, results);
+}
+
+SimResult simulate(const CompiledScenario& compiled, const Gains& gains, const DrawnScenario& draw,
+                   const SimOptions& options) {
+  SimResult result;
+  const DrawnScenario* const draws[1] = {&draw};
+  simulate_drawn_batch(compiled, std::span<const Gains>(&gains, 1), draws, options,
+                       std::span<SimResult>(&result, 1));
+  return result;
+}
+
+void simulate_drawn_batch(const CompiledScenario& compiled, std::span<const Gains> gains,
+                          std::span<const DrawnScenario* const> draws, const SimOptions& options,
+                          std::span<SimResult> results) {
+  check_slots("simulate_drawn_batch", gains.size(), results.size());
+  check_slots("simulate_drawn_batch", gains.size(), draws.size());
+  for (const DrawnScenario* draw : draws) {
+    if (draw == nullptr || &draw->compiled() != &compiled) {
+      throw std::logic_error("simulate_drawn_batch: a draw of another scenario, or none");
+    }
+  }
+  options.validate(compiled.scenario().sample_time_s);
+  simulate_groups(compiled, gains, draws.data(), options, results);
 }
 
 }  // namespace fopid

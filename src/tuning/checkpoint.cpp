@@ -326,14 +326,17 @@ json job_identity_json(const TuneJob& job) {
     bounds[std::string(kParameterNames[i])] = {job.bounds.lower[i], job.bounds.upper[i]};
   }
   json identity = {{"version", std::string(version())},
-          {"scenarios", scenarios},
-          {"simulation", job.simulation.to_json()},
-          {"bounds", bounds},
-          {"budget", job.run.budget},
-          {"seed", job.run.seed},
-          {"initial", gains_to_json(Gains::from_vector(job.run.start_point(job.bounds)))},
-          {"population", job.run.population},
-          {"optimizers", job.optimizers}};
+                   {"scenarios", scenarios},
+                   {"simulation", job.simulation.to_json()},
+                   {"bounds", bounds},
+                   {"budget", job.run.budget},
+                   {"seed", job.run.seed},
+                   {"initial", gains_to_json(Gains::from_vector(job.run.start_point(job.bounds)))},
+                   {"population", job.run.population},
+                   {"optimizers", job.optimizers}};
+  // A robust job's objective (the set, M, the risk); the validation does not steer the search, so
+  // it may differ on resume. A nominal job's identity is as before: its checkpoints still fit.
+  if (job.robust) identity["robust"] = job.robust->objective_json();
   // A job without constraints keeps the identity it had before they existed.
   if (job.constraints.any()) identity["constraints"] = job.constraints.to_json();
   return identity;
@@ -351,9 +354,11 @@ json checkpoint_to_json(const Checkpoint& checkpoint) {
 Checkpoint checkpoint_from_json(const json& j, const std::string& file) {
   const ObjectReader r(j, file, "");
   const std::string schema = r.string("schema");
-  if (schema != kCheckpointSchema && schema != kCheckpointSchemaV1) {
+  if (schema != kCheckpointSchema && schema != kCheckpointSchemaV2 &&
+      schema != kCheckpointSchemaV1) {
     r.fail("schema", " = \"" + schema + "\": not a checkpoint of this program (expected \"" +
-                         kCheckpointSchema + "\" or \"" + kCheckpointSchemaV1 + "\")");
+                         kCheckpointSchema + "\", \"" + kCheckpointSchemaV2 + "\" or \"" +
+                         kCheckpointSchemaV1 + "\")");
   }
   const bool schema_v1 = schema == kCheckpointSchemaV1;
   Checkpoint checkpoint;
@@ -366,6 +371,11 @@ Checkpoint checkpoint_from_json(const json& j, const std::string& file) {
         run_from(ObjectReader(completed[i], file, at), file, at, schema_v1));
   }
   const json& current = r.field("current");
+  if (!current.is_null() && schema != kCheckpointSchema) {
+    r.fail("current", " (schema \"" + schema + "\"): an EA run in progress saved by an earlier " +
+                          "version of the EA, which this EA cannot go on from; run the job again " +
+                          "from its start");
+  }
   if (!current.is_null()) {
     checkpoint.current = ea_from(ObjectReader(current, file, "current"), file);
   }
