@@ -290,6 +290,15 @@ if(FOPID_BUILD_TESTS)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/run_scipy_example.sh $<TARGET_FILE:fopid_tune>
                    ${CMAKE_CURRENT_SOURCE_DIR}/examples/scipy_de.py)
   set_tests_properties(example_scipy_de PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+  # Short tuning runs whose recorded costs a second implementation of docs/model.md re-computes
+  # (tests/independent/: Python's standard library only).
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME independent_model_costs
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/independent/tuned_costs_test.py
+                     $<TARGET_FILE:fopid_tune>)
+    set_tests_properties(independent_model_costs PROPERTIES TIMEOUT 300)
+  endif()
   if(FOPID_BUILD_EXAMPLES)
     add_test(NAME example_standalone_controller COMMAND standalone_controller)
     add_test(NAME example_standalone_offset_point COMMAND standalone_controller --offset-point)

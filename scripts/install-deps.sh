@@ -5,6 +5,7 @@ packages=(cmake make g++ libeigen3-dev libnlopt-cxx-dev nlohmann-json3-dev libcl
           libpagmo-dev
           libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox libfftw3-dev pkgconf
           libopenmpi-dev openmpi-bin  # MPI: mpirun -np N fopid_tune
+          python3  # tests/independent/: the second implementation of docs/model.md
           clang libclang-rt-dev libomp-dev)  # clang, its sanitizer runtimes and OpenMP: the fuzzer
 missing=()
 for p in "${packages[@]}"; do

@@ -22,7 +22,7 @@ void ModelFlags::add_to(CLI::App& command) {
                        ->check(finite_number());
   command.add_option("--criterion", criterion, "cost criterion: iae, ise, itae, itse")
       ->capture_default_str();
-  command.add_option("--fractional", fractional, "fractional operator: gl, gl_short, gl_blocked, oustaloup")
+  command.add_option("--fractional", fractional, "fractional operator: gl, gl_short, gl_blocked, gl_fft, oustaloup")
       ->capture_default_str();
   command.add_option("--memory-length", fractional_settings.memory_length,
                      "gl_short, gl_blocked: samples summed exactly")

@@ -1,5 +1,6 @@
 // Loop margins of the idealised channel (docs/model.md §10) against closed forms, an independent
-// computation and the continuous limit of the discrete loop.
+// computation, a second numeric method (the kernel's own frequency response) and the continuous
+// limit of the discrete loop.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -10,6 +11,7 @@
 
 #include "analysis/loop_test_support.hpp"
 #include "fopid/analysis/loop_margins.hpp"
+#include "fopid/control/controller.hpp"
 #include "fopid/support/errors.hpp"
 #include "fopid/tuning/paper_problem.hpp"
 
@@ -107,6 +109,60 @@ TEST(LoopMargins, PaperAndNominalOptimumMatchTheIndependentComputation) {
   EXPECT_LT(*d.gain_margin_lower_db, 0);
   EXPECT_GT(*d.gain_margin_upper_db, 0);
   EXPECT_GT(*d.upper_phase_crossover_rad_s, *d.crossover_rad_s);
+}
+
+// The discrete margins by a second numeric method (loop_test::kernel_loop_response: L(z) from the
+// impulse responses of the controller's actual GL kernel and of the held double integrator, not
+// from the closed forms (1 − z⁻¹)^α and T0²(z + 1)/(2(z − 1)²) that loop_margins evaluates):
+// the crossover by bisection of |L| = 1, PM = 180° + ∠L there, Ms = max |1/(1 + L)| by a grid and
+// golden-section refinement. Issue 11's bar is PM ±0.5°, crossover ±1 %, Ms ±3 %; the two methods
+// agree far closer (measured: crossover within 3·10⁻⁵ relative, PM 4·10⁻⁴°, Ms 7·10⁻⁵ relative).
+TEST(LoopMargins, DiscreteMarginsAgreeWithTheKernelsOwnFrequencyResponse) {
+  const double T0 = 0.1, epsilon = 1e-3;
+  for (const Gains& g : {paper_optimal_gains(), Gains{20, 5, 9.50682, 0, 0.67235}, Gains{4, 0.5, 4, 0.9, 0.8}}) {
+    const std::vector<double> kernel = fused_gl_kernel(g, T0, 45000);
+    const auto L = [&](double w) { return loop_test::kernel_loop_response(kernel, T0, w, epsilon); };
+    const auto sensitivity = [&](double w) { return 1.0 / std::abs(1.0 + L(w)); };
+    // A log grid over [0.1, 0.999 π/T0]: the last fall of |L| through 1 and the largest |S|.
+    std::vector<double> grid;
+    for (double w = 0.1; w < 0.999 * pi / T0; w *= 1.04) grid.push_back(w);
+    std::vector<double> magnitude, s;
+    for (const double w : grid) {
+      const std::complex<double> l = L(w);
+      magnitude.push_back(std::abs(l));
+      s.push_back(1.0 / std::abs(1.0 + l));
+    }
+    std::size_t fall = 0;
+    for (std::size_t i = 1; i < grid.size(); ++i) {
+      if (magnitude[i - 1] >= 1.0 && magnitude[i] < 1.0) fall = i;
+    }
+    ASSERT_GT(fall, 0u) << to_string(g);
+    double low = grid[fall - 1], high = grid[fall];
+    for (int i = 0; i < 60; ++i) {
+      const double mid = std::sqrt(low * high);
+      (std::abs(L(mid)) >= 1.0 ? low : high) = mid;
+    }
+    const double crossover = std::sqrt(low * high);
+    const double pm = std::remainder(180.0 + kDeg * std::arg(L(crossover)), 360.0);
+    const std::size_t peak = static_cast<std::size_t>(std::max_element(s.begin(), s.end()) - s.begin());
+    double a = grid[peak > 0 ? peak - 1 : 0], b = grid[std::min(peak + 1, grid.size() - 1)];
+    const double golden = (std::sqrt(5.0) - 1) / 2;
+    for (int i = 0; i < 60; ++i) {
+      const double c = b - golden * (b - a), d = a + golden * (b - a);
+      if (sensitivity(c) > sensitivity(d)) {
+        b = d;
+      } else {
+        a = c;
+      }
+    }
+    const double ms = std::max(s[peak], sensitivity(0.5 * (a + b)));
+
+    const LoopMargins m = margins(g, LoopDomain::discrete, T0);
+    ASSERT_TRUE(m.crossover_rad_s && m.phase_margin_deg) << to_string(g);
+    EXPECT_NEAR(*m.crossover_rad_s, crossover, 1e-4 * crossover) << to_string(g);
+    EXPECT_NEAR(*m.phase_margin_deg, pm, 0.01) << to_string(g);
+    EXPECT_NEAR(m.max_sensitivity, ms, 1e-3 * ms) << to_string(g);
+  }
 }
 
 // The hold's delay (ωT0/2) and the GL operators' phase errors (α ωT0/2) vanish with T0: the

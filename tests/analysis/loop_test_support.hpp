@@ -77,6 +77,28 @@ inline double envelope_growth(const Gains& gains, double T0, std::size_t samples
   return last / second;
 }
 
+// The discrete open loop as the controller runs, by a second numeric method: L(z) = C(z) G(z) from
+// the impulse responses themselves — C's the fused GL kernel the simulator convolves (`kernel`,
+// c_0 … c_{N−1}), G's the pulse response of the double integrator under the hold, g_k = T0² (2k − 1)/2
+// for k >= 1 — as Σ c_j z^−j · Σ g_k z^−k at z = r e^{jωT0} with r = 1 + ε (Abel summation: the
+// sums converge geometrically off the unit circle), extrapolated to r = 1 by Richardson from
+// ε and 2ε. `kernel` must be long enough that r^−N is negligible (N ε >= 40).
+inline std::complex<double> kernel_loop_response(const std::vector<double>& kernel, double T0, double omega_rad_s,
+                                                 double epsilon) {
+  using C = std::complex<double>;
+  const auto at = [&](double eps) {
+    const C w = std::polar(1.0 / (1.0 + eps), -omega_rad_s * T0);  // z^−1
+    C controller = 0.0, plant = 0.0, power = 1.0;                   // power = z^−j
+    for (std::size_t j = 0; j < kernel.size(); ++j) {
+      controller += kernel[j] * power;
+      if (j > 0) plant += (0.5 * T0 * T0 * (2.0 * static_cast<double>(j) - 1.0)) * power;
+      power *= w;
+    }
+    return controller * plant;
+  };
+  return 2.0 * at(epsilon) - at(2.0 * epsilon);
+}
+
 inline Gains scaled(Gains g, double factor) {
   g.Kp *= factor;
   g.Ki *= factor;

@@ -507,6 +507,7 @@ const char* const kAnalyzeFlagCases[][2] = {
     {"--scenario line --substeps 1000 --probe-horizon 20000", "--probe-horizon = 20000: scenario line would take 2e+08 RK4 steps (at most 1e7)"},
     {"--controller offset", "--controller = \"offset\": unknown controller (expected one of: paper, offset_point)"},
     {"--lookahead 0", "--lookahead = 0: must be a finite number > 0"},
+    {"--uncertainty default", "--uncertainty = \"default\": analyze studies the nominal loop"},
     {"--gains Kp=-1,Ki=1,Kd=1,a=1,b=1", "--gains Kp = -1: gains must be >= 0"},
     {"--gains {dir}/missing.json", "{dir}/missing.json: file not found"},
     {"--threads -1", "--threads = -1: must be in [0, 1024] (0: all cores)"},

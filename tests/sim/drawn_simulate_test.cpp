@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <tuple>
 #include <vector>
 
+#include "fopid/control/control_structure.hpp"
 #include "fopid/model/draw.hpp"
 #include "fopid/model/plant.hpp"
 #include "fopid/model/uncertainty.hpp"
@@ -48,12 +50,13 @@ void expect_same_runs(const SimResult& a, const SimResult& b) {
   }
 }
 
-class NoSpread : public ::testing::TestWithParam<FractionalMethod> {};
+class NoSpread : public ::testing::TestWithParam<std::tuple<FractionalMethod, ControlStructure>> {};
 
 TEST_P(NoSpread, DrawsGiveTheNominalRunsBitForBit) {
   const UncertaintySet set = set_of(kNoSpread);
   SimOptions options;
-  options.fractional.method = GetParam();
+  options.fractional.method = std::get<0>(GetParam());
+  options.controller.structure = std::get<1>(GetParam());
   options.record_trace = true;
   const std::vector<Gains> gains = eight_gains();
   for (const std::string& id : paper_scenario_ids()) {
@@ -78,9 +81,11 @@ TEST_P(NoSpread, DrawsGiveTheNominalRunsBitForBit) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(EveryOperator, NoSpread,
-                         ::testing::Values(FractionalMethod::gl, FractionalMethod::gl_short,
-                                           FractionalMethod::gl_blocked, FractionalMethod::oustaloup));
+INSTANTIATE_TEST_SUITE_P(EveryOperatorAndLaw, NoSpread,
+                         ::testing::Combine(::testing::Values(FractionalMethod::gl, FractionalMethod::gl_short,
+                                                              FractionalMethod::gl_blocked, FractionalMethod::gl_fft,
+                                                              FractionalMethod::oustaloup),
+                                            ::testing::Values(ControlStructure::paper, ControlStructure::offset_point)));
 
 TEST(DrawnSimulate, EveryLaneIsItsOwnRunBitForBit) {
   // Eight lanes holding different candidates on different draws of the default set (plant,
@@ -152,6 +157,38 @@ TEST(DrawnSimulate, HeadingNoiseEntersTheComputedTorqueLaw) {
   const SimResult nominal = simulate(compiled, none, options);
   EXPECT_NE(noisy.trace[0].tau_R, nominal.trace[0].tau_R);
   EXPECT_EQ(noisy.trace[0].e_theta, nominal.trace[0].e_theta);  // the true error: same start
+}
+
+TEST(DrawnSimulate, TheOffsetPointLawReadsTheMeasuredPose) {
+  // docs/model.md §9 on q̂ = q + n: with u = Kp e_P (Ki = Kd = 0, so the fused kernel is Kp
+  // alone), the first torques are offset_point_torque of e_P at the measured x̂, ŷ, θ̂ and the
+  // true v, ω, computed here by hand from the draw's noise n_0.
+  const Scenario scenario = builtin_scenario("s_shape");
+  const CompiledScenario compiled(scenario);
+  const UncertaintySet set = set_of(R"({"pose_noise": {"x_m": 0.02, "y_m": 0.03, "theta_rad": 0.05}})");
+  const DrawnScenario draw(compiled, draw_scenario(set, scenario, {4, DrawStream::training, 2}));
+  SimOptions options;
+  options.controller = {ControlStructure::offset_point, 0.3};
+  options.record_trace = true;
+  const double kp = 1.5;
+  const SimResult noisy = simulate(compiled, Gains{kp, 0, 0, 0.5, 0.5}, draw, options);
+  const SimResult nominal = simulate(compiled, Gains{kp, 0, 0, 0.5, 0.5}, options);
+
+  const double* n = draw.pose_noise_at_sample(0);
+  ASSERT_NE(n, nullptr);
+  const ReferencePoint ref = evaluate_reference(scenario.reference, 0.0);
+  const double l = 0.3;
+  const double x = scenario.start.x + n[0], y = scenario.start.y + n[1], theta = scenario.start.theta + n[2];
+  const OffsetPointReference p = offset_point_reference(ref.q, ref.dq, ref.ddq, l);
+  const double ex = p.x - (x + l * std::cos(theta)), ey = p.y - (y + l * std::sin(theta));
+  const WheelTorques tau = offset_point_torque(scenario.robot, l, p.ddx + kp * ex, p.ddy + kp * ey, std::cos(theta),
+                                               std::sin(theta), scenario.start_speed_m_s,
+                                               scenario.start_yaw_rate_rad_s);
+  EXPECT_NEAR(noisy.trace[0].tau_R, tau.right, 1e-14);
+  EXPECT_NEAR(noisy.trace[0].tau_L, tau.left, 1e-14);
+  // The noise is large enough to matter, and the cost counts the true error of c.
+  EXPECT_GT(std::abs(noisy.trace[0].tau_R - nominal.trace[0].tau_R), 1e-4);
+  EXPECT_EQ(noisy.trace[0].e_x, nominal.trace[0].e_x);
 }
 
 TEST(DrawnSimulate, EachLaneIsClippedToItsDrawsLimit) {

@@ -18,7 +18,6 @@
 //   e_P   = P_d − (x + l cosθ, y + l sinθ)
 //   v'_cmd = cosθ a_x + sinθ a_y + l ω²,   ω'_cmd = (−sinθ a_x + cosθ a_y − v ω) / l
 //   F = m (v'_cmd + d ω²),   N = I ω'_cmd − m d v ω,   τR,L = (r/2)(F ± N/L), clipped to ±tau_max.
-#include <algorithm>
 #include <array>
 #include <cmath>
 #include <string>
@@ -27,6 +26,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "fopid/control/wheel_torques.hpp"
 #include "fopid/model/robot.hpp"
 
 namespace fopid {
@@ -80,15 +80,7 @@ inline WheelTorques offset_point_torque(const Robot& robot, double lookahead_m, 
   const double omega_dot = (-sin_theta * acc_x + cos_theta * acc_y - v * omega) / lookahead_m;
   const double force = m * (v_dot + d * omega * omega);
   const double moment = robot.inertia_kg_m2 * omega_dot - m * d * v * omega;
-  const double half_radius = 0.5 * robot.wheel_radius_m;
-  WheelTorques tau{half_radius * (force + moment / robot.half_axle_m),
-                   half_radius * (force - moment / robot.half_axle_m)};
-  if (robot.tau_max_N_m) {
-    const double limit = *robot.tau_max_N_m;
-    tau.right = std::clamp(tau.right, -limit, limit);
-    tau.left = std::clamp(tau.left, -limit, limit);
-  }
-  return tau;
+  return wheel_torques(robot, force, moment);
 }
 
 }  // namespace fopid

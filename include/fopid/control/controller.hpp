@@ -6,7 +6,8 @@
 //   u_k   = Kp e_k + Ki I^a[e]_k + Kd D^b[e]_k        (each channel x, y, θ; same gains)
 //   acc_k = q_d''(t_k) + u_k
 //   F = m (cosθ acc_x + sinθ acc_y) + m d ω²,  N = m d (sinθ acc_x − cosθ acc_y) + I acc_θ
-//   τR = (r/2)(F + N/L),  τL = (r/2)(F − N/L),  each clipped to ±tau_max if the robot has one.
+//   τR = (r/2)(F + N/L),  τL = (r/2)(F − N/L),  each clipped to ±tau_max if the robot has one
+//   (wheel_torques.hpp, shared with the offset point).
 //
 // With the Grünwald–Letnikov methods the two fractional sums share the error history, so they are
 // fused into one kernel c_j = Kp δ_j0 + Ki T0^a w_j(−a) + Kd T0^−b w_j(b) and one dot product
@@ -14,7 +15,6 @@
 // backward-difference derivative) up to rounding. The dot products are summed in the
 // simulator's order (eight partial sums, src/control/summation.hpp), so this controller's u_k
 // and torques equal those of fopid::simulate bit for bit for the same errors and heading.
-#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <vector>
@@ -22,6 +22,7 @@
 #include "fopid/control/fractional.hpp"
 #include "fopid/control/gains.hpp"
 #include "fopid/control/online_convolution.hpp"
+#include "fopid/control/wheel_torques.hpp"
 #include "fopid/model/robot.hpp"
 
 namespace fopid {
@@ -38,15 +39,7 @@ inline WheelTorques computed_torque(const Robot& robot, double acc_x, double acc
   const double d = robot.cg_offset_m;
   const double force = m * (cos_theta * acc_x + sin_theta * acc_y) + m * d * omega * omega;
   const double moment = m * d * (sin_theta * acc_x - cos_theta * acc_y) + robot.inertia_kg_m2 * acc_theta;
-  const double half_radius = 0.5 * robot.wheel_radius_m;
-  WheelTorques tau{half_radius * (force + moment / robot.half_axle_m),
-                   half_radius * (force - moment / robot.half_axle_m)};
-  if (robot.tau_max_N_m) {
-    const double limit = *robot.tau_max_N_m;
-    tau.right = std::clamp(tau.right, -limit, limit);
-    tau.left = std::clamp(tau.left, -limit, limit);
-  }
-  return tau;
+  return wheel_torques(robot, force, moment);
 }
 
 class FopidController {
