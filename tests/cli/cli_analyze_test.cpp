@@ -83,5 +83,24 @@ TEST(CliAnalyze, OffsetPointHoldsTheLineAndPlotAndReportTakeTheFile) {
   EXPECT_THAT(text, HasSubstr("controller type `offset_point`"));
 }
 
+TEST(CliAnalyze, ATunedOffsetPointHoldsA1000sLine) {
+  // Issue 11's bar: an offset-point tuning run's gains hold a 1000 s line, the lateral error
+  // decaying (the paper's law grows it at m d v / I whatever the gains).
+  TempDir dir;
+  ASSERT_EQ(run_cli("--scenario all --controller offset_point --budget 100 --quiet --out " + dir.file("op.json")).exit_code, 0);
+  const nlohmann::json tuned = nlohmann::json::parse(read_file(dir.file("op.json")));
+  ASSERT_EQ(tuned["settings"]["controller"]["type"], "offset_point");
+  for (const char* law : {"offset_point", "paper"}) {
+    const auto r = run_cli("analyze --gains " + dir.file("op.json") + " --controller " + law +
+                           " --scenario line --probe-horizon 1000 --out " + dir.file(std::string(law) + ".json"));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  const nlohmann::json held = nlohmann::json::parse(read_file(dir.file("offset_point.json")))["probes"][0];
+  EXPECT_EQ(held["stable"], true);
+  EXPECT_LT(held["growth_rate_per_s"].get<double>(), -1e-4);
+  const nlohmann::json drifted = nlohmann::json::parse(read_file(dir.file("paper.json")))["probes"][0];
+  EXPECT_EQ(drifted["stable"], false);
+}
+
 }  // namespace
 }  // namespace fopid

@@ -1,6 +1,7 @@
 // Robust tuning from the command line (issue 10): tune --uncertainty end to end (the same bytes
 // for any --threads, the robust object, a validated gains file), simulate --draws (every draw's
-// cost and the summary agree with the library), eval --uncertainty.
+// cost and the summary agree with the library), eval --uncertainty, and the offset point (issue 11)
+// tuned robustly under a stability constraint.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -94,6 +95,37 @@ TEST(CliRobust, EvalAnswersTheRobustObjective) {
   const auto other = run_cli("eval --scenario line --uncertainty default --samples 3 --seed 8",
                              R"({"Kp": 5.7632, "Ki": 0.005596, "Kd": 3.296, "a": 0.893, "b": 0.394})" "\n");
   EXPECT_NE(nlohmann::json::parse(other.out)["cost"], answer["cost"]);
+}
+
+TEST(CliRobust, TheOffsetPointTunesRobustlyUnderStabilityConstraints) {
+  // Issue 11 beside issue 10: the offset point on draws of the default set, with a margin
+  // constraint (on the nominal loop), the same bytes for any thread count; the result records the
+  // controller, the robust objective and the constraints, and eval answers its optimum's cost.
+  TempDir dir;
+  const std::string common = "--scenario line,lemniscate --budget 40 --uncertainty default --samples 3 --validate 6 "
+                             "--controller offset_point --lookahead 0.25 --min-phase-margin 20 --seed 5 --quiet";
+  const auto one = run_cli(common + " --threads 1 --out " + dir.file("one.json"));
+  const auto two = run_cli(common + " --threads 2 --out " + dir.file("two.json"));
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  nlohmann::json a = nlohmann::json::parse(read_file(dir.file("one.json")));
+  nlohmann::json b = nlohmann::json::parse(read_file(dir.file("two.json")));
+  for (nlohmann::json* j : {&a, &b}) {
+    j->erase("command");
+    j->erase("threads");
+    for (auto& run : (*j)["runs"]) run.erase("wall_seconds");
+  }
+  EXPECT_EQ(a.dump(), b.dump());
+  EXPECT_EQ(a["settings"]["controller"], (nlohmann::json{{"type", "offset_point"}, {"lookahead_m", 0.25}}));
+  EXPECT_EQ(a["robust"]["samples"], 3);
+  EXPECT_EQ(a["constraints"]["min_phase_margin_deg"], 20.0);
+  ASSERT_EQ(a["constraints"]["optimum_meets_them"], true);
+  EXPECT_GE(a["runs"][0]["constraints"]["discrete_phase_margin_deg"].get<double>(), 20.0);
+  const auto eval = run_cli("eval --scenario line,lemniscate --uncertainty default --samples 3 --seed 5 "
+                            "--controller offset_point --lookahead 0.25",
+                            a["table1"]["optimal"].dump() + "\n");
+  ASSERT_EQ(eval.exit_code, 0) << eval.err;
+  EXPECT_EQ(nlohmann::json::parse(eval.out)["cost"], a["table1"]["optimal_cost"]);
 }
 
 }  // namespace
