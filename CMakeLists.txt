@@ -156,7 +156,8 @@ if(FOPID_MAN_PAGE)
       "plot|draw the figures of a result file with gnuplot"
       "eval|evaluate candidate gains read as JSON lines on standard input"
       "report|write the Markdown report of result files"
-      "study|compare optimisers and controller structures over K seeds each")
+      "study|compare optimisers and controller structures over K seeds each"
+      "analyze|loop margins and the long-horizon probe of given gains")
   foreach(entry ${FOPID_COMMAND_NAMES})
     string(REPLACE "|" ";" entry "${entry}")
     list(GET entry 0 command)
@@ -289,8 +290,18 @@ if(FOPID_BUILD_TESTS)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/run_scipy_example.sh $<TARGET_FILE:fopid_tune>
                    ${CMAKE_CURRENT_SOURCE_DIR}/examples/scipy_de.py)
   set_tests_properties(example_scipy_de PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+  # Short tuning runs whose recorded costs a second implementation of docs/model.md re-computes
+  # (tests/independent/: Python's standard library only).
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME independent_model_costs
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/independent/tuned_costs_test.py
+                     $<TARGET_FILE:fopid_tune>)
+    set_tests_properties(independent_model_costs PROPERTIES TIMEOUT 300)
+  endif()
   if(FOPID_BUILD_EXAMPLES)
     add_test(NAME example_standalone_controller COMMAND standalone_controller)
+    add_test(NAME example_standalone_offset_point COMMAND standalone_controller --offset-point)
   endif()
 endif()
 

@@ -7,13 +7,13 @@ _fopid_tune() {
   local cur="${COMP_WORDS[COMP_CWORD]}"
   local prev=""
   ((COMP_CWORD > 0)) && prev="${COMP_WORDS[COMP_CWORD - 1]}"
-  local commands="tune simulate plot eval report study"
+  local commands="tune simulate plot eval report study analyze"
 
   # The command: the first word that is one; none means tune, the default command.
   local command="" i
   for ((i = 1; i < COMP_CWORD; i++)); do
     case "${COMP_WORDS[i]}" in
-      tune | simulate | plot | eval | report | study)
+      tune | simulate | plot | eval | report | study | analyze)
         command="${COMP_WORDS[i]}"
         break
         ;;
@@ -21,13 +21,13 @@ _fopid_tune() {
   done
 
   local model="--scenario --robot --substeps --tau-max --criterion --fractional --memory-length
-    --block-length --oustaloup-order --band-low --band-high --error-cap --uncertainty"
+    --block-length --oustaloup-order --band-low --band-high --controller --lookahead --error-cap --uncertainty"
   local flags
   case "${command:-tune}" in
     tune)
       flags="$model --budget --optimizer --seed --threads --rank-timeout --out --markdown --bounds
         --checkpoint --resume --initial --population --fix --quiet --plot --gnuplot --export --export-header
-        --export-memory --samples --risk --validate --validate-gains"
+        --export-memory --require-stable --min-phase-margin --max-sensitivity --probe-horizon --samples --risk --validate --validate-gains"
       ;;
     study)
       flags="$model --optimizer --seeds --seed-base --budget --threads --rank-timeout --bounds --initial
@@ -37,6 +37,7 @@ _fopid_tune() {
     eval) flags="$model --threads --rank-timeout --samples --risk --seed" ;;
     plot) flags="$model --gains --out --format --gnuplot" ;;
     report) flags="--figures --out --settle" ;;
+    analyze) flags="$model --gains --probe-horizon --threads --out --markdown" ;;
   esac
   flags="--help $flags"
 
@@ -55,7 +56,11 @@ _fopid_tune() {
       return
       ;;
     --fractional)
-      COMPREPLY=($(compgen -W "gl gl_short gl_blocked oustaloup" -- "$cur"))
+      COMPREPLY=($(compgen -W "gl gl_short gl_blocked gl_fft oustaloup" -- "$cur"))
+      return
+      ;;
+    --controller)
+      COMPREPLY=($(compgen -W "paper offset_point" -- "$cur"))
       return
       ;;
     --format)
@@ -108,7 +113,7 @@ _fopid_tune() {
     --budget | --seed | --threads | --population | --bounds | --substeps | --tau-max | \
       --memory-length | --block-length | --oustaloup-order | --band-low | --band-high | \
       --error-cap | --export-memory | --settle | --seeds | --seed-base | --fix | --best-known | \
-      --rank-timeout | --samples | --validate | --draws)
+      --lookahead | --probe-horizon | --min-phase-margin | --max-sensitivity | --rank-timeout | --samples | --validate | --draws)
       return  # a number or a list typed by hand
       ;;
   esac

@@ -22,7 +22,7 @@ void ModelFlags::add_to(CLI::App& command) {
                        ->check(finite_number());
   command.add_option("--criterion", criterion, "cost criterion: iae, ise, itae, itse")
       ->capture_default_str();
-  command.add_option("--fractional", fractional, "fractional operator: gl, gl_short, gl_blocked, oustaloup")
+  command.add_option("--fractional", fractional, "fractional operator: gl, gl_short, gl_blocked, gl_fft, oustaloup")
       ->capture_default_str();
   command.add_option("--memory-length", fractional_settings.memory_length,
                      "gl_short, gl_blocked: samples summed exactly")
@@ -41,6 +41,13 @@ void ModelFlags::add_to(CLI::App& command) {
       ->capture_default_str();
   command.add_option("--band-high", fractional_settings.band_high_rad_s,
                      "oustaloup: band high end, rad/s")
+      ->check(finite_number())
+      ->capture_default_str();
+  command.add_option("--controller", controller,
+                     "control law: paper (the paper's computed torque on the axle point) or "
+                     "offset_point (exact linearisation of a point --lookahead ahead of the axle)")
+      ->capture_default_str();
+  command.add_option("--lookahead", lookahead_m, "offset_point: look-ahead l in m, > 0")
       ->check(finite_number())
       ->capture_default_str();
   command.add_option("--error-cap", error_cap, "cap on |e| and divergence threshold (m, rad)")
@@ -69,6 +76,8 @@ SimOptions ModelFlags::sim_options(const std::vector<Scenario>& selected) const 
   options.fractional = fractional_settings;
   options.fractional.method = fractional_method_from_string(fractional, "--fractional");
   options.error_cap = error_cap;
+  options.controller.structure = control_structure_from_string(controller, "--controller");
+  options.controller.lookahead_m = lookahead_m;
   for (const Scenario& s : selected) options.validate(s.sample_time_s);
   return options;
 }

@@ -3,6 +3,7 @@
 #include "commands.hpp"
 #include "flag_checks.hpp"
 #include "output_plan.hpp"
+#include "fopid/outputs/loop_figures.hpp"
 #include "fopid/outputs/plots.hpp"
 #include "fopid/outputs/study_figures.hpp"
 #include "fopid/outputs/study_file.hpp"
@@ -18,7 +19,7 @@ namespace {
 const char* const kModelFlags[] = {"--scenario",      "--robot",      "--substeps",        "--tau-max",
                                    "--criterion",     "--fractional", "--memory-length",   "--block-length",
                                    "--oustaloup-order", "--band-low", "--band-high",       "--error-cap",
-                                   "--uncertainty"};
+                                   "--controller",    "--lookahead",  "--uncertainty"};
 
 // Draws with `draw(options)` (which returns the figure files), stopping cleanly on Ctrl-C.
 template <typename Draw>
@@ -48,7 +49,9 @@ void add_plot_command(CLI::App& app, PlotCommand& command) {
   CLI::App* sub = app.add_subcommand(
       "plot", "draw figures with gnuplot: paths and posture errors of the gains of a result file of tune "
               "(and its convergence), of a metrics file of simulate, or of --gains on --scenario");
-  sub->add_option("input", command.input_file, "result JSON file of fopid_tune tune, metrics.json of simulate, or a study JSON file of fopid_tune study")
+  sub->add_option("input", command.input_file,
+                  "result JSON file of fopid_tune tune, metrics.json of simulate, a study JSON file of fopid_tune "
+                  "study, or an analysis file of analyze (its Bode and Nyquist figures)")
       ->check(not_empty());
   sub->add_option("--gains", command.gains,
                   "instead of a file: paper, initial, Kp=..,Ki=..,Kd=..,a=..,b=.., Kp,Ki,Kd,a,b, or a JSON file; "
@@ -89,6 +92,11 @@ int run_plot(const PlotCommand& command) {
       }
     }
     if (is_study_file(command.input_file)) return plot_study_file(command, options);
+    if (is_analysis_file(command.input_file)) {
+      // An analysis of `analyze`: the Bode and Nyquist figures of its gains.
+      return draw_figures(command, options,
+                          [&](const PlotOptions& o) { return plot_analysis_path(command.input_file, command.out_dir, o); });
+    }
     subject = figures_of_file(command.input_file);
   } else {
     const Gains gains = parse_gains(command.gains, "--gains", paper_gains_names());

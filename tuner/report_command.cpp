@@ -44,7 +44,9 @@ void add_report_command(CLI::App& app, ReportCommand& command) {
   CLI::App* sub = app.add_subcommand(
       "report", "write the Markdown report of result files: Table 1, per-scenario costs and errors, "
                 "the comparison with the paper and the figures of fopid_tune plot");
-  sub->add_option("results", command.result_files, "result JSON files of fopid_tune tune, or study JSON files of fopid_tune study")
+  sub->add_option("results", command.result_files,
+                  "result JSON files of fopid_tune tune, study JSON files of fopid_tune study, or analysis files "
+                  "of fopid_tune analyze (a section on stability)")
       ->required()
       ->check(not_empty());
   sub->add_option("--figures", command.figures_dir,
@@ -85,7 +87,7 @@ int run_report(const ReportCommand& command) {
     if (is_study_file(f)) {
       studies.push_back(f);
     } else {
-      inputs.push_back({f, read_result_file(f)});
+      add_report_file(f, inputs, options);  // a result file, or an analysis of analyze
     }
   }
   std::string report = inputs.empty() ? "" : results_report(inputs, options);

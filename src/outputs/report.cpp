@@ -1,5 +1,8 @@
 #include "fopid/outputs/report.hpp"
 
+#include "fopid/outputs/stability_report.hpp"
+#include "support/json_reader.hpp"
+
 #include <algorithm>
 #include <functional>
 #include <cmath>
@@ -74,6 +77,7 @@ Resimulated resimulate(const ResultFile& r) {
 std::string operator_text(const SimOptions& o) {
   switch (o.fractional.method) {
     case FractionalMethod::gl: return "Grünwald–Letnikov with full memory";
+    case FractionalMethod::gl_fft: return "Grünwald–Letnikov with full memory (online FFT convolution)";
     case FractionalMethod::gl_short:
       return "Grünwald–Letnikov with a memory of " + std::to_string(o.fractional.memory_length) + " samples";
     case FractionalMethod::gl_blocked:
@@ -84,6 +88,14 @@ std::string operator_text(const SimOptions& o) {
              g6(o.fractional.band_low_rad_s) + ", " + g6(o.fractional.band_high_rad_s) + "] rad/s";
   }
   return "";
+}
+
+// Which control law the result tuned (docs/model.md §2 or §9).
+std::string controller_text(const SimOptions& o) {
+  if (o.controller.structure == ControlStructure::offset_point) {
+    return "the offset-point controller (look-ahead " + g6(o.controller.lookahead_m) + " m, docs/model.md §9)";
+  }
+  return "the paper's computed-torque controller";
 }
 
 // "without a torque limit" / "with a torque limit of 0.5 N·m per wheel".
@@ -336,6 +348,16 @@ void check_distinct(const std::vector<ReportInput>& inputs) {
 
 }  // namespace
 
+void add_report_file(const std::string& path, std::vector<ReportInput>& inputs, ReportOptions& options) {
+  const nlohmann::json j = read_json_file(path);
+  if (j.is_object() && j.value("schema", nlohmann::json()) == kAnalysisSchema) {
+    options.analysis_files.push_back(path);
+    options.analyses.push_back(j);
+    return;
+  }
+  inputs.push_back({path, result_file_from_json(j, path)});
+}
+
 std::string results_report(const std::vector<ReportInput>& inputs, const ReportOptions& options) {
   options.validate();
   if (inputs.empty()) throw InputError("report: no result file given");
@@ -368,7 +390,8 @@ std::string results_report(const std::vector<ReportInput>& inputs, const ReportO
            (result_interrupted(r) ? " (interrupted)" : "") + "\n\n";
     out += "From `" + s.input->path + "`, made by `" + r.command + "`: " + count_of(r.scenarios.size(), "scenario") +
            " (" + ids_text(r) + "), cost " + upper(to_string(r.options.criterion)) +
-           " summed over x, y, θ and the scenarios, fractional operator " + operator_text(r.options) + ", budget " +
+           " summed over x, y, θ and the scenarios, " + controller_text(r.options) + ", fractional operator " +
+           operator_text(r.options) + ", budget " +
            std::to_string(r.budget) + " evaluations per optimiser, seed " + std::to_string(r.seed) + ".\n\n";
     if (result_interrupted(r)) {
       out += "**" + interruption_text(r) + "** The rows of the runs it stopped are the best points found "
@@ -439,6 +462,10 @@ std::string results_report(const std::vector<ReportInput>& inputs, const ReportO
            "`<scenario>_path` and `<scenario>_errors` figures above; its Fig. 6 (the optimiser's record: ") +
            kPaperParametersFigure + " the parameters, " + kPaperCostFigure +
            " the objective, which its text calls Fig. 8) to the convergence figures.\n";
+  }
+  if (!options.analyses.empty()) {
+    out += "\n<a id=\"stability\"></a>\n\n## Stability: loop margins and long-horizon probes\n\n";
+    out += stability_section(options.analysis_files, options.analyses);
   }
   return out;
 }

@@ -13,12 +13,14 @@
 #include "fopid/support/angles.hpp"
 #include "fopid/support/errors.hpp"
 #include "fopid/support/sincos.hpp"
+#include "sim/lane_laws.hpp"
 #include "sim/lane_operators.hpp"
 #include "support/text.hpp"
 
 namespace fopid {
 
 void SimOptions::validate(double sample_time_s) const {
+  controller.validate();
   fractional.validate(sample_time_s);
   if (!(std::isfinite(error_cap) && error_cap > 0)) {
     throw InputError("SimOptions::error_cap = " + format_double(error_cap) + ": must be > 0");
@@ -33,7 +35,8 @@ nlohmann::json SimOptions::to_json() const {
           {"oustaloup_order", fractional.oustaloup_order},
           {"band_low_rad_s", fractional.band_low_rad_s},
           {"band_high_rad_s", fractional.band_high_rad_s},
-          {"error_cap", error_cap}};
+          {"error_cap", error_cap},
+          {"controller", controller.to_json()}};
 }
 
 CompiledScenario::CompiledScenario(Scenario scenario) : scenario_(std::move(scenario)) {
@@ -71,8 +74,8 @@ bool finite_state(double x, double y, double theta, double v, double omega) {
 }
 
 // One closed-loop run of `count` <= W candidates in lock-step on one scenario, with the lane
-// operator `Operator` (lane_operators.hpp) chosen once for the run. Unused lanes repeat the first
-// candidate. Every sample goes through the same named phases, in this order:
+// operator `Operator` (lane_operators.hpp) and the control law `Law` (lane_laws.hpp) chosen once
+// for the run. Unused lanes repeat the first candidate. Every sample goes through the same named phases, in this order:
 //
 //   measure → retire diverged lanes → add costs → control → torques → trace → integrate
 //
@@ -80,13 +83,14 @@ bool finite_state(double x, double y, double theta, double v, double omega) {
 // Each lane may run its own draw of an uncertainty set (docs/model.md §7; `draws` null or one
 // DrawnScenario per lane, a null one the nominal plant): its plant lives in `integrate`, its
 // torque limit in `compute_torques`, and its measured pose (true pose + the draw's noise) feeds
-// `control` and the heading of `compute_torques`, while `measure` keeps the true error for the
-// costs and the divergence rule. A lane without a draw, or with a draw of no spread, no noise and
-// the nominal limit, computes the nominal run's numbers bit for bit: its noise is 0.0 (x + 0.0 =
-// x), its limit the robot's (+∞ for none: clamping to ±∞ changes nothing) and its plant's cross
-// terms ±0. Another control law (docs/model.md §9) replaces `control` + `compute_torques` as a
-// template parameter like `Operator`.
-template <std::size_t W, class Operator>
+// `control` and `compute_torques`, while `measure` keeps the true error for the costs and the
+// divergence rule. A lane without a draw, or with a draw of no spread, no noise and the nominal
+// limit, computes the nominal run's numbers bit for bit: its noise is 0.0 (x + 0.0 = x), its
+// limit the robot's (+∞ for none: clamping to ±∞ changes nothing) and its plant's cross terms ±0.
+// The control law `Law` (docs/model.md §2 or §9) is what `control` feeds the operator and what
+// `compute_torques` makes of its output, both from the measured pose; the clip to each lane's
+// limit is the simulator's (the actuators'), the same for every law.
+template <std::size_t W, class Operator, class Law>
 class LaneSimulation {
  public:
   LaneSimulation(const CompiledScenario& compiled, const Gains* gains, std::size_t count,
@@ -100,6 +104,7 @@ class LaneSimulation {
         lane_gains_(lane_gains(gains, count)),
         controller_({lane_gains_, scenario_.robot, scenario_.sample_time_s, options.fractional, samples_}),
         control_robot_(unlimited(scenario_.robot)),
+        law_(options.controller, control_robot_),
         costs_(W, CostAccumulator(scenario_.sample_time_s, samples_, options.error_cap)) {
     assert(count >= 1 && count <= W);
     assert(samples_ >= 1);
@@ -138,7 +143,7 @@ class LaneSimulation {
       retire_diverged(k, ref);
       if (active_count_ == 0) break;
       add_costs(k);
-      control(k);
+      control(k, ref);
       compute_torques(ref);
       add_effort();
       if (options_.record_trace) record_trace(k, ref, results);
@@ -172,10 +177,12 @@ class LaneSimulation {
       error_[0][l] = ref.q[0] - state_.x[l];
       error_[1][l] = ref.q[1] - state_.y[l];
       error_[2][l] = wrap_angle(ref.q[2] - state_.theta[l]);
-      heading_[l] = state_.theta[l] + n[2];
-      measured_error_[0][l] = ref.q[0] - (state_.x[l] + n[0]);
-      measured_error_[1][l] = ref.q[1] - (state_.y[l] + n[1]);
-      measured_error_[2][l] = wrap_angle(ref.q[2] - heading_[l]);
+      pose_.x[l] = state_.x[l] + n[0];
+      pose_.y[l] = state_.y[l] + n[1];
+      pose_.theta[l] = state_.theta[l] + n[2];
+      measured_error_[0][l] = ref.q[0] - pose_.x[l];
+      measured_error_[1][l] = ref.q[1] - pose_.y[l];
+      measured_error_[2][l] = wrap_angle(ref.q[2] - pose_.theta[l]);
     }
   }
 
@@ -198,7 +205,9 @@ class LaneSimulation {
       state_.theta[l] = ref.q[2];
       state_.v[l] = 0.0;
       state_.omega[l] = 0.0;
-      heading_[l] = ref.q[2];
+      pose_.x[l] = ref.q[0];
+      pose_.y[l] = ref.q[1];
+      pose_.theta[l] = ref.q[2];
       for (std::size_t c = 0; c < kChannels; ++c) error_[c][l] = measured_error_[c][l] = 0.0;
     }
   }
@@ -215,22 +224,22 @@ class LaneSimulation {
     }
   }
 
-  // u_k = Kp ê_k + Ki I^a[ê]_k + Kd D^b[ê]_k on every channel, of the measured error.
-  void control(std::size_t k) { controller_.update(k, measured_error_, u_); }
+  // u_k = Kp ê_k + Ki I^a[ê]_k + Kd D^b[ê]_k on every channel of the law's error, which it
+  // forms from the measured pose.
+  void control(std::size_t k, const ReferencePoint& ref) {
+    sin_cos_lanes<W>(pose_.theta, pose_.sin_theta, pose_.cos_theta);
+    controller_.update(k, law_.controller_error(ref, pose_, measured_error_), u_);
+  }
 
-  // The computed-torque law (the nominal robot) at the measured heading θ̂ and the true ω,
-  // acc = q_d'' + u, clipped to each lane's actuator limit.
+  // The law's torques (the nominal robot, no limit) for u_k at the measured pose and the true
+  // v, ω, clipped to each lane's actuator limit.
   void compute_torques(const ReferencePoint& ref) {
-    sin_cos_lanes<W>(heading_, sin_theta_, cos_theta_);
-    const Robot& robot = control_robot_;
+    law_.torques(ref, pose_, state_, u_, tau_right_, tau_left_);
 #pragma omp simd
     for (std::size_t l = 0; l < W; ++l) {
-      const WheelTorques tau = computed_torque(robot, ref.ddq[0] + u_[0][l], ref.ddq[1] + u_[1][l],
-                                               ref.ddq[2] + u_[2][l], cos_theta_[l], sin_theta_[l],
-                                               state_.omega[l]);
       // min(max(τ, −limit), limit) is std::clamp's value, NaN included.
-      tau_right_[l] = std::min(std::max(tau.right, -tau_limit_[l]), tau_limit_[l]);
-      tau_left_[l] = std::min(std::max(tau.left, -tau_limit_[l]), tau_limit_[l]);
+      tau_right_[l] = std::min(std::max(tau_right_[l], -tau_limit_[l]), tau_limit_[l]);
+      tau_left_[l] = std::min(std::max(tau_left_[l], -tau_limit_[l]), tau_limit_[l]);
     }
   }
 
@@ -268,7 +277,8 @@ class LaneSimulation {
   std::size_t active_count_;
   const std::array<Gains, W> lane_gains_;
   Operator controller_;
-  const Robot control_robot_;            // the nominal robot without a limit
+  const Robot control_robot_;            // the nominal robot without a limit (the law's)
+  Law law_;
   PlantLanes<W> plants_;                 // each lane's plant
   const DrawnScenario* lane_draw_[W];    // each lane's draw; null: nominal
   double tau_limit_[W];                  // each lane's clip, N·m (+∞: none)
@@ -278,29 +288,46 @@ class LaneSimulation {
   std::vector<CostAccumulator> costs_;  // one per lane
   bool active_[W];                      // not yet diverged (and carrying a candidate)
   StateLanes<W> state_;
+  sim::MeasuredPoseLanes<W> pose_;               // q̂ = q + n and θ̂'s sine and cosine
   ChannelLanes<W> error_, measured_error_, u_;  // e (true), ê (measured), u
-  double heading_[W];                           // θ̂ = θ + nθ
-  double cos_theta_[W], sin_theta_[W], tau_right_[W], tau_left_[W];
+  double tau_right_[W], tau_left_[W];
 };
 
-// The lane operator is chosen here, once per run.
+// The lane operator and the control law are chosen here, once per run.
+template <std::size_t W, class Law>
+void simulate_lanes_with(const CompiledScenario& compiled, const Gains* gains, std::size_t count,
+                         const SimOptions& options, SimResult* results, const DrawnScenario* const* draws) {
+  switch (options.fractional.method) {
+    case FractionalMethod::gl:
+    case FractionalMethod::gl_short:
+      LaneSimulation<W, sim::GlWindowLanes<W>, Law>(compiled, gains, count, options, draws).run(results);
+      return;
+    case FractionalMethod::gl_blocked:
+      LaneSimulation<W, sim::GlBlockedLanes<W>, Law>(compiled, gains, count, options, draws).run(results);
+      return;
+    case FractionalMethod::gl_fft:
+      LaneSimulation<W, sim::GlFftLanes<W>, Law>(compiled, gains, count, options, draws).run(results);
+      return;
+    case FractionalMethod::oustaloup:
+      LaneSimulation<W, sim::OustaloupLanes<W>, Law>(compiled, gains, count, options, draws).run(results);
+      return;
+  }
+  throw std::logic_error("simulate_lanes: unknown FractionalMethod");
+}
+
 template <std::size_t W>
 void simulate_lanes(const CompiledScenario& compiled, const Gains* gains, std::size_t count,
                     const SimOptions& options, SimResult* results,
                     const DrawnScenario* const* draws = nullptr) {
-  switch (options.fractional.method) {
-    case FractionalMethod::gl:
-    case FractionalMethod::gl_short:
-      LaneSimulation<W, sim::GlWindowLanes<W>>(compiled, gains, count, options, draws).run(results);
+  switch (options.controller.structure) {
+    case ControlStructure::paper:
+      simulate_lanes_with<W, sim::PaperLaw<W>>(compiled, gains, count, options, results, draws);
       return;
-    case FractionalMethod::gl_blocked:
-      LaneSimulation<W, sim::GlBlockedLanes<W>>(compiled, gains, count, options, draws).run(results);
-      return;
-    case FractionalMethod::oustaloup:
-      LaneSimulation<W, sim::OustaloupLanes<W>>(compiled, gains, count, options, draws).run(results);
+    case ControlStructure::offset_point:
+      simulate_lanes_with<W, sim::OffsetPointLaw<W>>(compiled, gains, count, options, results, draws);
       return;
   }
-  throw std::logic_error("simulate_lanes: unknown FractionalMethod");
+  throw std::logic_error("simulate_lanes: unknown ControlStructure");
 }
 
 }  // namespace

@@ -337,6 +337,8 @@ json job_identity_json(const TuneJob& job) {
   // A robust job's objective (the set, M, the risk); the validation does not steer the search, so
   // it may differ on resume. A nominal job's identity is as before: its checkpoints still fit.
   if (job.robust) identity["robust"] = job.robust->objective_json();
+  // A job without constraints keeps the identity it had before they existed.
+  if (job.constraints.any()) identity["constraints"] = job.constraints.to_json();
   return identity;
 }
 

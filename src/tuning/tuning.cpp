@@ -37,6 +37,7 @@ void TuneJob::validate() const {
     }
   }
   resolve_thread_count(threads, "TuneJob::threads");
+  constraints.validate(scenarios);
   if (robust) {
     robust->validate();
     robust->uncertainty.check_for_run(scenarios);
@@ -81,6 +82,7 @@ TuneOutcome run_tune_job(const TuneJob& job) {
   job.validate();
   if (job.resume_from != nullptr) check_checkpoint_fits(*job.resume_from, job, job.resume_file);
   TuningProblem problem = make_problem(job);
+  if (job.constraints.any()) problem.set_constraints(job.constraints);
   TuneOutcome outcome;
   outcome.threads = problem.threads();
   outcome.ranks = problem.ranks();
@@ -95,7 +97,8 @@ TuneOutcome run_tune_job(const TuneJob& job) {
     if (result.population == 0) {
       result.population = make_optimizer(result.optimizer)->population(job.run, job.bounds);
     }
-    outcome.runs.push_back({result, problem.simulate_all(Gains::from_vector(result.best_point))});
+    const Gains best = Gains::from_vector(result.best_point);
+    outcome.runs.push_back({result, problem.simulate_all(best), problem.check(best)});
   }
   // Checkpointing is one more observer of the runs, beside the caller's.
   std::optional<CheckpointWriter> checkpoints;
@@ -123,6 +126,7 @@ TuneOutcome run_tune_job(const TuneJob& job) {
       run.result = optimizer->run(problem, job.run, &observers);
     }
     run.scenarios = problem.simulate_all(Gains::from_vector(run.result.best_point));
+    run.constraints = problem.check(Gains::from_vector(run.result.best_point));
     outcome.interrupted = outcome.interrupted || run.result.stop_reason == StopReason::interrupted;
     outcome.runs.push_back(std::move(run));
   }

@@ -12,6 +12,7 @@
 #include "fopid/tuning/paper_problem.hpp"
 #include "fopid/tuning/robust_settings.hpp"
 #include "fopid/tuning/run_observer.hpp"
+#include "fopid/tuning/stability_constraints.hpp"
 #include "fopid/tuning/validation.hpp"
 
 namespace fopid {
@@ -25,6 +26,8 @@ struct TuneJob {
   RunOptions run = paper_run_options();          // budget, seed, initial point, population
   std::vector<std::string> optimizers = {"ea"};  // each gets its own full budget
   int threads = 1;                               // 0: one per core (resolve_thread_count)
+  // Stability constraints every optimiser respects (stability_constraints.hpp); none by default.
+  StabilityConstraints constraints;
   // Runs the problem's batches (batch_evaluator.hpp; e.g. an MpiEvaluator over MPI ranks), not
   // owned; null: the problem's own OpenMP threads. The result does not depend on it.
   BatchEvaluator* evaluator = nullptr;
@@ -56,6 +59,7 @@ struct TuneJob {
 struct OptimizerRun {
   RunResult result;
   std::vector<SimResult> scenarios;  // per-scenario results of result.best_point (nominal plant)
+  ConstraintCheck constraints;       // of result.best_point, when the job has constraints
 };
 
 struct TuneOutcome {

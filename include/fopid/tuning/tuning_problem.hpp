@@ -29,6 +29,7 @@
 #include "fopid/tuning/draw_set.hpp"
 #include "fopid/tuning/problem.hpp"
 #include "fopid/tuning/robust_settings.hpp"
+#include "fopid/tuning/stability_constraints.hpp"
 
 namespace fopid {
 
@@ -104,6 +105,15 @@ class TuningProblem final : public Problem, public WorkSource {
   // (for reports: the paper's gains, the optimum).
   std::vector<SimResult> simulate_all(const Gains& gains, bool record_trace = false) const;
 
+  // Stability constraints (stability_constraints.hpp): from now on a candidate that breaks them
+  // is charged the penalised cost. Throws InputError for bad constraints.
+  void set_constraints(const StabilityConstraints& constraints);
+  const StabilityConstraints& constraints() const { return constraints_; }
+  // The check of one gain set, its probes in parallel; not counted against the budget.
+  ConstraintCheck check(const Gains& gains) const;
+  std::size_t constraint_count() const override { return constraints_.count(); }
+  bool constraint_values(const ParameterVector& point, std::span<double> values) const override;
+
   // Every (candidate, scenario) result of a batch, by the evaluator and in lock-step, not counted
   // against the budget and not limited to the box: results[s · gains.size() + c] for scenario s
   // and candidate c, without traces. evaluate() sums these; `fopid_tune eval` reports them.
@@ -127,6 +137,13 @@ class TuningProblem final : public Problem, public WorkSource {
   std::unique_ptr<DrawSet> training_;  // null: the nominal problem
   // rebuild's draws, the last of each stream (training, validation): shared with the batch.
   mutable std::shared_ptr<const DrawSet> rebuilt_draws_[2];
+  StabilityConstraints constraints_;
+  std::vector<Scenario> plain_scenarios_;  // for the probes
+  double cost_ceiling_ = 0.0;
+  // The latest batch's points and their constraint values (constraint_values).
+  std::vector<std::pair<ParameterVector, std::vector<double>>> latest_constraints_;
+
+  std::vector<ConstraintCheck> check_all(std::span<const Gains> gains) const;
 };
 
 }  // namespace fopid
