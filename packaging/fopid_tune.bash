@@ -27,7 +27,7 @@ _fopid_tune() {
     tune)
       flags="$model --budget --optimizer --seed --threads --rank-timeout --out --markdown --bounds
         --checkpoint --resume --initial --population --fix --quiet --plot --gnuplot --export --export-header
-        --export-memory --samples --risk --validate --validate-gains"
+        --export-memory --samples --risk --validate --validate-gains --objectives --reference-gains"
       ;;
     study)
       flags="$model --optimizer --seeds --seed-base --budget --threads --bounds --initial
@@ -52,6 +52,10 @@ _fopid_tune() {
       ;;
     --criterion)
       COMPREPLY=($(compgen -W "iae ise itae itse" -- "$cur"))
+      return
+      ;;
+    --objectives)
+      COMPREPLY=($(compgen -W "iae,effort ise,effort itae,effort itse,effort" -- "$cur"))
       return
       ;;
     --fractional)
@@ -82,7 +86,7 @@ _fopid_tune() {
       COMPREPLY=($(compgen -W "paper initial" -- "$cur") $(compgen -f -- "$cur"))
       return
       ;;
-    --robot | --resume | --markdown | --checkpoint | --export | --export-header | --csv | --validate-gains)
+    --robot | --resume | --markdown | --checkpoint | --export | --export-header | --csv | --validate-gains | --reference-gains)
       compopt -o filenames 2>/dev/null
       COMPREPLY=($(compgen -f -- "$cur"))
       return

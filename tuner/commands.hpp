@@ -27,6 +27,7 @@ struct ModelFlags {
   std::string uncertainty;  // --uncertainty: a built-in set's name or a file; empty: the nominal robot
   CLI::Option* substeps_option = nullptr;
   CLI::Option* tau_max_option = nullptr;
+  CLI::Option* criterion_option = nullptr;  // given or not (tune --objectives names a criterion too)
 
   void add_to(CLI::App& command);
   // The selected scenarios with --robot, --substeps and --tau-max applied. Throws InputError.
@@ -86,6 +87,8 @@ struct TuneCommand {
   std::string checkpoint_file;  // --checkpoint: save the job's state after every EA generation
   std::string resume_file;      // --resume: go on from this checkpoint
   RobustFlags robust;           // --samples, --risk, --validate, --validate-gains
+  std::string objectives;       // --objectives: e.g. iae,effort (with --optimizer nsga2); empty: one objective
+  std::vector<std::string> reference_gains;  // --reference-gains: gain sets placed beside the front
   // Outputs made at the end of the run (issue 6): figures, the best gains alone, a C header.
   std::string plot_dir;
   std::string gnuplot = "gnuplot";
@@ -130,6 +133,8 @@ struct StudyCommand {
   bool quiet = false;
   CLI::Option* gnuplot_option = nullptr;     // given: --plot must be too
   CLI::Option* best_known_option = nullptr;  // given or not
+  std::string objectives;                    // --objectives (hidden): refused, with the reason
+  CLI::Option* objectives_option = nullptr;
 };
 void add_study_command(CLI::App& app, StudyCommand& command);
 // `command_line` is recorded in the study file.

@@ -10,7 +10,7 @@ namespace {
 
 // Every library field a flag sets, with that flag. The library's messages name these fields
 // (and only these) with their "Type::member" names.
-constexpr std::array<std::pair<std::string_view, std::string_view>, 38> kFlagOfField = {{
+constexpr std::array<std::pair<std::string_view, std::string_view>, 41> kFlagOfField = {{
     {"RunOptions::budget", "--budget"},
     {"RunOptions::population", "--population"},
     {"RunOptions::initial", "--initial"},
@@ -24,6 +24,7 @@ constexpr std::array<std::pair<std::string_view, std::string_view>, 38> kFlagOfF
     {"MpiEvaluator::threads", "--threads"},
     {"MpiEvaluator::answer_timeout_s", "--rank-timeout"},
     {"SimOptions::error_cap", "--error-cap"},
+    {"SimOptions::criterion", "--criterion"},
     {"FractionalSettings::memory_length", "--memory-length"},
     {"FractionalSettings::block_length", "--block-length"},
     {"FractionalSettings::oustaloup_order", "--oustaloup-order"},
@@ -42,6 +43,8 @@ constexpr std::array<std::pair<std::string_view, std::string_view>, 38> kFlagOfF
     {"RobustSettings::risk", "--risk"},
     {"TuneJob::validate_gains", "--validate-gains"},
     {"TuneJob::robust", "--uncertainty"},
+    {"TuneJob::objectives", "--objectives"},
+    {"TuneJob::reference_gains", "--reference-gains"},
     {"StudyJob::seeds", "--seeds"},
     {"StudyJob::seed_base", "--seed-base"},
     {"StudyJob::optimizers", "--optimizer"},

@@ -20,8 +20,8 @@ void ModelFlags::add_to(CLI::App& command) {
   tau_max_option = command.add_option("--tau-max", tau_max,
                                       "per-wheel torque limit in N m (default: the robot's, none)")
                        ->check(finite_number());
-  command.add_option("--criterion", criterion, "cost criterion: iae, ise, itae, itse")
-      ->capture_default_str();
+  criterion_option = command.add_option("--criterion", criterion, "cost criterion: iae, ise, itae, itse")
+                         ->capture_default_str();
   command.add_option("--fractional", fractional, "fractional operator: gl, gl_short, gl_blocked, oustaloup")
       ->capture_default_str();
   command.add_option("--memory-length", fractional_settings.memory_length,

@@ -122,10 +122,18 @@ void add_study_command(CLI::App& app, StudyCommand& command) {
           ->check(not_empty())
           ->capture_default_str();
   sub->add_flag("--quiet", command.quiet, "no progress lines on stderr");
+  // Not in --help: a study's statistics are of one cost, so `tune`'s --objectives is refused here
+  // with the reason, rather than as an unknown flag.
+  command.objectives_option = sub->add_option("--objectives", command.objectives)->group("");
   command.best_known_option = sub->get_option("--best-known");
 }
 
 int run_study(const StudyCommand& command, const std::string& command_line) {
+  if (command.objectives_option->count() > 0) {
+    throw InputError("--objectives = \"" + command.objectives +
+                     "\": not for study, whose statistics (ERT, win rates, rank sums) are of one cost; "
+                     "a Pareto front is tune's: fopid_tune --objectives iae,effort --optimizer nsga2");
+  }
   StudyJob job;
   job.scenarios = command.model.scenarios();
   job.simulation = command.model.sim_options(job.scenarios);

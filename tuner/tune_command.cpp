@@ -158,6 +158,7 @@ OutputPlan output_plan(const TuneCommand& command) {
   plan.input("--initial", command.initial);
   plan.input("--uncertainty", command.model.uncertainty);
   for (const std::string& file : command.robust.validate_gains) plan.input("--validate-gains", file);
+  for (const std::string& file : command.reference_gains) plan.input("--reference-gains", file);
   for (const std::string& file : scenario_files(command.model.scenario)) plan.input("--scenario", file);
   return plan;
 }
@@ -206,6 +207,14 @@ void add_tune_command(CLI::App& app, TuneCommand& command) {
   sub->add_option("--fix", command.fix,
                   "hold parameters at values, e.g. a=1,b=1 (integer PID) or Ki=0,a=1 (PD^b); each inside --bounds")
       ->check(not_empty());
+  sub->add_option("--objectives", command.objectives,
+                  "tune a Pareto front of two objectives, a criterion then effort (iae,effort; "
+                  "with --optimizer nsga2): the result's pareto")
+      ->check(not_empty());
+  sub->add_option("--reference-gains", command.reference_gains,
+                  "also place these gains beside the front: a result file of tune (its "
+                  "table1.optimal) or a gains file; repeatable (with --objectives)")
+      ->check(not_empty());
   sub->add_flag("--quiet", command.quiet, "no progress line on stderr");
   command.robust.add_to(*sub, /*validation=*/true);
   add_tune_output_flags(*sub, command);
@@ -235,6 +244,27 @@ int run_tune(const TuneCommand& command, const std::string& command_line) {
     const Gains gains = parse_gains(file, "--validate-gains", {});
     check_simulation_gains(gains, "--validate-gains " + file);
     job.validate_gains.push_back({file, gains});
+  }
+  if (!command.objectives.empty()) {
+    const TrackingEffortObjectives objectives = parse_objectives(command.objectives, "--objectives");
+    const std::string criterion(to_string(objectives.criterion));
+    if (command.model.criterion_option->count() > 0 && command.model.criterion != criterion) {
+      throw InputError("--objectives = \"" + command.objectives + "\": its tracking objective " + criterion +
+                       " differs from --criterion = " + command.model.criterion +
+                       " (name the criterion once, in --objectives)");
+    }
+    job.simulation.criterion = objectives.criterion;
+    job.objectives = objectives;
+  }
+  if (command.objectives.empty() && !command.reference_gains.empty()) {
+    throw InputError("--reference-gains = \"" + command.reference_gains.front() +
+                     "\": only used with --objectives (it places gains beside the Pareto front); give "
+                     "--objectives too, or leave it out");
+  }
+  for (const std::string& file : command.reference_gains) {
+    const Gains gains = parse_gains(file, "--reference-gains", {});
+    check_simulation_gains(gains, "--reference-gains " + file);
+    job.reference_gains.push_back({file, gains});
   }
   Checkpoint resumed;
   if (!command.resume_file.empty()) {

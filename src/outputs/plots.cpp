@@ -517,6 +517,72 @@ std::string worst_errors_figure(const FigureSubject& subject, const RobustFigure
   return s;
 }
 
+// ---- the Pareto front of a multi-objective result --------------------------------------------
+
+const char* kKneeColour = "#009E73";  // bluish green
+const char* kReferenceColours[] = {"#D55E00", "#CC79A7", "#E69F00", "#56B4E9", "#000000"};
+const int kReferencePointTypes[] = {5, 9, 13, 11, 3};  // filled square, triangle, diamond, ...
+
+// "criterion,effort,Kp,Ki,Kd,a,b" of each point, exactly.
+std::string objective_points_csv(const std::vector<ResultObjectivePoint>& points, const ResultPareto& pareto) {
+  std::string out = pareto.objectives[0] + "," + pareto.objectives[1] + ",Kp,Ki,Kd,a,b\n";
+  for (const ResultObjectivePoint& p : points) {
+    out += exact(p.objectives[0]);
+    // One piece at a time: g++ 12 sees a -Wrestrict overlap in "," + std::string here.
+    for (double v : {p.objectives[1], p.gains.Kp, p.gains.Ki, p.gains.Kd, p.gains.a, p.gains.b}) {
+      out += ',';
+      out += exact(v);
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+std::string pareto_figure(const FigureSubject& subject, const std::string& format) {
+  const ResultFile& r = *subject.result;
+  const ResultPareto& pareto = *r.pareto;
+  const std::string crit = upper(pareto.objectives[0]);
+  std::string s;
+  reset_axes(s);
+  s += terminal(format, 900, 680);
+  s += "set output 'pareto_front." + format + "'\n";
+  s += "set title \"Tracking against control effort: the Pareto front (" + literal(r.optimal_optimizer) + ")" +
+       subtitle(subject, {count_of(pareto.front.size(), "non-dominated gain set") + " of " +
+                              std::to_string(pareto.evaluated) + " evaluated (" + std::to_string(pareto.diverged) +
+                              " diverged, left out), seed " + std::to_string(r.seed)}) +
+       "\"\n";
+  // Log scales when every value drawn is positive: the front spans decades of effort.
+  bool positive = true;
+  for (const auto* points : {&pareto.front, &pareto.references}) {
+    for (const ResultObjectivePoint& p : *points) positive = positive && p.objectives[0] > 0 && p.objectives[1] > 0;
+  }
+  const std::string log_note = positive ? ", log scale" : "";
+  s += "set xlabel \"" + crit + " summed over the scenarios (" + cost_unit(r.options.criterion) + ")" + log_note + "\"\n";
+  s += "set ylabel \"control effort E (N^2·m^2·s)" + log_note + "\"\n";
+  if (positive) s += "set logscale xy\nset format x '%g'\nset format y '%g'\n";
+  s += "set key top right opaque\nset offsets graph 0.03, graph 0.03, graph 0.05, graph 0.05\n";
+  s += "plot 'data/pareto_front.csv' skip 1 using 1:2 with linespoints pt 7 ps 0.5 lw 1.5 lc rgb '" +
+       std::string(kGainsColour) + "' title \"front: " + count_of(pareto.front.size(), "point") + "\"";
+  if (pareto.knee) {
+    const ResultObjectivePoint& k = pareto.front[*pareto.knee];
+    const std::string at = std::to_string(*pareto.knee);
+    s += ", \\\n     'data/pareto_front.csv' skip 1 every ::" + at + "::" + at +
+         " using 1:2 with points pt 6 ps 3 lw 2 lc rgb '" + kKneeColour + "' title \"knee: " + gains_label(k.gains) +
+         "; " + crit + " " + legend_number(k.objectives[0]) + ", E " + legend_number(k.objectives[1]) + "\"";
+  }
+  for (std::size_t i = 0; i < pareto.references.size(); ++i) {
+    const ResultObjectivePoint& ref = pareto.references[i];
+    const std::string at = std::to_string(i);
+    s += ", \\\n     'data/pareto_references.csv' skip 1 every ::" + at + "::" + at + " using 1:2 with points pt " +
+         std::to_string(kReferencePointTypes[i % std::size(kReferencePointTypes)]) + " ps 1.8 lc rgb '" +
+         kReferenceColours[i % std::size(kReferenceColours)] + "' title \"" + literal(ref.label) + ": " +
+         gains_label(ref.gains) + "; " + crit + " " + legend_number(ref.objectives[0]) + ", E " +
+         legend_number(ref.objectives[1]) + (ref.diverged ? ", diverged" : "") + "\"";
+  }
+  s += "\nset output\n";
+  return s;
+}
+
 void check_drawable(const FigureSubject& subject, const std::vector<ScenarioTraces>& traces) {
   for (const ScenarioTraces& t : traces) {
     if (t.gains.trace.empty()) {
@@ -534,6 +600,8 @@ void check_drawable(const FigureSubject& subject, const std::vector<ScenarioTrac
 }
 
 }  // namespace
+
+bool has_pareto_figure(const ResultFile& result) { return result.pareto.has_value() && !result.pareto->front.empty(); }
 
 FigureSubject figures_of_result(const ResultFile& result) {
   FigureSubject subject;
@@ -596,6 +664,7 @@ std::vector<std::string> figure_names(const FigureSubject& subject) {
     if (has_robust_figures(*subject.result)) {
       for (const std::string& name : robust_figure_names()) names.push_back(name);
     }
+    if (has_pareto_figure(*subject.result)) names.push_back("pareto_front");
   }
   return names;
 }
@@ -641,6 +710,11 @@ std::vector<std::string> plot_figures(const FigureSubject& subject, const std::s
     for (const ResultRun& run : subject.result->runs) {
       folder.write("data/convergence_" + run.optimizer + ".csv", convergence_csv(run));
     }
+    if (has_pareto_figure(*subject.result)) {
+      const ResultPareto& pareto = *subject.result->pareto;
+      folder.write("data/pareto_front.csv", objective_points_csv(pareto.front, pareto));
+      folder.write("data/pareto_references.csv", objective_points_csv(pareto.references, pareto));
+    }
   }
 
   std::string script = "# Drawn by fopid_tune plot from " + subject.source +
@@ -656,6 +730,7 @@ std::vector<std::string> plot_figures(const FigureSubject& subject, const std::s
     if (subject.result) {
       script += cost_figure(subject, format);
       for (const ResultRun& run : subject.result->runs) script += parameters_figure(subject, run, format);
+      if (has_pareto_figure(*subject.result)) script += pareto_figure(subject, format);
     }
     if (robust) {
       script += ecdf_figure(subject, *robust, format);

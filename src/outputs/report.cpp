@@ -11,6 +11,7 @@
 #include "fopid/outputs/table1.hpp"
 #include "fopid/support/errors.hpp"
 #include "outputs/paper_reference.hpp"
+#include "outputs/pareto_report.hpp"
 #include "outputs/robust_report.hpp"
 #include "outputs/wording.hpp"
 #include "support/text.hpp"
@@ -300,6 +301,7 @@ std::string heading(const ResultFile& r) {
            ": for the robot as it will be (an uncertainty set, " + r.robust->risk.to_string() + " over " +
            std::to_string(r.robust->samples) + " draws)";
   }
+  if (r.pareto) return "The tracking–effort Pareto front " + limit_text(r);
   return (paper_scenarios_only(r) ? "Table 1 " : "Tuned gains ") + limit_text(r);
 }
 
@@ -376,6 +378,7 @@ std::string results_report(const std::vector<ReportInput>& inputs, const ReportO
     }
     out += table1_markdown(r) + "\n";
     out += robust_report_section(r, image_of(s, options));
+    out += pareto_report_section(r, image_of(s, options));
     out += "Per scenario: the cost (" + upper(to_string(r.options.criterion)) +
            " over x, y, θ) and the largest errors after the transient.\n\n";
     out += scenario_table(s, options.settle_time_s) + "\n";

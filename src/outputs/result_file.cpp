@@ -5,6 +5,7 @@
 #include "fopid/outputs/results.hpp"
 #include "fopid/support/errors.hpp"
 #include "fopid/tuning/schema_v1.hpp"
+#include "fopid/tuning/tracking_effort_problem.hpp"
 #include "support/json_reader.hpp"
 
 namespace fopid {
@@ -52,6 +53,76 @@ ResultRobust read_robust(const ObjectReader& top, const std::string& source) {
   return out;
 }
 
+ResultObjectivePoint read_objective_point(const ObjectReader& reader, const std::array<std::string, 2>& names) {
+  ResultObjectivePoint p;
+  p.gains = read_gains(reader, "gains");
+  const ObjectReader objectives = reader.object("objectives");
+  for (std::size_t k = 0; k < 2; ++k) p.objectives[k] = objectives.number(names[k], NumberRule::non_negative());
+  objectives.finish();
+  return p;
+}
+
+// The objects of an array field that may be empty.
+std::vector<ObjectReader> objects_of(const ObjectReader& parent, const std::string& key) {
+  const nlohmann::json& array = parent.field(key);
+  if (!array.is_array()) parent.fail(key, " = " + json_excerpt(array) + ": must be an array");
+  if (array.empty()) return {};
+  return parent.object_array(key);
+}
+
+ResultPareto read_pareto(const ObjectReader& top, Criterion criterion) {
+  ResultPareto out;
+  const ObjectReader multi = top.object("multi_objective");
+  const nlohmann::json& names = multi.field("objectives");
+  const nlohmann::json expected = {std::string(to_string(criterion)), kEffortObjective};
+  if (names != expected) {
+    multi.fail("objectives", " = " + json_excerpt(names) + ": must be " + expected.dump() +
+                                 " (the file's criterion, then the effort)");
+  }
+  out.objectives = {std::string(to_string(criterion)), kEffortObjective};
+  out.evaluated = multi.integer("evaluated", 0, kLargestCount);
+  out.diverged = multi.integer("diverged", 0, out.evaluated);
+  for (const ObjectReader& point : objects_of(top, "pareto")) {
+    out.front.push_back(read_objective_point(point, out.objectives));
+    point.finish();
+    const std::size_t i = out.front.size() - 1;
+    // Sorted by the first objective, each point beating the one before on the second: a
+    // non-dominated front in order, as the tool writes it.
+    if (i > 0 && !(out.front[i].objectives[0] > out.front[i - 1].objectives[0] &&
+                   out.front[i].objectives[1] < out.front[i - 1].objectives[1])) {
+      top.fail("pareto", "[" + std::to_string(i) + "]: not after pareto[" + std::to_string(i - 1) +
+                             "] on a non-dominated front (" + out.objectives[0] + " must increase and " +
+                             out.objectives[1] + " decrease along it)");
+    }
+  }
+  const nlohmann::json& knee = multi.field("knee");
+  if (out.front.empty() != knee.is_null()) {
+    multi.fail("knee", " = " + json_excerpt(knee) + ": must be null exactly when the front is empty");
+  }
+  if (!knee.is_null()) {
+    const ObjectReader k = multi.object("knee");
+    out.knee = static_cast<std::size_t>(k.integer("index", 0, static_cast<long long>(out.front.size()) - 1));
+    out.knee_distance = k.number("distance", NumberRule::non_negative());
+    k.string("definition");
+    const ResultObjectivePoint at = read_objective_point(k, out.objectives);
+    if (!(at.gains == out.front[*out.knee].gains) || at.objectives != out.front[*out.knee].objectives) {
+      k.fail("gains", ": not those of pareto[" + std::to_string(*out.knee) + "]");
+    }
+    k.finish();
+  }
+  for (const ObjectReader& reference : objects_of(multi, "references")) {
+    ResultObjectivePoint p = read_objective_point(reference, out.objectives);
+    p.label = reference.string("label");
+    const nlohmann::json& diverged = reference.field("diverged");
+    if (!diverged.is_boolean()) reference.fail("diverged", " = " + json_excerpt(diverged) + ": must be true or false");
+    p.diverged = diverged.get<bool>();
+    reference.finish();
+    out.references.push_back(std::move(p));
+  }
+  multi.finish();
+  return out;
+}
+
 }  // namespace
 
 SimOptions sim_options_from_json(const nlohmann::json& j, const std::string& where) {
@@ -74,9 +145,11 @@ SimOptions sim_options_from_json(const nlohmann::json& j, const std::string& whe
 ResultFile result_file_from_json(const nlohmann::json& j, const std::string& source) {
   const ObjectReader top(j, source, "");
   const std::string schema = top.string("schema");
-  if (schema != kResultSchema && schema != kResultSchemaV2 && schema != kResultSchemaV1) {
+  if (schema != kResultSchema && schema != kResultSchemaV3 && schema != kResultSchemaV2 &&
+      schema != kResultSchemaV1) {
     top.fail("schema", " = \"" + schema + "\": not a result file of fopid_tune tune (expected \"" +
-                           kResultSchema + "\", \"" + kResultSchemaV2 + "\" or \"" + kResultSchemaV1 + "\")");
+                           kResultSchema + "\", \"" + kResultSchemaV3 + "\", \"" + kResultSchemaV2 + "\" or \"" +
+                           kResultSchemaV1 + "\")");
   }
   const bool schema_v1 = schema == kResultSchemaV1;
   ResultFile r;
@@ -167,7 +240,11 @@ ResultFile result_file_from_json(const nlohmann::json& j, const std::string& sou
     }
     r.runs.push_back(std::move(out));
   }
-  if (schema == kResultSchema && !top.field("robust").is_null()) r.robust = read_robust(top, source);
+  const bool has_robust = schema == kResultSchema || schema == kResultSchemaV3;
+  if (has_robust && !top.field("robust").is_null()) r.robust = read_robust(top, source);
+  if (schema == kResultSchema && !(top.field("pareto").is_null() && top.field("multi_objective").is_null())) {
+    r.pareto = read_pareto(top, r.options.criterion);
+  }
   return r;
 }
 

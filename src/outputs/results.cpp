@@ -67,6 +67,48 @@ nlohmann::json robust_json(const TuneJob& job, const TuneOutcome& outcome) {
   return robust;
 }
 
+nlohmann::json objectives_json(const std::vector<std::string>& names, double first, double second) {
+  return {{names[0], first}, {names[1], second}};
+}
+
+nlohmann::json pareto_json(const TuneJob& job, const TuneOutcome& outcome) {
+  if (!outcome.pareto) return nullptr;
+  const std::vector<std::string> names = job.objectives->names();
+  nlohmann::json front = nlohmann::json::array();
+  for (const ParetoPoint& p : outcome.pareto->front) {
+    front.push_back({{"gains", gains_to_json(Gains::from_vector(p.point))},
+                     {"objectives", objectives_json(names, p.objectives[0], p.objectives[1])}});
+  }
+  return front;
+}
+
+nlohmann::json multi_objective_json(const TuneJob& job, const TuneOutcome& outcome) {
+  if (!outcome.pareto) return nullptr;
+  const ParetoOutcome& pareto = *outcome.pareto;
+  const std::vector<std::string> names = job.objectives->names();
+  nlohmann::json knee = nullptr;
+  if (pareto.knee) {
+    const ParetoPoint& p = pareto.front[pareto.knee->index];
+    knee = {{"index", pareto.knee->index},
+            {"definition", kKneeDefinition},
+            {"distance", pareto.knee->distance},
+            {"gains", gains_to_json(Gains::from_vector(p.point))},
+            {"objectives", objectives_json(names, p.objectives[0], p.objectives[1])}};
+  }
+  nlohmann::json references = nlohmann::json::array();
+  for (const FrontReference& r : pareto.references) {
+    references.push_back({{"label", r.label},
+                          {"gains", gains_to_json(r.gains)},
+                          {"objectives", objectives_json(names, r.values.cost, r.values.effort)},
+                          {"diverged", r.values.diverged}});
+  }
+  return {{"objectives", names},
+          {"evaluated", pareto.evaluated},
+          {"diverged", pareto.diverged},
+          {"knee", knee},
+          {"references", references}};
+}
+
 }  // namespace
 
 nlohmann::json tune_result_json(const TuneJob& job, const TuneOutcome& outcome,
@@ -109,6 +151,8 @@ nlohmann::json tune_result_json(const TuneJob& job, const TuneOutcome& outcome,
             {"scenarios", scenario_metrics(job, outcome.paper_scenarios)}}},
           {"runs", runs},
           {"robust", robust_json(job, outcome)},
+          {"pareto", pareto_json(job, outcome)},
+          {"multi_objective", multi_objective_json(job, outcome)},
           {"metric_units", metric_units_json()},
           {"scenario_definitions", definitions}};
 }

@@ -74,6 +74,7 @@ void Problem::reset(std::int64_t budget) {
   best_cost_ = std::numeric_limits<double>::infinity();
   best_point_ = {};
   history_.clear();
+  on_reset();
 }
 
 ProblemState Problem::state() const {

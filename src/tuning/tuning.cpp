@@ -36,6 +36,30 @@ void TuneJob::validate() const {
       }
     }
   }
+  if (objectives) {
+    const std::string named = "TuneJob::objectives = " + objectives->to_string();
+    const std::unique_ptr<Optimizer> first = make_optimizer(optimizers.front(), "TuneJob::optimizers");
+    if (optimizers.size() != 1 || !first->multi_objective()) {
+      throw InputError(named + " with TuneJob::optimizers " + names +
+                       ": needs one multi-objective optimiser (nsga2); the others minimise one objective");
+    }
+    if (objectives->criterion != simulation.criterion) {
+      throw InputError(named + ": its tracking objective must be the job's criterion (SimOptions::criterion = " +
+                       std::string(to_string(simulation.criterion)) + ")");
+    }
+    if (robust) {
+      throw InputError(named + " with TuneJob::robust: the front is of the nominal robot (robust tuning has one "
+                       "objective, a risk over draws)");
+    }
+    if (!checkpoint_file.empty() || resume_from != nullptr) {
+      throw InputError(std::string(resume_from != nullptr ? "TuneJob::resume_from" : "TuneJob::checkpoint_file") +
+                       " with " + named + ": a multi-objective run (" + names +
+                       ") cannot be checkpointed or resumed (pagmo's adapted state is not in the checkpoint)");
+    }
+  } else if (!reference_gains.empty()) {
+    throw InputError("TuneJob::reference_gains = " + reference_gains.front().label +
+                     ": only used with TuneJob::objectives (it places gains beside the Pareto front)");
+  }
   resolve_thread_count(threads, "TuneJob::threads");
   if (robust) {
     robust->validate();
@@ -67,6 +91,22 @@ TuningProblem make_problem(const TuneJob& job) {
   return TuningProblem(job.scenarios, job.simulation, job.bounds, job.run.budget, job.threads, job.evaluator);
 }
 
+ParetoOutcome pareto_outcome(const TuneJob& job, const TuningProblem& simulator,
+                             const TrackingEffortProblem& searched) {
+  ParetoOutcome out;
+  out.front = searched.archive().points();
+  if (!out.front.empty()) out.knee = knee_of(out.front);
+  out.evaluated = searched.evaluations();
+  out.diverged = searched.inadmissible();
+  std::vector<LabelledGains> sets = {{"paper (Table 1)", paper_optimal_gains()}};
+  sets.insert(sets.end(), job.reference_gains.begin(), job.reference_gains.end());
+  std::vector<Gains> gains;
+  for (const LabelledGains& set : sets) gains.push_back(set.gains);
+  const std::vector<TrackingEffort> values = tracking_effort(simulator, gains);
+  for (std::size_t i = 0; i < sets.size(); ++i) out.references.push_back({sets[i].label, sets[i].gains, values[i]});
+  return out;
+}
+
 }  // namespace
 
 std::vector<LabelledGains> validation_gain_sets(const TuneJob& job, const TuneOutcome& outcome) {
@@ -83,6 +123,10 @@ TuneOutcome run_tune_job(const TuneJob& job) {
   job.validate();
   if (job.resume_from != nullptr) check_checkpoint_fits(*job.resume_from, job, job.resume_file);
   TuningProblem problem = make_problem(job);
+  // A multi-objective job searches the tracking-effort problem, which simulates through `problem`.
+  std::optional<TrackingEffortProblem> multi;
+  if (job.objectives) multi.emplace(problem, job.run.budget);
+  Problem& searched = multi ? static_cast<Problem&>(*multi) : problem;
   TuneOutcome outcome;
   outcome.threads = problem.threads();
   outcome.ranks = problem.ranks();
@@ -111,18 +155,18 @@ TuneOutcome run_tune_job(const TuneJob& job) {
       outcome.interrupted = true;
       break;
     }
-    problem.reset(job.run.budget);
+    searched.reset(job.run.budget);
     const std::unique_ptr<Optimizer> optimizer = make_optimizer(job.optimizers[index]);
     const bool resumes = index == completed.size() && job.resume_from != nullptr &&
                          job.resume_from->current.has_value();
     OptimizerRun run;
     if (resumes) {
       const EaCheckpoint& saved = *job.resume_from->current;
-      run.result = optimizer->resume(problem, job.run, saved.state,
+      run.result = optimizer->resume(searched, job.run, saved.state,
                                      {saved.problem, saved.generations, saved.wall_seconds},
                                      &observers);
     } else {
-      run.result = optimizer->run(problem, job.run, &observers);
+      run.result = optimizer->run(searched, job.run, &observers);
     }
     run.scenarios = problem.simulate_all(Gains::from_vector(run.result.best_point));
     outcome.interrupted = outcome.interrupted || run.result.stop_reason == StopReason::interrupted;
@@ -133,6 +177,7 @@ TuneOutcome run_tune_job(const TuneJob& job) {
       outcome.best_run = i;
     }
   }
+  if (multi) outcome.pareto = pareto_outcome(job, problem, *multi);
   if (job.robust && job.robust->validation_draws > 0 && !outcome.interrupted) {
     outcome.validation_draws = job.robust->validation_draws;
     outcome.validation =

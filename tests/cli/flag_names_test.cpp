@@ -91,7 +91,7 @@ const std::set<std::string> kFieldsWithoutFlag = {
     "ControllerExport::gains",       "EvolutionaryOptimizer::resume", "FractionalOperator::step",
     "NloptDetails::of",
     "NloptOptimizer::name",          "NloptOptimizer::population",    "OnlineConvolution::step",
-    "OutputFolder::add",
+    "OutputFolder::add",             "ParetoArchive::add",
     "OutputFolder::write",           "PlotOptions::png",              "PlotOptions::svg",
     "Problem::evaluate",             "Problem::restore",
 };

@@ -20,6 +20,12 @@
 //                                 logarithmic axes (paper Fig. 6c)
 //   convergence_parameters_<opt>  Kp, Ki, Kd and a, b of the best point against evaluations
 //                                 (paper Fig. 6a, b)
+//   pareto_front                  of a multi-objective result with a front: the front (tracking
+//                                 criterion against effort, log scales when all positive), its
+//                                 knee circled, and each reference (the paper's gains, every
+//                                 --reference-gains set) as a marker of its own; data
+//                                 data/pareto_front.csv and data/pareto_references.csv
+//                                 (criterion,effort,Kp,Ki,Kd,a,b)
 // The figures of an interrupted result say so in their titles and in the legend of each
 // interrupted run (result_status.hpp). Legends print four significant digits, and 0 for a
 // parameter below 1e-6.
@@ -84,6 +90,9 @@ class PlotInterrupted : public std::runtime_error {
  public:
   PlotInterrupted() : std::runtime_error("interrupted; no figure written") {}
 };
+
+// Whether a result gets the pareto_front figure: it is multi-objective with a non-empty front.
+bool has_pareto_figure(const ResultFile& result);
 
 // The figures' base names (without extension), in the order they are drawn.
 std::vector<std::string> figure_names(const FigureSubject& subject);

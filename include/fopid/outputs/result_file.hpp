@@ -1,5 +1,5 @@
 #pragma once
-// Reading a result file of `fopid_tune tune` (schema "fopid-tune/result/3", or /2 and /1 as
+// Reading a result file of `fopid_tune tune` (schema "fopid-tune/result/4", or /3, /2 and /1 as
 // earlier versions wrote it: see results.hpp) back into the library's types, so that figures and
 // reports can re-simulate what it describes.
 //
@@ -8,6 +8,7 @@
 // the paper's gains and each optimiser run with its history. Only the fields listed below are
 // read; each is checked, and a bad one is an InputError naming the file and the field, e.g.
 // "r.json: table1.optimal.Kd: missing (a required field)".
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -52,6 +53,25 @@ struct ResultRobust {
   std::vector<ResultGainSet> gain_sets;
 };
 
+// A point with both objectives of a multi-objective result: on its front, or a reference.
+struct ResultObjectivePoint {
+  std::string label;            // a reference's label; empty on the front
+  Gains gains;
+  std::array<double, 2> objectives{};  // the tracking criterion, the effort
+  bool diverged = false;        // a reference's; never true on the front
+};
+
+// The `pareto` and `multi_objective` fields of a multi-objective result (results.hpp).
+struct ResultPareto {
+  std::array<std::string, 2> objectives;  // {"iae", "effort"}
+  std::vector<ResultObjectivePoint> front;  // non-dominated, by increasing first objective
+  std::optional<std::size_t> knee;          // index into front; none for an empty front
+  double knee_distance = 0.0;
+  std::int64_t evaluated = 0;
+  std::int64_t diverged = 0;
+  std::vector<ResultObjectivePoint> references;  // the paper's gains first
+};
+
 struct ResultFile {
   std::string source;               // the path (or name) used in messages
   std::string command;              // the command line that made the file
@@ -69,11 +89,13 @@ struct ResultFile {
   double paper_cost = 0.0;
   std::vector<std::string> optimizers;  // as asked (`optimizers`): more than runs if interrupted
   std::vector<ResultRun> runs;  // in the order they were run
-  std::optional<ResultRobust> robust;  // a robust job's (schema /3); none for /1, /2 and nominal jobs
+  std::optional<ResultRobust> robust;  // a robust job's (schema /3, /4); none for /1, /2 and nominal jobs
+  std::optional<ResultPareto> pareto;  // a multi-objective job's (schema /4)
 };
 
 // Throws InputError naming `source` and the field: a wrong schema, a missing or bad field, a
-// result of an interrupted run without any optimum.
+// result of an interrupted run without any optimum, a front that is not non-dominated in order
+// or whose objectives are not the file's criterion and effort.
 ResultFile result_file_from_json(const nlohmann::json& j, const std::string& source);
 // Reads and parses the file first (InputError if missing or not JSON).
 ResultFile read_result_file(const std::string& path);

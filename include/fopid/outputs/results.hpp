@@ -1,5 +1,5 @@
 #pragma once
-// The result file of a tuning job (schema "fopid-tune/result/3") and the paper's Table 1.
+// The result file of a tuning job (schema "fopid-tune/result/4") and the paper's Table 1.
 //
 // Fields: schema, version, command, scenarios, criterion, fractional, settings, budget, seed,
 // population (as asked; null: each optimiser's default), optimizers (as asked: the runs list is
@@ -23,7 +23,16 @@
 // The paper's gain set is labelled "paper (Table 1)", the initial point "initial", each run's
 // optimum "<optimizer> optimum", and each --validate-gains file by its name.
 //
-// Schema /2 had no `robust` field. Schema /1 differed in: unnamed metric channels ([x, y, theta] arrays), population 0 for the
+// pareto and multi_objective (both null for a single-objective job; issue 13, item 5): pareto
+// is the front [{gains {Kp, Ki, Kd, a, b}, objectives {<criterion>, effort}}] by increasing first
+// objective: the non-dominated set of every converged candidate the run evaluated (never a
+// diverged one; the units are metric_units' cost and effort); multi_objective is {objectives
+// [<criterion>, "effort"], evaluated, diverged (the candidates left out), knee {index (into pareto), definition,
+// distance, gains, objectives} (null for an empty front), references [{label, gains, objectives,
+// diverged}] (the paper's gains "paper (Table 1)", then each --reference-gains file by its
+// name)}. table1.optimal is then the run's best first objective, as for any run.
+//
+// Schema /3 had no pareto and multi_objective fields; /2 no `robust` field either. Schema /1 differed in: unnamed metric channels ([x, y, theta] arrays), population 0 for the
 // defaults and none per run, NLopt's own names as stop reasons and nlopt_result_code on every
 // run. result_file.hpp reads both.
 #include <string>
@@ -34,9 +43,15 @@
 
 namespace fopid {
 
-inline constexpr const char* kResultSchema = "fopid-tune/result/3";
+inline constexpr const char* kResultSchema = "fopid-tune/result/4";
+inline constexpr const char* kResultSchemaV3 = "fopid-tune/result/3";  // still read
 inline constexpr const char* kResultSchemaV2 = "fopid-tune/result/2";  // still read
 inline constexpr const char* kResultSchemaV1 = "fopid-tune/result/1";  // still read
+
+// The knee's definition, as multi_objective.knee.definition states it.
+inline constexpr const char* kKneeDefinition =
+    "the point of the front farthest from the line through its two ends, towards the ideal point, "
+    "with each objective normalised to [0, 1] between the front's extremes";
 
 nlohmann::json tune_result_json(const TuneJob& job, const TuneOutcome& outcome,
                                 const std::string& command);

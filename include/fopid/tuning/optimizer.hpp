@@ -99,6 +99,10 @@ class Optimizer {
   // Whether resume() can go on from a SearchState this optimiser reported.
   virtual bool can_resume() const { return false; }
 
+  // Whether it minimises every objective of a MultiObjectiveProblem (multi_objective_problem.hpp);
+  // the others minimise the first objective only.
+  virtual bool multi_objective() const { return false; }
+
   // Throws InputError naming the field if this optimiser cannot run with these (valid) options on
   // this box, e.g. "RunOptions::population = 6: cmaes needs at least 5"; nothing by default.
   // run() and resume() call it before any evaluation, and a job for each of its optimisers

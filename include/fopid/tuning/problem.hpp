@@ -85,7 +85,8 @@ class Problem {
   const ParameterVector& best_point() const { return best_point_; }
   const std::vector<HistoryEntry>& history() const { return history_; }
 
-  // Starts a new run: a fresh budget, no evaluations, no history.
+  // Starts a new run: a fresh budget, no evaluations, no history (and whatever a subclass keeps
+  // of a run: on_reset).
   void reset(std::int64_t budget);
 
   // The counters, best point and history, and their restoration when a run resumes from a
@@ -100,6 +101,8 @@ class Problem {
 
  protected:
   virtual void evaluate_batch(std::span<const ParameterVector> points, std::span<double> costs) = 0;
+  // Called by reset(): a subclass that keeps something of the run (an archive) forgets it here.
+  virtual void on_reset() {}
 
  private:
   Bounds bounds_;

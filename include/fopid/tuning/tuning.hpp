@@ -10,8 +10,10 @@
 #include "fopid/tuning/batch_evaluator.hpp"
 #include "fopid/tuning/optimizer.hpp"
 #include "fopid/tuning/paper_problem.hpp"
+#include "fopid/tuning/pareto_front.hpp"
 #include "fopid/tuning/robust_settings.hpp"
 #include "fopid/tuning/run_observer.hpp"
+#include "fopid/tuning/tracking_effort_problem.hpp"
 #include "fopid/tuning/validation.hpp"
 
 namespace fopid {
@@ -45,17 +47,44 @@ struct TuneJob {
   // scored on robust->validation_draws held-out draws (none if 0 or if the job was interrupted).
   std::optional<RobustSettings> robust;
   std::vector<LabelledGains> validate_gains;  // robust jobs only
+  // Set: a multi-objective job (issue 13, item 5; tracking_effort_problem.hpp): its one optimiser
+  // is multi-objective (nsga2) and minimises the tracking cost (simulation.criterion, which must
+  // be objectives->criterion) and the control effort together, and TuneOutcome::pareto holds the
+  // front of every candidate it evaluated, its knee, and the objectives of the paper's gains and
+  // of `reference_gains` beside it. Nominal only (no robust), and not checkpointed.
+  std::optional<TrackingEffortObjectives> objectives;
+  std::vector<LabelledGains> reference_gains;  // multi-objective jobs only
 
   // Throws InputError naming the field (TuneJob::bounds, RunOptions::budget, ...): bad bounds,
   // options, optimiser names or thread count, an initial point outside the bounds, a
   // checkpoint asked of a job that cannot resume, bad robust settings, an uncertainty set that
-  // does not fit the scenarios, or validate_gains without robust.
+  // does not fit the scenarios, validate_gains without robust, objectives with anything but one
+  // multi-objective optimiser, with another criterion, with robust or with a checkpoint, or
+  // reference_gains without objectives.
   void validate() const;
 };
 
 struct OptimizerRun {
   RunResult result;
   std::vector<SimResult> scenarios;  // per-scenario results of result.best_point (nominal plant)
+};
+
+// A gain set beside a multi-objective job's front, with both objectives on the job's problem.
+struct FrontReference {
+  std::string label;  // "paper (Table 1)", or a --reference-gains file's name
+  Gains gains;
+  TrackingEffort values;
+};
+
+// What a multi-objective job found.
+struct ParetoOutcome {
+  // The run's archive (archiving_problem.hpp): the non-dominated set of every converged candidate
+  // it evaluated, by increasing first objective. Empty if none converged.
+  std::vector<ParetoPoint> front;
+  std::optional<Knee> knee;  // of `front` (pareto_front.hpp); none for an empty front
+  std::int64_t evaluated = 0;  // the candidates of the run
+  std::int64_t diverged = 0;   // of them, those left out of the archive
+  std::vector<FrontReference> references;  // the paper's gains, then TuneJob::reference_gains
 };
 
 struct TuneOutcome {
@@ -71,6 +100,7 @@ struct TuneOutcome {
   // ("initial"), every run's optimum ("<optimizer> optimum") and job.validate_gains, in this order.
   std::vector<GainSetValidation> validation;
   std::int64_t validation_draws = 0;  // N as scored (0: not validated)
+  std::optional<ParetoOutcome> pareto;  // multi-objective jobs (TuneJob::objectives)
 };
 
 // The gain sets a robust job's validation scores, labelled, in the order of TuneOutcome::validation.

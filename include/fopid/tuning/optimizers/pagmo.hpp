@@ -63,6 +63,7 @@ class PagmoOptimizer final : public Optimizer {
   explicit PagmoOptimizer(PagmoAlgorithm algorithm) : algorithm_(algorithm) {}
   std::string name() const override;  // "cmaes", "xnes", "pso", "sade", "de1220", "gaco", "nsga2"
   std::int64_t population(const RunOptions& options, const Bounds& bounds) const override;
+  bool multi_objective() const override { return algorithm_ == PagmoAlgorithm::nsga2; }
   // Throws InputError "RunOptions::population = N: <name> needs ..." for a population pagmo's
   // algorithm refuses.
   void check_options(const RunOptions& options, const Bounds& bounds) const override;
