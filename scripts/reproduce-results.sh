@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Regenerates everything committed under results/ (run from a built tree: scripts/build.sh):
-# Table 1 (results/table1*.json, .md), the traces (results/simulate/), the figures
-# (results/figures/, PNG) and the report (results/README.md).
+# Table 1 (results/table1*.json, .md), the tracking-effort Pareto front (results/pareto.json),
+# the traces (results/simulate/), the figures (results/figures/, PNG) and the report
+# (results/README.md).
 #   scripts/reproduce-results.sh                 everything
 #   scripts/reproduce-results.sh --report-only   only the figures and the report, from the
 #                                                result files already there
@@ -31,6 +32,11 @@ if [ "$report_only" = false ] && [ "$robust_only" = false ]; then
   "$tool" simulate --scenario all --gains results/table1.json --out results/simulate/optimum > /dev/null
   "$tool" simulate --scenario all --gains results/table1_tau_max_0.5.json --tau-max 0.5 \
     --out results/simulate/optimum_tau_max_0.5 > /dev/null
+  # The tracking-effort Pareto front (issue 13, item 5): IAE and control effort minimised together
+  # by NSGA-II, with the paper's gains and both single-objective optima placed beside it.
+  "$tool" --scenario all --budget 8000 --objectives iae,effort --optimizer nsga2 --quiet \
+    --reference-gains results/table1.json --reference-gains results/table1_tau_max_0.5.json \
+    --out results/pareto.json --markdown results/pareto.md
 fi
 if [ "$report_only" = false ]; then
   # The robust Table 1 (issue 10): tuned on 16 draws of the default uncertainty set (docs/model.md
@@ -47,13 +53,13 @@ fi
 # gnuplot script with its data, which `fopid_tune plot` also leaves, are not committed, nor the
 # manifest that lists them).
 rm -rf results/figures
-for result in table1 table1_tau_max_0.5 table1_robust; do
+for result in table1 table1_tau_max_0.5 table1_robust pareto; do
   "$tool" plot "results/$result.json" --out "results/figures/$result" --format png > /dev/null
   rm -rf "results/figures/$result/data" "results/figures/$result/plots.gp" \
     "results/figures/$result/.fopid_tune-plot-files"
 done
 # The report: Table 1, per-scenario costs and errors, the comparison with the paper, the figures.
 "$tool" report results/table1.json results/table1_tau_max_0.5.json results/table1_robust.json \
-  --figures results/figures --out results/README.md > /dev/null
+  results/pareto.json --figures results/figures --out results/README.md > /dev/null
 # The optimiser and controller-structure studies (results/study/) are a separate, longer job:
 # scripts/reproduce-study.sh (4 studies of 15 seeds each; not committed yet).

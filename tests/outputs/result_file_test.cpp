@@ -1,5 +1,5 @@
-// The result file's schema /2 read back, and schema /1 still read: the same runs, stop reasons
-// and messages from both.
+// The result file's schema /4 read back (a multi-objective front too, checked as it is read), and
+// schemas /3 and /1 still read: the same runs, stop reasons and messages from both.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -9,6 +9,7 @@
 #include "fopid/outputs/results.hpp"
 #include "fopid/outputs/simulation_report.hpp"
 #include "fopid/support/errors.hpp"
+#include "fopid/tuning/tracking_effort_problem.hpp"
 #include "fopid/tuning/tuning.hpp"
 
 namespace fopid {
@@ -96,10 +97,81 @@ TEST(ResultFile, SchemaOneIsStillReadToTheSameRuns) {
   old["runs"][1]["stop_reason"] = "sideways";
   EXPECT_THAT([&] { result_file_from_json(old, "old.json"); },
               ThrowsMessage<InputError>(HasSubstr("old.json: runs[1].stop_reason = \"sideways\": unknown stop reason")));
-  old["schema"] = "fopid-tune/result/4";
+  old["schema"] = "fopid-tune/result/5";
   EXPECT_THAT([&] { result_file_from_json(old, "old.json"); },
-              ThrowsMessage<InputError>(HasSubstr(
-                  "expected \"fopid-tune/result/3\", \"fopid-tune/result/2\" or \"fopid-tune/result/1\"")));
+              ThrowsMessage<InputError>(HasSubstr("expected \"fopid-tune/result/4\", \"fopid-tune/result/3\", "
+                                                  "\"fopid-tune/result/2\" or \"fopid-tune/result/1\"")));
+}
+
+// A multi-objective job (tune --objectives iae,effort --optimizer nsga2) on the line.
+nlohmann::json written_pareto_result() {
+  TuneJob job;
+  job.scenarios = resolve_scenarios("line");
+  job.run.budget = 120;
+  job.run.seed = 2;
+  job.optimizers = {"nsga2"};
+  job.objectives = TrackingEffortObjectives{};
+  job.reference_gains = {{"ref.json", Gains{20, 5, 9.51, 0, 0.672}}};
+  return tune_result_json(job, run_tune_job(job), "fopid_tune --objectives iae,effort");
+}
+
+TEST(ResultFile, TheFrontItsKneeAndTheReferencesReadBack) {
+  const nlohmann::json j = written_pareto_result();
+  const ResultFile r = result_file_from_json(j, "p.json");
+  ASSERT_TRUE(r.pareto.has_value());
+  const ResultPareto& p = *r.pareto;
+  EXPECT_EQ(p.objectives, (std::array<std::string, 2>{"iae", "effort"}));
+  ASSERT_EQ(p.front.size(), j["pareto"].size());
+  ASSERT_GE(p.front.size(), 3u);
+  for (std::size_t i = 0; i < p.front.size(); ++i) {
+    EXPECT_EQ(p.front[i].objectives[0], j["pareto"][i]["objectives"]["iae"].get<double>());
+    EXPECT_EQ(p.front[i].objectives[1], j["pareto"][i]["objectives"]["effort"].get<double>());
+    EXPECT_FALSE(p.front[i].diverged);
+  }
+  EXPECT_EQ(p.knee, j["multi_objective"]["knee"]["index"].get<std::size_t>());
+  EXPECT_EQ(p.evaluated, 120);
+  ASSERT_EQ(p.references.size(), 2u);
+  EXPECT_EQ(p.references[1].label, "ref.json");
+  EXPECT_EQ(p.references[1].gains, (Gains{20, 5, 9.51, 0, 0.672}));
+  // A single-objective file has none, and a file of schema /3 (no such fields) still reads.
+  EXPECT_FALSE(result_file_from_json(written_result(), "r.json").pareto.has_value());
+  nlohmann::json v3 = written_result();
+  v3["schema"] = kResultSchemaV3;
+  v3.erase("pareto");
+  v3.erase("multi_objective");
+  EXPECT_FALSE(result_file_from_json(v3, "v3.json").pareto.has_value());
+}
+
+TEST(ResultFile, AFrontThatIsNotNonDominatedInOrderIsRefused) {
+  const nlohmann::json good = written_pareto_result();
+  const auto refused = [](const nlohmann::json& j, const std::string& message) {
+    EXPECT_THAT([&] { result_file_from_json(j, "p.json"); }, ThrowsMessage<InputError>(HasSubstr(message)))
+        << message;
+  };
+  nlohmann::json swapped = good;
+  std::swap(swapped["pareto"][0], swapped["pareto"][1]);
+  refused(swapped, "p.json: pareto[1]: not after pareto[0] on a non-dominated front (iae must increase and effort "
+                   "decrease along it)");
+  nlohmann::json dominated = good;
+  dominated["pareto"][1]["objectives"]["effort"] = dominated["pareto"][0]["objectives"]["effort"].get<double>() + 1;
+  refused(dominated, "pareto[1]: not after pareto[0]");
+  nlohmann::json knee = good;
+  knee["multi_objective"]["knee"]["index"] = good["pareto"].size();
+  refused(knee, "p.json: multi_objective.knee.index");
+  nlohmann::json moved = good;
+  moved["multi_objective"]["knee"]["index"] = (good["multi_objective"]["knee"]["index"].get<std::size_t>() + 1) %
+                                               good["pareto"].size();
+  refused(moved, "multi_objective.knee.gains: not those of pareto[");
+  nlohmann::json names = good;
+  names["multi_objective"]["objectives"] = {"ise", "effort"};
+  refused(names, "p.json: multi_objective.objectives = [\"ise\",\"effort\"]: must be [\"iae\",\"effort\"] (the "
+                 "file's criterion, then the effort)");
+  nlohmann::json half = good;
+  half["pareto"] = nullptr;
+  refused(half, "p.json: pareto = null: must be an array");
+  nlohmann::json negative = good;
+  negative["multi_objective"]["references"][0]["objectives"]["effort"] = -1;
+  refused(negative, "p.json: multi_objective.references[0].objectives.effort = -1: must be >= 0");
 }
 
 // simulate's metrics file: /2 names the channels, /1 (arrays) is still read to the same record.
