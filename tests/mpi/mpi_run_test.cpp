@@ -136,6 +136,20 @@ TEST(MpiRun, NloptRunsGiveTheResultBytesOfOneProcess) {
   }
 }
 
+// The tracking-effort front: every candidate's closed loops go over the ranks, and the archive
+// is built on rank 0 in evaluation order, so the front is the one process's.
+TEST(MpiRun, AParetoFrontIsTheOneProcesssBytes) {
+  TempDir dir;
+  const std::string job = "--scenario circle,line --budget 200 --seed 3 --quiet --threads 1 "
+                          "--objectives iae,effort --optimizer nsga2";
+  const auto one = run_cli(job + " --out " + dir.file("one.json"));
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  const auto three = run_mpi(3, job + " --out " + dir.file("three.json"));
+  ASSERT_EQ(three.exit_code, 0) << three.err;
+  EXPECT_EQ(repeatable_result(dir.file("three.json")), repeatable_result(dir.file("one.json")));
+  EXPECT_FALSE(nlohmann::json::parse(read_file(dir.file("three.json")))["pareto"].empty());
+}
+
 TEST(MpiRun, EvalAnswersAsOneProcessDoes) {
   const std::string input =
       "[{\"Kp\": 5.7, \"Ki\": 0.01, \"Kd\": 3.3, \"a\": 0.9, \"b\": 0.4}, "

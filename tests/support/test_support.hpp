@@ -97,13 +97,15 @@ inline std::string shell_word(const std::string& text) {
 }
 
 // A result file without what depends on how the run was executed (README, "Repeating a run").
-inline std::string repeatable_result(const std::string& file) {
-  nlohmann::json j = nlohmann::json::parse(read_file(file));
+inline nlohmann::json repeatable_part(nlohmann::json j) {
   j.erase("command");
   j.erase("threads");
   j.erase("ranks");
   for (auto& run : j["runs"]) run.erase("wall_seconds");
-  return j.dump();
+  return j;
+}
+inline std::string repeatable_result(const std::string& file) {
+  return repeatable_part(nlohmann::json::parse(read_file(file))).dump();
 }
 
 inline std::string source_path(const std::string& relative) {

@@ -13,12 +13,14 @@
 #include "fopid/tuning/optimizer_registry.hpp"
 #include "fopid/tuning/tracking_effort_problem.hpp"
 #include "fopid/tuning/tuning.hpp"
+#include "support/test_support.hpp"
 
 namespace fopid {
 namespace {
 
 using ::testing::HasSubstr;
 using ::testing::ThrowsMessage;
+using testing_support::repeatable_part;
 
 TuneJob pareto_job(int threads, std::int64_t budget, const std::string& scenarios = "circle,line") {
   TuneJob job;
@@ -140,13 +142,6 @@ TEST(TuneJobPareto, FrontResimulatesToItsRecordedObjectivesBitForBit) {
   EXPECT_GT(r.pareto->references[0].objectives[1], 0.0);
 }
 
-nlohmann::json repeatable_part(nlohmann::json j) {
-  j.erase("threads");
-  j.erase("ranks");
-  j.erase("command");
-  for (auto& run : j["runs"]) run.erase("wall_seconds");
-  return j;
-}
 
 TEST(TuneJobPareto, SameSeedGivesTheSameBytesForOneAndTwoThreads) {
   const TuneJob one = pareto_job(1, 200);

@@ -9,6 +9,7 @@
 #include "fopid/tuning/paper_problem.hpp"
 #include "fopid/tuning/tuning.hpp"
 #include "fopid/tuning/tuning_problem.hpp"
+#include "support/test_support.hpp"
 
 namespace fopid {
 namespace {
@@ -63,14 +64,7 @@ TuneJob small_job(int threads, std::vector<std::string> optimizers, std::int64_t
   return job;
 }
 
-// The result file without what depends on how the run was executed.
-nlohmann::json repeatable_part(nlohmann::json j) {
-  j.erase("threads");
-  j.erase("ranks");
-  j.erase("command");
-  for (auto& run : j["runs"]) run.erase("wall_seconds");
-  return j;
-}
+using testing_support::repeatable_part;  // the result without what depends on how the run was executed
 
 TEST(TuneJob, SameSeedGivesTheSameResultWithOneAndTwoThreads) {
   const TuneJob job1 = small_job(1, {"ea", "crs2", "isres"}, 240);
