@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Regenerates everything committed under results/ (run from a built tree: scripts/build.sh):
 # Table 1 (results/table1*.json, .md) for the paper's controller and for the offset point
-# (results/offset_point*.json, .md), the traces (results/simulate/), the stability analyses
-# (results/analysis/: loop margins and long-horizon probes), the figures (results/figures/, PNG)
-# and the report (results/README.md).
+# (results/offset_point*.json, .md), the tracking-effort Pareto front (results/pareto.json), the
+# traces (results/simulate/), the stability analyses (results/analysis/: loop margins and
+# long-horizon probes), the figures (results/figures/, PNG) and the report (results/README.md).
 #   scripts/reproduce-results.sh                 everything
 #   scripts/reproduce-results.sh --report-only   only the figures and the report, from the
 #                                                result files already there
@@ -48,6 +48,11 @@ if [ "$report_only" = false ] && [ "$robust_only" = false ]; then
     --out results/analysis/offset_point.json > /dev/null
   "$tool" analyze --gains results/offset_point_tau_max_0.5.json --controller offset_point --tau-max 0.5 \
     --out results/analysis/offset_point_tau_max_0.5.json > /dev/null
+  # The tracking-effort Pareto front (issue 13, item 5): IAE and control effort minimised together
+  # by NSGA-II, with the paper's gains and both single-objective optima placed beside it.
+  "$tool" --scenario all --budget 8000 --objectives iae,effort --optimizer nsga2 --quiet \
+    --reference-gains results/table1.json --reference-gains results/table1_tau_max_0.5.json \
+    --out results/pareto.json --markdown results/pareto.md
 fi
 if [ "$report_only" = false ]; then
   # The robust Table 1 (issue 10): tuned on 16 draws of the default uncertainty set (docs/model.md
@@ -64,7 +69,7 @@ fi
 # gnuplot script with its data, which `fopid_tune plot` also leaves, are not committed, nor the
 # manifest that lists them).
 rm -rf results/figures
-for result in table1 table1_tau_max_0.5 table1_robust offset_point offset_point_tau_max_0.5; do
+for result in table1 table1_tau_max_0.5 table1_robust offset_point offset_point_tau_max_0.5 pareto; do
   "$tool" plot "results/$result.json" --out "results/figures/$result" --format png > /dev/null
   rm -rf "results/figures/$result/data" "results/figures/$result/plots.gp" \
     "results/figures/$result/.fopid_tune-plot-files"
@@ -74,6 +79,6 @@ done
   results/offset_point.json results/offset_point_tau_max_0.5.json \
   results/analysis/paper.json results/analysis/optimum.json results/analysis/optimum_tau_max_0.5.json \
   results/analysis/offset_point.json results/analysis/offset_point_tau_max_0.5.json \
-  --figures results/figures --out results/README.md > /dev/null
+  results/pareto.json --figures results/figures --out results/README.md > /dev/null
 # The optimiser and controller-structure studies (results/study/) are a separate, longer job:
 # scripts/reproduce-study.sh (4 studies of 15 seeds each; not committed yet).

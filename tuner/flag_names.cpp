@@ -10,7 +10,7 @@ namespace {
 
 // Every library field a flag sets, with that flag. The library's messages name these fields
 // (and only these) with their "Type::member" names.
-constexpr std::array<std::pair<std::string_view, std::string_view>, 43> kFlagOfField = {{
+constexpr std::array<std::pair<std::string_view, std::string_view>, 46> kFlagOfField = {{
     {"RunOptions::budget", "--budget"},
     {"RunOptions::population", "--population"},
     {"RunOptions::initial", "--initial"},
@@ -29,6 +29,7 @@ constexpr std::array<std::pair<std::string_view, std::string_view>, 43> kFlagOfF
     {"StabilityConstraints::min_phase_margin_deg", "--min-phase-margin"},
     {"StabilityConstraints::max_sensitivity", "--max-sensitivity"},
     {"StabilityConstraints::probe_horizon_s", "--probe-horizon"},
+    {"SimOptions::criterion", "--criterion"},
     {"FractionalSettings::memory_length", "--memory-length"},
     {"FractionalSettings::block_length", "--block-length"},
     {"FractionalSettings::oustaloup_order", "--oustaloup-order"},
@@ -47,6 +48,8 @@ constexpr std::array<std::pair<std::string_view, std::string_view>, 43> kFlagOfF
     {"RobustSettings::risk", "--risk"},
     {"TuneJob::validate_gains", "--validate-gains"},
     {"TuneJob::robust", "--uncertainty"},
+    {"TuneJob::objectives", "--objectives"},
+    {"TuneJob::reference_gains", "--reference-gains"},
     {"StudyJob::seeds", "--seeds"},
     {"StudyJob::seed_base", "--seed-base"},
     {"StudyJob::optimizers", "--optimizer"},

@@ -64,14 +64,7 @@ TuneJob small_job(int threads, std::vector<std::string> optimizers, std::int64_t
   return job;
 }
 
-// The result file without what depends on how the run was executed.
-nlohmann::json repeatable_part(nlohmann::json j) {
-  j.erase("threads");
-  j.erase("ranks");
-  j.erase("command");
-  for (auto& run : j["runs"]) run.erase("wall_seconds");
-  return j;
-}
+using testing_support::repeatable_part;  // the result without what depends on how the run was executed
 
 // The five scenarios, cut short: a lone candidate's scenarios still spread over the threads.
 TuneJob short_job(int threads, std::vector<std::string> optimizers, std::int64_t budget) {
