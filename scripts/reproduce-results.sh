@@ -81,4 +81,4 @@ done
   results/analysis/offset_point.json results/analysis/offset_point_tau_max_0.5.json \
   results/pareto.json --figures results/figures --out results/README.md > /dev/null
 # The optimiser and controller-structure studies (results/study/) are a separate, longer job:
-# scripts/reproduce-study.sh (4 studies of 15 seeds each; not committed yet).
+# scripts/reproduce-study.sh (4 studies of 15 seeds each, 2 h 12 min here with the machine shared).
