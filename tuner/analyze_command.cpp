@@ -6,7 +6,6 @@
 #include "fopid/analysis/stability.hpp"
 #include "fopid/control/gains.hpp"
 #include "fopid/outputs/stability_report.hpp"
-#include "fopid/support/errors.hpp"
 #include "fopid/support/version.hpp"
 #include "fopid/tuning/paper_problem.hpp"
 #include "fopid/tuning/tuning_problem.hpp"
@@ -36,13 +35,9 @@ void add_analyze_command(CLI::App& app, AnalyzeCommand& command) {
 
 int run_analyze(const AnalyzeCommand& command, const std::string& command_line) {
   // Everything is checked before the probes run, and the files are written after them.
-  // The analysis is of the nominal loop: refused rather than ignored, since a user who gives an
-  // uncertainty set expects it to count.
-  if (!command.model.uncertainty.empty()) {
-    throw InputError("--uncertainty = \"" + command.model.uncertainty +
-                     "\": analyze studies the nominal loop (the margins of the idealised channel, probes of the "
-                     "nominal robot), not draws; score draws with simulate --uncertainty, or leave it out");
-  }
+  command.model.refuse_uncertainty(
+      "analyze studies the nominal loop (the margins of the idealised channel, probes of the nominal robot), not "
+      "draws; score draws with simulate --uncertainty, or leave it out");
   const Gains gains = parse_gains(command.gains, "--gains", paper_gains_names());
   check_simulation_gains(gains, "--gains");
   const std::vector<Scenario> scenarios = command.model.scenarios();

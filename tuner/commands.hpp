@@ -40,6 +40,9 @@ struct ModelFlags {
   // The --uncertainty set, checked against the scenarios of the run; none without the flag.
   // Throws InputError (a bad file or name, a block for a scenario not in the run).
   std::optional<UncertaintySet> uncertainty_set(const std::vector<Scenario>& scenarios) const;
+  // For a command that does not run draws: throws InputError "--uncertainty = "X": <why>" when
+  // the flag is given (refused rather than ignored: a user who gives a set expects it to count).
+  void refuse_uncertainty(const std::string& why) const;
 };
 
 // --samples and --risk (tune, eval), and with `validation` --validate and --validate-gains (tune):

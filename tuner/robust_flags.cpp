@@ -14,6 +14,10 @@ std::optional<UncertaintySet> ModelFlags::uncertainty_set(const std::vector<Scen
   return set;
 }
 
+void ModelFlags::refuse_uncertainty(const std::string& why) const {
+  if (!uncertainty.empty()) throw InputError("--uncertainty = \"" + uncertainty + "\": " + why);
+}
+
 void RobustFlags::add_to(CLI::App& command, bool validation) {
   options.push_back(command
                         .add_option("--samples", samples,

@@ -126,6 +126,9 @@ void add_study_command(CLI::App& app, StudyCommand& command) {
 }
 
 int run_study(const StudyCommand& command, const std::string& command_line) {
+  command.model.refuse_uncertainty(
+      "a study tunes the nominal problem (robust runs are not part of a study yet); tune one robust run with "
+      "tune --uncertainty, or leave it out");
   StudyJob job;
   job.scenarios = command.model.scenarios();
   job.simulation = command.model.sim_options(job.scenarios);

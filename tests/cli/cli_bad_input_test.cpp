@@ -346,6 +346,7 @@ const char* const kStudyFlagCases[][2] = {
     {"--optimizer ea,pso2", "--optimizer = \"pso2\": unknown optimiser (expected one of: ea, crs2, isres, esch, neldermead, sbplx, cmaes, xnes, pso, sade, de1220, gaco, nsga2, random)"},
     {"--optimizer ea,ea", "--optimizer: \"ea\" is given twice"},
     {"--optimizer ea,", "--optimizer = \"\": unknown optimiser"},
+    {"--uncertainty default", "--uncertainty = \"default\": a study tunes the nominal problem"},
     {"--seeds 0", "--seeds = 0: must be in [1, 100000]"},
     {"--seeds -3", "--seeds = -3: must be in [1, 100000]"},
     {"--seeds x", "--seeds = \"x\": must be a whole number"},
