@@ -136,6 +136,9 @@ StudyJob study_job(const StudyCommand& command) {
                      "\": not for study, whose statistics (ERT, win rates, rank sums) are of one cost; "
                      "a Pareto front is tune's: fopid_tune --objectives iae,effort --optimizer nsga2");
   }
+  command.model.refuse_uncertainty(
+      "a study tunes the nominal problem (robust runs are not part of a study yet); tune one robust run with "
+      "tune --uncertainty, or leave it out");
   StudyJob job;
   job.scenarios = command.model.scenarios();
   job.simulation = command.model.sim_options(job.scenarios);

@@ -368,6 +368,7 @@ const char* const kStudyFlagCases[][2] = {
     {"--optimizer ea,ea", "--optimizer: \"ea\" is given twice"},
     {"--optimizer EA", "--optimizer = \"EA\": unknown optimiser"},
     {"--optimizer ea,", "--optimizer = \"\": unknown optimiser"},
+    {"--uncertainty default", "--uncertainty = \"default\": a study tunes the nominal problem"},
     {"--seeds 0", "--seeds = 0: must be in [1, 100000]"},
     {"--seeds -3", "--seeds = -3: must be in [1, 100000]"},
     {"--seeds x", "--seeds = \"x\": must be a whole number"},
