@@ -33,6 +33,9 @@ bool launched_by_mpi() {
 }
 
 bool under_mpi = false;
+// Set once rank 0 has said why the job ends (the SIGTERM line, or the lost rank's line before
+// MPI_Abort, after which mpirun's SIGTERM needs no line of its own).
+volatile std::sig_atomic_t stop_said = 0;
 #if FOPID_HAVE_MPI
 std::unique_ptr<MpiEvaluator> rank0_evaluator;
 #endif
@@ -128,6 +131,7 @@ void MpiStartup::finish([[maybe_unused]] int status) {
 }
 
 void MpiStartup::abort(int status) {
+  stop_said = 1;
 #if FOPID_HAVE_MPI
   if (initialized_) MPI_Abort(MPI_COMM_WORLD, status);
 #endif
@@ -154,9 +158,8 @@ BatchEvaluator* job_evaluator([[maybe_unused]] int threads, double rank_timeout_
 bool running_under_mpi() { return under_mpi; }
 
 void note_stop_signal(int signal_number) {
-  static volatile std::sig_atomic_t noted = 0;
-  if (!under_mpi || signal_number != SIGTERM || noted != 0) return;
-  noted = 1;
+  if (!under_mpi || signal_number != SIGTERM || stop_said != 0) return;
+  stop_said = 1;
   static const char line[] =
       "fopid_tune: SIGTERM from mpirun (a rank ended, or Ctrl-C to mpirun): stopping; the last "
       "checkpoint stays\n";

@@ -63,7 +63,7 @@ bool running_under_mpi();
 // one line to stderr. mpirun sends SIGTERM to every rank when a rank died (and SIGKILL a second
 // later), and when it got Ctrl-C: without this line a job that lost a rank would end in
 // silence, since `mpirun -q` prints nothing then. Does nothing in a single process or for
-// other signals.
+// other signals, and after MpiStartup::abort (whose cause rank 0 has printed already).
 void note_stop_signal(int signal_number);
 
 // --rank-timeout, for the commands that evaluate batches (tune, eval, simulate --draws, study).
