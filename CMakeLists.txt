@@ -259,7 +259,7 @@ if(FOPID_BUILD_TESTS)
     file(GLOB FOPID_MPI_TEST_SOURCES CONFIGURE_DEPENDS tests/mpi/*_test.cpp)
     add_executable(fopid_mpi_tests ${FOPID_MPI_TEST_SOURCES})
     target_include_directories(fopid_mpi_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-    target_link_libraries(fopid_mpi_tests PRIVATE nlohmann_json::nlohmann_json GTest::gmock
+    target_link_libraries(fopid_mpi_tests PRIVATE fopid nlohmann_json::nlohmann_json GTest::gmock
                                                   GTest::gtest_main)
     target_compile_definitions(fopid_mpi_tests PRIVATE
       FOPID_TUNE_BINARY="$<TARGET_FILE:fopid_tune>" FOPID_MPIEXEC="${FOPID_MPIEXEC}"
