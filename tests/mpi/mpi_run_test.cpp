@@ -137,7 +137,7 @@ TEST(MpiRun, StudyStoppedBySigusr1KeepsTheFinishedRuns) {
   EXPECT_GE(j["runs"].size(), 3u);
   EXPECT_LT(j["runs"].size(), 60u) << "the stop came before the end";
   for (const auto& run : j["runs"]) EXPECT_EQ(run["evaluations"], 400) << "only whole runs are kept";
-  for (pid_t p : ranks) EXPECT_FALSE(alive(p)) << "rank process " << p << " outlived mpirun";
+  expect_no_rank_outlives_mpirun(ranks);
 }
 
 // A worker killed mid-run: mpirun ends every rank (no orphan), rank 0 says so in one line, no
@@ -183,7 +183,7 @@ TEST(MpiRun, StoppedRankEndsTheJobAfterTheTimeoutWithOneLine) {
   EXPECT_THAT(err, HasSubstr("fopid_tune: rank 1 has not answered for 2 s"));
   EXPECT_FALSE(std::filesystem::exists(dir.file("stopped.json")));
   EXPECT_GE(checkpoint_generation(checkpoint), 2) << "the last checkpoint stays";
-  for (pid_t p : ranks) EXPECT_FALSE(alive(p)) << "rank process " << p << " outlived mpirun";
+  expect_no_rank_outlives_mpirun(ranks);
 }
 
 // Stopping a job: SIGUSR1 to mpirun reaches every rank, and rank 0 stops after the batch with
@@ -216,7 +216,7 @@ TEST_P(MpiRunStop, WritesTheInterruptedResult) {
   EXPECT_EQ(j["ranks"], 3);
   EXPECT_EQ(j["runs"][0]["stop_reason"], "interrupted");
   EXPECT_LT(j["runs"][0]["evaluations"].get<std::int64_t>(), 100000);
-  for (pid_t p : ranks) EXPECT_FALSE(alive(p)) << "rank process " << p << " outlived mpirun";
+  expect_no_rank_outlives_mpirun(ranks);
 }
 
 INSTANTIATE_TEST_SUITE_P(Signals, MpiRunStop,

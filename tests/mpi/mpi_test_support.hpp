@@ -18,6 +18,7 @@
 
 #include <chrono>
 #include <csignal>
+#include <thread>
 
 #include "support/test_support.hpp"
 
@@ -94,6 +95,19 @@ inline bool alive(pid_t pid) {
   return close != std::string::npos && stat.size() > close + 2 && stat[close + 2] != 'Z';
 }
 
+// Checks that no process of `ranks` outlives mpirun by more than a few seconds. mpirun may
+// return while a rank it has signalled is still in its exit (MPI_Finalize, the runtime's
+// teardown): on a loaded machine that takes a moment, so each rank gets until the deadline.
+inline void expect_no_rank_outlives_mpirun(const std::vector<pid_t>& ranks) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  for (pid_t p : ranks) {
+    while (alive(p) && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    EXPECT_FALSE(alive(p)) << "rank process " << p << " outlived mpirun by more than 5 s";
+  }
+}
+
 inline std::int64_t checkpoint_generation(const std::string& file) {
   if (!std::filesystem::exists(file)) return 0;
   const auto j = nlohmann::json::parse(read_file(file), nullptr, false);
@@ -136,7 +150,7 @@ inline void kill_a_worker_midway(const TempDir& dir, const std::string& job, con
     EXPECT_LT(std::chrono::steady_clock::now() - killed_at, std::chrono::seconds(10));
     EXPECT_FALSE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "the job went on without a rank";
   }
-  for (pid_t p : ranks) EXPECT_FALSE(alive(p)) << "rank process " << p << " outlived mpirun";
+  expect_no_rank_outlives_mpirun(ranks);
   EXPECT_FALSE(std::filesystem::exists(dir.file("killed.json")));
   const auto saved = nlohmann::json::parse(read_file(checkpoint));
   EXPECT_LT(saved["current"]["problem"]["evaluations"].get<std::int64_t>(), budget) << "killed mid-way";
