@@ -47,16 +47,19 @@ struct ModelFlags {
   void refuse_uncertainty(const std::string& why) const;
 };
 
-// --samples and --risk (tune, eval), and with `validation` --validate and --validate-gains (tune):
-// they shape the robust objective, so they need --uncertainty.
+// --samples and --risk (tune, eval, study), with `validation` --validate and --validate-gains
+// (tune), and with `draw_seed` --draw-seed (tune, study; eval's --seed is its draws' seed): they
+// shape the robust objective, so they need --uncertainty.
 struct RobustFlags {
   std::int64_t samples = kDefaultRobustSamples;
   std::string risk = default_robust_risk().to_string();
   std::int64_t validate = kDefaultValidationDraws;
   std::vector<std::string> validate_gains;
+  std::uint64_t draw_seed = 1;  // --draw-seed; not given: the command's own seed (RobustSettings)
+  CLI::Option* draw_seed_option = nullptr;
   std::vector<CLI::Option*> options;  // every flag added, to refuse them without --uncertainty
 
-  void add_to(CLI::App& command, bool validation);
+  void add_to(CLI::App& command, bool validation, bool draw_seed);
   // The settings for `set` (none: then every robust flag given is refused, naming it). Throws
   // InputError.
   std::optional<RobustSettings> settings(const std::optional<UncertaintySet>& set) const;
@@ -142,6 +145,7 @@ struct StudyCommand {
   int population = 0;
   std::string fix;
   std::string variants;
+  RobustFlags robust;  // --samples, --risk, --draw-seed (with --uncertainty)
   double best_known = 0.0;
   std::string out_file = "results/study.json";
   std::string csv_file;

@@ -18,7 +18,7 @@ void add_eval_command(CLI::App& app, EvalCommand& command) {
       ->check(whole_number_of<int>())
       ->capture_default_str();
   add_rank_timeout_flag(*sub, command.rank_timeout_s);
-  command.robust.add_to(*sub, /*validation=*/false);
+  command.robust.add_to(*sub, /*validation=*/false, /*draw_seed=*/false);
   command.robust.options.push_back(
       sub->add_option("--seed", command.seed, "seed of the training draws (with --uncertainty)")
           ->check(unsigned_whole_number())

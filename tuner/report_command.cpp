@@ -23,6 +23,11 @@ std::string study_section(const std::string& path, const ReportOptions& options)
   const StudyStatistics statistics = statistics_of(file);
   std::string out = "# Optimiser study: `" + path + "`\n\n";
   out += "Made by `" + file.command + "`; " + std::to_string(file.runs.size()) + " runs.";
+  if (file.robust) {
+    out += " Every run minimises the robust objective: the " + file.robust->risk + " of a candidate's costs on " +
+           std::to_string(file.robust->samples) + " training draws of the uncertainty set, the same draws (draw seed " +
+           std::to_string(file.robust->draw_seed) + ") in every run.";
+  }
   if (file.interrupted) out += " **Interrupted**: only the runs that finished are counted.";
   out += "\n\n" + study_report_markdown(statistics);
   const fs::path dir = fs::path(options.figures_dir) / fs::path(path).stem();

@@ -18,7 +18,7 @@ void ModelFlags::refuse_uncertainty(const std::string& why) const {
   if (!uncertainty.empty()) throw InputError("--uncertainty = \"" + uncertainty + "\": " + why);
 }
 
-void RobustFlags::add_to(CLI::App& command, bool validation) {
+void RobustFlags::add_to(CLI::App& command, bool validation, bool with_draw_seed) {
   options.push_back(command
                         .add_option("--samples", samples,
                                     "training draws per candidate (with --uncertainty; every candidate "
@@ -30,6 +30,14 @@ void RobustFlags::add_to(CLI::App& command, bool validation) {
                                     "what is minimised over a candidate's draw costs: mean, cvar:Q (the "
                                     "mean of the worst (1-Q) share) or worst (with --uncertainty)")
                         ->capture_default_str());
+  if (with_draw_seed) {
+    draw_seed_option = command
+                           .add_option("--draw-seed", draw_seed,
+                                       "seed of the training (and validation) draws, in [0, 2^64 - 1] "
+                                       "(with --uncertainty; default: tune's --seed, study's --seed-base)")
+                           ->check(unsigned_whole_number());
+    options.push_back(draw_seed_option);
+  }
   if (!validation) return;
   options.push_back(command
                         .add_option("--validate", validate,
@@ -61,6 +69,7 @@ std::optional<RobustSettings> RobustFlags::settings(const std::optional<Uncertai
   settings.samples = samples;
   settings.risk = parse_risk(risk, "--risk");
   settings.validation_draws = validate;
+  if (draw_seed_option != nullptr && draw_seed_option->count() > 0) settings.draw_seed = draw_seed;
   settings.validate();
   return settings;
 }

@@ -67,6 +67,7 @@ OutputPlan output_plan(const StudyCommand& command) {
   if (!command.plot_dir.empty()) plan.folder("--plot", command.plot_dir, /*create=*/false);
   plan.input("--robot", command.model.robot_file);
   plan.input("--initial", command.initial);
+  plan.input("--uncertainty", command.model.uncertainty);
   for (const std::string& file : scenario_files(command.model.scenario)) plan.input("--scenario", file);
   return plan;
 }
@@ -109,6 +110,7 @@ void add_study_command(CLI::App& app, StudyCommand& command) {
                   "controller structures to compare, NAME:FIXES;... e.g. \"pid:a=1,b=1;fopid:;pd_b:Ki=0,a=1\" "
                   "(a NAME alone: fopid, pid, pd_b, pi_a)")
       ->check(not_empty());
+  command.robust.add_to(*sub, /*validation=*/false, /*draw_seed=*/true);
   sub->add_option("--best-known", command.best_known,
                   "the best known cost the targets are relative to (default: the study's best)")
       ->check(finite_number());
@@ -136,12 +138,10 @@ StudyJob study_job(const StudyCommand& command) {
                      "\": not for study, whose statistics (ERT, win rates, rank sums) are of one cost; "
                      "a Pareto front is tune's: fopid_tune --objectives iae,effort --optimizer nsga2");
   }
-  command.model.refuse_uncertainty(
-      "a study tunes the nominal problem (robust runs are not part of a study yet); tune one robust run with "
-      "tune --uncertainty, or leave it out");
   StudyJob job;
   job.scenarios = command.model.scenarios();
   job.simulation = command.model.sim_options(job.scenarios);
+  job.robust = command.robust.settings(command.model.uncertainty_set(job.scenarios));
   if (!command.bounds.empty()) job.bounds.apply_overrides(command.bounds, "--bounds");
   job.run.budget = command.budget;
   job.run.population = command.population;

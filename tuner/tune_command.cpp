@@ -219,7 +219,7 @@ void add_tune_command(CLI::App& app, TuneCommand& command) {
                   "table1.optimal) or a gains file; repeatable (with --objectives)")
       ->check(not_empty());
   sub->add_flag("--quiet", command.quiet, "no progress line on stderr");
-  command.robust.add_to(*sub, /*validation=*/true);
+  command.robust.add_to(*sub, /*validation=*/true, /*draw_seed=*/true);
   sub->add_flag("--require-stable", command.require_stable,
                 "every scenario's long-horizon probe must be stable (a probe per candidate: slow)");
   command.min_phase_margin_option =

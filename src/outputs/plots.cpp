@@ -450,7 +450,7 @@ std::string ecdf_figure(const FigureSubject& subject, const RobustFigureData& da
   s += terminal(format, 900, 620);
   s += "set output 'heldout_ecdf." + format + "'\n";
   s += "set title \"held-out cost distribution: " + std::to_string(robust.validation_draws) + " draws of the uncertainty set of " +
-       literal(robust.uncertainty.file) + " (validation stream, seed " + std::to_string(subject.result->seed) +
+       literal(robust.uncertainty.file) + " (validation stream, draw seed " + std::to_string(robust.draw_seed) +
        "), never seen by the search" + subtitle(subject) + "\"\n";
   s += "set xlabel 'cost of a draw: " + upper(to_string(subject.options.criterion)) +
        " summed over the scenarios (" + cost_unit(subject.options.criterion) + "), log scale'\n";

@@ -24,9 +24,11 @@ Gains read_gains(const ObjectReader& parent, const std::string& key) {
 
 constexpr long long kLargestCount = std::numeric_limits<long long>::max() / 2;
 
-ResultRobust read_robust(const ObjectReader& top, const std::string& source) {
+ResultRobust read_robust(const ObjectReader& top, const std::string& source, std::uint64_t seed, bool has_draw_seed) {
   const ObjectReader robust = top.object("robust");
   ResultRobust out;
+  // Before schema /5 the draws were always those of the run's seed.
+  out.draw_seed = has_draw_seed ? robust.unsigned_integer("draw_seed", std::numeric_limits<std::uint64_t>::max()) : seed;
   out.uncertainty = uncertainty_from_json(robust.field("uncertainty"), source + ": robust.uncertainty");
   out.uncertainty.file = source;  // the set as the result file records it
   out.samples = robust.integer("samples", 1, kLargestCount);
@@ -149,11 +151,11 @@ SimOptions sim_options_from_json(const nlohmann::json& j, const std::string& whe
 ResultFile result_file_from_json(const nlohmann::json& j, const std::string& source) {
   const ObjectReader top(j, source, "");
   const std::string schema = top.string("schema");
-  if (schema != kResultSchema && schema != kResultSchemaV3 && schema != kResultSchemaV2 &&
-      schema != kResultSchemaV1) {
+  if (schema != kResultSchema && schema != kResultSchemaV4 && schema != kResultSchemaV3 &&
+      schema != kResultSchemaV2 && schema != kResultSchemaV1) {
     top.fail("schema", " = \"" + schema + "\": not a result file of fopid_tune tune (expected \"" +
-                           kResultSchema + "\", \"" + kResultSchemaV3 + "\", \"" + kResultSchemaV2 + "\" or \"" +
-                           kResultSchemaV1 + "\")");
+                           kResultSchema + "\", \"" + kResultSchemaV4 + "\", \"" + kResultSchemaV3 + "\", \"" +
+                           kResultSchemaV2 + "\" or \"" + kResultSchemaV1 + "\")");
   }
   const bool schema_v1 = schema == kResultSchemaV1;
   ResultFile r;
@@ -244,9 +246,12 @@ ResultFile result_file_from_json(const nlohmann::json& j, const std::string& sou
     }
     r.runs.push_back(std::move(out));
   }
-  const bool has_robust = schema == kResultSchema || schema == kResultSchemaV3;
-  if (has_robust && !top.field("robust").is_null()) r.robust = read_robust(top, source);
-  if (schema == kResultSchema && !(top.field("pareto").is_null() && top.field("multi_objective").is_null())) {
+  const bool has_pareto = schema == kResultSchema || schema == kResultSchemaV4;
+  const bool has_robust = has_pareto || schema == kResultSchemaV3;
+  if (has_robust && !top.field("robust").is_null()) {
+    r.robust = read_robust(top, source, r.seed, schema == kResultSchema);
+  }
+  if (has_pareto && !(top.field("pareto").is_null() && top.field("multi_objective").is_null())) {
     r.pareto = read_pareto(top, r.options.criterion);
   }
   return r;

@@ -64,6 +64,7 @@ nlohmann::json robust_json(const TuneJob& job, const TuneOutcome& outcome) {
                          {"diverged_fraction", v.diverged_fraction}});
   }
   nlohmann::json robust = job.robust->objective_json();
+  robust["draw_seed"] = job.draw_seed();
   robust["validation"] = {{"draws", outcome.validation_draws}, {"gain_sets", gain_sets}};
   return robust;
 }

@@ -39,9 +39,9 @@ RobustFigureData robust_figure_data(const ResultFile& result, int threads) {
   }
   if (!found_given) data.nominal_set = 0;  // the paper's gains come first
   const TuningProblem problem(result.scenarios, result.options, threads, robust.uncertainty);
-  data.validation = validate_gain_sets(problem, result.seed, static_cast<std::size_t>(robust.validation_draws), sets);
+  data.validation = validate_gain_sets(problem, robust.draw_seed, static_cast<std::size_t>(robust.validation_draws), sets);
   data.worst_draw = data.validation[data.robust_set].worst_draw;
-  const DrawSet draw(problem.scenarios(), robust.uncertainty, result.seed, DrawStream::validation, data.worst_draw, 1);
+  const DrawSet draw(problem.scenarios(), robust.uncertainty, robust.draw_seed, DrawStream::validation, data.worst_draw, 1);
   SimOptions options = result.options;
   options.record_trace = true;
   double highest = -1.0;

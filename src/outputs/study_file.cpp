@@ -38,6 +38,11 @@ nlohmann::json study_file_json(const StudyJob& job, const StudyOutcome& outcome,
                     {"stop_reason", std::string(to_string(r.result.stop_reason))},
                     {"history", history}});
   }
+  nlohmann::json robust = nullptr;
+  if (job.robust) {
+    robust = job.robust->objective_json();
+    robust["draw_seed"] = job.draw_seed();
+  }
   nlohmann::json j = {
       {"schema", kStudySchema},
       {"version", std::string(version())},
@@ -60,6 +65,7 @@ nlohmann::json study_file_json(const StudyJob& job, const StudyOutcome& outcome,
       {"seeds", job.seeds},
       {"population", job.run.population > 0 ? nlohmann::json(job.run.population) : nullptr},
       {"initial", job.run.initial ? gains_to_json(Gains::from_vector(*job.run.initial)) : nlohmann::json(nullptr)},
+      {"robust", robust},
       {"interrupted", outcome.interrupted},
       {"planned_runs", outcome.planned_runs},
       {"runs", runs},
@@ -79,12 +85,18 @@ bool is_study_file(const std::string& path) { return is_study_json(read_json_fil
 StudyFile study_file_from_json(const nlohmann::json& j, const std::string& source) {
   const ObjectReader top(j, source, "");
   const std::string schema = top.string("schema");
-  if (schema != kStudySchema) {
-    top.fail("schema", "= \"" + schema + "\": expected \"" + std::string(kStudySchema) + "\"");
+  if (schema != kStudySchema && schema != kStudySchemaV1) {
+    top.fail("schema", "= \"" + schema + "\": expected \"" + std::string(kStudySchema) + "\" or \"" +
+                           kStudySchemaV1 + "\"");
   }
   StudyFile file;
   file.source = source;
   file.command = top.string("command");
+  if (schema == kStudySchema && !top.field("robust").is_null()) {
+    const ObjectReader robust = top.object("robust");
+    file.robust = StudyFileRobust{robust.integer("samples", 1, INT64_MAX), robust.string("risk"),
+                                  robust.unsigned_integer("draw_seed", UINT64_MAX)};
+  }
   const nlohmann::json& interrupted = top.field("interrupted");
   if (!interrupted.is_boolean()) top.fail("interrupted", "must be true or false");
   file.interrupted = interrupted.get<bool>();

@@ -336,7 +336,12 @@ json job_identity_json(const TuneJob& job) {
                    {"optimizers", job.optimizers}};
   // A robust job's objective (the set, M, the risk); the validation does not steer the search, so
   // it may differ on resume. A nominal job's identity is as before: its checkpoints still fit.
-  if (job.robust) identity["robust"] = job.robust->objective_json();
+  if (job.robust) {
+    identity["robust"] = job.robust->objective_json();
+    // Draws of another seed than the run's are another objective; the default (the run's seed)
+    // keeps the identity it had before the draw seed could be chosen, so those checkpoints fit.
+    if (job.draw_seed() != job.run.seed) identity["robust"]["draw_seed"] = job.draw_seed();
+  }
   // A job without constraints keeps the identity it had before they existed.
   if (job.constraints.any()) identity["constraints"] = job.constraints.to_json();
   return identity;

@@ -104,13 +104,16 @@ void StudyJob::validate() const {
       }
     }
   }
-  // Every run's job as tune checks it (bounds, options, initial point inside the fixed box).
+  // Every run's job as tune checks it (bounds, options, initial point inside the fixed box, the
+  // robust settings and their set against the scenarios).
   for (const StudyRunSpec& spec : plan_study(*this)) {
     TuneJob tune;
+    tune.scenarios = scenarios;
     tune.bounds = spec.bounds;
     tune.run = spec.run;
     tune.optimizers = {spec.optimizer};
     tune.threads = threads;
+    tune.robust = robust;
     tune.validate();
   }
 }
@@ -145,6 +148,16 @@ std::vector<StudyRunSpec> plan_study(const StudyJob& job) {
 }
 
 namespace {
+
+// The problem of one run, on `threads` threads: its box is the run's (the variants' fixes
+// differ); a robust study's draws are the job's, whatever the run's seed.
+TuningProblem run_problem(const StudyJob& job, const StudyRunSpec& spec, int threads) {
+  if (job.robust) {
+    return TuningProblem(job.scenarios, job.simulation, spec.bounds, spec.run.budget, threads, *job.robust,
+                         job.draw_seed());
+  }
+  return TuningProblem(job.scenarios, job.simulation, spec.bounds, spec.run.budget, threads);
+}
 
 // One run's observer: the job's stop requests and end-of-run reports, one thread at a time.
 class SerialisedObserver final : public RunObserver {
@@ -213,7 +226,7 @@ class StudyBatch final : public WorkBatch {
   void run(std::size_t item) override {
     if (cancelled()) return;
     const StudyRunSpec& spec = plan_[item];
-    TuningProblem problem(job_.scenarios, job_.simulation, spec.bounds, spec.run.budget, 1);
+    TuningProblem problem = run_problem(job_, spec, 1);
     RunResult result = make_optimizer(spec.optimizer)->run(problem, spec.run, observer_);
     if (result.stop_reason == StopReason::interrupted) {
       stopped_.store(true);
@@ -303,16 +316,13 @@ StudyOutcome run_study_job(const StudyJob& job) {
   std::exception_ptr error;
   const auto worker = [&] {
     try {
-      std::optional<TuningProblem> problem;
       while (!stopped.load()) {
         const std::size_t index = next.fetch_add(1);
         if (index >= plan.size()) return;
         const StudyRunSpec& spec = plan[index];
-        // A problem per run: its box is the run's (the variants' fixes differ).
-        problem.emplace(job.scenarios, job.simulation, spec.bounds, spec.run.budget,
-                        outcome.threads_per_run);
+        TuningProblem problem = run_problem(job, spec, outcome.threads_per_run);
         SerialisedObserver observer(job.observer, observer_mutex);
-        RunResult result = make_optimizer(spec.optimizer)->run(*problem, spec.run, &observer);
+        RunResult result = make_optimizer(spec.optimizer)->run(problem, spec.run, &observer);
         if (result.stop_reason == StopReason::interrupted) {
           stopped.store(true);
           return;

@@ -85,7 +85,7 @@ namespace {
 TuningProblem make_problem(const TuneJob& job) {
   if (job.robust) {
     return TuningProblem(job.scenarios, job.simulation, job.bounds, job.run.budget, job.threads, *job.robust,
-                         job.run.seed, job.evaluator);
+                         job.draw_seed(), job.evaluator);
   }
   return TuningProblem(job.scenarios, job.simulation, job.bounds, job.run.budget, job.threads, job.evaluator);
 }
@@ -183,7 +183,7 @@ TuneOutcome run_tune_job(const TuneJob& job) {
   if (job.robust && job.robust->validation_draws > 0 && !outcome.interrupted) {
     outcome.validation_draws = job.robust->validation_draws;
     outcome.validation =
-        validate_gain_sets(problem, job.run.seed, static_cast<std::size_t>(job.robust->validation_draws), validation_gain_sets(job, outcome));
+        validate_gain_sets(problem, job.draw_seed(), static_cast<std::size_t>(job.robust->validation_draws), validation_gain_sets(job, outcome));
   }
   return outcome;
 }

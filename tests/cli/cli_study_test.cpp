@@ -28,7 +28,7 @@ TEST(CliStudy, ARunOfTheStudyIsTheTuneRunWithItsSeed) {
                          "--quiet --out " + dir.file("s.json") + " --csv " + dir.file("s.csv"));
   ASSERT_EQ(s.exit_code, 0) << s.err;
   const auto study = read_json(dir.file("s.json"));
-  EXPECT_EQ(study["schema"], "fopid-tune/study/1");
+  EXPECT_EQ(study["schema"], "fopid-tune/study/2");
   for (const char* key : {"budget", "runs", "best_known", "ert", "fixed_budget", "win_rate", "rank_sum",
                           "seeds", "seed_base", "optimizers", "interrupted", "scenario_definitions"}) {
     EXPECT_TRUE(study.contains(key)) << key;
@@ -58,6 +58,55 @@ TEST(CliStudy, ARunOfTheStudyIsTheTuneRunWithItsSeed) {
   std::size_t entries = 0;
   for (const auto& run : study["runs"]) entries += run["history"].size();
   EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')), entries + 1);
+}
+
+// A robust study's run with seed s is tune --uncertainty ... --seed s --draw-seed D, D the study's
+// --draw-seed or, by default, its --seed-base: every run is on the same draws.
+TEST(CliStudy, ARobustRunIsTheTuneRunWithItsSeedAndTheStudysDrawSeed) {
+  TempDir dir;
+  const std::string robust = " --uncertainty default --samples 2 --risk worst";
+  for (const std::string draw_seed : {"", "9"}) {
+    SCOPED_TRACE("--draw-seed " + draw_seed);
+    const std::string given = draw_seed.empty() ? "" : " --draw-seed " + draw_seed;
+    const auto s = run_cli("study --scenario line --optimizer ea --seeds 2 --seed-base 3 --budget 60 --quiet" + robust +
+                           given + " --out " + dir.file("s.json"));
+    ASSERT_EQ(s.exit_code, 0) << s.err;
+    const auto study = read_json(dir.file("s.json"));
+    const std::uint64_t expected_draw_seed = draw_seed.empty() ? 3 : 9;
+    EXPECT_EQ(study["robust"]["draw_seed"], expected_draw_seed);
+    EXPECT_EQ(study["robust"]["samples"], 2);
+    EXPECT_EQ(study["robust"]["risk"], "worst");
+    ASSERT_EQ(study["runs"].size(), 2u);
+    for (const auto& run : study["runs"]) {
+      const std::uint64_t seed = run["seed"];
+      const auto t = run_cli("--scenario line --optimizer ea --seed " + std::to_string(seed) + " --budget 60 --quiet" +
+                             robust + " --validate 0 --draw-seed " + std::to_string(expected_draw_seed) + " --out " +
+                             dir.file("t.json"));
+      ASSERT_EQ(t.exit_code, 0) << t.err;
+      const auto tuned = read_json(dir.file("t.json"));
+      EXPECT_EQ(tuned["robust"]["draw_seed"], expected_draw_seed);
+      nlohmann::json history = nlohmann::json::array();
+      for (const auto& h : tuned["runs"][0]["history"]) {
+        history.push_back({{"evaluation", h["evaluation"]}, {"best_cost", h["best_cost"]}});
+      }
+      EXPECT_EQ(run["history"].dump(), history.dump()) << "seed " << seed;
+      EXPECT_EQ(run["best_point"].dump(), tuned["runs"][0]["best_gains"].dump()) << "seed " << seed;
+      EXPECT_EQ(run["best_cost"].dump(), tuned["runs"][0]["best_cost"].dump()) << "seed " << seed;
+    }
+  }
+  // tune's draws follow --seed by default: --seed 4 alone is not the study's run of seed 4.
+  const auto t = run_cli("--scenario line --optimizer ea --seed 4 --budget 60 --quiet" + robust + " --validate 0 --out " +
+                         dir.file("t.json"));
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  const auto tuned = read_json(dir.file("t.json"));
+  EXPECT_EQ(tuned["robust"]["draw_seed"], 4);
+  EXPECT_NE(tuned["runs"][0]["best_cost"].dump(), read_json(dir.file("s.json"))["runs"][1]["best_cost"].dump());
+  // The report says what the runs minimised.
+  const auto r = run_cli("report " + dir.file("s.json") + " --figures " + dir.file("none") + " --out " + dir.file("s.md"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(read_file(dir.file("s.md")), HasSubstr("Every run minimises the robust objective: the worst of a "
+                                                     "candidate's costs on 2 training draws of the uncertainty set, "
+                                                     "the same draws (draw seed 9) in every run."));
 }
 
 TEST(CliStudy, TheSameFileForAnyThreadCount) {

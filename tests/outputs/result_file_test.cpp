@@ -97,9 +97,10 @@ TEST(ResultFile, SchemaOneIsStillReadToTheSameRuns) {
   old["runs"][1]["stop_reason"] = "sideways";
   EXPECT_THAT([&] { result_file_from_json(old, "old.json"); },
               ThrowsMessage<InputError>(HasSubstr("old.json: runs[1].stop_reason = \"sideways\": unknown stop reason")));
-  old["schema"] = "fopid-tune/result/5";
+  old["schema"] = "fopid-tune/result/6";
   EXPECT_THAT([&] { result_file_from_json(old, "old.json"); },
-              ThrowsMessage<InputError>(HasSubstr("expected \"fopid-tune/result/4\", \"fopid-tune/result/3\", "
+              ThrowsMessage<InputError>(HasSubstr("expected \"fopid-tune/result/5\", \"fopid-tune/result/4\", "
+                                                  "\"fopid-tune/result/3\", "
                                                   "\"fopid-tune/result/2\" or \"fopid-tune/result/1\"")));
 }
 

@@ -203,5 +203,34 @@ TEST(RobustJob, ValidatesThePapersGainsTheInitialPointEveryOptimumAndTheGivenSet
   for (std::size_t i = 0; i < again.size(); ++i) EXPECT_EQ(again[i].costs, outcome.validation[i].costs);
 }
 
+TEST(RobustJob, TheDrawSeedKeysTheTrainingAndValidationDrawsInsteadOfTheRunSeed) {
+  TuneJob job;
+  job.scenarios = resolve_scenarios("line");
+  job.run.budget = 40;
+  job.run.seed = 3;
+  job.threads = 2;
+  job.robust = settings_of("default", 3, "mean");
+  job.robust->validation_draws = 6;
+  EXPECT_EQ(job.draw_seed(), 3u);  // by default the run's seed, as before the draw seed existed
+  job.robust->draw_seed = 11;
+  EXPECT_EQ(job.draw_seed(), 11u);
+  const TuneOutcome outcome = run_tune_job(job);
+  // The objective is that of the draws of seed 11, not of the run's seed 3.
+  const TuningProblem drawn(job.scenarios, {}, paper_bounds(), 100, 2, *job.robust, 11);
+  const TuningProblem of_run_seed(job.scenarios, {}, paper_bounds(), 100, 2, *job.robust, 3);
+  EXPECT_EQ(outcome.paper_cost, drawn.objective(paper_optimal_gains()));
+  EXPECT_NE(outcome.paper_cost, of_run_seed.objective(paper_optimal_gains()));
+  EXPECT_EQ(outcome.runs[0].result.best_cost,
+            drawn.objective(Gains::from_vector(outcome.runs[0].result.best_point)));
+  // The validation draws follow it too.
+  const std::vector<GainSetValidation> again = validate_gain_sets(drawn, 11, 6, validation_gain_sets(job, outcome));
+  for (std::size_t i = 0; i < again.size(); ++i) EXPECT_EQ(again[i].costs, outcome.validation[i].costs);
+  // Another draw seed, another objective.
+  TuneJob other = job;
+  other.robust->draw_seed = 12;
+  const TuneOutcome moved = run_tune_job(other);
+  EXPECT_NE(moved.paper_cost, outcome.paper_cost);
+}
+
 }  // namespace
 }  // namespace fopid

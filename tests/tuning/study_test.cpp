@@ -12,6 +12,8 @@
 #include "fopid/tuning/study.hpp"
 #include "fopid/tuning/checkpoint.hpp"
 #include "fopid/tuning/tuning.hpp"
+#include "fopid/tuning/tuning_problem.hpp"
+#include "fopid/model/uncertainty.hpp"
 #include "support/loopback_evaluator.hpp"
 #include "support/test_support.hpp"
 
@@ -19,6 +21,7 @@ namespace fopid {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
 
 StudyJob small_study(std::vector<std::string> optimizers, int seeds, std::int64_t budget, int threads) {
   StudyJob job;
@@ -72,6 +75,59 @@ TEST(Study, EveryRunIsTheTuneRunOfItsSeed) {
   }
   // Different seeds search differently (else the test above would prove little).
   EXPECT_NE(outcome.runs[0].result.best_point, outcome.runs[1].result.best_point);
+}
+
+// A robust study: every run on the draws of one draw seed (the study's, not the run's), so each
+// run is the tune run of its seed with that draw seed; over ranks (the worker rebuilds the job
+// with its robust settings) the same runs bit for bit; and the file records the objective.
+TEST(Study, ARobustStudysRunsAreTheTuneRunsOfItsSeedsOnTheStudysDraws) {
+  StudyJob job = small_study({"ea"}, 2, 60, 2);
+  job.scenarios = testing_support::shortened_scenarios("line");
+  job.robust = RobustSettings{};
+  job.robust->uncertainty = resolve_uncertainty("default");
+  job.robust->samples = 3;
+  EXPECT_EQ(job.draw_seed(), 7u);  // by default the seed base
+  job.robust->draw_seed = 21;
+  const StudyOutcome outcome = run_study_job(job);
+  ASSERT_EQ(outcome.runs.size(), 2u);
+  for (const StudyRunOutcome& run : outcome.runs) {
+    SCOPED_TRACE("seed " + std::to_string(run.spec.seed));
+    TuneJob tune = tune_job_of(job, run.spec);
+    tune.robust = job.robust;
+    tune.robust->validation_draws = 0;
+    const TuneOutcome tuned = run_tune_job(tune);
+    expect_same_run(run.result, tuned.runs.at(0).result);
+    // tune's default draws are its own seed's: another objective, so another run.
+    TuneJob own_draws = tune;
+    own_draws.robust->draw_seed.reset();
+    EXPECT_NE(run_tune_job(own_draws).runs.at(0).result.best_cost, run.result.best_cost);
+  }
+  // Both runs minimise the same objective: each run's best cost is that objective of its point.
+  const TuningProblem objective(job.scenarios, job.simulation, paper_bounds(), 100, 1, *job.robust, 21);
+  for (const StudyRunOutcome& run : outcome.runs) {
+    EXPECT_EQ(run.result.best_cost, objective.objective(Gains::from_vector(run.result.best_point)));
+  }
+  // Over ranks: the worker's runs are the threads' runs.
+  const StudyWorkSource worker(job);
+  testing_support::LoopbackEvaluator loopback(worker);
+  StudyJob over_ranks = job;
+  over_ranks.evaluator = &loopback;
+  const StudyOutcome far = run_study_job(over_ranks);
+  ASSERT_EQ(far.runs.size(), outcome.runs.size());
+  for (std::size_t i = 0; i < far.runs.size(); ++i) expect_same_run(far.runs[i].result, outcome.runs[i].result);
+  // The file records the objective, and reads it back.
+  const StudyStatistics statistics = compute_study_statistics(study_runs(outcome), study_options(job, {}));
+  const nlohmann::json file = study_file_json(job, outcome, statistics, "fopid_tune study", 0.0);
+  EXPECT_EQ(file["schema"], kStudySchema);
+  EXPECT_EQ(file["robust"]["samples"], 3);
+  EXPECT_EQ(file["robust"]["risk"], "cvar:0.9");
+  EXPECT_EQ(file["robust"]["draw_seed"], 21);
+  EXPECT_EQ(file["robust"]["uncertainty"], uncertainty_to_json(job.robust->uncertainty));
+  const StudyFile read = study_file_from_json(file, "s.json");
+  ASSERT_TRUE(read.robust.has_value());
+  EXPECT_EQ(read.robust->samples, 3);
+  EXPECT_EQ(read.robust->risk, "cvar:0.9");
+  EXPECT_EQ(read.robust->draw_seed, 21u);
 }
 
 // The study file without what depends on how it was executed.
@@ -210,6 +266,16 @@ TEST(Study, TheFileReadsBackToTheSameStatistics) {
   EXPECT_EQ(read.options.reference, "ea");
   const nlohmann::json again = study_file_json(job, outcome, statistics_of(read), "fopid_tune study", 0.0);
   EXPECT_EQ(again.dump(), file.dump());
+  EXPECT_TRUE(file["robust"].is_null());
+  EXPECT_FALSE(read.robust.has_value());
+  // A file of schema /1 (before robust studies: no "robust") still reads, to the same runs.
+  nlohmann::json v1 = file;
+  v1["schema"] = kStudySchemaV1;
+  v1.erase("robust");
+  EXPECT_EQ(study_file_from_json(v1, "v1.json").runs.size(), 6u);
+  v1["schema"] = "fopid-tune/study/3";
+  EXPECT_THAT([&] { study_file_from_json(v1, "v3.json"); },
+              ThrowsMessage<InputError>(HasSubstr("expected \"fopid-tune/study/2\" or \"fopid-tune/study/1\"")));
 }
 
 TEST(FixedParameters, ParseApplyAndRefuse) {

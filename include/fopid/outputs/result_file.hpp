@@ -1,5 +1,5 @@
 #pragma once
-// Reading a result file of `fopid_tune tune` (schema "fopid-tune/result/4", or /3, /2 and /1 as
+// Reading a result file of `fopid_tune tune` (schema "fopid-tune/result/5", or /4, /3, /2 and /1 as
 // earlier versions wrote it: see results.hpp) back into the library's types, so that figures and
 // reports can re-simulate what it describes.
 //
@@ -50,6 +50,7 @@ struct ResultRobust {
   std::int64_t samples = 0;
   RiskMeasure risk;
   std::int64_t validation_draws = 0;
+  std::uint64_t draw_seed = 0;  // the draws' seed: robust.draw_seed (schema /5), the file's seed before
   std::vector<ResultGainSet> gain_sets;
 };
 
@@ -89,8 +90,8 @@ struct ResultFile {
   double paper_cost = 0.0;
   std::vector<std::string> optimizers;  // as asked (`optimizers`): more than runs if interrupted
   std::vector<ResultRun> runs;  // in the order they were run
-  std::optional<ResultRobust> robust;  // a robust job's (schema /3, /4); none for /1, /2 and nominal jobs
-  std::optional<ResultPareto> pareto;  // a multi-objective job's (schema /4)
+  std::optional<ResultRobust> robust;  // a robust job's (schema /3 to /5); none for /1, /2 and nominal jobs
+  std::optional<ResultPareto> pareto;  // a multi-objective job's (schema /4, /5)
 };
 
 // Throws InputError naming `source` and the field: a wrong schema, a missing or bad field, a

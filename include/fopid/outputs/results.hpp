@@ -1,5 +1,5 @@
 #pragma once
-// The result file of a tuning job (schema "fopid-tune/result/4") and the paper's Table 1.
+// The result file of a tuning job (schema "fopid-tune/result/5") and the paper's Table 1.
 //
 // Fields: schema, version, command, scenarios, criterion, fractional, settings, budget, seed,
 // population (as asked; null: each optimiser's default), optimizers (as asked: the runs list is
@@ -15,7 +15,8 @@
 // the same inputs and seed.
 //
 // robust (null for a nominal job; issue 10): {uncertainty (the set as run, its file's format),
-// samples (M), risk ("mean", "cvar:Q" or "worst"), validation {draws (N; 0 if not validated),
+// samples (M), risk ("mean", "cvar:Q" or "worst"), draw_seed (D, the seed of the training and
+// validation draws: --draw-seed, by default --seed; robust_settings.hpp), validation {draws (N; 0 if not validated),
 // gain_sets [{label, gains {Kp, Ki, Kd, a, b}, mean, p50, p90, cvar90, worst,
 // diverged_fraction}]}}. In a robust file table1.optimal is the robust optimum, and
 // table1.initial_cost, table1.optimal_cost, paper.cost and every run's best_cost and history are
@@ -32,7 +33,7 @@
 // diverged}] (the paper's gains "paper (Table 1)", then each --reference-gains file by its
 // name)}. table1.optimal is then the run's best first objective, as for any run.
 //
-// Schema /3 had no pareto and multi_objective fields; /2 no `robust` field either. Schema /1 differed in: unnamed metric channels ([x, y, theta] arrays), population 0 for the
+// Schema /4 had no robust.draw_seed (its draws were always of `seed`); /3 no pareto and multi_objective fields; /2 no `robust` field either. Schema /1 differed in: unnamed metric channels ([x, y, theta] arrays), population 0 for the
 // defaults and none per run, NLopt's own names as stop reasons and nlopt_result_code on every
 // run. result_file.hpp reads both.
 #include <string>
@@ -43,7 +44,8 @@
 
 namespace fopid {
 
-inline constexpr const char* kResultSchema = "fopid-tune/result/4";
+inline constexpr const char* kResultSchema = "fopid-tune/result/5";
+inline constexpr const char* kResultSchemaV4 = "fopid-tune/result/4";  // still read
 inline constexpr const char* kResultSchemaV3 = "fopid-tune/result/3";  // still read
 inline constexpr const char* kResultSchemaV2 = "fopid-tune/result/2";  // still read
 inline constexpr const char* kResultSchemaV1 = "fopid-tune/result/1";  // still read

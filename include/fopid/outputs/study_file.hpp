@@ -1,17 +1,21 @@
 #pragma once
-// The study file of `fopid_tune study` (schema "fopid-tune/study/1") and its reading back for
-// `plot` and `report`.
+// The study file of `fopid_tune study` (schema "fopid-tune/study/2"; /1, which had no `robust`,
+// is still read) and its reading back for `plot` and `report`.
 //
 // Fields: schema, version, command, threads, parallel_runs, threads_per_run, wall_seconds (the
 // only fields that depend on how the study was executed), scenarios, criterion, fractional,
 // settings, scenario_definitions (every scenario as run), bounds (before any fix), fixed (--fix:
 // {name: value}), variants ([{name, fixed}]; empty without --variants), optimizers, budget,
-// seed_base, seeds, population (null: each optimiser's default), initial, interrupted,
+// seed_base, seeds, population (null: each optimiser's default), initial, robust (null for a
+// nominal study; else {uncertainty (the set as run), samples, risk, draw_seed}: the objective of
+// every run, robust_settings.hpp), interrupted,
 // planned_runs, runs [{optimizer, variant (null without variants), group (the name the
 // statistics use), seed, best_cost, best_point {Kp, Ki, Kd, a, b}, evaluations, budget,
 // stop_reason, history [{evaluation, best_cost}]}] (the finished runs, in the order optimiser,
 // variant, seed), then the statistics of study_json.hpp at the top level: best_known,
 // best_known_given, bootstrap, ert, fixed_budget, win_rate, rank_sum.
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,7 +26,8 @@
 
 namespace fopid {
 
-inline constexpr const char* kStudySchema = "fopid-tune/study/1";
+inline constexpr const char* kStudySchema = "fopid-tune/study/2";
+inline constexpr const char* kStudySchemaV1 = "fopid-tune/study/1";  // still read (nominal studies)
 
 // The statistics options of a job: best_known as given (none: the study's best), the bootstrap
 // seeded by seed_base, the rank-sum reference study_reference(job).
@@ -37,10 +42,18 @@ bool is_study_json(const nlohmann::json& j);
 // Whether the file holds a study (InputError if it is missing or not JSON).
 bool is_study_file(const std::string& path);
 
+// A robust study's objective as its file records it.
+struct StudyFileRobust {
+  std::int64_t samples = 0;
+  std::string risk;  // mean, cvar:Q or worst
+  std::uint64_t draw_seed = 0;
+};
+
 struct StudyFile {
   std::string source;
   std::string command;
   bool interrupted = false;
+  std::optional<StudyFileRobust> robust;  // none: a nominal study
   std::vector<StudyRun> runs;  // StudyRun::optimizer = the run's group
   StudyOptions options;        // as the study computed its statistics with
 };

@@ -7,6 +7,11 @@
 // the variant's --fix (same problem, same options, same seed): the same history and best point
 // bit for bit. Seeds are seed_base, seed_base + 1, ..., seed_base + seeds - 1.
 //
+// A robust study (StudyJob::robust) runs every run on the robust objective of the same training
+// draws, those of the draw seed D = robust->draw_seed, else seed_base, whatever the run's own
+// seed: all runs minimise one objective, so that their costs, the best known cost and the ERT to
+// its targets compare. Its run with seed s is `tune --uncertainty ... --seed s --draw-seed D`.
+//
 // Parallelism: runs are independent, so the job runs P = min(threads, runs) of them at once, each
 // on its own TuningProblem with max(1, threads / P) threads for its batches (so about `threads`
 // threads work in all). Across runs the parallelism is perfect (NLopt's one-point batches have
@@ -30,6 +35,7 @@
 #include "fopid/tuning/fixed_parameters.hpp"
 #include "fopid/tuning/optimizer.hpp"
 #include "fopid/tuning/paper_problem.hpp"
+#include "fopid/tuning/robust_settings.hpp"
 #include "fopid/tuning/run_observer.hpp"
 #include "fopid/tuning/study_statistics.hpp"
 
@@ -62,6 +68,9 @@ struct StudyJob {
   std::uint64_t seed_base = 1;
   int seeds = 1;                         // K >= 1
   int threads = 0;                       // 0: one per core
+  // Set: every run tunes the robust objective (robust_settings.hpp) on the training draws of
+  // draw_seed(); its validation_draws are unused (a study scores runs by their training cost).
+  std::optional<RobustSettings> robust;
   // Told stop_requested() (polled before every batch of every run, from several threads at once,
   // serialised by the job) and run_finished() after each run, also serialised (over ranks: for a
   // run of another rank, when its result arrives). Not owned; may be null.
@@ -76,6 +85,8 @@ struct StudyJob {
   void validate() const;
   // The number of runs: optimizers x max(1, variants) x seeds.
   std::int64_t run_count() const;
+  // The seed of a robust study's training draws: robust->draw_seed, else seed_base (robust only).
+  std::uint64_t draw_seed() const { return robust->draw_seed_or(seed_base); }
 };
 
 // One planned run of the job.

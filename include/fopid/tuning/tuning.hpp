@@ -44,7 +44,7 @@ struct TuneJob {
   std::string checkpoint_file;
   const Checkpoint* resume_from = nullptr;
   std::string resume_file;
-  // Set: robust tuning (robust_settings.hpp) on the draws of job.run.seed; the costs of the runs,
+  // Set: robust tuning (robust_settings.hpp) on the draws of draw_seed(); the costs of the runs,
   // of the initial point and of the paper's gains are then the robust objective, and after the
   // runs the paper's gains, the initial point, every run's optimum and `validate_gains` are
   // scored on robust->validation_draws held-out draws (none if 0 or if the job was interrupted).
@@ -65,6 +65,9 @@ struct TuneJob {
   // multi-objective optimiser, with another criterion, with robust or with a checkpoint, or
   // reference_gains without objectives.
   void validate() const;
+  // The seed of a robust job's training and validation draws: robust->draw_seed, else run.seed
+  // (robust jobs only).
+  std::uint64_t draw_seed() const { return robust->draw_seed_or(run.seed); }
 };
 
 struct OptimizerRun {
