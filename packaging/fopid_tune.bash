@@ -27,11 +27,11 @@ _fopid_tune() {
     tune)
       flags="$model --budget --optimizer --seed --threads --rank-timeout --out --markdown --bounds
         --checkpoint --resume --initial --population --fix --quiet --plot --gnuplot --export --export-header
-        --export-memory --require-stable --min-phase-margin --max-sensitivity --probe-horizon --samples --risk --validate --validate-gains --objectives --reference-gains"
+        --export-memory --require-stable --min-phase-margin --max-sensitivity --probe-horizon --samples --risk --validate --validate-gains --draw-seed --objectives --reference-gains"
       ;;
     study)
       flags="$model --optimizer --seeds --seed-base --budget --threads --rank-timeout --bounds --initial
-        --population --fix --variants --best-known --out --csv --plot --gnuplot --quiet"
+        --population --fix --variants --samples --risk --draw-seed --best-known --out --csv --plot --gnuplot --quiet"
       ;;
     simulate) flags="$model --gains --out --draws --seed --threads --rank-timeout" ;;
     eval) flags="$model --threads --rank-timeout --samples --risk --seed" ;;
@@ -117,7 +117,7 @@ _fopid_tune() {
     --budget | --seed | --threads | --population | --bounds | --substeps | --tau-max | \
       --memory-length | --block-length | --oustaloup-order | --band-low | --band-high | \
       --error-cap | --export-memory | --settle | --seeds | --seed-base | --fix | --best-known | \
-      --lookahead | --probe-horizon | --min-phase-margin | --max-sensitivity | --rank-timeout | --samples | --validate | --draws)
+      --lookahead | --probe-horizon | --min-phase-margin | --max-sensitivity | --rank-timeout | --samples | --validate | --draws | --draw-seed)
       return  # a number or a list typed by hand
       ;;
   esac

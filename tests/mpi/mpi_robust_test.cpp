@@ -2,7 +2,7 @@
 // these with the variables that let OpenMPI run as root): the candidate × draw × scenario items
 // go over the ranks, each rank making the draws again from their keys, so a robust tune job
 // (with its held-out validation), `simulate --draws` and `eval --uncertainty` give the bytes of
-// one process for any rank and thread count; a robust checkpoint resumes on another N; a killed
+// one process for any rank and thread count, and so does a robust study; a robust checkpoint resumes on another N; a killed
 // rank ends the job with one line and no orphan.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -47,6 +47,30 @@ TEST(MpiRobust, ThreeRanksGiveTheRobustResultBytesOfOneProcessForAnyThreadCount)
     EXPECT_EQ(j["threads"], std::stoi(threads));
     EXPECT_EQ(three.out, one.out) << "Table 1 on stdout";
   }
+}
+
+// A robust study over ranks: each worker rebuilds the job, its uncertainty set, samples, risk and
+// draw seed included, from the same command line, and runs whole runs on those draws.
+TEST(MpiRobust, ARobustStudyOverThreeRanksWritesTheStudyOfOneProcess) {
+  TempDir dir;
+  const std::string job = "study --scenario line --variants 'pid:a=1,b=1;fopid:' --seeds 2 --budget 60 --quiet "
+                          "--uncertainty default --samples 3 --risk mean --draw-seed 5";
+  const auto one = run_cli(job + " --threads 2 --out " + dir.file("one.json"));
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  const auto three = run_mpi(3, job + " --threads 1 --out " + dir.file("three.json"));
+  ASSERT_EQ(three.exit_code, 0) << three.err;
+  const auto repeatable = [](const std::string& file) {
+    nlohmann::json j = nlohmann::json::parse(read_file(file));
+    for (const char* key : {"command", "threads", "ranks", "parallel_runs", "threads_per_run", "wall_seconds"}) {
+      j.erase(key);
+    }
+    return j.dump();
+  };
+  EXPECT_EQ(repeatable(dir.file("three.json")), repeatable(dir.file("one.json")));
+  const auto j = nlohmann::json::parse(read_file(dir.file("three.json")));
+  EXPECT_EQ(j["ranks"], 3);
+  EXPECT_EQ(j["runs"].size(), 4u);
+  EXPECT_EQ(j["robust"]["draw_seed"], 5);
 }
 
 TEST(MpiRobust, SimulateDrawsWritesTheFilesOfOneProcess) {

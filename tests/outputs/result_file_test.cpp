@@ -1,5 +1,6 @@
-// The result file's schema /4 read back (a multi-objective front too, checked as it is read), and
-// schemas /3 and /1 still read: the same runs, stop reasons and messages from both.
+// The result file's schema /5 read back (a multi-objective front too, checked as it is read; a
+// robust file's draw seed), and schemas /4, /3 and /1 still read: the same runs, stop reasons and
+// messages from both.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -102,6 +103,30 @@ TEST(ResultFile, SchemaOneIsStillReadToTheSameRuns) {
               ThrowsMessage<InputError>(HasSubstr("expected \"fopid-tune/result/5\", \"fopid-tune/result/4\", "
                                                   "\"fopid-tune/result/3\", "
                                                   "\"fopid-tune/result/2\" or \"fopid-tune/result/1\"")));
+}
+
+// A robust file records its draw seed (schema /5); one of /4, written before the draw seed could
+// be chosen, reads as drawn from its seed, as it was. plot re-makes the held-out draws from it.
+TEST(ResultFile, TheDrawSeedOfARobustFileAndOfOneOfSchemaFour) {
+  TuneJob job;
+  job.scenarios = resolve_scenarios("line");
+  job.run.budget = 20;
+  job.run.seed = 4;
+  job.robust = RobustSettings{};
+  job.robust->uncertainty = resolve_uncertainty("default");
+  job.robust->samples = 2;
+  job.robust->validation_draws = 3;
+  job.robust->draw_seed = 17;
+  const nlohmann::json j = tune_result_json(job, run_tune_job(job), "fopid_tune --uncertainty default");
+  EXPECT_EQ(j["robust"]["draw_seed"], 17);
+  const ResultFile r = result_file_from_json(j, "r.json");
+  ASSERT_TRUE(r.robust.has_value());
+  EXPECT_EQ(r.robust->draw_seed, 17u);
+  EXPECT_EQ(r.seed, 4u);
+  nlohmann::json v4 = j;
+  v4["schema"] = kResultSchemaV4;
+  v4["robust"].erase("draw_seed");
+  EXPECT_EQ(result_file_from_json(v4, "v4.json").robust->draw_seed, 4u);
 }
 
 // A multi-objective job (tune --objectives iae,effort --optimizer nsga2) on the line.

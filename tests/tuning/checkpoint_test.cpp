@@ -142,9 +142,9 @@ TEST(Checkpoint, ARobustJobResumesToTheUninterruptedResultBitForBit) {
               ThrowsMessage<InputError>(HasSubstr("ck.json: checkpoint of another job: robust.samples = 4 there, 5 in this run")));
   // So are the draws of another seed; the draw seed given as the run's seed is the default job.
   TuneJob drawn = job;
-  drawn.robust->draw_seed = 9;
+  drawn.robust->draw_seed = 4;  // the run's seed is 9
   EXPECT_THAT([&] { check_checkpoint_fits(checkpoint, drawn, "ck.json"); },
-              ThrowsMessage<InputError>(HasSubstr("ck.json: checkpoint of another job: robust.draw_seed = (absent) there, 9 in this run")));
+              ThrowsMessage<InputError>(HasSubstr("ck.json: checkpoint of another job: robust.draw_seed = (absent) there, 4 in this run")));
   drawn.robust->draw_seed = job.run.seed;
   EXPECT_NO_THROW(check_checkpoint_fits(checkpoint, drawn, "ck.json"));
   EXPECT_FALSE(load_checkpoint(dir.file("ck.json")).job["robust"].contains("draw_seed"));
