@@ -384,7 +384,7 @@ const char* const kStudyFlagCases[][2] = {
     {"--uncertainty default --risk cvar:1", "--risk = \"cvar:1\": Q = 1 must be in (0, 1)"},
     {"--uncertainty nominal", "--uncertainty = \"nominal\": unknown uncertainty set"},
     {"--uncertainty {dir}/u_scenario.json", "{dir}/u_scenario.json: scenarios.cirle: no scenario \"cirle\" in this run (the run has: line)"},
-    {"--uncertainty default --validate 10", "The following argument was not expected: --validate"},
+    {"--uncertainty default --validate 10", "The following arguments were not expected: 10 --validate"},
     {"--seeds 0", "--seeds = 0: must be in [1, 100000]"},
     {"--seeds -3", "--seeds = -3: must be in [1, 100000]"},
     {"--seeds x", "--seeds = \"x\": must be a whole number"},

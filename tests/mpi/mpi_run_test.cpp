@@ -101,14 +101,7 @@ TEST(MpiRun, StudyOverThreeRanksWritesTheStudyOfOneProcess) {
   ASSERT_EQ(one.exit_code, 0) << one.err;
   const auto three = run_mpi(3, job + " --threads 1 --out " + dir.file("three.json") + " --csv " + dir.file("three.csv"));
   ASSERT_EQ(three.exit_code, 0) << three.err;
-  const auto repeatable = [](const std::string& file) {
-    nlohmann::json j = nlohmann::json::parse(read_file(file));
-    for (const char* key : {"command", "threads", "ranks", "parallel_runs", "threads_per_run", "wall_seconds"}) {
-      j.erase(key);
-    }
-    return j.dump();
-  };
-  EXPECT_EQ(repeatable(dir.file("three.json")), repeatable(dir.file("one.json")));
+  EXPECT_EQ(repeatable_study(dir.file("three.json")), repeatable_study(dir.file("one.json")));
   EXPECT_EQ(read_file(dir.file("three.csv")), read_file(dir.file("one.csv")));
   const auto j = nlohmann::json::parse(read_file(dir.file("three.json")));
   EXPECT_EQ(j["ranks"], 3);

@@ -27,6 +27,15 @@ namespace fopid::mpi_testing {
 using testing_support::read_file;
 using testing_support::TempDir;
 
+// A study file's text without what depends on how the runs were spread (over ranks, threads).
+inline std::string repeatable_study(const std::string& file) {
+  nlohmann::json j = nlohmann::json::parse(read_file(file));
+  for (const char* key : {"command", "threads", "ranks", "parallel_runs", "threads_per_run", "wall_seconds"}) {
+    j.erase(key);
+  }
+  return j.dump();
+}
+
 // `mpirun -q --oversubscribe -np <ranks> fopid_tune <arguments>` through the shell.
 inline testing_support::CommandResult run_mpi(int ranks, const std::string& arguments,
                                        const std::string& stdin_text = "") {

@@ -178,14 +178,21 @@ TEST(RobustJob, BadSettingsAreRefusedNamingTheField) {
               ::testing::ThrowsMessage<InputError>(HasSubstr("TuneJob::validate_gains = r.json: held-out")));
 }
 
-TEST(RobustJob, ValidatesThePapersGainsTheInitialPointEveryOptimumAndTheGivenSets) {
+// A robust EA job on the line, seed 3, two threads, the mean of `samples` draws of the default
+// set, validated on `validation_draws`.
+TuneJob robust_line_job(std::int64_t budget, std::int64_t samples, std::int64_t validation_draws) {
   TuneJob job;
   job.scenarios = resolve_scenarios("line");
-  job.run.budget = 60;
+  job.run.budget = budget;
   job.run.seed = 3;
   job.threads = 2;
-  job.robust = settings_of("default", 4, "mean");
-  job.robust->validation_draws = 10;
+  job.robust = settings_of("default", samples, "mean");
+  job.robust->validation_draws = validation_draws;
+  return job;
+}
+
+TEST(RobustJob, ValidatesThePapersGainsTheInitialPointEveryOptimumAndTheGivenSets) {
+  TuneJob job = robust_line_job(60, 4, 10);
   job.validate_gains = {{"given.json", Gains{2.61, 0.631, 10.0, 0.329, 0.296}}};
   const TuneOutcome outcome = run_tune_job(job);
   ASSERT_EQ(outcome.validation.size(), 4u);
@@ -204,13 +211,7 @@ TEST(RobustJob, ValidatesThePapersGainsTheInitialPointEveryOptimumAndTheGivenSet
 }
 
 TEST(RobustJob, TheDrawSeedKeysTheTrainingAndValidationDrawsInsteadOfTheRunSeed) {
-  TuneJob job;
-  job.scenarios = resolve_scenarios("line");
-  job.run.budget = 40;
-  job.run.seed = 3;
-  job.threads = 2;
-  job.robust = settings_of("default", 3, "mean");
-  job.robust->validation_draws = 6;
+  TuneJob job = robust_line_job(40, 3, 6);
   EXPECT_EQ(job.draw_seed(), 3u);  // by default the run's seed, as before the draw seed existed
   job.robust->draw_seed = 11;
   EXPECT_EQ(job.draw_seed(), 11u);
