@@ -8,6 +8,7 @@
 
 #include "fopid/outputs/result_file.hpp"
 #include "fopid/outputs/results.hpp"
+#include "fopid/outputs/robust_figures.hpp"
 #include "fopid/outputs/simulation_report.hpp"
 #include "fopid/support/errors.hpp"
 #include "fopid/tuning/tracking_effort_problem.hpp"
@@ -123,6 +124,13 @@ TEST(ResultFile, TheDrawSeedOfARobustFileAndOfOneOfSchemaFour) {
   ASSERT_TRUE(r.robust.has_value());
   EXPECT_EQ(r.robust->draw_seed, 17u);
   EXPECT_EQ(r.seed, 4u);
+  // plot's held-out figures re-make the validation draws of the draw seed: the file's scores.
+  const RobustFigureData figures = robust_figure_data(r, 2);
+  ASSERT_EQ(figures.validation.size(), r.robust->gain_sets.size());
+  for (std::size_t i = 0; i < figures.validation.size(); ++i) {
+    EXPECT_EQ(figures.validation[i].summary.cvar90, r.robust->gain_sets[i].summary.cvar90) << i;
+    EXPECT_EQ(figures.validation[i].summary.worst, r.robust->gain_sets[i].summary.worst) << i;
+  }
   nlohmann::json v4 = j;
   v4["schema"] = kResultSchemaV4;
   v4["robust"].erase("draw_seed");

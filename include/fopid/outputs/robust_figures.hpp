@@ -10,7 +10,7 @@
 //   worst_draw_errors  the posture errors of the same two runs
 //
 // Everything is re-simulated from what the result file records (scenarios, settings, the
-// uncertainty set, the seed and the number of held-out draws), so the costs are those of the
+// uncertainty set, the draw seed and the number of held-out draws), so the costs are those of the
 // file's validation bit for bit.
 #include <cstddef>
 #include <string>
