@@ -4,6 +4,7 @@
 
 #include <vector>
 
+#include "bench_support.hpp"
 #include "fopid/analysis/probe.hpp"
 #include "fopid/model/scenario.hpp"
 #include "fopid/sim/simulate.hpp"
@@ -117,10 +118,4 @@ void register_all() {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  register_all();
-  benchmark::Initialize(&argc, argv);
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
+int main(int argc, char** argv) { return fopid::bench::run_benchmarks(argc, argv, register_all); }

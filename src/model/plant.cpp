@@ -1,5 +1,7 @@
 #include "fopid/model/plant.hpp"
 
+#include <type_traits>
+
 #include "fopid/support/sincos.hpp"
 
 namespace fopid {
@@ -30,29 +32,28 @@ namespace {
 
 constexpr std::size_t kStages = 4;
 
-}  // namespace
-
+// A coefficient of lane l: the one value of a shared plant, or lane l's own.
+inline double lane_value(double shared, std::size_t /*lane*/) { return shared; }
 template <std::size_t W>
-void Plant::advance_lanes(StateLanes<W>& state, const double* torque_right, const double* torque_left,
-                          const double* disturbance, double h, int n_substeps) const {
-  PlantLanes<W> plants;
-  const double* disturbances[W];
-  for (std::size_t l = 0; l < W; ++l) {
-    plants.set(l, coefficients_);
-    disturbances[l] = disturbance;
-  }
-  advance_plant_lanes<W>(plants, state, torque_right, torque_left,
-                         disturbance != nullptr ? disturbances : nullptr, h, n_substeps);
+double lane_value(const double (&per_lane)[W], std::size_t lane) {
+  return per_lane[lane];
 }
 
 // One RK4 step in three passes, each a vector loop over lanes (and stages): the speeds at the four
 // stages, which do not depend on the heading; the sin and cos of the stages' headings and of the
 // next step's start, all rotated from this step's start (one loop over stages × lanes, so that a
 // lone robot vectorises too); the positions and the step's combination.
-template <std::size_t W>
-void advance_plant_lanes(const PlantLanes<W>& plants, StateLanes<W>& state, const double* torque_right,
-                         const double* torque_left, const double* const* disturbance, double h,
-                         int n_substeps) {
+//
+// `Plants` is PlantCoefficients (one plant for every lane, `disturbance` null or one pointer to the
+// table of all lanes) or PlantLanes<W> (lane l's coefficients at [l], `disturbance` null or W
+// pointers): lane_value() reads either, so the shared plant's coefficients are loop constants.
+// Without kCrossTerms the rates leave out D·difference_per_mass and S·sum_axle_inertia, which are
+// ±0 for equal wheel radii: adding ±0 to a rate changes at most the sign of a rate that is 0.
+template <std::size_t W, bool kCrossTerms, class Plants>
+void advance_lanes_of(const Plants& plants, StateLanes<W>& state, const double* torque_right,
+                      const double* torque_left, const double* const* disturbance, double h, int n_substeps) {
+  // One disturbance column for every lane, or one per lane.
+  constexpr std::size_t kDisturbanceColumns = std::is_same_v<Plants, PlantCoefficients> ? 1 : W;
   double sum[W], difference[W];
   for (std::size_t l = 0; l < W; ++l) {
     sum[l] = torque_right[l] + torque_left[l];
@@ -69,20 +70,21 @@ void advance_plant_lanes(const PlantLanes<W>& plants, StateLanes<W>& state, cons
   double to_sin[kStages][W], to_cos[kStages][W];
   double start_sin[W], start_cos[W];
   sin_cos_lanes<W>(state.theta, start_sin, start_cos);
+  // Disturbance sums and differences at the stages' times t_j, t_j + h/2, t_j + h/2, t_j + h of
+  // the current step; 0 in a column without disturbance (adding 0.0 leaves every torque bit for
+  // bit as it is), which stays 0 for the whole run.
+  double dS[kStages][kDisturbanceColumns] = {}, dD[kStages][kDisturbanceColumns] = {};
   for (int j = 0; j < n_substeps; ++j) {
-    // Disturbance sums and differences at the stages' times t_j, t_j + h/2, t_j + h/2, t_j + h
-    // (0 without disturbance: adding 0.0 leaves every torque bit for bit as it is).
-    double dS[kStages][W] = {}, dD[kStages][W] = {};
     if (disturbance != nullptr) {
-      for (std::size_t l = 0; l < W; ++l) {
-        if (disturbance[l] == nullptr) continue;
-        const double* at = disturbance[l] + 4 * j;  // [R, L] at t_j, t_j + h/2, t_j + h
-        dS[0][l] = at[0] + at[1];
-        dD[0][l] = at[0] - at[1];
-        dS[1][l] = dS[2][l] = at[2] + at[3];
-        dD[1][l] = dD[2][l] = at[2] - at[3];
-        dS[3][l] = at[4] + at[5];
-        dD[3][l] = at[4] - at[5];
+      for (std::size_t c = 0; c < kDisturbanceColumns; ++c) {
+        if (disturbance[c] == nullptr) continue;
+        const double* at = disturbance[c] + 4 * j;  // [R, L] at t_j, t_j + h/2, t_j + h
+        dS[0][c] = at[0] + at[1];
+        dD[0][c] = at[0] - at[1];
+        dS[1][c] = dS[2][c] = at[2] + at[3];
+        dD[1][c] = dD[2][c] = at[2] - at[3];
+        dS[3][c] = at[4] + at[5];
+        dD[3][c] = at[4] - at[5];
       }
     }
 #pragma GCC unroll 4
@@ -91,12 +93,17 @@ void advance_plant_lanes(const PlantLanes<W>& plants, StateLanes<W>& state, cons
       for (std::size_t l = 0; l < W; ++l) {
         v[s][l] = s == 0 ? state.v[l] : state.v[l] + fraction[s] * v_dot[s - 1][l];
         omega[s][l] = s == 0 ? state.omega[l] : state.omega[l] + fraction[s] * omega_dot[s - 1][l];
-        const double S = sum[l] + dS[s][l];
-        const double D = difference[l] + dD[s][l];
-        v_dot[s][l] = S * plants.sum_per_mass_radius[l] + D * plants.difference_per_mass[l] -
-                      plants.cg_offset[l] * omega[s][l] * omega[s][l];
-        omega_dot[s][l] = D * plants.difference_axle_inertia[l] + S * plants.sum_axle_inertia[l] +
-                          plants.coupling[l] * v[s][l] * omega[s][l];
+        const std::size_t c = kDisturbanceColumns == 1 ? 0 : l;
+        const double S = sum[l] + dS[s][c];
+        const double D = difference[l] + dD[s][c];
+        double force = S * lane_value(plants.sum_per_mass_radius, l);
+        double moment = D * lane_value(plants.difference_axle_inertia, l);
+        if constexpr (kCrossTerms) {
+          force = force + D * lane_value(plants.difference_per_mass, l);
+          moment = moment + S * lane_value(plants.sum_axle_inertia, l);
+        }
+        v_dot[s][l] = force - lane_value(plants.cg_offset, l) * omega[s][l] * omega[s][l];
+        omega_dot[s][l] = moment + lane_value(plants.coupling, l) * v[s][l] * omega[s][l];
       }
     }
 #pragma GCC unroll 4
@@ -130,17 +137,38 @@ void advance_plant_lanes(const PlantLanes<W>& plants, StateLanes<W>& state, cons
   }
 }
 
+}  // namespace
+
+template <std::size_t W>
+void advance_plant_lanes(const PlantCoefficients& plant, StateLanes<W>& state, const double* torque_right,
+                         const double* torque_left, const double* disturbance, double h, int n_substeps) {
+  const double* const* tables = disturbance != nullptr ? &disturbance : nullptr;
+  // Every plant of the model's robot (equal radii) has no cross terms.
+  if (plant.difference_per_mass == 0.0 && plant.sum_axle_inertia == 0.0) {
+    advance_lanes_of<W, false>(plant, state, torque_right, torque_left, tables, h, n_substeps);
+  } else {
+    advance_lanes_of<W, true>(plant, state, torque_right, torque_left, tables, h, n_substeps);
+  }
+}
+
+template <std::size_t W>
+void advance_plant_lanes(const PlantLanes<W>& plants, StateLanes<W>& state, const double* torque_right,
+                         const double* torque_left, const double* const* disturbance, double h,
+                         int n_substeps) {
+  advance_lanes_of<W, true>(plants, state, torque_right, torque_left, disturbance, h, n_substeps);
+}
+
+template void advance_plant_lanes<1>(const PlantCoefficients&, StateLanes<1>&, const double*, const double*,
+                                     const double*, double, int);
 template void advance_plant_lanes<1>(const PlantLanes<1>&, StateLanes<1>&, const double*, const double*,
                                      const double* const*, double, int);
+template void advance_plant_lanes<4>(const PlantCoefficients&, StateLanes<4>&, const double*, const double*,
+                                     const double*, double, int);
 template void advance_plant_lanes<4>(const PlantLanes<4>&, StateLanes<4>&, const double*, const double*,
                                      const double* const*, double, int);
+template void advance_plant_lanes<8>(const PlantCoefficients&, StateLanes<8>&, const double*, const double*,
+                                     const double*, double, int);
 template void advance_plant_lanes<8>(const PlantLanes<8>&, StateLanes<8>&, const double*, const double*,
                                      const double* const*, double, int);
-template void Plant::advance_lanes<1>(StateLanes<1>&, const double*, const double*, const double*, double,
-                                      int) const;
-template void Plant::advance_lanes<4>(StateLanes<4>&, const double*, const double*, const double*, double,
-                                      int) const;
-template void Plant::advance_lanes<8>(StateLanes<8>&, const double*, const double*, const double*, double,
-                                      int) const;
 
 }  // namespace fopid

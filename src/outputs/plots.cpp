@@ -1,18 +1,10 @@
 #include "fopid/outputs/plots.hpp"
 
 #include <algorithm>
-#include <cerrno>
-#include <chrono>
 #include <cmath>
 #include <cstdlib>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <thread>
 
-#include <fcntl.h>
-#include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include "fopid/outputs/result_status.hpp"
@@ -21,6 +13,7 @@
 #include "fopid/support/errors.hpp"
 #include "fopid/support/output_folder.hpp"
 #include "fopid/tuning/paper_problem.hpp"
+#include "outputs/gnuplot_runner.hpp"
 #include "outputs/paper_reference.hpp"
 #include "outputs/wording.hpp"
 #include "support/json_reader.hpp"
@@ -164,9 +157,11 @@ std::string terminal(const std::string& format, int width, int height) {
   return "set terminal svg enhanced size " + size + " font 'Sans,10' background '#ffffff'\n";
 }
 
-void reset_axes(std::string& s) {
-  s += "reset\nset encoding utf8\nset datafile separator ','\nset grid lc rgb '#d0d0d0'\n"
-       "set border lw 1\nset tics nomirror\n";
+// The start of every figure: the axes reset, the terminal and the output NAME.FORMAT.
+std::string figure_start(const std::string& name, const std::string& format, int width, int height) {
+  return "reset\nset encoding utf8\nset datafile separator ','\nset grid lc rgb '#d0d0d0'\n"
+         "set border lw 1\nset tics nomirror\n" +
+         terminal(format, width, height) + "set output '" + name + "." + format + "'\n";
 }
 
 std::string data_file(const std::string& id, const char* which) { return "'data/" + id + "_" + which + ".csv'"; }
@@ -196,10 +191,7 @@ Extent path_extent(const ScenarioTraces& t) {
 
 std::string path_figure(const FigureSubject& subject, const ScenarioTraces& t, const std::string& format) {
   const std::string& id = t.scenario.id;
-  std::string s;
-  reset_axes(s);
-  s += terminal(format, 760, 760);
-  s += "set output '" + id + "_path." + format + "'\n";
+  std::string s = figure_start(id + "_path", format, 760, 760);
   const auto figure = paper_figures_of(t.scenario);
   const std::string paper_ref = figure ? " (paper Fig. " + std::to_string(figure->path) + ")" : "";
   // Equal scales unless the path is far longer one way than the other: a 6 m by 0.1 m line on
@@ -242,10 +234,7 @@ std::string path_figure(const FigureSubject& subject, const ScenarioTraces& t, c
 
 std::string errors_figure(const FigureSubject& subject, const ScenarioTraces& t, const std::string& format) {
   const std::string& id = t.scenario.id;
-  std::string s;
-  reset_axes(s);
-  s += terminal(format, 800, 820);
-  s += "set output '" + id + "_errors." + format + "'\n";
+  std::string s = figure_start(id + "_errors", format, 800, 820);
   const auto figure = paper_figures_of(t.scenario);
   const std::string paper_ref = figure ? " (paper Fig. " + std::to_string(figure->errors) + ")" : "";
   s += "set multiplot layout 3,1 title \"" + literal(id) + ": posture errors" + paper_ref + subtitle(subject) + "\"\n";
@@ -281,10 +270,7 @@ std::string run_legend(const ResultRun& run, std::int64_t budget) {
 
 std::string cost_figure(const FigureSubject& subject, const std::string& format) {
   const ResultFile& r = *subject.result;
-  std::string s;
-  reset_axes(s);
-  s += terminal(format, 800, 560);
-  s += "set output 'convergence_cost." + format + "'\n";
+  std::string s = figure_start("convergence_cost", format, 800, 560);
   const std::string paper_ref = all_paper_scenarios(subject) ? std::string(" (paper ") + kPaperCostFigure + ")" : "";
   s += "set title \"Best cost against evaluations" + paper_ref +
        subtitle(subject, {count_of(r.scenarios.size(), "scenario") + ", budget " + std::to_string(r.budget) +
@@ -319,10 +305,7 @@ std::string cost_figure(const FigureSubject& subject, const std::string& format)
 
 std::string parameters_figure(const FigureSubject& subject, const ResultRun& run, const std::string& format) {
   const ResultFile& r = *subject.result;
-  std::string s;
-  reset_axes(s);
-  s += terminal(format, 800, 720);
-  s += "set output 'convergence_parameters_" + run.optimizer + "." + format + "'\n";
+  std::string s = figure_start("convergence_parameters_" + run.optimizer, format, 800, 720);
   const std::string paper_ref =
       all_paper_scenarios(subject) ? std::string(" (paper ") + kPaperParametersFigure + ")" : "";
   const std::string stop = run_stop_text(run, r.budget);
@@ -383,72 +366,12 @@ bool stop_requested(const PlotOptions& options) {
   return options.stop_flag != nullptr && options.stop_flag->load();
 }
 
-// Runs `program script` in `dir` with stdout and stderr into `log`; returns the exit status
-// (127 if it could not be started). Ends the program and throws PlotInterrupted once a stop is
-// requested.
-int run_in_directory(const std::string& program, const std::string& dir, const std::string& script,
-                     const std::string& log, const PlotOptions& options) {
-  const pid_t child = ::fork();
-  if (child < 0) throw std::runtime_error(std::string("cannot start gnuplot: fork: ") + std::strerror(errno));
-  if (child == 0) {
-    if (::chdir(dir.c_str()) != 0) ::_exit(126);
-    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd >= 0) {
-      ::dup2(fd, STDOUT_FILENO);
-      ::dup2(fd, STDERR_FILENO);
-      ::close(fd);
-    }
-    const int null_in = ::open("/dev/null", O_RDONLY);
-    if (null_in >= 0) {
-      ::dup2(null_in, STDIN_FILENO);
-      ::close(null_in);
-    }
-    char* const argv[] = {const_cast<char*>(program.c_str()), const_cast<char*>(script.c_str()), nullptr};
-    ::execv(program.c_str(), argv);
-    ::_exit(127);
-  }
-  int status = 0;
-  while (true) {
-    const pid_t done = ::waitpid(child, &status, WNOHANG);
-    if (done == child) break;
-    if (done < 0 && errno != EINTR) throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
-    if (stop_requested(options)) {
-      ::kill(child, SIGTERM);
-      while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
-      }
-      throw PlotInterrupted();
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  // A Ctrl-C on a terminal reaches gnuplot too: its death then is the interruption.
-  if (stop_requested(options)) throw PlotInterrupted();
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
-}
-
-// What gnuplot said: its first error line ("plots.gp" line 20: x range is invalid), else its
-// last line; "" if it printed nothing. Warnings and the echoed command it points at are left out.
-std::string gnuplot_message(const std::string& log) {
-  std::ifstream in(log);
-  std::string line, last;
-  while (std::getline(in, line)) {
-    const std::string l = trim(line);
-    if (l.empty()) continue;
-    if (l.rfind("\"plots.gp\" line", 0) == 0 && l.find("warning:") == std::string::npos) return l;
-    if (l.find("warning:") == std::string::npos && l.find_first_not_of(" ^") != std::string::npos) last = l;
-  }
-  return last.size() > 300 ? last.substr(0, 300) + "..." : last;
-}
-
 // Refuses what gnuplot cannot draw, with what caused it.
 // ---- the figures of a robust result (robust_figures.hpp) -----------------------------------------
 
 std::string ecdf_figure(const FigureSubject& subject, const RobustFigureData& data, const std::string& format) {
   const ResultRobust& robust = *subject.result->robust;
-  std::string s;
-  reset_axes(s);
-  s += terminal(format, 900, 620);
-  s += "set output 'heldout_ecdf." + format + "'\n";
+  std::string s = figure_start("heldout_ecdf", format, 900, 620);
   s += "set title \"held-out cost distribution: " + std::to_string(robust.validation_draws) + " draws of the uncertainty set of " +
        literal(robust.uncertainty.file) + " (validation stream, seed " + std::to_string(subject.result->seed) +
        "), never seen by the search" + subtitle(subject) + "\"\n";
@@ -481,10 +404,7 @@ std::string worst_draw_legend(const RobustFigureData& data, std::size_t set, con
 }
 
 std::string worst_path_figure(const FigureSubject& subject, const RobustFigureData& data, const std::string& format) {
-  std::string s;
-  reset_axes(s);
-  s += terminal(format, 760, 760);
-  s += "set output 'worst_draw_path." + format + "'\n";
+  std::string s = figure_start("worst_draw_path", format, 760, 760);
   s += worst_draw_title(subject, data, "path");
   s += "set size square\nset xlabel 'x (m)'\nset ylabel 'y (m)'\nset bmargin at screen 0.17\n"
        "set key at screen 0.06, screen 0.115 left top Left reverse\n"
@@ -499,10 +419,7 @@ std::string worst_path_figure(const FigureSubject& subject, const RobustFigureDa
 }
 
 std::string worst_errors_figure(const FigureSubject& subject, const RobustFigureData& data, const std::string& format) {
-  std::string s;
-  reset_axes(s);
-  s += terminal(format, 800, 820);
-  s += "set output 'worst_draw_errors." + format + "'\n";
+  std::string s = figure_start("worst_draw_errors", format, 800, 820);
   std::string title = worst_draw_title(subject, data, "true posture errors");
   s += "set multiplot layout 3,1 title" + title.substr(std::string("set title").size());
   s += "set key top right opaque\n";
@@ -546,10 +463,7 @@ std::string pareto_figure(const FigureSubject& subject, const std::string& forma
   const ResultFile& r = *subject.result;
   const ResultPareto& pareto = *r.pareto;
   const std::string crit = upper(pareto.objectives[0]);
-  std::string s;
-  reset_axes(s);
-  s += terminal(format, 900, 680);
-  s += "set output 'pareto_front." + format + "'\n";
+  std::string s = figure_start("pareto_front", format, 900, 680);
   s += "set title \"Tracking against control effort: the Pareto front (" + literal(r.optimal_optimizer) + ")" +
        subtitle(subject, {count_of(pareto.front.size(), "non-dominated gain set") + " of " +
                               std::to_string(pareto.evaluated) + " evaluated (" + std::to_string(pareto.diverged) +
@@ -679,7 +593,6 @@ std::vector<std::string> plot_figures(const FigureSubject& subject, const std::s
                                       const PlotOptions& options) {
   options.validate();
   require_gnuplot(options.gnuplot);
-  const std::string program = find_program(options.gnuplot);
   if (subject.scenarios.empty()) throw std::logic_error("plot_figures: no scenario");
 
   std::vector<ScenarioTraces> traces;
@@ -744,27 +657,12 @@ std::vector<std::string> plot_figures(const FigureSubject& subject, const std::s
   }
   folder.write("plots.gp", script);
 
-  const std::string log = folder.staging() + "/gnuplot.log";
-  const int status = run_in_directory(program, folder.staging(), "plots.gp", log, options);
-  const std::string said = gnuplot_message(log);
-  if (status != 0) {
-    throw InputError("PlotOptions::gnuplot = " + options.gnuplot + ": failed with status " + std::to_string(status) +
-                     " on plots.gp" + (said.empty() ? " and printed nothing" : ": " + said) +
-                     "; no figure was written");
-  }
   std::vector<std::string> written;
   for (const std::string& format : formats) {
-    for (const std::string& name : figure_names(subject)) {
-      const std::string file = name + "." + format;
-      std::error_code ec;
-      if (fs::file_size(fs::path(folder.staging()) / file, ec) == 0 || ec) {
-        throw InputError("PlotOptions::gnuplot = " + options.gnuplot + ": exited with status 0 but did not draw " + file +
-                         (said.empty() ? "" : ": " + said) + "; no figure was written");
-      }
-      folder.add(file);
-      written.push_back(file);
-    }
+    for (const std::string& name : figure_names(subject)) written.push_back(name + "." + format);
   }
+  run_gnuplot_script(options, folder.staging(), "plots.gp", written);
+  for (const std::string& file : written) folder.add(file);
   if (stop_requested(options)) throw PlotInterrupted();
   folder.commit();
   return written;

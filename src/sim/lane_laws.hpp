@@ -27,10 +27,13 @@
 
 namespace fopid::sim {
 
-// The pose the controller sees, q̂ = q + n (the draw's noise; n = 0 without one), per lane.
+// The pose the controller sees, q̂ = q + n (the draw's noise), per lane: W values at each of x,
+// y, theta, which are the true state's own arrays when the lanes have no pose noise.
 template <std::size_t W>
 struct MeasuredPoseLanes {
-  double x[W], y[W], theta[W];      // m, m, rad
+  const double* x;                    // m
+  const double* y;                    // m
+  const double* theta;                // rad
   double sin_theta[W], cos_theta[W];  // of theta
 };
 

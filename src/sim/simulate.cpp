@@ -15,6 +15,7 @@
 #include "fopid/support/sincos.hpp"
 #include "sim/lane_laws.hpp"
 #include "sim/lane_operators.hpp"
+#include "sim/lane_plants.hpp"
 #include "support/text.hpp"
 
 namespace fopid {
@@ -74,23 +75,22 @@ bool finite_state(double x, double y, double theta, double v, double omega) {
 }
 
 // One closed-loop run of `count` <= W candidates in lock-step on one scenario, with the lane
-// operator `Operator` (lane_operators.hpp) and the control law `Law` (lane_laws.hpp) chosen once
-// for the run. Unused lanes repeat the first candidate. Every sample goes through the same named phases, in this order:
+// operator `Operator` (lane_operators.hpp), the control law `Law` (lane_laws.hpp) and the lanes'
+// plants `Plants` (lane_plants.hpp: NominalLanes, or DrawnLanes for the draws of an uncertainty
+// set, `draws` one per lane) chosen once for the run. Unused lanes repeat the first candidate.
+// Every sample goes through the same named phases, in this order:
 //
 //   measure → retire diverged lanes → add costs → control → torques → trace → integrate
 //
 // A phase touches only its own part of the state, so that what comes next has one place each.
-// Each lane may run its own draw of an uncertainty set (docs/model.md §7; `draws` null or one
-// DrawnScenario per lane, a null one the nominal plant): its plant lives in `integrate`, its
-// torque limit in `compute_torques`, and its measured pose (true pose + the draw's noise) feeds
-// `control` and `compute_torques`, while `measure` keeps the true error for the costs and the
-// divergence rule. A lane without a draw, or with a draw of no spread, no noise and the nominal
-// limit, computes the nominal run's numbers bit for bit: its noise is 0.0 (x + 0.0 = x), its
-// limit the robot's (+∞ for none: clamping to ±∞ changes nothing) and its plant's cross terms ±0.
-// The control law `Law` (docs/model.md §2 or §9) is what `control` feeds the operator and what
-// `compute_torques` makes of its output, both from the measured pose; the clip to each lane's
-// limit is the simulator's (the actuators'), the same for every law.
-template <std::size_t W, class Operator, class Law>
+// A lane's plant lives in `integrate`, its torque limit in `compute_torques`, and with pose noise
+// its measured pose (true pose + the draw's noise) feeds `control` and `compute_torques`, while
+// `measure` keeps the true error for the costs and the divergence rule; without noise the
+// measured pose is the true one, read in place. The control law (docs/model.md §2 or §9) is what
+// `control` feeds the operator and what `compute_torques` makes of its output, both from the
+// measured pose; the clip to each lane's limit is the simulator's (the actuators'), the same for
+// every law.
+template <std::size_t W, class Operator, class Law, class Plants>
 class LaneSimulation {
  public:
   LaneSimulation(const CompiledScenario& compiled, const Gains* gains, std::size_t count,
@@ -105,24 +105,20 @@ class LaneSimulation {
         controller_({lane_gains_, scenario_.robot, scenario_.sample_time_s, options.fractional, samples_}),
         control_robot_(unlimited(scenario_.robot)),
         law_(options.controller, control_robot_),
+        plants_(compiled, draws, count),
         costs_(W, CostAccumulator(scenario_.sample_time_s, samples_, options.error_cap)) {
     assert(count >= 1 && count <= W);
     assert(samples_ >= 1);
-    const PlantCoefficients nominal = PlantCoefficients::of(PlantRobot::from(scenario_.robot));
-    constexpr double kUnlimited = std::numeric_limits<double>::infinity();
+    if constexpr (Plants::kPoseNoise) {
+      pose_.x = noisy_x_;
+      pose_.y = noisy_y_;
+      pose_.theta = noisy_theta_;
+    } else {
+      pose_.x = state_.x;
+      pose_.y = state_.y;
+      pose_.theta = state_.theta;
+    }
     for (std::size_t l = 0; l < W; ++l) {
-      const DrawnScenario* draw = draws != nullptr ? draws[l < count ? l : 0] : nullptr;
-      assert(draw == nullptr || &draw->compiled() == &compiled);
-      lane_draw_[l] = draw;
-      plants_.set(l, draw != nullptr ? draw->plant() : nominal);
-      const std::optional<double>& limit = draw != nullptr ? draw->tau_max_N_m() : scenario_.robot.tau_max_N_m;
-      tau_limit_[l] = limit.value_or(kUnlimited);
-      // A lane without noise reads the same zeros at every sample: no branch in `measure`.
-      const double* noise = draw != nullptr ? draw->pose_noise_at_sample(0) : nullptr;
-      noise_[l] = noise != nullptr ? noise : kNoNoise;
-      noise_stride_[l] = noise != nullptr ? 3 : 0;
-      disturbed_ = disturbed_ || (draw != nullptr ? draw->disturbance_at_sample(0)
-                                                  : compiled.disturbance_at_sample(0)) != nullptr;
       active_[l] = l < count;
       state_.x[l] = scenario_.start.x;
       state_.y[l] = scenario_.start.y;
@@ -131,6 +127,10 @@ class LaneSimulation {
       state_.omega[l] = scenario_.start_yaw_rate_rad_s;
     }
   }
+
+  // pose_ points into this object.
+  LaneSimulation(const LaneSimulation&) = delete;
+  LaneSimulation& operator=(const LaneSimulation&) = delete;
 
   // results[0 … count−1]: each lane's metrics, cost and (if options.record_trace) trace.
   void run(SimResult* results) {
@@ -163,26 +163,40 @@ class LaneSimulation {
     return out;
   }
 
-  // The control law's robot: the actuators' clip is each lane's own (tau_limit_).
+  // The control law's robot: the actuators' clip is each lane's own (plants_.limit).
   static Robot unlimited(Robot robot) {
     robot.tau_max_N_m.reset();
     return robot;
   }
 
-  // The true posture error e = q_d − q of every lane (costs, divergence), the measured pose
-  // q̂ = q + n and its error ê = q_d − q̂ (the controller's), θ errors wrapped to (−π, π].
+  // The true posture error e = q_d − q of every lane (costs, divergence) and, with pose noise,
+  // the measured pose q̂ = q + n and its error ê = q_d − q̂ (the controller's); θ errors wrapped
+  // to (−π, π]. Without noise q̂ = q: the controller reads e and the state themselves.
   void measure(std::size_t k, const ReferencePoint& ref) {
     for (std::size_t l = 0; l < W; ++l) {
-      const double* n = noise_[l] + noise_stride_[l] * k;
       error_[0][l] = ref.q[0] - state_.x[l];
       error_[1][l] = ref.q[1] - state_.y[l];
       error_[2][l] = wrap_angle(ref.q[2] - state_.theta[l]);
-      pose_.x[l] = state_.x[l] + n[0];
-      pose_.y[l] = state_.y[l] + n[1];
-      pose_.theta[l] = state_.theta[l] + n[2];
-      measured_error_[0][l] = ref.q[0] - pose_.x[l];
-      measured_error_[1][l] = ref.q[1] - pose_.y[l];
-      measured_error_[2][l] = wrap_angle(ref.q[2] - pose_.theta[l]);
+    }
+    if constexpr (Plants::kPoseNoise) {
+      for (std::size_t l = 0; l < W; ++l) {
+        const double* n = plants_.noise(l, k);
+        noisy_x_[l] = state_.x[l] + n[0];
+        noisy_y_[l] = state_.y[l] + n[1];
+        noisy_theta_[l] = state_.theta[l] + n[2];
+        measured_error_[0][l] = ref.q[0] - noisy_x_[l];
+        measured_error_[1][l] = ref.q[1] - noisy_y_[l];
+        measured_error_[2][l] = wrap_angle(ref.q[2] - noisy_theta_[l]);
+      }
+    }
+  }
+
+  // ê of every lane, as `measure` left it.
+  const ChannelLanes<W>& measured_error() const {
+    if constexpr (Plants::kPoseNoise) {
+      return measured_error_;
+    } else {
+      return error_;
     }
   }
 
@@ -205,10 +219,13 @@ class LaneSimulation {
       state_.theta[l] = ref.q[2];
       state_.v[l] = 0.0;
       state_.omega[l] = 0.0;
-      pose_.x[l] = ref.q[0];
-      pose_.y[l] = ref.q[1];
-      pose_.theta[l] = ref.q[2];
-      for (std::size_t c = 0; c < kChannels; ++c) error_[c][l] = measured_error_[c][l] = 0.0;
+      for (std::size_t c = 0; c < kChannels; ++c) error_[c][l] = 0.0;
+      if constexpr (Plants::kPoseNoise) {
+        noisy_x_[l] = ref.q[0];
+        noisy_y_[l] = ref.q[1];
+        noisy_theta_[l] = ref.q[2];
+        for (std::size_t c = 0; c < kChannels; ++c) measured_error_[c][l] = 0.0;
+      }
     }
   }
 
@@ -228,7 +245,7 @@ class LaneSimulation {
   // forms from the measured pose.
   void control(std::size_t k, const ReferencePoint& ref) {
     sin_cos_lanes<W>(pose_.theta, pose_.sin_theta, pose_.cos_theta);
-    controller_.update(k, law_.controller_error(ref, pose_, measured_error_), u_);
+    controller_.update(k, law_.controller_error(ref, pose_, measured_error()), u_);
   }
 
   // The law's torques (the nominal robot, no limit) for u_k at the measured pose and the true
@@ -238,8 +255,9 @@ class LaneSimulation {
 #pragma omp simd
     for (std::size_t l = 0; l < W; ++l) {
       // min(max(τ, −limit), limit) is std::clamp's value, NaN included.
-      tau_right_[l] = std::min(std::max(tau_right_[l], -tau_limit_[l]), tau_limit_[l]);
-      tau_left_[l] = std::min(std::max(tau_left_[l], -tau_limit_[l]), tau_limit_[l]);
+      const double limit = plants_.limit(l);
+      tau_right_[l] = std::min(std::max(tau_right_[l], -limit), limit);
+      tau_left_[l] = std::min(std::max(tau_left_[l], -limit), limit);
     }
   }
 
@@ -255,19 +273,7 @@ class LaneSimulation {
 
   // Each lane's plant over [t_k, t_k+1] under the held torques and its disturbance (RK4, n_sub
   // steps).
-  void integrate(std::size_t k) {
-    const double* disturbance[W];
-    if (disturbed_) {
-      for (std::size_t l = 0; l < W; ++l) {
-        disturbance[l] = lane_draw_[l] != nullptr ? lane_draw_[l]->disturbance_at_sample(k)
-                                                  : compiled_.disturbance_at_sample(k);
-      }
-    }
-    advance_plant_lanes<W>(plants_, state_, tau_right_, tau_left_, disturbed_ ? disturbance : nullptr,
-                           scenario_.sample_time_s / scenario_.substeps, scenario_.substeps);
-  }
-
-  static constexpr double kNoNoise[3] = {0.0, 0.0, 0.0};
+  void integrate(std::size_t k) { plants_.integrate(k, state_, tau_right_, tau_left_); }
 
   const CompiledScenario& compiled_;
   const Scenario& scenario_;
@@ -279,42 +285,50 @@ class LaneSimulation {
   Operator controller_;
   const Robot control_robot_;            // the nominal robot without a limit (the law's)
   Law law_;
-  PlantLanes<W> plants_;                 // each lane's plant
-  const DrawnScenario* lane_draw_[W];    // each lane's draw; null: nominal
-  double tau_limit_[W];                  // each lane's clip, N·m (+∞: none)
-  const double* noise_[W];               // each lane's n_0 (kNoNoise without noise) …
-  std::size_t noise_stride_[W];          // … and n_k at noise_[l] + stride · k (0: kNoNoise)
-  bool disturbed_ = false;               // some lane has a disturbance
-  std::vector<CostAccumulator> costs_;  // one per lane
-  bool active_[W];                      // not yet diverged (and carrying a candidate)
+  const Plants plants_;                  // each lane's plant, limit, disturbance and noise
+  std::vector<CostAccumulator> costs_;   // one per lane
+  bool active_[W];                       // not yet diverged (and carrying a candidate)
   StateLanes<W> state_;
-  sim::MeasuredPoseLanes<W> pose_;               // q̂ = q + n and θ̂'s sine and cosine
-  ChannelLanes<W> error_, measured_error_, u_;  // e (true), ê (measured), u
+  sim::MeasuredPoseLanes<W> pose_;       // q̂ (the state's own arrays without noise), sin, cos θ̂
+  double noisy_x_[W], noisy_y_[W], noisy_theta_[W];  // q̂ = q + n (with pose noise)
+  ChannelLanes<W> error_, measured_error_, u_;        // e (true), ê (measured: with noise), u
   double tau_right_[W], tau_left_[W];
 };
 
-// The lane operator and the control law are chosen here, once per run.
-template <std::size_t W, class Law>
-void simulate_lanes_with(const CompiledScenario& compiled, const Gains* gains, std::size_t count,
-                         const SimOptions& options, SimResult* results, const DrawnScenario* const* draws) {
+// The lane operator is chosen here, once per run …
+template <std::size_t W, class Law, class Plants>
+void simulate_lanes_of(const CompiledScenario& compiled, const Gains* gains, std::size_t count,
+                       const SimOptions& options, SimResult* results, const DrawnScenario* const* draws) {
   switch (options.fractional.method) {
     case FractionalMethod::gl:
     case FractionalMethod::gl_short:
-      LaneSimulation<W, sim::GlWindowLanes<W>, Law>(compiled, gains, count, options, draws).run(results);
+      LaneSimulation<W, sim::GlWindowLanes<W>, Law, Plants>(compiled, gains, count, options, draws).run(results);
       return;
     case FractionalMethod::gl_blocked:
-      LaneSimulation<W, sim::GlBlockedLanes<W>, Law>(compiled, gains, count, options, draws).run(results);
+      LaneSimulation<W, sim::GlBlockedLanes<W>, Law, Plants>(compiled, gains, count, options, draws).run(results);
       return;
     case FractionalMethod::gl_fft:
-      LaneSimulation<W, sim::GlFftLanes<W>, Law>(compiled, gains, count, options, draws).run(results);
+      LaneSimulation<W, sim::GlFftLanes<W>, Law, Plants>(compiled, gains, count, options, draws).run(results);
       return;
     case FractionalMethod::oustaloup:
-      LaneSimulation<W, sim::OustaloupLanes<W>, Law>(compiled, gains, count, options, draws).run(results);
+      LaneSimulation<W, sim::OustaloupLanes<W>, Law, Plants>(compiled, gains, count, options, draws).run(results);
       return;
   }
   throw std::logic_error("simulate_lanes: unknown FractionalMethod");
 }
 
+// … beside the lanes' plants: the nominal robot's without draws, each lane's draw with them …
+template <std::size_t W, class Law>
+void simulate_lanes_with(const CompiledScenario& compiled, const Gains* gains, std::size_t count,
+                         const SimOptions& options, SimResult* results, const DrawnScenario* const* draws) {
+  if (draws == nullptr) {
+    simulate_lanes_of<W, Law, sim::NominalLanes<W>>(compiled, gains, count, options, results, nullptr);
+  } else {
+    simulate_lanes_of<W, Law, sim::DrawnLanes<W>>(compiled, gains, count, options, results, draws);
+  }
+}
+
+// … and the control law.
 template <std::size_t W>
 void simulate_lanes(const CompiledScenario& compiled, const Gains* gains, std::size_t count,
                     const SimOptions& options, SimResult* results,

@@ -18,8 +18,8 @@ namespace fopid {
 namespace {
 
 using ::testing::HasSubstr;
-using ::testing::StartsWith;
 using testing_support::read_file;
+using testing_support::refused_in_one_line;
 using testing_support::rows;
 using testing_support::run_cli;
 using testing_support::source_path;
@@ -104,12 +104,7 @@ void PrintTo(const BadInput& p, std::ostream* os) { *os << p.arguments; }
 void expect_refused(const TempDir& dir, const std::string& command, const std::string& message) {
   const auto before = snapshot(dir.path());
   const auto r = run_cli(replace_all(command, "{dir}", dir.path().string()));
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_THAT(r.err, StartsWith("fopid_tune: "));
-  EXPECT_THAT(r.err, HasSubstr(replace_all(message, "{dir}", dir.path().string())));
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  EXPECT_EQ(r.err.back(), '\n');
-  EXPECT_EQ(r.out, "");
+  EXPECT_TRUE(refused_in_one_line(r, replace_all(message, "{dir}", dir.path().string())));
   EXPECT_EQ(snapshot(dir.path()), before) << "a file was written or changed";
   EXPECT_EQ(read_file(dir.file("out.json")), kPrevious);
 }

@@ -24,9 +24,9 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using ::testing::Not;
-using ::testing::StartsWith;
 using testing_support::names_in;
 using testing_support::read_file;
+using testing_support::refused_in_one_line;
 using testing_support::repeatable_result;
 using testing_support::run_cli;
 using testing_support::shell_word;
@@ -39,8 +39,6 @@ nlohmann::json gains_of(const std::string& export_file) {
   j.erase("tuned");
   return j;
 }
-
-std::int64_t lines_of(const std::string& text) { return std::count(text.begin(), text.end(), '\n'); }
 
 // ---- defect 1: links are written through, what is not a regular file is refused --------------
 
@@ -122,9 +120,7 @@ TEST(CliOutputs, TwoOutputsOnOnePathAreRefusedBeforeAnyWork) {
   };
   for (const auto& [arguments, message] : cases) {
     const auto r = run_cli("--scenario circle --budget 50 " + arguments);  // progress on
-    EXPECT_EQ(r.exit_code, 2) << arguments;
-    EXPECT_THAT(r.err, StartsWith("fopid_tune: " + message)) << arguments;
-    EXPECT_EQ(lines_of(r.err), 1) << r.err;
+    EXPECT_TRUE(refused_in_one_line(r, "fopid_tune: " + message)) << arguments;
     EXPECT_EQ(names_in(dir.path()), std::vector<std::string>{"link.json"}) << arguments;
   }
 }

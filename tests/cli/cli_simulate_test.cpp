@@ -13,6 +13,7 @@ namespace {
 
 using ::testing::HasSubstr;
 using testing_support::names_in;
+using testing_support::refused_in_one_line;
 using testing_support::run_cli;
 using testing_support::TempDir;
 
@@ -132,9 +133,7 @@ class CliSimulateBadInput : public ::testing::TestWithParam<BadCall> {};
 TEST_P(CliSimulateBadInput, OneLineExitTwoNoOutput) {
   TempDir dir;
   const auto r = run_cli("simulate " + GetParam().arguments + " --out " + dir.file("out"));
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.err, HasSubstr(GetParam().message));
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_TRUE(refused_in_one_line(r, GetParam().message));
   EXPECT_FALSE(std::filesystem::exists(dir.file("out/metrics.json")));
 }
 

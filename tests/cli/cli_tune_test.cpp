@@ -12,6 +12,7 @@ namespace fopid {
 namespace {
 
 using ::testing::HasSubstr;
+using testing_support::refused_in_one_line;
 using testing_support::run_cli;
 using testing_support::TempDir;
 
@@ -166,9 +167,7 @@ class CliTuneBadInput : public ::testing::TestWithParam<BadTune> {};
 TEST_P(CliTuneBadInput, OneLineExitTwoNoOutput) {
   TempDir dir;
   const auto r = run_cli("--scenario line --quiet " + GetParam().arguments + " --out " + dir.file("t.json"));
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.err, HasSubstr(GetParam().message));
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_TRUE(refused_in_one_line(r, GetParam().message));
   EXPECT_FALSE(std::filesystem::exists(dir.file("t.json")));
 }
 

@@ -70,9 +70,7 @@ TEST(MpiRobust, SimulateDrawsWritesTheFilesOfOneProcess) {
   for (const auto& [flags, named] : std::vector<std::pair<std::string, std::string>>{
            {"--draws 0", "--draws = 0"}, {"--rank-timeout -1", "--rank-timeout = -1"}}) {
     const auto r = run_mpi(3, "simulate --scenario all --uncertainty default --gains paper --out " + out + " " + flags);
-    EXPECT_EQ(r.exit_code, 2) << flags << ": " << r.err;
-    EXPECT_EQ(line_count(r.err), 1) << flags << ": " << r.err;
-    EXPECT_THAT(r.err, HasSubstr(named)) << flags;
+    EXPECT_TRUE(testing_support::refused_in_one_line(r, named)) << flags;
     EXPECT_FALSE(std::filesystem::exists(out)) << flags;
   }
 }

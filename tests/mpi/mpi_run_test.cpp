@@ -239,9 +239,7 @@ TEST(MpiRun, BadInputGetsOneLineAndStatusTwoBeforeAnyWork) {
   };
   for (const auto& [flags, named] : cases) {
     const auto r = run_mpi(3, "--quiet " + flags + out);
-    EXPECT_EQ(r.exit_code, 2) << flags << ": " << r.err;
-    EXPECT_EQ(line_count(r.err), 1) << flags << ": " << r.err;
-    EXPECT_THAT(r.err, HasSubstr(named)) << flags;
+    EXPECT_TRUE(testing_support::refused_in_one_line(r, named)) << flags;
     EXPECT_TRUE(std::filesystem::is_empty(dir.path())) << flags << ": something was written";
   }
 }

@@ -29,18 +29,10 @@ using testing_support::TempDir;
 
 // `mpirun -q --oversubscribe -np <ranks> fopid_tune <arguments>` through the shell.
 inline testing_support::CommandResult run_mpi(int ranks, const std::string& arguments,
-                                       const std::string& stdin_text = "") {
-  TempDir dir;
-  testing_support::write_file(dir.file("in"), stdin_text);
-  const std::string command = std::string(FOPID_MPIEXEC) + " -q --oversubscribe -np " +
-                              std::to_string(ranks) + " " + FOPID_TUNE_BINARY + " " + arguments +
-                              " <" + dir.file("in") + " >" + dir.file("out") + " 2>" + dir.file("err");
-  const int status = std::system(command.c_str());
-  testing_support::CommandResult r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = read_file(dir.file("out"));
-  r.err = read_file(dir.file("err"));
-  return r;
+                                              const std::string& stdin_text = "") {
+  return testing_support::run_command(std::string(FOPID_MPIEXEC) + " -q --oversubscribe -np " +
+                                          std::to_string(ranks) + " " + FOPID_TUNE_BINARY + " " + arguments,
+                                      stdin_text);
 }
 
 inline std::vector<std::string> mpi_words(int ranks, const std::vector<std::string>& arguments) {
@@ -50,7 +42,7 @@ inline std::vector<std::string> mpi_words(int ranks, const std::vector<std::stri
   return all;
 }
 
-inline int line_count(const std::string& text) { return static_cast<int>(std::count(text.begin(), text.end(), '\n')); }
+using testing_support::line_count;
 
 // The processes whose parent is `parent` (mpirun's ranks), by /proc.
 inline std::vector<pid_t> children_of(pid_t parent) {

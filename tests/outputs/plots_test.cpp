@@ -27,6 +27,7 @@ using ::testing::Not;
 using testing_support::is_png;
 using testing_support::names_in;
 using testing_support::read_file;
+using testing_support::refused_in_one_line;
 using testing_support::run_cli;
 using testing_support::TempDir;
 
@@ -210,10 +211,8 @@ TEST(PlotErrors, MissingGnuplotIsAnInputErrorNamingThePackageAndWritesNothing) {
   TempDir dir;
   const std::string result = testing_support::source_path("results/table1.json");
   const auto r = run_cli("plot " + result + " --out " + dir.file("figs") + " --gnuplot /nonexistent/gnuplot");
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.err, HasSubstr("gnuplot = \"/nonexistent/gnuplot\": not found"));
+  EXPECT_TRUE(refused_in_one_line(r, "gnuplot = \"/nonexistent/gnuplot\": not found"));
   EXPECT_THAT(r.err, HasSubstr("gnuplot-nox"));
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir.file("figs")));
 }
 
@@ -237,10 +236,7 @@ TEST(PlotErrors, BadInputsAreOneLineAndStatusTwo) {
       {"plot " + result, "--out is required"},
   };
   for (const auto& [arguments, message] : cases) {
-    const auto r = run_cli(arguments);
-    EXPECT_EQ(r.exit_code, 2) << arguments;
-    EXPECT_THAT(r.err, HasSubstr(message)) << arguments;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_TRUE(refused_in_one_line(run_cli(arguments), message)) << arguments;
   }
 }
 
@@ -261,10 +257,8 @@ TEST_P(PlotGnuplotFails, OneLineWithItsMessageStatusTwoAndNothingWritten) {
   const std::string program = GetParam().first == "/bin/false" ? "/bin/false" : fake_gnuplot(dir, "gp", GetParam().first);
   const std::string result = testing_support::source_path("results/table1.json");
   const auto r = run_cli("plot " + result + " --out " + dir.file("new") + " --format svg --gnuplot " + program);
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.err, HasSubstr("fopid_tune: --gnuplot = " + program + ": " + GetParam().second));
+  EXPECT_TRUE(refused_in_one_line(r, "fopid_tune: --gnuplot = " + program + ": " + GetParam().second));
   EXPECT_THAT(r.err, HasSubstr("; no figure was written\n"));
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir.file("new")));
 
   std::filesystem::create_directories(dir.file("old"));
@@ -460,10 +454,7 @@ TEST(PlotSubjects, AFileOrGainsButNotBothAndModelFlagsOnlyWithGains) {
       {"plot --gains 1,1,1,3,1 --scenario circle --out " + dir.file("a"), "--gains a = 3: orders must lie in [0, 2]"},
   };
   for (const auto& [arguments, message] : cases) {
-    const auto r = run_cli(arguments);
-    EXPECT_EQ(r.exit_code, 2) << arguments;
-    EXPECT_THAT(r.err, HasSubstr(message)) << arguments;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_TRUE(refused_in_one_line(run_cli(arguments), message)) << arguments;
   }
   EXPECT_FALSE(std::filesystem::exists(dir.file("a")));
 }

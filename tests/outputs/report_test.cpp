@@ -34,17 +34,30 @@ void fake_figures(const ResultFile& result, const std::filesystem::path& dir) {
   for (const std::string& name : figure_names(result)) testing_support::write_file((dir / (name + ".png")).string(), "");
 }
 
-TEST(Report, TableOneAndFindingsComeFromTheResultFile) {
-  TempDir dir;
-  const std::string path = source_path("results/table1.json");
-  const ResultFile result = read_result_file(path);
-  fake_figures(result, dir.path() / "figures" / "table1");
+nlohmann::json committed(const std::string& name) { return testing_support::committed_result(name); }
+
+// The report of result JSONs, each saved as `dir/<name>.json`, with empty figures.
+std::string report_of(const TempDir& dir, const std::vector<std::pair<std::string, nlohmann::json>>& results,
+                      const std::string& command = "") {
+  std::vector<ReportInput> inputs;
+  for (const auto& [name, j] : results) {
+    const std::string path = dir.file(name + ".json");
+    testing_support::write_file(path, j.dump());
+    inputs.push_back({path, read_result_file(path)});
+    fake_figures(inputs.back().result, dir.path() / "figures" / name);
+  }
   ReportOptions options;
   options.figures_dir = dir.file("figures");
   options.out_file = dir.file("README.md");
-  const std::string report = results_report({{path, result}}, options);
+  options.command = command;
+  return results_report(inputs, options);
+}
 
-  const auto j = nlohmann::json::parse(read_file(path));
+TEST(Report, TableOneAndFindingsComeFromTheResultFile) {
+  TempDir dir;
+  const nlohmann::json j = committed("table1");
+  const std::string report = report_of(dir, {{"table1", j}});
+
   for (const auto& run : j["runs"]) {
     const auto& g = run["best_gains"];
     const std::string row = "| Optimal value (" + run["optimizer"].get<std::string>() + ") | " +
@@ -70,13 +83,7 @@ TEST(Report, TableOneAndFindingsComeFromTheResultFile) {
 
 TEST(Report, WithTheTorqueLimitTheOptimumIsInsideTheBox) {
   TempDir dir;
-  const std::string path = source_path("results/table1_tau_max_0.5.json");
-  const ResultFile result = read_result_file(path);
-  fake_figures(result, dir.path() / "figures" / "table1_tau_max_0.5");
-  ReportOptions options;
-  options.figures_dir = dir.file("figures");
-  options.out_file = dir.file("README.md");
-  const std::string report = results_report({{path, result}}, options);
+  const std::string report = report_of(dir, {{"table1_tau_max_0.5", committed("table1_tau_max_0.5")}});
   EXPECT_THAT(report, HasSubstr("with a torque limit of 0.5 N·m per wheel"));
   EXPECT_THAT(report, Not(HasSubstr("On an edge of the box")));
   EXPECT_THAT(report, Not(HasSubstr("pushes the optimum to the box")));  // no unlimited result given
@@ -93,25 +100,6 @@ TEST(Report, AMissingFigureIsAnInputErrorNamingThePlotCommand) {
   options.settle_time_s = -1;
   EXPECT_THAT([&] { results_report({{path, read_result_file(path)}}, options); },
               ::testing::ThrowsMessage<InputError>(HasSubstr("ReportOptions::settle_time_s = -1: must be >= 0")));
-}
-
-nlohmann::json committed(const std::string& name) { return testing_support::committed_result(name); }
-
-// The report of result JSONs, each saved as `dir/<name>.json`, with empty figures.
-std::string report_of(const TempDir& dir, const std::vector<std::pair<std::string, nlohmann::json>>& results,
-                      const std::string& command = "") {
-  std::vector<ReportInput> inputs;
-  for (const auto& [name, j] : results) {
-    const std::string path = dir.file(name + ".json");
-    testing_support::write_file(path, j.dump());
-    inputs.push_back({path, read_result_file(path)});
-    fake_figures(inputs.back().result, dir.path() / "figures" / name);
-  }
-  ReportOptions options;
-  options.figures_dir = dir.file("figures");
-  options.out_file = dir.file("README.md");
-  options.command = command;
-  return results_report(inputs, options);
 }
 
 TEST(ReportWording, SaysWhatMadeItNotAProjectScriptAndNamesTheFiguresColours) {
@@ -144,6 +132,41 @@ TEST(ReportWording, TheEdgesCountedInTheComparisonAreThoseOfTheFindings) {
   EXPECT_THAT(report, HasSubstr("<a id=\"table1\"></a>"));
   EXPECT_THAT(report, HasSubstr("<a id=\"table1_tau_max_0.5\"></a>"));
   EXPECT_THAT(report, HasSubstr("](#table1_tau_max_0.5)"));
+}
+
+// The committed result with its optimum moved to `optimal` (the paper's box: Kp ≤ 20, Ki ≤ 5,
+// Kd ≤ 10, a, b ≤ 1, every lower bound 0).
+nlohmann::json with_optimum(const nlohmann::json& optimal) {
+  nlohmann::json j = committed("table1");
+  j["table1"]["optimal"] = optimal;
+  return j;
+}
+
+// "Within 1 %" is a distance to the nearer bound of at most 1 % of the parameter's range, on
+// either side: Ki 0.04 below its upper bound 5 (0.8 % of 5), Kd exactly 1 % of 10 above its
+// lower bound 0; Kp on its bound is "on an edge", not near one.
+TEST(ReportWording, AnOptimumWithin1PercentOfAnEdgeIsSaidToBeAndCounted) {
+  TempDir dir;
+  const std::string report =
+      report_of(dir, {{"near", with_optimum({{"Kp", 20.0}, {"Ki", 4.96}, {"Kd", 0.1}, {"a", 0.5}, {"b", 0.5}})}});
+  EXPECT_THAT(report, HasSubstr("*Where the optimum lies.* On an edge of the box: Kp = 20 (upper bound 20). "
+                                "Within 1 % of an edge: Ki = 4.96 (upper bound 5), Kd = 0.1 (lower bound 0). "
+                                "Inside: a = 0.5, b = 0.5.\n"));
+  EXPECT_THAT(report, HasSubstr("runs into the edges of the box (1 parameter on an edge, 2 within 1 % of one, of "
+                                "five; see the findings)"));
+}
+
+// Just beyond 1 % of the range (Kd 0.1001 above 0, Ki 0.051 below 5) is inside, and nothing is on an
+// edge: no edge sentence, no count.
+TEST(ReportWording, AnOptimumBeyond1PercentOfEveryEdgeIsInside) {
+  TempDir dir;
+  const std::string report = report_of(
+      dir, {{"inside", with_optimum({{"Kp", 10.0}, {"Ki", 4.949}, {"Kd", 0.1001}, {"a", 0.5}, {"b", 0.5}})}});
+  EXPECT_THAT(report, HasSubstr("*Where the optimum lies.* Every parameter inside the box: Kp = 10, Ki = 4.949, "
+                                "Kd = 0.1001, a = 0.5, b = 0.5.\n"));
+  EXPECT_THAT(report, Not(HasSubstr("Within 1 %")));
+  EXPECT_THAT(report, Not(HasSubstr("within 1 % of one")));
+  EXPECT_THAT(report, Not(HasSubstr("runs into the edges of the box")));
 }
 
 TEST(ReportWording, OneScenarioIsSingularAndAScenarioNotThePapersIsNotCalledItsReproduction) {

@@ -1,12 +1,15 @@
 #pragma once
 // Analytic problems for the optimiser tests: a Problem that records what it evaluates, 5-D test
-// functions over the paper's box, and an observer that records what it is told.
+// functions over the paper's box, an observer that records what it is told, and the check that
+// two runs are the same.
 #include <cstdint>
 #include <functional>
 #include <span>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "fopid/tuning/optimizer.hpp"
 #include "fopid/tuning/paper_problem.hpp"
@@ -119,5 +122,18 @@ class StoppingObserver : public RunObserver {
   std::function<bool(const Progress&)> stop_when_;
   bool stop_ = false;
 };
+
+// Two runs that are the same bit for bit: best point and cost, evaluations, every improvement.
+inline void expect_same_run(const RunResult& a, const RunResult& b) {
+  EXPECT_EQ(a.best_point, b.best_point);
+  EXPECT_EQ(a.best_cost, b.best_cost);
+  EXPECT_EQ(a.evaluations, b.evaluations);
+  ASSERT_EQ(a.history.size(), b.history.size());
+  for (std::size_t i = 0; i < a.history.size(); ++i) {
+    EXPECT_EQ(a.history[i].evaluation, b.history[i].evaluation);
+    EXPECT_EQ(a.history[i].best_cost, b.history[i].best_cost);
+    EXPECT_EQ(a.history[i].point, b.history[i].point);
+  }
+}
 
 }  // namespace fopid::testing_support

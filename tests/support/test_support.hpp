@@ -1,10 +1,13 @@
 #pragma once
 // The helpers shared by the test files: temporary folders, reading and writing files, running
-// the CLI (to the end, or in the background), case tables as text, and short scenarios.
+// the CLI (to the end, or in the background), the check of a refused input, case tables as text,
+// and short scenarios.
 #include <algorithm>
 #include <chrono>
 #include <csignal>
+#include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -13,6 +16,7 @@
 #include <thread>
 #include <vector>
 
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "fopid/model/scenario.hpp"
@@ -93,15 +97,15 @@ struct CommandResult {
   std::string err;  // stderr
 };
 
-// Runs `fopid_tune <arguments>` through the shell, capturing both streams.
-inline CommandResult run_cli(const std::string& arguments, const std::string& stdin_text = "") {
+// Runs `command_line` (a program and its arguments) through the shell, stdin from `stdin_text`,
+// capturing both streams.
+inline CommandResult run_command(const std::string& command_line, const std::string& stdin_text = "") {
   static int counter = 0;
   const std::string base = (std::filesystem::temp_directory_path() /
                             ("fopid-cli-" + std::to_string(::getpid()) + "-" + std::to_string(counter++)))
                                .string();
   write_file(base + ".in", stdin_text);
-  const std::string command = std::string(FOPID_TUNE_BINARY) + " " + arguments + " <" + base +
-                              ".in >" + base + ".out 2>" + base + ".err";
+  const std::string command = command_line + " <" + base + ".in >" + base + ".out 2>" + base + ".err";
   const int status = std::system(command.c_str());
   CommandResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -109,6 +113,34 @@ inline CommandResult run_cli(const std::string& arguments, const std::string& st
   r.err = read_file(base + ".err");
   for (const char* ext : {".in", ".out", ".err"}) std::filesystem::remove(base + ext);
   return r;
+}
+
+// Runs `fopid_tune <arguments>` through the shell, capturing both streams.
+inline CommandResult run_cli(const std::string& arguments, const std::string& stdin_text = "") {
+  return run_command(std::string(FOPID_TUNE_BINARY) + " " + arguments, stdin_text);
+}
+
+// How many lines `text` has (its newlines).
+inline std::int64_t line_count(const std::string& text) { return std::count(text.begin(), text.end(), '\n'); }
+
+// Whether `r` is the refusal of bad input (README, "Bad input"): exit status 2, nothing on
+// stdout, and on stderr one line, starting "fopid_tune: " and containing `message`. Use as
+// EXPECT_TRUE(refused_in_one_line(r, "--budget = 0: must be >= 1")) << arguments.
+inline ::testing::AssertionResult refused_in_one_line(const CommandResult& r, const std::string& message) {
+  if (r.exit_code != 2) {
+    return ::testing::AssertionFailure() << "exit status " << r.exit_code << ", not 2; stderr: " << r.err;
+  }
+  if (line_count(r.err) != 1 || r.err.back() != '\n') {
+    return ::testing::AssertionFailure() << line_count(r.err) << " lines on stderr, not one: " << r.err;
+  }
+  if (r.err.rfind("fopid_tune: ", 0) != 0) {
+    return ::testing::AssertionFailure() << "stderr does not start with \"fopid_tune: \": " << r.err;
+  }
+  if (r.err.find(message) == std::string::npos) {
+    return ::testing::AssertionFailure() << "stderr does not say \"" << message << "\": " << r.err;
+  }
+  if (!r.out.empty()) return ::testing::AssertionFailure() << "stdout is not empty: " << r.out;
+  return ::testing::AssertionSuccess();
 }
 
 // `text` as one word for the shell of run_cli (sh): in single quotes, a quote as '\''.

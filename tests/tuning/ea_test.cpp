@@ -130,45 +130,12 @@ TEST(Ea, GenerationStatsDescribeTheBatch) {
   EXPECT_EQ(result.generations[0].median, 0.5 * (costs[9] + costs[10]));
 }
 
-TEST(Ea, PutsTheClampedInitialPointFirstInTheFirstBatch) {
-  RecordingProblem problem(paper_bounds(), 100, shifted_sphere);
-  RunOptions options = options_with(100, 1);
-  options.initial = {25, 1, -1, 0.7, 0.1};
-  run_ea(problem, options);
-  const ParameterVector clamped = {20, 1, 0, 0.7, 0.1};
-  EXPECT_EQ(problem.points.front(), clamped);
-}
-
 TEST(Ea, PopulationOptionSetsTheFirstBatchSize) {
   RecordingProblem problem(paper_bounds(), 100, shifted_sphere);
   RunOptions options = options_with(100, 1);
   options.population = 12;
   run_ea(problem, options);
   EXPECT_EQ(problem.batch_sizes.front(), 12u);
-}
-
-TEST(Ea, SameSeedGivesTheSameRunBitForBit) {
-  RecordingProblem first(paper_bounds(), 1500, rosenbrock);
-  RecordingProblem second(paper_bounds(), 1500, rosenbrock);
-  const RunResult a = run_ea(first, options_with(1500, 42));
-  const RunResult b = run_ea(second, options_with(1500, 42));
-  EXPECT_EQ(first.points, second.points);
-  EXPECT_EQ(first.costs, second.costs);
-  ASSERT_EQ(a.history.size(), b.history.size());
-  for (std::size_t i = 0; i < a.history.size(); ++i) {
-    EXPECT_EQ(a.history[i].evaluation, b.history[i].evaluation);
-    EXPECT_EQ(a.history[i].best_cost, b.history[i].best_cost);
-    EXPECT_EQ(a.history[i].point, b.history[i].point);
-  }
-}
-
-TEST(Ea, DifferentSeedsGiveDifferentRuns) {
-  RecordingProblem first(paper_bounds(), 500, rosenbrock);
-  RecordingProblem second(paper_bounds(), 500, rosenbrock);
-  run_ea(first, options_with(500, 1));
-  run_ea(second, options_with(500, 2));
-  EXPECT_EQ(first.points.front(), second.points.front());  // both start at the initial point
-  EXPECT_NE(first.points, second.points);
 }
 
 TEST(Ea, SteppingTheStateByHandReproducesTheRun) {

@@ -66,35 +66,6 @@ TEST_P(EachNewOptimizer, SpendsExactlyTheBudgetAlsoWhenItIsNoMultipleOfThePopula
   }
 }
 
-TEST_P(EachNewOptimizer, EvaluatesTheClampedInitialPointFirst) {
-  RecordingProblem problem(paper_bounds(), 60, shifted_sphere);
-  RunOptions options = options_with(60, 1);
-  options.initial = {25, 1, -1, 0.7, 0.1};
-  run(problem, options);
-  const ParameterVector clamped = {20, 1, 0, 0.7, 0.1};
-  EXPECT_EQ(problem.points.front(), clamped);
-}
-
-// The local methods' first start is the seed's only from their first restart on (from the
-// initial point they are deterministic): they run long enough on a sphere to restart.
-TEST_P(EachNewOptimizer, SameSeedGivesTheSameRunBitForBitAndAnotherSeedAnother) {
-  const bool local = GetParam() == "neldermead" || GetParam() == "sbplx";
-  const std::int64_t budget = local ? 3000 : 700;
-  const testing_support::Function function = local ? shifted_sphere : rosenbrock;
-  RecordingProblem first(paper_bounds(), budget, function);
-  RecordingProblem second(paper_bounds(), budget, function);
-  RecordingProblem other(paper_bounds(), budget, function);
-  const RunResult a = run(first, options_with(budget, 17));
-  const RunResult b = run(second, options_with(budget, 17));
-  run(other, options_with(budget, 18));
-  EXPECT_EQ(first.points, second.points);
-  EXPECT_EQ(first.costs, second.costs);
-  EXPECT_EQ(first.batch_sizes, second.batch_sizes);
-  EXPECT_EQ(a.best_cost, b.best_cost);
-  EXPECT_EQ(a.details, b.details);
-  EXPECT_NE(first.points, other.points);
-}
-
 TEST_P(EachNewOptimizer, StopRequestEndsTheRunAfterTheCurrentBatch) {
   RecordingProblem problem(paper_bounds(), 4000, shifted_sphere);
   StoppingObserver observer([](const Progress& progress) { return progress.evaluations >= 100; });
@@ -193,7 +164,9 @@ TEST(PagmoOptimizers, BatchEveryGenerationWithNothingEvaluatedAlone) {
     EXPECT_EQ(problem.batch_sizes.front(), population) << name;
     for (std::size_t b = 1; b + 1 < problem.batch_sizes.size(); ++b) {
       EXPECT_GT(problem.batch_sizes[b], 1u) << name << " batch " << b;
-      if (name != "gaco") EXPECT_EQ(problem.batch_sizes[b], population) << name << " batch " << b;
+      if (name != "gaco") {
+        EXPECT_EQ(problem.batch_sizes[b], population) << name << " batch " << b;
+      }
     }
   }
 }

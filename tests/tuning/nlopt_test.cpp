@@ -74,37 +74,6 @@ TEST_P(NloptEach, EvaluatesOnlyPointsInsideTheBounds) {
   for (const ParameterVector& p : problem.points) EXPECT_TRUE(narrow.contains(p));
 }
 
-TEST_P(NloptEach, EvaluatesTheClampedInitialPointFirst) {
-  RecordingProblem problem(paper_bounds(), 20, shifted_sphere);
-  RunOptions options = options_with(20, 1);
-  options.initial = {25, 1, -1, 0.7, 0.1};
-  run(problem, options);
-  const ParameterVector clamped = {20, 1, 0, 0.7, 0.1};
-  EXPECT_EQ(problem.points.front(), clamped);
-}
-
-TEST_P(NloptEach, SameSeedGivesTheSameRunBitForBit) {
-  RecordingProblem first(paper_bounds(), 600, shifted_sphere);
-  RecordingProblem second(paper_bounds(), 600, shifted_sphere);
-  const RunResult a = run(first, options_with(600, 17));
-  const RunResult b = run(second, options_with(600, 17));
-  EXPECT_EQ(first.points, second.points);
-  EXPECT_EQ(first.costs, second.costs);
-  ASSERT_EQ(a.history.size(), b.history.size());
-  for (std::size_t i = 0; i < a.history.size(); ++i) {
-    EXPECT_EQ(a.history[i].evaluation, b.history[i].evaluation);
-    EXPECT_EQ(a.history[i].point, b.history[i].point);
-  }
-}
-
-TEST_P(NloptEach, DifferentSeedsGiveDifferentRuns) {
-  RecordingProblem first(paper_bounds(), 300, shifted_sphere);
-  RecordingProblem second(paper_bounds(), 300, shifted_sphere);
-  run(first, options_with(300, 1));
-  run(second, options_with(300, 2));
-  EXPECT_NE(first.points, second.points);
-}
-
 TEST_P(NloptEach, GroupsEvaluationsInBlocksOfFifty) {
   RecordingProblem problem(paper_bounds(), 120, shifted_sphere);
   const RunResult result = run(problem, options_with(120, 1));

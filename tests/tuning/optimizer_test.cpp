@@ -78,6 +78,41 @@ TEST(OptimizerRegistry, EveryOptimiserRejectsAProblemThatIsNotFresh) {
   }
 }
 
+TEST(OptimizerRegistry, EveryOptimiserEvaluatesTheClampedInitialPointFirst) {
+  for (const std::string& name : optimizer_names()) {
+    testing_support::RecordingProblem problem(paper_bounds(), 60, testing_support::shifted_sphere);
+    RunOptions options = testing_support::options_with(60, 1);
+    options.initial = {25, 1, -1, 0.7, 0.1};
+    make_optimizer(name)->run(problem, options);
+    ASSERT_FALSE(problem.points.empty()) << name;
+    EXPECT_EQ(problem.points.front(), (ParameterVector{20, 1, 0, 0.7, 0.1})) << name;
+  }
+}
+
+// The local methods' first start is the seed's only from their first restart on (from the
+// initial point they are deterministic): they run long enough on a sphere to restart.
+TEST(OptimizerRegistry, EveryOptimiserGivesTheSameRunBitForBitForASeedAndAnotherForAnother) {
+  for (const std::string& name : optimizer_names()) {
+    const bool local = name == "neldermead" || name == "sbplx";
+    const std::int64_t budget = local ? 3000 : 700;
+    const testing_support::Function function = local ? testing_support::shifted_sphere : testing_support::rosenbrock;
+    testing_support::RecordingProblem first(paper_bounds(), budget, function);
+    testing_support::RecordingProblem second(paper_bounds(), budget, function);
+    testing_support::RecordingProblem other(paper_bounds(), budget, function);
+    const RunResult a = make_optimizer(name)->run(first, testing_support::options_with(budget, 17));
+    const RunResult b = make_optimizer(name)->run(second, testing_support::options_with(budget, 17));
+    make_optimizer(name)->run(other, testing_support::options_with(budget, 18));
+    SCOPED_TRACE(name);
+    testing_support::expect_same_run(a, b);
+    EXPECT_EQ(a.details, b.details);
+    EXPECT_EQ(first.points, second.points);
+    EXPECT_EQ(first.costs, second.costs);
+    EXPECT_EQ(first.batch_sizes, second.batch_sizes);
+    EXPECT_EQ(first.points.front(), other.points.front());  // both start at the initial point
+    EXPECT_NE(first.points, other.points);
+  }
+}
+
 TEST(RunOptions, DefaultsAreValidAndKnowNothingOfThePaper) {
   const RunOptions options;
   EXPECT_NO_THROW(options.validate());

@@ -14,11 +14,13 @@
 #include "fopid/tuning/tuning.hpp"
 #include "support/loopback_evaluator.hpp"
 #include "support/test_support.hpp"
+#include "support/test_problems.hpp"
 
 namespace fopid {
 namespace {
 
 using ::testing::HasSubstr;
+using testing_support::expect_same_run;
 
 StudyJob small_study(std::vector<std::string> optimizers, int seeds, std::int64_t budget, int threads) {
   StudyJob job;
@@ -42,18 +44,6 @@ TuneJob tune_job_of(const StudyJob& study, const StudyRunSpec& spec) {
   job.optimizers = {spec.optimizer};
   job.threads = 1;
   return job;
-}
-
-void expect_same_run(const RunResult& a, const RunResult& b) {
-  EXPECT_EQ(a.best_point, b.best_point);
-  EXPECT_EQ(a.best_cost, b.best_cost);
-  EXPECT_EQ(a.evaluations, b.evaluations);
-  ASSERT_EQ(a.history.size(), b.history.size());
-  for (std::size_t i = 0; i < a.history.size(); ++i) {
-    EXPECT_EQ(a.history[i].evaluation, b.history[i].evaluation);
-    EXPECT_EQ(a.history[i].best_cost, b.history[i].best_cost);
-    EXPECT_EQ(a.history[i].point, b.history[i].point);
-  }
 }
 
 TEST(Study, EveryRunIsTheTuneRunOfItsSeed) {

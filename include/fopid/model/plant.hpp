@@ -14,10 +14,12 @@
 // the heading itself (tests/model/plant_test.cpp checks it against a plain classic RK4 with
 // std::sin and std::cos, at ordinary and at very high yaw rates, and its order 4).
 //
-// advance_lanes integrates W robots in lock-step with the same arithmetic per lane, so that the
-// compiler vectorises across robots and lane l equals advance() of lane l bit for bit. Each lane
-// may be its own plant (PlantLanes: a draw of the uncertainty set, docs/model.md §7) under its own
-// disturbance; a lane of the nominal robot gives the same bits whichever form is used.
+// advance_plant_lanes integrates W robots in lock-step with the same arithmetic per lane, so that
+// the compiler vectorises across robots and lane l equals Plant::advance of lane l bit for bit.
+// Where the lanes' plants come from is fixed at compile time by the overload: one plant and one
+// disturbance table shared by every lane (PlantCoefficients: the nominal runs, whose coefficients
+// stay in registers), or each lane its own (PlantLanes: the draws of an uncertainty set,
+// docs/model.md §7). A lane of the nominal robot gives the same bits whichever form is used.
 #include <cstddef>
 
 #include "fopid/model/robot.hpp"
@@ -62,10 +64,16 @@ struct PlantLanes {
   }
 };
 
-// Advances W robots, lane l being plant l, by n_substeps RK4 steps of size h (seconds) under
-// their torques. `disturbance` is null (no lane has one) or W pointers, lane l's null (none) or
-// 2 (2 n_substeps + 1) values as Plant::advance takes them. Lane l equals Plant::advance of its
-// own plant and disturbance bit for bit. Instantiated for W = 1, 4 and 8.
+// Advances W robots of one plant by n_substeps RK4 steps of size h (seconds) under their torques.
+// `disturbance` is null (none) or 2 (2 n_substeps + 1) values as Plant::advance takes them, the
+// same for every lane. Instantiated for W = 1, 4 and 8.
+template <std::size_t W>
+void advance_plant_lanes(const PlantCoefficients& plant, StateLanes<W>& state, const double* torque_right,
+                         const double* torque_left, const double* disturbance, double h, int n_substeps);
+
+// The same with lane l being plant l. `disturbance` is null (no lane has one) or W pointers, lane
+// l's null (none) or its own table. Lane l equals Plant::advance of its own plant and disturbance
+// bit for bit. Instantiated for W = 1, 4 and 8.
 template <std::size_t W>
 void advance_plant_lanes(const PlantLanes<W>& plants, StateLanes<W>& state, const double* torque_right,
                          const double* torque_left, const double* const* disturbance, double h,
@@ -87,7 +95,9 @@ class Plant {
   // advance() of lane l bit for bit. Instantiated for W = 1, 4 and 8.
   template <std::size_t W>
   void advance_lanes(StateLanes<W>& state, const double* torque_right, const double* torque_left,
-                     const double* disturbance, double h, int n_substeps) const;
+                     const double* disturbance, double h, int n_substeps) const {
+    advance_plant_lanes<W>(coefficients_, state, torque_right, torque_left, disturbance, h, n_substeps);
+  }
 
  private:
   PlantCoefficients coefficients_;
