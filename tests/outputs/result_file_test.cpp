@@ -113,11 +113,12 @@ TEST(ResultFile, TheDrawSeedOfARobustFileAndOfOneOfSchemaFour) {
   job.scenarios = resolve_scenarios("line");
   job.run.budget = 20;
   job.run.seed = 4;
-  job.robust = RobustSettings{};
-  job.robust->uncertainty = resolve_uncertainty("default");
-  job.robust->samples = 2;
-  job.robust->validation_draws = 3;
-  job.robust->draw_seed = 17;
+  RobustSettings robust;
+  robust.uncertainty = resolve_uncertainty("default");
+  robust.samples = 2;
+  robust.validation_draws = 3;
+  robust.draw_seed = 17;
+  job.robust = robust;
   const nlohmann::json j = tune_result_json(job, run_tune_job(job), "fopid_tune --uncertainty default");
   EXPECT_EQ(j["robust"]["draw_seed"], 17);
   const ResultFile r = result_file_from_json(j, "r.json");
