@@ -6,7 +6,8 @@
 # most a quarter of that effort, the knee, and the verdict; then how many seeds met the bar.
 # Usage:
 #   bench/pareto_front.sh [BUILD_DIR] [extra fopid_tune flags...]
-# Environment: SEEDS (default 5), BUDGET (default 8000), BEST_KNOWN (default 12.32467, the
+# Environment: SEEDS (default 5), BUDGET (default 8000, per optimiser run), OPTIMIZER (default
+# nsga2; ea,nsga2 starts nsga2 from the EA's best tracking), BEST_KNOWN (default 12.32467, the
 # single-objective optimum of results/table1.json).
 set -euo pipefail
 build=${1:-build}
@@ -17,7 +18,7 @@ budget=${BUDGET:-8000}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 for seed in $(seq 1 "$seeds"); do
-  "$tool" --scenario all --budget "$budget" --seed "$seed" --objectives iae,effort --optimizer nsga2 --quiet \
+  "$tool" --scenario all --budget "$budget" --seed "$seed" --objectives iae,effort --optimizer "${OPTIMIZER:-nsga2}" --quiet \
     --out "$work/front-$seed.json" "$@" > /dev/null
 done
 python3 - "$work" "${BEST_KNOWN:-12.32467}" "$seeds" <<'EOF'
@@ -45,5 +46,5 @@ for seed in range(1, seeds + 1):
           f"{front[-1]['objectives']['effort']:.4g}; best {criterion} at effort <= {quarter:.4g}: {at_quarter}; "
           f"knee {criterion} {knee[criterion]:.4g}, effort {knee['effort']:.4g}; "
           f"{'meets' if ok else 'misses'} the bar; {j['runs'][0]['wall_seconds']:.1f} s")
-print(f"{met} of {seeds} seeds meet the bar (budget {j['budget']})")
+print(f"{met} of {seeds} seeds meet the bar (budget {j['budget']} per run, {j['multi_objective']['evaluated']} evaluations in all)")
 EOF

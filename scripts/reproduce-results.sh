@@ -49,8 +49,9 @@ if [ "$report_only" = false ] && [ "$robust_only" = false ]; then
   "$tool" analyze --gains results/offset_point_tau_max_0.5.json --controller offset_point --tau-max 0.5 \
     --out results/analysis/offset_point_tau_max_0.5.json > /dev/null
   # The tracking-effort Pareto front (issue 13, item 5): IAE and control effort minimised together
-  # by NSGA-II, with the paper's gains and both single-objective optima placed beside it.
-  "$tool" --scenario all --budget 8000 --objectives iae,effort --optimizer nsga2 --quiet \
+  # by NSGA-II, started from the best IAE of an EA run on the same problem (4000 evaluations each),
+  # with the paper's gains and both single-objective optima placed beside it.
+  "$tool" --scenario all --budget 4000 --objectives iae,effort --optimizer ea,nsga2 --quiet \
     --reference-gains results/table1.json --reference-gains results/table1_tau_max_0.5.json \
     --out results/pareto.json --markdown results/pareto.md
 fi

@@ -5,6 +5,7 @@
 #include <mutex>
 
 #include "commands.hpp"
+#include "optimizer_list.hpp"
 #include "flag_checks.hpp"
 #include "mpi_startup.hpp"
 #include "output_plan.hpp"
@@ -41,18 +42,6 @@ class StudyObserver final : public RunObserver {
   std::int64_t finished_ = 0;
   const StopOnSignal& stop_;
 };
-
-std::vector<std::string> optimizer_list(const std::string& text) {
-  if (text == "all") return optimizer_names();
-  std::vector<std::string> names;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = text.find(',', start);
-    names.push_back(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
-    if (comma == std::string::npos) return names;
-    start = comma + 1;
-  }
-}
 
 std::string function_id(const std::vector<Scenario>& scenarios, const SimOptions& options) {
   std::string id = "fopid_tune_" + std::string(to_string(options.criterion));
@@ -148,7 +137,7 @@ StudyJob study_job(const StudyCommand& command) {
   job.fixed = parse_fixed_parameters(command.fix, "--fix");
   job.run.initial =
       job.fixed.apply_to_point(parse_gains(command.initial, "--initial", paper_gains_names()).to_vector());
-  job.optimizers = optimizer_list(command.optimizer);
+  job.optimizers = optimizer_list(command.optimizer, {{"all", optimizer_names()}});
   if (!command.variants.empty()) job.variants = parse_study_variants(command.variants, "--variants");
   job.seed_base = command.seed_base;
   job.seeds = command.seeds;

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "commands.hpp"
+#include "optimizer_list.hpp"
 #include "stop_signal.hpp"
 #include "flag_checks.hpp"
 #include "mpi_startup.hpp"
@@ -177,7 +178,7 @@ void add_tune_command(CLI::App& app, TuneCommand& command) {
       ->capture_default_str();
   sub->add_option("--optimizer", command.optimizer,
                   "ea, crs2, isres, esch, neldermead, sbplx, cmaes, xnes, pso, sade, de1220, gaco, "
-                  "nsga2, random; all (ea, crs2, isres, esch) or every (all of them)")
+                  "nsga2, random, or several in turn (ea,crs2); all (ea, crs2, isres, esch) or every (all of them)")
       ->capture_default_str();
   sub->add_option("--seed", command.seed, "random seed of every optimiser")
       ->check(unsigned_whole_number())
@@ -212,7 +213,7 @@ void add_tune_command(CLI::App& app, TuneCommand& command) {
       ->check(not_empty());
   sub->add_option("--objectives", command.objectives,
                   "tune a Pareto front of two objectives, a criterion then effort (iae,effort; "
-                  "with --optimizer nsga2): the result's pareto")
+                  "with --optimizer nsga2, or ea,nsga2 to start it from the EA's best tracking): the result's pareto")
       ->check(not_empty());
   sub->add_option("--reference-gains", command.reference_gains,
                   "also place these gains beside the front: a result file of tune (its "
@@ -251,9 +252,8 @@ int run_tune(const TuneCommand& command, const std::string& command_line) {
   fixed.apply_to_bounds(job.bounds, "--fix");
   job.run.initial =
       fixed.apply_to_point(parse_gains(command.initial, "--initial", paper_gains_names()).to_vector());
-  job.optimizers = command.optimizer == "all"     ? classic_optimizer_names()
-                   : command.optimizer == "every" ? optimizer_names()
-                                                  : std::vector<std::string>{command.optimizer};
+  job.optimizers =
+      optimizer_list(command.optimizer, {{"all", classic_optimizer_names()}, {"every", optimizer_names()}});
   job.threads = command.threads;  // 0: all cores
   job.constraints.require_stable = command.require_stable;
   if (command.min_phase_margin_option->count() > 0) job.constraints.min_phase_margin_deg = command.min_phase_margin_deg;

@@ -61,16 +61,24 @@ std::string against_front(const ResultPareto& pareto, const ResultObjectivePoint
 
 }  // namespace
 
+std::string front_search_text(const ResultFile& result) {
+  if (result.runs.empty()) return result.optimal_optimizer;
+  std::vector<std::string> seeds;
+  for (std::size_t i = 0; i + 1 < result.runs.size(); ++i) seeds.push_back(result.runs[i].optimizer);
+  const std::string& last = result.runs.back().optimizer;
+  return seeds.empty() ? last : last + ", started from the best tracking of " + list_text(seeds);
+}
+
 std::string pareto_report_section(const ResultFile& result,
                                   const std::function<std::string(const std::string&, const std::string&)>& image) {
   if (!result.pareto) return "";
   const ResultPareto& pareto = *result.pareto;
   const std::string crit = upper(pareto.objectives[0]);
   std::string out = "### The tracking–effort trade-off: the Pareto front\n\n";
-  out += "Tuned for two objectives at once by " + result.optimal_optimizer + ": the tracking cost (" + crit +
+  out += "Tuned for two objectives at once by " + front_search_text(result) + ": the tracking cost (" + crit +
          " summed over x, y, θ and the scenarios, as in Table 1) and the control effort E = T0 Σ (τR² + τL²) "
          "summed over the scenarios (N²·m²·s, the applied wheel torques). Of the " +
-         std::to_string(pareto.evaluated) + " candidates the run evaluated, " + std::to_string(pareto.diverged) +
+         std::to_string(pareto.evaluated) + " candidates " + (result.runs.size() > 1 ? "the runs" : "the run") + " evaluated, " + std::to_string(pareto.diverged) +
          " diverged on some scenario and are left out; the front is the " +
          count_of(pareto.front.size(), "other candidate") +
          " that no evaluated candidate beats on one objective without losing on the other. Moving along it "

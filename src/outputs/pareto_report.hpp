@@ -9,6 +9,10 @@
 
 namespace fopid {
 
+// Who searched the front, in words: "nsga2", or "nsga2, started from the best tracking of ea"
+// when single-objective runs came first (their candidates are on the front too).
+std::string front_search_text(const ResultFile& result);
+
 // "" for a result that is not multi-objective. `image(name, alt)` gives the Markdown of a figure
 // of the result's figure folder (and throws if it is missing).
 std::string pareto_report_section(const ResultFile& result,

@@ -15,6 +15,7 @@
 #include "fopid/tuning/paper_problem.hpp"
 #include "outputs/gnuplot_runner.hpp"
 #include "outputs/paper_reference.hpp"
+#include "outputs/pareto_report.hpp"
 #include "outputs/wording.hpp"
 #include "support/json_reader.hpp"
 #include "support/text.hpp"
@@ -464,7 +465,7 @@ std::string pareto_figure(const FigureSubject& subject, const std::string& forma
   const ResultPareto& pareto = *r.pareto;
   const std::string crit = upper(pareto.objectives[0]);
   std::string s = figure_start("pareto_front", format, 900, 680);
-  s += "set title \"Tracking against control effort: the Pareto front (" + literal(r.optimal_optimizer) + ")" +
+  s += "set title \"Tracking against control effort: the Pareto front (" + literal(front_search_text(r)) + ")" +
        subtitle(subject, {count_of(pareto.front.size(), "non-dominated gain set") + " of " +
                               std::to_string(pareto.evaluated) + " evaluated (" + std::to_string(pareto.diverged) +
                               " diverged, left out), seed " + std::to_string(r.seed)}) +

@@ -38,10 +38,13 @@ void TuneJob::validate() const {
   }
   if (objectives) {
     const std::string named = "TuneJob::objectives = " + objectives->to_string();
-    const std::unique_ptr<Optimizer> first = make_optimizer(optimizers.front(), "TuneJob::optimizers");
-    if (optimizers.size() != 1 || !first->multi_objective()) {
-      throw InputError(named + " with TuneJob::optimizers " + names +
-                       ": needs one multi-objective optimiser (nsga2); the others minimise one objective");
+    for (std::size_t i = 0; i < optimizers.size(); ++i) {
+      const bool last = i + 1 == optimizers.size();
+      if (make_optimizer(optimizers[i], "TuneJob::optimizers")->multi_objective() != last) {
+        throw InputError(named + " with TuneJob::optimizers " + names +
+                         ": needs one multi-objective optimiser (nsga2), last; single-objective ones "
+                         "before it (e.g. ea,nsga2) seed it with their best tracking");
+      }
     }
     if (objectives->criterion != simulation.criterion) {
       throw InputError(named + ": its tracking objective must be the job's criterion (SimOptions::criterion = " +
@@ -90,13 +93,47 @@ TuningProblem make_problem(const TuneJob& job) {
   return TuningProblem(job.scenarios, job.simulation, job.bounds, job.run.budget, job.threads, job.evaluator);
 }
 
-ParetoOutcome pareto_outcome(const TuneJob& job, const TuningProblem& simulator,
-                             const TrackingEffortProblem& searched) {
+// The first of the runs with the least best cost; 0 for none.
+std::size_t best_run_of(const std::vector<OptimizerRun>& runs) {
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < runs.size(); ++i) {
+    if (runs[i].result.best_cost < runs[best].result.best_cost) best = i;
+  }
+  return best;
+}
+
+// The archives of a multi-objective job's runs together (each run's problem is reset, and its
+// archive with it, before the next run).
+class JobArchive {
+ public:
+  explicit JobArchive(std::size_t objective_count) : archive_(objective_count) {}
+
+  // Adds the archive of the run `problem` has just done.
+  void add_run(const TrackingEffortProblem& problem) {
+    for (ParetoPoint p : problem.archive().points()) {
+      p.evaluation += evaluated_;
+      archive_.add(p);
+    }
+    evaluated_ += problem.evaluations();
+    diverged_ += problem.inadmissible();
+  }
+
+  const ParetoArchive& archive() const { return archive_; }
+  std::int64_t evaluated() const { return evaluated_; }
+  std::int64_t diverged() const { return diverged_; }
+
+ private:
+  ParetoArchive archive_;
+  std::int64_t evaluated_ = 0;
+  std::int64_t diverged_ = 0;
+};
+
+ParetoOutcome pareto_outcome(const TuneJob& job, const TuningProblem& simulator, const JobArchive& archive) {
   ParetoOutcome out;
-  out.front = searched.archive().points();
+  out.front = archive.archive().points();
   if (!out.front.empty()) out.knee = knee_of(out.front);
-  out.evaluated = searched.evaluations();
-  out.diverged = searched.inadmissible();
+  out.evaluated = archive.evaluated();
+  out.diverged = archive.diverged();
   std::vector<LabelledGains> sets = {{"paper (Table 1)", paper_optimal_gains()}};
   sets.insert(sets.end(), job.reference_gains.begin(), job.reference_gains.end());
   std::vector<Gains> gains;
@@ -125,7 +162,11 @@ TuneOutcome run_tune_job(const TuneJob& job) {
   if (job.constraints.any()) problem.set_constraints(job.constraints);
   // A multi-objective job searches the tracking-effort problem, which simulates through `problem`.
   std::optional<TrackingEffortProblem> multi;
-  if (job.objectives) multi.emplace(problem, job.run.budget);
+  std::optional<JobArchive> job_archive;
+  if (job.objectives) {
+    multi.emplace(problem, job.run.budget);
+    job_archive.emplace(multi->objective_count());
+  }
   Problem& searched = multi ? static_cast<Problem&>(*multi) : problem;
   TuneOutcome outcome;
   outcome.threads = problem.threads();
@@ -166,20 +207,22 @@ TuneOutcome run_tune_job(const TuneJob& job) {
       run.result = optimizer->resume(searched, job.run, saved.state,
                                      {saved.problem, saved.generations, saved.wall_seconds},
                                      &observers);
+    } else if (multi && optimizer->multi_objective() && !outcome.runs.empty()) {
+      // After single-objective runs: start from the best tracking they found.
+      RunOptions seeded = job.run;
+      seeded.initial = outcome.runs[best_run_of(outcome.runs)].result.best_point;
+      run.result = optimizer->run(searched, seeded, &observers);
     } else {
       run.result = optimizer->run(searched, job.run, &observers);
     }
+    if (job_archive) job_archive->add_run(*multi);
     run.scenarios = problem.simulate_all(Gains::from_vector(run.result.best_point));
     run.constraints = problem.check(Gains::from_vector(run.result.best_point));
     outcome.interrupted = outcome.interrupted || run.result.stop_reason == StopReason::interrupted;
     outcome.runs.push_back(std::move(run));
   }
-  for (std::size_t i = 1; i < outcome.runs.size(); ++i) {
-    if (outcome.runs[i].result.best_cost < outcome.runs[outcome.best_run].result.best_cost) {
-      outcome.best_run = i;
-    }
-  }
-  if (multi) outcome.pareto = pareto_outcome(job, problem, *multi);
+  outcome.best_run = best_run_of(outcome.runs);
+  if (multi) outcome.pareto = pareto_outcome(job, problem, *job_archive);
   if (job.robust && job.robust->validation_draws > 0 && !outcome.interrupted) {
     outcome.validation_draws = job.robust->validation_draws;
     outcome.validation =

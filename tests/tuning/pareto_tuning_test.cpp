@@ -13,6 +13,7 @@
 #include "fopid/tuning/optimizer_registry.hpp"
 #include "fopid/tuning/tracking_effort_problem.hpp"
 #include "fopid/tuning/tuning.hpp"
+#include "support/test_problems.hpp"
 #include "support/test_support.hpp"
 
 namespace fopid {
@@ -210,7 +211,11 @@ TEST(TuneJobPareto, OneMultiObjectiveOptimiserOnTheNominalCriterionWithoutCheckp
   job.optimizers = {"ea"};
   refused(job, "TuneJob::objectives = iae,effort with TuneJob::optimizers ea: needs one multi-objective optimiser (nsga2)");
   job.optimizers = {"nsga2", "nsga2"};
-  refused(job, "with TuneJob::optimizers nsga2,nsga2: needs one multi-objective optimiser");
+  refused(job, "with TuneJob::optimizers nsga2,nsga2: needs one multi-objective optimiser (nsga2), last");
+  job.optimizers = {"nsga2", "ea"};
+  refused(job, "with TuneJob::optimizers nsga2,ea: needs one multi-objective optimiser (nsga2), last");
+  job.optimizers = {"ea", "crs2", "nsga2"};
+  job.validate();
   job.optimizers = {"nsga2"};
   job.simulation.criterion = Criterion::ise;
   refused(job, "TuneJob::objectives = iae,effort: its tracking objective must be the job's criterion "
@@ -232,6 +237,48 @@ TEST(TuneJobPareto, OneMultiObjectiveOptimiserOnTheNominalCriterionWithoutCheckp
   const nlohmann::json j = tune_result_json(job, run_tune_job(job), "t");
   EXPECT_TRUE(j["pareto"].is_null());
   EXPECT_TRUE(j["multi_objective"].is_null());
+}
+
+// ea,nsga2: the EA minimises the tracking cost alone on the same problem, nsga2 starts from the
+// EA's best, and the front is that of every candidate of both runs.
+TEST(TuneJobPareto, SingleObjectiveRunsFirstSeedTheFrontWithTheirBestTracking) {
+  TuneJob job = pareto_job(2, 200);
+  job.optimizers = {"ea", "nsga2"};
+  const TuneOutcome outcome = run_tune_job(job);
+  ASSERT_EQ(outcome.runs.size(), 2u);
+  const RunResult& ea = outcome.runs[0].result;
+  const RunResult& nsga2 = outcome.runs[1].result;
+  EXPECT_EQ(ea.evaluations, 200);
+  EXPECT_EQ(nsga2.evaluations, 200);
+  // The EA's run is the one a plain single-objective job would have made, bit for bit: the
+  // tracking-effort problem's first objective is the job's cost.
+  TuneJob alone = job;
+  alone.objectives.reset();
+  alone.optimizers = {"ea"};
+  testing_support::expect_same_run(run_tune_job(alone).runs[0].result, ea);
+  // nsga2's first batch holds the EA's best: its best from the first generation on is no worse.
+  ASSERT_FALSE(nsga2.history.empty());
+  EXPECT_LE(nsga2.history.front().best_cost, ea.best_cost);
+  EXPECT_LE(nsga2.history.front().evaluation, nsga2.population);
+  // The front of both runs: evaluations counted through them, the best end the job's best.
+  ASSERT_TRUE(outcome.pareto.has_value());
+  const ParetoOutcome& pareto = *outcome.pareto;
+  EXPECT_EQ(pareto.evaluated, 400);
+  bool from_ea = false, from_nsga2 = false;
+  for (const ParetoPoint& p : pareto.front) {
+    EXPECT_GE(p.evaluation, 1);
+    EXPECT_LE(p.evaluation, 400);
+    (p.evaluation <= 200 ? from_ea : from_nsga2) = true;
+  }
+  EXPECT_TRUE(from_nsga2);
+  EXPECT_EQ(pareto.front.front().objectives[0], std::min(ea.best_cost, nsga2.best_cost));
+  EXPECT_EQ(outcome.runs[outcome.best_run].result.best_cost, pareto.front.front().objectives[0]);
+  for (std::size_t i = 0; i < pareto.front.size(); ++i) {
+    for (std::size_t j = 0; j < pareto.front.size(); ++j) {
+      if (i != j) EXPECT_FALSE(dominates(pareto.front[j].objectives, pareto.front[i].objectives)) << i << " " << j;
+    }
+  }
+  (void)from_ea;
 }
 
 TEST(ParseObjectives, ACriterionThenEffort) {

@@ -50,19 +50,23 @@ struct TuneJob {
   // scored on robust->validation_draws held-out draws (none if 0 or if the job was interrupted).
   std::optional<RobustSettings> robust;
   std::vector<LabelledGains> validate_gains;  // robust jobs only
-  // Set: a multi-objective job (issue 13, item 5; tracking_effort_problem.hpp): its one optimiser
-  // is multi-objective (nsga2) and minimises the tracking cost (simulation.criterion, which must
-  // be objectives->criterion) and the control effort together, and TuneOutcome::pareto holds the
-  // front of every candidate it evaluated, its knee, and the objectives of the paper's gains and
-  // of `reference_gains` beside it. Nominal only (no robust), and not checkpointed.
+  // Set: a multi-objective job (issue 13, item 5; tracking_effort_problem.hpp): its last
+  // optimiser is multi-objective (nsga2) and minimises the tracking cost (simulation.criterion,
+  // which must be objectives->criterion) and the control effort together. Single-objective
+  // optimisers listed before it (e.g. ea,nsga2) run first on the same problem, minimising the
+  // tracking cost alone, and the multi-objective run starts from the best point they found (its
+  // RunOptions::initial): their search reaches the box's edges, where the tracking optimum lies,
+  // which NSGA-II's operators seldom do. TuneOutcome::pareto holds the front of every candidate
+  // of every run, its knee, and the objectives of the paper's gains and of `reference_gains`
+  // beside it. Nominal only (no robust), and not checkpointed.
   std::optional<TrackingEffortObjectives> objectives;
   std::vector<LabelledGains> reference_gains;  // multi-objective jobs only
 
   // Throws InputError naming the field (TuneJob::bounds, RunOptions::budget, ...): bad bounds,
   // options, optimiser names or thread count, an initial point outside the bounds, a
   // checkpoint asked of a job that cannot resume, bad robust settings, an uncertainty set that
-  // does not fit the scenarios, validate_gains without robust, objectives with anything but one
-  // multi-objective optimiser, with another criterion, with robust or with a checkpoint, or
+  // does not fit the scenarios, validate_gains without robust, objectives unless the last
+  // optimiser is the one multi-objective one, with another criterion, with robust or with a checkpoint, or
   // reference_gains without objectives.
   void validate() const;
 };
@@ -82,11 +86,13 @@ struct FrontReference {
 
 // What a multi-objective job found.
 struct ParetoOutcome {
-  // The run's archive (archiving_problem.hpp): the non-dominated set of every converged candidate
-  // it evaluated, by increasing first objective. Empty if none converged.
+  // The runs' archives (archiving_problem.hpp) together: the non-dominated set of every converged
+  // candidate the job evaluated, by increasing first objective; a point's `evaluation` counts
+  // through the runs in their order (the second run's first candidate is the first run's
+  // evaluations + 1). Empty if none converged.
   std::vector<ParetoPoint> front;
   std::optional<Knee> knee;  // of `front` (pareto_front.hpp); none for an empty front
-  std::int64_t evaluated = 0;  // the candidates of the run
+  std::int64_t evaluated = 0;  // the candidates of all runs
   std::int64_t diverged = 0;   // of them, those left out of the archive
   std::vector<FrontReference> references;  // the paper's gains, then TuneJob::reference_gains
 };
