@@ -19,8 +19,14 @@ void TuneJob::validate() const {
   if (optimizers.empty()) throw InputError("TuneJob::optimizers: empty (no optimiser to run)");
   bool can_resume = false;
   std::string names;
-  for (const std::string& name : optimizers) {
+  for (std::size_t i = 0; i < optimizers.size(); ++i) {
+    const std::string& name = optimizers[i];
     const std::unique_ptr<Optimizer> optimizer = make_optimizer(name, "TuneJob::optimizers");
+    if (std::find(optimizers.begin(), optimizers.begin() + static_cast<std::ptrdiff_t>(i), name) !=
+        optimizers.begin() + static_cast<std::ptrdiff_t>(i)) {
+      throw InputError("TuneJob::optimizers: \"" + name + "\" is given twice (its second run, on the same seed, "
+                       "would repeat the first)");
+    }
     optimizer->check_options(run, bounds);
     can_resume = optimizer->can_resume() || can_resume;
     names += (names.empty() ? "" : ",") + name;

@@ -176,6 +176,7 @@ const char* const kTuneFlagCases[][2] = {
     {"--optimizer pso2", "--optimizer = \"pso2\": unknown optimiser (expected one of: ea, crs2, isres, esch, neldermead, sbplx, cmaes, xnes, pso, sade, de1220, gaco, nsga2, random)"},
     {"--optimizer ea,cmaes2", "--optimizer = \"cmaes2\": unknown optimiser"},
     {"--optimizer ea,", "--optimizer = \"\": unknown optimiser"},
+    {"--optimizer ea,crs2,ea", "--optimizer: \"ea\" is given twice (its second run, on the same seed, would repeat the first)"},
     {"--optimizer cmaes --population 4", "--population = 4: cmaes needs at least 5"},
     {"--optimizer every --population 6", "--population = 6: sade needs at least 7"},
     {"--optimizer nsga2 --population 10", "--population = 10: nsga2 needs a multiple of 4 of at least 8"},
