@@ -211,7 +211,9 @@ TEST(TuneJobPareto, OneMultiObjectiveOptimiserOnTheNominalCriterionWithoutCheckp
   job.optimizers = {"ea"};
   refused(job, "TuneJob::objectives = iae,effort with TuneJob::optimizers ea: needs one multi-objective optimiser (nsga2)");
   job.optimizers = {"nsga2", "nsga2"};
-  refused(job, "with TuneJob::optimizers nsga2,nsga2: needs one multi-objective optimiser (nsga2), last");
+  refused(job, "TuneJob::optimizers: \"nsga2\" is given twice");
+  job.optimizers = {"nsga2", "crs2", "random"};
+  refused(job, "with TuneJob::optimizers nsga2,crs2,random: needs one multi-objective optimiser (nsga2), last");
   job.optimizers = {"nsga2", "ea"};
   refused(job, "with TuneJob::optimizers nsga2,ea: needs one multi-objective optimiser (nsga2), last");
   job.optimizers = {"ea", "crs2", "nsga2"};
