@@ -11,6 +11,13 @@ using Complex = std::complex<double>;
 
 double step_argument(Complex from, Complex to) { return std::arg(to / from); }
 
+// Where L or 1 + L is 0 (or not finite) its argument is undefined, and no halving defines it:
+// L = 0 on a whole stretch (all gains 0) would otherwise halve every step 40 times, 2^40
+// samples each.
+bool argument_defined(Complex z) {
+  return std::isfinite(z.real()) && std::isfinite(z.imag()) && z != 0.0 && 1.0 + z != 0.0;
+}
+
 bool fine_enough(Complex a, Complex b) {
   return std::fabs(step_argument(a, b)) <= kMaxArgumentStepRad &&
          std::fabs(step_argument(1.0 + a, 1.0 + b)) <= kMaxArgumentStepRad;
@@ -24,7 +31,7 @@ void refine(const std::function<Complex(double)>& L, const Sample& a, const Samp
     path.samples.push_back(b);
     return;
   }
-  if (depth == kMaxHalvings) {
+  if (depth == kMaxHalvings || !argument_defined(a.L) || !argument_defined(b.L)) {
     path.resolved = false;
     path.samples.push_back(b);
     return;

@@ -17,8 +17,9 @@ struct Sample {
 
 struct Path {
   std::vector<Sample> samples;
-  // False when halving a step 40 times did not bring it below the limit: L or 1 + L vanishes on
-  // the path as far as doubles can tell (the closed loop is marginal there).
+  // False when halving a step 40 times did not bring it below the limit, or L or 1 + L is 0 at
+  // a sample: L or 1 + L vanishes on the path as far as doubles can tell (the closed loop is
+  // marginal there).
   bool resolved = true;
   double min_return_difference = 0.0;  // min |1 + L| over the samples
 };

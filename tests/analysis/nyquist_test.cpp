@@ -170,5 +170,22 @@ TEST(Nyquist, RefusesBadSettings) {
   EXPECT_THROW(OpenLoop({1, 1, 1, 1, 1}, LoopDomain::discrete, 0), InputError);
 }
 
+// All gains 0: L = 0 on the whole contour, where its argument is undefined. The sweep must not
+// halve every step to its limit (2^40 samples each, which ran out of memory before): the loop is
+// the uncorrected double integrator, marginal and not stable, with no crossover.
+TEST(Nyquist, ZeroGainsAreMarginalAndAnalysedAtOnce) {
+  for (const LoopDomain domain : {LoopDomain::continuous, LoopDomain::discrete}) {
+    const OpenLoop zero({0, 0, 0, 0.5, 0.5}, domain, 0.1);
+    const NyquistResult n = nyquist_stability(zero);
+    EXPECT_TRUE(n.marginal);
+    EXPECT_FALSE(n.stable);
+    EXPECT_TRUE(n.uncontrolled_origin);
+    const LoopMargins m = loop_margins(zero);
+    EXPECT_FALSE(m.crossover_rad_s.has_value());
+    EXPECT_FALSE(m.phase_margin_deg.has_value());
+    EXPECT_FALSE(m.nyquist.stable);
+  }
+}
+
 }  // namespace
 }  // namespace fopid
