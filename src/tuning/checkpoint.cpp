@@ -68,6 +68,7 @@ json ea_to_json(const EaCheckpoint& c) {
           {"memory_F", c.state.memory_F},
           {"memory_CR", c.state.memory_CR},
           {"memory_position", c.state.memory_position},
+          {"restart_evaluation", c.state.restart_evaluation},
           {"engine", engine.str()},
           {"problem",
            {{"budget", c.problem.budget},
@@ -261,6 +262,7 @@ EaCheckpoint ea_from(const ObjectReader& r, const std::string& file) {
   c.state.memory_F = finite_numbers(r, "memory_F", file, path);
   c.state.memory_CR = finite_numbers(r, "memory_CR", file, path);
   c.state.memory_position = static_cast<std::size_t>(r.integer("memory_position", 0, kMaxCount));
+  c.state.restart_evaluation = r.integer("restart_evaluation", 0, kMaxCount);
   c.state.engine = engine_from(r, file, path);
   {
     const std::string at = child(path, "problem");
@@ -359,11 +361,11 @@ json checkpoint_to_json(const Checkpoint& checkpoint) {
 Checkpoint checkpoint_from_json(const json& j, const std::string& file) {
   const ObjectReader r(j, file, "");
   const std::string schema = r.string("schema");
-  if (schema != kCheckpointSchema && schema != kCheckpointSchemaV2 &&
-      schema != kCheckpointSchemaV1) {
+  if (schema != kCheckpointSchema && schema != kCheckpointSchemaV3 &&
+      schema != kCheckpointSchemaV2 && schema != kCheckpointSchemaV1) {
     r.fail("schema", " = \"" + schema + "\": not a checkpoint of this program (expected \"" +
-                         kCheckpointSchema + "\", \"" + kCheckpointSchemaV2 + "\" or \"" +
-                         kCheckpointSchemaV1 + "\")");
+                         kCheckpointSchema + "\", \"" + kCheckpointSchemaV3 + "\", \"" +
+                         kCheckpointSchemaV2 + "\" or \"" + kCheckpointSchemaV1 + "\")");
   }
   const bool schema_v1 = schema == kCheckpointSchemaV1;
   Checkpoint checkpoint;

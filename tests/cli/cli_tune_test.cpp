@@ -64,9 +64,9 @@ TEST(CliTune, WritesEveryFieldOfTheResultAndTable1) {
     EXPECT_EQ(run["stop_reason"], "budget");
     EXPECT_EQ(run["stop_message"], "spent the budget of 120 evaluations");
     EXPECT_FALSE(run.contains("nlopt_result_code"));
-    // The population used, not 0: the EA's 20, NLopt's defaults; NLopt's result apart.
+    // The population used, not 0: the EA's 15, NLopt's defaults; NLopt's result apart.
     const std::string name = run["optimizer"];
-    EXPECT_EQ(run["population"], name == "ea" ? 20 : name == "crs2" ? 60 : name == "isres" ? 120 : 40);
+    EXPECT_EQ(run["population"], name == "ea" ? 15 : name == "crs2" ? 60 : name == "isres" ? 120 : 40);
     if (name == "ea") {
       EXPECT_FALSE(run.contains("details")) << "the EA has no optimiser-specific details";
     } else if (name == "crs2") {
@@ -117,7 +117,7 @@ TEST(CliTune, TheProgressLineNeverShowsASpeedItHasNotMeasured) {
   std::istringstream lines(r.err);
   std::string first, line, last_progress;
   std::getline(lines, first);
-  EXPECT_THAT(first, ::testing::MatchesRegex(R"(\[ea\] 20/120 evaluations  best [0-9.e+-]+  \(measuring the speed\))"));
+  EXPECT_THAT(first, ::testing::MatchesRegex(R"(\[ea\] 15/120 evaluations  best [0-9.e+-]+  \(measuring the speed\))"));
   for (std::istringstream all(r.err); std::getline(all, line);) {
     EXPECT_THAT(line, ::testing::Not(HasSubstr(" 0 eval/s"))) << line;
     if (line.rfind("[ea]", 0) == 0) last_progress = line;
@@ -141,8 +141,8 @@ TEST(CliTune, WarnsWhenNothingIsSearchedOrTheBestGainsDiverge) {
                             "lower --population)\n");
   const auto nlopt = run_cli("--budget 1 --optimizer crs2" + out);
   EXPECT_THAT(nlopt.err, HasSubstr("warning: --budget = 1: crs2 evaluates the initial point only"));
-  // One evaluation more than the EA's default population of 20: a search, and no warning.
-  const auto searched = run_cli("--budget 21" + out);
+  // One evaluation more than the EA's default population of 15: a search, and no warning.
+  const auto searched = run_cli("--budget 16" + out);
   EXPECT_EQ(searched.exit_code, 0);
   EXPECT_EQ(searched.err, "");
   // Every run diverges at once when the error cap is below the first sample's error.

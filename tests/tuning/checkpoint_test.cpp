@@ -211,7 +211,7 @@ TEST(Checkpoint, FinishedRunsKeepTheirClosedStopReasonPopulationAndDetails) {
   const Checkpoint read = checkpoint_from_json(cut.checkpoint, "ck.json");
   ASSERT_EQ(read.completed.size(), 2u);
   EXPECT_EQ(read.completed[0].stop_reason, StopReason::budget_spent);
-  EXPECT_EQ(read.completed[0].population, 20);
+  EXPECT_EQ(read.completed[0].population, 15);
   EXPECT_TRUE(read.completed[0].details.empty());
   EXPECT_EQ(read.completed[1].population, 60);
   EXPECT_EQ(read.completed[1].stop_message, "spent the budget of 200 evaluations");
@@ -279,8 +279,8 @@ TEST(Checkpoint, RoundTripsThroughJsonExactly) {
   EXPECT_EQ(read.job, job_identity_json(job));
 }
 
-// An EA state in progress from a file of schema /2 or /1 was made by the EA before its second
-// version: refused, naming the schema, rather than resumed into a run neither EA makes.
+// An EA state in progress from a file of schema /3, /2 or /1 was made by an earlier version of
+// the EA: refused, naming the schema, rather than resumed into a run neither EA makes.
 TEST(Checkpoint, AnEaStateOfAnEarlierSchemaIsRefused) {
   TempDir dir;
   TuneJob job = small_job({"ea"}, 150);
@@ -289,7 +289,7 @@ TEST(Checkpoint, AnEaStateOfAnEarlierSchemaIsRefused) {
   nlohmann::json written = nlohmann::json::parse(testing_support::read_file(dir.file("ck.json")));
   ASSERT_FALSE(written["current"].is_null());
   EXPECT_NO_THROW(checkpoint_from_json(written, "ck.json"));
-  for (const char* old : {kCheckpointSchemaV2, kCheckpointSchemaV1}) {
+  for (const char* old : {kCheckpointSchemaV3, kCheckpointSchemaV2, kCheckpointSchemaV1}) {
     written["schema"] = old;
     EXPECT_THAT([&] { checkpoint_from_json(written, "ck.json"); },
                 ThrowsMessage<InputError>(HasSubstr(
@@ -389,6 +389,10 @@ const char* const kBrokenCheckpointFileCases[][3] = {
     {"/current/population/0", "[99, 1, 1, 0.5, 0.5]", "current: population[0] lies outside the bounds"},
     {"/current/engine", "\"1 2 3\"", "current.engine = \"1 2 3\": must be the text form of a std::mt19937_64"},
     {"/current/memory_position", "99", "current: memory_position 99 is not below 6"},
+    {"/current/restart_evaluation", "", "current.restart_evaluation: missing"},
+    {"/current/restart_evaluation", "-1", "current.restart_evaluation = -1: must be in [0,"},
+    {"/current/restart_evaluation", "100", "current: restart_evaluation 100 does not lie in [0, the evaluations 100)"},
+    {"/current/restart_evaluation", "95", "evaluations since it was drawn"},
     {"/current/memory_F/0", "0", "current: memory_F[0] does not lie in (0, 1]"},
     {"/current/generation", "0", "current.generation = 0: must be in [1,"},
     {"/current/problem/evaluations", "100000", "current.problem: 100000 evaluations lie outside [0, the budget 200]"},

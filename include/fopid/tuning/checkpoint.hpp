@@ -1,5 +1,5 @@
 #pragma once
-// Checkpoints of a tuning job (schema "fopid-tune/checkpoint/3"): what a job with a
+// Checkpoints of a tuning job (schema "fopid-tune/checkpoint/4"): what a job with a
 // checkpoint file (the program's --checkpoint) writes after every generation of the EA and
 // after every finished optimiser run (CheckpointWriter, checkpoint_writer.hpp), and what a
 // job resumes from (--resume).
@@ -20,12 +20,13 @@
 // accessible. An NLopt run cut short is run again from its start on resume, which repeats it
 // bit for bit (every NLopt run seeds NLopt's generator afresh).
 //
-// Schemas /1 and /2 are still read for their finished runs: /1's completed runs had NLopt's
+// Schemas /1 to /3 are still read for their finished runs: /1's completed runs had NLopt's
 // "nlopt_result_code" on every run and a free-text stop reason (schema_v1.hpp), and no
-// population (run_tune_job fills it in from the job's options); /2 is /3's format. But their EA
-// state in progress ("current") was made by the EA before its second version (a smaller initial
-// population, optimizers/ea.hpp), which this EA cannot go on from bit for bit: such a file is
-// refused, naming its schema.
+// population (run_tune_job fills it in from the job's options); /2 and /3 are /4's format. But
+// their EA state in progress ("current") was made by an earlier version of the EA (/3: the
+// second, without restarts; /2 and /1: the first; optimizers/ea.hpp), which this EA cannot go
+// on from bit for bit: such a file is refused, naming its schema. /4's state adds the
+// evaluation at which the population was last drawn ("restart_evaluation").
 #include <optional>
 #include <string>
 #include <vector>
@@ -39,7 +40,8 @@
 
 namespace fopid {
 
-inline constexpr const char* kCheckpointSchema = "fopid-tune/checkpoint/3";
+inline constexpr const char* kCheckpointSchema = "fopid-tune/checkpoint/4";
+inline constexpr const char* kCheckpointSchemaV3 = "fopid-tune/checkpoint/3";  // finished runs read
 inline constexpr const char* kCheckpointSchemaV2 = "fopid-tune/checkpoint/2";  // finished runs read
 inline constexpr const char* kCheckpointSchemaV1 = "fopid-tune/checkpoint/1";  // finished runs read
 

@@ -85,10 +85,11 @@ void update_memory(EaState& state, const Successes& successes) {
   state.memory_position = (state.memory_position + 1) % state.memory_F.size();
 }
 
-// L-SHADE's linear population size reduction, driven by the share of the budget spent.
+// L-SHADE's linear population size reduction, driven by the share of the budget spent since
+// the population was drawn.
 void reduce_population(EaState& state, const Problem& problem, const EaSettings& settings) {
-  const double spent = static_cast<double>(problem.evaluations()) /
-                       static_cast<double>(problem.budget());
+  const double spent = static_cast<double>(problem.evaluations() - state.restart_evaluation) /
+                       static_cast<double>(problem.budget() - state.restart_evaluation);
   const double initial = static_cast<double>(state.initial_population_size);
   const double final = static_cast<double>(settings.final_population);
   const auto planned = static_cast<std::size_t>(std::lround(initial + (final - initial) * spent));
@@ -177,6 +178,51 @@ std::vector<double> evolve(EaState& state, Problem& problem, const EaSettings& s
   return trial_costs;
 }
 
+// Fills the population up to `size` with points drawn uniformly in the box.
+void draw_uniform_members(EaState& state, const Bounds& bounds, std::size_t size) {
+  while (state.population.size() < size) {
+    ParameterVector point{};
+    for (std::size_t j = 0; j < kParameterCount; ++j) {
+      const double span = bounds.upper[j] - bounds.lower[j];
+      point[j] = std::min(bounds.lower[j] + uniform01(state.engine) * span, bounds.upper[j]);
+    }
+    state.population.push_back(point);
+  }
+}
+
+// The population has converged when its costs span no more than the tolerance times the best.
+bool converged(const EaState& state, const EaSettings& settings) {
+  const auto [best, worst] = std::minmax_element(state.costs.begin(), state.costs.end());
+  return *worst - *best <= settings.restart_tolerance * std::abs(*best);
+}
+
+// The population's batch: the first min(N, remaining) members, the rest dropped.
+std::vector<double> evaluate_population(EaState& state, Problem& problem) {
+  const auto size = static_cast<std::size_t>(std::min<std::int64_t>(
+      static_cast<std::int64_t>(state.population.size()), problem.remaining()));
+  state.population.resize(size);
+  state.costs.resize(size);
+  problem.evaluate(state.population, state.costs);
+  return state.costs;
+}
+
+// A fresh start for the rest of the budget: the best member and new uniform ones up to the
+// initial size (so that the reduction runs from it again), no archive, the memory as at the
+// start. The best member keeps what the run has found in play while the others explore.
+std::vector<double> restart(EaState& state, Problem& problem, const EaSettings& settings) {
+  const auto best = static_cast<std::size_t>(
+      std::min_element(state.costs.begin(), state.costs.end()) - state.costs.begin());
+  const ParameterVector kept = state.population[best];
+  state.population.assign(1, kept);
+  draw_uniform_members(state, problem.bounds(), state.initial_population_size);
+  state.archive.clear();
+  state.memory_F.assign(settings.memory_size, 0.5);
+  state.memory_CR.assign(settings.memory_size, 0.5);
+  state.memory_position = 0;
+  state.restart_evaluation = problem.evaluations();
+  return evaluate_population(state, problem);
+}
+
 }  // namespace
 
 EaState ea_initial_state(const Bounds& bounds, const RunOptions& options,
@@ -188,14 +234,7 @@ EaState ea_initial_state(const Bounds& bounds, const RunOptions& options,
                                       : settings.population_per_parameter * kParameterCount;
   state.population.reserve(state.initial_population_size);
   state.population.push_back(options.start_point(bounds));
-  while (state.population.size() < state.initial_population_size) {
-    ParameterVector point{};
-    for (std::size_t j = 0; j < kParameterCount; ++j) {
-      const double span = bounds.upper[j] - bounds.lower[j];
-      point[j] = std::min(bounds.lower[j] + uniform01(state.engine) * span, bounds.upper[j]);
-    }
-    state.population.push_back(point);
-  }
+  draw_uniform_members(state, bounds, state.initial_population_size);
   state.memory_F.assign(settings.memory_size, 0.5);
   state.memory_CR.assign(settings.memory_size, 0.5);
   return state;
@@ -205,12 +244,9 @@ GenerationStats ea_step(EaState& state, Problem& problem, const EaSettings& sett
   if (problem.remaining() <= 0) throw std::logic_error("ea_step: the budget is already spent");
   std::vector<double> batch_costs;
   if (state.generation == 0) {
-    const auto size = static_cast<std::size_t>(std::min<std::int64_t>(
-        static_cast<std::int64_t>(state.population.size()), problem.remaining()));
-    state.population.resize(size);
-    state.costs.resize(size);
-    problem.evaluate(state.population, state.costs);
-    batch_costs = state.costs;
+    batch_costs = evaluate_population(state, problem);
+  } else if (settings.restart_tolerance > 0.0 && converged(state, settings)) {
+    batch_costs = restart(state, problem, settings);
   } else {
     batch_costs = evolve(state, problem, settings);
   }
@@ -235,9 +271,13 @@ std::string ea_state_problem(const EaState& state, const Bounds& bounds, std::in
   if (evaluations < budget && size < settings.final_population) {
     return "a population of " + text(size) + " is smaller than " + text(settings.final_population);
   }
-  if (static_cast<std::int64_t>(size) > evaluations) {
-    return "a population of " + text(size) + " after " + std::to_string(evaluations) +
-           " evaluations";
+  if (state.restart_evaluation < 0 || state.restart_evaluation >= evaluations) {
+    return "restart_evaluation " + std::to_string(state.restart_evaluation) +
+           " does not lie in [0, the evaluations " + std::to_string(evaluations) + ")";
+  }
+  if (static_cast<std::int64_t>(size) > evaluations - state.restart_evaluation) {
+    return "a population of " + text(size) + " after " +
+           std::to_string(evaluations - state.restart_evaluation) + " evaluations since it was drawn";
   }
   if (state.costs.size() != size) {
     return "costs has " + text(state.costs.size()) + " entries for a population of " + text(size);

@@ -19,6 +19,14 @@
 // evaluations spent from its initial size to `final_population` at the budget (L-SHADE, 2014),
 // by dropping the worst members, and the archive with it.
 //
+// Restarts: once the population has converged (its costs span no more than
+// `restart_tolerance` times the best one's magnitude), its further generations could only
+// polish one basin. The run then keeps its best member, draws the others afresh uniformly in
+// the box up to the initial size, empties the archive and resets the memory; the linear
+// reduction runs from there to the budget. The new members explore while the best one keeps
+// the basin found so far in play (and its polishing going). Each restart's batch (the kept
+// member evaluated again) is one generation of its own.
+//
 // The run spends exactly the problem's budget: the last generation (or the initial population,
 // if the budget is smaller) is truncated to Problem::remaining() candidates. It stops earlier
 // only when Problem::stop_requested() (StopReason::interrupted); it never ends on its own. All
@@ -38,19 +46,23 @@
 
 namespace fopid {
 
-// The algorithm's constants. Version 2 of the EA (checkpoint schema /3) halves the initial
-// population to 20 and doubles the edge probability to 0.5: measured on the paper's problem
-// (seeds 1-11, budget 4000; bench/compare_optimizers.sh, bench/README.md), the median
-// evaluations to within 0.1 % of the best known cost fell from 1375 to 706, since that optimum
-// lies on three bounds (Kp = 20, Ki = 5, a = 0). Version 1 had 8 per parameter and 0.25.
-// RunOptions::population, when > 0, replaces the initial population size.
+// The algorithm's constants. Version 3 of the EA (checkpoint schema /4): an initial population
+// of 15 (3 per parameter), an archive twice the population, and restarts at a cost spread of
+// 1e-6. Measured on the paper's problem (seeds 1-45, budget 4000; bench/README.md, "A faster
+// EA"): the median best cost after 500 evaluations fell from 12.47 to 12.34 (seeds 1-15), and
+// 31 of the 45 runs end in the best known basin (12.32467) instead of 23; most others end at
+// 12.32650 (Kd = 9.99), a basin that a converged population cannot leave. Version 2 had 4 per
+// parameter, an archive as large as the population and no restarts; version 1 had 8 per
+// parameter and an edge probability of 0.25. RunOptions::population, when > 0, replaces the
+// initial population size.
 struct EaSettings {
-  std::size_t population_per_parameter = 4;   // initial population = this * kParameterCount
+  std::size_t population_per_parameter = 3;   // initial population = this * kParameterCount
   std::size_t final_population = 4;           // population size when the budget is spent, >= 4
   std::size_t memory_size = 6;                // entries of the F and CR success history, >= 1
-  double archive_rate = 1.0;                  // archive capacity = rate * population size
+  double archive_rate = 2.0;                  // archive capacity = rate * population size
   double pbest_fraction = 0.11;               // pbest from the best max(2, p*N) members
   double edge_probability = 0.5;              // repair onto the violated bound, in [0, 1]
+  double restart_tolerance = 1e-6;            // restart at a cost spread <= this * |best|; 0: never
 };
 
 // The whole state of a run between two generations. A checkpoint that stores these fields
@@ -65,6 +77,7 @@ struct EaState final : SearchState {
   std::vector<double> memory_F;             // success history of the scale factor, in (0, 1]
   std::vector<double> memory_CR;            // success history of the crossover rate, in [0, 1]
   std::size_t memory_position = 0;          // the memory entry that the next update overwrites
+  std::int64_t restart_evaluation = 0;      // evaluations before the population was drawn
   std::mt19937_64 engine;
 };
 
@@ -88,7 +101,7 @@ class EvolutionaryOptimizer final : public Optimizer {
  public:
   explicit EvolutionaryOptimizer(EaSettings settings = {}) : settings_(settings) {}
   std::string name() const override { return "ea"; }
-  // RunOptions::population, or population_per_parameter * kParameterCount (20).
+  // RunOptions::population, or population_per_parameter * kParameterCount (15).
   std::int64_t population(const RunOptions& options, const Bounds& bounds) const override;
   // From an EaState: Optimizer::resume also throws std::logic_error if the state is not an
   // EaState, does not fit the problem (ea_state_problem) or its generation count differs from
