@@ -122,9 +122,9 @@ TEST(ReportWording, TheEdgesCountedInTheComparisonAreThoseOfTheFindings) {
   TempDir dir;
   const std::string report =
       report_of(dir, {{"table1", committed("table1")}, {"table1_tau_max_0.5", committed("table1_tau_max_0.5")}});
-  // With the torque limit every parameter is inside the box, none within 1 % of an edge.
-  EXPECT_THAT(report, HasSubstr("Every parameter inside the box: Kp = 3.35953, Ki = 0.182309"));
-  EXPECT_THAT(report, HasSubstr("moves the optimum inwards (0 parameters on an edge)."));
+  // With the torque limit no parameter is on an edge, and Kd lies within 1 % of one.
+  EXPECT_THAT(report, HasSubstr("Within 1 % of an edge: Kd = 9.92924 (upper bound 10). Inside: Kp = 2.62825"));
+  EXPECT_THAT(report, HasSubstr("moves the optimum inwards (0 parameters on an edge, 1 within 1 % of one)."));
   // Without it Kp, Ki and a are on their bounds.
   EXPECT_THAT(report, HasSubstr("On an edge of the box: Kp = 20 (upper bound 20), Ki = 5 (upper bound 5), a = "));
   EXPECT_THAT(report, HasSubstr("runs into the edges of the box (3 parameters on an edge, of five; see the findings)"));
