@@ -5,7 +5,7 @@
 #   bench/compare_optimizers.sh [BUILD_DIR] [extra fopid_tune flags...]
 # Environment: OPTIMIZERS (default: every optimiser), SEEDS (default 11), BUDGET (default 4000),
 # BEST_KNOWN (default: the best final cost over all these runs; for the paper's problem without a
-# torque limit, the committed results/table1.json has 12.324668032872735).
+# torque limit, the committed results/study/optimizers.json has 12.324668032794214).
 # A run that never reaches a target counts as never (the median is "never" when more than half do
 # not). Prints one line per optimiser, then the best known cost used.
 set -euo pipefail
