@@ -48,4 +48,19 @@ std::unique_ptr<Optimizer> make_optimizer(std::string_view name, const std::stri
                    "\": unknown optimiser (expected one of: " + expected + ")");
 }
 
+std::vector<std::unique_ptr<Optimizer>> make_optimizers(const std::vector<std::string>& names,
+                                                        const std::string& where) {
+  std::vector<std::unique_ptr<Optimizer>> made;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    made.push_back(make_optimizer(names[i], where));
+    for (std::size_t j = 0; j < i; ++j) {
+      if (names[j] == names[i]) {
+        throw InputError(where + ": \"" + names[i] + "\" is given twice (its second run, on the same seed, "
+                         "would repeat the first)");
+      }
+    }
+  }
+  return made;
+}
+
 }  // namespace fopid

@@ -96,14 +96,7 @@ void StudyJob::validate() const {
                      ": the last seed (seed_base + seeds - 1) must be <= 18446744073709551615");
   }
   if (optimizers.empty()) throw InputError("StudyJob::optimizers: empty (no optimiser to run)");
-  for (std::size_t i = 0; i < optimizers.size(); ++i) {
-    make_optimizer(optimizers[i], "StudyJob::optimizers");
-    for (std::size_t j = 0; j < i; ++j) {
-      if (optimizers[j] == optimizers[i]) {
-        throw InputError("StudyJob::optimizers: \"" + optimizers[i] + "\" is given twice");
-      }
-    }
-  }
+  make_optimizers(optimizers, "StudyJob::optimizers");
   // Every run's job as tune checks it (bounds, options, initial point inside the fixed box, the
   // robust settings and their set against the scenarios).
   for (const StudyRunSpec& spec : plan_study(*this)) {

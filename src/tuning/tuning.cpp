@@ -19,17 +19,11 @@ void TuneJob::validate() const {
   if (optimizers.empty()) throw InputError("TuneJob::optimizers: empty (no optimiser to run)");
   bool can_resume = false;
   std::string names;
+  const std::vector<std::unique_ptr<Optimizer>> made = make_optimizers(optimizers, "TuneJob::optimizers");
   for (std::size_t i = 0; i < optimizers.size(); ++i) {
-    const std::string& name = optimizers[i];
-    const std::unique_ptr<Optimizer> optimizer = make_optimizer(name, "TuneJob::optimizers");
-    if (std::find(optimizers.begin(), optimizers.begin() + static_cast<std::ptrdiff_t>(i), name) !=
-        optimizers.begin() + static_cast<std::ptrdiff_t>(i)) {
-      throw InputError("TuneJob::optimizers: \"" + name + "\" is given twice (its second run, on the same seed, "
-                       "would repeat the first)");
-    }
-    optimizer->check_options(run, bounds);
-    can_resume = optimizer->can_resume() || can_resume;
-    names += (names.empty() ? "" : ",") + name;
+    made[i]->check_options(run, bounds);
+    can_resume = made[i]->can_resume() || can_resume;
+    names += (names.empty() ? "" : ",") + optimizers[i];
   }
   if (run.initial) {
     for (std::size_t i = 0; i < kParameterCount; ++i) {
@@ -46,7 +40,7 @@ void TuneJob::validate() const {
     const std::string named = "TuneJob::objectives = " + objectives->to_string();
     for (std::size_t i = 0; i < optimizers.size(); ++i) {
       const bool last = i + 1 == optimizers.size();
-      if (make_optimizer(optimizers[i], "TuneJob::optimizers")->multi_objective() != last) {
+      if (made[i]->multi_objective() != last) {
         throw InputError(named + " with TuneJob::optimizers " + names +
                          ": needs one multi-objective optimiser (nsga2), last; single-objective ones "
                          "before it (e.g. ea,nsga2) seed it with their best tracking");

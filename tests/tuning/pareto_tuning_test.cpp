@@ -266,21 +266,22 @@ TEST(TuneJobPareto, SingleObjectiveRunsFirstSeedTheFrontWithTheirBestTracking) {
   ASSERT_TRUE(outcome.pareto.has_value());
   const ParetoOutcome& pareto = *outcome.pareto;
   EXPECT_EQ(pareto.evaluated, 400);
-  bool from_ea = false, from_nsga2 = false;
+  bool from_nsga2 = false;
   for (const ParetoPoint& p : pareto.front) {
     EXPECT_GE(p.evaluation, 1);
     EXPECT_LE(p.evaluation, 400);
-    (p.evaluation <= 200 ? from_ea : from_nsga2) = true;
+    if (p.evaluation > 200) from_nsga2 = true;
   }
   EXPECT_TRUE(from_nsga2);
   EXPECT_EQ(pareto.front.front().objectives[0], std::min(ea.best_cost, nsga2.best_cost));
   EXPECT_EQ(outcome.runs[outcome.best_run].result.best_cost, pareto.front.front().objectives[0]);
   for (std::size_t i = 0; i < pareto.front.size(); ++i) {
     for (std::size_t j = 0; j < pareto.front.size(); ++j) {
-      if (i != j) EXPECT_FALSE(dominates(pareto.front[j].objectives, pareto.front[i].objectives)) << i << " " << j;
+      if (i != j) {
+        EXPECT_FALSE(dominates(pareto.front[j].objectives, pareto.front[i].objectives)) << i << " " << j;
+      }
     }
   }
-  (void)from_ea;
 }
 
 TEST(ParseObjectives, ACriterionThenEffort) {

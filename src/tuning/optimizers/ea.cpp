@@ -206,6 +206,13 @@ std::vector<double> evaluate_population(EaState& state, Problem& problem) {
   return state.costs;
 }
 
+// The F and CR success history as at the start of a run: every entry 0.5.
+void reset_memory(EaState& state, const EaSettings& settings) {
+  state.memory_F.assign(settings.memory_size, 0.5);
+  state.memory_CR.assign(settings.memory_size, 0.5);
+  state.memory_position = 0;
+}
+
 // A fresh start for the rest of the budget: the best member and new uniform ones up to the
 // initial size (so that the reduction runs from it again), no archive, the memory as at the
 // start. The best member keeps what the run has found in play while the others explore.
@@ -216,9 +223,7 @@ std::vector<double> restart(EaState& state, Problem& problem, const EaSettings& 
   state.population.assign(1, kept);
   draw_uniform_members(state, problem.bounds(), state.initial_population_size);
   state.archive.clear();
-  state.memory_F.assign(settings.memory_size, 0.5);
-  state.memory_CR.assign(settings.memory_size, 0.5);
-  state.memory_position = 0;
+  reset_memory(state, settings);
   state.restart_evaluation = problem.evaluations();
   return evaluate_population(state, problem);
 }
@@ -235,8 +240,7 @@ EaState ea_initial_state(const Bounds& bounds, const RunOptions& options,
   state.population.reserve(state.initial_population_size);
   state.population.push_back(options.start_point(bounds));
   draw_uniform_members(state, bounds, state.initial_population_size);
-  state.memory_F.assign(settings.memory_size, 0.5);
-  state.memory_CR.assign(settings.memory_size, 0.5);
+  reset_memory(state, settings);
   return state;
 }
 
