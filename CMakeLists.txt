@@ -157,7 +157,8 @@ if(FOPID_MAN_PAGE)
       "eval|evaluate candidate gains read as JSON lines on standard input"
       "report|write the Markdown report of result files"
       "study|compare optimisers and controller structures over K seeds each"
-      "analyze|loop margins and the long-horizon probe of given gains")
+      "analyze|loop margins and the long-horizon probe of given gains"
+      "export|write the controller exactly as tuned, as JSON or a C99 header")
   foreach(entry ${FOPID_COMMAND_NAMES})
     string(REPLACE "|" ";" entry "${entry}")
     list(GET entry 0 command)
@@ -234,8 +235,9 @@ if(FOPID_BUILD_TESTS)
   target_include_directories(fopid_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests
                                                  ${CMAKE_CURRENT_SOURCE_DIR}/tuner
                                                  ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  # dl: tests/outputs/controller_export_test.cpp loads the compiled C header.
   target_link_libraries(fopid_tests PRIVATE fopid::fopid GTest::gmock GTest::gtest_main
-                                            OpenMP::OpenMP_CXX)
+                                            OpenMP::OpenMP_CXX ${CMAKE_DL_LIBS})
   # The C compiler that checks the exported C header (tests/control/export_test.cpp); "" skips that test.
   find_program(FOPID_C_COMPILER NAMES gcc cc clang)
   if(NOT FOPID_C_COMPILER)

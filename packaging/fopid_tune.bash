@@ -7,13 +7,13 @@ _fopid_tune() {
   local cur="${COMP_WORDS[COMP_CWORD]}"
   local prev=""
   ((COMP_CWORD > 0)) && prev="${COMP_WORDS[COMP_CWORD - 1]}"
-  local commands="tune simulate plot eval report study analyze"
+  local commands="tune simulate plot eval report study analyze export"
 
   # The command: the first word that is one; none means tune, the default command.
   local command="" i
   for ((i = 1; i < COMP_CWORD; i++)); do
     case "${COMP_WORDS[i]}" in
-      tune | simulate | plot | eval | report | study | analyze)
+      tune | simulate | plot | eval | report | study | analyze | export)
         command="${COMP_WORDS[i]}"
         break
         ;;
@@ -21,7 +21,8 @@ _fopid_tune() {
   done
 
   local model="--scenario --robot --substeps --tau-max --criterion --fractional --memory-length
-    --block-length --oustaloup-order --band-low --band-high --controller --lookahead --error-cap --uncertainty"
+    --block-length --oustaloup-order --band-low --band-high --controller --lookahead --derivative-filter
+    --latency --torque-rate-limit --channel-weights --error-cap --uncertainty"
   local flags
   case "${command:-tune}" in
     tune)
@@ -34,10 +35,11 @@ _fopid_tune() {
         --population --fix --variants --samples --risk --draw-seed --best-known --out --csv --plot --gnuplot --quiet"
       ;;
     simulate) flags="$model --gains --out --draws --seed --threads --rank-timeout" ;;
-    eval) flags="$model --threads --rank-timeout --samples --risk --seed" ;;
+    eval) flags="$model --gains --threads --rank-timeout --samples --risk --seed" ;;
     plot) flags="$model --gains --out --format --gnuplot" ;;
     report) flags="--figures --out --settle" ;;
     analyze) flags="$model --gains --probe-horizon --threads --out --markdown" ;;
+    export) flags="$model --format --precision --out --memory" ;;
   esac
   flags="--help $flags"
 
@@ -68,7 +70,14 @@ _fopid_tune() {
       return
       ;;
     --format)
-      COMPREPLY=($(compgen -W "png svg png,svg" -- "$cur"))
+      case "$command" in
+        export) COMPREPLY=($(compgen -W "json c" -- "$cur")) ;;
+        *) COMPREPLY=($(compgen -W "png svg png,svg" -- "$cur")) ;;
+      esac
+      return
+      ;;
+    --precision)
+      COMPREPLY=($(compgen -W "double float" -- "$cur"))
       return
       ;;
     --risk)
@@ -77,7 +86,7 @@ _fopid_tune() {
       ;;
     --uncertainty)
       compopt -o filenames 2>/dev/null
-      COMPREPLY=($(compgen -W "default" -- "$cur") $(compgen -f -X '!*.json' -- "$cur") $(compgen -d -- "$cur"))
+      COMPREPLY=($(compgen -W "default none" -- "$cur") $(compgen -f -X '!*.json' -- "$cur") $(compgen -d -- "$cur"))
       return
       ;;
     --scenario)
@@ -117,7 +126,8 @@ _fopid_tune() {
     --budget | --seed | --threads | --population | --bounds | --substeps | --tau-max | \
       --memory-length | --block-length | --oustaloup-order | --band-low | --band-high | \
       --error-cap | --export-memory | --settle | --seeds | --seed-base | --fix | --best-known | \
-      --lookahead | --probe-horizon | --min-phase-margin | --max-sensitivity | --rank-timeout | --samples | --validate | --draws | --draw-seed)
+      --lookahead | --probe-horizon | --min-phase-margin | --max-sensitivity | --rank-timeout | --samples | --validate | --draws | --draw-seed | \
+      --derivative-filter | --latency | --torque-rate-limit | --channel-weights | --memory)
       return  # a number or a list typed by hand
       ;;
   esac
@@ -127,8 +137,8 @@ _fopid_tune() {
     COMPREPLY=($(compgen -W "$flags" -- "$cur"))
   elif ((COMP_CWORD == 1)); then  # a command comes first, or none (tune)
     COMPREPLY=($(compgen -W "$commands" -- "$cur"))
-  elif [[ "$command" == plot || "$command" == report ]]; then
-    compopt -o filenames 2>/dev/null  # their result files
+  elif [[ "$command" == plot || "$command" == report || "$command" == export ]]; then
+    compopt -o filenames 2>/dev/null  # their result (or gains) files
     COMPREPLY=($(compgen -f -X '!*.json' -- "$cur") $(compgen -d -- "$cur"))
   fi
 }

@@ -38,10 +38,13 @@ int run_analyze(const AnalyzeCommand& command, const std::string& command_line) 
   command.model.refuse_uncertainty(
       "analyze studies the nominal loop (the margins of the idealised channel, probes of the nominal robot), not "
       "draws; score draws with simulate --uncertainty, or leave it out");
-  const Gains gains = parse_gains(command.gains, "--gains", paper_gains_names());
+  const RecordedController recorded = read_recorded_controller(command.gains, "--gains", paper_gains_names());
+  const Gains gains = recorded.gains;
   check_simulation_gains(gains, "--gains");
-  const std::vector<Scenario> scenarios = command.model.scenarios();
-  const SimOptions options = command.model.sim_options(scenarios);
+  // A robust tuning's recorded set is not used: the analysis is of the nominal loop.
+  const ModelRun run = command.model.run(recorded);
+  const std::vector<Scenario>& scenarios = run.scenarios;
+  const SimOptions& options = run.options;
   ProbeSettings probe;
   probe.horizon_s = command.probe_horizon_s;
   for (const Scenario& s : scenarios) probe.validate(s);
@@ -54,6 +57,7 @@ int run_analyze(const AnalyzeCommand& command, const std::string& command_line) 
   outputs.input("--robot", command.model.robot_file);
   for (const std::string& file : scenario_files(command.model.scenario)) outputs.input("--scenario", file);
   outputs.check();
+  print_warnings(run);
 
   const StopOnSignal stop;  // Ctrl-C: nothing written
   const StabilityAnalysis analysis = analyze_stability(scenarios, gains, options, probe, true, threads);

@@ -9,11 +9,28 @@
 
 #include "fopid/model/scenario.hpp"
 #include "fopid/model/uncertainty.hpp"
+#include "fopid/outputs/recorded_controller.hpp"
+#include "fopid/sim/controller_spec.hpp"
 #include "fopid/sim/simulate.hpp"
 #include "fopid/tuning/robust_settings.hpp"
 #include "fopid/tuning/study.hpp"
 
 namespace fopid::cli {
+
+// What a command simulates: the scenarios, the settings, and the uncertainty set with, when a
+// recorded robust objective stands, its training draws, risk and draw seed.
+struct ModelRun {
+  std::vector<Scenario> scenarios;
+  SimOptions options;
+  std::optional<UncertaintySet> uncertainty;
+  std::optional<RobustObjective> robust;  // restored from a record (ModelFlags::run)
+  // One line for each recorded value a flag overrides ("fopid_tune: warning: ..."): the command
+  // prints them once its every check has passed (print_warnings), so that a refused command
+  // says one line.
+  std::vector<std::string> warnings;
+};
+// Prints `run.warnings` on stderr.
+void print_warnings(const ModelRun& run);
 
 // Flags shared by every command that simulates: which scenarios, how, and with what cost.
 struct ModelFlags {
@@ -27,16 +44,32 @@ struct ModelFlags {
   double error_cap = 10.0;
   std::string controller = "paper";
   double lookahead_m = 0.2;
-  std::string uncertainty;  // --uncertainty: a built-in set's name or a file; empty: the nominal robot
+  double derivative_filter_s = 0.0;  // --derivative-filter (docs/model.md §11)
+  int latency_samples = 0;           // --latency
+  double torque_rate_limit = 0.0;    // --torque-rate-limit; not given: none
+  std::string channel_weights = "1,1,1";  // --channel-weights x,y,theta
+  std::string uncertainty;  // --uncertainty: a built-in set's name, a file or none; empty: the nominal robot
   CLI::Option* substeps_option = nullptr;
   CLI::Option* tau_max_option = nullptr;
   CLI::Option* criterion_option = nullptr;  // given or not (tune --objectives names a criterion too)
+  CLI::App* app = nullptr;                  // the command, to tell a flag given from its default
 
   void add_to(CLI::App& command);
   // The selected scenarios with --robot, --substeps and --tau-max applied. Throws InputError.
   std::vector<Scenario> scenarios() const;
   // Throws InputError for a bad criterion or operator name or value.
   SimOptions sim_options(const std::vector<Scenario>& scenarios) const;
+  // Whether the model flag `name` ("--controller") was given.
+  bool given(const std::string& name) const;
+  // The run for gains `recorded` (read from --gains): without a recorded spec, the flags alone;
+  // with one, the record with every model flag given overriding its value (issue 20, item 1):
+  // the scenarios as run (a result's or metrics file's; --scenario chooses others) with the
+  // recorded robot and torque limit, the recorded settings, and a recorded uncertainty set with
+  // its objective. Each flag that overrides a recorded value adds one line naming both to the
+  // run's warnings. Throws InputError for a scenario whose T0 is not the recorded one (the
+  // kernel and filters are those of T0), and for whatever scenarios(), sim_options() and
+  // uncertainty_set() refuse.
+  ModelRun run(const RecordedController& recorded) const;
   // The settings as recorded in output files.
   nlohmann::json to_json(const std::vector<Scenario>& scenarios, const SimOptions& options) const;
   // The --uncertainty set, checked against the scenarios of the run; none without the flag.
@@ -60,10 +93,35 @@ struct RobustFlags {
   std::vector<CLI::Option*> options;  // every flag added, to refuse them without --uncertainty
 
   void add_to(CLI::App& command, bool validation, bool draw_seed);
+  // The option `name` ("--samples") among `options` if it was given; null otherwise.
+  const CLI::Option* options_given(const std::string& name) const;
   // The settings for `set` (none: then every robust flag given is refused, naming it). Throws
   // InputError.
   std::optional<RobustSettings> settings(const std::optional<UncertaintySet>& set) const;
 };
+
+// `fopid_tune export RESULT|GAINS --format json|c [--precision double|float] --out FILE`: the
+// controller exactly as tuned (outputs/controller_export.hpp, docs/export.md).
+struct ExportCommand {
+  std::string input;
+  ModelFlags model;  // override the recorded values (one warning each)
+  std::string format;
+  std::string precision = "double";
+  std::string out_file;
+  std::int64_t memory = 0;  // --memory: full-memory GL's history (0: the longest run tuned on)
+  CLI::Option* memory_option = nullptr;
+};
+void add_export_command(CLI::App& app, ExportCommand& command);
+// What `export` writes for `recorded` in command.format ("json" or "c"), with the closed-loop
+// check it prints. `tune --export` and `--export-header` call it on their result, with no model
+// flag. Throws InputError.
+struct ExportOutput {
+  std::string text;
+  std::string summary;  // the closed-loop check, one line
+  std::vector<std::string> warnings;  // ModelRun's
+};
+ExportOutput make_export(const ExportCommand& command, const RecordedController& recorded);
+int run_export(const ExportCommand& command);
 
 struct SimulateCommand {
   ModelFlags model;
@@ -105,7 +163,7 @@ struct TuneCommand {
   std::string gnuplot = "gnuplot";
   std::string export_file;
   std::string export_header_file;
-  int export_memory = 200;
+  int export_memory = 0;  // --export-memory: export's --memory
   // Stability constraints (issue 11).
   bool require_stable = false;
   double min_phase_margin_deg = 0.0;
@@ -115,19 +173,18 @@ struct TuneCommand {
   CLI::Option* max_sensitivity_option = nullptr;
   CLI::Option* probe_horizon_option = nullptr;   // given: --require-stable must be too
   CLI::Option* gnuplot_option = nullptr;        // given: --plot must be too
-  CLI::Option* export_memory_option = nullptr;  // given: --export-header must be too
+  CLI::Option* export_memory_option = nullptr;  // given: --export or --export-header must be too
 };
 void add_tune_command(CLI::App& app, TuneCommand& command);
 // tune_outputs.cpp: --plot, --gnuplot, --export, --export-header, --export-memory.
 void add_tune_output_flags(CLI::App& tune, TuneCommand& command);
-// Before the run: fails at once on a missing gnuplot, a bad memory length, a header that cannot
-// be made for these scenarios, or --gnuplot / --export-memory without the output they are for.
-// (The paths themselves are checked by run_tune's OutputPlan.)
-void check_tune_outputs(const TuneCommand& command, const std::vector<Scenario>& scenarios);
+// Before the run: fails at once on a missing gnuplot, a bad memory length, an export that cannot
+// be made for these scenarios and settings, or --gnuplot / --export-memory without the output
+// they are for. (The paths themselves are checked by run_tune's OutputPlan.)
+void check_tune_outputs(const TuneCommand& command, const std::vector<Scenario>& scenarios, const SimOptions& options);
 // After the result file is written: gains JSON, C header, figures; reports them unless --quiet.
 // False when Ctrl-C stopped the figures (none written; the other outputs are complete).
-bool write_tune_outputs(const TuneCommand& command, const std::vector<Scenario>& scenarios,
-                        const nlohmann::json& result);
+bool write_tune_outputs(const TuneCommand& command, const nlohmann::json& result);
 // `command_line` is recorded in the result file.
 int run_tune(const TuneCommand& command, const std::string& command_line);
 
@@ -181,6 +238,7 @@ int run_plot(const PlotCommand& command);
 // `fopid_tune eval`: candidate gains as JSON lines on stdin, one JSON answer line per candidate.
 struct EvalCommand {
   ModelFlags model;
+  std::string gains;  // --gains FILE: the controller the candidates are evaluated with
   int threads = 0;  // 0: all cores
   double rank_timeout_s = 60.0;  // under mpirun (mpi_startup.hpp)
   RobustFlags robust;      // --samples, --risk

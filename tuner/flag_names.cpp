@@ -10,7 +10,7 @@ namespace {
 
 // Every library field a flag sets, with that flag. The library's messages name these fields
 // (and only these) with their "Type::member" names.
-constexpr std::array<std::pair<std::string_view, std::string_view>, 46> kFlagOfField = {{
+constexpr std::array<std::pair<std::string_view, std::string_view>, 48> kFlagOfField = {{
     {"RunOptions::budget", "--budget"},
     {"RunOptions::population", "--population"},
     {"RunOptions::initial", "--initial"},
@@ -37,9 +37,11 @@ constexpr std::array<std::pair<std::string_view, std::string_view>, 46> kFlagOfF
     {"FractionalSettings::band_high_rad_s", "--band-high"},
     {"ScenarioOverrides::substeps", "--substeps"},
     {"ScenarioOverrides::tau_max_N_m", "--tau-max"},
-    {"ControllerExport::memory_length", "--export-memory"},
-    {"ControllerExport::sample_time_s", "--export-header"},
-    {"ControllerExport::robot", "--export-header"},
+    {"ControllerExport::memory", "--memory"},
+    {"LoopElements::derivative_filter_s", "--derivative-filter"},
+    {"LoopElements::latency_samples", "--latency"},
+    {"LoopElements::torque_rate_limit_N_m_s", "--torque-rate-limit"},
+    {"SimOptions::channel_weights", "--channel-weights"},
     {"PlotOptions::gnuplot", "--gnuplot"},
     {"ReportOptions::settle_time_s", "--settle"},
     {"ReportOptions::figures_dir", "--figures"},

@@ -23,7 +23,7 @@ namespace {
 // Tuning is the default command: `fopid_tune --scenario all` means `fopid_tune tune --scenario all`.
 std::vector<std::string> with_default_command(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
-  const std::vector<std::string> commands = {"tune", "simulate", "plot", "eval", "report", "study", "analyze"};
+  const std::vector<std::string> commands = {"tune", "simulate", "plot", "eval", "report", "study", "analyze", "export"};
   const bool top_level_flag =
       !args.empty() && (args[0] == "--help" || args[0] == "-h" || args[0] == "--version");
   bool has_command = false;
@@ -65,6 +65,8 @@ int main(int argc, char** argv) {
   fopid::cli::add_study_command(app, study);
   fopid::cli::AnalyzeCommand analyze;
   fopid::cli::add_analyze_command(app, analyze);
+  fopid::cli::ExportCommand export_command;
+  fopid::cli::add_export_command(app, export_command);
 
   std::vector<std::string> args = with_default_command(argc, argv);
   std::reverse(args.begin(), args.end());  // CLI11 takes the arguments in reverse order
@@ -109,6 +111,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("report")) return finish(fopid::cli::run_report(report));
     if (app.got_subcommand("study")) return finish(fopid::cli::run_study(study, command_line(argc, argv)));
     if (app.got_subcommand("analyze")) return finish(fopid::cli::run_analyze(analyze, command_line(argc, argv)));
+    if (app.got_subcommand("export")) return finish(fopid::cli::run_export(export_command));
     return finish(fopid::cli::run_tune(tune, command_line(argc, argv)));
 #if FOPID_HAVE_MPI
   } catch (const fopid::EvaluatorFailure& e) {

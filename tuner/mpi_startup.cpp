@@ -10,6 +10,7 @@
 
 #include "flag_checks.hpp"
 #include "fopid/support/errors.hpp"
+#include "fopid/tuning/paper_problem.hpp"
 #include "fopid/tuning/study.hpp"
 #include "fopid/tuning/tuning_problem.hpp"
 
@@ -87,12 +88,16 @@ int MpiStartup::run_worker([[maybe_unused]] const CLI::App& app,
   if (setup_error.empty()) {
     try {
       const ModelFlags* model = nullptr;
+      std::string gains;  // --gains of eval and simulate: the controller they restore
       if (app.got_subcommand("eval")) {
         model = &eval.model;
+        gains = eval.gains;
         threads = eval.threads;
       } else if (app.got_subcommand("simulate")) {
-        // Only simulate --uncertainty has batches (its draws); one nominal run has none.
-        if (!simulate.model.uncertainty.empty()) model = &simulate.model;
+        // Only simulate with draws (--uncertainty, or a robust tuning's --gains) has batches; one
+        // nominal run has none.
+        model = &simulate.model;
+        gains = simulate.gains;
         threads = simulate.threads;
       } else if (app.got_subcommand("study")) {
         threads = resolve_thread_count(study.threads, "--threads");
@@ -101,10 +106,15 @@ int MpiStartup::run_worker([[maybe_unused]] const CLI::App& app,
         model = &tune.model;
         threads = tune.threads;
       }
+      const ModelRun run =
+          model == nullptr ? ModelRun{}
+          : gains.empty()  ? model->run(RecordedController{})
+                           : model->run(read_recorded_controller(gains, "--gains", paper_gains_names()));
+      if (model == &simulate.model && !run.uncertainty) model = nullptr;
       if (model != nullptr) {
-        const std::vector<Scenario> scenarios = model->scenarios();
-        const SimOptions options = model->sim_options(scenarios);
-        const std::optional<UncertaintySet> set = model->uncertainty_set(scenarios);
+        const std::vector<Scenario>& scenarios = run.scenarios;
+        const SimOptions& options = run.options;
+        const std::optional<UncertaintySet>& set = run.uncertainty;
         auto problem = set ? std::make_unique<TuningProblem>(scenarios, options, threads, *set)
                            : std::make_unique<TuningProblem>(scenarios, options, Bounds{}, 0, threads);
         threads = problem->threads();

@@ -19,7 +19,8 @@ namespace {
 const char* const kModelFlags[] = {"--scenario",      "--robot",      "--substeps",        "--tau-max",
                                    "--criterion",     "--fractional", "--memory-length",   "--block-length",
                                    "--oustaloup-order", "--band-low", "--band-high",       "--error-cap",
-                                   "--controller",    "--lookahead",  "--uncertainty"};
+                                   "--controller",    "--lookahead",  "--derivative-filter", "--latency",
+                                   "--torque-rate-limit", "--channel-weights", "--uncertainty"};
 
 // Draws with `draw(options)` (which returns the figure files), stopping cleanly on Ctrl-C.
 template <typename Draw>
@@ -99,15 +100,17 @@ int run_plot(const PlotCommand& command) {
     }
     subject = figures_of_file(command.input_file);
   } else {
-    const Gains gains = parse_gains(command.gains, "--gains", paper_gains_names());
-    check_simulation_gains(gains, "--gains");
-    if (!command.model.uncertainty.empty()) {
+    const RecordedController recorded = read_recorded_controller(command.gains, "--gains", paper_gains_names());
+    check_simulation_gains(recorded.gains, "--gains");
+    if (!command.model.uncertainty.empty() && command.model.uncertainty != "none") {
       throw InputError("--uncertainty = \"" + command.model.uncertainty +
                        "\": plot draws the held-out figures of a robust result file (tune --uncertainty); "
                        "for given gains use simulate --uncertainty --draws");
     }
-    const std::vector<Scenario> scenarios = command.model.scenarios();
-    subject = figures_of_gains(scenarios, command.model.sim_options(scenarios), gains, "--gains " + command.gains);
+    // The figures are of the nominal runs: a robust tuning's recorded set is not drawn here.
+    const ModelRun run = command.model.run(recorded);
+    subject = figures_of_gains(run.scenarios, run.options, recorded.gains, "--gains " + command.gains);
+    print_warnings(run);
   }
   return draw_figures(command, options, [&](const PlotOptions& o) { return plot_figures(subject, command.out_dir, o); });
 }

@@ -8,14 +8,14 @@
 namespace fopid::cli {
 
 std::optional<UncertaintySet> ModelFlags::uncertainty_set(const std::vector<Scenario>& selected) const {
-  if (uncertainty.empty()) return std::nullopt;
+  if (uncertainty.empty() || uncertainty == "none") return std::nullopt;
   UncertaintySet set = resolve_uncertainty(uncertainty, "--uncertainty");
   set.check_for_run(selected);
   return set;
 }
 
 void ModelFlags::refuse_uncertainty(const std::string& why) const {
-  if (!uncertainty.empty()) throw InputError("--uncertainty = \"" + uncertainty + "\": " + why);
+  if (!uncertainty.empty() && uncertainty != "none") throw InputError("--uncertainty = \"" + uncertainty + "\": " + why);
 }
 
 void RobustFlags::add_to(CLI::App& command, bool validation, bool with_draw_seed) {
@@ -51,6 +51,13 @@ void RobustFlags::add_to(CLI::App& command, bool validation, bool with_draw_seed
                                     "also validate these gains: a result file of tune (its "
                                     "table1.optimal) or a gains file; repeatable (with --uncertainty)")
                         ->check(not_empty()));
+}
+
+const CLI::Option* RobustFlags::options_given(const std::string& name) const {
+  for (const CLI::Option* option : options) {
+    if (option->get_name() == name && option->count() > 0) return option;
+  }
+  return nullptr;
 }
 
 std::optional<RobustSettings> RobustFlags::settings(const std::optional<UncertaintySet>& set) const {

@@ -55,30 +55,45 @@ int interrupted() {
 
 }  // namespace
 
+// The seed of the draws: --seed, or the draw seed a recorded robust objective stands with.
+std::uint64_t draw_seed(const SimulateCommand& command, const ModelRun& run, const std::string& source) {
+  if (!run.robust) return command.seed;
+  if (command.seed_option->count() == 0) return run.robust->draw_seed;
+  if (command.seed != run.robust->draw_seed) {
+    std::cerr << "fopid_tune: warning: --seed = " << command.seed << " overrides the draw seed "
+              << run.robust->draw_seed << " recorded in " << source << "\n";
+  }
+  return command.seed;
+}
+
 // The gains on N validation draws: the summary on stdout, draws.csv and draws.json in --out.
-int run_simulate_draws(const SimulateCommand& command, const Gains& gains, const std::vector<Scenario>& scenarios,
-                       const SimOptions& options, const UncertaintySet& set) {
+int run_simulate_draws(const SimulateCommand& command, const Gains& gains, const ModelRun& run, const std::string& source) {
+  const std::vector<Scenario>& scenarios = run.scenarios;
+  const SimOptions& options = run.options;
+  const UncertaintySet& set = *run.uncertainty;
   const std::int64_t draws = command.draws_option->count() > 0 ? command.draws : kDefaultValidationDraws;
   if (draws < 1 || draws > kMaxValidationDraws) {
     throw InputError("--draws = " + std::to_string(draws) + ": must be in [1, " +
                      std::to_string(kMaxValidationDraws) + "]");
   }
+  print_warnings(run);
+  const std::uint64_t seed = draw_seed(command, run, source);
   const TuningProblem problem(scenarios, options, command.threads, set,
                               job_evaluator(command.threads, command.rank_timeout_s));
   const StopOnSignal stop;  // Ctrl-C: nothing written
   std::optional<OutputFolder> folder;
   if (!command.out_dir.empty()) folder.emplace(command.out_dir, "simulate", "--out");
   const GainSetValidation scored =
-      validate_gain_sets(problem, command.seed, static_cast<std::size_t>(draws), {{"gains", gains}})[0];
+      validate_gain_sets(problem, seed, static_cast<std::size_t>(draws), {{"gains", gains}})[0];
   if (stop.requested()) return interrupted();
   if (folder) {
     folder->write("draws.csv", draw_costs_csv(scored));
     nlohmann::json settings = command.model.to_json(scenarios, options);
-    folder->write("draws.json", draw_summary_json(scored, set, command.seed, settings).dump(2) + "\n");
+    folder->write("draws.json", draw_summary_json(scored, set, seed, settings).dump(2) + "\n");
     if (stop.requested()) return interrupted();
     folder->commit();
   }
-  std::cout << "Gains: " << to_string(gains) << "\nUncertainty: " << set.file << ", seed " << command.seed
+  std::cout << "Gains: " << to_string(gains) << "\nUncertainty: " << set.file << ", seed " << seed
             << ", validation stream\n\n"
             << draw_summary_table(scored);
   return 0;
@@ -86,18 +101,20 @@ int run_simulate_draws(const SimulateCommand& command, const Gains& gains, const
 
 int run_simulate(const SimulateCommand& command) {
   // Everything is checked and simulated before the first file is written.
-  const Gains gains = parse_gains(command.gains, "--gains", paper_gains_names());
+  const RecordedController recorded = read_recorded_controller(command.gains, "--gains", paper_gains_names());
+  const Gains gains = recorded.gains;
   check_simulation_gains(gains, "--gains");  // any gains, not only those in the paper's box
-  const std::vector<Scenario> scenarios = command.model.scenarios();
-  const SimOptions base = command.model.sim_options(scenarios);
-  const std::optional<UncertaintySet> set = command.model.uncertainty_set(scenarios);
+  const ModelRun model_run = command.model.run(recorded);
+  const std::vector<Scenario>& scenarios = model_run.scenarios;
+  const SimOptions& base = model_run.options;
+  const std::optional<UncertaintySet>& set = model_run.uncertainty;
   if (!set) {
     for (const CLI::Option* option : {command.draws_option, command.seed_option, command.threads_option,
                                         command.rank_timeout_option}) {
       if (option->count() > 0) {
         throw InputError(option->get_name() + " = \"" + option->as<std::string>() +
                          "\": only used with --uncertainty (the draws are of an uncertainty set); give "
-                         "--uncertainty too, or leave it out");
+                         "--uncertainty too (or --gains of a robust tuning), or leave it out");
       }
     }
   }
@@ -116,7 +133,8 @@ int run_simulate(const SimulateCommand& command) {
       check_replaceable_file(command.out_dir + "/metrics.json", "--out");
     }
   }
-  if (set) return run_simulate_draws(command, gains, scenarios, base, *set);
+  if (set) return run_simulate_draws(command, gains, model_run, recorded.source);
+  print_warnings(model_run);
   const StopOnSignal stop;  // Ctrl-C: nothing written
   // The folder is checked (and made) before the work, and filled all at once after it; the
   // files an earlier simulate wrote there and this one does not (another scenario selection)

@@ -302,7 +302,7 @@ int run_tune(const TuneCommand& command, const std::string& command_line) {
   if (job.resume_from != nullptr) check_checkpoint_fits(resumed, job, job.resume_file);
   // Fail on a bad output before the long work, not after it.
   // The checks that create nothing first, so that a refused run leaves no new folder either.
-  check_tune_outputs(command, job.scenarios);
+  check_tune_outputs(command, job.scenarios, job.simulation);
   const OutputPlan outputs = output_plan(command);
   outputs.check();
   // Under mpirun the workers' start-up messages are taken here: a rank that cannot build the
@@ -340,7 +340,7 @@ int run_tune(const TuneCommand& command, const std::string& command_line) {
     if (command.out_file != "-") std::cerr << "wrote " << command.out_file << "\n";
   }
   warn_if_best_diverges(job, outcome);
-  const bool figures_drawn = write_tune_outputs(command, job.scenarios, result);
+  const bool figures_drawn = write_tune_outputs(command, result);
   return outcome.interrupted || !figures_drawn ? kInterruptedStatus : 0;
 }
 

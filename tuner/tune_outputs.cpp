@@ -7,8 +7,9 @@
 #include "output_plan.hpp"
 #include "stop_signal.hpp"
 #include "fopid/control/export.hpp"
+#include "fopid/outputs/controller_export.hpp"
 #include "fopid/outputs/plots.hpp"
-#include "fopid/outputs/result_export.hpp"
+#include "fopid/outputs/recorded_controller.hpp"
 #include "fopid/outputs/result_file.hpp"
 #include "fopid/support/errors.hpp"
 #include "fopid/tuning/paper_problem.hpp"
@@ -31,8 +32,20 @@ void report_written(const TuneCommand& command, const std::string& path) {
   if (!command.quiet && path != "-") std::cerr << "wrote " << path << "\n";
 }
 
-std::size_t memory_length(const TuneCommand& command) {
-  return ControllerExport::checked_memory_length(command.export_memory);
+// The export command that --export and --export-header are shorthands for: `fopid_tune export
+// RESULT --format F` (with --memory M for --export-memory M), no model flag.
+ExportCommand export_of(const TuneCommand& command, const std::string& format) {
+  ExportCommand e;
+  e.format = format;
+  if (command.export_memory_option != nullptr && command.export_memory_option->count() > 0) {
+    if (command.export_memory < 1 || static_cast<std::size_t>(command.export_memory) > kMaxExportMemory) {
+      throw InputError("--export-memory = " + std::to_string(command.export_memory) + ": must be in [1, " +
+                       std::to_string(kMaxExportMemory) + "]");
+    }
+    e.memory = command.export_memory;
+    e.memory_option = command.export_memory_option;  // given: export's --memory rule applies
+  }
+  return e;
 }
 
 }  // namespace
@@ -45,47 +58,55 @@ void add_tune_output_flags(CLI::App& tune, TuneCommand& command) {
           ->check(not_empty())
           ->capture_default_str();
   tune.add_option("--export", command.export_file,
-                  "also write the best gains alone as JSON, readable by --gains FILE (-: standard output)")
+                  "also write the best controller as JSON, readable by --gains FILE: what fopid_tune export RESULT "
+                  "--format json writes (-: standard output)")
       ->check(not_empty());
   tune.add_option("--export-header", command.export_header_file,
-                  "also write the best controller as a C99 header: gains, orders, T0, robot, GL weights "
+                  "also write the best controller as a C99 header: what fopid_tune export RESULT --format c writes "
                   "(-: standard output)")
       ->check(not_empty());
   command.export_memory_option =
       tune.add_option("--export-memory", command.export_memory,
-                      "--export-header: samples of error history M in the header's GL sums")
-          ->check(whole_number_of<int>())
-          ->capture_default_str();
+                      "--export, --export-header: export's --memory (full-memory GL's history; default: the "
+                      "longest run tuned on)")
+          ->check(whole_number_of<int>());
 }
 
-void check_tune_outputs(const TuneCommand& command, const std::vector<Scenario>& scenarios) {
+void check_tune_outputs(const TuneCommand& command, const std::vector<Scenario>& scenarios, const SimOptions& options) {
   if (command.plot_dir.empty()) {
     require_companion(command.gnuplot_option, command.gnuplot, "--plot", "the program that draws the figures");
   } else {
     require_gnuplot(command.gnuplot);
   }
-  if (command.export_header_file.empty()) {
-    require_companion(command.export_memory_option, std::to_string(command.export_memory), "--export-header",
-                      "the header's memory length");
-  } else {
-    // Checks T0 and robot agree across the scenarios with any gains, before the run.
-    controller_export_for(scenarios, paper_initial_gains(), memory_length(command), "");
+  if (command.export_header_file.empty() && command.export_file.empty()) {
+    require_companion(command.export_memory_option, std::to_string(command.export_memory),
+                      "--export or --export-header", "the export's memory length");
+    return;
+  }
+  // The export of any gains (the initial point's) on these scenarios and settings, before the
+  // run: T0 and robot agree across the scenarios, --export-memory fits the operator.
+  const ExportCommand e = export_of(command, "json");
+  implementation_for(paper_initial_gains(), scenarios, options,
+                     e.memory > 0 ? static_cast<std::size_t>(e.memory) : controller_spec_of(scenarios, options).longest_run_samples,
+                     Precision::double_precision, "");
+  if (e.memory > 0 && options.fractional.method != FractionalMethod::gl &&
+      options.fractional.method != FractionalMethod::gl_fft && options.fractional.method != FractionalMethod::gl_blocked) {
+    throw InputError("--export-memory = " + std::to_string(e.memory) + ": only for full-memory GL (gl, gl_fft) and " +
+                     "gl_blocked's blocks; " + std::string(to_string(options.fractional.method)) +
+                     " keeps what it was tuned with");
   }
 }
 
-bool write_tune_outputs(const TuneCommand& command, const std::vector<Scenario>& scenarios,
-                        const nlohmann::json& result) {
+bool write_tune_outputs(const TuneCommand& command, const nlohmann::json& result) {
   const ResultFile parsed = result_file_from_json(result, command.out_file);
-  if (!command.export_file.empty()) {
-    write_output(command.export_file, exported_gains_json(parsed), "--export");
-    report_written(command, command.export_file);
-  }
-  if (!command.export_header_file.empty()) {
-    const ControllerExport e =
-        controller_export_for(scenarios, parsed.optimal, memory_length(command), tuned_with_line(parsed),
-                              parsed.options.controller);
-    write_output(command.export_header_file, controller_c_header(e), "--export-header");
-    report_written(command, command.export_header_file);
+  const RecordedController recorded = recorded_controller_of(parsed);
+  for (const auto& [file, format, flag] : {std::tuple{command.export_file, "json", "--export"},
+                                           std::tuple{command.export_header_file, "c", "--export-header"}}) {
+    if (file.empty()) continue;
+    const ExportOutput out = make_export(export_of(command, format), recorded);
+    write_output(file, out.text, flag);
+    report_written(command, file);
+    if (!command.quiet) std::cerr << out.summary << "\n";
   }
   if (!command.plot_dir.empty()) {
     PlotOptions options;

@@ -36,12 +36,14 @@ void LoopAnalysisSettings::validate(LoopDomain domain, double sample_time_s) con
   }
 }
 
-OpenLoop::OpenLoop(const Gains& gains, LoopDomain domain, double sample_time_s)
-    : gains_(gains), domain_(domain), sample_time_s_(sample_time_s) {
+OpenLoop::OpenLoop(const Gains& gains, LoopDomain domain, double sample_time_s, const LoopElements& loop)
+    : gains_(gains), domain_(domain), sample_time_s_(sample_time_s), loop_(loop) {
   check_simulation_gains(gains, "loop analysis gains");
   if (!std::isfinite(sample_time_s) || sample_time_s <= 0) {
     throw InputError("loop analysis T0 = " + format_double(sample_time_s) + ": must be a finite number > 0");
   }
+  loop.validate();
+  filter_ = DerivativeFilter::of(loop.derivative_filter_s, sample_time_s);
   const bool discrete = domain == LoopDomain::discrete;
   integral_scale_ = discrete ? gains.Ki * std::pow(sample_time_s, gains.a) : gains.Ki;
   derivative_scale_ = discrete ? gains.Kd * std::pow(sample_time_s, -gains.b) : gains.Kd;
@@ -57,7 +59,26 @@ OpenLoop::Terms OpenLoop::terms_at_frequency(double omega) const {
     phase = (pi - theta) / 2;
   }
   return {std::polar(integral_scale_ * std::pow(magnitude, -gains_.a), -gains_.a * phase),
-          std::polar(derivative_scale_ * std::pow(magnitude, gains_.b), gains_.b * phase)};
+          std::polar(derivative_scale_ * std::pow(magnitude, gains_.b), gains_.b * phase) *
+              filter_at_frequency(omega)};
+}
+
+Complex OpenLoop::filter_at_frequency(double omega) const {
+  if (!loop_.filtered()) return 1.0;
+  if (domain_ == LoopDomain::continuous) return 1.0 / Complex(1.0, omega * loop_.derivative_filter_s);
+  return filter_.gain / (1.0 - filter_.pole * std::polar(1.0, -omega * sample_time_s_));
+}
+
+Complex OpenLoop::filter_log_slope(double omega) const {
+  if (!loop_.filtered()) return 0.0;
+  if (domain_ == LoopDomain::continuous) {
+    const Complex jwt(0.0, omega * loop_.derivative_filter_s);
+    return -jwt / (1.0 + jwt);
+  }
+  // θ d/dθ of −ln(1 − p e^{−jθ}), θ = ωT0.
+  const double theta = omega * sample_time_s_;
+  const Complex pz = filter_.pole * std::polar(1.0, -theta);
+  return -theta * Complex(0.0, 1.0) * pz / (1.0 - pz);
 }
 
 Complex OpenLoop::controller_at_frequency(double omega) const {
@@ -66,7 +87,9 @@ Complex OpenLoop::controller_at_frequency(double omega) const {
 }
 
 double OpenLoop::plant_phase_rad(double omega) const {
-  return domain_ == LoopDomain::continuous ? -pi : -pi - omega * sample_time_s_ / 2;
+  if (domain_ == LoopDomain::continuous) return -pi;
+  const double theta = omega * sample_time_s_;
+  return -pi - theta / 2 - static_cast<double>(loop_.latency_samples) * theta;
 }
 
 Complex OpenLoop::at_frequency(double omega) const {
@@ -87,30 +110,37 @@ Complex OpenLoop::log_slope(double omega) const {
   const Complex controller = gains_.Kp + integral + derivative;
   // ω d/dω of a power p of the factor is p times the power times ω d ln(factor)/dω: 1 for jω;
   // for 1 − e^{−jθ} it is θ j / (e^{jθ} − 1) = θ / (2 sin(θ/2)) e^{−jθ/2}.
+  // The derivative term holds F: its slope adds F's own.
+  const Complex filter = filter_log_slope(omega);
   if (domain_ == LoopDomain::continuous) {
-    return (-gains_.a * integral + gains_.b * derivative) / controller - 2.0;
+    return (-gains_.a * integral + (gains_.b + filter) * derivative) / controller - 2.0;
   }
   const double theta = omega * sample_time_s_;
   const double half = theta / 2;
   const Complex factor = std::polar(theta / (2.0 * std::sin(half)), -half);
-  // θ d ln G / dθ with ln G = ln cos(θ/2) − 2 ln sin(θ/2) − jθ/2 + const.
-  const Complex plant{theta * (-std::tan(half) / 2 - 1.0 / std::tan(half)), -half};
-  return factor * (-gains_.a * integral + gains_.b * derivative) / controller + plant;
+  // θ d ln (G z^−L) / dθ with ln G = ln cos(θ/2) − 2 ln sin(θ/2) − jθ/2 + const and
+  // ln z^−L = −jLθ.
+  const Complex plant{theta * (-std::tan(half) / 2 - 1.0 / std::tan(half)),
+                      -half - static_cast<double>(loop_.latency_samples) * theta};
+  return (factor * (-gains_.a * integral + gains_.b * derivative) + filter * derivative) / controller + plant;
 }
 
 Complex OpenLoop::at_offset(Complex delta) const {
   if (domain_ == LoopDomain::continuous) {
+    const Complex filter = loop_.filtered() ? 1.0 / (1.0 + loop_.derivative_filter_s * delta) : Complex(1.0);
     const Complex controller = gains_.Kp + integral_scale_ * std::pow(delta, -gains_.a) +
-                               derivative_scale_ * std::pow(delta, gains_.b);
+                               derivative_scale_ * std::pow(delta, gains_.b) * filter;
     return controller / (delta * delta);
   }
   // z = 1 + δ: 1 − z⁻¹ = δ / z, and G = T0² (2 + δ) / (2 δ²).
   const Complex z = 1.0 + delta;
   const Complex difference = delta / z;
+  const Complex filter = loop_.filtered() ? filter_.gain / (1.0 - filter_.pole / z) : Complex(1.0);
   const Complex controller = gains_.Kp + integral_scale_ * std::pow(difference, -gains_.a) +
-                             derivative_scale_ * std::pow(difference, gains_.b);
+                             derivative_scale_ * std::pow(difference, gains_.b) * filter;
   const double T0 = sample_time_s_;
-  return controller * (T0 * T0 * (2.0 + delta) / (2.0 * delta * delta));
+  const Complex latency = loop_.latency_samples > 0 ? std::pow(z, -loop_.latency_samples) : Complex(1.0);
+  return controller * (T0 * T0 * (2.0 + delta) / (2.0 * delta * delta)) * latency;
 }
 
 }  // namespace fopid

@@ -20,9 +20,9 @@ double common_sample_time(const std::vector<Scenario>& scenarios, const std::str
   return first.sample_time_s;
 }
 
-MarginPair stability_margins(const Gains& gains, double sample_time_s) {
-  return {loop_margins(OpenLoop(gains, LoopDomain::continuous, sample_time_s)),
-          loop_margins(OpenLoop(gains, LoopDomain::discrete, sample_time_s))};
+MarginPair stability_margins(const Gains& gains, double sample_time_s, const LoopElements& loop) {
+  return {loop_margins(OpenLoop(gains, LoopDomain::continuous, sample_time_s, loop)),
+          loop_margins(OpenLoop(gains, LoopDomain::discrete, sample_time_s, loop))};
 }
 
 StabilityAnalysis analyze_stability(const std::vector<Scenario>& scenarios, const Gains& gains,
@@ -31,7 +31,7 @@ StabilityAnalysis analyze_stability(const std::vector<Scenario>& scenarios, cons
   StabilityAnalysis analysis;
   analysis.gains = gains;
   analysis.sample_time_s = common_sample_time(scenarios, "analyze");
-  const MarginPair margins = stability_margins(gains, analysis.sample_time_s);
+  const MarginPair margins = stability_margins(gains, analysis.sample_time_s, options.loop);
   analysis.continuous = margins.continuous;
   analysis.discrete = margins.discrete;
   if (!with_probes) return analysis;

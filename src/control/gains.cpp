@@ -1,5 +1,7 @@
 #include "fopid/control/gains.hpp"
 
+#include "fopid/control/export.hpp"
+
 #include <cmath>
 #include <filesystem>
 
@@ -87,12 +89,14 @@ Gains gains_in_file(const std::string& path) {
   if (j.is_object() && j.contains("gains") && j.contains("total_cost")) {
     return gains_from_json(j["gains"], path + ": gains");
   }
-  if (j.is_object() && j.contains("tuned")) {
-    if (!j["tuned"].is_object()) {
+  if (j.is_object() && (j.contains("tuned") || j.contains("controller_spec"))) {
+    // An export of gains from no result says "tuned": null.
+    if (j.contains("tuned") && !j["tuned"].is_object() && !(j["tuned"].is_null() && j.contains("controller_spec"))) {
       throw InputError(path + ": tuned = " + json_excerpt(j["tuned"]) + ": must be an object");
     }
+    // An export: the gains beside what it says of them (read by recorded_controller.hpp).
     nlohmann::json gains = j;
-    gains.erase("tuned");
+    for (const char* key : kExportedControllerKeys) gains.erase(key);
     return gains_from_json(gains, path);
   }
   return gains_from_json(j, path);

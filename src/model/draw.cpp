@@ -1,5 +1,7 @@
 #include "fopid/model/draw.hpp"
 
+#include <cmath>
+
 namespace fopid {
 
 namespace {
@@ -18,6 +20,9 @@ enum class Part : std::uint64_t {
   disturbance_frequency = 9,
   disturbance_phase = 10,
   pose_noise = 11,
+  derivative_filter = 12,
+  latency = 13,
+  torque_rate_limit = 14,
 };
 
 CounterKey draw_key(const DrawKey& key) {
@@ -78,6 +83,18 @@ ScenarioDraw draw_scenario(const UncertaintySet& set, const Scenario& scenario, 
         distribution_quantile(d.amplitude_left_N_m, uniform_of(draw, Part::disturbance_amplitude_left)),
         distribution_quantile(d.frequency_rad_s, uniform_of(draw, Part::disturbance_frequency)),
         distribution_quantile(d.phase_rad, uniform_of(draw, Part::disturbance_phase))};
+  }
+  if (block.derivative_filter_s) {
+    out.derivative_filter_s =
+        distribution_quantile(*block.derivative_filter_s, uniform_of(draw, Part::derivative_filter));
+  }
+  if (block.latency_samples) {
+    out.latency_samples =
+        static_cast<int>(std::floor(distribution_quantile(*block.latency_samples, uniform_of(draw, Part::latency))));
+  }
+  if (block.torque_rate_limit_N_m_s) {
+    out.torque_rate_limit_N_m_s =
+        distribution_quantile(*block.torque_rate_limit_N_m_s, uniform_of(draw, Part::torque_rate_limit));
   }
   if (block.pose_noise) {
     out.pose_noise = PoseNoise(*block.pose_noise, draw.then(static_cast<std::uint64_t>(Part::pose_noise))

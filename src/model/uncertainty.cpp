@@ -125,6 +125,22 @@ const std::array<RobotField, 5>& robot_fields() {
   return fields;
 }
 
+// A loop element of a block (docs/model.md §11): its key and what values make sense.
+struct LoopField {
+  const char* key;
+  NumberRule support;
+  std::optional<Distribution> UncertaintyBlock::*member;
+};
+
+const std::array<LoopField, 3>& loop_fields() {
+  static const std::array<LoopField, 3> fields = {{
+      {"derivative_filter_s", NumberRule::non_negative(), &UncertaintyBlock::derivative_filter_s},
+      {"latency_samples", NumberRule::closed(0.0, kMaxDrawnLatencySamples), &UncertaintyBlock::latency_samples},
+      {"torque_rate_limit_N_m_s", NumberRule::positive(), &UncertaintyBlock::torque_rate_limit_N_m_s},
+  }};
+  return fields;
+}
+
 ExtraDisturbanceSpec extra_disturbance_from(const ObjectReader& r) {
   const std::string type = r.string("type");
   ExtraDisturbanceSpec spec;
@@ -168,6 +184,9 @@ UncertaintyBlock block_from(const ObjectReader& r) {
   if (const auto tau = r.optional_object("tau_max_N_m")) {
     block.tau_max_N_m = distribution_from(*tau, NumberRule::positive());
   }
+  for (const LoopField& field : loop_fields()) {
+    if (const auto spec = r.optional_object(field.key)) block.*field.member = distribution_from(*spec, field.support);
+  }
   if (const auto noise = r.optional_object("pose_noise")) {
     block.pose_noise = PoseNoiseSigma{noise->number("x_m", NumberRule::non_negative()),
                                       noise->number("y_m", NumberRule::non_negative()),
@@ -189,6 +208,9 @@ nlohmann::json block_to_json(const UncertaintyBlock& block) {
     }
   }
   if (block.tau_max_N_m) j["tau_max_N_m"] = distribution_to_json(*block.tau_max_N_m);
+  for (const LoopField& field : loop_fields()) {
+    if (const auto& spec = block.*field.member) j[field.key] = distribution_to_json(*spec);
+  }
   if (block.pose_noise) {
     j["pose_noise"] = {{"x_m", block.pose_noise->x_m},
                        {"y_m", block.pose_noise->y_m},
@@ -228,6 +250,9 @@ UncertaintyBlock UncertaintyBlock::over(const UncertaintyBlock& base) const {
           first_given(wheel_radius_right, base.wheel_radius_right),
           first_given(wheel_radius_left, base.wheel_radius_left),
           first_given(tau_max_N_m, base.tau_max_N_m),
+          first_given(derivative_filter_s, base.derivative_filter_s),
+          first_given(latency_samples, base.latency_samples),
+          first_given(torque_rate_limit_N_m_s, base.torque_rate_limit_N_m_s),
           first_given(pose_noise, base.pose_noise),
           first_given(extra_disturbance, base.extra_disturbance)};
 }

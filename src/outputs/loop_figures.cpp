@@ -6,6 +6,7 @@
 #include "fopid/analysis/loop_margins.hpp"
 #include "fopid/control/control_structure.hpp"
 #include "fopid/outputs/stability_report.hpp"
+#include "fopid/sim/simulate.hpp"
 #include "fopid/support/errors.hpp"
 #include "fopid/support/output_folder.hpp"
 #include "outputs/gnuplot_runner.hpp"
@@ -84,12 +85,13 @@ std::vector<std::string> loop_figure_names() {
   return {"bode_continuous", "bode_discrete", "nyquist_continuous", "nyquist_discrete"};
 }
 
-std::vector<std::string> plot_loop_figures(const Gains& gains, double sample_time_s, const std::string& title,
-                                           const std::string& out_dir, const PlotOptions& options) {
+std::vector<std::string> plot_loop_figures(const Gains& gains, double sample_time_s, const LoopElements& loop,
+                                           const std::string& title, const std::string& out_dir,
+                                           const PlotOptions& options) {
   options.validate();
   require_gnuplot(options.gnuplot);
-  const OpenLoop continuous(gains, LoopDomain::continuous, sample_time_s);
-  const OpenLoop discrete(gains, LoopDomain::discrete, sample_time_s);
+  const OpenLoop continuous(gains, LoopDomain::continuous, sample_time_s, loop);
+  const OpenLoop discrete(gains, LoopDomain::discrete, sample_time_s, loop);
   const LoopMargins mc = loop_margins(continuous), md = loop_margins(discrete);
   const double nyquist_rad_s = std::numbers::pi / sample_time_s;
   const auto rc = frequency_response(continuous, kLowest_rad_s, kHighestContinuous_rad_s, kFrequencies);
@@ -124,10 +126,19 @@ std::vector<std::string> plot_analysis_file(const nlohmann::json& analysis, cons
   const Gains gains = gains_from_json(top.field("gains"), source + ": gains");
   const double T0 = top.number("sample_time_s", NumberRule::positive());
   const ControllerSettings controller = ControllerSettings::from_json(top.field("controller"), source + ": controller");
+  // The loop elements as the settings record them (the rest of the settings documents the run).
+  LoopElements loop;
+  if (top.has("settings")) {
+    nlohmann::json settings = top.field("settings");
+    settings.erase("scenario_definitions");
+    settings.erase("scenario_selector");
+    loop = SimOptions::from_json(settings, source, "settings").loop;
+  }
   const std::string law = controller.structure == ControlStructure::offset_point
                               ? "offset point l=" + six_digits(controller.lookahead_m) + " m"
                               : std::string("paper's law");
-  return plot_loop_figures(gains, T0, to_string(gains) + ", " + law + ", T0 " + six_digits(T0) + " s", out_dir, options);
+  return plot_loop_figures(gains, T0, loop, to_string(gains) + ", " + law + ", T0 " + six_digits(T0) + " s", out_dir,
+                           options);
 }
 
 bool is_analysis_file(const std::string& path) {

@@ -110,6 +110,14 @@ std::string setting_label(const FigureSubject& subject) {
   if (o.controller.structure == ControlStructure::offset_point) {
     s += ", offset point l=" + format_double(o.controller.lookahead_m) + " m";
   }
+  // What a real loop adds (docs/model.md §11), when the run has it.
+  if (o.loop.filtered()) s += ", derivative filter " + legend_number(o.loop.derivative_filter_s) + " s";
+  if (o.loop.latency_samples > 0) s += ", latency " + count_of(static_cast<std::size_t>(o.loop.latency_samples), "sample");
+  if (o.loop.torque_rate_limit_N_m_s) s += ", rate limit " + legend_number(*o.loop.torque_rate_limit_N_m_s) + " N·m/s";
+  if (o.channel_weights != SimOptions{}.channel_weights) {
+    s += ", weights " + legend_number(o.channel_weights[0]) + "/" + legend_number(o.channel_weights[1]) + "/" +
+         legend_number(o.channel_weights[2]);
+  }
   const auto& limit = subject.scenarios.front().robot.tau_max_N_m;
   bool same_limit = true;
   for (const Scenario& sc : subject.scenarios) same_limit = same_limit && sc.robot.tau_max_N_m == limit;

@@ -93,10 +93,20 @@ std::string operator_text(const SimOptions& o) {
 
 // Which control law the result tuned (docs/model.md §2 or §9).
 std::string controller_text(const SimOptions& o) {
-  if (o.controller.structure == ControlStructure::offset_point) {
-    return "the offset-point controller (look-ahead " + g6(o.controller.lookahead_m) + " m, docs/model.md §9)";
+  std::string text = o.controller.structure == ControlStructure::offset_point
+                         ? "the offset-point controller (look-ahead " + g6(o.controller.lookahead_m) + " m, docs/model.md §9)"
+                         : "the paper's computed-torque controller";
+  // What a real loop adds (docs/model.md §11), when the run has it.
+  std::vector<std::string> loop;
+  if (o.loop.filtered()) loop.push_back("a derivative filter of " + g6(o.loop.derivative_filter_s) + " s");
+  if (o.loop.latency_samples > 0) loop.push_back("a latency of " + count_of(static_cast<std::size_t>(o.loop.latency_samples), "sample"));
+  if (o.loop.torque_rate_limit_N_m_s) loop.push_back("a torque-rate limit of " + g6(*o.loop.torque_rate_limit_N_m_s) + " N·m/s");
+  if (o.channel_weights != SimOptions{}.channel_weights) {
+    loop.push_back("channel weights " + g6(o.channel_weights[0]) + ", " + g6(o.channel_weights[1]) + ", " +
+                   g6(o.channel_weights[2]) + " on x, y, θ");
   }
-  return "the paper's computed-torque controller";
+  if (!loop.empty()) text += " with " + list_text(loop) + " (docs/model.md §11)";
+  return text;
 }
 
 // "without a torque limit" / "with a torque limit of 0.5 N·m per wheel".

@@ -16,8 +16,7 @@ const ResultRun& best_run(const ResultFile& r) {
 
 }  // namespace
 
-std::string exported_gains_json(const ResultFile& r) {
-  nlohmann::json j = gains_to_json(r.optimal);
+nlohmann::json tuned_json(const ResultFile& r) {
   const ResultRun& run = best_run(r);
   nlohmann::json tuned = {{"result", r.source},
                           {"optimizer", r.optimal_optimizer},
@@ -26,10 +25,10 @@ std::string exported_gains_json(const ResultFile& r) {
                           {"evaluations", run.evaluations},
                           {"budget", r.budget},
                           {"interrupted", result_interrupted(r)},
-                          {"controller", r.options.controller.to_json()}};
+                          {"controller", r.options.controller.to_json()},
+                          {"tuned_with", tuned_with_line(r)}};
   if (result_interrupted(r)) tuned["note"] = interruption_text(r);
-  j["tuned"] = tuned;
-  return j.dump(2) + "\n";
+  return tuned;
 }
 
 std::string tuned_with_line(const ResultFile& r) {

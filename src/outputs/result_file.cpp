@@ -1,5 +1,6 @@
 #include "fopid/outputs/result_file.hpp"
 
+#include <algorithm>
 #include <limits>
 
 #include "fopid/outputs/results.hpp"
@@ -127,41 +128,28 @@ ResultPareto read_pareto(const ObjectReader& top, Criterion criterion) {
 
 }  // namespace
 
-SimOptions sim_options_from_json(const nlohmann::json& j, const std::string& where) {
-  const ObjectReader reader(j, where, "settings");
-  SimOptions options;
-  options.criterion = criterion_from_string(reader.string("criterion"), reader.where("criterion"));
-  options.fractional.method =
-      fractional_method_from_string(reader.string("fractional"), reader.where("fractional"));
-  options.fractional.memory_length = static_cast<int>(reader.integer("memory_length", 1, 1 << 30));
-  options.fractional.block_length = static_cast<int>(reader.integer("block_length", 1, 1 << 30));
-  options.fractional.oustaloup_order =
-      static_cast<int>(reader.integer("oustaloup_order", 1, kMaxOustaloupOrder));
-  options.fractional.band_low_rad_s = reader.number("band_low_rad_s", NumberRule::positive());
-  options.fractional.band_high_rad_s = reader.number("band_high_rad_s", NumberRule::positive());
-  options.error_cap = reader.number("error_cap", NumberRule::positive());
-  // Files written before the offset point (issue 11) have no "controller": the paper's law.
-  if (reader.has("controller")) {
-    options.controller = ControllerSettings::from_json(reader.field("controller"), reader.where("controller"));
-  }
-  reader.finish();
-  return options;
-}
-
 ResultFile result_file_from_json(const nlohmann::json& j, const std::string& source) {
   const ObjectReader top(j, source, "");
   const std::string schema = top.string("schema");
-  if (schema != kResultSchema && schema != kResultSchemaV4 && schema != kResultSchemaV3 &&
-      schema != kResultSchemaV2 && schema != kResultSchemaV1) {
-    top.fail("schema", " = \"" + schema + "\": not a result file of fopid_tune tune (expected \"" +
-                           kResultSchema + "\", \"" + kResultSchemaV4 + "\", \"" + kResultSchemaV3 + "\", \"" +
-                           kResultSchemaV2 + "\" or \"" + kResultSchemaV1 + "\")");
+  const std::vector<std::string> schemas = {kResultSchema, kResultSchemaV5, kResultSchemaV4, kResultSchemaV3,
+                                            kResultSchemaV2, kResultSchemaV1};
+  if (std::find(schemas.begin(), schemas.end(), schema) == schemas.end()) {
+    top.fail("schema", " = \"" + schema + "\": not a result file of fopid_tune tune (expected \"" + schemas[0] +
+                           "\", \"" + schemas[1] + "\", \"" + schemas[2] + "\", \"" + schemas[3] + "\", \"" + schemas[4] +
+                           "\" or \"" + schemas[5] + "\")");
   }
+  // Settings that schema /5 and earlier could not hold: a file of theirs that has them was
+  // edited by hand, and an older reader would have refused it.
+  const bool has_loop_elements = schema == kResultSchema;
   const bool schema_v1 = schema == kResultSchemaV1;
   ResultFile r;
   r.source = source;
   r.command = top.string("command");
-  r.options = sim_options_from_json(top.field("settings"), source);
+  r.options = SimOptions::from_json(top.field("settings"), source, "settings");
+  if (!has_loop_elements && !(r.options.loop == LoopElements{} && r.options.channel_weights == SimOptions{}.channel_weights)) {
+    top.fail("settings", ": a loop element or channel weight in a file of schema \"" + schema +
+                             "\", which had none (only \"" + kResultSchema + "\" records them)");
+  }
   const ObjectReader bounds = top.object("bounds");
   for (std::size_t i = 0; i < kParameterCount; ++i) {
     const std::string name(kParameterNames[i]);
@@ -246,15 +234,25 @@ ResultFile result_file_from_json(const nlohmann::json& j, const std::string& sou
     }
     r.runs.push_back(std::move(out));
   }
-  const bool has_pareto = schema == kResultSchema || schema == kResultSchemaV4;
+  const bool has_draw_seed = schema == kResultSchema || schema == kResultSchemaV5;
+  const bool has_pareto = has_draw_seed || schema == kResultSchemaV4;
   const bool has_robust = has_pareto || schema == kResultSchemaV3;
   if (has_robust && !top.field("robust").is_null()) {
-    r.robust = read_robust(top, source, r.seed, schema == kResultSchema);
+    r.robust = read_robust(top, source, r.seed, has_draw_seed);
   }
   if (has_pareto && !(top.field("pareto").is_null() && top.field("multi_objective").is_null())) {
     r.pareto = read_pareto(top, r.options.criterion);
   }
   return r;
+}
+
+ControllerSpec result_spec(const ResultFile& result) {
+  std::optional<RobustObjective> robust;
+  if (result.robust) {
+    robust = RobustObjective{result.robust->uncertainty, result.robust->samples, result.robust->risk,
+                             result.robust->draw_seed};
+  }
+  return controller_spec_of(result.scenarios, result.options, std::move(robust));
 }
 
 ResultFile read_result_file(const std::string& path) {

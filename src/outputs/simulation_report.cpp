@@ -61,7 +61,7 @@ SimulationRecord simulation_record_from_json(const nlohmann::json& j, const std:
   nlohmann::json options = top.field("settings");
   options.erase("scenario_definitions");
   options.erase("scenario_selector");
-  record.options = sim_options_from_json(options, source);
+  record.options = SimOptions::from_json(options, source, "settings");
   const nlohmann::json& ids = top.field("scenario_ids");
   if (!ids.is_array() || ids.empty()) {
     top.fail("scenario_ids", " = " + json_excerpt(ids) + ": must be a non-empty array of ids");

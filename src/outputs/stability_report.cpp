@@ -30,10 +30,21 @@ std::string stability_markdown(const StabilityAnalysis& a, const SimOptions& opt
   out += options.controller.structure == ControlStructure::offset_point
              ? "offset-point controller (look-ahead " + six_digits(options.controller.lookahead_m) + " m)"
              : std::string("the paper's computed-torque controller");
-  out += ", T0 = " + six_digits(a.sample_time_s) + " s.\n\n";
+  out += ", T0 = " + six_digits(a.sample_time_s) + " s";
+  if (options.loop.filtered()) out += ", derivative filter " + six_digits(options.loop.derivative_filter_s) + " s";
+  if (options.loop.latency_samples > 0) out += ", latency " + std::to_string(options.loop.latency_samples) + " samples";
+  if (options.loop.torque_rate_limit_N_m_s) {
+    out += ", torque-rate limit " + six_digits(*options.loop.torque_rate_limit_N_m_s) + " N·m/s (not in the margins: "
+           "it is not linear)";
+  }
+  out += ".\n\n";
   out += "Loop margins of the idealised channel (a double integrator under the FOPID; exact in "
          "continuous time for the offset point, without the uncancelled m d v ω term for the paper's law; "
-         "the discrete form holds the commanded acceleration over each sample):\n\n";
+         "the discrete form holds the commanded acceleration over each sample";
+  if (options.loop.filtered() || options.loop.latency_samples > 0) {
+    out += ", and is the loop as deployed: with the derivative filter, and the latency as z^-L (docs/model.md §11)";
+  }
+  out += "):\n\n";
   out += "| domain | crossover (rad/s) | phase margin (°) | upper gain margin (dB) | lower gain margin (dB) | Ms | "
          "phase slope at crossover (°/decade) | closed loop stable (Nyquist) |\n";
   out += "|---|---|---|---|---|---|---|---|\n";

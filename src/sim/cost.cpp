@@ -47,6 +47,20 @@ double ScenarioMetrics::cost(Criterion criterion) const {
   return v[0] + v[1] + v[2];
 }
 
+double ScenarioMetrics::cost(Criterion criterion, const ChannelValues& weights) const {
+  const ChannelValues& v = values(criterion);
+  return weights[0] * v[0] + weights[1] * v[1] + weights[2] * v[2];
+}
+
+std::string channel_weights_error(const ChannelValues& weights) {
+  bool any = false;
+  for (const double w : weights) {
+    if (!(std::isfinite(w) && w >= 0)) return "each must be a finite number >= 0";
+    any = any || w > 0;
+  }
+  return any ? "" : "not all may be 0 (every gain set would cost 0)";
+}
+
 namespace {
 
 nlohmann::json channels(const ChannelValues& values) {

@@ -2,6 +2,8 @@
 
 namespace fopid {
 
+static_assert(kMaxDrawnLatencySamples == kMaxLatencySamples, "a set draws the latencies a loop may have");
+
 DrawnScenario::DrawnScenario(const CompiledScenario& compiled, const ScenarioDraw& draw)
     : compiled_(&compiled), draw_(draw), plant_(PlantCoefficients::of(draw.plant)) {
   const Scenario& scenario = compiled.scenario();
@@ -38,6 +40,18 @@ const double* DrawnScenario::disturbance_at_sample(std::size_t k) const {
 
 const double* DrawnScenario::pose_noise_at_sample(std::size_t k) const {
   return pose_noise_.empty() ? nullptr : pose_noise_.data() + 3 * k;
+}
+
+}  // namespace fopid
+
+namespace fopid {
+
+LoopElements DrawnScenario::loop_elements(const LoopElements& nominal) const {
+  LoopElements loop = nominal;
+  if (draw_.derivative_filter_s) loop.derivative_filter_s = *draw_.derivative_filter_s;
+  if (draw_.latency_samples) loop.latency_samples = *draw_.latency_samples;
+  if (draw_.torque_rate_limit_N_m_s) loop.torque_rate_limit_N_m_s = draw_.torque_rate_limit_N_m_s;
+  return loop;
 }
 
 }  // namespace fopid

@@ -11,13 +11,15 @@
 //   static constexpr bool kPoseNoise;                  // the controller sees a noisy pose
 //   const double* noise(std::size_t l, std::size_t k); // n_k = (nx, ny, nθ) of lane l (kPoseNoise)
 //   double limit(std::size_t l);                       // lane l's per-wheel clip, N·m (+∞: none)
+//   LoopElements loop(std::size_t l, const LoopElements& nominal);  // lane l's (docs/model.md §11)
+//   bool draws_derivative_filter();                    // the lanes' draws set the filter
 //   void integrate(std::size_t k, StateLanes<W>&, const double* tau_right, const double* tau_left);
 //                                                      // every lane's plant over [t_k, t_k+1]
 //
 //  * NominalLanes<W>  every lane the scenario's robot: one Plant, the robot's limit, the
 //                     scenario's disturbance, no pose noise (`draws` must be null).
 //  * DrawnLanes<W>    lane l the draw draws[l] (lanes from `count` on repeat draws[0]): its plant,
-//                     limit, disturbance and noise (docs/model.md §7).
+//                     limit, disturbance, noise and the loop elements it draws (docs/model.md §7).
 //
 // A drawn lane of no spread, no noise and the nominal limit computes the nominal lane's numbers
 // bit for bit: its noise is 0.0 (x + 0.0 = x), its limit the robot's (+∞ for none: clamping to ±∞
@@ -27,6 +29,7 @@
 #include <cstddef>
 #include <limits>
 
+#include "fopid/control/loop_elements.hpp"
 #include "fopid/model/plant.hpp"
 #include "fopid/sim/drawn_scenario.hpp"
 #include "fopid/sim/simulate.hpp"
@@ -51,6 +54,8 @@ class NominalLanes {
   }
 
   double limit(std::size_t /*lane*/) const { return limit_N_m_; }
+  LoopElements loop(std::size_t /*lane*/, const LoopElements& nominal) const { return nominal; }
+  bool draws_derivative_filter() const { return false; }
 
   void integrate(std::size_t k, StateLanes<W>& state, const double* tau_right, const double* tau_left) const {
     plant_.advance_lanes<W>(state, tau_right, tau_left, compiled_.disturbance_at_sample(k), step_s_, substeps_);
@@ -89,6 +94,9 @@ class DrawnLanes {
 
   const double* noise(std::size_t l, std::size_t k) const { return noise_[l] + noise_stride_[l] * k; }
   double limit(std::size_t l) const { return limit_N_m_[l]; }
+  LoopElements loop(std::size_t l, const LoopElements& nominal) const { return draws_[l]->loop_elements(nominal); }
+  // One set's draws: all set the filter, or none.
+  bool draws_derivative_filter() const { return draws_[0]->draws_derivative_filter(); }
 
   void integrate(std::size_t k, StateLanes<W>& state, const double* tau_right, const double* tau_left) const {
     const double* disturbance[W];

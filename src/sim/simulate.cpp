@@ -16,6 +16,7 @@
 #include "sim/lane_laws.hpp"
 #include "sim/lane_operators.hpp"
 #include "sim/lane_plants.hpp"
+#include "support/json_reader.hpp"
 #include "support/text.hpp"
 
 namespace fopid {
@@ -23,21 +24,72 @@ namespace fopid {
 void SimOptions::validate(double sample_time_s) const {
   controller.validate();
   fractional.validate(sample_time_s);
+  loop.validate();
+  if (const std::string broken = channel_weights_error(channel_weights); !broken.empty()) {
+    throw InputError("SimOptions::channel_weights = " + format_double(channel_weights[0]) + "," +
+                     format_double(channel_weights[1]) + "," + format_double(channel_weights[2]) + ": " + broken);
+  }
   if (!(std::isfinite(error_cap) && error_cap > 0)) {
     throw InputError("SimOptions::error_cap = " + format_double(error_cap) + ": must be > 0");
   }
 }
 
 nlohmann::json SimOptions::to_json() const {
-  return {{"criterion", std::string(to_string(criterion))},
-          {"fractional", std::string(to_string(fractional.method))},
-          {"memory_length", fractional.memory_length},
-          {"block_length", fractional.block_length},
-          {"oustaloup_order", fractional.oustaloup_order},
-          {"band_low_rad_s", fractional.band_low_rad_s},
-          {"band_high_rad_s", fractional.band_high_rad_s},
-          {"error_cap", error_cap},
-          {"controller", controller.to_json()}};
+  nlohmann::json j = {{"criterion", std::string(to_string(criterion))},
+                      {"fractional", std::string(to_string(fractional.method))},
+                      {"memory_length", fractional.memory_length},
+                      {"block_length", fractional.block_length},
+                      {"oustaloup_order", fractional.oustaloup_order},
+                      {"band_low_rad_s", fractional.band_low_rad_s},
+                      {"band_high_rad_s", fractional.band_high_rad_s},
+                      {"error_cap", error_cap},
+                      {"controller", controller.to_json()}};
+  const SimOptions defaults;
+  if (loop.derivative_filter_s != defaults.loop.derivative_filter_s) j["derivative_filter_s"] = loop.derivative_filter_s;
+  if (loop.latency_samples != defaults.loop.latency_samples) j["latency_samples"] = loop.latency_samples;
+  if (loop.torque_rate_limit_N_m_s) j["torque_rate_limit_N_m_s"] = *loop.torque_rate_limit_N_m_s;
+  if (channel_weights != defaults.channel_weights) {
+    j["channel_weights"] = {{"x", channel_weights[0]}, {"y", channel_weights[1]}, {"theta", channel_weights[2]}};
+  }
+  return j;
+}
+
+SimOptions SimOptions::from_json(const nlohmann::json& j, const std::string& file, const std::string& path) {
+  const ObjectReader reader(j, file, path);
+  SimOptions options;
+  options.criterion = criterion_from_string(reader.string("criterion"), reader.where("criterion"));
+  options.fractional.method =
+      fractional_method_from_string(reader.string("fractional"), reader.where("fractional"));
+  options.fractional.memory_length = static_cast<int>(reader.integer("memory_length", 1, 1 << 30));
+  options.fractional.block_length = static_cast<int>(reader.integer("block_length", 1, 1 << 30));
+  options.fractional.oustaloup_order =
+      static_cast<int>(reader.integer("oustaloup_order", 1, kMaxOustaloupOrder));
+  options.fractional.band_low_rad_s = reader.number("band_low_rad_s", NumberRule::positive());
+  options.fractional.band_high_rad_s = reader.number("band_high_rad_s", NumberRule::positive());
+  options.error_cap = reader.number("error_cap", NumberRule::positive());
+  // Files written before the offset point (issue 11) have no "controller": the paper's law.
+  if (reader.has("controller")) {
+    options.controller = ControllerSettings::from_json(reader.field("controller"), reader.where("controller"));
+  }
+  // Written only where they differ from their defaults (SimOptions::to_json), and absent from
+  // every file written before they existed: no filter, no latency, no rate limit, weights 1, 1, 1.
+  options.loop.derivative_filter_s =
+      reader.optional_number("derivative_filter_s", NumberRule::non_negative()).value_or(0.0);
+  if (reader.has("latency_samples")) {
+    options.loop.latency_samples = static_cast<int>(reader.integer("latency_samples", 0, kMaxLatencySamples));
+  }
+  options.loop.torque_rate_limit_N_m_s = reader.optional_number("torque_rate_limit_N_m_s", NumberRule::positive());
+  if (const auto weights = reader.optional_object("channel_weights")) {
+    options.channel_weights = {weights->number("x", NumberRule::non_negative()),
+                               weights->number("y", NumberRule::non_negative()),
+                               weights->number("theta", NumberRule::non_negative())};
+    weights->finish();
+    if (const std::string broken = channel_weights_error(options.channel_weights); !broken.empty()) {
+      reader.fail("channel_weights", ": " + broken);
+    }
+  }
+  reader.finish();
+  return options;
 }
 
 CompiledScenario::CompiledScenario(Scenario scenario) : scenario_(std::move(scenario)) {
@@ -80,16 +132,17 @@ bool finite_state(double x, double y, double theta, double v, double omega) {
 // set, `draws` one per lane) chosen once for the run. Unused lanes repeat the first candidate.
 // Every sample goes through the same named phases, in this order:
 //
-//   measure → retire diverged lanes → add costs → control → torques → trace → integrate
+//   measure → retire diverged lanes → add costs → control → torques → actuate → trace → integrate
 //
 // A phase touches only its own part of the state, so that what comes next has one place each.
-// A lane's plant lives in `integrate`, its torque limit in `compute_torques`, and with pose noise
-// its measured pose (true pose + the draw's noise) feeds `control` and `compute_torques`, while
-// `measure` keeps the true error for the costs and the divergence rule; without noise the
-// measured pose is the true one, read in place. The control law (docs/model.md §2 or §9) is what
-// `control` feeds the operator and what `compute_torques` makes of its output, both from the
-// measured pose; the clip to each lane's limit is the simulator's (the actuators'), the same for
-// every law.
+// A lane's plant lives in `integrate`, its torque limit in `compute_torques`, its latency and
+// torque-rate limit in `actuate` (docs/model.md §11), and with pose noise its measured pose (true
+// pose + the draw's noise) feeds `control` and `compute_torques`, while `measure` keeps the true
+// error for the costs and the divergence rule; without noise the measured pose is the true one,
+// read in place. The control law (docs/model.md §2 or §9) is what `control` feeds the operator
+// and what `compute_torques` makes of its output, both from the measured pose; the derivative
+// filter is `control`'s; the clip to each lane's limit is the simulator's (the actuators'), the
+// same for every law. A loop element no lane has costs nothing: its phase is skipped.
 template <std::size_t W, class Operator, class Law, class Plants>
 class LaneSimulation {
  public:
@@ -102,10 +155,11 @@ class LaneSimulation {
         count_(count),
         active_count_(count),
         lane_gains_(lane_gains(gains, count)),
-        controller_({lane_gains_, scenario_.robot, scenario_.sample_time_s, options.fractional, samples_}),
+        plants_(compiled, draws, count),
+        split_(options.loop.filtered() || plants_.draws_derivative_filter()),
+        controller_({lane_gains_, scenario_.robot, scenario_.sample_time_s, options.fractional, samples_, split_}),
         control_robot_(unlimited(scenario_.robot)),
         law_(options.controller, control_robot_),
-        plants_(compiled, draws, count),
         costs_(W, CostAccumulator(scenario_.sample_time_s, samples_, options.error_cap)) {
     assert(count >= 1 && count <= W);
     assert(samples_ >= 1);
@@ -118,6 +172,7 @@ class LaneSimulation {
       pose_.y = state_.y;
       pose_.theta = state_.theta;
     }
+    std::size_t longest_latency = 0;
     for (std::size_t l = 0; l < W; ++l) {
       active_[l] = l < count;
       state_.x[l] = scenario_.start.x;
@@ -125,6 +180,23 @@ class LaneSimulation {
       state_.theta[l] = scenario_.start.theta;
       state_.v[l] = scenario_.start_speed_m_s;
       state_.omega[l] = scenario_.start_yaw_rate_rad_s;
+      const LoopElements loop = plants_.loop(l, options.loop);
+      const DerivativeFilter filter = DerivativeFilter::of(loop.derivative_filter_s, scenario_.sample_time_s);
+      filter_pole_[l] = filter.pole;
+      filter_gain_[l] = filter.gain;
+      latency_[l] = static_cast<std::size_t>(loop.latency_samples);
+      longest_latency = std::max(longest_latency, latency_[l]);
+      rate_limited_ = rate_limited_ || loop.torque_rate_limit_N_m_s.has_value();
+      rate_step_N_m_[l] = loop.torque_rate_limit_N_m_s ? *loop.torque_rate_limit_N_m_s * scenario_.sample_time_s
+                                                       : std::numeric_limits<double>::infinity();
+      applied_right_[l] = applied_left_[l] = 0.0;
+      for (std::size_t c = 0; c < kChannels; ++c) filtered_[c][l] = 0.0;
+    }
+    // Row k mod (longest + 1) holds the torques computed at sample k: a lane of latency L reads
+    // them L samples later, the longest before they are overwritten.
+    if (longest_latency > 0) {
+      computed_right_ = sim::LaneMatrix<W>(longest_latency + 1);
+      computed_left_ = sim::LaneMatrix<W>(longest_latency + 1);
     }
   }
 
@@ -145,6 +217,7 @@ class LaneSimulation {
       add_costs(k);
       control(k, ref);
       compute_torques(ref);
+      actuate(k);
       add_effort();
       if (options_.record_trace) record_trace(k, ref, results);
       // The state after the last sample enters no cost: that integration is skipped.
@@ -152,7 +225,7 @@ class LaneSimulation {
     }
     for (std::size_t l = 0; l < count_; ++l) {
       results[l].metrics = costs_[l].metrics();
-      results[l].cost = results[l].metrics.cost(options_.criterion);
+      results[l].cost = results[l].metrics.cost(options_.criterion, options_.channel_weights);
     }
   }
 
@@ -242,10 +315,19 @@ class LaneSimulation {
   }
 
   // u_k = Kp ê_k + Ki I^a[ê]_k + Kd D^b[ê]_k on every channel of the law's error, which it
-  // forms from the measured pose.
+  // forms from the measured pose; split, u_k = (Kp ê_k + Ki I^a[ê]_k) + D_k with the derivative
+  // term filtered, D_k = pole D_{k−1} + gain d_k (loop_elements.hpp).
   void control(std::size_t k, const ReferencePoint& ref) {
     sin_cos_lanes<W>(pose_.theta, pose_.sin_theta, pose_.cos_theta);
-    controller_.update(k, law_.controller_error(ref, pose_, measured_error()), u_);
+    controller_.update(k, law_.controller_error(ref, pose_, measured_error()), u_, derivative_);
+    if (!split_) return;
+    for (std::size_t c = 0; c < kChannels; ++c) {
+#pragma omp simd
+      for (std::size_t l = 0; l < W; ++l) {
+        filtered_[c][l] = filter_pole_[l] * filtered_[c][l] + filter_gain_[l] * derivative_[c][l];
+        u_[c][l] += filtered_[c][l];
+      }
+    }
   }
 
   // The law's torques (the nominal robot, no limit) for u_k at the measured pose and the true
@@ -258,6 +340,37 @@ class LaneSimulation {
       const double limit = plants_.limit(l);
       tau_right_[l] = std::min(std::max(tau_right_[l], -limit), limit);
       tau_left_[l] = std::min(std::max(tau_left_[l], -limit), limit);
+    }
+  }
+
+  // The latency and the torque-rate limit (docs/model.md §11): the torques computed L samples ago
+  // (0 before the first L samples), each wheel's move from the last applied torque bounded by
+  // R T0 (+∞ for a lane without a limit, which then keeps its torque exactly).
+  void actuate(std::size_t k) {
+    if (computed_right_.rows() > 0) {
+      const std::size_t rows = computed_right_.rows();
+      double* right = computed_right_.row(k % rows);
+      double* left = computed_left_.row(k % rows);
+      for (std::size_t l = 0; l < W; ++l) {
+        right[l] = tau_right_[l];
+        left[l] = tau_left_[l];
+      }
+      for (std::size_t l = 0; l < W; ++l) {
+        const bool in_flight = k >= latency_[l];
+        const std::size_t from = in_flight ? (k - latency_[l]) % rows : 0;
+        tau_right_[l] = in_flight ? computed_right_.row(from)[l] : 0.0;
+        tau_left_[l] = in_flight ? computed_left_.row(from)[l] : 0.0;
+      }
+    }
+    if (!rate_limited_) return;
+#pragma omp simd
+    for (std::size_t l = 0; l < W; ++l) {
+      tau_right_[l] = std::min(std::max(tau_right_[l], applied_right_[l] - rate_step_N_m_[l]),
+                               applied_right_[l] + rate_step_N_m_[l]);
+      tau_left_[l] = std::min(std::max(tau_left_[l], applied_left_[l] - rate_step_N_m_[l]),
+                              applied_left_[l] + rate_step_N_m_[l]);
+      applied_right_[l] = tau_right_[l];
+      applied_left_[l] = tau_left_[l];
     }
   }
 
@@ -282,16 +395,24 @@ class LaneSimulation {
   const std::size_t count_;  // lanes that carry a candidate: 0 … count_−1
   std::size_t active_count_;
   const std::array<Gains, W> lane_gains_;
+  const Plants plants_;                  // each lane's plant, limit, disturbance, noise, loop elements
+  const bool split_;                     // the derivative term apart and filtered
   Operator controller_;
   const Robot control_robot_;            // the nominal robot without a limit (the law's)
   Law law_;
-  const Plants plants_;                  // each lane's plant, limit, disturbance and noise
   std::vector<CostAccumulator> costs_;   // one per lane
   bool active_[W];                       // not yet diverged (and carrying a candidate)
   StateLanes<W> state_;
   sim::MeasuredPoseLanes<W> pose_;       // q̂ (the state's own arrays without noise), sin, cos θ̂
   double noisy_x_[W], noisy_y_[W], noisy_theta_[W];  // q̂ = q + n (with pose noise)
   ChannelLanes<W> error_, measured_error_, u_;        // e (true), ê (measured: with noise), u
+  ChannelLanes<W> derivative_, filtered_;             // split: d_k, and D_k of the filter
+  double filter_pole_[W], filter_gain_[W];            // each lane's derivative filter
+  std::size_t latency_[W];                            // each lane's L, samples
+  sim::LaneMatrix<W> computed_right_, computed_left_;  // torques in flight (some lane's L > 0)
+  bool rate_limited_ = false;                         // some lane has a torque-rate limit
+  double rate_step_N_m_[W];                           // R T0 (+∞: none)
+  double applied_right_[W], applied_left_[W];         // τ_{k−1} (the rate limit's)
   double tau_right_[W], tau_left_[W];
 };
 

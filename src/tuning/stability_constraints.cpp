@@ -110,7 +110,7 @@ ConstraintCheck check_constraints(const StabilityConstraints& constraints, const
                                   const Gains& gains, const SimOptions& options) {
   constraints.validate(scenarios);
   ConstraintCheck check;
-  check.margins = stability_margins(gains, common_sample_time(scenarios, "StabilityConstraints"));
+  check.margins = stability_margins(gains, common_sample_time(scenarios, "StabilityConstraints"), options.loop);
   if (check_margin_constraints(constraints, check)) {
     for (const Scenario& s : scenarios) {
       check.probes.push_back(probe_scenario(s, gains, options, {constraints.probe_horizon_s}));
@@ -125,7 +125,7 @@ double cost_ceiling(const std::vector<Scenario>& scenarios, const SimOptions& op
   for (const Scenario& s : scenarios) {
     CostAccumulator worst(s.sample_time_s, s.sample_count(), options.error_cap);
     worst.charge_divergence(0);
-    total += worst.metrics().cost(options.criterion);
+    total += worst.metrics().cost(options.criterion, options.channel_weights);
   }
   return total;
 }

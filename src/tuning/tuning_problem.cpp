@@ -163,7 +163,7 @@ std::vector<ConstraintCheck> TuningProblem::check_all(std::span<const Gains> gai
   std::vector<char> probe(gains.size(), 0);
   const double T0 = plain_scenarios_.front().sample_time_s;
   parallel_for(gains.size(), threads_, [&](std::size_t c) {
-    checks[c].margins = stability_margins(gains[c], T0);
+    checks[c].margins = stability_margins(gains[c], T0, options_.loop);
     probe[c] = check_margin_constraints(constraints_, checks[c]) ? 1 : 0;
   });
   std::vector<std::size_t> probed;

@@ -74,6 +74,9 @@ void make_fixtures(const TempDir& dir) {
   write_file(dir.file("u_negative.json"), u + R"("default": {"pose_noise": {"x_m": -0.001, "y_m": 0, "theta_rad": 0}}})");
   write_file(dir.file("u_type.json"), u + R"("default": {"mass_kg": "heavy"}})");
   write_file(dir.file("u_scenario.json"), u + R"("default": {}, "scenarios": {"cirle": {}}})");
+  write_file(dir.file("u_latency.json"), u + R"("default": {"latency_samples": {"type": "fixed", "value": 2000}}})");
+  write_file(dir.file("u_filter.json"), u + R"("default": {"derivative_filter_s": {"type": "uniform", "low": -1, "high": 1}}})");
+  write_file(dir.file("u_rate.json"), u + R"("default": {"torque_rate_limit_N_m_s": {"type": "fixed", "value": 0}}})");
   // A key twice: JSON leaves it undefined, and "last one wins" silently changed the robot.
   write_file(dir.file("gains_dup.json"), R"({"Kp": 1, "Ki": 1, "Kd": 1, "a": 0.5, "b": 0.5, "Kp": 2})");
   write_file(dir.file("robot_dup.json"), replace_all(read_file(source_path("scenarios/robot.json")),
@@ -268,7 +271,10 @@ const char* const kTuneFlagCases[][2] = {
     {"--checkpoint -", "--checkpoint = \"-\": must be a file (it is rewritten during the run; write ./- for a file named \"-\")"},
     {"--plot -", "--plot = \"-\": must be a folder (standard output cannot hold one; write ./- for a folder named \"-\")"},
     // flags that only change an output that is not asked for
-    {"--export-memory 100", "--export-memory = 100: only used with --export-header (it sets the header's memory length); give --export-header too, or leave it out"},
+    {"--export-memory 100", "--export-memory = 100: only used with --export or --export-header (it sets the export's memory length); give --export or --export-header too, or leave it out"},
+    {"--export-memory 0 --export {dir}/e.json", "--export-memory = 0: must be in [1, 1000000]"},
+    {"--export-memory x --export {dir}/e.json", "--export-memory = \"x\": must be a whole number"},
+    {"--fractional gl_short --export-memory 100 --export-header {dir}/e.h", "--export-memory = 100: only for full-memory GL (gl, gl_fft) and gl_blocked's blocks; gl_short keeps what it was tuned with"},
     {"--gnuplot gnuplot", "--gnuplot = gnuplot: only used with --plot (it sets the program that draws the figures); give --plot too, or leave it out"},
     // --checkpoint and --resume
     {"--checkpoint {dir}/a_folder", "--checkpoint = {dir}/a_folder: cannot write: is a folder"},
@@ -298,6 +304,27 @@ const char* const kTuneFlagCases[][2] = {
     {"--error-cap nan", "--error-cap = \"nan\": must be a finite number"},
     {"--controller pid", "--controller = \"pid\": unknown controller (expected one of: paper, offset_point)"},
     {"--controller offset_point --lookahead 0", "--lookahead = 0: must be a finite number > 0"},
+    // what a real loop adds (docs/model.md section 11), and the channel weights
+    {"--derivative-filter -0.1", "--derivative-filter = -0.1: must be a finite number >= 0 (s; 0: no filter)"},
+    {"--derivative-filter nan", "--derivative-filter = \"nan\": must be a finite number"},
+    {"--derivative-filter ''", "--derivative-filter = \"\": must be a finite number"},
+    {"--latency -1", "--latency = -1: must be in [0, 1000] (whole samples)"},
+    {"--latency 1001", "--latency = 1001: must be in [0, 1000] (whole samples)"},
+    {"--latency 1.5", "--latency = \"1.5\": must be a whole number"},
+    {"--latency", "--latency: 1 required INT missing"},
+    {"--torque-rate-limit 0", "--torque-rate-limit = 0: must be a finite number > 0 (N m/s per wheel)"},
+    {"--torque-rate-limit -2", "--torque-rate-limit = -2: must be a finite number > 0 (N m/s per wheel)"},
+    {"--torque-rate-limit inf", "--torque-rate-limit = \"inf\": must be a finite number"},
+    {"--channel-weights 1,1", "--channel-weights = \"1,1\": expected three finite numbers x,y,theta (e.g. 1,1,0.5: the weights of the x, y and heading errors in the cost)"},
+    {"--channel-weights 1,1,1,1", "--channel-weights = \"1,1,1,1\": expected three finite numbers x,y,theta"},
+    {"--channel-weights 1,x,1", "--channel-weights = \"1,x,1\": expected three finite numbers x,y,theta"},
+    {"--channel-weights 1,nan,1", "--channel-weights = \"1,nan,1\": expected three finite numbers x,y,theta"},
+    {"--channel-weights ''", "--channel-weights = \"\": expected three finite numbers x,y,theta"},
+    {"--channel-weights 1,-1,1", "--channel-weights = 1,-1,1: each must be a finite number >= 0"},
+    {"--channel-weights 0,0,0", "--channel-weights = 0,0,0: not all may be 0 (every gain set would cost 0)"},
+    {"--uncertainty {dir}/u_latency.json", "{dir}/u_latency.json: default.latency_samples.value = 2000: must be in [0, 1000]"},
+    {"--uncertainty {dir}/u_filter.json", "{dir}/u_filter.json: default.derivative_filter_s.low = -1: must be >= 0"},
+    {"--uncertainty {dir}/u_rate.json", "{dir}/u_rate.json: default.torque_rate_limit_N_m_s.value = 0: must be > 0"},
     // stability constraints (issue 11)
     {"--min-phase-margin 0", "--min-phase-margin = 0: must be in (0, 90] degrees"},
     {"--min-phase-margin 95", "--min-phase-margin = 95: must be in (0, 90] degrees"},
@@ -532,6 +559,42 @@ const char* const kSimulateFlagCases[][2] = {
 
 INSTANTIATE_TEST_SUITE_P(Catalogue, SimulateFlag,
                          ::testing::ValuesIn(rows<BadInput>(kSimulateFlagCases)));
+
+// ---- export ------------------------------------------------------------------------------------
+
+class ExportFlag : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(ExportFlag, OneLineExitTwoOutputsUntouched) {
+  TempDir dir;
+  make_fixtures(dir);
+  // The input first (a positional word), then the case's flags.
+  const std::string arguments = GetParam().arguments;
+  const std::string command = with_defaults(arguments.rfind("{dir}", 0) == 0 ? "export" : "export {dir}/gains_ok.json",
+                                            {{"--format", "c"}, {"--out", "{dir}/c.h"}}, arguments);
+  expect_refused(dir, command, GetParam().message);
+}
+
+const char* const kExportFlagCases[][2] = {
+    {"--format yaml", "--format = \"yaml\": unknown format (expected one of: json, c)"},
+    {"--format ''", "--format = \"\": unknown format (expected one of: json, c)"},
+    {"--precision half", "--precision = \"half\": unknown precision (expected one of: double, float)"},
+    {"--memory 0", "--memory = 0: must be in [1, 1000000]"},
+    {"--memory 1000001", "--memory = 1000001: must be in [1, 1000000]"},
+    {"--memory x", "--memory = \"x\": must be a whole number"},
+    {"--fractional oustaloup --memory 10", "--memory = 10: only for full-memory GL (gl, gl_fft) and gl_blocked's blocks; oustaloup keeps what it was tuned with"},
+    {"--latency -2", "--latency = -2: must be in [0, 1000] (whole samples)"},
+    {"--channel-weights 0,0,0", "--channel-weights = 0,0,0: not all may be 0"},
+    {"--out {dir}/gains_ok.json", "--out = {dir}/gains_ok.json: would replace the input input file = {dir}/gains_ok.json"},
+    {"--out {dir}/a_folder", "--out = {dir}/a_folder: cannot write: is a folder"},
+    {"--out ''", "--out = \"\": must not be empty"},
+    {"{dir}/missing.json", "{dir}/missing.json: file not found"},
+    {"{dir}/gains_negative.json", "{dir}/gains_negative.json Kp = -2: gains must be >= 0"},
+    {"{dir}/gains_typo.json", "{dir}/gains_typo.json: c = 1: unknown field"},
+    {"{dir}/result_like.json", "{dir}/result_like.json: Kp: missing (a required field)"},
+    {"{dir}/gains_ok.json --stray", "The following argument was not expected: --stray"},
+};
+
+INSTANTIATE_TEST_SUITE_P(Catalogue, ExportFlag, ::testing::ValuesIn(rows<BadInput>(kExportFlagCases)));
 
 // ---- analyze -----------------------------------------------------------------------------------
 

@@ -26,7 +26,7 @@ using testing_support::source_path;
 using testing_support::TempDir;
 using testing_support::write_file;
 
-const std::vector<std::string> kCommands = {"tune", "simulate", "plot", "eval", "report", "study", "analyze"};
+const std::vector<std::string> kCommands = {"tune", "simulate", "plot", "eval", "report", "study", "analyze", "export"};
 
 // The flags a command's --help lists ("--budget", ...), without -h/--help.
 std::set<std::string> help_flags(const std::string& command) {

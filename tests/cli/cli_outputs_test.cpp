@@ -34,9 +34,10 @@ using testing_support::TempDir;
 using testing_support::write_file;
 
 // The five gains of an --export file (without its "tuned" record).
+// The five gains of an exported file (without what it says of their controller).
 nlohmann::json gains_of(const std::string& export_file) {
   nlohmann::json j = nlohmann::json::parse(read_file(export_file));
-  j.erase("tuned");
+  for (const char* key : {"schema", "controller_spec", "implementation", "closed_loop", "tuned"}) j.erase(key);
   return j;
 }
 

@@ -36,7 +36,7 @@ TEST(CliPareto, TuneWritesTheFrontItsKneeAndTheReferencesTheSameForAnyThreadCoun
   EXPECT_EQ(repeatable_result(dir.file("one.json")), repeatable_result(dir.file("two.json")));
 
   const auto j = nlohmann::json::parse(read_file(dir.file("one.json")));
-  EXPECT_EQ(j["schema"], "fopid-tune/result/5");
+  EXPECT_EQ(j["schema"], "fopid-tune/result/6");
   EXPECT_EQ(j["criterion"], "iae");
   const auto& front = j["pareto"];
   ASSERT_GE(front.size(), 3u);

@@ -29,7 +29,7 @@ TEST(CliTune, WritesEveryFieldOfTheResultAndTable1) {
   }
   EXPECT_EQ(testing_support::read_file(dir.file("r/table1.md")), r.out);
   const auto j = nlohmann::json::parse(testing_support::read_file(out));
-  EXPECT_EQ(j["schema"], "fopid-tune/result/5");
+  EXPECT_EQ(j["schema"], "fopid-tune/result/6");
   for (const char* key : {"version", "command", "scenarios", "criterion", "fractional", "budget", "seed",
                           "threads", "bounds", "table1", "paper", "runs", "robust", "metric_units"}) {
     EXPECT_TRUE(j.contains(key)) << key;

@@ -20,8 +20,10 @@ TEST(FlagNames, LibraryFieldsBecomeFlags) {
   EXPECT_EQ(in_flag_names("RunOptions::budget = 0: must be >= 1"), "--budget = 0: must be >= 1");
   EXPECT_EQ(in_flag_names("RunOptions::population = 50: must be <= 100000 and <= RunOptions::budget (20)"),
             "--population = 50: must be <= 100000 and <= --budget (20)");
-  EXPECT_EQ(in_flag_names("ControllerExport::robot: scenarios a and b have different robots"),
-            "--export-header: scenarios a and b have different robots");
+  EXPECT_EQ(in_flag_names("LoopElements::latency_samples = -1: must be in [0, 1000] (whole samples)"),
+            "--latency = -1: must be in [0, 1000] (whole samples)");
+  EXPECT_EQ(in_flag_names("ControllerExport::memory = 0: must be in [1, 1000000]"),
+            "--memory = 0: must be in [1, 1000000]");
   EXPECT_EQ(flag_of_field("TuningProblem::threads"), "--threads");
   EXPECT_EQ(flag_of_field("ControllerExport::gains"), "");
 }
@@ -88,7 +90,8 @@ std::vector<std::filesystem::path> files_under(const std::string& root) {
 // Every "Type::member" in a string of the library is a field some flag sets, or one of these,
 // which no flag sets (a library caller's mistake, or an internal error's origin).
 const std::set<std::string> kFieldsWithoutFlag = {
-    "ControllerExport::gains",       "EvolutionaryOptimizer::resume", "FractionalOperator::step",
+    "ControllerExport::gains",       "ControllerExport::sample_time_s", "EvolutionaryOptimizer::resume",
+    "FopidController::update_parts", "FractionalOperator::step",
     "NloptDetails::of",
     "NloptOptimizer::name",          "NloptOptimizer::population",    "OnlineConvolution::step",
     "OutputFolder::add",             "ParetoArchive::add",

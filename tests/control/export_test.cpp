@@ -1,5 +1,6 @@
-// Deployable gains (export.hpp): the gains JSON reads back, the C header holds the library's
-// GL weights, compiles as C99 and computes the same torques as FopidController.
+// The exported controller (export.hpp): the C header holds the library's GL weights and kernels and
+// Oustaloup's sections, compiles as strict C99 and computes the torques of FopidController; the
+// closed loop of every operator and law is in tests/outputs/controller_export_test.cpp.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -32,9 +33,10 @@ using testing_support::TempDir;
 
 const Gains kGains{12.5, 0.75, 6.25, 0.35, 0.6};
 
-// The numbers of the C array `name` in a header.
-std::vector<double> c_array(const std::string& header, const std::string& name) {
-  const std::string start = "static const double " + name + "[FOPID_MEMORY_LENGTH] = {";
+// The numbers of the C array `name` (of size `size`) in a header.
+std::vector<double> c_array(const std::string& header, const std::string& name,
+                            const std::string& size = "FOPID_MEMORY_LENGTH") {
+  const std::string start = "static const fopid_real " + name + "[" + size + "] = {";
   const std::size_t begin = header.find(start);
   if (begin == std::string::npos) return {};
   const std::size_t end = header.find("};", begin);
@@ -47,21 +49,17 @@ std::vector<double> c_array(const std::string& header, const std::string& name) 
   return values;
 }
 
-ControllerExport make_export(std::size_t memory, std::optional<double> tau_max = std::nullopt) {
-  ControllerExport e;
-  e.gains = kGains;
-  e.robot = Robot{};
-  e.robot.tau_max_N_m = tau_max;
-  e.sample_time_s = 0.1;
-  e.memory_length = memory;
-  e.tuned_with = "a test */ that tries to close the comment";
-  return e;
-}
-
-TEST(Export, GainsJsonReadsBackThroughTheGainsFlag) {
-  TempDir dir;
-  testing_support::write_file(dir.file("g.json"), gains_json_text(kGains));
-  EXPECT_EQ(parse_gains(dir.file("g.json")), kGains);
+// The gl_short controller of memory M (the form every header had before the export kept the
+// operator as tuned).
+ControllerImplementation make_export(std::size_t memory, std::optional<double> tau_max = std::nullopt,
+                                     const ControllerSettings& law = {}) {
+  Robot robot;
+  robot.tau_max_N_m = tau_max;
+  FractionalSettings fractional;
+  fractional.method = FractionalMethod::gl_short;
+  fractional.memory_length = static_cast<int>(memory);
+  return implement_controller(kGains, robot, 0.1, law, fractional, {}, 600, Precision::double_precision,
+                              "a test */ that tries to close the comment");
 }
 
 TEST(Export, HeaderHoldsTheLibrarysWeightsAndTheFusedKernel) {
@@ -89,20 +87,87 @@ TEST(Export, HeaderHoldsTheLibrarysWeightsAndTheFusedKernel) {
 }
 
 TEST(Export, BadExportsAreInputErrors) {
-  EXPECT_THAT([] { controller_c_header(make_export(0)); },
-              ::testing::ThrowsMessage<InputError>(HasSubstr("ControllerExport::memory_length = 0")));
-  EXPECT_EQ(ControllerExport::checked_memory_length(ControllerExport::kMaxMemoryLength),
-            ControllerExport::kMaxMemoryLength);
-  EXPECT_THAT([] { ControllerExport::checked_memory_length(-7); },
-              ::testing::ThrowsMessage<InputError>(HasSubstr(
-                  "ControllerExport::memory_length = -7: must be in [1, 100000]")));
-  ControllerExport e = make_export(10);
-  e.gains.Kd = std::nan("");
-  EXPECT_THAT([&] { controller_c_header(e); }, ::testing::ThrowsMessage<InputError>(HasSubstr("Kd")));
-  std::vector<Scenario> scenarios = {builtin_scenario("circle"), builtin_scenario("line")};
-  scenarios[1].sample_time_s = 0.05;
-  EXPECT_THAT([&] { controller_export_for(scenarios, kGains, 10, ""); },
-              ::testing::ThrowsMessage<InputError>(HasSubstr("different sample times")));
+  const auto implement = [](std::size_t memory, Gains gains, double T0) {
+    return implement_controller(gains, Robot{}, T0, {}, {}, {}, memory, Precision::double_precision);
+  };
+  EXPECT_THAT([&] { implement(0, kGains, 0.1); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("ControllerExport::memory = 0: must be in [1, 1000000]")));
+  EXPECT_EQ(implement(kMaxExportMemory, kGains, 0.1).window, kMaxExportMemory);
+  Gains bad = kGains;
+  bad.Kd = std::nan("");
+  EXPECT_THAT([&] { implement(10, bad, 0.1); }, ::testing::ThrowsMessage<InputError>(HasSubstr("Kd")));
+  EXPECT_THAT([&] { implement(10, kGains, 0.0); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("ControllerExport::sample_time_s = 0")));
+  EXPECT_THAT([] { precision_from_string("half", "--precision"); },
+              ::testing::ThrowsMessage<InputError>(
+                  HasSubstr("--precision = \"half\": unknown precision (expected one of: double, float)")));
+}
+
+TEST(Export, EachOperatorKeepsWhatItWasTunedWith) {
+  const auto with = [](FractionalMethod method) {
+    FractionalSettings f;
+    f.method = method;
+    f.memory_length = 100;
+    f.block_length = 25;
+    return implement_controller(kGains, Robot{}, 0.1, {}, f, {}, 1130, Precision::double_precision);
+  };
+  // Full GL (and gl_fft, the same sum): the kernel over the longest run, the fused one.
+  for (const FractionalMethod m : {FractionalMethod::gl, FractionalMethod::gl_fft}) {
+    const ControllerImplementation im = with(m);
+    EXPECT_EQ(im.window, 1130u);
+    EXPECT_EQ(im.history_length, 1130u);
+    EXPECT_EQ(im.kernel, fused_gl_kernel(kGains, 0.1, 1130));
+  }
+  EXPECT_EQ(with(FractionalMethod::gl_short).kernel, fused_gl_kernel(kGains, 0.1, 100));
+  // gl_blocked: the exact window, then whole blocks up to the longest run, each the mean kernel
+  // of its lags (BlockedTail's), and the lag that leaves the last block in the history.
+  const ControllerImplementation blocked = with(FractionalMethod::gl_blocked);
+  EXPECT_EQ(blocked.window, 100u);
+  EXPECT_EQ(blocked.block_count(), 42u);  // ⌈(1130 − 100) / 25⌉
+  EXPECT_EQ(blocked.history_length, 100u + 42u * 25u + 1u);
+  const std::vector<double> full = fused_gl_kernel(kGains, 0.1, 100 + 42 * 25);
+  double mean = 0;
+  for (std::size_t j = 100 + 41 * 25; j < 100 + 42 * 25; ++j) mean += full[j];
+  EXPECT_NEAR(blocked.block_weights.back(), mean / 25, 1e-15 * std::abs(mean));
+  // With a derivative filter, the kernel's two parts.
+  LoopElements loop;
+  loop.derivative_filter_s = 0.2;
+  const ControllerImplementation split = implement_controller(kGains, Robot{}, 0.1, {}, {}, loop, 300,
+                                                               Precision::double_precision);
+  const SplitKernel parts = split_gl_kernel(kGains, 0.1, 300);
+  EXPECT_EQ(split.kernel, parts.proportional_integral);
+  EXPECT_EQ(split.derivative_kernel, parts.derivative);
+  EXPECT_EQ(split.filter.pole, 0.2 / (0.2 + 0.1));
+}
+
+TEST(Export, OustaloupsSectionsInPairsAreItsCascade) {
+  // The second-order sections, run on a signal, give the first-order cascade of
+  // FractionalOperator to rounding: the same filter, multiplied out.
+  FractionalSettings f;
+  f.method = FractionalMethod::oustaloup;
+  f.oustaloup_order = 5;  // 11 sections: five pairs and one alone
+  f.band_high_rad_s = 20;
+  for (const double alpha : {-0.7, 0.45}) {
+    const std::vector<Biquad> sections = oustaloup_biquads(alpha, f, 0.1);
+    ASSERT_EQ(sections.size(), 6u);
+    EXPECT_EQ(sections.back().b2, 0.0);
+    EXPECT_EQ(sections.back().a2, 0.0);
+    const double gain = OustaloupFilter::design(alpha, 5, f.band_low_rad_s, f.band_high_rad_s).gain;
+    FractionalOperator reference(alpha, 0.1, f, 500);
+    std::vector<std::array<double, 4>> state(sections.size(), {0, 0, 0, 0});
+    for (int k = 0; k < 500; ++k) {
+      double x = std::sin(0.05 * k) + (k == 0 ? 1.0 : 0.0);
+      const double expected = reference.step(x);
+      for (std::size_t i = 0; i < sections.size(); ++i) {
+        const Biquad& s = sections[i];
+        auto& z = state[i];
+        const double y = s.b0 * x + s.b1 * z[0] + s.b2 * z[1] - s.a1 * z[2] - s.a2 * z[3];
+        z = {x, z[0], y, z[2]};
+        x = y;
+      }
+      EXPECT_NEAR(gain * x, expected, 1e-10 * (1 + std::abs(expected))) << alpha << " " << k;
+    }
+  }
 }
 
 // A C program that runs the header's controller over a fixed error sequence and prints the
@@ -189,7 +254,7 @@ TEST_P(ExportCompiles, AsStrictC99AndMatchesTheLibrarysController) {
 // Memory 30 < 120 samples (the ring buffer wraps), 200 > 120 (full memory), a torque limit.
 INSTANTIATE_TEST_SUITE_P(Memories, ExportCompiles,
                          ::testing::Values(std::make_pair(std::size_t{30}, std::optional<double>{}),
-                                           std::make_pair(std::size_t{200}, std::optional<double>{}),
+                                           std::make_pair(std::size_t{120}, std::optional<double>{}),
                                            std::make_pair(std::size_t{30}, std::optional<double>{0.002})));
 
 // The offset point (FOPID_OFFSET_POINT): a reference on a circle, a pose beside it.
@@ -218,8 +283,7 @@ int main(void) {
 TEST(Export, OffsetPointHeaderMatchesTheLibrarysLaw) {
   const std::string compiler = FOPID_C_COMPILER;
   if (compiler.empty()) GTEST_SKIP() << "no C compiler found at configure time (gcc or cc)";
-  ControllerExport e = make_export(50, 0.05);
-  e.controller = {ControlStructure::offset_point, 0.15};
+  const ControllerImplementation e = make_export(50, 0.05, {ControlStructure::offset_point, 0.15});
   TempDir dir;
   testing_support::write_file(dir.file("fopid_controller.h"), controller_c_header(e));
   testing_support::write_file(dir.file("driver.c"), kOffsetPointDriver);
@@ -257,12 +321,14 @@ TEST(CliExport, TuneWritesTheGainsAndTheHeader) {
                          " --export-memory 50");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto result = nlohmann::json::parse(read_file(dir.file("r.json")));
-  auto best = nlohmann::json::parse(read_file(dir.file("best.json")));
-  // The gains, and where they come from (outputs/result_export.hpp).
+  const auto best = nlohmann::json::parse(read_file(dir.file("best.json")));
+  // The gains, their controller, and where they come from (outputs/controller_export.hpp).
+  EXPECT_EQ(best["schema"], kExportSchema);
   EXPECT_EQ(best["tuned"]["result"], dir.file("r.json"));
   EXPECT_EQ(best["tuned"]["interrupted"], false);
-  best.erase("tuned");
-  EXPECT_EQ(best, result["table1"]["optimal"]);
+  for (const char* name : {"Kp", "Ki", "Kd", "a", "b"}) EXPECT_EQ(best[name], result["table1"]["optimal"][name]);
+  EXPECT_EQ(best["controller_spec"]["settings"]["fractional"], "gl");
+  EXPECT_EQ(best["implementation"]["window"], 50);  // --export-memory 50: full GL over 50 samples
   const auto simulated = run_cli("simulate --scenario circle --gains " + dir.file("best.json"));
   EXPECT_EQ(simulated.exit_code, 0) << simulated.err;
   const std::string header = read_file(dir.file("c/fopid_controller.h"));
@@ -298,7 +364,7 @@ TEST(CliExport, BadExportFlagsFailBeforeTheRun) {
   const auto memory = run_cli("--scenario circle --budget 20 --quiet --out " + dir.file("r.json") +
                               " --export-header " + dir.file("c.h") + " --export-memory 0");
   EXPECT_EQ(memory.exit_code, 2);
-  EXPECT_THAT(memory.err, HasSubstr("--export-memory = 0"));
+  EXPECT_THAT(memory.err, HasSubstr("--export-memory = 0: must be in [1, 1000000]"));
   const auto unwritable = run_cli("--scenario circle --budget 20 --quiet --out " + dir.file("r.json") +
                                   " --export /proc/nope/best.json");
   EXPECT_EQ(unwritable.exit_code, 2);

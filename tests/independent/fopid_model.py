@@ -3,13 +3,14 @@
 the tool's costs against a second implementation: §1 (robot, reduced dynamics, clip, disturbance),
 §2 (the paper's computed-torque law with full-memory Grünwald–Letnikov operators), §3 (classic RK4,
 n_sub steps a sample), §4 (circle, lemniscate and segment references), §5 (IAE, ISE, ITAE, ITSE with
-the error cap and the divergence rule) and §9 (the offset-point law). Standard library only.
+the error cap and the divergence rule, and the channel weights), §9 (the offset-point law) and §11 (the
+derivative filter, the latency, the torque-rate limit). Standard library only.
 
     fopid_model.py RESULT.json [--tolerance 1e-3]
 
 re-computes the costs of the result's Table-1 optimum, its initial point and the paper's gains on
 the scenarios the result records (their definitions as run: robot, limit, start, horizon,
-reference, disturbance) with its criterion, error cap and controller, prints each beside the cost
+reference, disturbance) with its criterion, error cap, channel weights, controller and loop elements, prints each beside the cost
 the tool recorded with their relative difference, and exits 1 if one exceeds its tolerance
 (--tolerance for a row whose runs converge, --diverged-tolerance for one where a run diverges). Only full-memory GL (`gl`, or `gl_fft`: the same sum) and a nominal (not robust) result
 are modelled.
@@ -94,8 +95,11 @@ def wrap(angle):
     return math.pi if a == -math.pi else a
 
 
-def simulate(scenario, gains, criterion="iae", error_cap=10.0, controller="paper", lookahead_m=0.2):
-    """The cost of one scenario (a dict in the scenario file format) for gains (Kp, Ki, Kd, a, b)."""
+def simulate(scenario, gains, criterion="iae", error_cap=10.0, controller="paper", lookahead_m=0.2,
+             derivative_filter_s=0.0, latency_samples=0, torque_rate_limit_N_m_s=None, channel_weights=(1.0, 1.0, 1.0)):
+    """The cost of one scenario (a dict in the scenario file format) for gains (Kp, Ki, Kd, a, b), with
+    the loop elements of docs/model.md §11 (derivative filter, latency, torque-rate limit) and the
+    channel weights of §5."""
     robot = scenario["robot"]
     m, inertia, half_axle = robot["mass_kg"], robot["inertia_kg_m2"], robot["half_axle_m"]
     radius, d, tau_max = robot["wheel_radius_m"], robot["cg_offset_m"], robot.get("tau_max_N_m")
@@ -116,9 +120,17 @@ def simulate(scenario, gains, criterion="iae", error_cap=10.0, controller="paper
 
     kp, ki, kd, a, b = gains
     wi, wd = gl_weights(-a, samples), gl_weights(b, samples)
-    kernel = [ki * T0 ** a * wi[j] + kd * T0 ** (-b) * wd[j] for j in range(samples)]
+    filtered = derivative_filter_s > 0
+    if filtered:  # §11: the derivative term summed apart and low-passed
+        kernel = [ki * T0 ** a * wi[j] for j in range(samples)]
+        derivative_kernel = [kd * T0 ** (-b) * wd[j] for j in range(samples)][::-1]
+        pole, gain = derivative_filter_s / (derivative_filter_s + T0), T0 / (derivative_filter_s + T0)
+        smoothed = [0.0, 0.0, 0.0]
+    else:
+        kernel = [ki * T0 ** a * wi[j] + kd * T0 ** (-b) * wd[j] for j in range(samples)]
     kernel[0] += kp
     reversed_kernel = kernel[::-1]  # u_k = Σ_i reversed_kernel[N−1−k+i] e_i, i = 0 … k
+    computed, applied = [], (0.0, 0.0)  # §11: torques in flight, the last applied
     channels = 3 if controller == "paper" else 2
     history = [[] for _ in range(channels)]
 
@@ -142,9 +154,9 @@ def simulate(scenario, gains, criterion="iae", error_cap=10.0, controller="paper
         x, y, th, v, w = state
         e = [q[0] - x, q[1] - y, wrap(q[2] - th) if math.isfinite(th) else math.nan]
         if not all(math.isfinite(z) for z in state) or e[0] * e[0] + e[1] * e[1] > error_cap * error_cap:
-            cost += T0 * sum(3 * weight(j * T0, error_cap) for j in range(k, samples))
+            cost += T0 * sum(sum(channel_weights) * weight(j * T0, error_cap) for j in range(k, samples))
             return cost, True
-        cost += T0 * sum(weight(t, min(abs(ec), error_cap)) for ec in e)
+        cost += T0 * sum(w * weight(t, min(abs(ec), error_cap)) for w, ec in zip(channel_weights, e))
 
         c, s = math.cos(th), math.sin(th)
         if controller == "paper":
@@ -157,6 +169,10 @@ def simulate(scenario, gains, criterion="iae", error_cap=10.0, controller="paper
         for ch in range(channels):
             history[ch].append(fed[ch])
             u.append(sum(map(operator.mul, reversed_kernel[samples - 1 - k:], history[ch])))
+            if filtered:
+                derivative = sum(map(operator.mul, derivative_kernel[samples - 1 - k:], history[ch]))
+                smoothed[ch] = pole * smoothed[ch] + gain * derivative
+                u[ch] += smoothed[ch]
         if controller == "paper":
             acc = [ddq[i] + u[i] for i in range(3)]
             force = m * (c * acc[0] + s * acc[1]) + m * d * w * w
@@ -175,6 +191,14 @@ def simulate(scenario, gains, criterion="iae", error_cap=10.0, controller="paper
         if tau_max is not None:
             tau_r = max(-tau_max, min(tau_max, tau_r))
             tau_l = max(-tau_max, min(tau_max, tau_l))
+        # §11: what was computed latency_samples ago (nothing before), then the rate limit.
+        computed.append((tau_r, tau_l))
+        tau_r, tau_l = computed[k - latency_samples] if k >= latency_samples else (0.0, 0.0)
+        if torque_rate_limit_N_m_s is not None:
+            step = torque_rate_limit_N_m_s * T0
+            tau_r = min(max(tau_r, applied[0] - step), applied[0] + step)
+            tau_l = min(max(tau_l, applied[1] - step), applied[1] + step)
+        applied = (tau_r, tau_l)
 
         if k + 1 == samples:
             break
@@ -202,11 +226,16 @@ def result_costs(result):
     if result.get("robust") is not None:
         raise ValueError("a robust result is not modelled")
     controller = settings.get("controller", {"type": "paper", "lookahead_m": 0.2})
+    weights = settings.get("channel_weights", {"x": 1.0, "y": 1.0, "theta": 1.0})
+    loop = {"derivative_filter_s": settings.get("derivative_filter_s", 0.0),
+            "latency_samples": settings.get("latency_samples", 0),
+            "torque_rate_limit_N_m_s": settings.get("torque_rate_limit_N_m_s"),
+            "channel_weights": (weights["x"], weights["y"], weights["theta"])}
 
     def total(g):
         gains = (g["Kp"], g["Ki"], g["Kd"], g["a"], g["b"])
         runs = [simulate(result["scenario_definitions"][sid], gains, settings["criterion"], settings["error_cap"],
-                         controller["type"], controller["lookahead_m"]) for sid in result["scenarios"]]
+                         controller["type"], controller["lookahead_m"], **loop) for sid in result["scenarios"]]
         return sum(cost for cost, _ in runs), any(diverged for _, diverged in runs)
     table1 = result["table1"]
     return [("optimum", total(table1["optimal"]), table1["optimal_cost"]),

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
-"""CTest independent_model_costs: short tuning runs of fopid_tune, each result's recorded costs
-re-computed by the independent model (fopid_model.py, docs/model.md written out a second time).
+"""CTest independent_model_costs: short tuning runs of fopid_tune (both laws, limits, criteria, the loop
+elements of docs/model.md §11 and channel weights), each result's recorded costs re-computed by the
+independent model (fopid_model.py, docs/model.md written out a second time).
 
     tuned_costs_test.py FOPID_TUNE
 
@@ -25,6 +26,15 @@ RUNS = {
                              "--fractional", "gl_fft", "--budget", "100"],
     "paper_itae": ["--scenario", "circle,line_disturbed", "--criterion", "itae", "--error-cap", "2",
                    "--budget", "100"],
+    # What a real loop adds (docs/model.md §11) and the channel weights (§5).
+    "paper_every_loop_element": ["--scenario", "lemniscate,line_disturbed", "--derivative-filter", "0.1", "--latency",
+                                 "1", "--torque-rate-limit", "5", "--budget", "100"],
+    "offset_point_filter_limit": ["--controller", "offset_point", "--scenario", "s_shape,line", "--derivative-filter",
+                                  "0.05", "--tau-max", "0.5", "--budget", "100"],
+    "offset_point_latency_weights": ["--controller", "offset_point", "--scenario", "lemniscate,circle", "--latency", "1",
+                                     "--channel-weights", "1,2,0.25", "--criterion", "ise", "--budget", "100"],
+    "paper_weights_rate": ["--scenario", "lemniscate", "--channel-weights", "0.5,1,3", "--torque-rate-limit", "0.8",
+                           "--budget", "100"],
 }
 
 

@@ -1,6 +1,6 @@
-// The result file's schema /5 read back (a multi-objective front too, checked as it is read; a
-// robust file's draw seed), and schemas /4, /3 and /1 still read: the same runs, stop reasons and
-// messages from both.
+// The result file's schema /6 read back (a multi-objective front too, checked as it is read; a
+// robust file's draw seed), and schemas /5, /4, /3 and /1 still read: the same runs, stop reasons
+// and messages from both. (The controller spec it records: recorded_controller_test.cpp.)
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -99,10 +99,10 @@ TEST(ResultFile, SchemaOneIsStillReadToTheSameRuns) {
   old["runs"][1]["stop_reason"] = "sideways";
   EXPECT_THAT([&] { result_file_from_json(old, "old.json"); },
               ThrowsMessage<InputError>(HasSubstr("old.json: runs[1].stop_reason = \"sideways\": unknown stop reason")));
-  old["schema"] = "fopid-tune/result/6";
+  old["schema"] = "fopid-tune/result/7";
   EXPECT_THAT([&] { result_file_from_json(old, "old.json"); },
-              ThrowsMessage<InputError>(HasSubstr("expected \"fopid-tune/result/5\", \"fopid-tune/result/4\", "
-                                                  "\"fopid-tune/result/3\", "
+              ThrowsMessage<InputError>(HasSubstr("expected \"fopid-tune/result/6\", \"fopid-tune/result/5\", "
+                                                  "\"fopid-tune/result/4\", \"fopid-tune/result/3\", "
                                                   "\"fopid-tune/result/2\" or \"fopid-tune/result/1\"")));
 }
 

@@ -73,13 +73,10 @@ TEST(Table1, OneScenarioIsCountedInTheSingular) {
   EXPECT_THAT(table, HasSubstr("cost (IAE, 1 scenario) |"));
 }
 
-TEST(ResultExport, TheGainsJsonSaysWhereTheGainsComeFromAndReadsBackAsTheSameGains) {
+TEST(ResultExport, TheTunedObjectSaysWhereTheGainsComeFrom) {
   const ResultFile complete = result_file_from_json(committed_table1(), "results/table1.json");
-  const nlohmann::json exported = nlohmann::json::parse(exported_gains_json(complete));
-  EXPECT_EQ(gains_from_json(nlohmann::json({{"Kp", exported["Kp"]}, {"Ki", exported["Ki"]}, {"Kd", exported["Kd"]},
-                                            {"a", exported["a"]}, {"b", exported["b"]}}),
-                            "x"),
-            complete.optimal);
+  const nlohmann::json exported = {{"tuned", tuned_json(complete)}};
+  EXPECT_EQ(exported["tuned"]["tuned_with"], tuned_with_line(complete));
   EXPECT_EQ(exported["tuned"]["result"], "results/table1.json");
   EXPECT_EQ(exported["tuned"]["optimizer"], "ea");
   EXPECT_EQ(exported["tuned"]["evaluations"], 4000);
@@ -89,7 +86,7 @@ TEST(ResultExport, TheGainsJsonSaysWhereTheGainsComeFromAndReadsBackAsTheSameGai
   EXPECT_THAT(tuned_with_line(complete), Not(HasSubstr("INTERRUPTED")));
 
   const ResultFile stopped = result_file_from_json(interrupted_table1(), "all.json");
-  const nlohmann::json marked = nlohmann::json::parse(exported_gains_json(stopped));
+  const nlohmann::json marked = {{"tuned", tuned_json(stopped)}};
   EXPECT_EQ(marked["tuned"]["interrupted"], true);
   EXPECT_EQ(marked["tuned"]["note"], "Interrupted: crs2 stopped after 1421 of 4000 evaluations; isres and esch did not run.");
   EXPECT_THAT(tuned_with_line(stopped),

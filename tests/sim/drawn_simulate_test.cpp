@@ -15,6 +15,7 @@
 #include "fopid/sim/drawn_scenario.hpp"
 #include "fopid/sim/simulate.hpp"
 #include "fopid/tuning/paper_problem.hpp"
+#include "support/sim_checks.hpp"
 
 namespace fopid {
 namespace {
@@ -39,16 +40,7 @@ std::vector<Gains> eight_gains() {
   return gains;
 }
 
-void expect_same_runs(const SimResult& a, const SimResult& b) {
-  EXPECT_EQ(a.cost, b.cost);
-  EXPECT_EQ(a.metrics.diverged, b.metrics.diverged);
-  ASSERT_EQ(a.trace.size(), b.trace.size());
-  for (std::size_t k = 0; k < a.trace.size(); ++k) {
-    ASSERT_EQ(a.trace[k].x, b.trace[k].x) << k;
-    ASSERT_EQ(a.trace[k].theta, b.trace[k].theta) << k;
-    ASSERT_EQ(a.trace[k].tau_R, b.trace[k].tau_R) << k;
-  }
-}
+using testing_support::expect_same_runs;
 
 class NoSpread : public ::testing::TestWithParam<std::tuple<FractionalMethod, ControlStructure>> {};
 

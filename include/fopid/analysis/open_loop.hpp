@@ -12,10 +12,17 @@
 //
 // On the stability boundary, s = jω or z = e^{jωT0} with 0 < ω (≤ π/T0), L is computed from
 // closed forms in sin(ωT0/2) and cos(ωT0/2), without the cancellation of 1 − e^{−jωT0} at low ω.
+//
+// The loop as deployed (docs/model.md §11): a derivative filter multiplies the derivative term of
+// C by F(s) = 1 / (1 + τf s), or in the discrete loop by F(z) = (1 − p) / (1 − p z⁻¹) with
+// p = τf / (τf + T0) (the filter the controller runs); a latency of L samples multiplies the
+// discrete L(z) by z^−L. The continuous form has no latency: it is the loop without its sampling.
+// The torque-rate limit is not linear and is not in L.
 #include <complex>
 #include <string_view>
 
 #include "fopid/control/gains.hpp"
+#include "fopid/control/loop_elements.hpp"
 
 namespace fopid {
 
@@ -43,11 +50,13 @@ struct LoopAnalysisSettings {
 
 class OpenLoop {
  public:
-  // Throws InputError for gains that cannot be simulated (check_simulation_gains) or a sample time
-  // that is not a finite number > 0 (it is used by the discrete domain only, but always checked).
-  OpenLoop(const Gains& gains, LoopDomain domain, double sample_time_s);
+  // Throws InputError for gains that cannot be simulated (check_simulation_gains), a sample time
+  // that is not a finite number > 0 (it is used by the discrete domain only, but always checked)
+  // or bad loop elements.
+  OpenLoop(const Gains& gains, LoopDomain domain, double sample_time_s, const LoopElements& loop = {});
 
   const Gains& gains() const { return gains_; }
+  const LoopElements& loop() const { return loop_; }
   LoopDomain domain() const { return domain_; }
   double sample_time_s() const { return sample_time_s_; }
 
@@ -55,7 +64,8 @@ class OpenLoop {
   std::complex<double> at_frequency(double omega_rad_s) const;
   // The controller alone there: C(jω) or C(e^{jωT0}).
   std::complex<double> controller_at_frequency(double omega_rad_s) const;
-  // The phase of the plant part (1/s² or G) there, rad, continuous in ω: −π, or −π − ωT0/2.
+  // The phase of the plant part (1/s², or G z^−L) there, rad, continuous in ω: −π, or
+  // −π − ωT0/2 − L ωT0.
   double plant_phase_rad(double omega_rad_s) const;
   // d ln L / d ln ω there: the real part is the slope of ln|L|, the imaginary part the slope of
   // the phase of L in rad per unit of ln ω.
@@ -69,10 +79,16 @@ class OpenLoop {
     std::complex<double> integral, derivative;
   };
   Terms terms_at_frequency(double omega_rad_s) const;
+  // The derivative filter F at s = jω or z = e^{jωT0} (1 without a filter), and its
+  // ω d ln F / dω there.
+  std::complex<double> filter_at_frequency(double omega_rad_s) const;
+  std::complex<double> filter_log_slope(double omega_rad_s) const;
 
   Gains gains_;
   LoopDomain domain_;
   double sample_time_s_;
+  LoopElements loop_;
+  DerivativeFilter filter_;  // the discrete filter's pole and gain
   double integral_scale_;    // Ki, or Ki T0^a
   double derivative_scale_;  // Kd, or Kd T0^−b
 };

@@ -30,14 +30,15 @@ struct StabilityAnalysis {
 // 0.05 s) have different sample times" or for an empty list.
 double common_sample_time(const std::vector<Scenario>& scenarios, const std::string& where);
 
-// The discrete and continuous margins only (cheap: what a constrained tuning run checks).
+// The discrete and continuous margins only (cheap: what a constrained tuning run checks), of the
+// loop as deployed: with the derivative filter and (discrete) the latency of `loop` (open_loop.hpp).
 struct MarginPair {
   LoopMargins continuous, discrete;
 };
-MarginPair stability_margins(const Gains& gains, double sample_time_s);
+MarginPair stability_margins(const Gains& gains, double sample_time_s, const LoopElements& loop);
 
-// Margins and, with `with_probes`, every scenario's probe (run on `threads` threads; the result
-// does not depend on the count). Throws InputError for bad gains, options or probe settings.
+// Margins (with options.loop) and, with `with_probes`, every scenario's probe (run on `threads`
+// threads; the result does not depend on the count). Throws InputError for bad gains, options or probe settings.
 StabilityAnalysis analyze_stability(const std::vector<Scenario>& scenarios, const Gains& gains,
                                     const SimOptions& options, const ProbeSettings& probe, bool with_probes,
                                     int threads = 1);

@@ -50,6 +50,7 @@ struct FractionalSettings {
   // Throws InputError naming the field, e.g. "FractionalSettings::memory_length = 0: must be
   // >= 1"; `sample_time_s` is needed for the Nyquist check.
   void validate(double sample_time_s) const;
+  bool operator==(const FractionalSettings&) const = default;
 };
 
 // The first `count` Grünwald–Letnikov weights w_j of order α (without the T0^−α factor).

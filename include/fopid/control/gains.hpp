@@ -53,8 +53,8 @@ nlohmann::json gains_to_json(const Gains& g);
 // Gains written as text: one of the `named` gains by its name, a list
 // "Kp=5.7,Ki=0.1,Kd=3,a=0.9,b=0.4" naming all five, the five values alone "5.7,0.1,3,0.9,0.4"
 // (in the order Kp, Ki, Kd, a, b; unless a file of that name exists), or the path of a JSON file:
-// one gains object (an exported one's "tuned" object, which says where it comes from, is
-// ignored), a result file of `tune` (its table1.optimal) or a metrics file of `simulate` (its
+// one gains object (of an export, the gains alone: what else it records, kExportedControllerKeys
+// of export.hpp, is read by outputs/recorded_controller.hpp), a result file of `tune` (its table1.optimal) or a metrics file of `simulate` (its
 // gains). `where` names the text's source in messages (a flag, a file). Throws InputError.
 Gains parse_gains(const std::string& text, const std::string& where = "gains",
                   std::span<const NamedGains> named = {});

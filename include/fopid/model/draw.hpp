@@ -13,7 +13,9 @@
 //   it through its distribution (ParameterSpec::value). With the same block every scenario gets
 //   the same value: one robot for the whole run. A scenario with its own distribution gets that
 //   distribution's value at the same u (draws are comonotone across scenarios);
-// - the extra disturbance's two amplitudes, frequency and phase: the same way;
+// - the extra disturbance's two amplitudes, frequency and phase, and the loop elements the set
+//   draws (derivative filter, latency rounded down to whole samples, torque-rate limit): the same
+//   way;
 // - the pose noise: n_k = (σx zx, σy zy, σθ zθ) with z independent standard normals keyed by
 //   (seed, stream, index, scenario id, sample k, channel), so each n_k is computable on its own,
 //   and a scenario's noise does not depend on which other scenarios the run has.
@@ -24,6 +26,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string_view>
 
@@ -74,6 +77,11 @@ struct ScenarioDraw {
   PlantRobot plant;
   Disturbance extra_disturbance;  // wheel torques added to the scenario's own (inactive: none)
   PoseNoise pose_noise;           // added to the pose the controller measures
+  // The loop elements of docs/model.md §11 the set draws (none: the run's own): the derivative
+  // filter's τf (s), the latency (whole samples) and the torque-rate limit (N·m/s).
+  std::optional<double> derivative_filter_s;
+  std::optional<int> latency_samples;
+  std::optional<double> torque_rate_limit_N_m_s;
 };
 
 // The draw `key` of `set` for `scenario` (its nominal robot is the base of every "_scale" and of

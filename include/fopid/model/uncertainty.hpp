@@ -16,6 +16,12 @@
 //   "wheel_radius_right_m" | "..._right_scale":   DISTRIBUTION   r̃R
 //   "wheel_radius_left_m" | "..._left_scale":     DISTRIBUTION   r̃L
 //   "tau_max_N_m":                                DISTRIBUTION   per-wheel torque limit, N·m
+//   "derivative_filter_s":                        DISTRIBUTION   the derivative filter's τf, s
+//   "latency_samples":                            DISTRIBUTION   latency, samples: the variate
+//                                                 rounded down (uniform low 0, high 3: 0, 1 or 2,
+//                                                 each a third of the draws)
+//   "torque_rate_limit_N_m_s":                    DISTRIBUTION   per-wheel torque-rate limit, N·m/s
+//   (the last three are the loop elements of docs/model.md §11; left out, the run's own)
 //   "pose_noise": {"x_m", "y_m", "theta_rad"}     standard deviations σx, σy, σθ (>= 0)
 //   "extra_disturbance": {"type": "none"}
 //                      | {"type": "sinusoid", "amplitude_right_N_m", "amplitude_left_N_m",
@@ -29,7 +35,7 @@
 // Rules: low < high (an empty or inverted range is an error: a single value is "fixed"),
 // sd >= 0, low <= mean <= high; every number finite and inside its parameter's support (masses,
 // inertias, radii, scales of those, torque limits > 0; a frequency >= 0; a CG offset, amplitudes
-// and phases any). A scenario's block replaces the default's fields that it gives and keeps the
+// and phases any; a filter τf >= 0; a latency in [0, kMaxDrawnLatencySamples]). A scenario's block replaces the default's fields that it gives and keeps the
 // others. Errors are InputError naming the file, the field, the value and the rule, e.g.
 //   "u.json: default.mass_kg.high = 0.5: must be > low (0.78)".
 #include <array>
@@ -46,6 +52,9 @@
 namespace fopid {
 
 inline constexpr const char* kUncertaintySchema = "fopid-tune/uncertainty/1";
+
+// The largest latency a set may draw, in samples (LoopElements' limit, control/loop_elements.hpp).
+inline constexpr int kMaxDrawnLatencySamples = 1000;
 
 struct FixedValue {
   double value = 0.0;
@@ -98,6 +107,7 @@ struct ExtraDisturbanceSpec {
 struct UncertaintyBlock {
   std::optional<ParameterSpec> mass, inertia, cg_offset, wheel_radius_right, wheel_radius_left;
   std::optional<Distribution> tau_max_N_m;
+  std::optional<Distribution> derivative_filter_s, latency_samples, torque_rate_limit_N_m_s;
   std::optional<PoseNoiseSigma> pose_noise;
   std::optional<ExtraDisturbanceSpec> extra_disturbance;
 

@@ -17,18 +17,22 @@
 #include <nlohmann/json.hpp>
 
 #include "fopid/control/gains.hpp"
+#include "fopid/control/loop_elements.hpp"
 #include "fopid/outputs/plots.hpp"
 
 namespace fopid {
 
 std::vector<std::string> loop_figure_names();
 
-// `title` heads each figure (the gains and the controller). Throws InputError for a missing
-// gnuplot, an unwritable folder, bad gains or T0, or a failing gnuplot; PlotInterrupted on a stop.
-std::vector<std::string> plot_loop_figures(const Gains& gains, double sample_time_s, const std::string& title,
-                                           const std::string& out_dir, const PlotOptions& options = {});
+// `title` heads each figure (the gains and the controller); `loop`'s derivative filter and
+// latency are in L (open_loop.hpp). Throws InputError for a missing gnuplot, an unwritable
+// folder, bad gains or T0, or a failing gnuplot; PlotInterrupted on a stop.
+std::vector<std::string> plot_loop_figures(const Gains& gains, double sample_time_s, const LoopElements& loop,
+                                           const std::string& title, const std::string& out_dir,
+                                           const PlotOptions& options = {});
 
-// The same for an analysis file of `fopid_tune analyze` (its gains, T0 and controller). Throws
+// The same for an analysis file of `fopid_tune analyze` (its gains, T0, controller and loop
+// elements). Throws
 // InputError naming the file for one that is not an analysis.
 std::vector<std::string> plot_analysis_file(const nlohmann::json& analysis, const std::string& source,
                                             const std::string& out_dir, const PlotOptions& options = {});

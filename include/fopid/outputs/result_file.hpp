@@ -1,5 +1,5 @@
 #pragma once
-// Reading a result file of `fopid_tune tune` (schema "fopid-tune/result/5", or /4, /3, /2 and /1 as
+// Reading a result file of `fopid_tune tune` (schema "fopid-tune/result/6", or /5, /4, /3, /2 and /1 as
 // earlier versions wrote it: see results.hpp) back into the library's types, so that figures and
 // reports can re-simulate what it describes.
 //
@@ -19,6 +19,7 @@
 #include "fopid/control/gains.hpp"
 #include "fopid/model/scenario.hpp"
 #include "fopid/model/uncertainty.hpp"
+#include "fopid/sim/controller_spec.hpp"
 #include "fopid/sim/risk.hpp"
 #include "fopid/sim/simulate.hpp"
 #include "fopid/tuning/problem.hpp"
@@ -50,7 +51,7 @@ struct ResultRobust {
   std::int64_t samples = 0;
   RiskMeasure risk;
   std::int64_t validation_draws = 0;
-  std::uint64_t draw_seed = 0;  // the draws' seed: robust.draw_seed (schema /5), the file's seed before
+  std::uint64_t draw_seed = 0;  // the draws' seed: robust.draw_seed (schema /5 on), the file's seed before
   std::vector<ResultGainSet> gain_sets;
 };
 
@@ -101,7 +102,8 @@ ResultFile result_file_from_json(const nlohmann::json& j, const std::string& sou
 // Reads and parses the file first (InputError if missing or not JSON).
 ResultFile read_result_file(const std::string& path);
 
-// The inverse of SimOptions::to_json (record_trace false). `where` prefixes messages.
-SimOptions sim_options_from_json(const nlohmann::json& j, const std::string& where);
+// The controller spec the file records (controller_spec.hpp): its settings, its scenarios' T0,
+// robot and longest run, and a robust job's objective.
+ControllerSpec result_spec(const ResultFile& result);
 
 }  // namespace fopid

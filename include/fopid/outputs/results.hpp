@@ -1,5 +1,5 @@
 #pragma once
-// The result file of a tuning job (schema "fopid-tune/result/5") and the paper's Table 1.
+// The result file of a tuning job (schema "fopid-tune/result/6") and the paper's Table 1.
 //
 // Fields: schema, version, command, scenarios, criterion, fractional, settings, budget, seed,
 // population (as asked; null: each optimiser's default), optimizers (as asked: the runs list is
@@ -33,6 +33,12 @@
 // diverged}] (the paper's gains "paper (Table 1)", then each --reference-gains file by its
 // name)}. table1.optimal is then the run's best first objective, as for any run.
 //
+// The controller spec (sim/controller_spec.hpp) is what settings, scenario_definitions and robust
+// say together: the law, the operator, the loop elements of docs/model.md §11 (settings'
+// derivative_filter_s, latency_samples, torque_rate_limit_N_m_s, channel_weights, written where
+// they differ from their defaults), T0, the robot and its torque limit, and the robust objective.
+// Schema /5 could not hold the loop elements and the weights (a file of /5 or before has none:
+// no filter, no latency, no rate limit, weights 1, 1, 1).
 // Schema /4 had no robust.draw_seed (its draws were always of `seed`); /3 no pareto and multi_objective fields; /2 no `robust` field either. Schema /1 differed in: unnamed metric channels ([x, y, theta] arrays), population 0 for the
 // defaults and none per run, NLopt's own names as stop reasons and nlopt_result_code on every
 // run. result_file.hpp reads both.
@@ -44,7 +50,8 @@
 
 namespace fopid {
 
-inline constexpr const char* kResultSchema = "fopid-tune/result/5";
+inline constexpr const char* kResultSchema = "fopid-tune/result/6";
+inline constexpr const char* kResultSchemaV5 = "fopid-tune/result/5";  // still read
 inline constexpr const char* kResultSchemaV4 = "fopid-tune/result/4";  // still read
 inline constexpr const char* kResultSchemaV3 = "fopid-tune/result/3";  // still read
 inline constexpr const char* kResultSchemaV2 = "fopid-tune/result/2";  // still read

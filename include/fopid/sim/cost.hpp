@@ -2,7 +2,8 @@
 // Tracking-cost criteria and per-scenario metrics (docs/model.md §5).
 //
 // Over the control samples k = 0 … N−1, per channel c ∈ {x, y, θ}:
-//   IAE = T0 Σ |e|,  ISE = T0 Σ e²,  ITAE = T0 Σ t_k |e|,  ITSE = T0 Σ t_k e².
+//   IAE = T0 Σ |e|,  ISE = T0 Σ e²,  ITAE = T0 Σ t_k |e|,  ITSE = T0 Σ t_k e²,
+// and a scenario's cost is their sum over the channels, each weighted (1 by default).
 // Every |e| is capped at e_cap. A run whose position error √(e_x² + e_y²) exceeds e_cap at a
 // sample, or whose state stops being finite, stops there: that sample and every later one are
 // charged |e| = e_cap on all three channels, so costs stay finite and diverging later costs less.
@@ -40,7 +41,14 @@ struct ScenarioMetrics {
   const ChannelValues& values(Criterion criterion) const;
   // The scenario's cost: the criterion summed over the three channels.
   double cost(Criterion criterion) const;
+  // The same with channel weights: w_x c_x + w_y c_y + w_θ c_θ (weights 1, 1, 1 give cost()
+  // bit for bit: a product by 1 is exact).
+  double cost(Criterion criterion, const ChannelValues& weights) const;
 };
+
+// "ChannelWeights = [x, y, theta]: <rule>" if the weights are not finite, one is < 0 or all are
+// 0 (every gain set would cost 0); "" if they are fine.
+std::string channel_weights_error(const ChannelValues& weights);
 
 // The JSON of a scenario's metrics (result files, `simulate`'s metrics.json): each criterion and
 // error as {"x": .., "y": .., "theta": ..}, then diverged, diverged_at_sample and the scenario's

@@ -7,13 +7,15 @@
 // - the disturbance at every RK4 stage time: the scenario's own (CompiledScenario's table, shared,
 //   not copied) when the draw adds none, otherwise the scenario's plus the draw's extra sinusoid,
 //   added after the clip like the scenario's own;
-// - the pose noise n_k of every sample, filled once (PoseNoise::fill).
+// - the pose noise n_k of every sample, filled once (PoseNoise::fill);
+// - the loop elements the draw sets (docs/model.md §11), over the run's own (loop_elements).
 // A DrawnScenario refers to its CompiledScenario, which must outlive it. Immutable after
 // construction: any number of threads may read one at once.
 #include <cstddef>
 #include <optional>
 #include <vector>
 
+#include "fopid/control/loop_elements.hpp"
 #include "fopid/model/draw.hpp"
 #include "fopid/model/plant.hpp"
 #include "fopid/sim/simulate.hpp"
@@ -33,6 +35,11 @@ class DrawnScenario {
   const double* disturbance_at_sample(std::size_t k) const;
   // Null (no noise) or n_k = (nx, ny, nθ) of sample k.
   const double* pose_noise_at_sample(std::size_t k) const;
+  // The run's loop elements `nominal` with those the draw sets in their place.
+  LoopElements loop_elements(const LoopElements& nominal) const;
+  // The draw sets the derivative filter (then a run keeps the derivative term apart, even for a
+  // draw of τf = 0, so that every draw of the set is run alike).
+  bool draws_derivative_filter() const { return draw_.derivative_filter_s.has_value(); }
 
  private:
   const CompiledScenario* compiled_;

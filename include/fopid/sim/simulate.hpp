@@ -15,6 +15,7 @@
 #include "fopid/control/control_structure.hpp"
 #include "fopid/control/fractional.hpp"
 #include "fopid/control/gains.hpp"
+#include "fopid/control/loop_elements.hpp"
 #include "fopid/model/scenario.hpp"
 #include "fopid/model/trajectory.hpp"
 #include "fopid/sim/cost.hpp"
@@ -24,13 +25,26 @@ namespace fopid {
 struct SimOptions {
   ControllerSettings controller;  // the paper's law (default) or the offset point, docs/model.md §9
   FractionalSettings fractional;
+  LoopElements loop;              // derivative filter, latency, torque-rate limit (docs/model.md §11)
   Criterion criterion = Criterion::iae;
+  // w_x, w_y, w_θ: a scenario's cost is Σ_c w_c criterion_c (docs/model.md §5); each finite and
+  // >= 0, not all 0. 1, 1, 1 (the default) is the paper's plain sum, bit for bit.
+  ChannelValues channel_weights = {1.0, 1.0, 1.0};
   double error_cap = 10.0;    // e_cap: |e| cap and divergence threshold (m or rad); > 0
   bool record_trace = false;  // keep one TraceRow per control sample
 
   // Throws InputError naming the option. `sample_time_s` for the Oustaloup band check.
   void validate(double sample_time_s) const;
+  // The settings as files record them: criterion, fractional operator and its parameters,
+  // error_cap, controller; and derivative_filter_s, latency_samples, torque_rate_limit_N_m_s and
+  // channel_weights {x, y, theta} only where they differ from their defaults (so that every file
+  // and checkpoint of a run without them is what it was before they existed).
   nlohmann::json to_json() const;
+  // The inverse of to_json (record_trace false): a missing "controller" (files before the
+  // offset point) is the paper's law, and a missing loop element or weight its default. Throws
+  // InputError naming `file` and the field under `path` (e.g. "settings").
+  static SimOptions from_json(const nlohmann::json& j, const std::string& file, const std::string& path);
+  bool operator==(const SimOptions&) const = default;
 };
 
 // One control sample, as the CSV of `fopid_tune simulate` prints it.
@@ -40,7 +54,7 @@ struct TraceRow {
 
 struct SimResult {
   ScenarioMetrics metrics;
-  double cost = 0.0;  // metrics.cost(options.criterion)
+  double cost = 0.0;  // metrics.cost(options.criterion, options.channel_weights)
   std::vector<TraceRow> trace;
 };
 
