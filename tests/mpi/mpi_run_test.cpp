@@ -92,6 +92,26 @@ TEST(MpiRun, EvalAnswersAsOneProcessDoes) {
   EXPECT_EQ(three.out, one.out);
 }
 
+// eval --gains FILE: every rank restores the controller the file records (here the offset point
+// with a latency and a derivative filter), so the answers are the single process's, and not those
+// of the flags' defaults.
+TEST(MpiRun, EvalWithTheGainsOfARecordedControllerAnswersAsOneProcessDoes) {
+  TempDir dir;
+  const auto exported = run_cli("export 4,0.5,4,0.9,0.8 --controller offset_point --latency 1 --derivative-filter 0.05 "
+                                "--format json --out " + dir.file("g.json"));
+  ASSERT_EQ(exported.exit_code, 0) << exported.err;
+  const std::string input =
+      "[{\"Kp\": 4, \"Ki\": 0.5, \"Kd\": 4, \"a\": 0.9, \"b\": 0.8}, {\"Kp\": 3, \"Ki\": 0.3, \"Kd\": 3, "
+      "\"a\": 0.9, \"b\": 0.8}, {\"Kp\": 6, \"Ki\": 0.2, \"Kd\": 5, \"a\": 0.7, \"b\": 0.9}]\n";
+  const std::string job = "eval --threads 1 --gains " + dir.file("g.json");
+  const auto one = run_cli(job, input);
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  const auto three = run_mpi(3, job, input);
+  ASSERT_EQ(three.exit_code, 0) << three.err;
+  EXPECT_EQ(three.out, one.out);
+  EXPECT_NE(run_cli("eval --threads 1", input).out, one.out);
+}
+
 // A study over ranks: every run is one item, run on one thread of some rank and sent back whole;
 // the study file and the CSV are the single process's, but for how the runs were spread.
 TEST(MpiRun, StudyOverThreeRanksWritesTheStudyOfOneProcess) {
