@@ -8,6 +8,7 @@
 #include "fopid/control/control_structure.hpp"
 #include "fopid/outputs/result_file.hpp"
 #include "fopid/outputs/stability_report.hpp"
+#include "fopid/sim/simulate.hpp"
 #include "fopid/support/errors.hpp"
 #include "fopid/support/output_folder.hpp"
 #include "outputs/gnuplot_runner.hpp"
@@ -205,7 +206,7 @@ AnalysisFigureSubject analysis_figures_of_file(const nlohmann::json& analysis, c
   const ObjectReader definitions = top.object("settings").object("scenario_definitions");
   settings.erase("scenario_definitions");
   settings.erase("scenario_selector");
-  const SimOptions options = sim_options_from_json(settings, source + ": settings");
+  const SimOptions options = SimOptions::from_json(settings, source, "settings");
   ProbeSettings probe;
   probe.horizon_s = top.number("probe_horizon_s", NumberRule::positive());
   std::vector<Scenario> scenarios;
@@ -228,8 +229,8 @@ std::vector<std::string> plot_analysis_figures(const AnalysisFigureSubject& subj
                                                const PlotOptions& options) {
   options.validate();
   require_gnuplot(options.gnuplot);
-  const OpenLoop continuous(subject.gains, LoopDomain::continuous, subject.sample_time_s);
-  const OpenLoop discrete(subject.gains, LoopDomain::discrete, subject.sample_time_s);
+  const OpenLoop continuous(subject.gains, LoopDomain::continuous, subject.sample_time_s, subject.options.loop);
+  const OpenLoop discrete(subject.gains, LoopDomain::discrete, subject.sample_time_s, subject.options.loop);
   const LoopMargins mc = loop_margins(continuous), md = loop_margins(discrete);
   const double nyquist_rad_s = std::numbers::pi / subject.sample_time_s;
   const auto rc = frequency_response(continuous, kLowest_rad_s, kHighestContinuous_rad_s, kFrequencies);
