@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <limits>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -54,6 +55,17 @@ std::string shown(std::string_view text) {
 }
 
 bool near(double a, double b) { return std::fabs(a - b) <= kExponentTolerance * std::max(1.0, std::fabs(a)); }
+
+// An exponent as it was meant: a whole number within 1e-12 is that number, and one within a few
+// ulps of a decimal of 12 places is that decimal (0.1 + 0.2 is 0.3), so that like powers written
+// differently merge; other values are kept as they are (1/3 stays 1/3).
+double tidy(double exponent) {
+  const double whole = std::round(exponent);
+  if (near(exponent, whole)) return whole;
+  const double decimal = std::round(exponent * 1e12) / 1e12;  // |exponent| <= 1000: exact in a double
+  return std::fabs(decimal - exponent) <= 4 * std::numeric_limits<double>::epsilon() * std::fabs(exponent) ? decimal
+                                                                                                           : exponent;
+}
 
 class Parser {
  public:
@@ -274,12 +286,11 @@ class Parser {
     p.erase(std::remove_if(p.begin(), p.end(), [](const PowerTerm& t) { return t.coefficient == 0.0; }), p.end());
   }
 
-  // Sorted by decreasing exponent, like powers merged, whole exponents snapped, zeros dropped;
+  // Sorted by decreasing exponent, exponents tidied, like powers merged, zeros dropped;
   // then the limits: finite coefficients, bounded exponents and term counts.
   void normalise(Polynomial& p, std::size_t column) const {
     for (PowerTerm& t : p) {
-      const double whole = std::round(t.exponent);
-      if (near(t.exponent, whole)) t.exponent = whole;
+      if (std::fabs(t.exponent) <= kMaxWorkingExponent) t.exponent = tidy(t.exponent);
     }
     std::stable_sort(p.begin(), p.end(), [](const PowerTerm& a, const PowerTerm& b) { return a.exponent > b.exponent; });
     Polynomial merged;
@@ -437,7 +448,7 @@ class Parser {
       Polynomial out;
       for (const PowerTerm& t : p) {
         const double exponent = t.exponent - lowest;
-        out.push_back({t.coefficient, near(exponent, std::round(exponent)) ? std::round(exponent) : exponent});
+        out.push_back({t.coefficient, tidy(exponent)});
       }
       return out;
     };

@@ -13,15 +13,18 @@
 // x_{i−1} to its output x_i by Σ_k out_k x_{i,n−k} = Σ_k in_k x_{i−1,n−k}, so at step n
 //   x_{i,n} = a_i x_{i−1,n} + b_i,   a_i = in_0/out_0,   b_i = (Σ_{k≥1} in_k x_{i−1,n−k} − Σ_{k≥1} out_k x_{i,n−k})/out_0,
 // x_0 the plant's input delayed by the dead time, x_0,n = v_{n−m}. The controller likewise:
-// u_n = (A_0 e_n + Σ_{j≥1} A_j e_{n−j} − Σ_{j≥1} B_j u_{n−j}) / B_0 (siso_controller.hpp). Every
+// c_n = (A_0 e_n + Σ_{j≥1} A_j e_{n−j} − Σ_{j≥1} B_j c_{n−j}) / B_0 (siso_controller.hpp), and the
+// plant gets u_n = sat(c_n): the clip is the actuator's, the controller's recursion runs on its own
+// output (no anti-windup, as the robot's controller, whose memory is of the error alone). Every
 // step, in this order:
 //
 //   past sums → plant output → error → control (clipped) → plant input → divergence
 //
 // With a dead time of m >= 1 steps x_0,n is known, and the output comes first. Without one the
 // step is algebraic: y_n = α (u_n + d_n) + B with α = Π a_i and B the b_i composed through the
-// cascade, so u_n = (A_0 (r_n − α d_n − B) + past) / (B_0 + A_0 α) before the clip; the clip of a
-// value of a monotone loop leaves that solution the only one.
+// cascade, so c_n = (A_0 (r_n − α d_n − B) + past) / (B_0 + A_0 α) if the clip is idle; if it is
+// not, u_n is the limit (the unique solution when 1 + A_0 α / B_0 > 0: the loop's step map is
+// monotone), y_n follows from it and c_n from the error it leaves.
 //
 // The plant's kernels and gains are stored per lane, as the controller's are, and its delayed
 // input has a history of its own (x_0), although every lane of a run has the one plant: a lane of
@@ -56,6 +59,7 @@ class SisoLaneSimulation {
         count_(count),
         delay_(compiled.delay_steps()),
         errors_(samples_),
+        outputs_(samples_),
         inputs_(samples_),
         plant_inputs_(samples_),
         delayed_(samples_) {
@@ -144,17 +148,17 @@ class SisoLaneSimulation {
       s.output.past(s.history, n, past_out);
       for (std::size_t l = 0; l < W; ++l) offsets[i][l] = (past_in[0][l] - past_out[0][l]) / s.output.first(l);
     }
-    double past_errors[1][W], past_inputs[1][W];
+    double past_errors[1][W], past_outputs[1][W];
     error_kernel_.past(errors_, n, past_errors);
-    output_kernel_.past(inputs_, n, past_inputs);
-    double x[W], y[W], e[W], u[W];
+    output_kernel_.past(outputs_, n, past_outputs);
+    double x[W], y[W], e[W], c[W], u[W];
     if (delay_ > 0) {
       for (std::size_t l = 0; l < W; ++l) x[l] = n >= delay_ ? plant_inputs_.row(n - delay_)[l] : 0.0;
       cascade(n, offsets, x, y);
       for (std::size_t l = 0; l < W; ++l) {
         e[l] = r - y[l];
-        const double raw = (error_kernel_.first(l) * e[l] + past_errors[0][l] - past_inputs[0][l]) / output_kernel_.first(l);
-        u[l] = std::min(std::max(raw, low), high);
+        c[l] = (error_kernel_.first(l) * e[l] + past_errors[0][l] - past_outputs[0][l]) / output_kernel_.first(l);
+        u[l] = std::min(std::max(c[l], low), high);
       }
     } else {
       for (std::size_t l = 0; l < W; ++l) {
@@ -162,13 +166,18 @@ class SisoLaneSimulation {
         for (std::size_t i = 0; i < sections_.size(); ++i) composed = sections_[i].gain[l] * composed + offsets[i][l];
         const double a0 = error_kernel_.first(l);
         const double beta = cascade_gain_[l] * d + composed;
-        const double raw = (a0 * (r - beta) + past_errors[0][l] - past_inputs[0][l]) /
-                           (output_kernel_.first(l) + a0 * cascade_gain_[l]);
-        u[l] = std::min(std::max(raw, low), high);
+        c[l] = (a0 * (r - beta) + past_errors[0][l] - past_outputs[0][l]) / (output_kernel_.first(l) + a0 * cascade_gain_[l]);
+        u[l] = std::min(std::max(c[l], low), high);
         x[l] = u[l] + d;
       }
       cascade(n, offsets, x, y);
-      for (std::size_t l = 0; l < W; ++l) e[l] = r - y[l];
+      for (std::size_t l = 0; l < W; ++l) {
+        e[l] = r - y[l];
+        // Clipped, the plant's output is that of u_n, and the controller's of the error it makes.
+        if (u[l] != c[l]) {
+          c[l] = (error_kernel_.first(l) * e[l] + past_errors[0][l] - past_outputs[0][l]) / output_kernel_.first(l);
+        }
+      }
     }
     for (std::size_t l = 0; l < W; ++l) {
       if (!active_[l]) continue;
@@ -177,6 +186,7 @@ class SisoLaneSimulation {
     for (std::size_t l = 0; l < W; ++l) {
       const bool on = active_[l];
       errors_.at(n, l) = on ? e[l] : 0.0;
+      outputs_.at(n, l) = on ? c[l] : 0.0;
       inputs_.at(n, l) = on ? u[l] : 0.0;
       plant_inputs_.at(n, l) = on ? u[l] + d : 0.0;
       delayed_.at(n, l) = on ? x[l] : 0.0;
@@ -212,7 +222,7 @@ class SisoLaneSimulation {
       saved_inputs_[l][k] = inputs_.row(k)[l];
     }
     for (std::size_t k = 0; k <= n; ++k) {
-      errors_.at(k, l) = inputs_.at(k, l) = plant_inputs_.at(k, l) = delayed_.at(k, l) = 0.0;
+      errors_.at(k, l) = outputs_.at(k, l) = inputs_.at(k, l) = plant_inputs_.at(k, l) = delayed_.at(k, l) = 0.0;
       for (Section& s : sections_) s.history.at(k, l) = 0.0;
     }
   }
@@ -238,7 +248,9 @@ class SisoLaneSimulation {
   const std::size_t delay_;  // m
   Kernel error_kernel_, output_kernel_;  // A, B
   std::vector<Section> sections_;
-  LaneMatrix<W> errors_, inputs_, plant_inputs_, delayed_;  // e, u (after the clip), v = u + d, x_0
+  // e; the controller's output c before the clip (its own recursion runs on c, so that the limits
+  // change what reaches the plant, not the controller's dynamics); u = sat(c); v = u + d; x_0.
+  LaneMatrix<W> errors_, outputs_, inputs_, plant_inputs_, delayed_;
   double cascade_gain_[W];                                   // α = Π a_i
   double low_, high_;                                        // the actuator limits (±∞: none)
   bool active_[W];

@@ -3,10 +3,20 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <cstdint>
 #include <stdexcept>
 #include <utility>
 
+// GCC 12 reports -Wmaybe-uninitialized inside its own AVX-512 intrinsics as Eigen's eigenvalue
+// solver instantiates them with -march=native (a false positive in the compiler's headers).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <Eigen/Eigenvalues>
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 #include "fopid/control/convolution_quadrature.hpp"
 #include "fopid/support/errors.hpp"
@@ -60,7 +70,7 @@ std::optional<std::size_t> whole_steps(double x, double h) {
 
 void check_step_count(double steps, const std::string& what) {
   if (steps > static_cast<double>(kMaxSisoSteps)) {
-    throw InputError(what + " give " + format_double(std::ceil(steps)) + " steps: must be at most " +
+    throw InputError(what + " give " + std::to_string(static_cast<std::uint64_t>(std::ceil(steps))) + " steps: must be at most " +
                      std::to_string(kMaxSisoSteps) + " (the full-memory sums cost the square of the steps)");
   }
 }

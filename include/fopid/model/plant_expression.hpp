@@ -13,8 +13,9 @@
 //   exponent   := ['+'|'-'] number | '(' ['+'|'-'] number ')'
 // Numbers are C's: decimal ("2", ".5", "1e-3", "5.") or hexadecimal ("0x10", "0x1.8p1"), finite.
 // Values are ratios of sums of c s^p, combined exactly (a sum over a common denominator, products
-// and quotients of both sides), with like powers merged (exponents within 1e-12 of each other,
-// or of a whole number, are taken as equal) and zero terms dropped; a final common power of s is
+// and quotients of both sides), with like powers merged (an exponent within 1e-12 of a whole
+// number is that number, one within a few ulps of a 12-place decimal that decimal, and exponents
+// within 1e-12 of each other are one) and zero terms dropped; a final common power of s is
 // cancelled so that the lowest exponent is 0. A real power is allowed on a single term (s^0.5,
 // (2*s)^1.5, 10^-3); a sum takes whole powers only ((s+1)^3, (s+1)^-2), |power| <= 64. One
 // exp(-L*s) factor is allowed, multiplying the whole transfer function (not a term of a sum, not
