@@ -3,11 +3,13 @@
 // simulate_siso and simulate_siso_batch (siso_simulate.cpp) are this class for W = 1, 4 or 8.
 //
 // Layout, as the robot's lanes (lane_matrix.hpp): every kernel and history is a LaneMatrix<W>,
-// row = tap or sample, lane = candidate; kernels are stored last tap first, so that every sum of a
-// kernel against a history (lag_window_sum) streams both forward in the one summation order of
-// control/summation.hpp, whatever W is. Each lane performs the same IEEE operations, in the same
-// order, as a run of its own (the build forbids fused multiply-add contraction), so a batch gives
-// the single runs' bits.
+// row = tap or sample, lane = candidate. A short kernel is stored last tap first, so that its sum
+// against a history (lag_window_sum) streams both forward in the one summation order of
+// control/summation.hpp, whatever W is; a long one (the full memory of a fractional term) is
+// convolved by control/online_convolution (exact to ~1e-14 relative, O(N log² N) a run instead of
+// O(N²)) unless SisoOptions::fast_convolution is off. Each lane performs the same IEEE operations,
+// in the same order, as a run of its own (the build forbids fused multiply-add contraction, and
+// the online convolution's lanes are independent), so a batch gives the single runs' bits.
 //
 // The plant is a cascade of sections (CompiledSisoScenario::sections): section i maps its input
 // x_{i−1} to its output x_i by Σ_k out_k x_{i,n−k} = Σ_k in_k x_{i−1,n−k}, so at step n
@@ -35,20 +37,61 @@
 #include <cstddef>
 #include <limits>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "control/lag_window_sum.hpp"
+#include "fopid/control/online_convolution.hpp"
 #include "fopid/control/siso_controller.hpp"
 #include "fopid/sim/siso_simulate.hpp"
 #include "sim/lane_matrix.hpp"
 
 namespace fopid::sim {
 
+// A LaneMatrix<W> taken from, and given back to, a pool of the calling thread. A run's histories
+// are some MB; glibc returns memory that size to the system as soon as it is freed (its trim
+// threshold), so without the pool every run page-faults its buffers in again, which on this
+// project's virtual machine cost four fifths of a lock-step run (bench/siso_simulate_bench.cpp,
+// docs/plants.md). The matrix may have more rows than asked; its values are left as they were
+// (every row is written before it is read).
+template <std::size_t W>
+class PooledLanes : public LaneMatrix<W> {
+ public:
+  explicit PooledLanes(std::size_t rows) : LaneMatrix<W>(take(rows)) {}
+  PooledLanes(PooledLanes&&) noexcept = default;
+  PooledLanes& operator=(PooledLanes&&) noexcept = default;
+  ~PooledLanes() {
+    // A moved-from matrix keeps its row count but no storage.
+    const bool owns = this->rows() > 0 && this->row(0) != nullptr;
+    if (owns && pool().size() < kKept) pool().push_back(std::move(static_cast<LaneMatrix<W>&>(*this)));
+  }
+
+ private:
+  static constexpr std::size_t kKept = 16;  // a run holds at most 5 + kMaxSections matrices
+  static std::vector<LaneMatrix<W>>& pool() {
+    thread_local std::vector<LaneMatrix<W>> free;
+    return free;
+  }
+  static LaneMatrix<W> take(std::size_t rows) {
+    std::vector<LaneMatrix<W>>& free = pool();
+    for (std::size_t i = 0; i < free.size(); ++i) {
+      if (free[i].rows() >= rows) {
+        LaneMatrix<W> m = std::move(free[i]);
+        free.erase(free.begin() + static_cast<std::ptrdiff_t>(i));
+        return m;
+      }
+    }
+    return LaneMatrix<W>(rows);
+  }
+};
+
 template <std::size_t W>
 class SisoLaneSimulation {
  public:
   // The longest cascade: a degree-10 plant has 5 sections, a fractional numerator adds one.
   static constexpr std::size_t kMaxSections = 8;
+  // Kernels up to this many taps (whole-order stencils, filters) are summed directly.
+  static constexpr std::size_t kDirectTaps = 64;
 
   // Lanes from `count` on repeat gains[0]. The gains must be valid (simulate_siso checks them).
   SisoLaneSimulation(const CompiledSisoScenario& compiled, const ParameterVector* gains, std::size_t count,
@@ -63,23 +106,20 @@ class SisoLaneSimulation {
         inputs_(samples_),
         plant_inputs_(samples_),
         delayed_(samples_) {
+    std::array<std::vector<double>, W> error_taps, output_taps;
     for (std::size_t l = 0; l < W; ++l) {
       const SisoController controller{options.controller, gains[l < count ? l : 0]};
-      const DiscreteSisoKernels k = discrete_siso_kernels(controller, compiled.sample_time_s(), samples_);
-      if (l == 0) {
-        error_kernel_ = Kernel(k.error.size());
-        output_kernel_ = Kernel(k.output.size());
-      }
-      error_kernel_.set(l, k.error);
-      output_kernel_.set(l, k.output);
+      DiscreteSisoKernels k = discrete_siso_kernels(controller, compiled.sample_time_s(), samples_);
+      error_taps[l] = std::move(k.error);
+      output_taps[l] = std::move(k.output);
     }
+    const bool fast = options.fast_convolution;
+    error_kernel_ = Kernel(error_taps, samples_, fast);
+    output_kernel_ = Kernel(output_taps, samples_, fast);
     for (const PlantSection& s : compiled.sections()) {
-      Section section{Kernel(s.input.size()), Kernel(s.output.size()), LaneMatrix<W>(samples_), {}};
-      for (std::size_t l = 0; l < W; ++l) {
-        section.input.set(l, s.input);
-        section.output.set(l, s.output);
-        section.gain[l] = s.input[0] / s.output[0];
-      }
+      Section section{Kernel(every_lane(s.input), samples_, fast), Kernel(every_lane(s.output), samples_, fast),
+                      PooledLanes<W>(samples_), {}};
+      for (std::size_t l = 0; l < W; ++l) section.gain[l] = s.input[0] / s.output[0];
       sections_.push_back(std::move(section));
     }
     for (std::size_t l = 0; l < W; ++l) {
@@ -113,25 +153,56 @@ class SisoLaneSimulation {
   }
 
  private:
-  // A kernel of every lane, last tap first.
-  struct Kernel {
+  // A kernel of every lane (one length for all), and the sum of its taps k >= 1 against the past
+  // of a signal: a direct sum (the kernel stored last tap first) for a short kernel or without
+  // options.fast_convolution, else the online FFT convolution of the kernels shifted by one tap,
+  // fed each step the signal's previous sample.
+  class Kernel {
+   public:
     Kernel() = default;
-    explicit Kernel(std::size_t taps) : length(taps), reversed(taps) {}
-    void set(std::size_t lane, const std::vector<double>& taps) {
-      for (std::size_t k = 0; k < length; ++k) reversed.at(length - 1 - k, lane) = taps[k];
+    Kernel(const std::array<std::vector<double>, W>& taps, std::size_t samples, bool fast) : length_(taps[0].size()) {
+      for (std::size_t l = 0; l < W; ++l) first_[l] = taps[l][0];
+      if (fast && length_ > kDirectTaps) {
+        std::vector<std::vector<double>> shifted;
+        for (const std::vector<double>& t : taps) shifted.emplace_back(t.begin() + 1, t.end());
+        fft_.emplace(shifted, 1, samples);
+      } else {
+        reversed_ = LaneMatrix<W>(length_);
+        for (std::size_t l = 0; l < W; ++l) {
+          for (std::size_t k = 0; k < length_; ++k) reversed_.at(length_ - 1 - k, l) = taps[l][k];
+        }
+      }
     }
-    double first(std::size_t lane) const { return reversed.row(length - 1)[lane]; }
-    // Σ_{k≥1} kernel_k x_{n−k} of every lane.
-    void past(const LaneMatrix<W>& history, std::size_t n, double (&sum)[1][W]) const {
-      lag_window_sum<W>(reversed.row(0), length, 1, history.row(0), n, sum);
+    double first(std::size_t lane) const { return first_[lane]; }
+    // Σ_{k≥1} kernel_k x_{n−k} of every lane, the history holding rows 0 … n − 1; called for
+    // n = 0, 1, … in order.
+    void past(const LaneMatrix<W>& history, std::size_t n, double (&sum)[1][W]) {
+      if (fft_) {
+        double previous[W];
+        for (std::size_t l = 0; l < W; ++l) previous[l] = n == 0 ? 0.0 : history.row(n - 1)[l];
+        fft_->step(std::span<const double>(previous, W), std::span<double>(sum[0], W));
+        return;
+      }
+      lag_window_sum<W>(reversed_.row(0), length_, 1, history.row(0), n, sum);
     }
-    std::size_t length = 0;
-    LaneMatrix<W> reversed;
+
+   private:
+    std::size_t length_ = 0;
+    double first_[W] = {};
+    LaneMatrix<W> reversed_;
+    std::optional<OnlineConvolution> fft_;
   };
+
+  // Every lane's copy of one kernel.
+  static std::array<std::vector<double>, W> every_lane(const std::vector<double>& taps) {
+    std::array<std::vector<double>, W> out;
+    out.fill(taps);
+    return out;
+  }
 
   struct Section {
     Kernel input, output;
-    LaneMatrix<W> history;  // x_i
+    PooledLanes<W> history;  // x_i
     double gain[W];         // a_i = in_0 / out_0
   };
 
@@ -142,7 +213,7 @@ class SisoLaneSimulation {
     // b_i of every section: its past against its input's and its own history.
     double offsets[kMaxSections][W];
     for (std::size_t i = 0; i < sections_.size(); ++i) {
-      const Section& s = sections_[i];
+      Section& s = sections_[i];
       double past_in[1][W], past_out[1][W];
       s.input.past(i == 0 ? delayed_ : sections_[i - 1].history, n, past_in);
       s.output.past(s.history, n, past_out);
@@ -250,7 +321,7 @@ class SisoLaneSimulation {
   std::vector<Section> sections_;
   // e; the controller's output c before the clip (its own recursion runs on c, so that the limits
   // change what reaches the plant, not the controller's dynamics); u = sat(c); v = u + d; x_0.
-  LaneMatrix<W> errors_, outputs_, inputs_, plant_inputs_, delayed_;
+  PooledLanes<W> errors_, outputs_, inputs_, plant_inputs_, delayed_;
   double cascade_gain_[W];                                   // α = Π a_i
   double low_, high_;                                        // the actuator limits (±∞: none)
   bool active_[W];

@@ -10,6 +10,7 @@
 #include <numbers>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "fopid/control/siso_controller.hpp"
@@ -123,6 +124,9 @@ TEST(SisoSimulate, AnEighthOrderLagIsFactoredAndItsStepResponseExact) {
 TEST(SisoSimulate, TheDeadTimeIsAnExactDelayOfTheSamples) {
   SisoOptions options = options_of();
   options.record_trace = true;
+  // Direct sums: the online FFT convolution's blocks are aligned to the sample index, so a shifted
+  // signal rounds differently there (by ~1e-15).
+  options.fast_convolution = false;
   for (const std::string g : {"1/(s+1)", "1/(2*s^0.5+1)", "1/(s+1)^3"}) {
     const SisoResult free = simulate_siso(compiled(plant_of(g), SisoTask::load, 20.0, 2000), {0, 0, 0, 1, 1}, options);
     const SisoResult delayed =
@@ -217,6 +221,7 @@ TEST(SisoSimulate, BatchesEqualSingleRunsBitForBit) {
       {"(2*s^0.5+1)/(s+1)^2", {}, {}, SisoTask::load, SisoControllerForm::fopid_series, {}, {1.4, 1.0, 0.4, 1.1, 10}, false},
       {"(s+2)/(s^2+0.5*s+4)", {}, {}, SisoTask::setpoint, SisoControllerForm::fopid_series, {}, {0.5, 1.0, 0.2, 1, 5}, false},
   };
+  for (const bool fast : {true, false}) {
   for (const BatchCase& c : cases) {
     // 15 s in about 600 steps (made L/m by the default rule, so that every dead time is whole).
     SisoScenario s = make_siso_scenario(plant_of(c.plant, c.low, c.high), c.task, 15.0);
@@ -226,6 +231,7 @@ TEST(SisoSimulate, BatchesEqualSingleRunsBitForBit) {
     const CompiledSisoScenario scenario(s);
     SisoOptions options = options_of(c.form, c.filter);
     options.record_trace = true;
+    options.fast_convolution = fast;
     std::vector<ParameterVector> gains;
     for (int i = 0; i < 11; ++i) {
       ParameterVector g = c.base;
@@ -244,6 +250,23 @@ TEST(SisoSimulate, BatchesEqualSingleRunsBitForBit) {
     std::vector<SisoResult> small(3);
     simulate_siso_batch(scenario, std::span<const ParameterVector>(gains.data() + 1, 3), options, small);
     for (std::size_t i = 0; i < 3; ++i) expect_same(small[i], batch[i + 1], c.plant + " of 3");
+  }
+  }
+}
+
+// The online FFT convolution computes the direct sums' values to rounding (amplified by the loop:
+// ~1e-11 relative on the IAE of these loops).
+TEST(SisoSimulate, TheFastConvolutionAgreesWithTheDirectSums) {
+  for (const auto& [plant, form, g] : std::vector<std::tuple<std::string, SisoControllerForm, ParameterVector>>{
+           {"exp(-1*s)/(s+1)", SisoControllerForm::fopid, {0.6, 0.5, 0.3, 0.9, 0.7}},
+           {"66.16*exp(-1.93*s)/(12.72*s^0.5+1)", SisoControllerForm::fopid, {-0.002934, 0.0103, 0.05335, 0.9, 0.5}},
+           {"1/(0.8*s^2.2+0.5*s^0.9+1)", SisoControllerForm::fopid_series, {4.0, 2.0, 0.3, 1.15, 8}}}) {
+    const CompiledSisoScenario scenario(make_siso_scenario(plant_of(plant), SisoTask::setpoint, 30.0));
+    SisoOptions fast = options_of(form), direct = options_of(form);
+    direct.fast_convolution = false;
+    const SisoMetrics a = simulate_siso(scenario, g, fast).metrics, b = simulate_siso(scenario, g, direct).metrics;
+    EXPECT_NEAR(a.iae / b.iae, 1.0, 1e-10) << plant;
+    EXPECT_NEAR(a.effort / b.effort, 1.0, 1e-10) << plant;
   }
 }
 
@@ -296,6 +319,7 @@ TEST(SisoSimulate, TheSeriesFormWithoutDerivativeIsTheParallelPI) {
 TEST(SisoSimulate, TheDiscreteControllerAloneGivesTheSimulatorsControls) {
   SisoOptions options = options_of(SisoControllerForm::fopid_series);
   options.record_trace = true;
+  options.fast_convolution = false;  // the controller's own sums, in its order
   const CompiledSisoScenario scenario = compiled(plant_of("exp(-0.2*s)/(s^0.8+1)"), SisoTask::setpoint, 10.0, 1000);
   const ParameterVector g{1.4, 1.0, 0.4, 1.1, 10};
   const SisoResult r = simulate_siso(scenario, g, options);

@@ -35,6 +35,10 @@ struct SisoOptions {
   Criterion criterion = Criterion::iae;
   double error_cap = 1000.0;       // |e| cap and divergence threshold, in the plant output's units; > 0
   bool record_trace = false;       // keep one SisoTraceRow per sample
+  // The full-memory sums (kernels longer than 64 taps) by the online FFT convolution
+  // (control/online_convolution: O(N log² N) a run, equal to the direct sums to ~1e-14 relative);
+  // false: the direct sums, in the order of the scalar DiscreteSisoController (its bits).
+  bool fast_convolution = true;
 
   // Throws InputError naming the option.
   void validate() const;
