@@ -311,6 +311,11 @@ if(FOPID_FUZZ)
   target_link_libraries(fopid_fuzz_json PRIVATE fopid::fopid)
   target_include_directories(fopid_fuzz_json PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)  # json_reader
   target_link_options(fopid_fuzz_json PRIVATE -fsanitize=fuzzer)
+  # The --plant expression and plant files (seeds: tests/fuzz/plant_corpus/).
+  add_executable(fopid_fuzz_plant_expression tests/fuzz/plant_expression_fuzzer.cpp)
+  target_link_libraries(fopid_fuzz_plant_expression PRIVATE fopid::fopid)
+  target_include_directories(fopid_fuzz_plant_expression PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_link_options(fopid_fuzz_plant_expression PRIVATE -fsanitize=fuzzer)
 endif()
 
 # ---- benchmarks --------------------------------------------------------------------------------

@@ -195,7 +195,10 @@ Factored factor(const std::vector<PowerTerm>& terms) {
     for (Eigen::Index i = 1; i < d; ++i) companion(i, i - 1) = 1.0;
     for (Eigen::Index i = 0; i < d; ++i) companion(i, d - 1) = -c[static_cast<std::size_t>(i)] / c.back();
     const Eigen::EigenSolver<Eigen::MatrixXd> solver(companion, false);
-    if (solver.info() != Eigen::Success) throw std::logic_error("factor: the companion matrix's eigenvalues failed");
+    if (solver.info() != Eigen::Success) {
+      throw InputError("plant scenario: the roots of a polynomial of the plant did not converge (its coefficients "
+                       "span too many orders of magnitude to factor it)");
+    }
     for (Eigen::Index i = 0; i < d; ++i) {
       const Complex r = solver.eigenvalues()[i];
       if (r.imag() == 0.0) {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <functional>
 #include <numbers>
@@ -307,6 +308,34 @@ TEST(SisoSimulate, OvershootAndSettlingOfASecondOrderLoop) {
   EXPECT_NEAR(*m.settling_time_s, lo, 5e-4);           // a tenth of a step
   EXPECT_NEAR(m.peak_abs_error, 1.0, 1e-4);  // e(0⁺) = 1: the overshoot is smaller
   EXPECT_EQ(m.peak_time_s, 0.0);
+}
+
+// A fractional polynomial of order 4 with an 8-fold root (in s^1/2) is one difference equation:
+// its rounding still leaves the IAE's digits (docs/plants.md, the exponent rule).
+TEST(SisoSimulate, AFourthOrderFractionalPolynomialKeepsItsDigits) {
+  const SisoPlant plant = plant_of("1/(s^0.5+1)^8");
+  const double coarse = simulate_siso(compiled(plant, SisoTask::setpoint, 160.0, 4000), {0.5, 0.2, 0, 1, 1}, options_of()).metrics.iae;
+  const double fine = simulate_siso(compiled(plant, SisoTask::setpoint, 160.0, 16000), {0.5, 0.2, 0, 1, 1}, options_of()).metrics.iae;
+  EXPECT_NEAR(coarse / fine, 1.0, 1e-5);
+}
+
+// The tank's response starts like t^1/2: the observed order falls from 2 towards 1.5.
+TEST(SisoSimulate, TheFluidTanksOrderFallsTowardsOneAndAHalf) {
+  const SisoPlant plant = plant_of("66.16*exp(-1.93*s)/(12.72*s^0.5+1)");
+  const SisoScenario base = make_siso_scenario(plant, SisoTask::setpoint, 300.0);
+  std::vector<double> iae;
+  for (std::size_t f : {1u, 2u, 4u, 8u}) {
+    SisoScenario s = base;
+    s.timing.sample_time_s /= static_cast<double>(f);
+    s.timing.steps *= f;
+    iae.push_back(simulate_siso(CompiledSisoScenario(s), {-0.002934, 0.0103, 0.05335, 0.9, 0.5}, options_of()).metrics.iae);
+  }
+  std::vector<double> orders;
+  for (std::size_t i = 0; i + 2 < iae.size(); ++i) orders.push_back(std::log2((iae[i] - iae[i + 1]) / (iae[i + 1] - iae[i + 2])));
+  std::printf("fluid tank: IAE %.10f %.10f %.10f %.10f, orders %.2f %.2f\n", iae[0], iae[1], iae[2], iae[3], orders[0], orders[1]);
+  EXPECT_GT(orders[1], 1.3);
+  EXPECT_LT(orders[1], orders[0]);
+  EXPECT_LT(std::fabs(iae[0] / iae[3] - 1.0), 2e-5);  // the default step's error
 }
 
 TEST(SisoSimulate, TheSeriesFormWithoutDerivativeIsTheParallelPI) {
