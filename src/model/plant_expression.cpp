@@ -172,17 +172,25 @@ class Parser {
     return raise(std::move(base), exponent, column);
   }
 
+  // "(" expression ")" from the '(' at the current position; `opened` names it in the message.
+  Ratio parenthesised(const std::string& opened) {
+    enter(position_);
+    ++position_;
+    Ratio value = expression();
+    skip_spaces();
+    if (peek() != ')') fail_unexpected(position_, "an operator or ')' closing " + opened);
+    ++position_;
+    leave();
+    return value;
+  }
+
+  std::string column_of_paren() const { return "the '(' of column " + std::to_string(position_ + 1); }
+
   double power_exponent() {
     skip_spaces();
     if (peek() == '(') {
       const std::size_t open = position_;
-      enter(open);
-      ++position_;
-      Ratio value = expression();
-      skip_spaces();
-      if (peek() != ')') fail_unexpected(position_, "')' closing the '(' of column " + std::to_string(open + 1));
-      ++position_;
-      leave();
+      const Ratio value = parenthesised(column_of_paren());
       const auto constant = constant_of(value);
       if (!constant) fail(open, "expected a constant exponent (a number, without s or exp)");
       return *constant;
@@ -207,19 +215,7 @@ class Parser {
       drop_zeros(r.numerator);
       return r;
     }
-    if (c == '(') {
-      const std::size_t open = position_;
-      enter(open);
-      ++position_;
-      Ratio value = expression();
-      skip_spaces();
-      if (peek() != ')') {
-        fail_unexpected(position_, "an operator or ')' closing the '(' of column " + std::to_string(open + 1));
-      }
-      ++position_;
-      leave();
-      return value;
-    }
+    if (c == '(') return parenthesised(column_of_paren());
     if (letter(c)) return named();
     fail_unexpected(position_, "a number, s, exp( or '('");
   }
@@ -241,13 +237,7 @@ class Parser {
     skip_spaces();
     if (peek() != '(') fail_unexpected(position_, "'(' after exp");
     const std::size_t open = position_;
-    enter(open);
-    ++position_;
-    const Ratio argument = expression();
-    skip_spaces();
-    if (peek() != ')') fail_unexpected(position_, "an operator or ')' closing exp( of column " + std::to_string(start + 1));
-    ++position_;
-    leave();
+    const Ratio argument = parenthesised("exp( of column " + std::to_string(start + 1));
     Ratio r;
     r.numerator = {{1.0, 0.0}};
     r.has_delay = true;

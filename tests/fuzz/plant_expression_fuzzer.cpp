@@ -1,16 +1,15 @@
 // libFuzzer target for the plant inputs (docs/plants.md): the --plant expression parser and the
 // plant JSON file. An InputError is the expected answer to a bad input; any other exception, a
-// crash, a sanitizer report or a hang is a bug. What is accepted must also write out as an
-// expression that reads back as the same transfer function, and compile and run a short closed
-// loop (the factoring of its polynomials, the discrete sections) without anything but InputErrors.
+// crash, a sanitizer report or a hang is a bug. An accepted expression must also write out as one
+// that reads back as the same transfer function, an accepted file as JSON that reads back as the
+// same plant, and either must compile and run a short closed loop (the factoring of its
+// polynomials, the discrete sections) with nothing but InputErrors.
 //
 // Build: cmake -S . -B build-asan -DCMAKE_CXX_COMPILER=clang++ -DFOPID_FUZZ=ON, then
 //   build-asan/fopid_fuzz_plant_expression -max_total_time=60 NEW_INPUTS_DIR tests/fuzz/plant_corpus
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
-#include <cstdio>
-#include <cstdlib>
-#include <exception>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -19,34 +18,17 @@
 #include "fopid/model/siso_plant.hpp"
 #include "fopid/sim/siso_simulate.hpp"
 #include "fopid/support/errors.hpp"
+#include "fuzz_support.hpp"
 #include "support/json_reader.hpp"  // parse_json_text, as read_json_file parses
 
 namespace {
 
-template <typename Load>
-void expect_only_input_errors(const char* what, Load load) {
-  try {
-    load();
-  } catch (const fopid::InputError&) {
-    // the expected answer to a bad input
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s threw something else than InputError: %s\n", what, e.what());
-    std::abort();
-  } catch (...) {
-    std::fprintf(stderr, "%s threw something else than an exception\n", what);
-    std::abort();
-  }
-}
+using fopid::fuzzing::broken;
+using fopid::fuzzing::expect_only_input_errors;
 
-[[noreturn]] void broken(const char* what) {
-  std::fprintf(stderr, "%s\n", what);
-  std::abort();
-}
-
-// A plant that was accepted: its text form reads back as itself, and a short loop on it runs.
+// A short closed loop on a plant that was accepted runs (its polynomials factored, its sections
+// compiled) with nothing but InputErrors.
 void exercise(const fopid::SisoPlant& plant) {
-  const fopid::TransferFunction again = fopid::parse_transfer_function(plant.transfer.to_expression(), "again");
-  if (!(again == plant.transfer)) broken("an accepted plant does not read back from its expression");
   expect_only_input_errors("the closed loop", [&] {
     fopid::SisoScenario scenario = fopid::make_siso_scenario(plant, fopid::SisoTask::load);
     scenario.timing.steps = std::min<std::size_t>(scenario.timing.steps, 40);  // a short run is enough
@@ -65,6 +47,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   expect_only_input_errors("parse_transfer_function", [&] {
     fopid::SisoPlant plant;
     plant.transfer = fopid::parse_transfer_function(text, "--plant");
+    // The parser's form is canonical (terms sorted, exponents tidied): its text reads back as itself.
+    if (!(fopid::parse_transfer_function(plant.transfer.to_expression(), "again") == plant.transfer)) {
+      broken("an accepted expression does not read back from its own text form");
+    }
     exercise(plant);
   });
 

@@ -70,6 +70,18 @@ def criteria(e, u, h):
     return {"iae": trapezoid(np.abs(e), h), "ise": trapezoid(e * e, h), "effort": trapezoid(u * u, h)}
 
 
+# ---- the loop's inputs ----------------------------------------------------------------------------
+
+def steps_of(case):
+    """(r, d) after t = 0: the unit step of the task's signal."""
+    return (1.0, 0.0) if case["task"] == "setpoint" else (0.0, 1.0)
+
+
+def limits_of(plant):
+    low, high = plant.get("u_min"), plant.get("u_max")
+    return (-math.inf if low is None else low), (math.inf if high is None else high)
+
+
 # ---- exact_ode -----------------------------------------------------------------------------------
 
 def polynomial(terms):
@@ -149,12 +161,8 @@ def exact_ode(case, h_lib, steps_lib):
         h = L / math.ceil(L / h - 1e-9)
     steps = int(round(horizon / h))
     m = int(round(L / h))
-    r = 1.0 if case["task"] == "setpoint" else 0.0
-    d = 1.0 if case["task"] == "load" else 0.0
-    low = plant.get("u_min")
-    high = plant.get("u_max")
-    low = -math.inf if low is None else low
-    high = math.inf if high is None else high
+    r, d = steps_of(case)
+    low, high = limits_of(plant)
     v_samples = []  # v = u + d at the grid points (v(0) its right limit)
 
     def delayed(t, end_of_step):
@@ -320,12 +328,8 @@ def gl_run(case, h, steps):
     Q = trimmed(gl_polynomial(plant["numerator"], h, n))
     A, B = (trimmed(k) for k in gl_controller(case, h, n))
     m = int(round(plant["delay_s"] / h))
-    r = 1.0 if case["task"] == "setpoint" else 0.0
-    d = 1.0 if case["task"] == "load" else 0.0
-    low = plant.get("u_min")
-    high = plant.get("u_max")
-    low = -math.inf if low is None else low
-    high = math.inf if high is None else high
+    r, d = steps_of(case)
+    low, high = limits_of(plant)
     e = np.zeros(n)
     u = np.zeros(n)
     v = np.zeros(n)

@@ -6,6 +6,7 @@
 // reference is exact.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -54,15 +55,17 @@ SisoScenario scenario_of(const nlohmann::json& c, int refinement) {
   return s;
 }
 
-double iae_of(const nlohmann::json& c, int refinement) {
+SisoMetrics metrics_of(const nlohmann::json& c, int refinement) {
   SisoOptions options;
   options.controller.form = siso_controller_form_from_string(c["form"], "form");
   if (c.contains("derivative_filter_s")) options.controller.derivative_filter_s = c["derivative_filter_s"].get<double>();
   ParameterVector gains{};
   for (std::size_t i = 0; i < kParameterCount; ++i) gains[i] = c["gains"][i].get<double>();
   const CompiledSisoScenario scenario(scenario_of(c, refinement));
-  return simulate_siso(scenario, gains, options).metrics.iae;
+  return simulate_siso(scenario, gains, options).metrics;
 }
+
+double iae_of(const nlohmann::json& c, int refinement) { return metrics_of(c, refinement).iae; }
 
 class SisoIndependent : public ::testing::Test {
  protected:
@@ -111,6 +114,34 @@ TEST_F(SisoIndependent, IaeAgreesWithinATenthOfAPercentAtTheDefaultStep) {
                 ref["method"].get<std::string>().c_str(), library, reference, library / reference - 1.0);
     EXPECT_NEAR(library / reference, 1.0, 1e-3) << name;
   }
+}
+
+// The ISE of every loop at the default step; the effort where u stays bounded (an unfiltered
+// fractional derivative of a step starts like t^−b, and ∫u² grows without bound as the step falls),
+// at a step that resolves the controller's own filter (Tf, or fopid_series' Td/N) twenty times
+// over: the derivative's kick dominates ∫u², and the plant's default step may not see it (MATLAB's
+// PIDF, Tf = 0.00875 s, at the default 0.015 s: 79 % of it; that loop would need 140 000 steps
+// here, more than a run may have, and is left out). docs/plants.md, "Criteria".
+TEST_F(SisoIndependent, IseAndEffortAgreeWithinATenthOfAPercent) {
+  int efforts = 0;
+  for (const auto& c : cases_) {
+    const std::string name = c["name"];
+    const nlohmann::json& ref = references_.at(name);
+    EXPECT_NEAR(metrics_of(c, 1).ise / ref["ise"].get<double>(), 1.0, 1e-3) << name;
+    if (ref["method"] == "gl_richardson") continue;
+    double filter_s = 0.0;
+    if (c.contains("derivative_filter_s")) filter_s = c["derivative_filter_s"].get<double>();
+    if (c["form"] == "fopid_series") filter_s = c["gains"][2].get<double>() / c["gains"][4].get<double>();
+    const SisoScenario s = scenario_of(c, 1);
+    const int refinement = filter_s > 0 ? std::max(1, static_cast<int>(std::ceil(20.0 * s.timing.sample_time_s / filter_s))) : 1;
+    if (s.timing.steps * static_cast<std::size_t>(refinement) > kMaxSisoSteps) {
+      std::printf("%-36s effort not compared: its filter needs h/%d\n", name.c_str(), refinement);
+      continue;
+    }
+    EXPECT_NEAR(metrics_of(c, refinement).effort / ref["effort"].get<double>(), 1.0, 1e-3) << name << " at h/" << refinement;
+    ++efforts;
+  }
+  EXPECT_GE(efforts, 8);
 }
 
 // The error against an exact reference at h, h/2 and h/4: it falls by 2² a halving (second order).

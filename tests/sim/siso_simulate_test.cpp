@@ -179,21 +179,9 @@ TEST(SisoSimulate, ALimitThatNeverBindsChangesNothing) {
   EXPECT_EQ(free.metrics.effort, limited.metrics.effort);
 }
 
+// Every metric (their JSON compares the doubles exactly) and the whole trace, bit for bit.
 void expect_same(const SisoResult& a, const SisoResult& b, const std::string& what) {
-  const SisoMetrics &x = a.metrics, &y = b.metrics;
-  EXPECT_EQ(x.iae, y.iae) << what;
-  EXPECT_EQ(x.ise, y.ise) << what;
-  EXPECT_EQ(x.itae, y.itae) << what;
-  EXPECT_EQ(x.itse, y.itse) << what;
-  EXPECT_EQ(x.effort, y.effort) << what;
-  EXPECT_EQ(x.overshoot_percent, y.overshoot_percent) << what;
-  EXPECT_EQ(x.settling_time_s, y.settling_time_s) << what;
-  EXPECT_EQ(x.peak_abs_error, y.peak_abs_error) << what;
-  EXPECT_EQ(x.final_error, y.final_error) << what;
-  EXPECT_EQ(x.max_abs_input, y.max_abs_input) << what;
-  EXPECT_EQ(x.diverged, y.diverged) << what;
-  EXPECT_EQ(x.diverged_at_step, y.diverged_at_step) << what;
-  EXPECT_EQ(a.cost, b.cost) << what;
+  EXPECT_EQ(siso_metrics_to_json(a.metrics, a.cost), siso_metrics_to_json(b.metrics, b.cost)) << what;
   ASSERT_EQ(a.trace.size(), b.trace.size()) << what;
   if (!a.trace.empty()) {
     EXPECT_EQ(std::memcmp(a.trace.data(), b.trace.data(), a.trace.size() * sizeof(SisoTraceRow)), 0) << what;
