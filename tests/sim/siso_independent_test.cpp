@@ -121,7 +121,7 @@ TEST_F(SisoIndependent, IaeAgreesWithinATenthOfAPercentAtTheDefaultStep) {
 // at a step that resolves the controller's own filter (Tf, or fopid_series' Td/N) twenty times
 // over: the derivative's kick dominates ∫u², and the plant's default step may not see it (MATLAB's
 // PIDF, Tf = 0.00875 s, at the default 0.015 s: 79 % of it; that loop would need 140 000 steps
-// here, more than a run may have, and is left out). docs/plants.md, "Criteria".
+// here, more than a run may have, and is only printed). docs/plants.md, "Criteria".
 TEST_F(SisoIndependent, IseAndEffortAgreeWithinATenthOfAPercent) {
   int efforts = 0;
   for (const auto& c : cases_) {
@@ -135,7 +135,10 @@ TEST_F(SisoIndependent, IseAndEffortAgreeWithinATenthOfAPercent) {
     const SisoScenario s = scenario_of(c, 1);
     const int refinement = filter_s > 0 ? std::max(1, static_cast<int>(std::ceil(20.0 * s.timing.sample_time_s / filter_s))) : 1;
     if (s.timing.steps * static_cast<std::size_t>(refinement) > kMaxSisoSteps) {
-      std::printf("%-36s effort not compared: its filter needs h/%d\n", name.c_str(), refinement);
+      const int finest = static_cast<int>(kMaxSisoSteps / s.timing.steps);
+      std::printf("%-36s effort not compared (its filter needs h/%d): %.1f %% of the reference at h, %.2f %% at h/%d\n",
+                  name.c_str(), refinement, 100.0 * metrics_of(c, 1).effort / ref["effort"].get<double>(),
+                  100.0 * metrics_of(c, finest).effort / ref["effort"].get<double>(), finest);
       continue;
     }
     EXPECT_NEAR(metrics_of(c, refinement).effort / ref["effort"].get<double>(), 1.0, 1e-3) << name << " at h/" << refinement;
