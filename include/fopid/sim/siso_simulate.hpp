@@ -10,9 +10,11 @@
 // lead-lag — is the second-order convolution quadrature of convolution_quadrature.hpp on its full
 // memory, the dead time an exact delay of L/h steps; with no dead time the loop is algebraic at
 // each step (y_n depends on u_n), solved exactly (it is linear in u_n, and the limits' clip keeps
-// the solution unique). No Oustaloup approximation. Second order in h: measured 2.0 on integer
-// plants and on 1/(s^α + 1), at least 1.5 where fractional terms make the response start like
-// t^γ with γ < 1 (tests/sim/siso_simulate_test.cpp, tests/independent/plant_model.py).
+// the solution unique). No Oustaloup approximation. Second order in h (measured 1.9–2.3 against
+// exact references: integer-order loops, 1/(s^1/2 + 1) under P control), falling towards 1 + γ as
+// h → 0 where fractional terms make the response start like t^γ with γ < 1 (the fluid tank:
+// 2.8, then 1.75); docs/plants.md §5, tests/sim/siso_simulate_test.cpp,
+// tests/sim/siso_independent_test.cpp.
 //
 // simulate_siso_batch runs up to kSimulationLanes candidates in lock-step (one vector pass over
 // the samples; the kernels and histories interleaved by lane as the robot's lanes are), each lane
