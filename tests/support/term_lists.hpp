@@ -6,21 +6,31 @@
 // std::vector<PowerTerm>{{1, 1}, {1, 0}} becomes four 1s, one vpbroadcastq for the whole list (the
 // 0 is dropped); -O1, -mno-avx512f or -fno-tree-slp-vectorize do not have it. A function the
 // optimiser may not specialise (noipa) reads the numbers from memory instead.
+#include <cstddef>
 #include <initializer_list>
 #include <vector>
 
 #include "fopid/model/transfer_function.hpp"
 
+// GCC: not inlined, not specialised for its arguments; clang (which has no such bug) knows only
+// noinline.
+#if defined(__clang__)
+#define FOPID_OPAQUE_TO_THE_OPTIMISER __attribute__((noinline))
+#else
+#define FOPID_OPAQUE_TO_THE_OPTIMISER __attribute__((noipa))
+#endif
+
 namespace fopid::testing_support {
 
 // {c0, p0, c1, p1, …} → {{c0, p0}, {c1, p1}, …}.
-[[gnu::noipa]] inline std::vector<PowerTerm> terms(std::initializer_list<double> pairs) {
+FOPID_OPAQUE_TO_THE_OPTIMISER inline std::vector<PowerTerm> terms(std::initializer_list<double> pairs) {
   std::vector<PowerTerm> out;
-  for (const double* it = pairs.begin(); it + 1 < pairs.end(); it += 2) out.push_back({it[0], it[1]});
+  const double* values = pairs.begin();  // null for an empty list: indices only
+  for (std::size_t i = 0; i + 1 < pairs.size(); i += 2) out.push_back({values[i], values[i + 1]});
   return out;
 }
 
-[[gnu::noipa]] inline TransferFunction transfer(std::initializer_list<double> numerator,
+FOPID_OPAQUE_TO_THE_OPTIMISER inline TransferFunction transfer(std::initializer_list<double> numerator,
                                                 std::initializer_list<double> denominator, double delay_s) {
   return {terms(numerator), terms(denominator), delay_s};
 }
