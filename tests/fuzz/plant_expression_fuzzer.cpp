@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -19,7 +20,6 @@
 #include "fopid/sim/siso_simulate.hpp"
 #include "fopid/support/errors.hpp"
 #include "fuzz_support.hpp"
-#include "support/json_reader.hpp"  // parse_json_text, as read_json_file parses
 
 namespace {
 
@@ -54,18 +54,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     exercise(plant);
   });
 
-  // What read_json_file does with a file's text: parse errors and number overflows are reported
-  // as InputError there, and a key given twice is one here already.
-  nlohmann::json j;
-  try {
-    j = fopid::parse_json_text(text, "fuzz.json");
-  } catch (const nlohmann::json::exception&) {
-    return 0;
-  } catch (const fopid::InputError&) {
-    return 0;
-  }
+  const std::optional<nlohmann::json> j = fopid::fuzzing::json_document(text);
+  if (!j) return 0;
   expect_only_input_errors("siso_plant_from_json", [&] {
-    const fopid::SisoPlant plant = fopid::siso_plant_from_json(j, "fuzz.json");
+    const fopid::SisoPlant plant = fopid::siso_plant_from_json(*j, "fuzz.json");
     if (!(fopid::siso_plant_from_json(fopid::siso_plant_to_json(plant), "again.json") == plant)) {
       broken("a plant file does not read back as itself");
     }
