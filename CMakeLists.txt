@@ -119,13 +119,18 @@ target_sources(fopid PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp)
 target_include_directories(fopid PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 
 # ---- the command-line program ------------------------------------------------------------------
+# The program's code is a library of its own (fopid_cli), so that the fuzzer can run its command
+# line (tests/fuzz/); fopid_tune is its main() alone.
 find_package(CLI11 REQUIRED)
 file(GLOB FOPID_TUNER_SOURCES CONFIGURE_DEPENDS tuner/*.cpp)
-add_executable(fopid_tune ${FOPID_TUNER_SOURCES})
-target_link_libraries(fopid_tune PRIVATE fopid::fopid CLI11::CLI11)
+list(FILTER FOPID_TUNER_SOURCES EXCLUDE REGEX "/tuner/main\\.cpp$")
+add_library(fopid_cli STATIC ${FOPID_TUNER_SOURCES})
+target_link_libraries(fopid_cli PUBLIC fopid::fopid CLI11::CLI11)
 if(FOPID_HAVE_MPI)
-  target_link_libraries(fopid_tune PRIVATE MPI::MPI_CXX)  # MPI_Init, the workers, MPI_Finalize
+  target_link_libraries(fopid_cli PUBLIC MPI::MPI_CXX)  # MPI_Init, the workers, MPI_Finalize
 endif()
+add_executable(fopid_tune tuner/main.cpp)
+target_link_libraries(fopid_tune PRIVATE fopid_cli)
 
 # The man pages, made by help2man from the program's own --help and --version, so that they
 # cannot drift from the flags: fopid_tune.1 (the commands, with packaging/fopid_tune.h2m for what
@@ -306,10 +311,13 @@ if(FOPID_BUILD_TESTS)
 endif()
 
 # ---- fuzzing: the JSON and flag-text loaders (tests/fuzz/, run by .ci/run) ---------------------
+# The one target also runs the command line (argv through to its refusal, without the work) and
+# the lines of `eval`, from the same inputs.
 if(FOPID_FUZZ)
   add_executable(fopid_fuzz_json tests/fuzz/json_loader_fuzzer.cpp)
-  target_link_libraries(fopid_fuzz_json PRIVATE fopid::fopid)
-  target_include_directories(fopid_fuzz_json PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)  # json_reader
+  target_link_libraries(fopid_fuzz_json PRIVATE fopid::fopid fopid_cli)
+  target_include_directories(fopid_fuzz_json PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src   # json_reader
+                                                     ${CMAKE_CURRENT_SOURCE_DIR}/tuner)  # program.hpp
   target_link_options(fopid_fuzz_json PRIVATE -fsanitize=fuzzer)
 endif()
 

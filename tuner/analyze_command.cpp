@@ -3,6 +3,7 @@
 #include "commands.hpp"
 #include "flag_checks.hpp"
 #include "output_plan.hpp"
+#include "program.hpp"
 #include "fopid/analysis/stability.hpp"
 #include "fopid/control/gains.hpp"
 #include "fopid/outputs/stability_report.hpp"
@@ -26,7 +27,7 @@ void add_analyze_command(CLI::App& app, AnalyzeCommand& command) {
       ->check(finite_number())
       ->capture_default_str();
   sub->add_option("--threads", command.threads, "threads for the probes (0: all cores)")
-      ->check(whole_number_of<int>())
+      ->check(whole_number_of<int>(threads_rule()))
       ->capture_default_str();
   sub->add_option("--out", command.out_file, "analysis JSON file (-: standard output)")->check(not_empty());
   sub->add_option("--markdown", command.markdown_file, "also write the tables as Markdown (-: standard output)")
@@ -54,6 +55,7 @@ int run_analyze(const AnalyzeCommand& command, const std::string& command_line) 
   outputs.input("--robot", command.model.robot_file);
   for (const std::string& file : scenario_files(command.model.scenario)) outputs.input("--scenario", file);
   outputs.check();
+  if (checks_only()) return 0;
 
   const StopOnSignal stop;  // Ctrl-C: nothing written
   const StabilityAnalysis analysis = analyze_stability(scenarios, gains, options, probe, true, threads);
@@ -71,9 +73,10 @@ int run_analyze(const AnalyzeCommand& command, const std::string& command_line) 
   result["probe_horizon_s"] = probe.horizon_s;
   result["settings"] = command.model.to_json(scenarios, options);
   const std::string markdown = stability_markdown(analysis, options);
+  // The tables first: an output that cannot be written then loses nothing the screen has not shown.
+  if (!outputs.uses_standard_output()) std::cout << markdown << std::flush;
   if (!command.out_file.empty()) write_output(command.out_file, result.dump(2) + "\n", "--out");
   if (!command.markdown_file.empty()) write_output(command.markdown_file, markdown, "--markdown");
-  if (!outputs.uses_standard_output()) std::cout << markdown;
   return 0;
 }
 

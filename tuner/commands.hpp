@@ -210,6 +210,7 @@ struct ReportCommand {
   double settle_time_s = 20.0;
 };
 void add_report_command(CLI::App& app, ReportCommand& command);
-int run_report(const ReportCommand& command);
+// `program` (as typed: build/fopid_tune) starts the command recorded in the report.
+int run_report(const ReportCommand& command, const std::string& program);
 
 }  // namespace fopid::cli

@@ -1,10 +1,17 @@
 #include "flag_checks.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <system_error>
+#include <vector>
+
+#include "fopid/support/errors.hpp"
+#include "fopid/support/utf8.hpp"
+#include "fopid/tuning/batch_evaluator.hpp"
+#include "fopid/tuning/optimizer.hpp"
 
 namespace fopid::cli {
 
@@ -14,10 +21,19 @@ std::string in_quotes(const std::string& text) { return "\"" + text + "\""; }
 
 }  // namespace
 
-CLI::Validator whole_number(long long min, long long max) {
-  const std::string range = "[" + std::to_string(min) + ", " + std::to_string(max) + "]";
+std::string range_text(long long min, long long max) {
+  return "[" + std::to_string(min) + ", " + std::to_string(max) + "]";
+}
+
+std::string threads_rule() { return whole_number_rule(0, kMaxThreads, " (0: all cores)"); }
+
+std::string population_rule() {
+  return "must be a whole number, 0 (the optimiser's default) or in " + range_text(kMinPopulation, kMaxPopulation);
+}
+
+CLI::Validator whole_number(long long min, long long max, const std::string& rule) {
   return CLI::Validator(
-      [min, max, range](std::string& text) -> std::string {
+      [min, max, rule](std::string& text) -> std::string {
         const char* first = text.data() + (!text.empty() && text[0] == '+' ? 1 : 0);
         const char* last = text.data() + text.size();
         long long value = 0;
@@ -27,7 +43,7 @@ CLI::Validator whole_number(long long min, long long max) {
           return in_quotes(text) + ": must be a whole number";
         }
         if (result.ec == std::errc::result_out_of_range || value < min || value > max) {
-          return in_quotes(text) + ": must be a whole number in " + range;
+          return in_quotes(text) + ": " + rule;
         }
         return "";
       },
@@ -111,7 +127,96 @@ std::string one_line(const std::string& message) {
       out += c;
     }
   }
-  return out;
+  return escape_invalid_utf8(out);
+}
+
+void refuse_non_utf8_values(const CLI::App& app) {
+  std::vector<const CLI::App*> commands = {&app};
+  for (const CLI::App* sub : app.get_subcommands()) commands.push_back(sub);
+  for (const CLI::App* command : commands) {
+    for (const CLI::Option* option : command->get_options()) {
+      for (const std::string& value : option->results()) {
+        if (is_valid_utf8(value)) continue;
+        throw InputError(option->get_name() + " = \"" + one_line(value) +
+                         "\": must be UTF-8 text (the bytes shown as \\xHH are not; result files record paths "
+                         "and the command as JSON text, which is UTF-8)");
+      }
+    }
+  }
+}
+
+namespace {
+
+// The optimal string alignment distance: insertions, deletions, substitutions and swaps of two
+// neighbours ("--budgte" is 1 from "--budget").
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
+  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t substitution = d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, substitution});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) {
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+      }
+    }
+  }
+  return d[a.size()][b.size()];
+}
+
+std::vector<std::string> long_names(const CLI::App& command) {
+  std::vector<std::string> names;
+  for (const CLI::Option* option : command.get_options()) {
+    for (const std::string& name : option->get_lnames()) names.push_back("--" + name);
+  }
+  return names;
+}
+
+// The hint for one unexpected word, or "".
+std::string hint_for(const CLI::App& program, const CLI::App& command, std::string word) {
+  if (word.rfind("--", 0) != 0 || word.size() < 3) return "";
+  word = word.substr(0, word.find('='));
+  const std::vector<std::string> own = long_names(command);
+  if (std::find(own.begin(), own.end(), word) != own.end()) return "";
+  std::vector<std::string> others;
+  for (const CLI::App* sub : program.get_subcommands({})) {
+    if (sub == &command) continue;
+    const std::vector<std::string> names = long_names(*sub);
+    if (std::find(names.begin(), names.end(), word) != names.end()) others.push_back(sub->get_name());
+  }
+  if (!others.empty()) {
+    std::string list;
+    for (std::size_t i = 0; i < others.size(); ++i) {
+      list += (i == 0 ? "" : i + 1 == others.size() ? " and " : ", ") + others[i];
+    }
+    return word + ": a flag of " + list + ", not of " + command.get_name();
+  }
+  // Close enough to be a slip of the fingers: at most 2 edits, and fewer than a third of the word.
+  std::string best;
+  std::size_t best_distance = 3;
+  for (const std::string& name : own) {
+    const std::size_t distance = edit_distance(word, name);
+    if (distance < best_distance && 3 * distance < word.size()) {
+      best = name;
+      best_distance = distance;
+    }
+  }
+  return best.empty() ? "" : word + ": did you mean " + best + "?";
+}
+
+}  // namespace
+
+std::string unexpected_words_message(const CLI::App& app, const std::string& message) {
+  const std::vector<CLI::App*> parsed = app.get_subcommands();
+  if (parsed.empty()) return message;
+  const CLI::App& command = *parsed.front();
+  std::string hints;
+  for (const std::string& word : app.remaining(/*recurse=*/true)) {
+    const std::string hint = hint_for(app, command, word);
+    if (!hint.empty()) hints += (hints.empty() ? "" : "; ") + hint;
+  }
+  return hints.empty() ? message : message + " (" + hints + ")";
 }
 
 }  // namespace fopid::cli

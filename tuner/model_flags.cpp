@@ -1,6 +1,9 @@
 #include "commands.hpp"
 #include "flag_checks.hpp"
 
+#include <limits>
+
+#include "fopid/control/fractional.hpp"
 #include "fopid/sim/cost.hpp"
 #include "fopid/support/errors.hpp"
 
@@ -16,7 +19,7 @@ void ModelFlags::add_to(CLI::App& command) {
       ->check(not_empty());
   substeps_option = command.add_option("--substeps", substeps,
                                        "RK4 steps per control sample (default: the scenario's, 10)")
-                        ->check(whole_number_of<int>());
+                        ->check(whole_number_of<int>(whole_number_rule(1, kMaxSubsteps)));
   tau_max_option = command.add_option("--tau-max", tau_max,
                                       "per-wheel torque limit in N m (default: the robot's, none)")
                        ->check(finite_number());
@@ -26,15 +29,15 @@ void ModelFlags::add_to(CLI::App& command) {
       ->capture_default_str();
   command.add_option("--memory-length", fractional_settings.memory_length,
                      "gl_short, gl_blocked: samples summed exactly")
-      ->check(whole_number_of<int>())
+      ->check(whole_number_of<int>(whole_number_rule(1, std::numeric_limits<int>::max())))
       ->capture_default_str();
   command.add_option("--block-length", fractional_settings.block_length,
                      "gl_blocked: lags per block of the older history")
-      ->check(whole_number_of<int>())
+      ->check(whole_number_of<int>(whole_number_rule(1, std::numeric_limits<int>::max())))
       ->capture_default_str();
   command.add_option("--oustaloup-order", fractional_settings.oustaloup_order,
                      "oustaloup: N (2N+1 sections)")
-      ->check(whole_number_of<int>())
+      ->check(whole_number_of<int>(whole_number_rule(1, kMaxOustaloupOrder)))
       ->capture_default_str();
   command.add_option("--band-low", fractional_settings.band_low_rad_s, "oustaloup: band low end, rad/s")
       ->check(finite_number())

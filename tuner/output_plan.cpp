@@ -1,8 +1,12 @@
 #include "output_plan.hpp"
 
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <unistd.h>
 
+#include "flag_checks.hpp"
+#include "program.hpp"
 #include "fopid/support/atomic_file.hpp"
 #include "fopid/support/errors.hpp"
 
@@ -100,6 +104,7 @@ void OutputPlan::check() const {
                        " (an output must not overwrite what the command reads)");
     }
   }
+  if (checks_only()) return;  // the fuzzer's mode: nothing is made
   for (const Entry& o : outputs_) {
     if (o.path == kStandardOutput) continue;
     if (o.is_folder && o.create) {
@@ -112,13 +117,48 @@ void OutputPlan::check() const {
   }
 }
 
-void write_output(const std::string& path, std::string_view content, const std::string& flag) {
+namespace {
+
+bool output_failed = false;
+
+// Where a failed output's content is kept: a file of its own in the temporary folder.
+std::string fallback_path(const std::string& path, const std::string& flag) {
+  const char* tmpdir = std::getenv("TMPDIR");
+  const fs::path folder = tmpdir != nullptr && *tmpdir != '\0' ? fs::path(tmpdir) : fs::path("/tmp");
+  std::string name = fs::path(path).filename().string();
+  if (name.empty()) name = "output";
+  return (folder / ("fopid_tune-" + std::to_string(::getpid()) + "-" + flag.substr(flag.find_first_not_of('-')) +
+                    "-" + name))
+      .string();
+}
+
+}  // namespace
+
+bool write_output(const std::string& path, std::string_view content, const std::string& flag) {
   if (path == kStandardOutput) {
     std::cout << content << std::flush;
-    return;
+    return true;
   }
-  write_file_atomically(path, content, flag);
+  try {
+    write_file_atomically(path, content, flag);
+    return true;
+  } catch (const InputError& e) {
+    output_failed = true;
+    const std::string kept = fallback_path(path, flag);
+    std::string where;
+    try {
+      write_file_atomically(kept, content, flag);
+      where = "its content is kept in " + kept + " instead";
+    } catch (const InputError&) {
+      where = "its content follows on standard output instead (" + kept + " could not be written either)";
+    }
+    std::cerr << "fopid_tune: " << one_line(e.what()) << "; " << where << "\n" << std::flush;
+    if (where.rfind("its content follows", 0) == 0) std::cout << content << std::flush;
+    return false;
+  }
 }
+
+bool some_output_failed() { return output_failed; }
 
 std::vector<std::string> scenario_files(const std::string& selector) {
   // The rule of resolve_scenarios (scenario.hpp): an item with a '/' or ending in .json is a file.

@@ -25,7 +25,8 @@ class OutputPlan {
   // Throws InputError, naming the flag, its path and the rule: two outputs on one path (or one
   // file inside an output folder), an output over an input, "-" twice or where it is refused,
   // an output that cannot be written (atomic_file.hpp: folders are created, nothing else is
-  // written, but folders that are to be created). Call it before any work.
+  // written, but folders that are to be created). Call it before any work. In the fuzzer's
+  // checks-only mode (program.hpp) only the paths are compared: nothing is created or probed.
   void check() const;
 
   // True when some file output is "-" (then nothing else may go to standard output).
@@ -45,7 +46,16 @@ class OutputPlan {
 };
 
 // Writes `content` to the file output `path` of `flag`, atomically; "-": to standard output.
-void write_output(const std::string& path, std::string_view content, const std::string& flag);
+// A write that fails (a full disk, a quota, a folder removed during the run) loses nothing: the
+// content goes to a file of its own in the temporary folder instead ($TMPDIR, else /tmp:
+// fopid_tune-<pid>-<flag>-<name>), or, if that fails too, to standard output; one line on
+// stderr names the output, the reason and where the content went, and the old file at `path`
+// stays as it was. Returns false then, and some_output_failed() is true from then on (the
+// program ends with status 2).
+bool write_output(const std::string& path, std::string_view content, const std::string& flag);
+
+// Whether some write_output of this process had to keep its content elsewhere.
+bool some_output_failed();
 
 // The items of a --scenario selector that name files ("all,my.json" gives "my.json").
 std::vector<std::string> scenario_files(const std::string& selector);

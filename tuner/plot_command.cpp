@@ -3,11 +3,13 @@
 #include "commands.hpp"
 #include "flag_checks.hpp"
 #include "output_plan.hpp"
+#include "program.hpp"
 #include "fopid/outputs/loop_figures.hpp"
 #include "fopid/outputs/plots.hpp"
 #include "fopid/outputs/study_figures.hpp"
 #include "fopid/outputs/study_file.hpp"
 #include "fopid/support/errors.hpp"
+#include "fopid/support/input_file.hpp"
 #include "fopid/tuning/paper_problem.hpp"
 #include "stop_signal.hpp"
 
@@ -25,6 +27,7 @@ const char* const kModelFlags[] = {"--scenario",      "--robot",      "--substep
 template <typename Draw>
 int draw_figures(const PlotCommand& command, PlotOptions& options, Draw draw) {
   require_gnuplot(options.gnuplot);
+  if (checks_only()) return 0;
   const StopOnSignal stop;
   options.stop_flag = &stop.flag();
   try {
@@ -38,8 +41,8 @@ int draw_figures(const PlotCommand& command, PlotOptions& options, Draw draw) {
 }
 
 // The figures of a study file (study_figures.hpp), from its runs.
-int plot_study_file(const PlotCommand& command, PlotOptions& options) {
-  const StudyStatistics statistics = statistics_of(read_study_file(command.input_file));
+int plot_study_file(const PlotCommand& command, const nlohmann::json& file, PlotOptions& options) {
+  const StudyStatistics statistics = statistics_of(study_file_from_json(file, command.input_file));
   return draw_figures(command, options, [&](const PlotOptions& o) { return plot_study(statistics, command.out_dir, o); });
 }
 
@@ -91,13 +94,16 @@ int run_plot(const PlotCommand& command) {
                          " records the scenarios and settings it was made with)");
       }
     }
-    if (is_study_file(command.input_file)) return plot_study_file(command, options);
-    if (is_analysis_file(command.input_file)) {
+    // Read once: the file may be a pipe (plot <(...)).
+    const nlohmann::json file = read_json_file(command.input_file);
+    if (is_study_json(file)) return plot_study_file(command, file, options);
+    if (is_analysis_json(file)) {
       // An analysis of `analyze`: the Bode and Nyquist figures of its gains.
-      return draw_figures(command, options,
-                          [&](const PlotOptions& o) { return plot_analysis_path(command.input_file, command.out_dir, o); });
+      return draw_figures(command, options, [&](const PlotOptions& o) {
+        return plot_analysis_file(file, command.input_file, command.out_dir, o);
+      });
     }
-    subject = figures_of_file(command.input_file);
+    subject = figures_of_json(file, command.input_file);
   } else {
     const Gains gains = parse_gains(command.gains, "--gains", paper_gains_names());
     check_simulation_gains(gains, "--gains");

@@ -4,11 +4,13 @@
 #include "commands.hpp"
 #include "flag_checks.hpp"
 #include "output_plan.hpp"
+#include "program.hpp"
 #include "shell_words.hpp"
 #include "fopid/outputs/report.hpp"
 #include "fopid/outputs/study_figures.hpp"
 #include "fopid/outputs/study_file.hpp"
 #include "fopid/outputs/study_report.hpp"
+#include "fopid/support/input_file.hpp"
 
 namespace fopid::cli {
 
@@ -18,8 +20,8 @@ namespace fs = std::filesystem;
 
 // A study file's section: where it comes from, the statistics' tables (study_report.hpp) and the
 // study figures drawn into <figures>/<stem>/ (by `plot STUDY.json` or `study --plot`), if any.
-std::string study_section(const std::string& path, const ReportOptions& options) {
-  const StudyFile file = read_study_file(path);
+std::string study_section(const nlohmann::json& j, const std::string& path, const ReportOptions& options) {
+  const StudyFile file = study_file_from_json(j, path);
   const StudyStatistics statistics = statistics_of(file);
   std::string out = "# Optimiser study: `" + path + "`\n\n";
   out += "Made by `" + file.command + "`; " + std::to_string(file.runs.size()) + " runs.";
@@ -66,7 +68,7 @@ void add_report_command(CLI::App& app, ReportCommand& command) {
       ->capture_default_str();
 }
 
-int run_report(const ReportCommand& command) {
+int run_report(const ReportCommand& command, const std::string& program) {
   ReportOptions options;
   options.figures_dir = command.figures_dir;
   // The figures are linked relative to the report's folder; on standard output, the current one.
@@ -81,24 +83,27 @@ int run_report(const ReportCommand& command) {
     arguments.push_back("--settle");
     arguments.push_back(std::to_string(command.settle_time_s));
   }
-  options.command = shell_command("fopid_tune", arguments);
+  options.command = shell_command(program, arguments);
   OutputPlan outputs;
   outputs.file("--out", command.out_file);
   for (const std::string& f : command.result_files) outputs.input("result file", f);
   outputs.check();
   std::vector<ReportInput> inputs;
-  std::vector<std::string> studies;
+  std::vector<std::pair<std::string, nlohmann::json>> studies;
   for (const std::string& f : command.result_files) {
-    if (is_study_file(f)) {
-      studies.push_back(f);
+    nlohmann::json j = read_json_file(f);  // once: the file may be a pipe
+    if (is_study_json(j)) {
+      studies.emplace_back(f, std::move(j));
     } else {
-      add_report_file(f, inputs, options);  // a result file, or an analysis of analyze
+      add_report_input(j, f, inputs, options);  // a result file, or an analysis of analyze
     }
   }
+  if (checks_only()) return 0;
   std::string report = inputs.empty() ? "" : results_report(inputs, options);
-  for (const std::string& f : studies) report += (report.empty() ? "" : "\n") + study_section(f, options);
-  write_output(command.out_file, report, "--out");
-  if (command.out_file != "-") std::cout << "wrote " << command.out_file << "\n";
+  for (const auto& [f, j] : studies) report += (report.empty() ? "" : "\n") + study_section(j, f, options);
+  if (write_output(command.out_file, report, "--out") && command.out_file != "-") {
+    std::cout << "wrote " << command.out_file << "\n";
+  }
   return 0;
 }
 

@@ -23,7 +23,7 @@ void RobustFlags::add_to(CLI::App& command, bool validation, bool with_draw_seed
                         .add_option("--samples", samples,
                                     "training draws per candidate (with --uncertainty; every candidate "
                                     "is scored on the same draws)")
-                        ->check(whole_number_of<std::int64_t>())
+                        ->check(whole_number_of<std::int64_t>(whole_number_rule(1, kMaxRobustSamples)))
                         ->capture_default_str());
   options.push_back(command
                         .add_option("--risk", risk,
@@ -44,7 +44,7 @@ void RobustFlags::add_to(CLI::App& command, bool validation, bool with_draw_seed
                                     "held-out draws that score the paper's gains, the initial point, "
                                     "every optimum and --validate-gains after tuning (0: none; with "
                                     "--uncertainty)")
-                        ->check(whole_number_of<std::int64_t>())
+                        ->check(whole_number_of<std::int64_t>(whole_number_rule(0, kMaxValidationDraws)))
                         ->capture_default_str());
   options.push_back(command
                         .add_option("--validate-gains", validate_gains,

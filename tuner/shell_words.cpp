@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <string_view>
 
+#include "fopid/support/utf8.hpp"
+
 namespace fopid::cli {
 
 namespace {
@@ -17,7 +19,8 @@ bool control(char c) {
   return byte < 0x20 || byte == 0x7f;
 }
 
-// $'...': backslash escapes for the quote, the backslash and every control character.
+// $'...': backslash escapes for the quote, the backslash, every control character and every byte
+// that is not UTF-8 (\xHH, which bash turns back into the byte).
 std::string ansi_c_quote(const std::string& word) {
   std::string out = "$'";
   for (const char c : word) {
@@ -36,6 +39,7 @@ std::string ansi_c_quote(const std::string& word) {
       out += c;
     }
   }
+  out = escape_invalid_utf8(out);  // after the backslashes were doubled, so its \xHH are escapes
   out += '\'';
   return out;
 }
@@ -50,7 +54,7 @@ std::string shell_quote(const std::string& word) {
     has_control = has_control || control(c);
   }
   if (is_plain) return word;
-  if (has_control) return ansi_c_quote(word);
+  if (has_control || !is_valid_utf8(word)) return ansi_c_quote(word);
   std::string out = "'";
   for (const char c : word) {
     if (c == '\'') {

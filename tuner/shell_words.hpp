@@ -8,8 +8,9 @@ namespace fopid::cli {
 
 // `word` as one shell word that reads back as exactly `word`: as it is when made only of
 // letters, digits and _ @ % + = : , . / - (and not empty); otherwise in single quotes, a quote
-// inside written '\''; and a word with a control character (a newline, a tab, ...) in bash's
-// $'...' form, so that the command stays on one line.
+// inside written '\''; and a word with a control character (a newline, a tab, ...) or a byte that
+// is not UTF-8 in bash's $'...' form (\n, \xff), so that the command stays on one line and is
+// UTF-8 text (result files are JSON).
 std::string shell_quote(const std::string& word);
 
 // `program` and the quoted `arguments`, separated by spaces.

@@ -14,6 +14,8 @@
 #include "fopid/tuning/tuning_problem.hpp"
 #include "fopid/tuning/validation.hpp"
 #include "mpi_startup.hpp"
+#include "program.hpp"
+#include "progress_line.hpp"
 #include "stop_signal.hpp"
 
 namespace fopid::cli {
@@ -35,13 +37,13 @@ void add_simulate_command(CLI::App& app, SimulateCommand& command) {
                       "with --uncertainty: score the gains on this many held-out draws (the validation "
                       "stream of --seed) and write draws.csv (every draw's cost) and draws.json (the "
                       "summary) to --out instead of traces (default with --uncertainty: 1000)")
-          ->check(whole_number_of<std::int64_t>());
+          ->check(whole_number_of<std::int64_t>(whole_number_rule(1, kMaxValidationDraws)));
   command.seed_option = sub->add_option("--seed", command.seed, "seed of the draws (with --uncertainty)")
                             ->check(unsigned_whole_number())
                             ->capture_default_str();
   command.threads_option =
       sub->add_option("--threads", command.threads, "threads for the draws (0: all cores; with --uncertainty)")
-          ->check(whole_number_of<int>())
+          ->check(whole_number_of<int>(threads_rule()))
           ->capture_default_str();
   command.rank_timeout_option = add_rank_timeout_flag(*sub, command.rank_timeout_s);
 }
@@ -56,6 +58,8 @@ int interrupted() {
 }  // namespace
 
 // The gains on N validation draws: the summary on stdout, draws.csv and draws.json in --out.
+// Ctrl-C stops after the current chunk of draws; the draws scored until then are printed and
+// written, marked interrupted (none scored: nothing written).
 int run_simulate_draws(const SimulateCommand& command, const Gains& gains, const std::vector<Scenario>& scenarios,
                        const SimOptions& options, const UncertaintySet& set) {
   const std::int64_t draws = command.draws_option->count() > 0 ? command.draws : kDefaultValidationDraws;
@@ -65,23 +69,34 @@ int run_simulate_draws(const SimulateCommand& command, const Gains& gains, const
   }
   const TuningProblem problem(scenarios, options, command.threads, set,
                               job_evaluator(command.threads, command.rank_timeout_s));
-  const StopOnSignal stop;  // Ctrl-C: nothing written
+  if (checks_only()) return 0;
+  const StopOnSignal stop;
   std::optional<OutputFolder> folder;
   if (!command.out_dir.empty()) folder.emplace(command.out_dir, "simulate", "--out");
-  const GainSetValidation scored =
-      validate_gain_sets(problem, command.seed, static_cast<std::size_t>(draws), {{"gains", gains}})[0];
-  if (stop.requested()) return interrupted();
+  const auto requested = static_cast<std::size_t>(draws);
+  ProgressLine line;
+  const ValidationProgress progress = [&](std::size_t done, std::size_t total) {
+    if (requested >= 2 * kValidationChunkDraws) line.update_validation(done, total);  // not for a second's work
+    return done == total || !stop.requested();
+  };
+  const GainSetValidation scored = validate_gain_sets(problem, command.seed, requested, {{"gains", gains}}, progress)[0];
+  line.finish();
+  if (scored.costs.empty()) return interrupted();
+  const bool cut = scored.costs.size() < requested;
+  // The table first: a folder that cannot be written then loses nothing the screen has not shown.
+  std::cout << "Gains: " << to_string(gains) << "\nUncertainty: " << set.file << ", seed " << command.seed
+            << ", validation stream\n\n"
+            << draw_summary_table(scored) << std::flush;
   if (folder) {
     folder->write("draws.csv", draw_costs_csv(scored));
     nlohmann::json settings = command.model.to_json(scenarios, options);
-    folder->write("draws.json", draw_summary_json(scored, set, command.seed, settings).dump(2) + "\n");
-    if (stop.requested()) return interrupted();
+    folder->write("draws.json", draw_summary_json(scored, set, command.seed, settings, requested).dump(2) + "\n");
     folder->commit();
   }
-  std::cout << "Gains: " << to_string(gains) << "\nUncertainty: " << set.file << ", seed " << command.seed
-            << ", validation stream\n\n"
-            << draw_summary_table(scored);
-  return 0;
+  if (!cut) return 0;
+  std::cerr << "fopid_tune: interrupted after " << scored.costs.size() << " of " << requested
+            << " draws; the table" << (folder ? " and the files" : "") << " hold those (\"interrupted\": true)\n";
+  return kInterruptedStatus;
 }
 
 int run_simulate(const SimulateCommand& command) {
@@ -117,6 +132,7 @@ int run_simulate(const SimulateCommand& command) {
     }
   }
   if (set) return run_simulate_draws(command, gains, scenarios, base, *set);
+  if (checks_only()) return 0;
   const StopOnSignal stop;  // Ctrl-C: nothing written
   // The folder is checked (and made) before the work, and filled all at once after it; the
   // files an earlier simulate wrote there and this one does not (another scenario selection)
@@ -130,15 +146,15 @@ int run_simulate(const SimulateCommand& command) {
     runs.push_back({s.id, simulate(CompiledScenario(s), gains, options)});
     if (stop.requested()) return interrupted();
   }
+  // The table first: a folder that cannot be written then loses nothing the screen has not shown.
+  std::cout << "Gains: " << to_string(gains) << "\n\n" << metrics_table(runs, base.criterion) << std::flush;
   if (folder) {
     for (const ScenarioRun& run : runs) folder->write(run.id + ".csv", trace_csv(run.result.trace));
     const nlohmann::json metrics =
         simulation_metrics_json(gains, command.model.to_json(scenarios, base), runs);
     folder->write("metrics.json", metrics.dump(2) + "\n");
-    if (stop.requested()) return interrupted();
     folder->commit();
   }
-  std::cout << "Gains: " << to_string(gains) << "\n\n" << metrics_table(runs, base.criterion);
   return 0;
 }
 

@@ -9,11 +9,13 @@
 #include "flag_checks.hpp"
 #include "mpi_startup.hpp"
 #include "output_plan.hpp"
+#include "program.hpp"
 #include "stop_signal.hpp"
 #include "fopid/outputs/iohanalyzer_csv.hpp"
 #include "fopid/outputs/study_figures.hpp"
 #include "fopid/outputs/study_file.hpp"
 #include "fopid/support/errors.hpp"
+#include "fopid/tuning/optimizer.hpp"
 #include "fopid/tuning/optimizer_registry.hpp"
 #include "fopid/tuning/study.hpp"
 
@@ -73,16 +75,16 @@ void add_study_command(CLI::App& app, StudyCommand& command) {
       ->check(not_empty())
       ->capture_default_str();
   sub->add_option("--seeds", command.seeds, "K: runs per optimiser (and variant), seeds S ... S+K-1")
-      ->check(whole_number_of<int>())
+      ->check(whole_number_of<int>(whole_number_rule(1, kMaxStudySeeds)))
       ->capture_default_str();
   sub->add_option("--seed-base", command.seed_base, "S: the first seed (a study's run with seed s is tune --seed s)")
       ->check(unsigned_whole_number())
       ->capture_default_str();
   sub->add_option("--budget", command.budget, "evaluations per run (exactly)")
-      ->check(whole_number_of<std::int64_t>())
+      ->check(whole_number_of<std::int64_t>(whole_number_rule(1, kMaxBudget)))
       ->capture_default_str();
   sub->add_option("--threads", command.threads, "threads for the runs and their simulations (0: all cores)")
-      ->check(whole_number_of<int>())
+      ->check(whole_number_of<int>(threads_rule()))
       ->capture_default_str();
   add_rank_timeout_flag(*sub, command.rank_timeout_s);
   sub->add_option("--bounds", command.bounds, "change the box, e.g. Kp=0:30,a=0.5:1 (default: the paper's)")
@@ -91,7 +93,7 @@ void add_study_command(CLI::App& app, StudyCommand& command) {
                   "initial gains: initial (the paper's 1,1,1,0.7,0.1), paper, Kp=..,.. or a JSON file")
       ->capture_default_str();
   sub->add_option("--population", command.population, "population size (0: each optimiser's default)")
-      ->check(whole_number_of<int>())
+      ->check(whole_number_of<int>(population_rule()))
       ->capture_default_str();
   sub->add_option("--fix", command.fix, "hold parameters at values in every run, e.g. a=1,b=1 (integer PID)")
       ->check(not_empty());
@@ -166,6 +168,7 @@ int run_study(const StudyCommand& command, const std::string& command_line) {
   // Under mpirun the runs go over the ranks (the workers' start-up messages are taken here: a
   // rank that cannot build the job ends it before any work).
   job.evaluator = job_evaluator(command.threads, command.rank_timeout_s);
+  if (checks_only()) return 0;
 
   const StopOnSignal stop;
   StudyObserver observer(command.quiet, job.run_count(), stop);
@@ -180,20 +183,28 @@ int run_study(const StudyCommand& command, const std::string& command_line) {
   }
   const StudyStatistics statistics = compute_study_statistics(runs, options, "study");
   const nlohmann::json file = study_file_json(job, outcome, statistics, command_line, wall_seconds);
-  write_output(command.out_file, file.dump(2) + "\n", "--out");
-  if (!command.csv_file.empty()) {
-    write_output(command.csv_file, iohanalyzer_csv(runs, function_id(job.scenarios, job.simulation)), "--csv");
-  }
+  const bool written = write_output(command.out_file, file.dump(2) + "\n", "--out");
+  const bool csv_written =
+      command.csv_file.empty() ||
+      write_output(command.csv_file, iohanalyzer_csv(runs, function_id(job.scenarios, job.simulation)), "--csv");
   if (!command.quiet) {
-    if (command.out_file != "-") std::cerr << "wrote " << command.out_file << "\n";
-    if (!command.csv_file.empty() && command.csv_file != "-") std::cerr << "wrote " << command.csv_file << "\n";
+    if (command.out_file != "-" && written) std::cerr << "wrote " << command.out_file << "\n";
+    if (!command.csv_file.empty() && command.csv_file != "-" && csv_written) {
+      std::cerr << "wrote " << command.csv_file << "\n";
+    }
   }
   if (!command.plot_dir.empty() && !outcome.interrupted) {
     PlotOptions plot;
     plot.gnuplot = command.gnuplot;
     plot.what = "--plot";
-    const std::vector<std::string> files = plot_study(statistics, command.plot_dir, plot);
-    if (!command.quiet) std::cerr << "wrote " << files.size() << " figures to " << command.plot_dir << "\n";
+    plot.stop_flag = &stop.flag();  // Ctrl-C while drawing: no figure, the files above complete
+    try {
+      const std::vector<std::string> files = plot_study(statistics, command.plot_dir, plot);
+      if (!command.quiet) std::cerr << "wrote " << files.size() << " figures to " << command.plot_dir << "\n";
+    } catch (const PlotInterrupted& e) {
+      std::cerr << "fopid_tune: " << e.what() << "\n";
+      return kInterruptedStatus;
+    }
   }
   if (outcome.interrupted) {
     std::cerr << "fopid_tune: interrupted: " << outcome.runs.size() << " of " << outcome.planned_runs

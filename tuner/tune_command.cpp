@@ -1,21 +1,21 @@
 #include <algorithm>
-#include <atomic>
-#include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <iostream>
-#include <unistd.h>
 
 #include "commands.hpp"
 #include "optimizer_list.hpp"
 #include "stop_signal.hpp"
 #include "flag_checks.hpp"
+#include "flag_names.hpp"
 #include "mpi_startup.hpp"
 #include "output_plan.hpp"
+#include "program.hpp"
+#include "progress_line.hpp"
 #include "fopid/outputs/results.hpp"
 #include "fopid/support/errors.hpp"
 #include "fopid/tuning/checkpoint.hpp"
 #include "fopid/tuning/fixed_parameters.hpp"
+#include "fopid/tuning/optimizer.hpp"
 #include "fopid/tuning/optimizer_registry.hpp"
 #include "fopid/tuning/optimizers/pagmo.hpp"
 #include "fopid/tuning/paper_problem.hpp"
@@ -26,85 +26,25 @@ namespace fopid::cli {
 
 namespace {
 
-std::atomic<bool> stop_requested{false};
-
-extern "C" void request_stop(int signal_number) {
-  stop_requested.store(true);
-  note_stop_signal(signal_number);
-}
-
-// "evaluations done / budget, best cost, evaluations per second, time left", redrawn in place
-// on a terminal at most 5 times a second, and once a second otherwise. The speed is measured
-// from the first report of each optimiser (after its first batch) on, so the first line of a
-// run has none yet and says so.
-class ProgressLine {
- public:
-  ProgressLine() : terminal_(::isatty(STDERR_FILENO) != 0) {}
-
-  void update(const std::string& optimizer, const Progress& p) {
-    const auto now = std::chrono::steady_clock::now();
-    const bool first = optimizer != optimizer_;
-    if (first) {
-      finish();
-      optimizer_ = optimizer;
-      start_ = now;
-      start_evaluations_ = p.evaluations;
-    }
-    const bool done = p.evaluations == p.budget;
-    const auto interval = terminal_ ? std::chrono::milliseconds(200) : std::chrono::seconds(1);
-    if (!first && !done && now - last_ < interval) return;
-    last_ = now;
-    char line[200];
-    const int n = std::snprintf(line, sizeof line, "[%s] %lld/%lld evaluations  best %.6g", optimizer.c_str(),
-                                static_cast<long long>(p.evaluations), static_cast<long long>(p.budget),
-                                p.best_cost);
-    const double elapsed = std::chrono::duration<double>(now - start_).count();
-    const auto measured = p.evaluations - start_evaluations_;
-    const std::size_t used = n < 0 ? 0 : std::min(static_cast<std::size_t>(n), sizeof line - 1);
-    if (done) {
-      // The whole run's line: nothing left, and the speed if there was time to measure it.
-      if (measured > 0 && elapsed > 0) {
-        std::snprintf(line + used, sizeof line - used, "  %.0f eval/s", static_cast<double>(measured) / elapsed);
-      }
-    } else if (measured > 0 && elapsed > 0) {
-      const double rate = static_cast<double>(measured) / elapsed;
-      std::snprintf(line + used, sizeof line - used, "  %.0f eval/s  %.1f s left", rate,
-                    static_cast<double>(p.budget - p.evaluations) / rate);
-    } else {
-      std::snprintf(line + used, sizeof line - used, "  (measuring the speed)");
-    }
-    std::cerr << (terminal_ ? "\r\x1b[K" : "") << line << (terminal_ ? "" : "\n") << std::flush;
-    drawn_ = true;
-  }
-
-  void finish() {
-    if (terminal_ && drawn_) std::cerr << "\n";
-    drawn_ = false;
-  }
-
- private:
-  bool terminal_;
-  bool drawn_ = false;
-  std::string optimizer_;
-  std::chrono::steady_clock::time_point start_, last_;
-  std::int64_t start_evaluations_ = 0;
-};
-
-// What `tune` watches its runs for: the progress line (unless --quiet), and Ctrl-C or SIGTERM
-// as a stop request.
+// What `tune` watches its runs for: the progress line (unless --quiet), through the runs and the
+// held-out validation, and Ctrl-C or SIGTERM as a stop request.
 class TuneObserver final : public RunObserver {
  public:
-  explicit TuneObserver(bool quiet) : quiet_(quiet) {}
+  TuneObserver(bool quiet, const StopOnSignal& stop) : quiet_(quiet), stop_(stop) {}
 
   void run_started(const RunStart& start) override { optimizer_ = std::string(start.optimizer); }
   void batch_evaluated(const Progress& progress) override {
     if (!quiet_) line_.update(optimizer_, progress);
   }
-  bool stop_requested() override { return fopid::cli::stop_requested.load(); }
+  void validation_progress(std::size_t done, std::size_t total) override {
+    if (!quiet_) line_.update_validation(done, total);
+  }
+  bool stop_requested() override { return stop_.requested(); }
   void finish() { line_.finish(); }
 
  private:
   bool quiet_;
+  const StopOnSignal& stop_;
   std::string optimizer_;
   ProgressLine line_;
 };
@@ -174,7 +114,7 @@ void add_tune_command(CLI::App& app, TuneCommand& command) {
       "tune", "tune (Kp, Ki, Kd, a, b) by evolutionary search (the default command)");
   command.model.add_to(*sub);
   sub->add_option("--budget", command.budget, "evaluations per optimiser run (exactly)")
-      ->check(whole_number_of<std::int64_t>())
+      ->check(whole_number_of<std::int64_t>(whole_number_rule(1, kMaxBudget)))
       ->capture_default_str();
   sub->add_option("--optimizer", command.optimizer,
                   "ea, crs2, isres, esch, neldermead, sbplx, cmaes, xnes, pso, sade, de1220, gaco, "
@@ -184,7 +124,7 @@ void add_tune_command(CLI::App& app, TuneCommand& command) {
       ->check(unsigned_whole_number())
       ->capture_default_str();
   sub->add_option("--threads", command.threads, "threads for the simulations (0: all cores)")
-      ->check(whole_number_of<int>())
+      ->check(whole_number_of<int>(threads_rule()))
       ->capture_default_str();
   add_rank_timeout_flag(*sub, command.rank_timeout_s);
   sub->add_option("--out", command.out_file, "result JSON file (-: standard output, without Table 1)")
@@ -206,7 +146,7 @@ void add_tune_command(CLI::App& app, TuneCommand& command) {
                   "initial gains: initial (the paper's 1,1,1,0.7,0.1), paper, Kp=..,.. or a JSON file")
       ->capture_default_str();
   sub->add_option("--population", command.population, "population size (0: the optimiser's default)")
-      ->check(whole_number_of<int>())
+      ->check(whole_number_of<int>(population_rule()))
       ->capture_default_str();
   sub->add_option("--fix", command.fix,
                   "hold parameters at values, e.g. a=1,b=1 (integer PID) or Ki=0,a=1 (PD^b); each inside --bounds")
@@ -308,36 +248,37 @@ int run_tune(const TuneCommand& command, const std::string& command_line) {
   // Under mpirun the workers' start-up messages are taken here: a rank that cannot build the
   // problem ends the job before any work.
   job.evaluator = job_evaluator(command.threads, command.rank_timeout_s);
+  if (checks_only()) return 0;
   warn_if_nothing_searched(job);
 
-  TuneObserver observer(command.quiet);
+  // Ctrl-C or SIGTERM (SIGUSR1 under mpirun: mpirun passes it on to every rank and otherwise
+  // leaves the job alone, where Ctrl-C makes it kill the ranks a second after SIGTERM) stops the
+  // search after its batch, the validation after its chunk of draws, and the figures; what is
+  // complete is written.
+  const StopOnSignal stop;
+  TuneObserver observer(command.quiet, stop);
   job.observer = &observer;
-  stop_requested.store(false);
-  std::signal(SIGINT, request_stop);
-  std::signal(SIGTERM, request_stop);
-  // mpirun passes SIGUSR1 on to every rank and otherwise leaves the job alone, where Ctrl-C
-  // makes it kill the ranks a second after SIGTERM: `kill -USR1 <mpirun>` stops as Ctrl-C
-  // stops one process.
-  if (running_under_mpi()) std::signal(SIGUSR1, request_stop);
+  job.warn = [&observer](const std::string& message) {
+    observer.finish();
+    warn(one_line(in_flag_names(message)));
+  };
   const TuneOutcome outcome = run_tune_job(job);
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
-  if (running_under_mpi()) std::signal(SIGUSR1, SIG_DFL);
   observer.finish();
 
   if (outcome.runs.empty()) {
     std::cerr << "fopid_tune: interrupted before any evaluation; nothing written\n";
-    return 130;
+    return kInterruptedStatus;
   }
   const std::string table = table1_markdown(job, outcome);
   const nlohmann::json result = tune_result_json(job, outcome, command_line);
-  write_output(command.out_file, result.dump(2) + "\n", "--out");
+  // Table 1 first, so that a result that cannot be written is at least on the screen.
+  if (!outputs.uses_standard_output()) std::cout << table << std::flush;
+  const bool written = write_output(command.out_file, result.dump(2) + "\n", "--out");
   if (!command.markdown_file.empty()) write_output(command.markdown_file, table, "--markdown");
-  if (!outputs.uses_standard_output()) std::cout << table;
   if (!command.quiet) {
     for (const OptimizerRun& run : outcome.runs) std::cerr << run.result.brief_report() << "\n";
     if (const std::string traffic = mpi_traffic_summary(); !traffic.empty()) std::cerr << traffic << "\n";
-    if (command.out_file != "-") std::cerr << "wrote " << command.out_file << "\n";
+    if (command.out_file != "-" && written) std::cerr << "wrote " << command.out_file << "\n";
   }
   warn_if_best_diverges(job, outcome);
   const bool figures_drawn = write_tune_outputs(command, job.scenarios, result);

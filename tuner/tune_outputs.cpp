@@ -54,7 +54,8 @@ void add_tune_output_flags(CLI::App& tune, TuneCommand& command) {
   command.export_memory_option =
       tune.add_option("--export-memory", command.export_memory,
                       "--export-header: samples of error history M in the header's GL sums")
-          ->check(whole_number_of<int>())
+          ->check(whole_number_of<int>(
+              whole_number_rule(1, static_cast<long long>(ControllerExport::kMaxMemoryLength))))
           ->capture_default_str();
 }
 
@@ -77,22 +78,25 @@ bool write_tune_outputs(const TuneCommand& command, const std::vector<Scenario>&
                         const nlohmann::json& result) {
   const ResultFile parsed = result_file_from_json(result, command.out_file);
   if (!command.export_file.empty()) {
-    write_output(command.export_file, exported_gains_json(parsed), "--export");
-    report_written(command, command.export_file);
+    if (write_output(command.export_file, exported_gains_json(parsed), "--export")) {
+      report_written(command, command.export_file);
+    }
   }
   if (!command.export_header_file.empty()) {
     const ControllerExport e =
         controller_export_for(scenarios, parsed.optimal, memory_length(command), tuned_with_line(parsed),
                               parsed.options.controller);
-    write_output(command.export_header_file, controller_c_header(e), "--export-header");
-    report_written(command, command.export_header_file);
+    if (write_output(command.export_header_file, controller_c_header(e), "--export-header")) {
+      report_written(command, command.export_header_file);
+    }
   }
   if (!command.plot_dir.empty()) {
     PlotOptions options;
     options.gnuplot = command.gnuplot;
     options.what = "--plot";
-    // Ctrl-C while drawing stops gnuplot and leaves no partial figure folder, as `plot` does;
-    // the result file and the exports above are already complete.
+    // Ctrl-C while drawing (or during the search: the stop flag is the run's) stops gnuplot and
+    // leaves no partial figure folder, as `plot` does; the result file and the exports above are
+    // already complete.
     const StopOnSignal stop;
     options.stop_flag = &stop.flag();
     try {

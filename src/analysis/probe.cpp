@@ -59,6 +59,9 @@ EnvelopeFit fit_envelope_growth(const std::vector<double>& times_s, const std::v
     const auto w = std::min(kWindows - 1, static_cast<std::size_t>((times_s[k] - start) / width));
     envelope[w] = std::max(envelope[w], std::abs(lateral_m[k]));
   }
+  for (double& e : envelope) {
+    if (e < kProbeNoiseFloor_m) e = 0.0;  // rounding noise, not a mode (probe.hpp)
+  }
   // A window counts if the trace covers it (a diverged run's trace ends early) and it is not zero.
   std::vector<double> mid, log_envelope;
   EnvelopeFit fit;
@@ -140,6 +143,11 @@ ProbeResult probe_scenario(const Scenario& scenario, const Gains& gains, const S
   result.first_envelope_m = fit.first_envelope_m;
   result.last_envelope_m = fit.last_envelope_m;
   result.windows_fitted = fit.windows;
+  if (run.metrics.diverged && !lateral.empty()) {
+    // As it went: the fit's windows stop before the divergence, or there are none.
+    if (fit.windows == 0) result.first_envelope_m = std::abs(lateral.front());
+    for (const double e : lateral) result.last_envelope_m = std::max(result.last_envelope_m, std::abs(e));
+  }
   return result;
 }
 

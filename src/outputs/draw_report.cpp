@@ -32,8 +32,8 @@ std::string draw_costs_csv(const GainSetValidation& scored) {
 }
 
 nlohmann::json draw_summary_json(const GainSetValidation& scored, const UncertaintySet& set,
-                                 std::uint64_t seed, const nlohmann::json& settings) {
-  return {{"schema", kDrawsSchema},
+                                 std::uint64_t seed, const nlohmann::json& settings, std::size_t requested) {
+  nlohmann::json j = {{"schema", kDrawsSchema},
           {"gains", gains_to_json(scored.gains)},
           {"uncertainty", uncertainty_to_json(set)},
           {"seed", seed},
@@ -47,6 +47,11 @@ nlohmann::json draw_summary_json(const GainSetValidation& scored, const Uncertai
           {"worst_draw", scored.worst_draw},
           {"diverged_fraction", scored.diverged_fraction},
           {"settings", settings}};
+  if (scored.costs.size() < requested) {
+    j["interrupted"] = true;
+    j["requested_draws"] = requested;
+  }
+  return j;
 }
 
 std::string draw_summary_table(const GainSetValidation& scored) {

@@ -130,18 +130,8 @@ std::vector<std::string> plot_analysis_file(const nlohmann::json& analysis, cons
   return plot_loop_figures(gains, T0, to_string(gains) + ", " + law + ", T0 " + six_digits(T0) + " s", out_dir, options);
 }
 
-bool is_analysis_file(const std::string& path) {
-  try {
-    const nlohmann::json j = read_json_file(path);
-    return j.is_object() && j.value("schema", nlohmann::json()) == kAnalysisSchema;
-  } catch (const InputError&) {
-    return false;
-  }
-}
-
-std::vector<std::string> plot_analysis_path(const std::string& path, const std::string& out_dir,
-                                            const PlotOptions& options) {
-  return plot_analysis_file(read_json_file(path), path, out_dir, options);
+bool is_analysis_json(const nlohmann::json& j) {
+  return j.is_object() && j.value("schema", nlohmann::json()) == kAnalysisSchema;
 }
 
 }  // namespace fopid

@@ -549,8 +549,7 @@ FigureSubject figures_of_gains(std::vector<Scenario> scenarios, const SimOptions
   return subject;
 }
 
-FigureSubject figures_of_file(const std::string& path) {
-  const nlohmann::json j = read_json_file(path);
+FigureSubject figures_of_json(const nlohmann::json& j, const std::string& path) {
   if (j.is_object() && j.contains("schema") &&
       (j["schema"] == kSimulationSchema || j["schema"] == kSimulationSchemaV1)) {
     const SimulationRecord record = simulation_record_from_json(j, path);
@@ -609,7 +608,10 @@ std::vector<std::string> plot_figures(const FigureSubject& subject, const std::s
   }
   check_drawable(subject, traces);
   std::optional<RobustFigureData> robust;
-  if (subject.result && has_robust_figures(*subject.result)) robust = robust_figure_data(*subject.result);
+  if (subject.result && has_robust_figures(*subject.result)) {
+    robust = robust_figure_data(*subject.result, 0, options.stop_flag);
+    if (!robust) throw PlotInterrupted();
+  }
   if (stop_requested(options)) throw PlotInterrupted();
 
   OutputFolder folder(out_dir, "plot", options.what);

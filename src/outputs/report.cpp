@@ -350,8 +350,8 @@ void check_distinct(const std::vector<ReportInput>& inputs) {
 
 }  // namespace
 
-void add_report_file(const std::string& path, std::vector<ReportInput>& inputs, ReportOptions& options) {
-  const nlohmann::json j = read_json_file(path);
+void add_report_input(const nlohmann::json& j, const std::string& path, std::vector<ReportInput>& inputs,
+                      ReportOptions& options) {
   if (j.is_object() && j.value("schema", nlohmann::json()) == kAnalysisSchema) {
     options.analysis_files.push_back(path);
     options.analyses.push_back(j);

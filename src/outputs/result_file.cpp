@@ -35,6 +35,9 @@ ResultRobust read_robust(const ObjectReader& top, const std::string& source, std
   out.risk = parse_risk(robust.string("risk"), robust.where("risk"));
   const ObjectReader validation = robust.object("validation");
   out.validation_draws = validation.integer("draws", 0, kLargestCount);
+  out.validation_requested = validation.has("requested_draws")
+                                 ? validation.integer("requested_draws", out.validation_draws + 1, kLargestCount)
+                                 : out.validation_draws;
   const nlohmann::json& sets = validation.field("gain_sets");
   if (!sets.is_array()) validation.fail("gain_sets", " = " + json_excerpt(sets) + ": must be an array");
   // Empty when nothing was validated (--validate 0, or an interrupted job).

@@ -17,8 +17,12 @@ std::vector<std::string> runs_not_started(const ResultFile& result) {
   return missing;
 }
 
+bool validation_interrupted(const ResultFile& result) {
+  return result.robust && result.robust->validation_requested > result.robust->validation_draws;
+}
+
 bool result_interrupted(const ResultFile& result) {
-  return !runs_not_started(result).empty() ||
+  return !runs_not_started(result).empty() || validation_interrupted(result) ||
          std::any_of(result.runs.begin(), result.runs.end(), run_interrupted);
 }
 
@@ -37,6 +41,10 @@ std::string interruption_details(const ResultFile& result) {
   }
   const std::vector<std::string> missing = runs_not_started(result);
   if (!missing.empty()) parts.push_back(list_text(missing) + " did not run");
+  if (validation_interrupted(result)) {
+    parts.push_back("the held-out validation stopped after " + std::to_string(result.robust->validation_draws) +
+                    " of " + count_of(static_cast<std::size_t>(result.robust->validation_requested), "draw"));
+  }
   std::string text;
   for (std::size_t i = 0; i < parts.size(); ++i) text += (i > 0 ? "; " : "") + parts[i];
   return text;

@@ -66,6 +66,10 @@ nlohmann::json robust_json(const TuneJob& job, const TuneOutcome& outcome) {
   nlohmann::json robust = job.robust->objective_json();
   robust["draw_seed"] = job.draw_seed();
   robust["validation"] = {{"draws", outcome.validation_draws}, {"gain_sets", gain_sets}};
+  // Only in an interrupted validation (a complete one's file is as before): the draws asked for.
+  if (outcome.validation_requested > outcome.validation_draws) {
+    robust["validation"]["requested_draws"] = outcome.validation_requested;
+  }
   return robust;
 }
 

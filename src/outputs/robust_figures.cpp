@@ -16,7 +16,8 @@ bool has_robust_figures(const ResultFile& result) {
 
 std::vector<std::string> robust_figure_names() { return {"heldout_ecdf", "worst_draw_path", "worst_draw_errors"}; }
 
-RobustFigureData robust_figure_data(const ResultFile& result, int threads) {
+std::optional<RobustFigureData> robust_figure_data(const ResultFile& result, int threads,
+                                                   const std::atomic<bool>* stop) {
   if (!has_robust_figures(result)) throw std::logic_error("robust_figure_data: not a validated robust result");
   const ResultRobust& robust = *result.robust;
   std::vector<LabelledGains> sets;
@@ -39,7 +40,10 @@ RobustFigureData robust_figure_data(const ResultFile& result, int threads) {
   }
   if (!found_given) data.nominal_set = 0;  // the paper's gains come first
   const TuningProblem problem(result.scenarios, result.options, threads, robust.uncertainty);
-  data.validation = validate_gain_sets(problem, robust.draw_seed, static_cast<std::size_t>(robust.validation_draws), sets);
+  const auto draws = static_cast<std::size_t>(robust.validation_draws);
+  const ValidationProgress go_on = [stop](std::size_t, std::size_t) { return stop == nullptr || !stop->load(); };
+  data.validation = validate_gain_sets(problem, robust.draw_seed, draws, sets, go_on);
+  if (data.validation.front().costs.size() < draws) return std::nullopt;
   data.worst_draw = data.validation[data.robust_set].worst_draw;
   const DrawSet draw(problem.scenarios(), robust.uncertainty, robust.draw_seed, DrawStream::validation, data.worst_draw, 1);
   SimOptions options = result.options;

@@ -80,8 +80,6 @@ bool is_study_json(const nlohmann::json& j) {
          j["schema"].get<std::string>().rfind("fopid-tune/study/", 0) == 0;
 }
 
-bool is_study_file(const std::string& path) { return is_study_json(read_json_file(path)); }
-
 StudyFile study_file_from_json(const nlohmann::json& j, const std::string& source) {
   const ObjectReader top(j, source, "");
   const std::string schema = top.string("schema");
@@ -123,8 +121,6 @@ StudyFile study_file_from_json(const nlohmann::json& j, const std::string& sourc
   validate_study_runs(file.runs, source);
   return file;
 }
-
-StudyFile read_study_file(const std::string& path) { return study_file_from_json(read_json_file(path), path); }
 
 StudyStatistics statistics_of(const StudyFile& file) {
   return compute_study_statistics(file.runs, file.options, file.source);

@@ -71,6 +71,18 @@ double RiskMeasure::of(std::span<const double> costs) const {
   throw std::logic_error("unknown risk measure");
 }
 
+std::vector<std::size_t> RiskMeasure::weighed_draws(std::span<const double> costs) const {
+  check_costs(costs);
+  std::vector<std::size_t> order(costs.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  if (kind == Kind::mean) return order;
+  // Highest cost first; among equal costs the lower index first.
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return costs[a] > costs[b]; });
+  order.resize(kind == Kind::worst ? 1 : cvar_tail_count(costs.size(), q));
+  std::sort(order.begin(), order.end());
+  return order;
+}
+
 std::string RiskMeasure::to_string() const {
   switch (kind) {
     case Kind::mean: return "mean";

@@ -2,9 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 #include <vector>
 
@@ -340,45 +337,6 @@ nlohmann::json parse_json_text(std::string_view text, const std::string& source)
   StrictDocumentBuilder builder(document, source);
   nlohmann::json::sax_parse(text, &builder);
   return document;
-}
-
-nlohmann::json read_json_file(const std::string& path) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw InputError(path + ": file not found");
-  if (fs::is_directory(path, ec)) throw InputError(path + ": is a directory, not a JSON file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot be read");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  const std::string text = buffer.str();
-  if (trim(text).empty()) throw InputError(path + ": file is empty (expected JSON)");
-  try {
-    return parse_json_text(text, path);
-  } catch (const nlohmann::json::out_of_range& e) {
-    // A number too large for a double ("1e999"): nlohmann names the number but not where it is.
-    std::string what = e.what();
-    const auto quote = what.find('\'');
-    const std::string number =
-        quote == std::string::npos ? "" : what.substr(quote + 1, what.rfind('\'') - quote - 1);
-    const auto at = number.empty() ? std::string::npos : text.find(number);
-    std::string place;
-    if (at != std::string::npos) {
-      const auto line_start = text.rfind('\n', at);
-      const auto line =
-          1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n');
-      const auto column = at - (line_start == std::string::npos ? 0 : line_start + 1) + 1;
-      place = " at line " + std::to_string(line) + ", column " + std::to_string(column);
-    }
-    throw InputError(path + ": not valid JSON: number " + number + place +
-                     " is out of range (numbers must be finite)");
-  } catch (const nlohmann::json::exception& e) {
-    // nlohmann's message says where ("parse error at line 3, column 5: ...") after an id in
-    // brackets that means nothing to a user.
-    std::string what = e.what();
-    const auto pos = what.find("] ");
-    throw InputError(path + ": not valid JSON: " + (pos == std::string::npos ? what : what.substr(pos + 2)));
-  }
 }
 
 }  // namespace fopid

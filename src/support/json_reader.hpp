@@ -14,6 +14,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "fopid/support/input_file.hpp"  // read_json_file
+
 namespace fopid {
 
 // A range rule for numbers: lower/upper bounds, each inclusive or not.
@@ -85,12 +87,8 @@ std::string json_type_name(const nlohmann::json& value);
 // is an InputError "<source>: robot.mass_kg: key given twice in one object (...)". (JSON leaves
 // duplicates undefined and readers disagree on which one wins, so a file with one means two
 // different things.) Throws nlohmann::json::parse_error / out_of_range for bad syntax and for
-// numbers that overflow a double; read_json_file turns those into InputErrors.
+// numbers that overflow a double; read_json_file (input_file.hpp) turns those into InputErrors.
 nlohmann::json parse_json_text(std::string_view text, const std::string& source);
 
-// Reads and parses a JSON file with parse_json_text. Throws InputError naming the file when it
-// does not exist, is a directory, is empty, is not valid JSON (with the parser's position) or
-// has a duplicate key.
-nlohmann::json read_json_file(const std::string& path);
 
 }  // namespace fopid

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <csignal>
 #include <cstring>
 #include <filesystem>
@@ -9,6 +10,10 @@
 #include <iterator>
 #include <set>
 #include <stdexcept>
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include "fopid/support/atomic_file.hpp"
 #include "fopid/support/errors.hpp"
@@ -53,6 +58,31 @@ class SignalsHeld {
   sigset_t previous_;
 };
 
+constexpr const char* kStagingPrefix = ".fopid_tune-staging-";
+constexpr const char* kLockName = ".lock";
+
+// Removes the staging folders in `dir` that no living process holds (output_folder.hpp).
+void remove_stale_staging(const fs::path& dir) {
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const fs::path staging = it->path();
+    if (staging.filename().string().rfind(kStagingPrefix, 0) != 0) continue;
+    if (!fs::is_directory(fs::symlink_status(staging, ec))) continue;
+    const int fd = ::open((staging / kLockName).c_str(), O_RDWR | O_CLOEXEC);
+    bool stale = false;
+    if (fd >= 0) {
+      stale = ::flock(fd, LOCK_EX | LOCK_NB) == 0;  // nobody holds it: its process is gone
+      ::close(fd);
+    } else {
+      // No lock file: an earlier version's folder, or one a process is setting up this instant.
+      const auto age = fs::file_time_type::clock::now() - fs::last_write_time(staging, ec);
+      stale = !ec && age > std::chrono::minutes(1);
+    }
+    if (stale) fs::remove_all(staging, ec);
+    ec.clear();
+  }
+}
+
 std::vector<std::string> read_manifest(const std::string& path) {
   std::vector<std::string> entries;
   std::ifstream in(path);
@@ -90,17 +120,25 @@ OutputFolder::OutputFolder(std::string dir, std::string kind, std::string what)
   fs::create_directories(dir_, ec);
   if (ec) fail(what_, shown_, ec.message());
   if (!fs::is_directory(dir_, ec)) fail(what_, shown_, "not a folder");
-  std::string pattern = (fs::absolute(dir_) / ".fopid_tune-staging-XXXXXX").string();
+  remove_stale_staging(dir_);
+  std::string pattern = (fs::absolute(dir_) / (std::string(kStagingPrefix) + "XXXXXX")).string();
   if (::mkdtemp(pattern.data()) == nullptr) {
     const std::string reason = std::strerror(errno);
     discard();
     fail(what_, shown_, reason);
   }
   staging_ = pattern;
+  lock_fd_ = ::open((fs::path(staging_) / kLockName).c_str(), O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+  if (lock_fd_ < 0 || ::flock(lock_fd_, LOCK_EX) != 0) {
+    const std::string reason = std::strerror(errno);
+    discard();
+    fail(what_, shown_, reason);
+  }
 }
 
 OutputFolder::~OutputFolder() {
   if (!committed_) discard();
+  if (lock_fd_ >= 0) ::close(lock_fd_);
 }
 
 void OutputFolder::discard() noexcept {

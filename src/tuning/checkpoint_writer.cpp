@@ -3,13 +3,32 @@
 #include <stdexcept>
 #include <utility>
 
+#include "fopid/support/errors.hpp"
+
 namespace fopid {
 
-CheckpointWriter::CheckpointWriter(std::string file, nlohmann::json job,
-                                   std::vector<RunResult> completed)
-    : file_(std::move(file)) {
+CheckpointWriter::CheckpointWriter(std::string file, nlohmann::json job, std::vector<RunResult> completed,
+                                   std::function<void(const std::string&)> warn)
+    : file_(std::move(file)), warn_(std::move(warn)) {
   saved_.job = std::move(job);
   saved_.completed = std::move(completed);
+}
+
+void CheckpointWriter::save() {
+  try {
+    save_checkpoint(file_, saved_);
+  } catch (const InputError& e) {
+    if (failed_writes_++ == 0 && warn_) {
+      warn_(std::string(e.what()) + "; the run goes on, and the checkpoint is written again after the next "
+                                    "generation (the file keeps the last one written)");
+    }
+    return;
+  }
+  if (failed_writes_ > 0 && warn_) {
+    warn_("TuneJob::checkpoint_file = " + file_ + ": written again, after " + std::to_string(failed_writes_) +
+          " failed write" + (failed_writes_ == 1 ? "" : "s"));
+  }
+  failed_writes_ = 0;
 }
 
 void CheckpointWriter::generation_finished(const GenerationReport& report) {
@@ -21,14 +40,14 @@ void CheckpointWriter::generation_finished(const GenerationReport& report) {
   }
   saved_.current = EaCheckpoint{*state, report.problem.state(), report.generations,
                                 report.wall_seconds};
-  save_checkpoint(file_, saved_);
+  save();
 }
 
 void CheckpointWriter::run_finished(const RunResult& result) {
   if (result.stop_reason == StopReason::interrupted) return;
   saved_.completed.push_back(result);
   saved_.current.reset();
-  save_checkpoint(file_, saved_);
+  save();
 }
 
 }  // namespace fopid

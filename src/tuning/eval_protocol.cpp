@@ -2,6 +2,7 @@
 
 
 #include "fopid/support/errors.hpp"
+#include "fopid/support/utf8.hpp"
 #include "support/json_reader.hpp"
 #include "support/text.hpp"
 
@@ -24,17 +25,19 @@ std::vector<CandidateCost> EvalSession::evaluate(const std::vector<Gains>& gains
     const std::size_t D = draws.draws();
     const std::vector<DrawRun> runs = problem_->simulate_draws_all(gains, draws);
     const DrawCosts drawn = problem_->draw_costs(runs, gains.size(), D);
+    const RiskMeasure& risk = problem_->robust_settings().risk;
     for (std::size_t c = 0; c < gains.size(); ++c) {
       CandidateCost& out = costs[c];
-      out.cost = problem_->robust_settings().risk.of(std::span<const double>(drawn.cost).subspan(c * D, D));
+      const std::span<const double> candidate(std::span<const double>(drawn.cost).subspan(c * D, D));
+      out.cost = risk.of(candidate);
+      // Each scenario's share: its mean over the draws the risk measure averages.
+      const std::vector<std::size_t> weighed = risk.weighed_draws(candidate);
       for (std::size_t s = 0; s < n_scenarios; ++s) {
+        const DrawRun* scenario_runs = &runs[s * gains.size() * D + c * D];
+        for (std::size_t d = 0; d < D; ++d) out.diverged = out.diverged || scenario_runs[d].diverged;
         double total = 0.0;  // in draw order
-        for (std::size_t d = 0; d < D; ++d) {
-          const DrawRun& r = runs[s * gains.size() * D + c * D + d];
-          total += r.cost;
-          out.diverged = out.diverged || r.diverged;
-        }
-        out.scenario_costs.push_back(total / static_cast<double>(D));
+        for (const std::size_t d : weighed) total += scenario_runs[d].cost;
+        out.scenario_costs.push_back(total / static_cast<double>(weighed.size()));
       }
     }
     return costs;
@@ -54,8 +57,10 @@ std::vector<CandidateCost> EvalSession::evaluate(const std::vector<Gains>& gains
 
 namespace {
 
+// The message may quote the line's bytes (nlohmann's "last read: ..."), which need not be UTF-8:
+// they are escaped, as a JSON answer must be UTF-8 text.
 std::string error_line(const std::string& message) {
-  return nlohmann::json({{"error", message}}).dump();
+  return nlohmann::json({{"error", escape_invalid_utf8(message)}}).dump();
 }
 
 // nlohmann's message without its "[json.exception.parse_error.101] " prefix.
@@ -70,6 +75,11 @@ std::string parse_message(const std::exception& e) {
 
 std::vector<std::string> EvalSession::answer(std::string_view line, std::int64_t line_number) {
   const std::string where = "line " + std::to_string(line_number);
+  if (line.size() > kMaxEvalLineBytes) {
+    return {error_line(where + ": longer than " + std::to_string(kMaxEvalLineBytes) + " bytes (" +
+                       std::to_string(kMaxEvalLineBytes >> 20) + " MiB), the longest line eval takes (send "
+                       "a large batch as several lines)")};
+  }
   if (trim(std::string(line)).empty()) return {};
   nlohmann::json input;
   try {
@@ -97,7 +107,7 @@ std::vector<std::string> EvalSession::answer(std::string_view line, std::int64_t
     const std::string item_where = batch ? where + "[" + std::to_string(i) + "]" : where;
     try {
       const Gains g = gains_from_json(item, item_where);
-      check_simulation_gains(g, item_where);  // the rule of `simulate --gains`
+      check_simulation_gains(g, item_where + ":");  // the rule of `simulate --gains`: "line 7: Kp = -1: ..."
       valid.push_back(g);
       valid_index.push_back(i);
     } catch (const InputError& e) {

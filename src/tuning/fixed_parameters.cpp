@@ -59,7 +59,10 @@ std::string FixedParameters::to_string() const {
   std::string text;
   for (std::size_t i = 0; i < kParameterCount; ++i) {
     if (!value[i]) continue;
-    text += (text.empty() ? "" : ",") + std::string(kParameterNames[i]) + "=" + format_double(*value[i]);
+    // Appended piece by piece: GCC 12 warns of an overlapping memcpy (-Wrestrict, a known false
+    // alarm of its string inlining) for `const char* + std::string` here.
+    if (!text.empty()) text += ',';
+    text.append(kParameterNames[i]).append("=").append(format_double(*value[i]));
   }
   return text;
 }

@@ -8,13 +8,6 @@
 
 namespace fopid {
 
-namespace {
-constexpr std::int64_t kMaxBudget = 10'000'000;
-constexpr int kMinPopulation = 4;  // differential evolution needs a member and three others
-constexpr int kMaxPopulation = 100'000;
-
-}  // namespace
-
 void RunOptions::validate() const {
   const std::string where_budget = "RunOptions::budget = " + std::to_string(budget);
   if (budget < 1) throw InputError(where_budget + ": must be >= 1");

@@ -26,6 +26,10 @@ void ObserverList::run_finished(const RunResult& result) {
   for (RunObserver* observer : observers_) observer->run_finished(result);
 }
 
+void ObserverList::validation_progress(std::size_t done, std::size_t total) {
+  for (RunObserver* observer : observers_) observer->validation_progress(done, total);
+}
+
 bool ObserverList::stop_requested() {
   return std::any_of(observers_.begin(), observers_.end(),
                      [](RunObserver* observer) { return observer->stop_requested(); });

@@ -19,8 +19,6 @@ namespace fopid {
 
 namespace {
 
-constexpr int kMaxSeeds = 100'000;
-
 bool valid_variant_name(const std::string& name) {
   if (name.empty()) return false;
   return std::all_of(name.begin(), name.end(), [](char c) {
@@ -87,9 +85,9 @@ std::int64_t StudyJob::run_count() const {
 }
 
 void StudyJob::validate() const {
-  if (seeds < 1 || seeds > kMaxSeeds) {
+  if (seeds < 1 || seeds > kMaxStudySeeds) {
     throw InputError("StudyJob::seeds = " + std::to_string(seeds) + ": must be in [1, " +
-                     std::to_string(kMaxSeeds) + "]");
+                     std::to_string(kMaxStudySeeds) + "]");
   }
   if (seed_base > UINT64_MAX - static_cast<std::uint64_t>(seeds - 1)) {
     throw InputError("StudyJob::seed_base = " + std::to_string(seed_base) +

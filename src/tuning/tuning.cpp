@@ -188,7 +188,7 @@ TuneOutcome run_tune_job(const TuneJob& job) {
   // Checkpointing is one more observer of the runs, beside the caller's.
   std::optional<CheckpointWriter> checkpoints;
   if (!job.checkpoint_file.empty()) {
-    checkpoints.emplace(job.checkpoint_file, job_identity_json(job), completed);
+    checkpoints.emplace(job.checkpoint_file, job_identity_json(job), completed, job.warn);
   }
   ObserverList observers{job.observer, checkpoints ? &*checkpoints : nullptr};
 
@@ -224,9 +224,20 @@ TuneOutcome run_tune_job(const TuneJob& job) {
   outcome.best_run = best_run_of(outcome.runs);
   if (multi) outcome.pareto = pareto_outcome(job, problem, *job_archive);
   if (job.robust && job.robust->validation_draws > 0 && !outcome.interrupted) {
-    outcome.validation_draws = job.robust->validation_draws;
+    const auto requested = static_cast<std::size_t>(job.robust->validation_draws);
+    std::size_t scored = 0;
+    const ValidationProgress progress = [&](std::size_t done, std::size_t total) {
+      scored = done;
+      if (job.observer == nullptr) return true;
+      job.observer->validation_progress(done, total);
+      return done == total || !job.observer->stop_requested();
+    };
     outcome.validation =
-        validate_gain_sets(problem, job.draw_seed(), static_cast<std::size_t>(job.robust->validation_draws), validation_gain_sets(job, outcome));
+        validate_gain_sets(problem, job.draw_seed(), requested, validation_gain_sets(job, outcome), progress);
+    outcome.validation_requested = job.robust->validation_draws;
+    outcome.validation_draws = static_cast<std::int64_t>(scored);
+    outcome.interrupted = scored < requested;
+    if (scored == 0) outcome.validation.clear();
   }
   return outcome;
 }

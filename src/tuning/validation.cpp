@@ -5,16 +5,10 @@
 
 namespace fopid {
 
-namespace {
-
-// Draws per chunk: their noise tables (3 values a sample and scenario) stay in the megabytes.
-constexpr std::size_t kChunkDraws = 128;
-
-}  // namespace
-
 std::vector<GainSetValidation> validate_gain_sets(const TuningProblem& problem, std::uint64_t seed,
                                                   std::size_t draws,
-                                                  const std::vector<LabelledGains>& gain_sets) {
+                                                  const std::vector<LabelledGains>& gain_sets,
+                                                  const ValidationProgress& progress) {
   if (draws == 0) throw std::logic_error("validate_gain_sets: no draws");
   if (problem.uncertainty() == nullptr) throw std::logic_error("validate_gain_sets: no uncertainty set");
   const UncertaintySet& set = *problem.uncertainty();
@@ -27,9 +21,11 @@ std::vector<GainSetValidation> validate_gain_sets(const TuningProblem& problem, 
     out[i].gains = gain_sets[i].gains;
     out[i].costs.reserve(draws);
   }
-  for (std::size_t first = 0; first < draws; first += kChunkDraws) {
-    const DrawSet chunk(problem.scenarios(), set, seed, DrawStream::validation, first,
-                        std::min(kChunkDraws, draws - first));
+  std::size_t done = 0;
+  for (; done < draws; done += kValidationChunkDraws) {
+    if (progress && !progress(done, draws)) break;
+    const DrawSet chunk(problem.scenarios(), set, seed, DrawStream::validation, done,
+                        std::min(kValidationChunkDraws, draws - done));
     const DrawCosts costs = problem.draw_costs(gains, chunk);
     for (std::size_t c = 0; c < gains.size(); ++c) {
       for (std::size_t d = 0; d < chunk.draws(); ++d) {
@@ -39,9 +35,12 @@ std::vector<GainSetValidation> validate_gain_sets(const TuningProblem& problem, 
       }
     }
   }
+  done = std::min(done, draws);
+  if (done == draws && progress) progress(done, draws);
+  if (done == 0) return out;  // stopped before the first chunk: nothing scored
   for (std::size_t c = 0; c < out.size(); ++c) {
     out[c].summary = summarize_costs(out[c].costs);
-    out[c].diverged_fraction = static_cast<double>(diverged[c]) / static_cast<double>(draws);
+    out[c].diverged_fraction = static_cast<double>(diverged[c]) / static_cast<double>(done);
     out[c].worst_draw = static_cast<std::size_t>(
         std::max_element(out[c].costs.begin(), out[c].costs.end()) - out[c].costs.begin());
   }

@@ -126,7 +126,9 @@ TEST(ResultFile, TheDrawSeedOfARobustFileAndOfOneOfSchemaFour) {
   EXPECT_EQ(r.robust->draw_seed, 17u);
   EXPECT_EQ(r.seed, 4u);
   // plot's held-out figures re-make the validation draws of the draw seed: the file's scores.
-  const RobustFigureData figures = robust_figure_data(r, 2);
+  const std::optional<RobustFigureData> made = robust_figure_data(r, 2);
+  ASSERT_TRUE(made.has_value());
+  const RobustFigureData& figures = *made;
   ASSERT_EQ(figures.validation.size(), r.robust->gain_sets.size());
   for (std::size_t i = 0; i < figures.validation.size(); ++i) {
     EXPECT_EQ(figures.validation[i].summary.cvar90, r.robust->gain_sets[i].summary.cvar90) << i;

@@ -10,8 +10,15 @@
 // The fit (robust): the first quarter of the horizon is the transient and is skipped; the rest is
 // cut into 27 windows of equal length (100 s at 3600 s), the envelope of a window is its largest
 // |e_lat|, and σ is the Theil–Sen slope of ln(envelope) against the windows' mid times: the median
-// of the slopes of all pairs of windows, so that a few windows where the error passes a turn or
-// sits on the floor of rounding do not move it. Windows with a zero envelope are left out.
+// of the slopes of all pairs of windows, so that a few windows where the error passes a turn do
+// not move it.
+//
+// The noise floor: an envelope below kProbeNoiseFloor_m (1 nm) counts as zero, and windows with a
+// zero envelope are left out of the fit; a probe whose every window is below the floor holds
+// still (σ = 0, stable). Positions of metres carry rounding errors of about 1e-15 m, and the
+// growth of rounding noise (an exact controller such as the offset point holds the error there,
+// e.g. 2.7e-15 → 4.6e-15 m on the circle) is no mode of the loop; 1 nm is a million times above
+// it and far below anything a robot's sensors resolve, so no error a robot could show is left out.
 //
 // Stable: σ < tolerance = ln 2 / (2 horizon_s), i.e. the fitted envelope grows by less than √2
 // over the whole probe (9.6e-5 /s at 3600 s): a slower mode needs more than twice the horizon to
@@ -36,6 +43,7 @@ namespace fopid {
 
 inline constexpr double kMinProbeHorizon_s = 100.0;
 inline constexpr double kMaxProbeHorizon_s = 100000.0;
+inline constexpr double kProbeNoiseFloor_m = 1e-9;
 
 struct ProbeSettings {
   double horizon_s = 3600.0;  // in [kMinProbeHorizon_s, kMaxProbeHorizon_s], whole samples
@@ -59,8 +67,11 @@ struct ProbeResult {
   std::optional<double> predicted_growth_rate_per_s;
   bool diverged = false;
   std::optional<double> diverged_at_s;
-  double first_envelope_m = 0.0;  // envelope of the first fitted window
-  double last_envelope_m = 0.0;   // and of the last
+  // The envelope of the first fitted window and of the last. For a run that diverged, as it
+  // went: from the first fitted window (|e_lat| at the first sample if it diverged before any)
+  // to the largest |e_lat| it reached before it diverged.
+  double first_envelope_m = 0.0;
+  double last_envelope_m = 0.0;
   std::size_t windows_fitted = 0;
 };
 

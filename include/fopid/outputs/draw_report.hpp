@@ -18,9 +18,11 @@ inline constexpr const char* kDrawsSchema = "fopid-tune/draws/1";
 std::string draw_costs_csv(const GainSetValidation& scored);
 
 // {"schema", "gains", "uncertainty" (the set as run), "seed", "stream": "validation", "draws",
-//  "mean", "p50", "p90", "cvar90", "worst", "worst_draw", "diverged_fraction", "settings"}.
+//  "mean", "p50", "p90", "cvar90", "worst", "worst_draw", "diverged_fraction", "settings"};
+// "draws" is the number scored. When fewer than `requested` were (an interrupted run), also
+// "interrupted": true and "requested_draws".
 nlohmann::json draw_summary_json(const GainSetValidation& scored, const UncertaintySet& set,
-                                 std::uint64_t seed, const nlohmann::json& settings);
+                                 std::uint64_t seed, const nlohmann::json& settings, std::size_t requested);
 
 // One Markdown table of the summary.
 std::string draw_summary_table(const GainSetValidation& scored);

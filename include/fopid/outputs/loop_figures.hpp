@@ -33,11 +33,8 @@ std::vector<std::string> plot_loop_figures(const Gains& gains, double sample_tim
 std::vector<std::string> plot_analysis_file(const nlohmann::json& analysis, const std::string& source,
                                             const std::string& out_dir, const PlotOptions& options = {});
 
-// Whether `path` is a JSON file with the analysis schema (false for anything else: the caller's
+// Whether `j` is an object with the analysis schema (false for anything else: the caller's
 // other reader names what is wrong).
-bool is_analysis_file(const std::string& path);
-// plot_analysis_file of the file at `path`.
-std::vector<std::string> plot_analysis_path(const std::string& path, const std::string& out_dir,
-                                            const PlotOptions& options = {});
+bool is_analysis_json(const nlohmann::json& j);
 
 }  // namespace fopid

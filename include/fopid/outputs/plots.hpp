@@ -66,10 +66,11 @@ FigureSubject figures_of_result(const ResultFile& result);
 // Given gains (from a metrics file of `simulate` or the command line) on given scenarios.
 FigureSubject figures_of_gains(std::vector<Scenario> scenarios, const SimOptions& options, const Gains& gains,
                                std::string source);
-// The subject of a file: a result file of `tune` (figures_of_result) or a metrics file of
-// `simulate` (its gains, scenarios and settings). Throws InputError naming the file and, for a
-// file that is neither, what each kind holds.
-FigureSubject figures_of_file(const std::string& path);
+// The subject of a file's JSON `j` (read once, with read_json_file: a pipe cannot be read twice):
+// a result file of `tune` (figures_of_result) or a metrics file of `simulate` (its gains,
+// scenarios and settings). Throws InputError naming `source` and, for a file that is neither,
+// what each kind holds.
+FigureSubject figures_of_json(const nlohmann::json& j, const std::string& source);
 
 struct PlotOptions {
   std::string gnuplot = "gnuplot";  // the program: a name looked up on PATH, or a path

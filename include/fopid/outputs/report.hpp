@@ -37,10 +37,11 @@ struct ReportInput {
   ResultFile result;
 };
 
-// Reads one file named to `report`: an analysis file of `fopid_tune analyze` (its schema) goes
-// to options.analysis_files/analyses, any other file is read as a result file into `inputs`.
-// Throws InputError naming the file.
-void add_report_file(const std::string& path, std::vector<ReportInput>& inputs, ReportOptions& options);
+// One file named to `report`, as read (once: a pipe cannot be read twice) into `j`: an analysis
+// file of `fopid_tune analyze` (its schema) goes to options.analysis_files/analyses, any other
+// file is read as a result file into `inputs`. Throws InputError naming `path`.
+void add_report_input(const nlohmann::json& j, const std::string& path, std::vector<ReportInput>& inputs,
+                      ReportOptions& options);
 
 // Throws InputError if a figure a section needs is missing (run `fopid_tune plot` first) or an
 // option is bad.

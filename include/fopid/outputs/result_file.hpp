@@ -49,7 +49,8 @@ struct ResultRobust {
   UncertaintySet uncertainty;  // its `file` is the result file's path: the set as recorded there
   std::int64_t samples = 0;
   RiskMeasure risk;
-  std::int64_t validation_draws = 0;
+  std::int64_t validation_draws = 0;      // the held-out draws scored (`draws`)
+  std::int64_t validation_requested = 0;  // asked for: more than validation_draws if interrupted
   std::uint64_t draw_seed = 0;  // the draws' seed: robust.draw_seed (schema /5), the file's seed before
   std::vector<ResultGainSet> gain_sets;
 };

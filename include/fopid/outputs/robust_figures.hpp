@@ -12,7 +12,9 @@
 // Everything is re-simulated from what the result file records (scenarios, settings, the
 // uncertainty set, the draw seed and the number of held-out draws), so the costs are those of the
 // file's validation bit for bit.
+#include <atomic>
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,7 +37,9 @@ bool has_robust_figures(const ResultFile& result);
 std::vector<std::string> robust_figure_names();
 
 // Throws std::logic_error unless has_robust_figures(result). `threads` as resolve_thread_count.
-RobustFigureData robust_figure_data(const ResultFile& result, int threads = 0);
+// `stop` (may be null) is polled before each chunk of held-out draws: once set, none is returned.
+std::optional<RobustFigureData> robust_figure_data(const ResultFile& result, int threads = 0,
+                                                   const std::atomic<bool>* stop = nullptr);
 
 // "cost,probability": the sorted costs and i/N, i = 1 … N (a step function's corners).
 std::string ecdf_csv(const std::vector<double>& costs);

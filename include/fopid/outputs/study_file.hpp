@@ -39,8 +39,6 @@ nlohmann::json study_file_json(const StudyJob& job, const StudyOutcome& outcome,
 
 // Whether `j` is an object whose schema is a study file's.
 bool is_study_json(const nlohmann::json& j);
-// Whether the file holds a study (InputError if it is missing or not JSON).
-bool is_study_file(const std::string& path);
 
 // A robust study's objective as its file records it.
 struct StudyFileRobust {
@@ -61,7 +59,6 @@ struct StudyFile {
 // Reads the runs and the statistics options (not the statistics: statistics_of recomputes them,
 // the same numbers). Throws InputError naming `source` and the field.
 StudyFile study_file_from_json(const nlohmann::json& j, const std::string& source);
-StudyFile read_study_file(const std::string& path);
 StudyStatistics statistics_of(const StudyFile& file);
 
 }  // namespace fopid

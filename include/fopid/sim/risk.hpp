@@ -19,6 +19,7 @@
 #include <cstddef>
 #include <span>
 #include <string>
+#include <vector>
 
 namespace fopid {
 
@@ -36,6 +37,11 @@ struct RiskMeasure {
   double q = 0.0;  // CVaR's level, in (0, 1); 0 for mean and worst
 
   double of(std::span<const double> costs) const;
+  // The draws `of` averages, in ascending index order: all of them for the mean, the worst
+  // ⌈(1 − q) M⌉ for CVaR, the worst one for worst (ties go to the lower index). A cost made of
+  // parts (a draw's cost is the sum of its scenarios') splits the measure into the parts' means
+  // over these draws, which add up to it.
+  std::vector<std::size_t> weighed_draws(std::span<const double> costs) const;
   // "mean", "worst" or "cvar:Q" with Q written shortest (reads back by parse_risk).
   std::string to_string() const;
   bool operator==(const RiskMeasure&) const = default;

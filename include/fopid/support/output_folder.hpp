@@ -18,7 +18,12 @@
 // device, a FIFO or a file as DIR, and a folder, a device or a FIFO where a file goes, are
 // refused (atomic_file.hpp), never replaced.
 //
-// SIGKILL or a power cut between the start and commit() can leave the staging folder behind.
+// SIGKILL or a power cut between the start and commit() can leave the staging folder behind; the
+// next OutputFolder in DIR removes it. Each staging folder holds a lock file (.lock) that its
+// process holds locked (flock) while it lives, so a staging folder whose lock can be taken
+// belongs to a process that is gone: it is removed, while one in use by a running process is
+// left alone. (One without a lock file, made by an earlier version, is removed once it is a
+// minute old.)
 #include <string>
 #include <string_view>
 #include <vector>
@@ -62,6 +67,7 @@ class OutputFolder {
   std::string staging_;
   std::vector<std::string> created_;  // folders made by the constructor, innermost first
   std::vector<std::string> files_;    // relative paths, in the order listed
+  int lock_fd_ = -1;                  // the staging folder's lock, held while this object lives
   bool committed_ = false;
 };
 

@@ -19,7 +19,14 @@
 //
 // A robust session (RobustSettings: `eval --uncertainty`) answers the objective `tune` minimises
 // then: `cost` is the risk measure over the M training draws of --seed, `diverged` is true if
-// some scenario diverged on some draw, and each scenario's number is its mean cost over the draws.
+// some scenario diverged on some draw, and each scenario's number is its share of `cost`: its
+// mean cost over the draws the risk measure averages (all M for the mean, the worst ⌈(1 − q) M⌉
+// draws for CVaR_q, the worst draw for worst; RiskMeasure::weighed_draws), so that the scenarios
+// add up to `cost` (to rounding: the sums run in another order) as the nominal ones do exactly.
+//
+// Every answer line is UTF-8 JSON: an error message that quotes bytes of the line which are not
+// UTF-8 shows them as \xHH. An input line longer than kMaxEvalLineBytes is answered by one error
+// line without being parsed (run_eval reads no more of it than that).
 //
 // A batch is evaluated in parallel (every (candidate, scenario) pair, or (candidates on draws,
 // scenario) group, on the session's evaluator: OpenMP threads or MPI ranks), with results
@@ -38,10 +45,13 @@
 
 namespace fopid {
 
+// The longest input line `eval` takes: a batch of about a million candidates.
+inline constexpr std::size_t kMaxEvalLineBytes = std::size_t{64} << 20;  // 64 MiB
+
 struct CandidateCost {
-  double cost = 0.0;                  // sum over the scenarios
+  double cost = 0.0;                  // sum over the scenarios (robust: the risk measure)
   bool diverged = false;              // any scenario diverged
-  std::vector<double> scenario_costs;  // in scenario order
+  std::vector<double> scenario_costs;  // in scenario order (robust: each one's share of cost)
 };
 
 class EvalSession {
@@ -59,7 +69,9 @@ class EvalSession {
   std::vector<CandidateCost> evaluate(const std::vector<Gains>& gains) const;
 
   // Answers one input line (without its newline): one JSON text per answer line, no newline.
-  // `line_number` (1-based) names the line in error messages. Never throws for bad input.
+  // `line_number` (1-based) names the line in error messages. Never throws for bad input, any
+  // bytes included. A line longer than kMaxEvalLineBytes (a reader may pass its first
+  // kMaxEvalLineBytes + 1 bytes) gets one error line.
   std::vector<std::string> answer(std::string_view line, std::int64_t line_number);
 
   // Candidates evaluated so far (errors not counted).

@@ -29,6 +29,11 @@
 
 namespace fopid {
 
+// The ranges RunOptions::validate enforces (a flag's message beyond its type quotes them too).
+inline constexpr std::int64_t kMaxBudget = 10'000'000;
+inline constexpr int kMinPopulation = 4;  // differential evolution needs a member and three others
+inline constexpr int kMaxPopulation = 100'000;
+
 struct RunOptions {
   std::int64_t budget = 4000;  // evaluations; the run uses exactly this many
   std::uint64_t seed = 1;      // every random choice of the run derives from it

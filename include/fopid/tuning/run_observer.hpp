@@ -11,12 +11,15 @@
 //   run_finished         once, with the result (not if the run throws).
 // stop_requested() is polled before every batch: once it answers true, the run stops there
 // and its stop reason is StopReason::interrupted. That is how Ctrl-C stops a run, and how a
-// study could stop one at a deadline. An observer changes nothing else: with any observer, the
+// study could stop one at a deadline. A robust tuning job also reports its held-out validation,
+// after the runs, through validation_progress, and polls stop_requested() before each chunk of
+// its draws. An observer changes nothing else: with any observer, the
 // same seed gives the same run bit for bit.
 //
 // A job that runs its optimisers one after the other can give every run the same observer.
 // Runs that go on at the same time (a study of optimiser x seed runs on several threads, each
 // with its own Problem) need one observer each, or one whose methods are thread-safe.
+#include <cstddef>
 #include <cstdint>
 #include <initializer_list>
 #include <string_view>
@@ -63,6 +66,9 @@ class RunObserver {
   virtual void batch_evaluated(const Progress& /*progress*/) {}
   virtual void generation_finished(const GenerationReport& /*report*/) {}
   virtual void run_finished(const RunResult& /*result*/) {}
+  // A job's held-out validation (validation.hpp): `done` of `total` draws scored, before each
+  // chunk of draws and after the last.
+  virtual void validation_progress(std::size_t /*done*/, std::size_t /*total*/) {}
   // Polled before every batch; true stops the run before its next batch.
   virtual bool stop_requested() { return false; }
 };
@@ -77,6 +83,7 @@ class ObserverList final : public RunObserver {
   void batch_evaluated(const Progress& progress) override;
   void generation_finished(const GenerationReport& report) override;
   void run_finished(const RunResult& result) override;
+  void validation_progress(std::size_t done, std::size_t total) override;
   bool stop_requested() override;
 
  private:

@@ -41,6 +41,8 @@
 
 namespace fopid {
 
+inline constexpr int kMaxStudySeeds = 100'000;  // StudyJob::seeds at most
+
 // A controller structure of the FOPID family: a name and the parameters it holds fixed.
 struct StudyVariant {
   std::string name;  // lower-case letters, digits and _
@@ -66,7 +68,7 @@ struct StudyJob {
   std::vector<std::string> optimizers = {"ea"};
   std::vector<StudyVariant> variants;    // empty: the job's bounds alone, one variant
   std::uint64_t seed_base = 1;
-  int seeds = 1;                         // K >= 1
+  int seeds = 1;                         // K in [1, kMaxStudySeeds]
   int threads = 0;                       // 0: one per core
   // Set: every run tunes the robust objective (robust_settings.hpp) on the training draws of
   // draw_seed(); its validation_draws are unused (a study scores runs by their training cost).

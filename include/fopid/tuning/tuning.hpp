@@ -1,6 +1,7 @@
 #pragma once
 // The main job: tune the gains with one or more optimisers on the same problem, and evaluate
 // the paper's Table-1 rows beside the results.
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -34,8 +35,12 @@ struct TuneJob {
   // owned; null: the problem's own OpenMP threads. The result does not depend on it.
   BatchEvaluator* evaluator = nullptr;
   // Watches every run of the job (run_observer.hpp): progress, and stop requests (e.g. Ctrl-C),
-  // after which the job stops before its next batch. Not owned; may be null.
+  // after which the job stops before its next batch; and a robust job's held-out validation
+  // (validation_progress, a stop answered before its next chunk of draws). Not owned; may be null.
   RunObserver* observer = nullptr;
+  // Called, on the job's thread, with a one-line warning about something that failed while the
+  // job goes on: a checkpoint that could not be written (a full disk). May be empty.
+  std::function<void(const std::string&)> warn;
   // Not empty: a checkpoint (checkpoint.hpp) is written to this file after every generation of
   // a resumable run (the EA's) and after every finished run. Not null: the job goes on from
   // this checkpoint, which check_checkpoint_fits must accept (`resume_file` names it in
@@ -47,7 +52,8 @@ struct TuneJob {
   // Set: robust tuning (robust_settings.hpp) on the draws of draw_seed(); the costs of the runs,
   // of the initial point and of the paper's gains are then the robust objective, and after the
   // runs the paper's gains, the initial point, every run's optimum and `validate_gains` are
-  // scored on robust->validation_draws held-out draws (none if 0 or if the job was interrupted).
+  // scored on robust->validation_draws held-out draws (none if 0 or if the job was interrupted;
+  // a stop during the validation keeps the draws scored until then, and the job is interrupted).
   std::optional<RobustSettings> robust;
   std::vector<LabelledGains> validate_gains;  // robust jobs only
   // Set: a multi-objective job (issue 13, item 5; tracking_effort_problem.hpp): its last
@@ -112,7 +118,8 @@ struct TuneOutcome {
   // Robust jobs: the held-out scores of the paper's gains ("paper (Table 1)"), the initial point
   // ("initial"), every run's optimum ("<optimizer> optimum") and job.validate_gains, in this order.
   std::vector<GainSetValidation> validation;
-  std::int64_t validation_draws = 0;  // N as scored (0: not validated)
+  std::int64_t validation_draws = 0;      // the draws scored (0: not validated)
+  std::int64_t validation_requested = 0;  // N asked for: more than validation_draws if interrupted
   std::optional<ParetoOutcome> pareto;  // multi-objective jobs (TuneJob::objectives)
 };
 
