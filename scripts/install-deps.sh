@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages the project needs, if any is missing (run as root, or with sudo).
 set -euo pipefail
-packages=(cmake make g++ libeigen3-dev libnlopt-cxx-dev nlohmann-json3-dev libcli11-dev help2man groff-base
+packages=(cmake make ninja-build g++ libeigen3-dev libnlopt-cxx-dev nlohmann-json3-dev libcli11-dev help2man groff-base
           libpagmo-dev
           libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox libfftw3-dev pkgconf
           libopenmpi-dev openmpi-bin  # MPI: mpirun -np N fopid_tune

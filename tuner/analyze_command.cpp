@@ -1,4 +1,5 @@
 #include <iostream>
+#include <optional>
 
 #include "commands.hpp"
 #include "flag_checks.hpp"
@@ -57,22 +58,28 @@ int run_analyze(const AnalyzeCommand& command, const std::string& command_line) 
   outputs.check();
   if (checks_only()) return 0;
 
-  const StopOnSignal stop;  // Ctrl-C: nothing written
-  const StabilityAnalysis analysis = analyze_stability(scenarios, gains, options, probe, true, threads);
+  const StopOnSignal stop;  // Ctrl-C: nothing written, within a second (the probes poll it)
+  SimOptions probed = options;
+  probed.stop = &stop.flag();
+  std::optional<StabilityAnalysis> analysis;
+  try {
+    analysis = analyze_stability(scenarios, gains, probed, probe, true, threads);
+  } catch (const SimulationStopped&) {
+  }
   if (stop.requested()) {
     std::cerr << "fopid_tune: interrupted; nothing written\n";
     return kInterruptedStatus;
   }
-  nlohmann::json result = stability_to_json(analysis);
+  nlohmann::json result = stability_to_json(*analysis);
   result["schema"] = kAnalysisSchema;
   result["version"] = std::string(version());
   result["command"] = command_line;
   result["gains"] = gains_to_json(gains);
   result["controller"] = options.controller.to_json();
-  result["sample_time_s"] = analysis.sample_time_s;
+  result["sample_time_s"] = analysis->sample_time_s;
   result["probe_horizon_s"] = probe.horizon_s;
   result["settings"] = command.model.to_json(scenarios, options);
-  const std::string markdown = stability_markdown(analysis, options);
+  const std::string markdown = stability_markdown(*analysis, options);
   // The tables first: an output that cannot be written then loses nothing the screen has not shown.
   if (!outputs.uses_standard_output()) std::cout << markdown << std::flush;
   if (!command.out_file.empty()) write_output(command.out_file, result.dump(2) + "\n", "--out");

@@ -2,6 +2,7 @@
 
 #include "commands.hpp"
 #include "flag_checks.hpp"
+#include "interruptible_figures.hpp"
 #include "output_plan.hpp"
 #include "program.hpp"
 #include "fopid/outputs/loop_figures.hpp"
@@ -28,15 +29,9 @@ template <typename Draw>
 int draw_figures(const PlotCommand& command, PlotOptions& options, Draw draw) {
   require_gnuplot(options.gnuplot);
   if (checks_only()) return 0;
-  const StopOnSignal stop;
-  options.stop_flag = &stop.flag();
-  try {
-    const std::vector<std::string> files = draw(options);
-    std::cout << "wrote " << files.size() << " figures to " << command.out_dir << "\n";
-  } catch (const PlotInterrupted& e) {
-    std::cerr << "fopid_tune: " << e.what() << "\n";
-    return kInterruptedStatus;
-  }
+  const std::optional<std::vector<std::string>> files = draw_unless_interrupted(options, draw);
+  if (!files) return kInterruptedStatus;
+  std::cout << "wrote " << files->size() << " figures to " << command.out_dir << "\n";
   return 0;
 }
 

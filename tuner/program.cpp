@@ -54,6 +54,12 @@ int report_bad_input(const std::string& message) {
   return kBadInputStatus;
 }
 
+// A broken invariant of the program (a bug): status 1.
+int report_internal_error(const std::exception& e) {
+  std::cerr << "fopid_tune: internal error: " << one_line(e.what()) << "\n";
+  return 1;
+}
+
 }  // namespace
 
 void set_checks_only(bool on) { checks_only_mode = on; }
@@ -127,6 +133,8 @@ int run_program(int argc, char** argv, MpiStartup& mpi) {
     return finish(report_bad_input(e.what()));
   } catch (const InputError& e) {
     return finish(report_bad_input(e.what()));
+  } catch (const std::exception& e) {
+    return finish(report_internal_error(e));
   }
   try {
     if (app.got_subcommand("simulate")) return finish(run_simulate(simulate));
@@ -147,8 +155,7 @@ int run_program(int argc, char** argv, MpiStartup& mpi) {
     // The library names its fields; the user sees the flags that set them.
     return finish(report_bad_input(in_flag_names(e.what())));
   } catch (const std::exception& e) {
-    std::cerr << "fopid_tune: internal error: " << one_line(e.what()) << "\n";
-    return finish(1);
+    return finish(report_internal_error(e));
   }
 }
 

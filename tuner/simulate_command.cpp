@@ -141,10 +141,15 @@ int run_simulate(const SimulateCommand& command) {
   if (!command.out_dir.empty()) folder.emplace(command.out_dir, "simulate", "--out");
   SimOptions options = base;
   options.record_trace = !command.out_dir.empty();
+  options.stop = &stop.flag();  // a long scenario's run stops within a second
   std::vector<ScenarioRun> runs;
-  for (const Scenario& s : scenarios) {
-    runs.push_back({s.id, simulate(CompiledScenario(s), gains, options)});
-    if (stop.requested()) return interrupted();
+  try {
+    for (const Scenario& s : scenarios) {
+      runs.push_back({s.id, simulate(CompiledScenario(s), gains, options)});
+      if (stop.requested()) return interrupted();
+    }
+  } catch (const SimulationStopped&) {
+    return interrupted();
   }
   // The table first: a folder that cannot be written then loses nothing the screen has not shown.
   std::cout << "Gains: " << to_string(gains) << "\n\n" << metrics_table(runs, base.criterion) << std::flush;

@@ -8,6 +8,7 @@
 #include "optimizer_list.hpp"
 #include "flag_checks.hpp"
 #include "mpi_startup.hpp"
+#include "interruptible_figures.hpp"
 #include "output_plan.hpp"
 #include "program.hpp"
 #include "stop_signal.hpp"
@@ -197,14 +198,12 @@ int run_study(const StudyCommand& command, const std::string& command_line) {
     PlotOptions plot;
     plot.gnuplot = command.gnuplot;
     plot.what = "--plot";
-    plot.stop_flag = &stop.flag();  // Ctrl-C while drawing: no figure, the files above complete
-    try {
-      const std::vector<std::string> files = plot_study(statistics, command.plot_dir, plot);
-      if (!command.quiet) std::cerr << "wrote " << files.size() << " figures to " << command.plot_dir << "\n";
-    } catch (const PlotInterrupted& e) {
-      std::cerr << "fopid_tune: " << e.what() << "\n";
-      return kInterruptedStatus;
-    }
+    // Ctrl-C while drawing: no figure; the files above are complete.
+    const auto files = draw_unless_interrupted(plot, [&](const PlotOptions& o) {
+      return plot_study(statistics, command.plot_dir, o);
+    });
+    if (!files) return kInterruptedStatus;
+    if (!command.quiet) std::cerr << "wrote " << files->size() << " figures to " << command.plot_dir << "\n";
   }
   if (outcome.interrupted) {
     std::cerr << "fopid_tune: interrupted: " << outcome.runs.size() << " of " << outcome.planned_runs

@@ -4,6 +4,7 @@
 
 #include "commands.hpp"
 #include "flag_checks.hpp"
+#include "interruptible_figures.hpp"
 #include "output_plan.hpp"
 #include "stop_signal.hpp"
 #include "fopid/control/export.hpp"
@@ -97,15 +98,11 @@ bool write_tune_outputs(const TuneCommand& command, const std::vector<Scenario>&
     // Ctrl-C while drawing (or during the search: the stop flag is the run's) stops gnuplot and
     // leaves no partial figure folder, as `plot` does; the result file and the exports above are
     // already complete.
-    const StopOnSignal stop;
-    options.stop_flag = &stop.flag();
-    try {
-      const std::vector<std::string> files = plot_result(parsed, command.plot_dir, options);
-      if (!command.quiet) std::cerr << "wrote " << files.size() << " figures to " << command.plot_dir << "\n";
-    } catch (const PlotInterrupted& e) {
-      std::cerr << "fopid_tune: " << e.what() << "\n";
-      return false;
-    }
+    const auto files = draw_unless_interrupted(options, [&](const PlotOptions& o) {
+      return plot_result(parsed, command.plot_dir, o);
+    });
+    if (!files) return false;
+    if (!command.quiet) std::cerr << "wrote " << files->size() << " figures to " << command.plot_dir << "\n";
   }
   return true;
 }

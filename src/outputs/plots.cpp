@@ -598,13 +598,18 @@ std::vector<std::string> plot_figures(const FigureSubject& subject, const std::s
   std::vector<ScenarioTraces> traces;
   SimOptions sim = subject.options;
   sim.record_trace = true;
+  sim.stop = options.stop_flag;  // a long scenario's run stops too
   const bool with_paper = !(subject.gains == paper_optimal_gains());
-  for (const Scenario& s : subject.scenarios) {
-    const CompiledScenario compiled(s);
-    ScenarioTraces t{s, simulate(compiled, subject.gains, sim), std::nullopt};
-    if (with_paper) t.paper = simulate(compiled, paper_optimal_gains(), sim);
-    traces.push_back(std::move(t));
-    if (stop_requested(options)) throw PlotInterrupted();
+  try {
+    for (const Scenario& s : subject.scenarios) {
+      const CompiledScenario compiled(s);
+      ScenarioTraces t{s, simulate(compiled, subject.gains, sim), std::nullopt};
+      if (with_paper) t.paper = simulate(compiled, paper_optimal_gains(), sim);
+      traces.push_back(std::move(t));
+      if (stop_requested(options)) throw PlotInterrupted();
+    }
+  } catch (const SimulationStopped&) {
+    throw PlotInterrupted();
   }
   check_drawable(subject, traces);
   std::optional<RobustFigureData> robust;

@@ -138,6 +138,9 @@ class LaneSimulation {
       for (std::size_t l = 0; l < count_; ++l) results[l].trace.reserve(samples_);
     }
     for (std::size_t k = 0; k < samples_; ++k) {
+      if (k % kStopPollSamples == 0 && options_.stop != nullptr && options_.stop->load(std::memory_order_relaxed)) {
+        throw SimulationStopped();
+      }
       const ReferencePoint& ref = compiled_.reference(k);
       measure(k, ref);
       retire_diverged(k, ref);

@@ -1,11 +1,13 @@
 #include "fopid/tuning/batch_evaluator.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <numeric>
 #include <thread>
 
 #include "fopid/support/errors.hpp"
 #include "tuning/parallel_for.hpp"
+#include "tuning/schedule_choice.hpp"
 
 namespace fopid {
 
@@ -33,8 +35,24 @@ void run_items(WorkBatch& batch, const std::vector<std::size_t>& items, int thre
 }
 
 ThreadEvaluator::ThreadEvaluator(int threads)
-    : threads_(resolve_thread_count(threads, "ThreadEvaluator::threads")) {}
+    : threads_(resolve_thread_count(threads, "ThreadEvaluator::threads")),
+      schedule_(std::make_unique<ScheduleChoice>()) {}
 
-void ThreadEvaluator::run(WorkBatch& batch) { run_items(batch, longest_first(batch), threads_); }
+ThreadEvaluator::~ThreadEvaluator() = default;
+
+void ThreadEvaluator::run(WorkBatch& batch) {
+  const std::vector<std::size_t> order = longest_first(batch);
+  if (threads_ == 1 || order.size() < 2) {
+    run_items(batch, order, 1);
+    return;
+  }
+  double work = 0.0;
+  for (const std::size_t item : order) work += batch.estimated_cost(item);
+  const bool parallel = schedule_->parallel(order.size());
+  const auto start = std::chrono::steady_clock::now();
+  run_items(batch, order, parallel ? threads_ : 1);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  schedule_->record(order.size(), parallel, seconds, work);
+}
 
 }  // namespace fopid

@@ -19,8 +19,8 @@ void CheckpointWriter::save() {
     save_checkpoint(file_, saved_);
   } catch (const InputError& e) {
     if (failed_writes_++ == 0 && warn_) {
-      warn_(std::string(e.what()) + "; the run goes on, and the checkpoint is written again after the next "
-                                    "generation (the file keeps the last one written)");
+      warn_(std::string(e.what()) + "; the run goes on, trying again after every generation (the file keeps "
+                                    "the last checkpoint written, if any)");
     }
     return;
   }

@@ -54,6 +54,44 @@ TEST(EnvelopeFit, ATraceThatEndsInTheTransientHasNoFit) {
   EXPECT_FALSE(fit_envelope_growth(s.t, s.e, 3600).growth_rate_per_s);
 }
 
+// Rounding noise of an exact controller: 2.7e-15 m growing to 4.6e-15 m (σ = 2e-4 /s, twice the
+// tolerance): below the noise floor, so the error counts as zero and the loop holds still.
+TEST(EnvelopeFit, RoundingNoiseBelowTheFloorHoldsStill) {
+  Signal s = oscillation(std::log(4.6 / 2.7) / 2700, 3600);
+  for (double& e : s.e) e *= 2.7e-15 / 1e-3 / std::exp(std::log(4.6 / 2.7) / 2700 * 900);
+  const EnvelopeFit fit = fit_envelope_growth(s.t, s.e, 3600);
+  ASSERT_TRUE(fit.growth_rate_per_s);
+  EXPECT_EQ(*fit.growth_rate_per_s, 0.0);
+  EXPECT_EQ(fit.windows, 0u);
+}
+
+// A mode that starts below the floor and grows through it is fitted on the windows above it.
+TEST(EnvelopeFit, AnErrorThatRisesThroughTheFloorIsFittedAboveIt) {
+  Signal s = oscillation(5e-3, 3600);
+  for (double& e : s.e) e *= 1e-12 / 1e-3;  // 1e-9 m (the floor) at about 1380 s
+  const EnvelopeFit fit = fit_envelope_growth(s.t, s.e, 3600);
+  ASSERT_TRUE(fit.growth_rate_per_s);
+  EXPECT_NEAR(*fit.growth_rate_per_s, 5e-3, 1e-5);
+  EXPECT_LT(fit.windows, 27u);
+  EXPECT_GT(fit.windows, 15u);
+  EXPECT_GE(fit.first_envelope_m, kProbeNoiseFloor_m);
+}
+
+// No control (all gains 0) on the circle diverges at 485.5 s, in the transient: no window is
+// fitted, and the envelope is shown as it went, from the start's lateral error (0.1 m) to the
+// largest one before the divergence, not "0 → 0".
+TEST(Probe, ADivergedProbeShowsItsEnvelopeAsItWent) {
+  const ProbeResult p = probe_scenario(builtin_scenario("circle"), Gains{0, 0, 0, 0.5, 0.5}, {}, {});
+  ASSERT_TRUE(p.diverged);
+  ASSERT_TRUE(p.diverged_at_s);
+  EXPECT_NEAR(*p.diverged_at_s, 485.5, 0.05);
+  EXPECT_EQ(p.windows_fitted, 0u);
+  EXPECT_FALSE(p.stable);
+  EXPECT_NEAR(p.first_envelope_m, 0.1, 1e-12);  // the start is 0.1 m across the reference's heading
+  EXPECT_GT(p.last_envelope_m, 1.0);
+  EXPECT_LE(p.last_envelope_m, 10.0);  // |e_lat| <= |e| <= e_cap until the divergence
+}
+
 TEST(ProbeSettings, RefusesHorizonsOutOfRange) {
   const Scenario line = builtin_scenario("line");
   for (const double h : {0.0, -5.0, 99.0, 1e6, std::nan(""), 3600.05}) {

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <sys/stat.h>
 #include <set>
 #include <vector>
@@ -35,11 +36,19 @@ std::string replace_all(std::string text, const std::string& from, const std::st
   return text;
 }
 
-// Every file and folder under `dir`, with each file's content.
+// Every file and folder under `dir`, with each file's content (a file above 1 MiB, the sparse
+// huge.json, by its size and time).
 std::set<std::pair<std::string, std::string>> snapshot(const std::filesystem::path& dir) {
   std::set<std::pair<std::string, std::string>> entries;
   for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
-    entries.insert({e.path().string(), e.is_regular_file() ? read_file(e.path().string()) : "(folder)"});
+    std::string content = e.is_directory() ? "(folder)" : "(other)";
+    if (e.is_regular_file() && e.file_size() > (1u << 20)) {
+      content = std::to_string(e.file_size()) + " bytes, " +
+                std::to_string(e.last_write_time().time_since_epoch().count());
+    } else if (e.is_regular_file()) {
+      content = read_file(e.path().string());
+    }
+    entries.insert({e.path().string(), content});
   }
   return entries;
 }
@@ -83,6 +92,12 @@ void make_fixtures(const TempDir& dir) {
   s_shape["reference"]["segments"][1]["v_m_s"] = "@DUP@";
   write_file(dir.file("segments_dup.json"),
              replace_all(s_shape.dump(2), "\"v_m_s\": \"@DUP@\"", "\"v_m_s\": 0.1, \"v_m_s\": 0.2"));
+  {
+    // One byte more than an input may have (input_file.hpp), sparse: its size without its bytes.
+    std::ofstream huge(dir.file("huge.json"), std::ios::binary);
+    huge.seekp(256 << 20);
+    huge.put('}');
+  }
   // Outputs that are not regular files: a FIFO (a device needs root: cli_outputs_test.cpp).
   ::mkfifo(dir.file("a_fifo").c_str(), 0644);
   std::filesystem::create_symlink(dir.file("a_fifo"), dir.file("fifo_link"));
@@ -151,7 +166,7 @@ const char* const kTuneFlagCases[][2] = {
     {"--budget 0", "--budget = 0: must be >= 1"},
     {"--budget -5", "--budget = -5: must be >= 1"},
     {"--budget 10000001", "--budget = 10000001: must be <= 10000000"},
-    {"--budget 99999999999999999999", "--budget = \"99999999999999999999\": must be a whole number in [-9223372036854775808, 9223372036854775807]"},
+    {"--budget 99999999999999999999", "--budget = \"99999999999999999999\": must be a whole number in [1, 10000000]"},
     // --seed: negative and too large would wrap around in CLI11
     {"--seed -1", "--seed = \"-1\": must be a whole number in [0, 18446744073709551615]"},
     {"--seed 18446744073709551616", "--seed = \"18446744073709551616\": must be a whole number in [0, 18446744073709551615]"},
@@ -161,7 +176,8 @@ const char* const kTuneFlagCases[][2] = {
     {"--threads -1", "--threads = -1: must be in [0, 1024] (0: all cores)"},
     {"--threads 100000000", "--threads = 100000000: must be in [0, 1024] (0: all cores)"},
     {"--threads two", "--threads = \"two\": must be a whole number"},
-    {"--threads 3000000000", "--threads = \"3000000000\": must be a whole number in [-2147483648, 2147483647]"},
+    {"--threads 3000000000", "--threads = \"3000000000\": must be a whole number in [0, 1024] (0: all cores)"},
+    {"--population 99999999999", "--population = \"99999999999\": must be a whole number, 0 (the optimiser's default) or in [4, 100000]"},
     // --rank-timeout (checked in one process as under mpirun): not a positive finite number
     {"--rank-timeout 0", "--rank-timeout = 0: must be a number of seconds > 0"},
     {"--rank-timeout -5", "--rank-timeout = -5: must be a number of seconds > 0"},
@@ -346,8 +362,30 @@ const char* const kTuneFlagCases[][2] = {
     {"--frobnicate 3", "The following arguments were not expected: 3 --frobnicate"},
     {"stray", "The following argument was not expected: stray"},
     {"--quiet=maybe", "--quiet = \"maybe\": a flag is true or false (or given alone)"},
-    {"--gains paper", "The following arguments were not expected: paper --gains"},
-    {"--scenario \"$(printf 'li\\nne')\"", "--scenario = \"li\\nne\": unknown scenario"}
+    {"--scenario \"$(printf 'li\\nne')\"", "--scenario = \"li\\nne\": unknown scenario"},
+    // a misspelt flag, or another command's: the closest flag, or the commands that have it
+    {"--budgte 5", "The following arguments were not expected: 5 --budgte (--budgte: did you mean --budget?)"},
+    {"--optimiser=ea", "(--optimiser: did you mean --optimizer?)"},
+    {"--draws 5", "The following arguments were not expected: 5 --draws (--draws: a flag of simulate, not of tune)"},
+    {"--gains paper", "The following arguments were not expected: paper --gains (--gains: a flag of simulate, plot and analyze, not of tune)"},
+    // bytes that are not UTF-8: refused before any work, shown escaped (\xHH)
+    {"--out \"{dir}/$(printf 'r\\377.json')\"", "--out = \"{dir}/r\\xff.json\": must be UTF-8 text (the bytes shown as \\xHH are not; result files record paths and the command as JSON text, which is UTF-8)"},
+    {"--markdown \"$(printf '\\376t.md')\"", "--markdown = \"\\xfet.md\": must be UTF-8 text"},
+    {"--scenario \"$(printf 'li\\377ne')\"", "--scenario = \"li\\xffne\": must be UTF-8 text"},
+    {"--fix \"$(printf 'a=\\300\\200')\"", "--fix = \"a=\\xc0\\x80\": must be UTF-8 text"},
+    {"--budget \"$(printf '\\377')\"", "--budget = \"\\xff\": must be a whole number"},
+    {"\"$(printf 'str\\377y')\"", "The following argument was not expected: str\\xffy"},
+    // input files that are not files: devices, a file above the size cap, a FIFO nobody writes to
+    {"--scenario /dev/zero", "/dev/zero: is a character device, not a JSON file (an input must be a regular file or a pipe such as <(cat x.json))"},
+    {"--robot /dev/urandom", "/dev/urandom: is a character device, not a JSON file"},
+    {"--uncertainty /dev/zero", "/dev/zero: is a character device, not a JSON file"},
+    {"--initial /dev/zero", "/dev/zero: is a character device, not a JSON file"},
+    {"--resume /dev/zero", "/dev/zero: is a character device, not a JSON file"},
+    {"--uncertainty default --validate-gains /dev/urandom", "/dev/urandom: is a character device, not a JSON file"},
+    {"--objectives iae,effort --optimizer nsga2 --reference-gains /dev/zero", "/dev/zero: is a character device, not a JSON file"},
+    {"--scenario {dir}/huge.json", "{dir}/huge.json: 268435457 bytes, more than an input file may have (268435456 bytes, 256 MiB)"},
+    {"--resume {dir}/huge.json", "{dir}/huge.json: 268435457 bytes, more than an input file may have"},
+    {"--scenario {dir}/a_fifo", "{dir}/a_fifo: a pipe or FIFO that nothing was written to within 10 s (start its writer first, or give a regular file)"}
 };
 
 INSTANTIATE_TEST_SUITE_P(Catalogue, TuneFlag, ::testing::ValuesIn(rows<BadInput>(kTuneFlagCases)));
@@ -408,6 +446,11 @@ const char* const kStudyFlagCases[][2] = {
     {"--criterion iaee", "--criterion = \"iaee\": unknown criterion"},
     {"--objectives iae,effort", "--objectives = \"iae,effort\": not for study, whose statistics (ERT, win rates, rank sums) are of one cost; a Pareto front is tune's"},
     {"--objectives iae,energy", "--objectives = \"iae,energy\": not for study"},
+    {"--scenario /dev/zero", "/dev/zero: is a character device, not a JSON file"},
+    {"--uncertainty /dev/urandom", "/dev/urandom: is a character device, not a JSON file"},
+    {"--seeds 99999999999", "--seeds = \"99999999999\": must be a whole number in [1, 100000]"},
+    {"--budget 99999999999999999999", "--budget = \"99999999999999999999\": must be a whole number in [1, 10000000]"},
+    {"--csv \"$(printf 'r\\377.csv')\"", "--csv = \"r\\xff.csv\": must be UTF-8 text"},
     {"--seeds 0 --objectives iae,effort", "--objectives"},
     {"--stray", "The following argument was not expected: --stray"},
 };
@@ -461,6 +504,11 @@ const char* const kSimulateFlagCases[][2] = {
     {"--gains {dir}/gains_nan.json", "{dir}/gains_nan.json: Kp = \"nan\": must be a number, got string"},
     {"--gains {dir}/gains_inf.json", "{dir}/gains_inf.json: not valid JSON: number 1e999 at line 1, column 8 is out of range (numbers must be finite)"},
     {"--gains {dir}/gains_negative.json", "--gains Kp = -2: gains must be >= 0"},
+    {"--gains /dev/zero", "/dev/zero: is a character device, not a JSON file (an input must be a regular file or a pipe such as <(cat x.json))"},
+    {"--gains {dir}/huge.json", "{dir}/huge.json: 268435457 bytes, more than an input file may have"},
+    {"--scenario /dev/urandom", "/dev/urandom: is a character device, not a JSON file"},
+    {"--uncertainty default --draws 99999999999999999999", "--draws = \"99999999999999999999\": must be a whole number in [1, 1000000]"},
+    {"--out \"{dir}/$(printf 'sim\\377')\"", "--out = \"{dir}/sim\\xff\": must be UTF-8 text"},
     // --out: a regular file, under a regular file, unwritable, empty
     {"--out {dir}/a_file", "--out = {dir}/a_file: cannot write"},
     {"--out {dir}/a_file/sub", "--out = {dir}/a_file/sub: cannot write"},
@@ -563,11 +611,14 @@ const char* const kAnalyzeFlagCases[][2] = {
     {"--robot {dir}/robot.json --out {dir}/robot.json", "--out = {dir}/robot.json: would replace the input --robot = {dir}/robot.json"},
     {"--out ''", "--out = \"\": must not be empty"},
     {"--budget 3", "The following arguments were not expected: 3 --budget"},
+    {"--gains /dev/urandom", "/dev/urandom: is a character device, not a JSON file"},
+    {"--markdown \"$(printf '\\377')\"", "--markdown = \"\\xff\": must be UTF-8 text"},
+    {"--probe-horizn 100", "(--probe-horizn: did you mean --probe-horizon?)"},
 };
 
 INSTANTIATE_TEST_SUITE_P(Catalogue, AnalyzeFlag, ::testing::ValuesIn(rows<BadInput>(kAnalyzeFlagCases)));
 
-// ---- plot and report: their outputs ----------------------------------------------------------
+// ---- plot, report and eval: their outputs and input files -------------------------------------
 
 class PlotReportFlag : public ::testing::TestWithParam<BadInput> {};
 
@@ -584,6 +635,18 @@ const char* const kPlotReportCases[][2] = {
     {"report {dir}/out.json --out {dir}/a_fifo", "--out = {dir}/a_fifo: cannot write: is a FIFO (named pipe), not a regular file"},
     {"report {dir}/out.json --out {dir}/out_link.json", "--out = {dir}/out_link.json: would replace the input result file = {dir}/out.json"},
     {"report {dir}/gains_dup.json --out {dir}/r.md", "{dir}/gains_dup.json: Kp: key given twice in one object"},
+    // input files that are not files
+    {"plot /dev/zero --out {dir}/figs", "/dev/zero: is a character device, not a JSON file"},
+    {"report /dev/urandom --out {dir}/r.md", "/dev/urandom: is a character device, not a JSON file"},
+    {"report {dir}/huge.json --out {dir}/r.md", "{dir}/huge.json: 268435457 bytes, more than an input file may have"},
+    {"plot {dir}/a_fifo --out {dir}/figs", "{dir}/a_fifo: a pipe or FIFO that nothing was written to within 10 s"},
+    {"plot --gains /dev/zero --out {dir}/figs", "/dev/zero: is a character device, not a JSON file"},
+    {"report {dir}/out.json --out \"{dir}/$(printf 'r\\377.md')\"", "--out = \"{dir}/r\\xff.md\": must be UTF-8 text"},
+    // eval: its flags and files (its lines are answered, not refused: cli_eval_test.cpp)
+    {"eval --scenario /dev/zero", "/dev/zero: is a character device, not a JSON file"},
+    {"eval --uncertainty /dev/urandom", "/dev/urandom: is a character device, not a JSON file"},
+    {"eval --robot \"$(printf '\\377')\"", "--robot = \"\\xff\": must be UTF-8 text"},
+    {"eval --sed 3", "(--sed: did you mean --seed?)"},
 };
 
 INSTANTIATE_TEST_SUITE_P(Catalogue, PlotReportFlag, ::testing::ValuesIn(rows<BadInput>(kPlotReportCases)));

@@ -14,7 +14,7 @@
 
 #include "fopid/model/scenario.hpp"
 #include "fopid/sim/simulate.hpp"
-#include "fopid/tuning/eval_protocol.hpp"
+#include "fopid/tuning/eval_protocol.hpp"  // kMaxEvalLineBytes
 #include "fopid/tuning/paper_problem.hpp"
 #include "support/test_support.hpp"
 
@@ -87,8 +87,8 @@ TEST(CliEval, BadLinesGetErrorLinesAndTheStreamGoesOn) {
   const auto lines = answer_lines(r.out);
   ASSERT_EQ(lines.size(), 12u) << r.out;
   // The rule of `simulate --gains`; outside the paper's box is fine.
-  EXPECT_THAT(lines[9]["error"].get<std::string>(), HasSubstr("line 9[0] Kp = -1: gains must be >= 0"));
-  EXPECT_THAT(lines[10]["error"].get<std::string>(), HasSubstr("line 9[1] a = 2.5: orders must lie in [0, 2]"));
+  EXPECT_EQ(lines[9]["error"], "line 9[0]: Kp = -1: gains must be >= 0");
+  EXPECT_EQ(lines[10]["error"], "line 9[1]: a = 2.5: orders must lie in [0, 2]");
   EXPECT_TRUE(lines[11].contains("cost")) << lines[11];
   EXPECT_THAT(lines[0]["error"].get<std::string>(), HasSubstr("line 1: not valid JSON"));
   EXPECT_THAT(lines[1]["error"].get<std::string>(), HasSubstr("line 2: Kd: missing"));
@@ -104,6 +104,78 @@ TEST(CliEval, BadLinesGetErrorLinesAndTheStreamGoesOn) {
     if (!l.is_array()) {
       EXPECT_EQ(l.size(), l.contains("error") ? 1u : 3u) << l;
     }
+  }
+}
+
+// A single candidate that breaks the rule is named by its line, with the colon every other
+// message has ("line 7: Kp", not "line 7 Kp").
+TEST(CliEval, ACandidateBreakingTheRuleIsNamedByItsLineAndAColon) {
+  const auto r = run_cli("eval --scenario circle", std::string(R"({"Kp": -1, "Ki": 0, "Kd": 3, "a": 0.9, "b": 0.4})") +
+                                                       "\n" + R"({"Kp": 5, "Ki": 0, "Kd": 3, "a": 0.9, "b": 3})" + "\n");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto lines = answer_lines(r.out);
+  ASSERT_EQ(lines.size(), 2u) << r.out;
+  EXPECT_EQ(lines[0]["error"], "line 1: Kp = -1: gains must be >= 0");
+  EXPECT_EQ(lines[1]["error"], "line 2: b = 3: orders must lie in [0, 2]");
+}
+
+// Bytes that are not UTF-8 (outside a string, inside one, in a key) get an error line that shows
+// them as \xHH, and the next line is answered: the session lives on (issue 21, defect 2).
+TEST(CliEval, BytesThatAreNotUtf8GetAnErrorLineAndTheStreamGoesOn) {
+  const std::string input = std::string("\xfe\n") + kPaper + "\n" + "{\"Kp\": \"\xff\", \"Ki\": 1}\n" +
+                            "{\"K\xc0\x80\": 1}\n" + kPaper + "\n";
+  const auto r = run_cli("eval --scenario circle", input);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  const auto lines = answer_lines(r.out);
+  ASSERT_EQ(lines.size(), 5u) << r.out;
+  EXPECT_EQ(lines[0]["error"].get<std::string>(),
+            "line 1: not valid JSON: parse error at line 1, column 1: syntax error while parsing value - invalid "
+            "literal; last read: '\\xfe'");
+  EXPECT_TRUE(lines[1].contains("cost")) << lines[1];
+  EXPECT_THAT(lines[2]["error"].get<std::string>(), HasSubstr("line 3: not valid JSON"));
+  EXPECT_THAT(lines[2]["error"].get<std::string>(), HasSubstr("\\xff"));
+  EXPECT_THAT(lines[3]["error"].get<std::string>(), HasSubstr("\\xc0"));
+  EXPECT_EQ(lines[4], lines[1]);
+}
+
+// A line longer than eval takes is answered by one error line, without the memory it would take;
+// the next line is answered as usual.
+TEST(CliEval, ALineLongerThanTheLimitGetsOneErrorLine) {
+  const std::string input = std::string(kMaxEvalLineBytes + 1, ' ') + "x\n" + kPaper + "\n";
+  const auto r = run_cli("eval --scenario circle", input);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto lines = answer_lines(r.out);
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_EQ(lines[0]["error"], "line 1: longer than 67108864 bytes (64 MiB), the longest line eval takes (send a "
+                               "large batch as several lines)");
+  EXPECT_TRUE(lines[1].contains("cost"));
+}
+
+// eval --uncertainty: each scenario's number is its share of `cost`, its mean over the draws the
+// risk measure averages, so the scenarios add up to the cost for every measure; for CVaR they
+// are not the means over all draws (what the answer held before, which did not add up).
+TEST(CliEval, RobustScenarioSharesAddUpToTheCost) {
+  const std::string gains = std::string(kPaper) + "\n" + kOther + "\n";
+  std::vector<std::vector<nlohmann::json>> answers;
+  for (const std::string risk : {"mean", "cvar:0.6", "worst"}) {
+    const auto r = run_cli("eval --scenario line,circle,s_shape --uncertainty default --samples 6 --seed 3 --risk " +
+                               risk, gains);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    answers.push_back(answer_lines(r.out));
+    ASSERT_EQ(answers.back().size(), 2u);
+    for (const nlohmann::json& answer : answers.back()) {
+      double sum = 0.0;
+      for (const auto& [id, share] : answer["scenarios"].items()) sum += share.get<double>();
+      EXPECT_NEAR(sum, answer["cost"].get<double>(), 1e-12 * answer["cost"].get<double>()) << risk << answer;
+    }
+  }
+  // The worst two of six draws are not all six: CVaR's shares are not the means.
+  for (std::size_t c = 0; c < 2; ++c) EXPECT_NE(answers[1][c]["scenarios"], answers[0][c]["scenarios"]) << c;
+  // The measures order as they must: mean <= CVaR <= worst.
+  for (std::size_t c = 0; c < 2; ++c) {
+    EXPECT_LE(answers[0][c]["cost"].get<double>(), answers[1][c]["cost"].get<double>());
+    EXPECT_LE(answers[1][c]["cost"].get<double>(), answers[2][c]["cost"].get<double>());
   }
 }
 

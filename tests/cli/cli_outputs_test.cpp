@@ -171,8 +171,8 @@ TEST(CliCommand, TheRecordedCommandRunsAgainWhenPastedIntoAShell) {
   const std::string expected = repeatable_result(out);
   fs::remove(out);
   fs::remove(markdown);
-  // Pasted as it is, with `fopid_tune` standing for the built program.
-  write_file(dir.file("again.sh"), std::string("fopid_tune() { '") + FOPID_TUNE_BINARY + "' \"$@\"; }\n" + command + "\n");
+  // Pasted as it is: it starts with the program as typed (here the built program's path).
+  write_file(dir.file("again.sh"), command + "\n");
   ASSERT_EQ(std::system(("bash " + shell_word(dir.file("again.sh")) + " >/dev/null").c_str()), 0) << command;
   EXPECT_EQ(repeatable_result(out), expected);
   EXPECT_EQ(nlohmann::json::parse(read_file(out))["command"], command);

@@ -267,7 +267,8 @@ TEST(CliExport, TuneWritesTheGainsAndTheHeader) {
   EXPECT_EQ(simulated.exit_code, 0) << simulated.err;
   const std::string header = read_file(dir.file("c/fopid_controller.h"));
   EXPECT_THAT(header, HasSubstr("#define FOPID_MEMORY_LENGTH 50"));
-  EXPECT_THAT(header, HasSubstr("Tuned with: fopid_tune --scenario circle"));
+  // The command as typed: the program's path, as run_cli runs it.
+  EXPECT_THAT(header, HasSubstr("Tuned with: " + std::string(FOPID_TUNE_BINARY) + " --scenario circle"));
   EXPECT_EQ(c_array(header, "fopid_derivative_weights"),
             grunwald_letnikov_weights(best["b"].get<double>(), 50));
 }

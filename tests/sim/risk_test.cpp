@@ -31,6 +31,26 @@ TEST(Risk, MeanWorstAndCvarOnAKnownSample) {
   EXPECT_EQ(cvar_cost(kCosts, 1e-9), 3.9);             // the whole sample: the mean
 }
 
+// The draws each measure averages (kCosts: 3 1 4 1 5 9 2 6 5 3 at indices 0 … 9), by hand.
+TEST(Risk, WeighedDrawsAreTheDrawsEachMeasureAverages) {
+  const RiskMeasure mean{RiskMeasure::Kind::mean, 0.0};
+  const RiskMeasure worst{RiskMeasure::Kind::worst, 0.0};
+  EXPECT_EQ(mean.weighed_draws(kCosts), (std::vector<std::size_t>{0, 1, 2, 3, 4, 5, 6, 7, 8, 9}));
+  EXPECT_EQ(worst.weighed_draws(kCosts), (std::vector<std::size_t>{5}));
+  // CVaR_0.75: the worst 3, 9 (5), 6 (7) and one of the two 5s: the lower index, 4.
+  EXPECT_EQ((RiskMeasure{RiskMeasure::Kind::cvar, 0.75}).weighed_draws(kCosts), (std::vector<std::size_t>{4, 5, 7}));
+  EXPECT_EQ((RiskMeasure{RiskMeasure::Kind::cvar, 0.5}).weighed_draws(kCosts), (std::vector<std::size_t>{2, 4, 5, 7, 8}));
+  // Ties at the worst: the first.
+  EXPECT_EQ(worst.weighed_draws(std::vector<double>{2, 7, 7}), (std::vector<std::size_t>{1}));
+  // Their mean is the measure.
+  for (const RiskMeasure& m : {mean, worst, RiskMeasure{RiskMeasure::Kind::cvar, 0.75}}) {
+    double sum = 0.0;
+    const std::vector<std::size_t> draws = m.weighed_draws(kCosts);
+    for (const std::size_t d : draws) sum += kCosts[d];
+    EXPECT_DOUBLE_EQ(sum / static_cast<double>(draws.size()), m.of(kCosts)) << m.to_string();
+  }
+}
+
 TEST(Risk, CvarTailCountRoundsUpAsADecimalWould) {
   EXPECT_EQ(cvar_tail_count(10, 0.9), 1u);
   EXPECT_EQ(cvar_tail_count(10, 0.7), 3u);

@@ -6,8 +6,10 @@
 // RK4 stage time) is computed once in CompiledScenario, so the per-sample loop is arithmetic only
 // and allocates nothing. simulate_batch() runs several candidates in lock-step with the same
 // arithmetic per candidate, so both give the same results bit for bit.
+#include <atomic>
 #include <cstddef>
 #include <span>
+#include <stdexcept>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -21,12 +23,24 @@
 
 namespace fopid {
 
+inline constexpr std::size_t kStopPollSamples = 256;
+
+// A run stopped by SimOptions::stop: it has no result.
+class SimulationStopped : public std::runtime_error {
+ public:
+  SimulationStopped() : std::runtime_error("the simulation was stopped") {}
+};
+
 struct SimOptions {
   ControllerSettings controller;  // the paper's law (default) or the offset point, docs/model.md §9
   FractionalSettings fractional;
   Criterion criterion = Criterion::iae;
   double error_cap = 10.0;    // e_cap: |e| cap and divergence threshold (m or rad); > 0
   bool record_trace = false;  // keep one TraceRow per control sample
+  // Not null: polled every kStopPollSamples samples; once set, the run throws SimulationStopped
+  // (Ctrl-C within a second during a long run of `simulate`, `plot`, `analyze`, whose runs are
+  // their whole work). Not recorded, and changes no number of a run that ends.
+  const std::atomic<bool>* stop = nullptr;
 
   // Throws InputError naming the option. `sample_time_s` for the Oustaloup band check.
   void validate(double sample_time_s) const;

@@ -5,6 +5,7 @@
 // Whatever the evaluator, every item runs exactly once and writes its own results, so a batch's
 // results are the same bit for bit for any thread or rank count. The optimisers, a study and
 // `eval` see only TuningProblem, never which evaluator it has.
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -40,17 +41,24 @@ std::vector<std::size_t> longest_first(const WorkBatch& batch);
 // the first exception an item threw once all threads are done.
 void run_items(WorkBatch& batch, const std::vector<std::size_t>& items, int threads);
 
-// Every item on this process's OpenMP threads, longest first.
+class ScheduleChoice;  // tuning/schedule_choice.hpp (internal)
+
+// Every item on this process's OpenMP threads, longest first. A batch runs on all of them or on
+// one, whichever has been the faster lately for batches of its size (schedule_choice.hpp): on a
+// machine shared with busy processes, splitting a small batch costs more than it saves. The
+// results are the same either way, bit for bit.
 class ThreadEvaluator final : public BatchEvaluator {
  public:
   // `threads` as resolve_thread_count takes it (0: one per core); throws its InputError.
   explicit ThreadEvaluator(int threads);
+  ~ThreadEvaluator() override;
   void run(WorkBatch& batch) override;
   int threads() const override { return threads_; }
   int ranks() const override { return 1; }
 
  private:
   int threads_;
+  std::unique_ptr<ScheduleChoice> schedule_;
 };
 
 }  // namespace fopid
