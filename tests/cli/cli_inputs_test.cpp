@@ -129,7 +129,10 @@ TEST(CliInputs, AStagingFolderOfAKilledRunIsCleanedByTheNext) {
   {
     Background killed({"simulate", "--scenario", dir.file("long.json"), "--out", out}, dir.file("o.txt"), dir.file("e.txt"));
     ASSERT_TRUE(killed.started());
-    ASSERT_TRUE(testing_support::wait_until(killed, [&] { return !staging().empty(); }));
+    // Killed once its staging folder holds its lock (made a moment after the folder: a folder
+    // killed in between has none, and is removed once it is a minute old).
+    ASSERT_TRUE(testing_support::wait_until(
+        killed, [&] { return !staging().empty() && fs::exists(staging().front() + "/.lock"); }));
     killed.signal(SIGKILL);
     killed.wait();
   }

@@ -2,7 +2,8 @@
 //   - the loaders of a user's JSON and flag text: scenario, robot and gains objects, uncertainty
 //     sets, checkpoints, the --gains list, --bounds and --risk. An InputError is the expected
 //     answer to a bad input; any other exception, a crash, a sanitizer report or a hang is a bug.
-//   - the command line: the input's NUL-separated words as fopid_tune's arguments, parsed and
+//   - the command line: the input's NUL-separated words as fopid_tune's arguments (an input with
+//     a NUL byte, or one that starts with "-"), parsed and
 //     checked as the program does (files named are read), in the checks-only mode that stops
 //     where the work would begin (program.hpp). Its answer must be an exit status of 0 or 2 (or
 //     130), never 1 ("internal error"), with UTF-8 text on stderr.
@@ -183,7 +184,9 @@ extern "C" int LLVMFuzzerInitialize(int* /*argc*/, char*** /*argv*/) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
-  check_command_line(text);
+  // A command line is a few words: an input with a NUL byte between them, or one word that is a
+  // flag (the parse costs more than the loaders below, which every input gets).
+  if (text.find('\0') != std::string::npos || text.starts_with("-")) check_command_line(text);
   check_eval_lines(text);
 
   // The flag parsers that take free text (they read no file when the text has an '=').
