@@ -4,6 +4,7 @@
 
 #include "commands.hpp"
 #include "flag_checks.hpp"
+#include "interruptible_figures.hpp"
 #include "output_plan.hpp"
 #include "stop_signal.hpp"
 #include "fopid/control/export.hpp"
@@ -104,25 +105,21 @@ bool write_tune_outputs(const TuneCommand& command, const nlohmann::json& result
                                            std::tuple{command.export_header_file, "c", "--export-header"}}) {
     if (file.empty()) continue;
     const ExportOutput out = make_export(export_of(command, format), recorded);
-    write_output(file, out.text, flag);
-    report_written(command, file);
+    if (write_output(file, out.text, flag)) report_written(command, file);
     if (!command.quiet) std::cerr << out.summary << "\n";
   }
   if (!command.plot_dir.empty()) {
     PlotOptions options;
     options.gnuplot = command.gnuplot;
     options.what = "--plot";
-    // Ctrl-C while drawing stops gnuplot and leaves no partial figure folder, as `plot` does;
-    // the result file and the exports above are already complete.
-    const StopOnSignal stop;
-    options.stop_flag = &stop.flag();
-    try {
-      const std::vector<std::string> files = plot_result(parsed, command.plot_dir, options);
-      if (!command.quiet) std::cerr << "wrote " << files.size() << " figures to " << command.plot_dir << "\n";
-    } catch (const PlotInterrupted& e) {
-      std::cerr << "fopid_tune: " << e.what() << "\n";
-      return false;
-    }
+    // Ctrl-C while drawing (or during the search: the stop flag is the run's) stops gnuplot and
+    // leaves no partial figure folder, as `plot` does; the result file and the exports above are
+    // already complete.
+    const auto files = draw_unless_interrupted(options, [&](const PlotOptions& o) {
+      return plot_result(parsed, command.plot_dir, o);
+    });
+    if (!files) return false;
+    if (!command.quiet) std::cerr << "wrote " << files->size() << " figures to " << command.plot_dir << "\n";
   }
   return true;
 }

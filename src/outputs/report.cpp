@@ -390,8 +390,8 @@ std::string report_figure_link(const ReportOptions& options, const std::string& 
   return "![" + alt + "](" + link(file, fs::path(options.out_file).parent_path()) + ")";
 }
 
-void add_report_file(const std::string& path, std::vector<ReportInput>& inputs, ReportOptions& options) {
-  const nlohmann::json j = read_json_file(path);
+void add_report_input(const nlohmann::json& j, const std::string& path, std::vector<ReportInput>& inputs,
+                      ReportOptions& options) {
   if (j.is_object() && j.value("schema", nlohmann::json()) == kAnalysisSchema) {
     options.analysis_files.push_back(path);
     options.analyses.push_back(j);
