@@ -16,8 +16,8 @@ __attribute__((noinline)) int wrong(const std::vector<P>& v) {
   return (v[0].c == 1 && v[0].e == 1 && v[1].c == 1 && v[1].e == 0) ? 0 : 1;
 }
 int main() { return wrong(std::vector<P>{{1, 1}, {1, 0}}); }
-]=] FOPID_BRACED_LIST_COMPILES_RIGHT)
-  if(NOT FOPID_BRACED_LIST_COMPILES_RIGHT)
+]=] FOPID_BRACED_LISTS_COMPILE_RIGHT)
+  if(NOT FOPID_BRACED_LISTS_COMPILE_RIGHT)
     message(STATUS "This compiler's basic-block vectoriser miscompiles braced lists with '${native_flag}': "
                    "building with -fno-tree-slp-vectorize")
     add_compile_options(-fno-tree-slp-vectorize)
