@@ -5,6 +5,7 @@
 #include "output_plan.hpp"
 #include "fopid/analysis/stability.hpp"
 #include "fopid/control/gains.hpp"
+#include "fopid/outputs/deployability_report.hpp"
 #include "fopid/outputs/stability_report.hpp"
 #include "fopid/support/version.hpp"
 #include "fopid/tuning/paper_problem.hpp"
@@ -31,6 +32,7 @@ void add_analyze_command(CLI::App& app, AnalyzeCommand& command) {
   sub->add_option("--out", command.out_file, "analysis JSON file (-: standard output)")->check(not_empty());
   sub->add_option("--markdown", command.markdown_file, "also write the tables as Markdown (-: standard output)")
       ->check(not_empty());
+  command.verdict.add_to(*sub);
 }
 
 int run_analyze(const AnalyzeCommand& command, const std::string& command_line) {
@@ -47,6 +49,8 @@ int run_analyze(const AnalyzeCommand& command, const std::string& command_line) 
   for (const Scenario& s : scenarios) probe.validate(s);
   const int threads = resolve_thread_count(command.threads, "TuningProblem::threads");
   common_sample_time(scenarios, "--scenario");
+  const DeploymentThresholds thresholds = command.verdict.deployment();
+  const DeploymentCase judged{scenarios, options, gains, tuned_box(command.gains), std::nullopt, std::nullopt};
   OutputPlan outputs;
   if (!command.out_file.empty()) outputs.file("--out", command.out_file);
   if (!command.markdown_file.empty()) outputs.file("--markdown", command.markdown_file);
@@ -57,6 +61,7 @@ int run_analyze(const AnalyzeCommand& command, const std::string& command_line) 
 
   const StopOnSignal stop;  // Ctrl-C: nothing written
   const StabilityAnalysis analysis = analyze_stability(scenarios, gains, options, probe, true, threads);
+  const Deployability verdict = judge_deployability(judged, thresholds, threads);
   if (stop.requested()) {
     std::cerr << "fopid_tune: interrupted; nothing written\n";
     return kInterruptedStatus;
@@ -70,7 +75,9 @@ int run_analyze(const AnalyzeCommand& command, const std::string& command_line) 
   result["sample_time_s"] = analysis.sample_time_s;
   result["probe_horizon_s"] = probe.horizon_s;
   result["settings"] = command.model.to_json(scenarios, options);
-  const std::string markdown = stability_markdown(analysis, options);
+  result["deployability"] = deployability_to_json(verdict);
+  const std::string markdown =
+      stability_markdown(analysis, options) + "\n" + deployability_markdown(verdict, "these gains");
   if (!command.out_file.empty()) write_output(command.out_file, result.dump(2) + "\n", "--out");
   if (!command.markdown_file.empty()) write_output(command.markdown_file, markdown, "--markdown");
   if (!outputs.uses_standard_output()) std::cout << markdown;

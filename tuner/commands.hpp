@@ -10,8 +10,10 @@
 #include "fopid/model/scenario.hpp"
 #include "fopid/model/uncertainty.hpp"
 #include "fopid/sim/simulate.hpp"
+#include "fopid/tuning/deployability.hpp"
 #include "fopid/tuning/robust_settings.hpp"
 #include "fopid/tuning/study.hpp"
+#include "fopid/tuning/tuning.hpp"
 
 namespace fopid::cli {
 
@@ -65,8 +67,23 @@ struct RobustFlags {
   std::optional<RobustSettings> settings(const std::optional<UncertaintySet>& set) const;
 };
 
+// --verdict-thresholds (tune, simulate, analyze): the thresholds of the deployability verdict
+// (tuning/deployability.hpp), NAME=VALUE,... over the defaults.
+struct VerdictFlags {
+  std::string thresholds;
+
+  void add_to(CLI::App& command);
+  // The thresholds, checked. Throws InputError naming the flag, or the threshold by its key.
+  DeploymentThresholds deployment() const;
+};
+
+// The search box of gains as --gains names them, for the verdict's box check: a result file's
+// (its `bounds`), the paper's for `paper`; none for other gains (no search stopped at a bound).
+std::optional<Bounds> tuned_box(const std::string& gains_text);
+
 struct SimulateCommand {
   ModelFlags model;
+  VerdictFlags verdict;
   std::string gains = "paper";
   std::string out_dir;
   std::int64_t draws = 0;  // --draws N: N validation-stream draws of --uncertainty (0: one nominal run)
@@ -83,6 +100,7 @@ int run_simulate(const SimulateCommand& command);
 
 struct TuneCommand {
   ModelFlags model;
+  VerdictFlags verdict;
   std::int64_t budget = 4000;
   std::string optimizer = "ea";
   std::uint64_t seed = 1;
@@ -111,6 +129,13 @@ struct TuneCommand {
   double min_phase_margin_deg = 0.0;
   double max_sensitivity = 0.0;
   double probe_horizon_s = 3600.0;
+  double max_torque_N_m = 0.0;       // --max-torque (issue 20, item 6)
+  double max_steady_error_m = 0.0;   // --max-steady-error
+  bool deployable = false;           // --deployable: the preset of docs/deploying.md
+  CLI::Option* controller_option = nullptr;   // the model flags', to tell them given from defaults
+  CLI::Option* max_torque_option = nullptr;
+  CLI::Option* max_steady_error_option = nullptr;
+  CLI::Option* require_stable_option = nullptr;
   CLI::Option* min_phase_margin_option = nullptr;
   CLI::Option* max_sensitivity_option = nullptr;
   CLI::Option* probe_horizon_option = nullptr;   // given: --require-stable must be too
@@ -130,6 +155,11 @@ bool write_tune_outputs(const TuneCommand& command, const std::vector<Scenario>&
                         const nlohmann::json& result);
 // `command_line` is recorded in the result file.
 int run_tune(const TuneCommand& command, const std::string& command_line);
+// deployable_preset.cpp: the uncertainty set of the run (--uncertainty, or with --deployable the
+// default set), and the rest of the preset applied to a job built from the other flags (after
+// its robust settings and thresholds). Throw InputError for a flag the preset refuses.
+std::optional<UncertaintySet> deployable_uncertainty(const TuneCommand& command, const std::vector<Scenario>& scenarios);
+void apply_deployable_preset(const TuneCommand& command, TuneJob& job);
 
 // `fopid_tune study`: K seeds of each optimiser (and variant) with the study statistics.
 struct StudyCommand {
@@ -192,6 +222,7 @@ int run_eval(const EvalCommand& command);
 // `fopid_tune analyze --gains G [model flags] --out FILE`: loop margins and long-horizon probes.
 struct AnalyzeCommand {
   ModelFlags model;
+  VerdictFlags verdict;
   std::string gains = "paper";
   double probe_horizon_s = 3600.0;
   int threads = 0;  // 0: all cores

@@ -5,6 +5,7 @@
 #include "flag_checks.hpp"
 #include "output_plan.hpp"
 #include "fopid/control/gains.hpp"
+#include "fopid/outputs/deployability_report.hpp"
 #include "fopid/outputs/draw_report.hpp"
 #include "fopid/outputs/simulation_report.hpp"
 #include "fopid/support/atomic_file.hpp"
@@ -44,6 +45,7 @@ void add_simulate_command(CLI::App& app, SimulateCommand& command) {
           ->check(whole_number_of<int>())
           ->capture_default_str();
   command.rank_timeout_option = add_rank_timeout_flag(*sub, command.rank_timeout_s);
+  command.verdict.add_to(*sub);
 }
 
 namespace {
@@ -57,7 +59,7 @@ int interrupted() {
 
 // The gains on N validation draws: the summary on stdout, draws.csv and draws.json in --out.
 int run_simulate_draws(const SimulateCommand& command, const Gains& gains, const std::vector<Scenario>& scenarios,
-                       const SimOptions& options, const UncertaintySet& set) {
+                       const SimOptions& options, const UncertaintySet& set, const DeploymentThresholds& thresholds) {
   const std::int64_t draws = command.draws_option->count() > 0 ? command.draws : kDefaultValidationDraws;
   if (draws < 1 || draws > kMaxValidationDraws) {
     throw InputError("--draws = " + std::to_string(draws) + ": must be in [1, " +
@@ -71,16 +73,23 @@ int run_simulate_draws(const SimulateCommand& command, const Gains& gains, const
   const GainSetValidation scored =
       validate_gain_sets(problem, command.seed, static_cast<std::size_t>(draws), {{"gains", gains}})[0];
   if (stop.requested()) return interrupted();
+  const DeploymentCase judged{scenarios, options, gains, tuned_box(command.gains), set,
+                              HeldOutScore{draws, scored.summary.worst, scored.diverged_fraction}};
+  const Deployability verdict = judge_deployability(judged, thresholds, problem.threads());
+  if (stop.requested()) return interrupted();
   if (folder) {
     folder->write("draws.csv", draw_costs_csv(scored));
     nlohmann::json settings = command.model.to_json(scenarios, options);
-    folder->write("draws.json", draw_summary_json(scored, set, command.seed, settings).dump(2) + "\n");
+    nlohmann::json summary = draw_summary_json(scored, set, command.seed, settings);
+    summary["deployability"] = deployability_to_json(verdict);
+    folder->write("draws.json", summary.dump(2) + "\n");
     if (stop.requested()) return interrupted();
     folder->commit();
   }
   std::cout << "Gains: " << to_string(gains) << "\nUncertainty: " << set.file << ", seed " << command.seed
             << ", validation stream\n\n"
-            << draw_summary_table(scored);
+            << draw_summary_table(scored) << "\n"
+            << deployability_text(verdict, "these gains");
   return 0;
 }
 
@@ -102,6 +111,7 @@ int run_simulate(const SimulateCommand& command) {
     }
   }
   resolve_thread_count(command.threads, "--threads");
+  const DeploymentThresholds thresholds = command.verdict.deployment();
   if (!command.out_dir.empty()) {
     // "-", a device or a file as the folder, and a device, FIFO or folder where one of its files
     // goes: refused now, before the simulations (OutputFolder makes the folder).
@@ -116,7 +126,7 @@ int run_simulate(const SimulateCommand& command) {
       check_replaceable_file(command.out_dir + "/metrics.json", "--out");
     }
   }
-  if (set) return run_simulate_draws(command, gains, scenarios, base, *set);
+  if (set) return run_simulate_draws(command, gains, scenarios, base, *set, thresholds);
   const StopOnSignal stop;  // Ctrl-C: nothing written
   // The folder is checked (and made) before the work, and filled all at once after it; the
   // files an earlier simulate wrote there and this one does not (another scenario selection)
@@ -130,15 +140,20 @@ int run_simulate(const SimulateCommand& command) {
     runs.push_back({s.id, simulate(CompiledScenario(s), gains, options)});
     if (stop.requested()) return interrupted();
   }
+  const DeploymentCase judged{scenarios, base, gains, tuned_box(command.gains), std::nullopt, std::nullopt};
+  const Deployability verdict = judge_deployability(judged, thresholds, 1);
+  if (stop.requested()) return interrupted();
   if (folder) {
     for (const ScenarioRun& run : runs) folder->write(run.id + ".csv", trace_csv(run.result.trace));
-    const nlohmann::json metrics =
-        simulation_metrics_json(gains, command.model.to_json(scenarios, base), runs);
+    nlohmann::json metrics = simulation_metrics_json(gains, command.model.to_json(scenarios, base), runs);
+    metrics["deployability"] = deployability_to_json(verdict);
     folder->write("metrics.json", metrics.dump(2) + "\n");
     if (stop.requested()) return interrupted();
     folder->commit();
   }
-  std::cout << "Gains: " << to_string(gains) << "\n\n" << metrics_table(runs, base.criterion);
+  std::cout << "Gains: " << to_string(gains) << "\n\n"
+            << metrics_table(runs, base.criterion) << "\n"
+            << deployability_text(verdict, "these gains");
   return 0;
 }
 

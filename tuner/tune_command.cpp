@@ -12,7 +12,10 @@
 #include "flag_checks.hpp"
 #include "mpi_startup.hpp"
 #include "output_plan.hpp"
+#include "fopid/outputs/deployability_report.hpp"
+#include "fopid/outputs/result_file.hpp"
 #include "fopid/outputs/results.hpp"
+#include "fopid/outputs/table1.hpp"
 #include "fopid/support/errors.hpp"
 #include "fopid/tuning/checkpoint.hpp"
 #include "fopid/tuning/fixed_parameters.hpp"
@@ -173,6 +176,7 @@ void add_tune_command(CLI::App& app, TuneCommand& command) {
   CLI::App* sub = app.add_subcommand(
       "tune", "tune (Kp, Ki, Kd, a, b) by evolutionary search (the default command)");
   command.model.add_to(*sub);
+  command.controller_option = sub->get_option("--controller");
   sub->add_option("--budget", command.budget, "evaluations per optimiser run (exactly)")
       ->check(whole_number_of<std::int64_t>())
       ->capture_default_str();
@@ -221,8 +225,9 @@ void add_tune_command(CLI::App& app, TuneCommand& command) {
       ->check(not_empty());
   sub->add_flag("--quiet", command.quiet, "no progress line on stderr");
   command.robust.add_to(*sub, /*validation=*/true, /*draw_seed=*/true);
-  sub->add_flag("--require-stable", command.require_stable,
-                "every scenario's long-horizon probe must be stable (a probe per candidate: slow)");
+  command.require_stable_option =
+      sub->add_flag("--require-stable", command.require_stable,
+                    "every scenario's long-horizon probe must be stable (a probe per candidate: slow)");
   command.min_phase_margin_option =
       sub->add_option("--min-phase-margin", command.min_phase_margin_deg,
                       "smallest discrete phase margin in degrees, in (0, 90]")
@@ -232,9 +237,22 @@ void add_tune_command(CLI::App& app, TuneCommand& command) {
           ->check(finite_number());
   command.probe_horizon_option =
       sub->add_option("--probe-horizon", command.probe_horizon_s,
-                      "--require-stable: seconds of each probe, in [100, 100000]")
+                      "--require-stable: seconds of each probe, in [100, 100000] (--deployable: 1000)")
           ->check(finite_number())
           ->capture_default_str();
+  command.max_torque_option =
+      sub->add_option("--max-torque", command.max_torque_N_m,
+                      "largest wheel torque (N m) the gains may demand once each run has settled (after the "
+                      "verdict's settle_time_s), on the runs as tuned")
+          ->check(finite_number());
+  command.max_steady_error_option =
+      sub->add_option("--max-steady-error", command.max_steady_error_m,
+                      "largest position error (m) of each run after its settle time, on the runs as tuned")
+          ->check(finite_number());
+  sub->add_flag("--deployable", command.deployable,
+                "tune gains to deploy: the offset-point law, the default uncertainty set with held-out validation, "
+                "the robot's torque limit, and the deployability verdict's checks as constraints (docs/deploying.md)");
+  command.verdict.add_to(*sub);
   add_tune_output_flags(*sub, command);
 }
 
@@ -259,13 +277,18 @@ int run_tune(const TuneCommand& command, const std::string& command_line) {
   if (command.min_phase_margin_option->count() > 0) job.constraints.min_phase_margin_deg = command.min_phase_margin_deg;
   if (command.max_sensitivity_option->count() > 0) job.constraints.max_sensitivity = command.max_sensitivity;
   job.constraints.probe_horizon_s = command.probe_horizon_s;
-  if (command.probe_horizon_option->count() > 0 && !command.require_stable) {
+  if (command.max_torque_option->count() > 0) job.constraints.max_torque_N_m = command.max_torque_N_m;
+  if (command.max_steady_error_option->count() > 0) job.constraints.max_steady_error_m = command.max_steady_error_m;
+  if (command.probe_horizon_option->count() > 0 && !command.require_stable && !command.deployable) {
     throw InputError("--probe-horizon = " + command.probe_horizon_option->as<std::string>() +
-                     ": only used with --require-stable (it sets the probes' horizon); give --require-stable too, "
-                     "or leave it out");
+                     ": only used with --require-stable or --deployable (it sets the probes' horizon); give one of "
+                     "them too, or leave it out");
   }
+  job.deployment = command.verdict.deployment();
+  job.constraints.settle_time_s = job.deployment.settle_time_s;
   job.checkpoint_file = command.checkpoint_file;
-  job.robust = command.robust.settings(command.model.uncertainty_set(job.scenarios));
+  job.robust = command.robust.settings(deployable_uncertainty(command, job.scenarios));
+  apply_deployable_preset(command, job);
   for (const std::string& file : command.robust.validate_gains) {
     const Gains gains = parse_gains(file, "--validate-gains", {});
     check_simulation_gains(gains, "--validate-gains " + file);
@@ -329,11 +352,18 @@ int run_tune(const TuneCommand& command, const std::string& command_line) {
     std::cerr << "fopid_tune: interrupted before any evaluation; nothing written\n";
     return 130;
   }
-  const std::string table = table1_markdown(job, outcome);
   const nlohmann::json result = tune_result_json(job, outcome, command_line);
+  // Table 1 and the verdict say what the file says (interruption, divergence, feasibility).
+  const ResultFile recorded = result_file_from_json(result, "the run");
+  const std::string table = table1_markdown(recorded);
   write_output(command.out_file, result.dump(2) + "\n", "--out");
-  if (!command.markdown_file.empty()) write_output(command.markdown_file, table, "--markdown");
-  if (!outputs.uses_standard_output()) std::cout << table;
+  if (!command.markdown_file.empty()) {
+    write_output(command.markdown_file, table + "\n" + result_verdict_markdown(recorded, !command.deployable),
+                 "--markdown");
+  }
+  if (!outputs.uses_standard_output()) {
+    std::cout << table << "\n" << result_verdict_text(recorded, !command.deployable);
+  }
   if (!command.quiet) {
     for (const OptimizerRun& run : outcome.runs) std::cerr << run.result.brief_report() << "\n";
     if (const std::string traffic = mpi_traffic_summary(); !traffic.empty()) std::cerr << traffic << "\n";

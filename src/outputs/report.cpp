@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "fopid/outputs/deployability_report.hpp"
 #include "fopid/outputs/plots.hpp"
 #include "fopid/outputs/result_status.hpp"
 #include "fopid/outputs/table1.hpp"
@@ -400,6 +401,7 @@ std::string results_report(const std::vector<ReportInput>& inputs, const ReportO
              "before the stop, not the results of the searches asked for.\n\n";
     }
     out += table1_markdown(r) + "\n";
+    out += result_verdict_markdown(r, true) + "\n";
     out += robust_report_section(r, image_of(s, options));
     out += pareto_report_section(r, image_of(s, options));
     out += "Per scenario: the cost (" + upper(to_string(r.options.criterion)) +

@@ -24,7 +24,14 @@ Gains read_gains(const ObjectReader& parent, const std::string& key) {
 
 constexpr long long kLargestCount = std::numeric_limits<long long>::max() / 2;
 
-ResultRobust read_robust(const ObjectReader& top, const std::string& source, std::uint64_t seed, bool has_draw_seed) {
+// An optional verdict field (null or absent: none).
+std::optional<Deployability> read_deployability(const ObjectReader& parent) {
+  if (!parent.has("deployability") || parent.field("deployability").is_null()) return std::nullopt;
+  return deployability_from_json(parent.field("deployability"), parent.where("deployability"));
+}
+
+ResultRobust read_robust(const ObjectReader& top, const std::string& source, std::uint64_t seed, bool has_draw_seed,
+                         const ControllerSettings& law) {
   const ObjectReader robust = top.object("robust");
   ResultRobust out;
   // Before schema /5 the draws were always those of the run's seed.
@@ -49,6 +56,9 @@ ResultRobust read_robust(const ObjectReader& top, const std::string& source, std
     g.summary.cvar90 = set.number("cvar90", NumberRule::any());
     g.summary.worst = set.number("worst", NumberRule::any());
     g.diverged_fraction = set.number("diverged_fraction", NumberRule::closed(0.0, 1.0));
+    g.controller = set.has("controller") ? ControllerSettings::from_json(set.field("controller"), set.where("controller"))
+                                         : law;
+    g.deployability = read_deployability(set);
     set.finish();
     out.gain_sets.push_back(std::move(g));
   }
@@ -244,21 +254,38 @@ ResultFile result_file_from_json(const nlohmann::json& j, const std::string& sou
       h.point = read_gains(entry, "gains").to_vector();
       out.history.push_back(h);
     }
+    if (run.has("constraints")) {
+      const ObjectReader constraints = run.object("constraints");
+      const nlohmann::json& met = constraints.field("met");
+      if (!met.is_boolean()) constraints.fail("met", " = " + json_excerpt(met) + ": must be true or false");
+      out.constraints_met = met.get<bool>();
+      out.constraints_violation = constraints.number("violation", NumberRule::non_negative());
+    }
+    out.deployability = read_deployability(run);
     r.runs.push_back(std::move(out));
   }
   const bool has_pareto = schema == kResultSchema || schema == kResultSchemaV4;
   const bool has_robust = has_pareto || schema == kResultSchemaV3;
   if (has_robust && !top.field("robust").is_null()) {
-    r.robust = read_robust(top, source, r.seed, schema == kResultSchema);
+    r.robust = read_robust(top, source, r.seed, schema == kResultSchema, r.options.controller);
   }
   if (has_pareto && !(top.field("pareto").is_null() && top.field("multi_objective").is_null())) {
     r.pareto = read_pareto(top, r.options.criterion);
   }
+  r.deployability = read_deployability(top);
   return r;
 }
 
 ResultFile read_result_file(const std::string& path) {
   return result_file_from_json(read_json_file(path), path);
+}
+
+std::optional<ResultFile> read_result_file_if_any(const std::string& path) {
+  const nlohmann::json j = read_json_file(path);
+  const bool result = j.is_object() && j.contains("schema") && j["schema"].is_string() &&
+                      j["schema"].get<std::string>().rfind("fopid-tune/result/", 0) == 0;
+  if (!result) return std::nullopt;
+  return result_file_from_json(j, path);
 }
 
 }  // namespace fopid

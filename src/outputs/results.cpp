@@ -46,14 +46,19 @@ nlohmann::json run_json(const TuneJob& job, const OptimizerRun& run) {
                         {"generations", generations},
                         {"scenarios", scenario_metrics(job, run.scenarios)}};
   if (!r.details.empty()) out["details"] = r.details;  // an EA run has none
-  if (job.constraints.any()) out["constraints"] = constraint_check_to_json(run.constraints);
+  if (job.constraints.any()) out["constraints"] = constraint_check_to_json(job.constraints, run.constraints);
+  out["deployability"] = run.deployability ? deployability_to_json(*run.deployability) : nlohmann::json(nullptr);
   return out;
 }
 
 nlohmann::json robust_json(const TuneJob& job, const TuneOutcome& outcome) {
   if (!job.robust) return nullptr;
   nlohmann::json gain_sets = nlohmann::json::array();
-  for (const GainSetValidation& v : outcome.validation) {
+  for (std::size_t i = 0; i < outcome.validation.size(); ++i) {
+    const GainSetValidation& v = outcome.validation[i];
+    const std::optional<Deployability>& verdict = outcome.validation_deployability.size() > i
+                                                      ? outcome.validation_deployability[i]
+                                                      : std::optional<Deployability>();
     gain_sets.push_back({{"label", v.label},
                          {"gains", gains_to_json(v.gains)},
                          {"mean", v.summary.mean},
@@ -61,7 +66,11 @@ nlohmann::json robust_json(const TuneJob& job, const TuneOutcome& outcome) {
                          {"p90", v.summary.p90},
                          {"cvar90", v.summary.cvar90},
                          {"worst", v.summary.worst},
-                         {"diverged_fraction", v.diverged_fraction}});
+                         {"diverged_fraction", v.diverged_fraction},
+                         {"controller", outcome.validation_controllers.size() > i
+                                            ? outcome.validation_controllers[i].to_json()
+                                            : job.simulation.controller.to_json()},
+                         {"deployability", verdict ? deployability_to_json(*verdict) : nlohmann::json(nullptr)}});
   }
   nlohmann::json robust = job.robust->objective_json();
   robust["draw_seed"] = job.draw_seed();
@@ -152,6 +161,9 @@ nlohmann::json tune_result_json(const TuneJob& job, const TuneOutcome& outcome,
             {"cost", outcome.paper_cost},
             {"scenarios", scenario_metrics(job, outcome.paper_scenarios)}}},
           {"runs", runs},
+          {"deployability", outcome.runs.empty() || !outcome.runs[outcome.best_run].deployability
+                                ? nlohmann::json(nullptr)
+                                : deployability_to_json(*outcome.runs[outcome.best_run].deployability)},
           {"robust", robust_json(job, outcome)},
           {"pareto", pareto_json(job, outcome)},
           {"multi_objective", multi_objective_json(job, outcome)},

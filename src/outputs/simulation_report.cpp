@@ -77,6 +77,7 @@ SimulationRecord simulation_record_from_json(const nlohmann::json& j, const std:
   top.field("scenarios");
   if (schema == kSimulationSchema) top.field("metric_units");
   top.field("total_cost");
+  if (top.has("deployability")) top.field("deployability");  // the verdict simulate adds: not read back
   top.finish();
   return record;
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <vector>
 
+#include "fopid/outputs/deployability_report.hpp"
 #include "fopid/outputs/result_status.hpp"
 #include "outputs/wording.hpp"
 
@@ -46,17 +47,24 @@ std::string table1_markdown(const ResultFile& r) {
   std::string out = "| Parameter | Kp | Ki | Kd | a | b | cost (" + upper(to_string(r.options.criterion)) + ", " +
                     count_of(r.scenarios.size(), "scenario") + robust + ") |\n|---|---|---|---|---|---|---|\n";
   out += row("Initial value", r.initial, cost(r.initial_cost, 0, false));
+  std::string notes;
   for (std::size_t i = 0; i < r.runs.size(); ++i) {
     const ResultRun& run = r.runs[i];
     const bool best = run.optimizer == r.optimal_optimizer && run.best_cost == r.optimal_cost;
+    // A constrained run whose best point breaks a constraint found no feasible point: its row is
+    // the least infeasible point, and its cost the penalised one (stability_constraints.hpp).
+    const bool infeasible = run.constraints_met == false;
     const std::string label = run_interrupted(run)
                                   ? "Best so far (" + run.optimizer + "), " + run_stop_text(run, r.budget)
-                                  : "Optimal value (" + run.optimizer + ")";
-    out += row(label, run.best_gains, cost(run.best_cost, i + 1, best));
+                              : infeasible ? "No feasible point found (" + run.optimizer + ")"
+                                           : "Optimal value (" + run.optimizer + ")";
+    out += row(label, run.best_gains, cost(run.best_cost, i + 1, best) + (infeasible ? " (infeasible)" : ""));
+    if (infeasible) notes += infeasible_text(run.optimizer, run.constraints_violation) + "\n";
   }
   out += row("Paper's optimum", r.paper, cost(r.paper_cost, gains.size() - 1, false));
   const std::string note = interruption_text(r);
   if (!note.empty()) out += "\n" + note + "\n";
+  if (!notes.empty()) out += "\n" + notes;
   return out;
 }
 

@@ -249,11 +249,13 @@ class LaneSimulation {
   }
 
   // The law's torques (the nominal robot, no limit) for u_k at the measured pose and the true
-  // v, ω, clipped to each lane's actuator limit.
+  // v, ω, clipped to each lane's actuator limit; the law's own (the demand) kept for the trace.
   void compute_torques(const ReferencePoint& ref) {
     law_.torques(ref, pose_, state_, u_, tau_right_, tau_left_);
 #pragma omp simd
     for (std::size_t l = 0; l < W; ++l) {
+      demand_right_[l] = tau_right_[l];
+      demand_left_[l] = tau_left_[l];
       // min(max(τ, −limit), limit) is std::clamp's value, NaN included.
       const double limit = plants_.limit(l);
       tau_right_[l] = std::min(std::max(tau_right_[l], -limit), limit);
@@ -267,7 +269,7 @@ class LaneSimulation {
       if (!active_[l]) continue;
       results[l].trace.push_back({t, ref.q[0], ref.q[1], ref.q[2], state_.x[l], state_.y[l], state_.theta[l],
                                   error_[0][l], error_[1][l], error_[2][l], state_.v[l], state_.omega[l],
-                                  tau_right_[l], tau_left_[l]});
+                                  tau_right_[l], tau_left_[l], demand_right_[l], demand_left_[l]});
     }
   }
 
@@ -293,6 +295,7 @@ class LaneSimulation {
   double noisy_x_[W], noisy_y_[W], noisy_theta_[W];  // q̂ = q + n (with pose noise)
   ChannelLanes<W> error_, measured_error_, u_;        // e (true), ê (measured: with noise), u
   double tau_right_[W], tau_left_[W];
+  double demand_right_[W], demand_left_[W];  // the law's torques before the clip
 };
 
 // The lane operator is chosen here, once per run …

@@ -65,6 +65,7 @@ void TuneJob::validate() const {
   }
   resolve_thread_count(threads, "TuneJob::threads");
   constraints.validate(scenarios);
+  deployment.validate();
   if (robust) {
     robust->validate();
     robust->uncertainty.check_for_run(scenarios);
@@ -143,10 +144,79 @@ ParetoOutcome pareto_outcome(const TuneJob& job, const TuningProblem& simulator,
   return out;
 }
 
+// Every set of validation_gain_sets scored on the validation draws, each under its own law: the
+// job's on the job's problem (its evaluator: threads or MPI ranks), another on a problem of that
+// law on this process's threads.
+void validate(const TuneJob& job, const TuningProblem& problem, TuneOutcome& outcome) {
+  const std::vector<LabelledGains> sets = validation_gain_sets(job, outcome);
+  const std::size_t draws = static_cast<std::size_t>(job.robust->validation_draws);
+  outcome.validation_draws = job.robust->validation_draws;
+  outcome.validation.resize(sets.size());
+  outcome.validation_controllers.resize(sets.size());
+  std::vector<ControllerSettings> laws;  // in the order of their first set
+  for (const LabelledGains& set : sets) {
+    const ControllerSettings law = set.controller.value_or(job.simulation.controller);
+    if (std::find(laws.begin(), laws.end(), law) == laws.end()) laws.push_back(law);
+  }
+  for (const ControllerSettings& law : laws) {
+    std::vector<std::size_t> indices;
+    std::vector<LabelledGains> subset;
+    for (std::size_t i = 0; i < sets.size(); ++i) {
+      if (sets[i].controller.value_or(job.simulation.controller) != law) continue;
+      indices.push_back(i);
+      subset.push_back(sets[i]);
+    }
+    std::vector<GainSetValidation> scored;
+    if (law == job.simulation.controller) {
+      scored = validate_gain_sets(problem, job.draw_seed(), draws, subset);
+    } else {
+      SimOptions options = job.simulation;
+      options.controller = law;
+      const TuningProblem other(job.scenarios, options, job.threads, job.robust->uncertainty);
+      scored = validate_gain_sets(other, job.draw_seed(), draws, subset);
+    }
+    for (std::size_t k = 0; k < indices.size(); ++k) {
+      outcome.validation[indices[k]] = std::move(scored[k]);
+      outcome.validation_controllers[indices[k]] = law;
+    }
+  }
+}
+
+// The verdicts (deployability.hpp): every run's optimum in the job's box, with its held-out score
+// in a validated robust job, and every other validated set under its law.
+void judge(const TuneJob& job, int threads, TuneOutcome& outcome) {
+  const auto held_out = [&](std::size_t index) -> std::optional<HeldOutScore> {
+    if (index >= outcome.validation.size()) return std::nullopt;
+    const GainSetValidation& v = outcome.validation[index];
+    return HeldOutScore{outcome.validation_draws, v.summary.worst, v.diverged_fraction};
+  };
+  const std::optional<UncertaintySet> uncertainty =
+      job.robust ? std::optional<UncertaintySet>(job.robust->uncertainty) : std::nullopt;
+  constexpr std::size_t kFirstRunSet = 2;  // validation_gain_sets: the paper's, the initial point, the runs
+  for (std::size_t i = 0; i < outcome.runs.size(); ++i) {
+    OptimizerRun& run = outcome.runs[i];
+    const DeploymentCase judged{job.scenarios, job.simulation, Gains::from_vector(run.result.best_point),
+                                job.bounds, uncertainty, held_out(kFirstRunSet + i)};
+    run.deployability = judge_deployability(judged, job.deployment, threads);
+  }
+  outcome.validation_deployability.assign(outcome.validation.size(), std::nullopt);
+  for (std::size_t j = 0; j < outcome.validation.size(); ++j) {
+    if (j >= kFirstRunSet && j < kFirstRunSet + outcome.runs.size()) {
+      outcome.validation_deployability[j] = outcome.runs[j - kFirstRunSet].deployability;
+      continue;
+    }
+    SimOptions options = job.simulation;
+    options.controller = outcome.validation_controllers[j];
+    const DeploymentCase judged{job.scenarios, options, outcome.validation[j].gains, std::nullopt, uncertainty,
+                                held_out(j)};
+    outcome.validation_deployability[j] = judge_deployability(judged, job.deployment, threads);
+  }
+}
+
 }  // namespace
 
 std::vector<LabelledGains> validation_gain_sets(const TuneJob& job, const TuneOutcome& outcome) {
-  std::vector<LabelledGains> sets = {{"paper (Table 1)", paper_optimal_gains()},
+  std::vector<LabelledGains> sets = {{"paper (Table 1)", paper_optimal_gains(), job.paper_controller},
                                      {"initial", Gains::from_vector(job.run.start_point(job.bounds))}};
   for (const OptimizerRun& run : outcome.runs) {
     sets.push_back({run.result.optimizer + " optimum", Gains::from_vector(run.result.best_point)});
@@ -223,11 +293,8 @@ TuneOutcome run_tune_job(const TuneJob& job) {
   }
   outcome.best_run = best_run_of(outcome.runs);
   if (multi) outcome.pareto = pareto_outcome(job, problem, *job_archive);
-  if (job.robust && job.robust->validation_draws > 0 && !outcome.interrupted) {
-    outcome.validation_draws = job.robust->validation_draws;
-    outcome.validation =
-        validate_gain_sets(problem, job.draw_seed(), static_cast<std::size_t>(job.robust->validation_draws), validation_gain_sets(job, outcome));
-  }
+  if (job.robust && job.robust->validation_draws > 0 && !outcome.interrupted) validate(job, problem, outcome);
+  if (!outcome.interrupted && !outcome.runs.empty()) judge(job, problem.threads(), outcome);
   return outcome;
 }
 

@@ -140,7 +140,8 @@ void TuningProblem::evaluate_batch(std::span<const ParameterVector> points, std:
   // a robust objective: every risk measure of draw costs is at most the worst draw's cost, which
   // is below the ceiling, so the feasibility rule holds for it too.
   if (!constraints_.any()) return;
-  const std::vector<ConstraintCheck> checks = check_all(gains);
+  // Only a candidate that could become the best point is probed (stability_constraints.hpp).
+  const std::vector<ConstraintCheck> checks = check_all(gains, costs, best_cost());
   latest_constraints_.clear();
   for (std::size_t c = 0; c < points.size(); ++c) {
     costs[c] = penalised_cost(costs[c], checks[c], cost_ceiling_);
@@ -156,36 +157,61 @@ void TuningProblem::set_constraints(const StabilityConstraints& constraints) {
   latest_constraints_.clear();
 }
 
-std::vector<ConstraintCheck> TuningProblem::check_all(std::span<const Gains> gains) const {
-  // The margins of every candidate, then the probes of those that meet them, each (candidate,
-  // scenario) pair in parallel and written by index: the same checks whatever the thread count.
+std::vector<ConstraintCheck> TuningProblem::check_all(std::span<const Gains> gains, std::span<const double> costs,
+                                                      double probe_below) const {
+  // Cheapest first (stability_constraints.hpp): the margins of every candidate, then the nominal
+  // runs of those that meet them, then the probes of those that meet everything else; each
+  // (candidate, scenario) pair in parallel and written by index: the same checks whatever the
+  // thread count.
   std::vector<ConstraintCheck> checks(gains.size());
-  std::vector<char> probe(gains.size(), 0);
+  std::vector<char> due(gains.size(), 0);
   const double T0 = plain_scenarios_.front().sample_time_s;
   parallel_for(gains.size(), threads_, [&](std::size_t c) {
     checks[c].margins = stability_margins(gains[c], T0);
-    probe[c] = check_margin_constraints(constraints_, checks[c]) ? 1 : 0;
+    due[c] = check_margin_constraints(constraints_, gains[c], T0, checks[c]) ? 1 : 0;
   });
-  std::vector<std::size_t> probed;
-  for (std::size_t c = 0; c < gains.size(); ++c) {
-    if (probe[c] != 0) probed.push_back(c);
-  }
   const std::size_t count = plain_scenarios_.size();
-  std::vector<ProbeResult> probes(probed.size() * count);
-  parallel_for(probes.size(), threads_, [&](std::size_t item) {
-    probes[item] = probe_scenario(plain_scenarios_[item % count], gains[probed[item / count]], options_,
-                                  {constraints_.probe_horizon_s});
-  });
-  for (std::size_t i = 0; i < probed.size(); ++i) {
-    checks[probed[i]].probes.assign(probes.begin() + i * count, probes.begin() + (i + 1) * count);
+  // The candidates whose flag is set, and every (candidate, scenario) pair of them in parallel.
+  const auto for_each_pair = [&](const auto& body) {
+    std::vector<std::size_t> chosen;
+    for (std::size_t c = 0; c < gains.size(); ++c) {
+      if (due[c] != 0) chosen.push_back(c);
+    }
+    parallel_for(chosen.size() * count, threads_,
+                 [&](std::size_t item) { body(chosen[item / count], item % count); });
+  };
+  std::vector<std::vector<RunProfile>> runs(gains.size());
+  for (std::size_t c = 0; c < gains.size(); ++c) {
+    if (due[c] != 0) runs[c].resize(count);
   }
-  for (ConstraintCheck& check : checks) add_probe_constraints(constraints_, check, count);
+  for_each_pair([&](std::size_t c, std::size_t s) {
+    runs[c][s] = constraint_run(constraints_, plain_scenarios_[s], gains[c], options_);
+  });
+  for (std::size_t c = 0; c < gains.size(); ++c) {
+    checks[c].runs = std::move(runs[c]);
+    due[c] = add_run_constraints(constraints_, checks[c], count) ? 1 : 0;
+    if (due[c] != 0 && !costs.empty() && !(costs[c] < probe_below)) {
+      checks[c].probes_deferred = true;
+      due[c] = 0;
+    }
+  }
+  std::vector<std::vector<ProbeResult>> probes(gains.size());
+  for (std::size_t c = 0; c < gains.size(); ++c) {
+    if (due[c] != 0) probes[c].resize(count);
+  }
+  for_each_pair([&](std::size_t c, std::size_t s) {
+    probes[c][s] = probe_scenario(plain_scenarios_[s], gains[c], options_, {constraints_.probe_horizon_s});
+  });
+  for (std::size_t c = 0; c < gains.size(); ++c) {
+    checks[c].probes = std::move(probes[c]);
+    add_probe_constraints(constraints_, checks[c], count);
+  }
   return checks;
 }
 
 ConstraintCheck TuningProblem::check(const Gains& gains) const {
   if (!constraints_.any()) return {};
-  return check_all(std::span<const Gains>(&gains, 1)).front();
+  return check_all(std::span<const Gains>(&gains, 1), {}, INFINITY).front();
 }
 
 bool TuningProblem::constraint_values(const ParameterVector& point, std::span<double> values) const {

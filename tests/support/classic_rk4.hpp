@@ -82,8 +82,10 @@ inline SimResult plain_closed_loop(const Scenario& scenario, const Gains& gains,
     const WheelTorques tau =
         controller.step(e, state, std::cos(state.theta), std::sin(state.theta), ref.ddq);
     if (options.record_trace) {
+      // The controller clips inside: its demand is not seen here, so the applied torques stand for it.
       result.trace.push_back({static_cast<double>(k) * T0, ref.q[0], ref.q[1], ref.q[2], state.x, state.y,
-                              state.theta, e[0], e[1], e[2], state.v, state.omega, tau.right, tau.left});
+                              state.theta, e[0], e[1], e[2], state.v, state.omega, tau.right, tau.left,
+                              tau.right, tau.left});
     }
     state = classic_rk4(scenario.robot, state, tau, disturbance, static_cast<double>(k) * T0, h,
                         scenario.substeps);

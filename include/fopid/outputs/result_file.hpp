@@ -21,6 +21,7 @@
 #include "fopid/model/uncertainty.hpp"
 #include "fopid/sim/risk.hpp"
 #include "fopid/sim/simulate.hpp"
+#include "fopid/tuning/deployability.hpp"
 #include "fopid/tuning/problem.hpp"
 #include "fopid/tuning/run_result.hpp"
 
@@ -34,6 +35,11 @@ struct ResultRun {
   StopReason stop_reason = StopReason::budget_spent;
   std::string stop_message;           // as /2 writes it, also for a file of schema /1
   std::vector<HistoryEntry> history;  // every improvement, plus the last evaluation
+  // A constrained job's run: whether its best point meets the constraints, and by how much it
+  // breaks them (runs[i].constraints); none for a job without constraints.
+  std::optional<bool> constraints_met;
+  double constraints_violation = 0.0;
+  std::optional<Deployability> deployability;  // runs[i].deployability; none: not judged
 };
 
 // The held-out score of one gain set (results.hpp's robust.validation.gain_sets[i]).
@@ -42,6 +48,8 @@ struct ResultGainSet {
   Gains gains;
   CostSummary summary;
   double diverged_fraction = 0.0;
+  ControllerSettings controller;               // the law it was validated under (the file's, if unrecorded)
+  std::optional<Deployability> deployability;  // none: not judged (files before the verdict)
 };
 
 // The `robust` object of a robust result.
@@ -92,6 +100,9 @@ struct ResultFile {
   std::vector<ResultRun> runs;  // in the order they were run
   std::optional<ResultRobust> robust;  // a robust job's (schema /3 to /5); none for /1, /2 and nominal jobs
   std::optional<ResultPareto> pareto;  // a multi-objective job's (schema /4, /5)
+  // The verdict of table1.optimal (`deployability`); none in files before it and for an
+  // interrupted job.
+  std::optional<Deployability> deployability;
 };
 
 // Throws InputError naming `source` and the field: a wrong schema, a missing or bad field, a
@@ -100,6 +111,9 @@ struct ResultFile {
 ResultFile result_file_from_json(const nlohmann::json& j, const std::string& source);
 // Reads and parses the file first (InputError if missing or not JSON).
 ResultFile read_result_file(const std::string& path);
+// The result file at `path`; none if it is another JSON file (a gains or metrics file: no result
+// `schema`). Throws InputError as read_result_file for a result file that is broken.
+std::optional<ResultFile> read_result_file_if_any(const std::string& path);
 
 // The inverse of SimOptions::to_json (record_trace false). `where` prefixes messages.
 SimOptions sim_options_from_json(const nlohmann::json& j, const std::string& where);

@@ -28,7 +28,8 @@ inline constexpr const char* kSimulationSchemaV1 = "fopid-tune/simulation/1";
 // {"schema", "gains", "settings", "scenario_ids" (in the order run), "scenarios": {id: metrics},
 // "metric_units",
 // "total_cost"}; `settings` is SimOptions::to_json() with "scenario_definitions" (every scenario
-// as run, by id) and may hold other keys ("scenario_selector").
+// as run, by id) and may hold other keys ("scenario_selector"). `simulate` adds the gains'
+// "deployability" (tuning/deployability.hpp), which the reader below accepts and leaves.
 nlohmann::json simulation_metrics_json(const Gains& gains, const nlohmann::json& settings,
                                        const std::vector<ScenarioRun>& runs);
 

@@ -33,9 +33,12 @@ struct SimOptions {
   nlohmann::json to_json() const;
 };
 
-// One control sample, as the CSV of `fopid_tune simulate` prints it.
+// One control sample, as the CSV of `fopid_tune simulate` prints it (all but the demand): tau_R,
+// tau_L are the torques applied (after the torque limit), tau_R_demand, tau_L_demand the control
+// law's before it (what the gains ask of the wheels; equal without a limit).
 struct TraceRow {
   double t, x_d, y_d, theta_d, x, y, theta, e_x, e_y, e_theta, v, omega, tau_R, tau_L;
+  double tau_R_demand, tau_L_demand;
 };
 
 struct SimResult {

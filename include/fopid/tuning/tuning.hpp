@@ -8,6 +8,7 @@
 #include "fopid/model/scenario.hpp"
 #include "fopid/sim/simulate.hpp"
 #include "fopid/tuning/batch_evaluator.hpp"
+#include "fopid/tuning/deployability.hpp"
 #include "fopid/tuning/optimizer.hpp"
 #include "fopid/tuning/paper_problem.hpp"
 #include "fopid/tuning/pareto_front.hpp"
@@ -49,7 +50,12 @@ struct TuneJob {
   // runs the paper's gains, the initial point, every run's optimum and `validate_gains` are
   // scored on robust->validation_draws held-out draws (none if 0 or if the job was interrupted).
   std::optional<RobustSettings> robust;
-  std::vector<LabelledGains> validate_gains;  // robust jobs only
+  // Robust jobs only. A set whose `controller` is another law than the job's is validated under
+  // that law, on this process's threads (an MPI worker rebuilds batches of the job's law only).
+  std::vector<LabelledGains> validate_gains;
+  // The paper's gains are validated under this law (none: the job's), e.g. the paper's own law
+  // beside an offset-point job (tune --deployable).
+  std::optional<ControllerSettings> paper_controller;
   // Set: a multi-objective job (issue 13, item 5; tracking_effort_problem.hpp): its last
   // optimiser is multi-objective (nsga2) and minimises the tracking cost (simulation.criterion,
   // which must be objectives->criterion) and the control effort together. Single-objective
@@ -61,6 +67,10 @@ struct TuneJob {
   // beside it. Nominal only (no robust), and not checkpointed.
   std::optional<TrackingEffortObjectives> objectives;
   std::vector<LabelledGains> reference_gains;  // multi-objective jobs only
+  // The thresholds of the deployability verdict (deployability.hpp) that every run's optimum
+  // and, in a robust job, every validated gain set gets once the job is done (not when it was
+  // interrupted: a search cut short is not judged).
+  DeploymentThresholds deployment;
 
   // Throws InputError naming the field (TuneJob::bounds, RunOptions::budget, ...): bad bounds,
   // options, optimiser names or thread count, an initial point outside the bounds, a
@@ -78,6 +88,7 @@ struct OptimizerRun {
   RunResult result;
   std::vector<SimResult> scenarios;  // per-scenario results of result.best_point (nominal plant)
   ConstraintCheck constraints;       // of result.best_point, when the job has constraints
+  std::optional<Deployability> deployability = std::nullopt;  // of result.best_point; none if interrupted
 };
 
 // A gain set beside a multi-objective job's front, with both objectives on the job's problem.
@@ -113,6 +124,10 @@ struct TuneOutcome {
   // ("initial"), every run's optimum ("<optimizer> optimum") and job.validate_gains, in this order.
   std::vector<GainSetValidation> validation;
   std::int64_t validation_draws = 0;  // N as scored (0: not validated)
+  // The law each validated set ran under (validation's order), and its verdict with its held-out
+  // score (none if the job was interrupted).
+  std::vector<ControllerSettings> validation_controllers;
+  std::vector<std::optional<Deployability>> validation_deployability;
   std::optional<ParetoOutcome> pareto;  // multi-objective jobs (TuneJob::objectives)
 };
 

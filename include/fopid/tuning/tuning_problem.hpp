@@ -143,7 +143,10 @@ class TuningProblem final : public Problem, public WorkSource {
   // The latest batch's points and their constraint values (constraint_values).
   std::vector<std::pair<ParameterVector, std::vector<double>>> latest_constraints_;
 
-  std::vector<ConstraintCheck> check_all(std::span<const Gains> gains) const;
+  // The checks of a batch; with `costs` (the candidates' objectives), the probes of a candidate
+  // whose cost is not below `probe_below` are deferred (ConstraintCheck::probes_deferred).
+  std::vector<ConstraintCheck> check_all(std::span<const Gains> gains, std::span<const double> costs,
+                                         double probe_below) const;
 };
 
 }  // namespace fopid

@@ -4,6 +4,7 @@
 // training stream is another word of every key: model/draw.hpp).
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,9 @@ namespace fopid {
 struct LabelledGains {
   std::string label;  // e.g. "paper (Table 1)", "ea optimum", a file's name
   Gains gains;
+  // The control law the gains are for; none: the job's. A tune job validates gain sets of
+  // another law on a problem of that law (run_tune_job).
+  std::optional<ControllerSettings> controller = std::nullopt;
 };
 
 struct GainSetValidation {
