@@ -13,6 +13,7 @@
 #include "mpi_startup.hpp"
 #include "output_plan.hpp"
 #include "fopid/outputs/deployability_report.hpp"
+#include "fopid/outputs/recorded_controller.hpp"
 #include "fopid/outputs/result_file.hpp"
 #include "fopid/outputs/results.hpp"
 #include "fopid/outputs/table1.hpp"
@@ -290,9 +291,13 @@ int run_tune(const TuneCommand& command, const std::string& command_line) {
   job.robust = command.robust.settings(deployable_uncertainty(command, job.scenarios));
   apply_deployable_preset(command, job);
   for (const std::string& file : command.robust.validate_gains) {
-    const Gains gains = parse_gains(file, "--validate-gains", {});
-    check_simulation_gains(gains, "--validate-gains " + file);
-    job.validate_gains.push_back({file, gains});
+    // A file that records its controller (a result, a metrics or an exported gains file) is
+    // validated under the law it was tuned with; plain gains under the job's.
+    const RecordedController recorded = read_recorded_controller(file, "--validate-gains");
+    check_simulation_gains(recorded.gains, "--validate-gains " + file);
+    std::optional<ControllerSettings> law;
+    if (recorded.spec) law = recorded.spec->options.controller;
+    job.validate_gains.push_back({file, recorded.gains, law});
   }
   if (!command.objectives.empty()) {
     const TrackingEffortObjectives objectives = parse_objectives(command.objectives, "--objectives");
@@ -325,7 +330,7 @@ int run_tune(const TuneCommand& command, const std::string& command_line) {
   if (job.resume_from != nullptr) check_checkpoint_fits(resumed, job, job.resume_file);
   // Fail on a bad output before the long work, not after it.
   // The checks that create nothing first, so that a refused run leaves no new folder either.
-  check_tune_outputs(command, job.scenarios);
+  check_tune_outputs(command, job.scenarios, job.simulation);
   const OutputPlan outputs = output_plan(command);
   outputs.check();
   // Under mpirun the workers' start-up messages are taken here: a rank that cannot build the
@@ -370,7 +375,7 @@ int run_tune(const TuneCommand& command, const std::string& command_line) {
     if (command.out_file != "-") std::cerr << "wrote " << command.out_file << "\n";
   }
   warn_if_best_diverges(job, outcome);
-  const bool figures_drawn = write_tune_outputs(command, job.scenarios, result);
+  const bool figures_drawn = write_tune_outputs(command, result);
   return outcome.interrupted || !figures_drawn ? kInterruptedStatus : 0;
 }
 

@@ -111,12 +111,12 @@ struct LoopFindings {
   double max_sensitivity = 0.0;
 };
 
-LoopFindings loop_findings(const Gains& gains, const std::vector<Scenario>& scenarios) {
+LoopFindings loop_findings(const Gains& gains, const std::vector<Scenario>& scenarios, const LoopElements& loop) {
   std::set<double> sample_times;
   for (const Scenario& s : scenarios) sample_times.insert(s.sample_time_s);
   LoopFindings out;
   for (const double T0 : sample_times) {
-    const LoopMargins d = stability_margins(gains, T0).discrete;
+    const LoopMargins d = stability_margins(gains, T0, loop).discrete;
     out.unstable_poles = std::max(out.unstable_poles, d.nyquist.unstable_closed_loop_poles);
     out.marginal = out.marginal || d.nyquist.marginal || d.nyquist.uncontrolled_origin;
     if (!d.phase_margin_deg) {
@@ -131,7 +131,7 @@ LoopFindings loop_findings(const Gains& gains, const std::vector<Scenario>& scen
 }
 
 std::vector<DeploymentCheck> loop_checks(const DeploymentCase& judged, const DeploymentThresholds& t) {
-  const LoopFindings f = loop_findings(judged.gains, judged.scenarios);
+  const LoopFindings f = loop_findings(judged.gains, judged.scenarios, judged.options.loop);
   const std::string law = judged.options.controller.structure == ControlStructure::paper
                               ? "; the paper's law adds the lateral mode m d v / I of erratum E8, which the probes judge"
                               : "";

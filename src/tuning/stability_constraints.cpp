@@ -202,7 +202,7 @@ ConstraintCheck check_constraints(const StabilityConstraints& constraints, const
   constraints.validate(scenarios);
   ConstraintCheck check;
   const double T0 = common_sample_time(scenarios, "StabilityConstraints");
-  check.margins = stability_margins(gains, T0);
+  check.margins = stability_margins(gains, T0, options.loop);
   if (check_margin_constraints(constraints, gains, T0, check)) {
     for (const Scenario& s : scenarios) check.runs.push_back(constraint_run(constraints, s, gains, options));
   }
@@ -220,7 +220,7 @@ double cost_ceiling(const std::vector<Scenario>& scenarios, const SimOptions& op
   for (const Scenario& s : scenarios) {
     CostAccumulator worst(s.sample_time_s, s.sample_count(), options.error_cap);
     worst.charge_divergence(0);
-    total += worst.metrics().cost(options.criterion);
+    total += worst.metrics().cost(options.criterion, options.channel_weights);
   }
   return total;
 }
