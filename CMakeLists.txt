@@ -300,6 +300,14 @@ if(FOPID_BUILD_TESTS)
              COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/independent/tuned_costs_test.py
                      $<TARGET_FILE:fopid_tune>)
     set_tests_properties(independent_model_costs PROPERTIES TIMEOUT 300)
+    # The committed gains to deploy (results/deployable.json, tune --deployable) and a short
+    # --deployable run of this build, re-checked with the torque limit applied and on the linear
+    # loop by a second implementation (tests/independent/deployable_check.py).
+    add_test(NAME independent_deployable
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/independent/deployable_check.py
+                     ${CMAKE_CURRENT_SOURCE_DIR}/results/deployable.json --require-deployable
+                     --fopid-tune $<TARGET_FILE:fopid_tune>)
+    set_tests_properties(independent_deployable PROPERTIES TIMEOUT 300)
   endif()
   if(FOPID_BUILD_EXAMPLES)
     add_test(NAME example_standalone_controller COMMAND standalone_controller)

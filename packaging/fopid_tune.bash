@@ -28,17 +28,18 @@ _fopid_tune() {
     tune)
       flags="$model --budget --optimizer --seed --threads --rank-timeout --out --markdown --bounds
         --checkpoint --resume --initial --population --fix --quiet --plot --gnuplot --export --export-header
-        --export-memory --require-stable --min-phase-margin --max-sensitivity --probe-horizon --samples --risk --validate --validate-gains --draw-seed --objectives --reference-gains"
+        --export-memory --require-stable --min-phase-margin --max-sensitivity --probe-horizon --samples --risk --validate --validate-gains --draw-seed --objectives --reference-gains
+        --max-torque --max-steady-error --deployable --verdict-thresholds"
       ;;
     study)
       flags="$model --optimizer --seeds --seed-base --budget --threads --rank-timeout --bounds --initial
         --population --fix --variants --samples --risk --draw-seed --best-known --out --csv --plot --gnuplot --quiet"
       ;;
-    simulate) flags="$model --gains --out --draws --seed --threads --rank-timeout" ;;
+    simulate) flags="$model --gains --out --draws --seed --threads --rank-timeout --verdict-thresholds" ;;
     eval) flags="$model --gains --threads --rank-timeout --samples --risk --seed" ;;
     plot) flags="$model --gains --out --format --gnuplot" ;;
     report) flags="--figures --out --settle" ;;
-    analyze) flags="$model --gains --probe-horizon --threads --out --markdown" ;;
+    analyze) flags="$model --gains --probe-horizon --threads --out --markdown --verdict-thresholds" ;;
     export) flags="$model --format --precision --out --memory" ;;
   esac
   flags="--help $flags"
@@ -78,6 +79,12 @@ _fopid_tune() {
       ;;
     --precision)
       COMPREPLY=($(compgen -W "double float" -- "$cur"))
+      return
+      ;;
+    --verdict-thresholds)  # the names, each to be followed by its value (docs/deploying.md)
+      compopt -o nospace 2>/dev/null
+      COMPREPLY=($(compgen -W "bound_margin= torque_limit_N_m= saturated_fraction= phase_margin_deg= sensitivity=
+        probe_horizon_s= settle_time_s= steady_error_m= integral_time_s= worst_draw_ratio= diverged_fraction=" -- "$cur"))
       return
       ;;
     --risk)
@@ -127,7 +134,8 @@ _fopid_tune() {
       --memory-length | --block-length | --oustaloup-order | --band-low | --band-high | \
       --error-cap | --export-memory | --settle | --seeds | --seed-base | --fix | --best-known | \
       --lookahead | --probe-horizon | --min-phase-margin | --max-sensitivity | --rank-timeout | --samples | --validate | --draws | --draw-seed | \
-      --derivative-filter | --latency | --torque-rate-limit | --channel-weights | --memory)
+      --derivative-filter | --latency | --torque-rate-limit | --channel-weights | --memory | --max-torque | \
+      --max-steady-error)
       return  # a number or a list typed by hand
       ;;
   esac

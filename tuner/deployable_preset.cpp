@@ -26,9 +26,13 @@ constexpr double kDeployableProbeHorizon_s = 1000.0;
 constexpr double kDeployableKiHigh = 20.0;
 constexpr double kDeployableDerivativeOrderHigh = 2.0;
 
-void refuse(const CLI::Option* option, const std::string& why) {
+// "--min-phase-margin = 30 with --deployable: <why>" (a flag without a value: its name alone; a
+// text value in quotes).
+void refuse(const CLI::Option* option, const std::string& why, bool text = false) {
   if (option == nullptr || option->count() == 0) return;
-  const std::string value = option->get_expected_max() == 0 ? "" : " = \"" + option->as<std::string>() + "\"";
+  const std::string typed = option->as<std::string>();
+  const std::string value =
+      option->get_expected_max() == 0 ? "" : " = " + (text ? "\"" + typed + "\"" : typed);
   throw InputError(option->get_name() + value + " with --deployable: " + why);
 }
 
@@ -46,7 +50,8 @@ void apply_deployable_preset(const TuneCommand& command, TuneJob& job) {
   if (!command.deployable) return;
   if (command.model.controller != "offset_point" && command.controller_option->count() > 0) {
     refuse(command.controller_option,
-           "the preset tunes the offset-point law (the paper's law cannot hold a straight line, docs/errata.md E8)");
+           "the preset tunes the offset-point law (the paper's law cannot hold a straight line, docs/errata.md E8)",
+           true);
   }
   const std::string constraints_why =
       "the preset's constraints are the verdict's thresholds; set them with --verdict-thresholds";

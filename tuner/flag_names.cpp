@@ -10,7 +10,7 @@ namespace {
 
 // Every library field a flag sets, with that flag. The library's messages name these fields
 // (and only these) with their "Type::member" names.
-constexpr std::array<std::pair<std::string_view, std::string_view>, 48> kFlagOfField = {{
+constexpr std::array<std::pair<std::string_view, std::string_view>, 64> kFlagOfField = {{
     {"RunOptions::budget", "--budget"},
     {"RunOptions::population", "--population"},
     {"RunOptions::initial", "--initial"},
@@ -29,6 +29,22 @@ constexpr std::array<std::pair<std::string_view, std::string_view>, 48> kFlagOfF
     {"StabilityConstraints::min_phase_margin_deg", "--min-phase-margin"},
     {"StabilityConstraints::max_sensitivity", "--max-sensitivity"},
     {"StabilityConstraints::probe_horizon_s", "--probe-horizon"},
+    {"StabilityConstraints::max_torque_N_m", "--max-torque"},
+    {"StabilityConstraints::max_steady_error_m", "--max-steady-error"},
+    {"StabilityConstraints::max_saturated_fraction", "--verdict-thresholds saturated_fraction"},
+    {"StabilityConstraints::max_integral_time_s", "--verdict-thresholds integral_time_s"},
+    {"StabilityConstraints::settle_time_s", "--verdict-thresholds settle_time_s"},
+    {"DeploymentThresholds::bound_margin", "--verdict-thresholds bound_margin"},
+    {"DeploymentThresholds::torque_limit_N_m", "--verdict-thresholds torque_limit_N_m"},
+    {"DeploymentThresholds::saturated_fraction", "--verdict-thresholds saturated_fraction"},
+    {"DeploymentThresholds::phase_margin_deg", "--verdict-thresholds phase_margin_deg"},
+    {"DeploymentThresholds::sensitivity", "--verdict-thresholds sensitivity"},
+    {"DeploymentThresholds::probe_horizon_s", "--verdict-thresholds probe_horizon_s"},
+    {"DeploymentThresholds::settle_time_s", "--verdict-thresholds settle_time_s"},
+    {"DeploymentThresholds::steady_error_m", "--verdict-thresholds steady_error_m"},
+    {"DeploymentThresholds::integral_time_s", "--verdict-thresholds integral_time_s"},
+    {"DeploymentThresholds::worst_draw_ratio", "--verdict-thresholds worst_draw_ratio"},
+    {"DeploymentThresholds::diverged_fraction", "--verdict-thresholds diverged_fraction"},
     {"SimOptions::criterion", "--criterion"},
     {"FractionalSettings::memory_length", "--memory-length"},
     {"FractionalSettings::block_length", "--block-length"},

@@ -115,6 +115,12 @@ class TuneObserver final : public RunObserver {
 
 void warn(const std::string& message) { std::cerr << "fopid_tune: warning: " << message << "\n"; }
 
+// The one line that tells a user of gains that are not deployable how to get gains that are.
+std::string deployable_hint() {
+  return "To tune gains that pass every check: add --deployable (the offset-point law, the default uncertainty "
+         "set, these checks as constraints; docs/deploying.md).\n";
+}
+
 // A budget that only pays for the first batch searches nothing: the first generation of the EA
 // and of pagmo's optimisers is their initial population (the initial point and random points),
 // NLopt's first point the initial one. Random search has nothing else to do.
@@ -362,12 +368,16 @@ int run_tune(const TuneCommand& command, const std::string& command_line) {
   const ResultFile recorded = result_file_from_json(result, "the run");
   const std::string table = table1_markdown(recorded);
   write_output(command.out_file, result.dump(2) + "\n", "--out");
+  // The way out for gains that are not deployable, unless they were tuned for it already.
+  const std::optional<Deployability> verdict = result_verdict(recorded);
+  const bool hint = !command.deployable && verdict && !verdict->deployable;
   if (!command.markdown_file.empty()) {
-    write_output(command.markdown_file, table + "\n" + result_verdict_markdown(recorded, !command.deployable),
+    write_output(command.markdown_file,
+                 table + "\n" + result_verdict_markdown(recorded) + (hint ? "\n" + deployable_hint() : ""),
                  "--markdown");
   }
   if (!outputs.uses_standard_output()) {
-    std::cout << table << "\n" << result_verdict_text(recorded, !command.deployable);
+    std::cout << table << "\n" << result_verdict_text(recorded) << (hint ? deployable_hint() : "");
   }
   if (!command.quiet) {
     for (const OptimizerRun& run : outcome.runs) std::cerr << run.result.brief_report() << "\n";

@@ -74,10 +74,9 @@ std::vector<std::string> other_verdicts(const ResultFile& r) {
   return out;
 }
 
-// The verdict a result records, or for a complete result written before the verdict existed, the
-// verdict with the default thresholds from what the file records (its optimum, box, settings and
-// held-out score). None for an interrupted result.
-std::optional<Deployability> verdict_of(const ResultFile& r) {
+}  // namespace
+
+std::optional<Deployability> result_verdict(const ResultFile& r) {
   if (r.deployability) return r.deployability;
   if (result_interrupted(r)) return std::nullopt;
   std::optional<HeldOutScore> held_out;
@@ -93,6 +92,71 @@ std::optional<Deployability> verdict_of(const ResultFile& r) {
   return judge_deployability({r.scenarios, r.options, r.optimal, r.bounds, uncertainty, held_out}, {});
 }
 
+namespace {
+
+// The value of the check named `name` ("—" for none or a missing check).
+std::string value_of(const Deployability& v, const std::string& name) {
+  for (const DeploymentCheck& c : v.checks) {
+    if (c.name == name) return c.value ? format_number("%.4g", *c.value) : "—";
+  }
+  return "—";
+}
+
+// The largest steady error over the scenarios ("diverges" if a run with the limit does).
+std::string worst_steady_error(const Deployability& v) {
+  double worst = 0.0;
+  bool any = false, missing = false;
+  for (const DeploymentCheck& c : v.checks) {
+    if (c.name.rfind("steady error: ", 0) != 0) continue;
+    any = true;
+    if (!c.value) missing = true;
+    worst = std::max(worst, c.value.value_or(0.0));
+  }
+  if (!any) return "—";
+  return missing ? "diverges" : format_number("%.4g", worst);
+}
+
+// "4 of 5": the stable probes.
+std::string stable_probes(const Deployability& v) {
+  std::size_t probes = 0, stable = 0;
+  for (const DeploymentCheck& c : v.checks) {
+    if (c.name.rfind("long-horizon probe: ", 0) != 0) continue;
+    ++probes;
+    stable += c.ok ? 1 : 0;
+  }
+  return std::to_string(stable) + " of " + std::to_string(probes);
+}
+
+// A robust result's validated gain sets side by side: what the held-out draws and the verdict say
+// of each.
+std::string comparison_markdown(const ResultFile& r) {
+  if (!r.robust || r.robust->gain_sets.empty()) return "";
+  const std::string crit = upper(to_string(r.options.criterion));
+  std::string out = "The validated gain sets side by side (held-out: " + std::to_string(r.robust->validation_draws) +
+                    " draws; nominal: the nominal robot with the verdict's torque limit):\n\n| gain set | law | nominal " +
+                    crit + " | held-out mean | CVaR90 | worst | diverged | discrete PM (°) | Ms | stable probes | "
+                    "peak torque after settling (N·m) | largest steady error (m) | verdict |\n"
+                    "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const ResultGainSet& g : r.robust->gain_sets) {
+    out += "| " + g.label + " | " + law_text(g.controller) + " | " +
+           (g.deployability ? six_digits(g.deployability->nominal_cost) : std::string("—")) + " | " +
+           six_digits(g.summary.mean) + " | " + six_digits(g.summary.cvar90) + " | " + six_digits(g.summary.worst) +
+           " | " + format_number("%.3g", 100 * g.diverged_fraction) + " % | ";
+    if (!g.deployability) {
+      out += "— | — | — | — | — | not judged |\n";
+      continue;
+    }
+    const Deployability& v = *g.deployability;
+    out += value_of(v, "discrete phase margin") + " | " + value_of(v, "discrete Ms") + " | " + stable_probes(v) +
+           " | " + value_of(v, "peak torque after settling") + " | " + worst_steady_error(v) + " | " +
+           (v.deployable ? std::string("**deployable**")
+                         : "not deployable (" + std::to_string(v.failed()) + " of " + std::to_string(v.checks.size()) +
+                               " fail)") +
+           " |\n";
+  }
+  return out;
+}
+
 bool constrained_without_feasible_point(const ResultFile& r) {
   return !r.runs.empty() && std::all_of(r.runs.begin(), r.runs.end(),
                                         [](const ResultRun& run) { return run.constraints_met == false; });
@@ -100,30 +164,29 @@ bool constrained_without_feasible_point(const ResultFile& r) {
 
 }  // namespace
 
-std::string result_verdict_text(const ResultFile& r, bool hint) {
+std::string result_verdict_text(const ResultFile& r) {
   std::string out;
   if (constrained_without_feasible_point(r)) {
     out += "No feasible point found: no run met the constraints, so there is no optimum (Table 1's rows are the "
            "least infeasible points).\n";
   }
-  const std::optional<Deployability> verdict = verdict_of(r);
+  const std::optional<Deployability> verdict = result_verdict(r);
   if (!verdict) {
     return out + "No deployability verdict: the job was interrupted (the best point of a search cut short is not "
                  "judged).\n";
   }
   out += deployability_text(*verdict, "the optimum (" + r.optimal_optimizer + ")");
   for (const std::string& line : other_verdicts(r)) out += "  " + line + "\n";
-  if (hint && !verdict->deployable) out += deployable_hint();
   return out;
 }
 
-std::string result_verdict_markdown(const ResultFile& r, bool hint) {
+std::string result_verdict_markdown(const ResultFile& r) {
   std::string out;
   if (constrained_without_feasible_point(r)) {
     out += "**No feasible point found**: no run met the constraints, so there is no optimum (Table 1's rows are "
            "the least infeasible points).\n\n";
   }
-  const std::optional<Deployability> verdict = verdict_of(r);
+  const std::optional<Deployability> verdict = result_verdict(r);
   if (!verdict) {
     return out + "No deployability verdict: the job was interrupted (the best point of a search cut short is not "
                  "judged).\n";
@@ -132,7 +195,8 @@ std::string result_verdict_markdown(const ResultFile& r, bool hint) {
   const std::vector<std::string> others = other_verdicts(r);
   if (!others.empty()) out += "\n";
   for (const std::string& line : others) out += "- " + line + "\n";
-  if (hint && !verdict->deployable) out += "\n" + deployable_hint();
+  const std::string comparison = comparison_markdown(r);
+  if (!comparison.empty()) out += "\n" + comparison;
   return out;
 }
 
@@ -152,11 +216,6 @@ std::string deployability_markdown(const Deployability& v, const std::string& su
            " | " + c->detail + " |\n";
   }
   return out;
-}
-
-std::string deployable_hint() {
-  return "To tune gains that pass every check: add --deployable (the offset-point law, the default uncertainty "
-         "set, these checks as constraints; docs/deploying.md).\n";
 }
 
 std::string infeasible_text(const std::string& optimizer, double violation) {

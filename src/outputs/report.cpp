@@ -411,7 +411,10 @@ std::string results_report(const std::vector<ReportInput>& inputs, const ReportO
              "before the stop, not the results of the searches asked for.\n\n";
     }
     out += table1_markdown(r) + "\n";
-    out += result_verdict_markdown(r, true) + "\n";
+    out += result_verdict_markdown(r) + "\n";
+    if (const auto verdict = result_verdict(r); verdict && !verdict->deployable) {
+      out += "How to tune gains that pass every check: docs/deploying.md (the deployable preset).\n\n";
+    }
     out += robust_report_section(r, image_of(s, options));
     out += pareto_report_section(r, image_of(s, options));
     out += "Per scenario: the cost (" + upper(to_string(r.options.criterion)) +

@@ -394,9 +394,9 @@ Deployability judge_deployability(const DeploymentCase& judged, const Deployment
   double slowest_T0 = 0.0;  // the longest integral time: the scenarios' largest T0 (T0^a grows with T0)
   for (const Scenario& s : judged.scenarios) slowest_T0 = std::max(slowest_T0, s.sample_time_s);
   out.checks.push_back(integral_check(judged.gains, slowest_T0, thresholds.max_integral_time_s));
+  for (const LimitedRun& r : runs) out.nominal_cost += r.cost;  // in scenario order, as a draw's cost is summed
   if (judged.held_out) {
-    double nominal = 0.0;  // in scenario order, as a draw's cost is summed
-    for (const LimitedRun& r : runs) nominal += r.cost;
+    const double nominal = out.nominal_cost;
     const HeldOutScore& h = *judged.held_out;
     const double limit = thresholds.max_worst_draw_ratio * nominal;
     out.checks.push_back(check("held-out worst draw", h.worst_cost, limit, true, "",
@@ -426,6 +426,7 @@ nlohmann::json deployability_to_json(const Deployability& verdict) {
           {"checks", checks},
           {"torque_limit_N_m", verdict.torque_limit.limit_N_m},
           {"torque_limit_source", verdict.torque_limit.source},
+          {"nominal_cost", verdict.nominal_cost},
           {"thresholds", verdict.thresholds.to_json()}};
 }
 
@@ -459,6 +460,7 @@ Deployability deployability_from_json(const nlohmann::json& j, const std::string
   }
   out.torque_limit.limit_N_m = reader.number("torque_limit_N_m", NumberRule::positive());
   out.torque_limit.source = reader.string("torque_limit_source");
+  out.nominal_cost = reader.number("nominal_cost", NumberRule::non_negative());
   out.thresholds = DeploymentThresholds::from_json(reader.field("thresholds"), reader.where("thresholds"));
   reader.finish();
   return out;

@@ -183,8 +183,15 @@ void validate(const TuneJob& job, const TuningProblem& problem, TuneOutcome& out
 }
 
 // The verdicts (deployability.hpp): every run's optimum in the job's box, with its held-out score
-// in a validated robust job, and every other validated set under its law.
+// in a validated robust job (the best run's first), and every other validated set under its law.
+// A stop request (Ctrl-C) between two verdicts leaves the rest unjudged and the job interrupted, so
+// that it is answered within a verdict's time (its probes: a fraction of a second).
 void judge(const TuneJob& job, int threads, TuneOutcome& outcome) {
+  const auto stop = [&] {
+    if (job.observer == nullptr || !job.observer->stop_requested()) return false;
+    outcome.interrupted = true;
+    return true;
+  };
   const auto held_out = [&](std::size_t index) -> std::optional<HeldOutScore> {
     if (index >= outcome.validation.size()) return std::nullopt;
     const GainSetValidation& v = outcome.validation[index];
@@ -193,18 +200,24 @@ void judge(const TuneJob& job, int threads, TuneOutcome& outcome) {
   const std::optional<UncertaintySet> uncertainty =
       job.robust ? std::optional<UncertaintySet>(job.robust->uncertainty) : std::nullopt;
   constexpr std::size_t kFirstRunSet = 2;  // validation_gain_sets: the paper's, the initial point, the runs
+  std::vector<std::size_t> order = {outcome.best_run};
   for (std::size_t i = 0; i < outcome.runs.size(); ++i) {
+    if (i != outcome.best_run) order.push_back(i);
+  }
+  outcome.validation_deployability.assign(outcome.validation.size(), std::nullopt);
+  for (const std::size_t i : order) {
+    if (stop()) return;
     OptimizerRun& run = outcome.runs[i];
     const DeploymentCase judged{job.scenarios, job.simulation, Gains::from_vector(run.result.best_point),
                                 job.bounds, uncertainty, held_out(kFirstRunSet + i)};
     run.deployability = judge_deployability(judged, job.deployment, threads);
   }
-  outcome.validation_deployability.assign(outcome.validation.size(), std::nullopt);
   for (std::size_t j = 0; j < outcome.validation.size(); ++j) {
     if (j >= kFirstRunSet && j < kFirstRunSet + outcome.runs.size()) {
       outcome.validation_deployability[j] = outcome.runs[j - kFirstRunSet].deployability;
       continue;
     }
+    if (stop()) return;
     SimOptions options = job.simulation;
     options.controller = outcome.validation_controllers[j];
     const DeploymentCase judged{job.scenarios, options, outcome.validation[j].gains, std::nullopt, uncertainty,

@@ -335,7 +335,32 @@ const char* const kTuneFlagCases[][2] = {
     {"--require-stable --probe-horizon 10", "--probe-horizon = 10: must be a finite number in [100, 100000] s"},
     {"--require-stable --probe-horizon 1e6", "--probe-horizon = 1e+06: must be a finite number in [100, 100000] s"},
     {"--require-stable --probe-horizon 1000.05", "--probe-horizon = 1000.05: must be a whole number of samples of scenario line (T0 = 0.1 s)"},
-    {"--probe-horizon 1000", "--probe-horizon = 1000: only used with --require-stable (it sets the probes' horizon); give --require-stable too, or leave it out"},
+    {"--probe-horizon 1000", "--probe-horizon = 1000: only used with --require-stable or --deployable (it sets the probes' horizon); give one of them too, or leave it out"},
+    // the constraints of item 6 of issue 20, the verdict's thresholds and the --deployable preset
+    {"--max-torque 0", "--max-torque = 0: must be > 0"},
+    {"--max-torque -0.5", "--max-torque = -0.5: must be > 0"},
+    {"--max-torque nan", "--max-torque = \"nan\": must be a finite number"},
+    {"--max-torque", "--max-torque: 1 required FLOAT missing"},
+    {"--max-steady-error 0", "--max-steady-error = 0: must be > 0"},
+    {"--max-steady-error inf", "--max-steady-error = \"inf\": must be a finite number"},
+    {"--verdict-thresholds pm=30", "--verdict-thresholds \"pm\": unknown threshold (expected one of: bound_margin, torque_limit_N_m, saturated_fraction, phase_margin_deg, sensitivity, probe_horizon_s, settle_time_s, steady_error_m, integral_time_s, worst_draw_ratio, diverged_fraction)"},
+    {"--verdict-thresholds sensitivity=1", "--verdict-thresholds sensitivity = 1: must be in (1, 1000] (Ms >= 1 for every loop of relative degree 2)"},
+    {"--verdict-thresholds phase_margin_deg=120", "--verdict-thresholds phase_margin_deg = 120: must be in (0, 90] degrees"},
+    {"--verdict-thresholds saturated_fraction=2", "--verdict-thresholds saturated_fraction = 2: must be in [0, 1]"},
+    {"--verdict-thresholds torque_limit_N_m=0", "--verdict-thresholds torque_limit_N_m = 0: must be > 0"},
+    {"--verdict-thresholds probe_horizon_s=10", "--verdict-thresholds probe_horizon_s = 10: must be in [100, 100000] s"},
+    {"--verdict-thresholds steady_error_m=x", "--verdict-thresholds steady_error_m = \"x\""},
+    {"--verdict-thresholds sensitivity=2,sensitivity=3", "--verdict-thresholds sensitivity: given twice"},
+    {"--verdict-thresholds sensitivity", "--verdict-thresholds item \"sensitivity\": expected NAME=VALUE"},
+    {"--verdict-thresholds ''", "--verdict-thresholds = \"\": must not be empty"},
+    {"--deployable --controller paper", "--controller = \"paper\" with --deployable: the preset tunes the offset-point law (the paper's law cannot hold a straight line, docs/errata.md E8)"},
+    {"--deployable --min-phase-margin 45", "--min-phase-margin = 45 with --deployable: the preset's constraints are the verdict's thresholds; set them with --verdict-thresholds"},
+    {"--deployable --max-sensitivity 3", "--max-sensitivity = 3 with --deployable: the preset's constraints are the verdict's thresholds"},
+    {"--deployable --max-torque 1", "--max-torque = 1 with --deployable: the preset's constraints are the verdict's thresholds"},
+    {"--deployable --max-steady-error 0.2", "--max-steady-error = 0.2 with --deployable: the preset's constraints are the verdict's thresholds"},
+    {"--deployable --require-stable", "--require-stable with --deployable: the preset's constraints are the verdict's thresholds"},
+    {"--deployable --validate 0", "--validate = 0 with --deployable: the verdict judges the optimum on held-out draws (its worst draw, the diverged ones); give at least one"},
+    {"--deployable --verdict-thresholds sensitivity=0.5", "--verdict-thresholds sensitivity = 0.5: must be in (1, 1000]"},
     // --objectives (a Pareto front, with nsga2) and --reference-gains
     {"--objectives iae --optimizer nsga2", "--objectives = \"iae\": needs two objectives, a tracking criterion then effort (e.g. iae,effort)"},
     {"--objectives iae,effort,ise --optimizer nsga2", "--objectives = \"iae,effort,ise\": needs two objectives"},
@@ -454,6 +479,8 @@ TEST_P(SimulateFlag, OneLineExitTwoOutputsUntouched) {
 }
 
 const char* const kSimulateFlagCases[][2] = {
+    {"--verdict-thresholds steady_error_m=0", "--verdict-thresholds steady_error_m = 0: must be > 0"},
+    {"--verdict-thresholds phase=30", "--verdict-thresholds \"phase\": unknown threshold"},
     // --draws, --seed, --threads: of the draws of an uncertainty set only
     {"--draws 5", "--draws = \"5\": only used with --uncertainty (the draws are of an uncertainty set)"},
     {"--seed 3", "--seed = \"3\": only used with --uncertainty"},
@@ -609,6 +636,8 @@ TEST_P(AnalyzeFlag, OneLineExitTwoOutputsUntouched) {
 }
 
 const char* const kAnalyzeFlagCases[][2] = {
+    {"--verdict-thresholds worst_draw_ratio=0.5", "--verdict-thresholds worst_draw_ratio = 0.5: must be >= 1"},
+    {"--verdict-thresholds bound_margin=1", "--verdict-thresholds bound_margin = 1: must be in [0, 0.5)"},
     {"--probe-horizon 0", "--probe-horizon = 0: must be a finite number in [100, 100000] s"},
     {"--probe-horizon 99.9", "--probe-horizon = 99.9: must be a finite number in [100, 100000] s"},
     {"--probe-horizon 100001", "--probe-horizon = 100001: must be a finite number in [100, 100000] s"},

@@ -146,6 +146,9 @@ TEST(CliDocs, BashCompletionOffersTheNamesAFlagTakes) {
   EXPECT_EQ(completions({"--scenario", "line"}), (std::set<std::string>{"line", "line_disturbed"}));
   EXPECT_EQ(completions({"simulate", "--gains", "pa"}), std::set<std::string>{"paper"});
   EXPECT_EQ(completions({"--budget", ""}), std::set<std::string>{});  // a number: nothing to offer
+  EXPECT_EQ(completions({"--max-torque", ""}), std::set<std::string>{});
+  EXPECT_EQ(completions({"analyze", "--verdict-thresholds", "s"}),
+            (std::set<std::string>{"saturated_fraction=", "sensitivity=", "settle_time_s=", "steady_error_m="}));
 }
 
 TEST(CliDocs, InstallPutsTheManPagesAndTheCompletionWhereTheyAreLookedFor) {

@@ -91,6 +91,7 @@ std::vector<std::filesystem::path> files_under(const std::string& root) {
 // which no flag sets (a library caller's mistake, or an internal error's origin).
 const std::set<std::string> kFieldsWithoutFlag = {
     "ControllerExport::gains",       "ControllerExport::sample_time_s", "EvolutionaryOptimizer::resume",
+    "DeploymentCase::gains",         "DeploymentCase::scenarios",
     "FopidController::update_parts", "FractionalOperator::step",
     "NloptDetails::of",
     "NloptOptimizer::name",          "NloptOptimizer::population",    "OnlineConvolution::step",

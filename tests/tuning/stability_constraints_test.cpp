@@ -3,6 +3,7 @@
 // and the record in the result.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -10,6 +11,7 @@
 #include "fopid/support/errors.hpp"
 #include "fopid/tuning/optimizers/nlopt.hpp"
 #include "fopid/tuning/paper_problem.hpp"
+#include "fopid/sim/run_profile.hpp"
 #include "fopid/tuning/stability_constraints.hpp"
 #include "fopid/tuning/tuning.hpp"
 #include "fopid/tuning/tuning_problem.hpp"
@@ -118,6 +120,111 @@ TEST(StabilityConstraints, EveryOptimiserEndsFeasibleAndReproducibly) {
     EXPECT_EQ(run.result.best_cost, two.runs[0].result.best_cost) << optimizer;
     EXPECT_EQ(run.result.best_point, two.runs[0].result.best_point) << optimizer;
   }
+}
+
+// --max-torque and --max-steady-error read the job's own nominal runs (their limit, their law): the
+// violation is the relative excess of the largest settled demand and the largest settled error.
+TEST(StabilityConstraints, TorqueAndSteadyErrorConstraintsChargeTheirRelativeExcess) {
+  const std::vector<Scenario> scenarios = {builtin_scenario("circle"), builtin_scenario("line_disturbed")};
+  const Gains gains = paper_optimal_gains();
+  StabilityConstraints measure;
+  measure.max_torque_N_m = 1e9;
+  measure.max_steady_error_m = 1e9;
+  const ConstraintCheck loose = check_constraints(measure, scenarios, gains, {});
+  ASSERT_EQ(loose.runs.size(), 2u);
+  EXPECT_TRUE(loose.met);
+  double peak = 0.0, error = 0.0;
+  for (const Scenario& s : scenarios) {
+    SimOptions traced;
+    traced.record_trace = true;
+    const RunProfile p = profile_run(s, simulate(CompiledScenario(s), gains, traced), 20.0, std::nullopt);
+    peak = std::max(peak, p.settled_peak_demand_N_m);
+    error = std::max(error, p.settled_error_m);
+  }
+  EXPECT_EQ(loose.runs[0].settled_peak_demand_N_m, profile_run(scenarios[0], [&] {
+              SimOptions traced;
+              traced.record_trace = true;
+              return simulate(CompiledScenario(scenarios[0]), gains, traced);
+            }(), 20.0, std::nullopt).settled_peak_demand_N_m);
+  StabilityConstraints c;
+  c.max_torque_N_m = peak / 2;     // g = 2 − 1 = 1
+  c.max_steady_error_m = error / 4;  // g = 4 − 1 = 3
+  const ConstraintCheck tight = check_constraints(c, scenarios, gains, {});
+  EXPECT_FALSE(tight.met);
+  EXPECT_NEAR(tight.violation, 1.0 + 3.0, 1e-12);
+  ASSERT_EQ(tight.values.size(), c.count());
+  EXPECT_NEAR(tight.values[0], 1.0, 1e-12);
+  EXPECT_NEAR(tight.values[1], 3.0, 1e-12);
+  // Only the constraints given are recorded, so a job without them keeps its old identity.
+  EXPECT_FALSE(StabilityConstraints{}.to_json().contains("max_torque_N_m"));
+  EXPECT_EQ(c.to_json()["max_torque_N_m"], peak / 2);
+  EXPECT_EQ(c.to_json()["settle_time_s"], 20.0);
+  for (const double bad : {0.0, -1.0, std::nan("")}) {
+    StabilityConstraints b;
+    b.max_torque_N_m = bad;
+    EXPECT_THROW(b.validate(scenarios), InputError);
+    b = {};
+    b.max_steady_error_m = bad;
+    EXPECT_THROW(b.validate(scenarios), InputError);
+  }
+}
+
+// A run that diverges breaks every run constraint, and a candidate that breaks a margin is not
+// simulated: each run constraint then costs 10 a scenario.
+TEST(StabilityConstraints, DivergedOrSkippedRunsAreCharged) {
+  const std::vector<Scenario> scenarios = {builtin_scenario("line")};
+  StabilityConstraints c;
+  c.max_torque_N_m = 1e9;
+  c.max_steady_error_m = 1e9;
+  const ConstraintCheck diverged = check_constraints(c, scenarios, paper_initial_gains(), {});  // diverges
+  ASSERT_EQ(diverged.runs.size(), 1u);
+  ASSERT_TRUE(diverged.runs[0].diverged);
+  EXPECT_FALSE(diverged.met);
+  // Each term's g is its measured excess (about −1 here) + 10, and the diverged scenario adds 10.
+  EXPECT_NEAR(diverged.violation, 9.0 + 9.0 + 10.0, 0.01);
+  c.min_phase_margin_deg = 30;
+  const ConstraintCheck skipped = check_constraints(c, scenarios, paper_optimal_gains(), {});  // PM 5.8°
+  EXPECT_TRUE(skipped.runs.empty());
+  const double pm = *skipped.margins.discrete.phase_margin_deg;
+  EXPECT_NEAR(skipped.violation, (30 - pm) + 2 * 10.0, 1e-12);
+}
+
+TEST(StabilityConstraints, IntegralTimeConstraintIsLogarithmic) {
+  const std::vector<Scenario> scenarios = {builtin_scenario("line")};
+  StabilityConstraints c;
+  c.max_integral_time_s = 60;
+  EXPECT_TRUE(check_constraints(c, scenarios, kPid, {}).met);  // T_i = 6/0.2 + 0.2 = 30.2 s
+  c.max_integral_time_s = 30.2 / 2;
+  const ConstraintCheck half = check_constraints(c, scenarios, kPid, {});
+  EXPECT_NEAR(half.violation, std::log(2.0), 1e-9);
+  EXPECT_EQ(check_constraints(c, scenarios, Gains{6, 0, 3, 1, 1}, {}).violation, 1000.0);  // none
+}
+
+// In a tuning run a candidate whose cost is not below the best so far cannot become the best, so
+// its probes are deferred: it keeps its cost. A fresh problem (best so far: none) probes it.
+TEST(StabilityConstraints, ProbesAreDeferredForCandidatesThatCannotBecomeTheBest) {
+  const std::vector<Scenario> scenarios = {builtin_scenario("line")};
+  SimOptions offset;
+  offset.controller.structure = ControlStructure::offset_point;
+  StabilityConstraints c;
+  c.require_stable = true;
+  c.probe_horizon_s = 400;
+  const ParameterVector holds = Gains{4, 0.5, 4, 0.9, 0.8}.to_vector();
+  const ParameterVector drifts = paper_optimal_gains().to_vector();  // diverges under the offset point
+  TuningProblem plain(scenarios, offset, paper_bounds(), 10, 1);
+  const double drift_cost = plain.evaluate(drifts);
+  TuningProblem fresh(scenarios, offset, paper_bounds(), 10, 1);
+  fresh.set_constraints(c);
+  EXPECT_GT(fresh.evaluate(drifts), cost_ceiling(scenarios, offset));  // probed, and it diverges
+  TuningProblem after_good(scenarios, offset, paper_bounds(), 10, 1);
+  after_good.set_constraints(c);
+  const double good = after_good.evaluate(holds);
+  ASSERT_LT(good, drift_cost);
+  EXPECT_EQ(after_good.evaluate(drifts), drift_cost);  // deferred: its own cost
+  EXPECT_EQ(after_good.best_cost(), good);             // and the best point stays the probed one
+  const ConstraintCheck final_check = after_good.check(paper_optimal_gains());
+  EXPECT_FALSE(final_check.met);  // a check of its own always probes
+  EXPECT_FALSE(final_check.probes.empty());
 }
 
 TEST(CliConstraints, TheResultRecordsTheConstraintsAndWhetherTheOptimumMeetsThem) {

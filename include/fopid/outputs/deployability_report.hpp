@@ -8,8 +8,8 @@
 //     FAIL  inside the box: 0 (at least 0.01): Kp = 20 at its upper bound 20, ...
 //     ...
 //     ok    peak torque after settling: 0.0555 N m (at most 0.5): ...
-//   To tune gains that pass every check: add --deployable (docs/deploying.md).
 // the failed checks first, each with its value, rule and limit, and the finding in one sentence.
+#include <optional>
 #include <string>
 
 #include "fopid/outputs/result_file.hpp"
@@ -23,18 +23,20 @@ std::string deployability_text(const Deployability& verdict, const std::string& 
 // The same as Markdown: a heading line in bold and a table | check | value | rule | result |
 // finding |.
 std::string deployability_markdown(const Deployability& verdict, const std::string& subject);
+// The verdict of a result's optimum: the one it records, or for a complete result written before
+// the verdict existed, judged here with the default thresholds from what the file records (its
+// optimum, box, settings and held-out score). None for an interrupted result.
+std::optional<Deployability> result_verdict(const ResultFile& result);
+
 // What `tune` prints after Table 1 (and --markdown writes after it) for a result: the optimum's
 // verdict in full; one line for each other run's optimum and, in a robust result, each other
 // validated gain set ("crs2 optimum: not deployable, 8 of 19 checks fail: inside the box, ...");
-// "no feasible point found" for a constrained job none of whose runs met its constraints; the
-// hint of deployable_hint when the optimum is not deployable and `hint` is set; and for an
-// interrupted job (no verdict) the line that says why there is none. A complete result written
-// before the verdict existed is judged here, with the default thresholds, from what it records.
-std::string result_verdict_text(const ResultFile& result, bool hint);
-std::string result_verdict_markdown(const ResultFile& result, bool hint);
-
-// The line that tells a user of a gain set that is not deployable how to get one that is.
-std::string deployable_hint();
+// "no feasible point found" for a constrained job none of whose runs met its constraints; and for
+// an interrupted job (no verdict) the line that says why there is none. The Markdown adds, for a
+// robust result, the validated gain sets side by side (held-out scores, margins, probes, torque,
+// steady error, verdict). (How to get gains that are deployable is the program's to say: its flag.)
+std::string result_verdict_text(const ResultFile& result);
+std::string result_verdict_markdown(const ResultFile& result);
 // "no feasible point found": what a constrained run whose best point breaks its constraints
 // reports instead of an optimum, with the least infeasible point's violation.
 std::string infeasible_text(const std::string& optimizer, double violation);

@@ -132,6 +132,7 @@ struct Deployability {
   std::vector<DeploymentCheck> checks;
   DeploymentThresholds thresholds;  // as given
   DeploymentTorqueLimit torque_limit;
+  double nominal_cost = 0.0;  // the criterion over the verdict's runs (the nominal robot with the limit)
 
   std::size_t failed() const;
 };
@@ -160,7 +161,7 @@ Deployability judge_deployability(const DeploymentCase& judged, const Deployment
 
 // {"verdict": "deployable" | "not deployable", "checks": [{"name", "value" (null: none),
 //  "limit", "rule": "at most" | "at least", "ok", "unit", "detail"}], "torque_limit_N_m",
-//  "torque_limit_source", "thresholds"}.
+//  "torque_limit_source", "nominal_cost", "thresholds"}.
 nlohmann::json deployability_to_json(const Deployability& verdict);
 // The inverse; throws InputError naming `where` and the field.
 Deployability deployability_from_json(const nlohmann::json& j, const std::string& where);
