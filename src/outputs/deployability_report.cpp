@@ -177,6 +177,9 @@ std::string result_verdict_text(const ResultFile& r) {
   }
   out += deployability_text(*verdict, "the optimum (" + r.optimal_optimizer + ")");
   for (const std::string& line : other_verdicts(r)) out += "  " + line + "\n";
+  // The held-out scores side by side on the terminal too: it is where the user looks first.
+  const std::string comparison = comparison_markdown(r);
+  if (!comparison.empty()) out += "\n" + comparison;
   return out;
 }
 

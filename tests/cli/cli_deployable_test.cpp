@@ -171,6 +171,11 @@ TEST(CliDeployable, ThePresetSetsTheLawTheLimitTheSetTheBoxAndTheConstraints) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("Deployability of the optimum (ea):"));
   EXPECT_THAT(r.out, HasSubstr("paper (Table 1) (the paper's law, held out):"));
+  // The deployable gains beside the paper's on the terminal: the held-out scores side by side.
+  const std::size_t side_by_side = r.out.find("The validated gain sets side by side (held-out: 8 draws;");
+  ASSERT_NE(side_by_side, std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| paper (Table 1) | the paper's law |", side_by_side), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| ea optimum | offset point |", side_by_side), std::string::npos) << r.out;
   EXPECT_THAT(r.out, Not(HasSubstr("add --deployable")));
   const nlohmann::json j = read_json(dir.file("d.json"));
   EXPECT_EQ(j["settings"]["controller"]["type"], "offset_point");

@@ -32,9 +32,10 @@ std::optional<Deployability> result_verdict(const ResultFile& result);
 // verdict in full; one line for each other run's optimum and, in a robust result, each other
 // validated gain set ("crs2 optimum: not deployable, 8 of 19 checks fail: inside the box, ...");
 // "no feasible point found" for a constrained job none of whose runs met its constraints; and for
-// an interrupted job (no verdict) the line that says why there is none. The Markdown adds, for a
-// robust result, the validated gain sets side by side (held-out scores, margins, probes, torque,
-// steady error, verdict). (How to get gains that are deployable is the program's to say: its flag.)
+// an interrupted job (no verdict) the line that says why there is none; then, for a robust result,
+// the validated gain sets side by side as a Markdown table (held-out scores, margins, probes,
+// torque, steady error, verdict). (How to get gains that are deployable is the program's to say:
+// its flag.)
 std::string result_verdict_text(const ResultFile& result);
 std::string result_verdict_markdown(const ResultFile& result);
 // "no feasible point found": what a constrained run whose best point breaks its constraints
