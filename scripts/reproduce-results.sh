@@ -87,8 +87,9 @@ for result in table1 table1_tau_max_0.5 table1_robust deployable offset_point of
     "results/figures/$result/.fopid_tune-plot-files"
 done
 # The report: Table 1, per-scenario costs and errors, the comparison with the paper, the figures.
-"$tool" report results/table1.json results/table1_tau_max_0.5.json results/table1_robust.json \
-  results/deployable.json results/offset_point.json results/offset_point_tau_max_0.5.json \
+# The gains to deploy lead; then the paper's Table 1 reproduced.
+"$tool" report results/deployable.json results/table1.json results/table1_tau_max_0.5.json results/table1_robust.json \
+  results/offset_point.json results/offset_point_tau_max_0.5.json \
   results/analysis/paper.json results/analysis/optimum.json results/analysis/optimum_tau_max_0.5.json \
   results/analysis/offset_point.json results/analysis/offset_point_tau_max_0.5.json \
   results/analysis/deployable.json results/pareto.json --figures results/figures --out results/README.md > /dev/null

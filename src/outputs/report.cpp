@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <functional>
+#include <optional>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -185,6 +186,7 @@ struct Section {
   const ReportInput* input;
   Resimulated sims;
   std::string stem;
+  std::optional<Deployability> verdict;  // result_verdict: judged once (older files are judged here)
 };
 
 std::string scenario_table(const Section& section, double settle) {
@@ -316,8 +318,18 @@ bool paper_scenarios_only(const ResultFile& r) {
   return std::all_of(r.scenarios.begin(), r.scenarios.end(), is_paper_scenario);
 }
 
-// A section's heading: "Table 1" for the paper's scenarios (the table the paper's Table 1 is).
-std::string heading(const ResultFile& r) {
+// A section's heading: "Gains to deploy" for gains that pass every deployability check (they
+// lead, whatever the scenarios: they are the ones to put on a robot); else "Table 1" for the
+// paper's scenarios (the table the paper's Table 1 is).
+std::string heading(const Section& s) {
+  const ResultFile& r = s.input->result;
+  if (s.verdict && s.verdict->deployable) {
+    return "Gains to deploy: every deployability check passed (" +
+           (r.robust ? "tuned for an uncertainty set, " + r.robust->risk.to_string() + " over " +
+                           std::to_string(r.robust->samples) + " draws, " + limit_text(r)
+                     : limit_text(r)) +
+           ")";
+  }
   // A robust result's robot is the uncertainty set's (its draws' limits), not the nominal one's.
   if (r.robust) {
     return std::string(paper_scenarios_only(r) ? "Robust Table 1" : "Robust tuned gains") +
@@ -376,12 +388,17 @@ std::string results_report(const std::vector<ReportInput>& inputs, const ReportO
   if (inputs.empty()) throw InputError("report: no result file given");
   check_distinct(inputs);
   std::vector<Section> sections;
-  for (const ReportInput& in : inputs) sections.push_back({&in, resimulate(in.result), stem_of(in.path)});
+  for (const ReportInput& in : inputs) {
+    sections.push_back({&in, resimulate(in.result), stem_of(in.path), result_verdict(in.result)});
+  }
   const bool paper = std::all_of(inputs.begin(), inputs.end(),
                                  [](const ReportInput& in) { return paper_scenarios_only(in.result); });
+  const bool to_deploy =
+      std::any_of(sections.begin(), sections.end(), [](const Section& s) { return s.verdict && s.verdict->deployable; });
 
-  std::string out = paper ? "# Results: the paper's Table 1 and figures, reproduced\n\n"
-                          : "# Tuning results: gains, costs and figures\n\n";
+  std::string out = !paper      ? "# Tuning results: gains, costs and figures\n\n"
+                    : to_deploy ? "# Results: gains to deploy, and the paper's Table 1 and figures reproduced\n\n"
+                                : "# Results: the paper's Table 1 and figures, reproduced\n\n";
   out += "This file is generated";
   if (!options.command.empty()) out += " by `" + options.command + "`";
   out += "; do not edit it. Every number comes from ";
@@ -391,7 +408,7 @@ std::string results_report(const std::vector<ReportInput>& inputs, const ReportO
          to_string(inputs.front().result.paper) + ") and with the tuned ones. The model, the "
          "cost and the paper's errata are described in fopid-tune's documentation.\n\n";
   for (const Section& s : sections) {
-    out += "- [" + heading(s.input->result) + "](#" + anchor_of(s.stem) + ") — `" + s.input->path + "`" +
+    out += "- [" + heading(s) + "](#" + anchor_of(s.stem) + ") — `" + s.input->path + "`" +
            (result_interrupted(s.input->result) ? " (interrupted)" : "") + "\n";
   }
   out += "- [How this compares with the paper](#comparison)\n\n";
@@ -399,7 +416,7 @@ std::string results_report(const std::vector<ReportInput>& inputs, const ReportO
   bool lemniscate_position_missed = false;
   for (const Section& s : sections) {
     const ResultFile& r = s.input->result;
-    out += "<a id=\"" + anchor_of(s.stem) + "\"></a>\n\n## " + heading(r) +
+    out += "<a id=\"" + anchor_of(s.stem) + "\"></a>\n\n## " + heading(s) +
            (result_interrupted(r) ? " (interrupted)" : "") + "\n\n";
     out += "From `" + s.input->path + "`, made by `" + r.command + "`: " + count_of(r.scenarios.size(), "scenario") +
            " (" + ids_text(r) + "), cost " + upper(to_string(r.options.criterion)) +
@@ -412,7 +429,7 @@ std::string results_report(const std::vector<ReportInput>& inputs, const ReportO
     }
     out += table1_markdown(r) + "\n";
     out += result_verdict_markdown(r) + "\n";
-    if (const auto verdict = result_verdict(r); verdict && !verdict->deployable) {
+    if (s.verdict && !s.verdict->deployable) {
       out += "How to tune gains that pass every check: docs/deploying.md (the deployable preset).\n\n";
     }
     out += robust_report_section(r, image_of(s, options));

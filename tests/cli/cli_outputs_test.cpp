@@ -58,7 +58,9 @@ TEST(CliOutputs, EveryFileOutputOfTuneIsWrittenThroughItsLink) {
   EXPECT_EQ(names_in(dir.file("real")), names);  // the targets, and no temporary left
   const auto result = nlohmann::json::parse(read_file(dir.file("real/out.json")));
   EXPECT_EQ(result["schema"], kResultSchema);
-  EXPECT_EQ(read_file(dir.file("real/t.md")), r.out);
+  const std::string markdown = read_file(dir.file("real/t.md"));
+  EXPECT_EQ(testing_support::table1_part(markdown), testing_support::table1_part(r.out));
+  EXPECT_THAT(markdown, HasSubstr("**Deployability of the optimum (ea):"));
   EXPECT_EQ(nlohmann::json::parse(read_file(dir.file("real/ck.json")))["schema"], kCheckpointSchema);
   EXPECT_EQ(gains_of(dir.file("real/best.json")), result["table1"]["optimal"]);
   EXPECT_THAT(read_file(dir.file("real/h.h")), HasSubstr("#define FOPID_KP"));
@@ -170,6 +172,7 @@ TEST(CliCommand, TheRecordedCommandRunsAgainWhenPastedIntoAShell) {
   const std::string command = nlohmann::json::parse(read_file(out))["command"].get<std::string>();
   EXPECT_EQ(command.find('\n'), std::string::npos) << command;  // one line
   const std::string expected = repeatable_result(out);
+  const std::string expected_markdown = read_file(markdown);
   fs::remove(out);
   fs::remove(markdown);
   // Pasted as it is, with `fopid_tune` standing for the built program.
@@ -177,7 +180,8 @@ TEST(CliCommand, TheRecordedCommandRunsAgainWhenPastedIntoAShell) {
   ASSERT_EQ(std::system(("bash " + shell_word(dir.file("again.sh")) + " >/dev/null").c_str()), 0) << command;
   EXPECT_EQ(repeatable_result(out), expected);
   EXPECT_EQ(nlohmann::json::parse(read_file(out))["command"], command);
-  EXPECT_EQ(read_file(markdown), first.out);
+  EXPECT_EQ(read_file(markdown), expected_markdown);
+  EXPECT_EQ(testing_support::table1_part(expected_markdown), testing_support::table1_part(first.out));
 }
 
 // ---- "-": standard output ----------------------------------------------------------------------
@@ -193,10 +197,12 @@ TEST(CliOutputs, OutDashWritesTheResultToStandardOutputAndNothingElse) {
   EXPECT_EQ(repeatable_result(dir.file("piped.json")), repeatable_result(dir.file("r.json")));
   EXPECT_THAT(piped.out, Not(HasSubstr("| Parameter |")));  // no Table 1 in the JSON
   EXPECT_FALSE(fs::exists("-"));  // no file or folder named "-" in the current folder
-  // --markdown -: Table 1 once, as the table a run prints.
+  // --markdown -: Table 1 once, as the table a run prints, and the verdict as Markdown.
   const auto table = run_cli("--scenario line --budget 60 --quiet --out " + dir.file("t.json") + " --markdown -");
   ASSERT_EQ(table.exit_code, 0) << table.err;
-  EXPECT_EQ(table.out, to_file.out);
+  EXPECT_EQ(testing_support::table1_part(table.out), testing_support::table1_part(to_file.out));
+  EXPECT_EQ(table.out.find("| Parameter |"), table.out.rfind("| Parameter |"));
+  EXPECT_THAT(table.out, HasSubstr("**Deployability of the optimum (ea):"));
 }
 
 }  // namespace

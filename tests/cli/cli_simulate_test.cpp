@@ -12,6 +12,7 @@ namespace fopid {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 using testing_support::names_in;
 using testing_support::refused_in_one_line;
 using testing_support::run_cli;
@@ -46,13 +47,29 @@ TEST(CliSimulate, WritesTracesAndMetricsForAllScenarios) {
   EXPECT_DOUBLE_EQ(metrics["total_cost"].get<double>(), total);
 }
 
+// The tables of a simulate run, before its verdict. The verdict of `--gains paper` has one check
+// more than that of the same five numbers from elsewhere: whether they sit on a bound of the box
+// they were tuned in (the paper's box, known only by that name; docs/deploying.md).
+std::string before_verdict(const std::string& out) { return out.substr(0, out.find("Deployability of these gains")); }
+
+void expect_same_gains_verdict(const std::string& paper, const std::string& other) {
+  EXPECT_EQ(before_verdict(other), before_verdict(paper));
+  EXPECT_THAT(paper, HasSubstr("FAIL  inside the box"));
+  EXPECT_THAT(other, Not(HasSubstr("inside the box")));
+  for (const char* check : {"FAIL  discrete phase margin: 5.804 deg", "FAIL  discrete Ms: 9.955",
+                            "ok    steady error: circle: 0.03055 m"}) {
+    EXPECT_THAT(paper, HasSubstr(check));
+    EXPECT_THAT(other, HasSubstr(check));
+  }
+}
+
 TEST(CliSimulate, PaperGainsAndFileGainsAgree) {
   TempDir dir;
   testing_support::write_file(dir.file("g.json"), R"({"Kp": 5.7632, "Ki": 0.005596, "Kd": 3.296, "a": 0.893, "b": 0.394})");
   const auto a = run_cli("simulate --scenario circle --gains paper");
   const auto b = run_cli("simulate --scenario circle --gains " + dir.file("g.json"));
   ASSERT_EQ(a.exit_code, 0) << a.err;
-  EXPECT_EQ(a.out, b.out);
+  expect_same_gains_verdict(a.out, b.out);
 }
 
 TEST(CliSimulate, AReusedFolderLosesTheTracesOfTheLastRunNotTheUsersFiles) {
@@ -85,8 +102,8 @@ TEST(CliSimulate, GainsAsFiveBareValuesOrAMetricsFileAreTheSameGains) {
   const auto from_metrics = run_cli("simulate --scenario circle --gains " + dir.file("out/metrics.json"));
   ASSERT_EQ(bare.exit_code, 0) << bare.err;
   ASSERT_EQ(from_metrics.exit_code, 0) << from_metrics.err;
-  EXPECT_EQ(bare.out, named.out);
-  EXPECT_EQ(from_metrics.out, named.out);
+  expect_same_gains_verdict(named.out, bare.out);
+  expect_same_gains_verdict(named.out, from_metrics.out);
 }
 
 TEST(CliSimulate, AnOutThatCannotBeAFolderIsRefusedBeforeTheWork) {

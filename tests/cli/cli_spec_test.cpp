@@ -6,6 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -97,6 +98,14 @@ TEST_P(EverySetting, EveryCommandOnTheGainsOfATuningGivesThatTuningsNumbers) {
     jb.erase("command");
     ja["settings"].erase("scenario_selector");
     jb["settings"].erase("scenario_selector");
+    // The verdict of a tuning result has one check more than that of bare gains: whether they sit
+    // on a bound of the box the file records (docs/deploying.md). The rest is the same verdict.
+    nlohmann::json& checks = ja["deployability"]["checks"];
+    const auto box = std::find_if(checks.begin(), checks.end(),
+                                  [](const nlohmann::json& c) { return c["name"] == "inside the box"; });
+    ASSERT_NE(box, checks.end()) << ja["deployability"].dump();
+    if (!(*box)["ok"].get<bool>()) ja["deployability"]["verdict"] = jb["deployability"]["verdict"];
+    checks.erase(box);
     EXPECT_EQ(ja, jb);
     // plot: the figures' data of the gains with the tuning's flags.
     const auto p = run_cli("plot --gains " + tuned.file + " --format svg --out " + dir.file("figs_a"));

@@ -27,7 +27,8 @@ TEST(CliTune, WritesEveryFieldOfTheResultAndTable1) {
                             "| Optimal value (isres) |", "| Optimal value (esch) |", "| Paper's optimum |"}) {
     EXPECT_THAT(r.out, HasSubstr(label));
   }
-  EXPECT_EQ(testing_support::read_file(dir.file("r/table1.md")), r.out);
+  EXPECT_EQ(testing_support::table1_part(testing_support::read_file(dir.file("r/table1.md"))),
+            testing_support::table1_part(r.out));
   const auto j = nlohmann::json::parse(testing_support::read_file(out));
   EXPECT_EQ(j["schema"], "fopid-tune/result/6");
   for (const char* key : {"version", "command", "scenarios", "criterion", "fractional", "budget", "seed",

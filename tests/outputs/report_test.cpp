@@ -102,6 +102,18 @@ TEST(Report, AMissingFigureIsAnInputErrorNamingThePlotCommand) {
               ::testing::ThrowsMessage<InputError>(HasSubstr("ReportOptions::settle_time_s = -1: must be >= 0")));
 }
 
+TEST(ReportWording, GainsThatPassEveryCheckAreTheGainsToDeploy) {
+  TempDir dir;
+  const std::string report =
+      report_of(dir, {{"deployable", committed("deployable")}, {"table1", committed("table1")}});
+  EXPECT_THAT(report, HasSubstr("# Results: gains to deploy, and the paper's Table 1 and figures reproduced"));
+  EXPECT_THAT(report, HasSubstr("\n## Gains to deploy: every deployability check passed (tuned for an uncertainty "
+                                "set, cvar:0.9 over 16 draws, with a torque limit of 0.5 N·m per wheel)\n"));
+  EXPECT_THAT(report, Not(HasSubstr("Robust Table 1")));  // the offset point tuned robustly is no Table 1
+  EXPECT_THAT(report, HasSubstr("\n## Table 1 without a torque limit\n"));
+  EXPECT_THAT(report, HasSubstr("**Deployability of the optimum (ea): DEPLOYABLE, every one of 20 checks passes.**"));
+}
+
 TEST(ReportWording, SaysWhatMadeItNotAProjectScriptAndNamesTheFiguresColours) {
   TempDir dir;
   const std::string report = report_of(dir, {{"table1", committed("table1")}}, "fopid_tune report t.json");

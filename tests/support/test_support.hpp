@@ -121,6 +121,11 @@ inline CommandResult run_cli(const std::string& arguments, const std::string& st
 }
 
 // How many lines `text` has (its newlines).
+// What a tune run prints first (terminal) or writes first (--markdown): Table 1, up to the blank
+// line after it. The verdict follows it in two forms (lines on the terminal, a table in Markdown:
+// outputs/deployability_report.hpp), so the two outputs share this part exactly.
+inline std::string table1_part(const std::string& text) { return text.substr(0, text.find("\n\n")); }
+
 inline std::int64_t line_count(const std::string& text) { return std::count(text.begin(), text.end(), '\n'); }
 
 // Whether `r` is the refusal of bad input (README, "Bad input"): exit status 2, nothing on
