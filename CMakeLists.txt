@@ -235,9 +235,11 @@ if(FOPID_BUILD_TESTS)
   target_include_directories(fopid_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests
                                                  ${CMAKE_CURRENT_SOURCE_DIR}/tuner
                                                  ${CMAKE_CURRENT_SOURCE_DIR}/src)
-  # dl: tests/outputs/controller_export_test.cpp loads the compiled C header.
+  # zlib: the figure tests decode the PNGs (tests/support/figure_checks.hpp); dl:
+  # tests/outputs/controller_export_test.cpp loads the compiled C header.
+  find_package(ZLIB REQUIRED)
   target_link_libraries(fopid_tests PRIVATE fopid::fopid GTest::gmock GTest::gtest_main
-                                            OpenMP::OpenMP_CXX ${CMAKE_DL_LIBS})
+                                            OpenMP::OpenMP_CXX ZLIB::ZLIB ${CMAKE_DL_LIBS})
   # The C compiler that checks the exported C header (tests/control/export_test.cpp); "" skips that test.
   find_program(FOPID_C_COMPILER NAMES gcc cc clang)
   if(NOT FOPID_C_COMPILER)
@@ -321,6 +323,11 @@ if(FOPID_FUZZ)
   target_link_libraries(fopid_fuzz_json PRIVATE fopid::fopid)
   target_include_directories(fopid_fuzz_json PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)  # json_reader
   target_link_options(fopid_fuzz_json PRIVATE -fsanitize=fuzzer)
+  # The --plant expression and plant files (seeds: tests/fuzz/plant_corpus/).
+  add_executable(fopid_fuzz_plant_expression tests/fuzz/plant_expression_fuzzer.cpp)
+  target_link_libraries(fopid_fuzz_plant_expression PRIVATE fopid::fopid)
+  target_include_directories(fopid_fuzz_plant_expression PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_link_options(fopid_fuzz_plant_expression PRIVATE -fsanitize=fuzzer)
 endif()
 
 # ---- benchmarks --------------------------------------------------------------------------------

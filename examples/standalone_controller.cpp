@@ -18,7 +18,7 @@
 // of its lateral offset (|e_y| < 5 cm; under the offset point, which steers towards the path, below
 // 1 cm). (With the paper's law the θ channel steers to the path's tangent, not towards the path,
 // so on a straight line what is left of the lateral offset after the transient is not corrected
-// further, and it grows slowly, erratum E8: see docs/model.md §10.)
+// further, and it grows slowly, erratum E8: see docs/stability.md.)
 //
 // Exit status: 0 if it tracks the line; 1 if it does not (it says so: "does NOT track the line");
 // 2 for a bad command line or gains file.

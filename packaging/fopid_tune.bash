@@ -39,7 +39,7 @@ _fopid_tune() {
     eval) flags="$model --gains --threads --rank-timeout --samples --risk --seed" ;;
     plot) flags="$model --gains --out --format --gnuplot" ;;
     report) flags="--figures --out --settle" ;;
-    analyze) flags="$model --gains --probe-horizon --threads --out --markdown --verdict-thresholds" ;;
+    analyze) flags="$model --gains --probe-horizon --threads --out --markdown --plot --gnuplot --verdict-thresholds" ;;
     export) flags="$model --format --precision --out --memory" ;;
   esac
   flags="--help $flags"

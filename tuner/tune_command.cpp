@@ -366,7 +366,7 @@ int run_tune(const TuneCommand& command, const std::string& command_line) {
   const nlohmann::json result = tune_result_json(job, outcome, command_line);
   // Table 1 and the verdict say what the file says (interruption, divergence, feasibility).
   const ResultFile recorded = result_file_from_json(result, "the run");
-  const std::string table = table1_markdown(recorded);
+  const std::string table = tune_markdown(recorded);
   write_output(command.out_file, result.dump(2) + "\n", "--out");
   // The way out for gains that are not deployable, unless they were tuned for it already.
   const std::optional<Deployability> verdict = result_verdict(recorded);

@@ -1,4 +1,4 @@
-// The catalogue of bad inputs (README, "Bad input"): every flag of `tune` and `simulate`, every
+// The catalogue of bad inputs (docs/bad-input.md): every flag of `tune` and `simulate`, every
 // kind of bad scenario field and every kind of bad file. Each gets one line on stderr that names
 // the input, its value and the rule, exit status 2, and leaves the outputs as they were: no new
 // file anywhere in the test's folder, and the previous result untouched.
@@ -655,6 +655,9 @@ const char* const kAnalyzeFlagCases[][2] = {
     {"--robot {dir}/robot.json --out {dir}/robot.json", "--out = {dir}/robot.json: would replace the input --robot = {dir}/robot.json"},
     {"--out ''", "--out = \"\": must not be empty"},
     {"--budget 3", "The following arguments were not expected: 3 --budget"},
+    {"--gnuplot gp", "--gnuplot = gp: only used with --plot (it sets the program that draws the figures)"},
+    {"--plot {dir}/a_file", "--plot = {dir}/a_file: cannot write: is a regular file, not a folder"},
+    {"--plot {dir}/figs --gnuplot /nonexistent/gp", "gnuplot = \"/nonexistent/gp\": not found"},
 };
 
 INSTANTIATE_TEST_SUITE_P(Catalogue, AnalyzeFlag, ::testing::ValuesIn(rows<BadInput>(kAnalyzeFlagCases)));

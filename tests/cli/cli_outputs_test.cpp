@@ -59,7 +59,7 @@ TEST(CliOutputs, EveryFileOutputOfTuneIsWrittenThroughItsLink) {
   const auto result = nlohmann::json::parse(read_file(dir.file("real/out.json")));
   EXPECT_EQ(result["schema"], kResultSchema);
   const std::string markdown = read_file(dir.file("real/t.md"));
-  EXPECT_EQ(testing_support::table1_part(markdown), testing_support::table1_part(r.out));
+  EXPECT_EQ(testing_support::before_verdict(markdown), testing_support::before_verdict(r.out));
   EXPECT_THAT(markdown, HasSubstr("**Deployability of the optimum (ea):"));
   EXPECT_EQ(nlohmann::json::parse(read_file(dir.file("real/ck.json")))["schema"], kCheckpointSchema);
   EXPECT_EQ(gains_of(dir.file("real/best.json")), result["table1"]["optimal"]);
@@ -181,7 +181,7 @@ TEST(CliCommand, TheRecordedCommandRunsAgainWhenPastedIntoAShell) {
   EXPECT_EQ(repeatable_result(out), expected);
   EXPECT_EQ(nlohmann::json::parse(read_file(out))["command"], command);
   EXPECT_EQ(read_file(markdown), expected_markdown);
-  EXPECT_EQ(testing_support::table1_part(expected_markdown), testing_support::table1_part(first.out));
+  EXPECT_EQ(testing_support::before_verdict(expected_markdown), testing_support::before_verdict(first.out));
 }
 
 // ---- "-": standard output ----------------------------------------------------------------------
@@ -200,7 +200,7 @@ TEST(CliOutputs, OutDashWritesTheResultToStandardOutputAndNothingElse) {
   // --markdown -: Table 1 once, as the table a run prints, and the verdict as Markdown.
   const auto table = run_cli("--scenario line --budget 60 --quiet --out " + dir.file("t.json") + " --markdown -");
   ASSERT_EQ(table.exit_code, 0) << table.err;
-  EXPECT_EQ(testing_support::table1_part(table.out), testing_support::table1_part(to_file.out));
+  EXPECT_EQ(testing_support::before_verdict(table.out), testing_support::before_verdict(to_file.out));
   EXPECT_EQ(table.out.find("| Parameter |"), table.out.rfind("| Parameter |"));
   EXPECT_THAT(table.out, HasSubstr("**Deployability of the optimum (ea):"));
 }

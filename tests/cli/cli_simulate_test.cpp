@@ -50,10 +50,12 @@ TEST(CliSimulate, WritesTracesAndMetricsForAllScenarios) {
 // The tables of a simulate run, before its verdict. The verdict of `--gains paper` has one check
 // more than that of the same five numbers from elsewhere: whether they sit on a bound of the box
 // they were tuned in (the paper's box, known only by that name; docs/deploying.md).
-std::string before_verdict(const std::string& out) { return out.substr(0, out.find("Deployability of these gains")); }
+std::string tables_before_verdict(const std::string& out) {
+  return out.substr(0, out.find("Deployability of these gains"));
+}
 
 void expect_same_gains_verdict(const std::string& paper, const std::string& other) {
-  EXPECT_EQ(before_verdict(other), before_verdict(paper));
+  EXPECT_EQ(tables_before_verdict(other), tables_before_verdict(paper));
   EXPECT_THAT(paper, HasSubstr("FAIL  inside the box"));
   EXPECT_THAT(other, Not(HasSubstr("inside the box")));
   for (const char* check : {"FAIL  discrete phase margin: 5.804 deg", "FAIL  discrete Ms: 9.955",

@@ -121,14 +121,19 @@ inline CommandResult run_cli(const std::string& arguments, const std::string& st
 }
 
 // How many lines `text` has (its newlines).
-// What a tune run prints first (terminal) or writes first (--markdown): Table 1, up to the blank
-// line after it. The verdict follows it in two forms (lines on the terminal, a table in Markdown:
-// outputs/deployability_report.hpp), so the two outputs share this part exactly.
-inline std::string table1_part(const std::string& text) { return text.substr(0, text.find("\n\n")); }
+// What a tune run prints (terminal) or writes (--markdown) before the optimum's verdict: Table 1
+// and, for a robust job, its held-out validation. The verdict follows in two forms (lines on the
+// terminal, a table in Markdown: outputs/deployability_report.hpp); the two outputs share this part
+// exactly.
+inline std::string before_verdict(const std::string& text) {
+  std::string head = text.substr(0, text.find("Deployability of the optimum"));
+  if (head.ends_with("**")) head.resize(head.size() - 2);  // the Markdown's bold headline
+  return head;
+}
 
 inline std::int64_t line_count(const std::string& text) { return std::count(text.begin(), text.end(), '\n'); }
 
-// Whether `r` is the refusal of bad input (README, "Bad input"): exit status 2, nothing on
+// Whether `r` is the refusal of bad input (docs/bad-input.md): exit status 2, nothing on
 // stdout, and on stderr one line, starting "fopid_tune: " and containing `message`. Use as
 // EXPECT_TRUE(refused_in_one_line(r, "--budget = 0: must be >= 1")) << arguments.
 inline ::testing::AssertionResult refused_in_one_line(const CommandResult& r, const std::string& message) {
@@ -156,7 +161,7 @@ inline std::string shell_word(const std::string& text) {
   return out;
 }
 
-// A result file without what depends on how the run was executed (README, "Repeating a run").
+// A result file without what depends on how the run was executed (docs/files.md, "Repeating a run").
 inline nlohmann::json repeatable_part(nlohmann::json j) {
   j.erase("command");
   j.erase("threads");
