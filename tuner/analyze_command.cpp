@@ -1,8 +1,11 @@
 #include <iostream>
+#include <optional>
 
 #include "commands.hpp"
 #include "flag_checks.hpp"
+#include "interruptible_figures.hpp"
 #include "output_plan.hpp"
+#include "program.hpp"
 #include "fopid/analysis/stability.hpp"
 #include "fopid/control/gains.hpp"
 #include "fopid/outputs/deployability_report.hpp"
@@ -29,7 +32,7 @@ void add_analyze_command(CLI::App& app, AnalyzeCommand& command) {
       ->check(finite_number())
       ->capture_default_str();
   sub->add_option("--threads", command.threads, "threads for the probes (0: all cores)")
-      ->check(whole_number_of<int>())
+      ->check(whole_number_of<int>(threads_rule()))
       ->capture_default_str();
   sub->add_option("--out", command.out_file, "analysis JSON file (-: standard output)")->check(not_empty());
   sub->add_option("--markdown", command.markdown_file, "also write the tables as Markdown (-: standard output)")
@@ -47,20 +50,15 @@ void add_analyze_command(CLI::App& app, AnalyzeCommand& command) {
 namespace {
 
 // --plot: the figures of the analysis, drawn after its files are written; Ctrl-C while drawing
-// (`stop`, the command's) leaves no figure folder (exit status 130), the files stay complete.
-int draw_analysis_figures(const AnalyzeCommand& command, const AnalysisFigureSubject& subject,
-                          const StopOnSignal& stop) {
+// leaves no figure folder (exit status 130), the files stay complete.
+int draw_analysis_figures(const AnalyzeCommand& command, const AnalysisFigureSubject& subject) {
   PlotOptions options;
   options.gnuplot = command.gnuplot;
   options.what = "--plot";
-  options.stop_flag = &stop.flag();
-  try {
-    const std::vector<std::string> files = plot_analysis_figures(subject, command.plot_dir, options);
-    std::cerr << "wrote " << files.size() << " figures to " << command.plot_dir << "\n";
-  } catch (const PlotInterrupted& e) {
-    std::cerr << "fopid_tune: " << e.what() << "\n";
-    return kInterruptedStatus;
-  }
+  const std::optional<std::vector<std::string>> files = draw_unless_interrupted(
+      options, [&](const PlotOptions& o) { return plot_analysis_figures(subject, command.plot_dir, o); });
+  if (!files) return kInterruptedStatus;
+  std::cerr << "wrote " << files->size() << " figures to " << command.plot_dir << "\n";
   return 0;
 }
 
@@ -95,32 +93,41 @@ int run_analyze(const AnalyzeCommand& command, const std::string& command_line) 
   for (const std::string& file : scenario_files(command.model.scenario)) outputs.input("--scenario", file);
   outputs.check();
   print_warnings(run);
+  if (checks_only()) return 0;
 
-  const StopOnSignal stop;  // Ctrl-C: nothing written
-  const StabilityAnalysis analysis = analyze_stability(scenarios, gains, options, probe, true, threads);
-  const Deployability verdict = judge_deployability(judged, thresholds, threads);
+  const StopOnSignal stop;  // Ctrl-C: nothing written, within a second (the probes poll it)
+  SimOptions probed = options;
+  probed.stop = &stop.flag();
+  std::optional<StabilityAnalysis> analysis;
+  std::optional<Deployability> verdict;
+  try {
+    analysis = analyze_stability(scenarios, gains, probed, probe, true, threads);
+    // The verdict after the analysis; its own probes do not poll the stop (a second at most).
+    if (!stop.requested()) verdict = judge_deployability(judged, thresholds, threads);
+  } catch (const SimulationStopped&) {
+  }
   if (stop.requested()) {
     std::cerr << "fopid_tune: interrupted; nothing written\n";
     return kInterruptedStatus;
   }
-  nlohmann::json result = stability_to_json(analysis);
+  nlohmann::json result = stability_to_json(*analysis);
   result["schema"] = kAnalysisSchema;
   result["version"] = std::string(version());
   result["command"] = command_line;
   result["gains"] = gains_to_json(gains);
   result["controller"] = options.controller.to_json();
-  result["sample_time_s"] = analysis.sample_time_s;
+  result["sample_time_s"] = analysis->sample_time_s;
   result["probe_horizon_s"] = probe.horizon_s;
   result["settings"] = command.model.to_json(scenarios, options);
-  result["deployability"] = deployability_to_json(verdict);
+  result["deployability"] = deployability_to_json(*verdict);
   const std::string markdown =
-      stability_markdown(analysis, options) + "\n" + deployability_markdown(verdict, "these gains");
+      stability_markdown(*analysis, options) + "\n" + deployability_markdown(*verdict, "these gains");
+  // The tables first: an output that cannot be written then loses nothing the screen has not shown.
+  if (!outputs.uses_standard_output()) std::cout << markdown << std::flush;
   if (!command.out_file.empty()) write_output(command.out_file, result.dump(2) + "\n", "--out");
   if (!command.markdown_file.empty()) write_output(command.markdown_file, markdown, "--markdown");
-  if (!outputs.uses_standard_output()) std::cout << markdown;
   if (command.plot_dir.empty()) return 0;
-  return draw_analysis_figures(command, analysis_figures_of(gains, analysis.sample_time_s, scenarios, options, probe),
-                               stop);
+  return draw_analysis_figures(command, analysis_figures_of(gains, analysis->sample_time_s, scenarios, options, probe));
 }
 
 }  // namespace fopid::cli

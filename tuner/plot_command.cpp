@@ -2,12 +2,15 @@
 
 #include "commands.hpp"
 #include "flag_checks.hpp"
+#include "interruptible_figures.hpp"
 #include "output_plan.hpp"
+#include "program.hpp"
 #include "fopid/outputs/loop_figures.hpp"
 #include "fopid/outputs/plots.hpp"
 #include "fopid/outputs/study_figures.hpp"
 #include "fopid/outputs/study_file.hpp"
 #include "fopid/support/errors.hpp"
+#include "fopid/support/input_file.hpp"
 #include "fopid/tuning/paper_problem.hpp"
 #include "stop_signal.hpp"
 
@@ -26,21 +29,16 @@ const char* const kModelFlags[] = {"--scenario",      "--robot",      "--substep
 template <typename Draw>
 int draw_figures(const PlotCommand& command, PlotOptions& options, Draw draw) {
   require_gnuplot(options.gnuplot);
-  const StopOnSignal stop;
-  options.stop_flag = &stop.flag();
-  try {
-    const std::vector<std::string> files = draw(options);
-    std::cout << "wrote " << files.size() << " figures to " << command.out_dir << "\n";
-  } catch (const PlotInterrupted& e) {
-    std::cerr << "fopid_tune: " << e.what() << "\n";
-    return kInterruptedStatus;
-  }
+  if (checks_only()) return 0;
+  const std::optional<std::vector<std::string>> files = draw_unless_interrupted(options, draw);
+  if (!files) return kInterruptedStatus;
+  std::cout << "wrote " << files->size() << " figures to " << command.out_dir << "\n";
   return 0;
 }
 
 // The figures of a study file (study_figures.hpp), from its runs.
-int plot_study_file(const PlotCommand& command, PlotOptions& options) {
-  const StudyStatistics statistics = statistics_of(read_study_file(command.input_file));
+int plot_study_file(const PlotCommand& command, const nlohmann::json& file, PlotOptions& options) {
+  const StudyStatistics statistics = statistics_of(study_file_from_json(file, command.input_file));
   return draw_figures(command, options, [&](const PlotOptions& o) { return plot_study(statistics, command.out_dir, o); });
 }
 
@@ -92,13 +90,16 @@ int run_plot(const PlotCommand& command) {
                          " records the scenarios and settings it was made with)");
       }
     }
-    if (is_study_file(command.input_file)) return plot_study_file(command, options);
-    if (is_analysis_file(command.input_file)) {
-      // An analysis of `analyze`: the Bode and Nyquist figures of its gains.
-      return draw_figures(command, options,
-                          [&](const PlotOptions& o) { return plot_analysis_path(command.input_file, command.out_dir, o); });
+    // Read once: the file may be a pipe (plot <(...)).
+    const nlohmann::json file = read_json_file(command.input_file);
+    if (is_study_json(file)) return plot_study_file(command, file, options);
+    if (is_analysis_json(file)) {
+      // An analysis of `analyze`: the loop figures of its gains, and its probes.
+      return draw_figures(command, options, [&](const PlotOptions& o) {
+        return plot_analysis_figures(analysis_figures_of_file(file, command.input_file), command.out_dir, o);
+      });
     }
-    subject = figures_of_file(command.input_file);
+    subject = figures_of_json(file, command.input_file);
   } else {
     const RecordedController recorded = read_recorded_controller(command.gains, "--gains", paper_gains_names());
     check_simulation_gains(recorded.gains, "--gains");

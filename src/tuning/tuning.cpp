@@ -150,7 +150,6 @@ ParetoOutcome pareto_outcome(const TuneJob& job, const TuningProblem& simulator,
 void validate(const TuneJob& job, const TuningProblem& problem, TuneOutcome& outcome) {
   const std::vector<LabelledGains> sets = validation_gain_sets(job, outcome);
   const std::size_t draws = static_cast<std::size_t>(job.robust->validation_draws);
-  outcome.validation_draws = job.robust->validation_draws;
   outcome.validation.resize(sets.size());
   outcome.validation_controllers.resize(sets.size());
   std::vector<ControllerSettings> laws;  // in the order of their first set
@@ -158,6 +157,7 @@ void validate(const TuneJob& job, const TuningProblem& problem, TuneOutcome& out
     const ControllerSettings law = set.controller.value_or(job.simulation.controller);
     if (std::find(laws.begin(), laws.end(), law) == laws.end()) laws.push_back(law);
   }
+  std::size_t scored_draws = draws;  // the fewest any law's sets were scored on
   for (const ControllerSettings& law : laws) {
     std::vector<std::size_t> indices;
     std::vector<LabelledGains> subset;
@@ -166,19 +166,37 @@ void validate(const TuneJob& job, const TuningProblem& problem, TuneOutcome& out
       indices.push_back(i);
       subset.push_back(sets[i]);
     }
+    std::size_t law_scored = 0;
+    const ValidationProgress progress = [&](std::size_t done, std::size_t total) {
+      law_scored = done;
+      if (job.observer == nullptr) return true;
+      job.observer->validation_progress(done, total);
+      return done == total || !job.observer->stop_requested();
+    };
     std::vector<GainSetValidation> scored;
     if (law == job.simulation.controller) {
-      scored = validate_gain_sets(problem, job.draw_seed(), draws, subset);
+      scored = validate_gain_sets(problem, job.draw_seed(), draws, subset, progress);
     } else {
       SimOptions options = job.simulation;
       options.controller = law;
       const TuningProblem other(job.scenarios, options, job.threads, job.robust->uncertainty);
-      scored = validate_gain_sets(other, job.draw_seed(), draws, subset);
+      scored = validate_gain_sets(other, job.draw_seed(), draws, subset, progress);
     }
+    scored_draws = std::min(scored_draws, law_scored);
     for (std::size_t k = 0; k < indices.size(); ++k) {
       outcome.validation[indices[k]] = std::move(scored[k]);
       outcome.validation_controllers[indices[k]] = law;
     }
+  }
+  outcome.validation_requested = job.robust->validation_draws;
+  outcome.validation_draws = static_cast<std::int64_t>(scored_draws);
+  outcome.interrupted = scored_draws < draws;
+  // A stop keeps the draws scored until then when every set has the same ones (one law); sets
+  // under two laws stopped at different draws are not comparable, and none is kept.
+  if (scored_draws == 0 || (outcome.interrupted && laws.size() > 1)) {
+    outcome.validation.clear();
+    outcome.validation_controllers.clear();
+    outcome.validation_draws = 0;
   }
 }
 
@@ -271,7 +289,7 @@ TuneOutcome run_tune_job(const TuneJob& job) {
   // Checkpointing is one more observer of the runs, beside the caller's.
   std::optional<CheckpointWriter> checkpoints;
   if (!job.checkpoint_file.empty()) {
-    checkpoints.emplace(job.checkpoint_file, job_identity_json(job), completed);
+    checkpoints.emplace(job.checkpoint_file, job_identity_json(job), completed, job.warn);
   }
   ObserverList observers{job.observer, checkpoints ? &*checkpoints : nullptr};
 
