@@ -8,6 +8,7 @@
 #include "program.hpp"
 #include "fopid/analysis/stability.hpp"
 #include "fopid/control/gains.hpp"
+#include "fopid/outputs/deployability_report.hpp"
 #include "fopid/outputs/loop_figures.hpp"
 #include "fopid/outputs/plots.hpp"
 #include "fopid/outputs/stability_report.hpp"
@@ -36,6 +37,7 @@ void add_analyze_command(CLI::App& app, AnalyzeCommand& command) {
   sub->add_option("--out", command.out_file, "analysis JSON file (-: standard output)")->check(not_empty());
   sub->add_option("--markdown", command.markdown_file, "also write the tables as Markdown (-: standard output)")
       ->check(not_empty());
+  command.verdict.add_to(*sub);
   sub->add_option("--plot", command.plot_dir,
                   "also draw the Bode, Nyquist and probe figures into this folder (PNG and SVG, gnuplot)")
       ->check(not_empty());
@@ -79,6 +81,8 @@ int run_analyze(const AnalyzeCommand& command, const std::string& command_line) 
   for (const Scenario& s : scenarios) probe.validate(s);
   const int threads = resolve_thread_count(command.threads, "TuningProblem::threads");
   common_sample_time(scenarios, "--scenario");
+  const DeploymentThresholds thresholds = command.verdict.deployment();
+  const DeploymentCase judged{scenarios, options, gains, tuned_box(command.gains), std::nullopt, std::nullopt};
   check_plot_program(command.plot_dir, command.gnuplot, command.gnuplot_option->count());
   OutputPlan outputs;
   if (!command.out_file.empty()) outputs.file("--out", command.out_file);
@@ -95,8 +99,11 @@ int run_analyze(const AnalyzeCommand& command, const std::string& command_line) 
   SimOptions probed = options;
   probed.stop = &stop.flag();
   std::optional<StabilityAnalysis> analysis;
+  std::optional<Deployability> verdict;
   try {
     analysis = analyze_stability(scenarios, gains, probed, probe, true, threads);
+    // The verdict after the analysis; its own probes do not poll the stop (a second at most).
+    if (!stop.requested()) verdict = judge_deployability(judged, thresholds, threads);
   } catch (const SimulationStopped&) {
   }
   if (stop.requested()) {
@@ -112,7 +119,9 @@ int run_analyze(const AnalyzeCommand& command, const std::string& command_line) 
   result["sample_time_s"] = analysis->sample_time_s;
   result["probe_horizon_s"] = probe.horizon_s;
   result["settings"] = command.model.to_json(scenarios, options);
-  const std::string markdown = stability_markdown(*analysis, options);
+  result["deployability"] = deployability_to_json(*verdict);
+  const std::string markdown =
+      stability_markdown(*analysis, options) + "\n" + deployability_markdown(*verdict, "these gains");
   // The tables first: an output that cannot be written then loses nothing the screen has not shown.
   if (!outputs.uses_standard_output()) std::cout << markdown << std::flush;
   if (!command.out_file.empty()) write_output(command.out_file, result.dump(2) + "\n", "--out");

@@ -5,6 +5,7 @@
 #include "flag_checks.hpp"
 #include "output_plan.hpp"
 #include "fopid/control/gains.hpp"
+#include "fopid/outputs/deployability_report.hpp"
 #include "fopid/outputs/draw_report.hpp"
 #include "fopid/outputs/simulation_report.hpp"
 #include "fopid/support/atomic_file.hpp"
@@ -46,6 +47,7 @@ void add_simulate_command(CLI::App& app, SimulateCommand& command) {
           ->check(whole_number_of<int>(threads_rule()))
           ->capture_default_str();
   command.rank_timeout_option = add_rank_timeout_flag(*sub, command.rank_timeout_s);
+  command.verdict.add_to(*sub);
 }
 
 namespace {
@@ -70,8 +72,9 @@ std::uint64_t draw_seed(const SimulateCommand& command, const ModelRun& run, con
 
 // The gains on N validation draws: the summary on stdout, draws.csv and draws.json in --out.
 // Ctrl-C stops after the current chunk of draws; the draws scored until then are printed and
-// written, marked interrupted (none scored: nothing written).
-int run_simulate_draws(const SimulateCommand& command, const Gains& gains, const ModelRun& run, const std::string& source) {
+// written, marked interrupted (none scored: nothing written), without a verdict (it needs them all).
+int run_simulate_draws(const SimulateCommand& command, const Gains& gains, const ModelRun& run, const std::string& source,
+                       const DeploymentThresholds& thresholds) {
   const std::vector<Scenario>& scenarios = run.scenarios;
   const SimOptions& options = run.options;
   const UncertaintySet& set = *run.uncertainty;
@@ -98,14 +101,24 @@ int run_simulate_draws(const SimulateCommand& command, const Gains& gains, const
   line.finish();
   if (scored.costs.empty()) return interrupted();
   const bool cut = scored.costs.size() < requested;
+  std::optional<Deployability> verdict;
+  if (!cut) {
+    const DeploymentCase judged{scenarios, options, gains, tuned_box(command.gains), set,
+                                HeldOutScore{draws, scored.summary.worst, scored.diverged_fraction}};
+    verdict = judge_deployability(judged, thresholds, problem.threads());
+    if (stop.requested()) return interrupted();
+  }
   // The table first: a folder that cannot be written then loses nothing the screen has not shown.
   std::cout << "Gains: " << to_string(gains) << "\nUncertainty: " << set.file << ", seed " << seed
             << ", validation stream\n\n"
-            << draw_summary_table(scored) << std::flush;
+            << draw_summary_table(scored) << (verdict ? "\n" + deployability_text(*verdict, "these gains") : "")
+            << std::flush;
   if (folder) {
     folder->write("draws.csv", draw_costs_csv(scored));
     nlohmann::json settings = command.model.to_json(scenarios, options);
-    folder->write("draws.json", draw_summary_json(scored, set, seed, settings, requested).dump(2) + "\n");
+    nlohmann::json summary = draw_summary_json(scored, set, seed, settings, requested);
+    if (verdict) summary["deployability"] = deployability_to_json(*verdict);
+    folder->write("draws.json", summary.dump(2) + "\n");
     folder->commit();
   }
   if (!cut) return 0;
@@ -134,6 +147,7 @@ int run_simulate(const SimulateCommand& command) {
     }
   }
   resolve_thread_count(command.threads, "--threads");
+  const DeploymentThresholds thresholds = command.verdict.deployment();
   if (!command.out_dir.empty()) {
     // "-", a device or a file as the folder, and a device, FIFO or folder where one of its files
     // goes: refused now, before the simulations (OutputFolder makes the folder).
@@ -148,7 +162,7 @@ int run_simulate(const SimulateCommand& command) {
       check_replaceable_file(command.out_dir + "/metrics.json", "--out");
     }
   }
-  if (set) return run_simulate_draws(command, gains, model_run, recorded.source);
+  if (set) return run_simulate_draws(command, gains, model_run, recorded.source, thresholds);
   print_warnings(model_run);
   if (checks_only()) return 0;
   const StopOnSignal stop;  // Ctrl-C: nothing written
@@ -169,12 +183,17 @@ int run_simulate(const SimulateCommand& command) {
   } catch (const SimulationStopped&) {
     return interrupted();
   }
+  const DeploymentCase judged{scenarios, base, gains, tuned_box(command.gains), std::nullopt, std::nullopt};
+  const Deployability verdict = judge_deployability(judged, thresholds, 1);
+  if (stop.requested()) return interrupted();
   // The table first: a folder that cannot be written then loses nothing the screen has not shown.
-  std::cout << "Gains: " << to_string(gains) << "\n\n" << metrics_table(runs, base.criterion) << std::flush;
+  std::cout << "Gains: " << to_string(gains) << "\n\n"
+            << metrics_table(runs, base.criterion) << "\n"
+            << deployability_text(verdict, "these gains") << std::flush;
   if (folder) {
     for (const ScenarioRun& run : runs) folder->write(run.id + ".csv", trace_csv(run.result.trace));
-    const nlohmann::json metrics =
-        simulation_metrics_json(gains, command.model.to_json(scenarios, base), runs);
+    nlohmann::json metrics = simulation_metrics_json(gains, command.model.to_json(scenarios, base), runs);
+    metrics["deployability"] = deployability_to_json(verdict);
     folder->write("metrics.json", metrics.dump(2) + "\n");
     folder->commit();
   }

@@ -9,9 +9,13 @@
 #include "flag_names.hpp"
 #include "mpi_startup.hpp"
 #include "output_plan.hpp"
+#include "fopid/outputs/deployability_report.hpp"
+#include "fopid/outputs/recorded_controller.hpp"
+#include "fopid/outputs/result_file.hpp"
 #include "program.hpp"
 #include "progress_line.hpp"
 #include "fopid/outputs/results.hpp"
+#include "fopid/outputs/table1.hpp"
 #include "fopid/support/errors.hpp"
 #include "fopid/tuning/checkpoint.hpp"
 #include "fopid/tuning/fixed_parameters.hpp"
@@ -50,6 +54,12 @@ class TuneObserver final : public RunObserver {
 };
 
 void warn(const std::string& message) { std::cerr << "fopid_tune: warning: " << message << "\n"; }
+
+// The one line that tells a user of gains that are not deployable how to get gains that are.
+std::string deployable_hint() {
+  return "To tune gains that pass every check: add --deployable (the offset-point law, the default uncertainty "
+         "set, these checks as constraints; docs/deploying.md).\n";
+}
 
 // A budget that only pays for the first batch searches nothing: the first generation of the EA
 // and of pagmo's optimisers is their initial population (the initial point and random points),
@@ -113,6 +123,7 @@ void add_tune_command(CLI::App& app, TuneCommand& command) {
   CLI::App* sub = app.add_subcommand(
       "tune", "tune (Kp, Ki, Kd, a, b) by evolutionary search (the default command)");
   command.model.add_to(*sub);
+  command.controller_option = sub->get_option("--controller");
   sub->add_option("--budget", command.budget, "evaluations per optimiser run (exactly)")
       ->check(whole_number_of<std::int64_t>(whole_number_rule(1, kMaxBudget)))
       ->capture_default_str();
@@ -161,8 +172,9 @@ void add_tune_command(CLI::App& app, TuneCommand& command) {
       ->check(not_empty());
   sub->add_flag("--quiet", command.quiet, "no progress line on stderr");
   command.robust.add_to(*sub, /*validation=*/true, /*draw_seed=*/true);
-  sub->add_flag("--require-stable", command.require_stable,
-                "every scenario's long-horizon probe must be stable (a probe per candidate: slow)");
+  command.require_stable_option =
+      sub->add_flag("--require-stable", command.require_stable,
+                    "every scenario's long-horizon probe must be stable (a probe per candidate: slow)");
   command.min_phase_margin_option =
       sub->add_option("--min-phase-margin", command.min_phase_margin_deg,
                       "smallest discrete phase margin in degrees, in (0, 90]")
@@ -172,9 +184,22 @@ void add_tune_command(CLI::App& app, TuneCommand& command) {
           ->check(finite_number());
   command.probe_horizon_option =
       sub->add_option("--probe-horizon", command.probe_horizon_s,
-                      "--require-stable: seconds of each probe, in [100, 100000]")
+                      "--require-stable: seconds of each probe, in [100, 100000] (--deployable: 1000)")
           ->check(finite_number())
           ->capture_default_str();
+  command.max_torque_option =
+      sub->add_option("--max-torque", command.max_torque_N_m,
+                      "largest wheel torque (N m) the gains may demand once each run has settled (after the "
+                      "verdict's settle_time_s), on the runs as tuned")
+          ->check(finite_number());
+  command.max_steady_error_option =
+      sub->add_option("--max-steady-error", command.max_steady_error_m,
+                      "largest position error (m) of each run after its settle time, on the runs as tuned")
+          ->check(finite_number());
+  sub->add_flag("--deployable", command.deployable,
+                "tune gains to deploy: the offset-point law, the default uncertainty set with held-out validation, "
+                "the robot's torque limit, and the deployability verdict's checks as constraints (docs/deploying.md)");
+  command.verdict.add_to(*sub);
   add_tune_output_flags(*sub, command);
 }
 
@@ -199,17 +224,26 @@ int run_tune(const TuneCommand& command, const std::string& command_line) {
   if (command.min_phase_margin_option->count() > 0) job.constraints.min_phase_margin_deg = command.min_phase_margin_deg;
   if (command.max_sensitivity_option->count() > 0) job.constraints.max_sensitivity = command.max_sensitivity;
   job.constraints.probe_horizon_s = command.probe_horizon_s;
-  if (command.probe_horizon_option->count() > 0 && !command.require_stable) {
+  if (command.max_torque_option->count() > 0) job.constraints.max_torque_N_m = command.max_torque_N_m;
+  if (command.max_steady_error_option->count() > 0) job.constraints.max_steady_error_m = command.max_steady_error_m;
+  if (command.probe_horizon_option->count() > 0 && !command.require_stable && !command.deployable) {
     throw InputError("--probe-horizon = " + command.probe_horizon_option->as<std::string>() +
-                     ": only used with --require-stable (it sets the probes' horizon); give --require-stable too, "
-                     "or leave it out");
+                     ": only used with --require-stable or --deployable (it sets the probes' horizon); give one of "
+                     "them too, or leave it out");
   }
+  job.deployment = command.verdict.deployment();
+  job.constraints.settle_time_s = job.deployment.settle_time_s;
   job.checkpoint_file = command.checkpoint_file;
-  job.robust = command.robust.settings(command.model.uncertainty_set(job.scenarios));
+  job.robust = command.robust.settings(deployable_uncertainty(command, job.scenarios));
+  apply_deployable_preset(command, job);
   for (const std::string& file : command.robust.validate_gains) {
-    const Gains gains = parse_gains(file, "--validate-gains", {});
-    check_simulation_gains(gains, "--validate-gains " + file);
-    job.validate_gains.push_back({file, gains});
+    // A file that records its controller (a result, a metrics or an exported gains file) is
+    // validated under the law it was tuned with; plain gains under the job's.
+    const RecordedController recorded = read_recorded_controller(file, "--validate-gains");
+    check_simulation_gains(recorded.gains, "--validate-gains " + file);
+    std::optional<ControllerSettings> law;
+    if (recorded.spec) law = recorded.spec->options.controller;
+    job.validate_gains.push_back({file, recorded.gains, law});
   }
   if (!command.objectives.empty()) {
     const TrackingEffortObjectives objectives = parse_objectives(command.objectives, "--objectives");
@@ -269,12 +303,23 @@ int run_tune(const TuneCommand& command, const std::string& command_line) {
     std::cerr << "fopid_tune: interrupted before any evaluation; nothing written\n";
     return kInterruptedStatus;
   }
-  const std::string table = tune_markdown(job, outcome);
   const nlohmann::json result = tune_result_json(job, outcome, command_line);
-  // Table 1 first, so that a result that cannot be written is at least on the screen.
-  if (!outputs.uses_standard_output()) std::cout << table << std::flush;
+  // Table 1 and the verdict say what the file says (interruption, divergence, feasibility).
+  const ResultFile recorded = result_file_from_json(result, "the run");
+  const std::string table = tune_markdown(recorded);
+  // The way out for gains that are not deployable, unless they were tuned for it already.
+  const std::optional<Deployability> verdict = result_verdict(recorded);
+  const bool hint = !command.deployable && verdict && !verdict->deployable;
+  // Table 1 and the verdict first, so that a result that cannot be written is at least on the screen.
+  if (!outputs.uses_standard_output()) {
+    std::cout << table << "\n" << result_verdict_text(recorded) << (hint ? deployable_hint() : "") << std::flush;
+  }
   const bool written = write_output(command.out_file, result.dump(2) + "\n", "--out");
-  if (!command.markdown_file.empty()) write_output(command.markdown_file, table, "--markdown");
+  if (!command.markdown_file.empty()) {
+    write_output(command.markdown_file,
+                 table + "\n" + result_verdict_markdown(recorded) + (hint ? "\n" + deployable_hint() : ""),
+                 "--markdown");
+  }
   if (!command.quiet) {
     for (const OptimizerRun& run : outcome.runs) std::cerr << run.result.brief_report() << "\n";
     if (const std::string traffic = mpi_traffic_summary(); !traffic.empty()) std::cerr << traffic << "\n";

@@ -5,10 +5,12 @@
 
 #include <algorithm>
 #include <functional>
+#include <optional>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 
+#include "fopid/outputs/deployability_report.hpp"
 #include "fopid/outputs/plots.hpp"
 #include "fopid/outputs/result_status.hpp"
 #include "fopid/outputs/table1.hpp"
@@ -188,6 +190,7 @@ struct Section {
   const ReportInput* input;
   Resimulated sims;
   std::string stem;
+  std::optional<Deployability> verdict;  // result_verdict: judged once (older files are judged here)
 };
 
 std::string scenario_table(const Section& section, double settle) {
@@ -324,8 +327,17 @@ bool reproduces_the_paper(const ResultFile& r) {
          !r.pareto;
 }
 
-// A section's heading: "Table 1" only for a reproduction (the table the paper's Table 1 is).
-std::string heading(const ResultFile& r) {
+// A section's heading: "Gains to deploy" for gains that pass every deployability check (they are
+// the ones to put on a robot); "Table 1" only for a reproduction (the table the paper's Table 1 is).
+std::string heading(const Section& s) {
+  const ResultFile& r = s.input->result;
+  if (s.verdict && s.verdict->deployable) {
+    return "Gains to deploy: every deployability check passed (" +
+           (r.robust ? "tuned for an uncertainty set, " + r.robust->risk.to_string() + " over " +
+                           std::to_string(r.robust->samples) + " draws, " + limit_text(r)
+                     : limit_text(r)) +
+           ")";
+  }
   const bool offset_point = r.options.controller.structure == ControlStructure::offset_point;
   const std::string law = offset_point ? " of the offset-point controller" : "";
   // A robust result's robot is the uncertainty set's (its draws' limits), not the nominal one's.
@@ -405,12 +417,19 @@ std::string results_report(const std::vector<ReportInput>& inputs, const ReportO
   if (inputs.empty()) throw InputError("report: no result file given");
   check_distinct(inputs);
   std::vector<Section> sections;
-  for (const ReportInput& in : inputs) sections.push_back({&in, resimulate(in.result), stem_of(in.path)});
+  for (const ReportInput& in : inputs) {
+    sections.push_back({&in, resimulate(in.result), stem_of(in.path), result_verdict(in.result)});
+  }
   const auto reproduction = [](const ReportInput& in) { return reproduces_the_paper(in.result); };
   const bool all_reproduce = std::all_of(inputs.begin(), inputs.end(), reproduction);
   const bool any_reproduces = std::any_of(inputs.begin(), inputs.end(), reproduction);
+  const bool to_deploy =
+      std::any_of(sections.begin(), sections.end(), [](const Section& s) { return s.verdict && s.verdict->deployable; });
 
   std::string out = all_reproduce    ? "# Results: the paper's Table 1 and figures, reproduced\n\n"
+                    : to_deploy && any_reproduces
+                        ? "# Results: gains to deploy, and the paper's Table 1 and figures reproduced\n\n"
+                    : to_deploy      ? "# Tuning results: gains to deploy, costs and figures\n\n"
                     : any_reproduces ? "# Results: the paper's Table 1 and figures reproduced, and tunings beyond it\n\n"
                                      : "# Tuning results: gains, costs and figures\n\n";
   out += "This file is generated";
@@ -426,7 +445,7 @@ std::string results_report(const std::vector<ReportInput>& inputs, const ReportO
            "draw them with `fopid_tune plot FILE --out DIR/STEM` and give `--figures DIR`.\n\n";
   }
   for (const Section& s : sections) {
-    out += "- [" + heading(s.input->result) + "](#" + anchor_of(s.stem) + ") — `" + s.input->path + "`" +
+    out += "- [" + heading(s) + "](#" + anchor_of(s.stem) + ") — `" + s.input->path + "`" +
            (result_interrupted(s.input->result) ? " (interrupted)" : "") + "\n";
   }
   out += "- [How this compares with the paper](#comparison)\n\n";
@@ -434,7 +453,7 @@ std::string results_report(const std::vector<ReportInput>& inputs, const ReportO
   bool lemniscate_position_missed = false;
   for (const Section& s : sections) {
     const ResultFile& r = s.input->result;
-    out += "<a id=\"" + anchor_of(s.stem) + "\"></a>\n\n## " + heading(r) +
+    out += "<a id=\"" + anchor_of(s.stem) + "\"></a>\n\n## " + heading(s) +
            (result_interrupted(r) ? " (interrupted)" : "") + "\n\n";
     out += "From `" + s.input->path + "`, made by `" + r.command + "`: " + count_of(r.scenarios.size(), "scenario") +
            " (" + ids_text(r) + "), cost " + upper(to_string(r.options.criterion)) +
@@ -446,6 +465,10 @@ std::string results_report(const std::vector<ReportInput>& inputs, const ReportO
              "before the stop, not the results of the searches asked for.\n\n";
     }
     out += table1_markdown(r) + "\n";
+    out += result_verdict_markdown(r) + "\n";
+    if (s.verdict && !s.verdict->deployable) {
+      out += "How to tune gains that pass every check: docs/deploying.md (the deployable preset).\n\n";
+    }
     out += robust_report_section(r, image_of(s, options));
     out += pareto_report_section(r, image_of(s, options));
     out += "Per scenario: the cost (" + upper(to_string(r.options.criterion)) +

@@ -30,8 +30,10 @@ SimResult simulate_controller(const CompiledScenario& compiled, const Controller
     const WheelTorques tau = controller(ref, state);
     cost.add_effort(tau.right, tau.left);
     if (options.record_trace) {
+      // The controller function clips inside: its demand is not seen here, so the applied torques stand for it.
       result.trace.push_back({static_cast<double>(k) * scenario.sample_time_s, ref.q[0], ref.q[1], ref.q[2], state.x,
-                              state.y, state.theta, e[0], e[1], e[2], state.v, state.omega, tau.right, tau.left});
+                              state.y, state.theta, e[0], e[1], e[2], state.v, state.omega, tau.right, tau.left,
+                              tau.right, tau.left});
     }
     if (k + 1 < samples) plant.advance(state, tau, compiled.disturbance_at_sample(k), h, scenario.substeps);
   }

@@ -90,7 +90,8 @@ TEST(CliRobust, TheHeldOutValidationIsPrintedAfterTable1AndInTheMarkdown) {
   const auto r = run_cli("--scenario line --budget 40 --uncertainty default --samples 2 --validate 20 --quiet --out " +
                          dir.file("r.json") + " --markdown " + dir.file("r.md"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(read_file(dir.file("r.md")), r.out);  // the terminal shows what --markdown holds
+  // The terminal shows what --markdown holds (the verdict in its own form after it).
+  EXPECT_EQ(testing_support::before_verdict(read_file(dir.file("r.md"))), testing_support::before_verdict(r.out));
   const std::size_t table1 = r.out.find("| Optimal value (ea) |");
   const std::size_t heldout = r.out.find("Held-out validation: 20 draws of the validation stream (draw seed 1)");
   ASSERT_NE(table1, std::string::npos) << r.out;

@@ -121,6 +121,16 @@ inline CommandResult run_cli(const std::string& arguments, const std::string& st
 }
 
 // How many lines `text` has (its newlines).
+// What a tune run prints (terminal) or writes (--markdown) before the optimum's verdict: Table 1
+// and, for a robust job, its held-out validation. The verdict follows in two forms (lines on the
+// terminal, a table in Markdown: outputs/deployability_report.hpp); the two outputs share this part
+// exactly.
+inline std::string before_verdict(const std::string& text) {
+  std::string head = text.substr(0, text.find("Deployability of the optimum"));
+  if (head.ends_with("**")) head.resize(head.size() - 2);  // the Markdown's bold headline
+  return head;
+}
+
 inline std::int64_t line_count(const std::string& text) { return std::count(text.begin(), text.end(), '\n'); }
 
 // Whether `r` is the refusal of bad input (docs/bad-input.md): exit status 2, nothing on

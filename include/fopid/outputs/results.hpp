@@ -46,6 +46,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "fopid/outputs/result_file.hpp"
 #include "fopid/tuning/tuning.hpp"
 
 namespace fopid {
@@ -71,5 +72,7 @@ nlohmann::json tune_result_json(const TuneJob& job, const TuneOutcome& outcome,
 // p90, CVaR90, worst and diverged share), or a line saying that it was not validated. Needs at
 // least one run.
 std::string tune_markdown(const TuneJob& job, const TuneOutcome& outcome);
+// The same of a result file read back (tune_result_json's, as `tune` prints it).
+std::string tune_markdown(const ResultFile& result);
 
 }  // namespace fopid
