@@ -7,9 +7,12 @@
 #include <string>
 #include <vector>
 
+#include "fopid/control/siso_controller.hpp"
 #include "fopid/model/scenario.hpp"
+#include "fopid/model/siso_plant.hpp"
 #include "fopid/model/uncertainty.hpp"
 #include "fopid/sim/simulate.hpp"
+#include "fopid/sim/siso_simulate.hpp"
 #include "fopid/tuning/robust_settings.hpp"
 #include "fopid/tuning/study.hpp"
 
@@ -31,6 +34,8 @@ struct ModelFlags {
   CLI::Option* substeps_option = nullptr;
   CLI::Option* tau_max_option = nullptr;
   CLI::Option* criterion_option = nullptr;  // given or not (tune --objectives names a criterion too)
+  CLI::Option* controller_option = nullptr;  // given or not (with --plant its default is fopid)
+  CLI::Option* error_cap_option = nullptr;   // given or not (with --plant its default is SisoOptions')
 
   void add_to(CLI::App& command);
   // The selected scenarios with --robot, --substeps and --tau-max applied. Throws InputError.
@@ -46,6 +51,42 @@ struct ModelFlags {
   // the flag is given (refused rather than ignored: a user who gives a set expects it to count).
   void refuse_uncertainty(const std::string& why) const;
 };
+
+// --plant and the flags of a plant's loop (plant_flags.cpp): with --plant, a command runs a
+// transfer-function plant (docs/plants.md) instead of the robot; --controller then names the
+// plant controller's form (fopid, the default, or fopid_series) and --criterion and --error-cap
+// keep their meaning (the cap's default becomes SisoOptions'). The robot's flags are refused with
+// --plant and these without it (check_mode), before any work.
+struct PlantFlags {
+  std::string plant;            // --plant: a built-in name, a plant .json file or an expression in s
+  std::string task = "setpoint";  // --task: setpoint, load or both
+  double horizon_s = 0.0;       // --horizon; not given: docs/plants.md's default
+  double sample_time_s = 0.0;   // --sample-time; not given: the default
+  double derivative_filter_s = 0.0;  // --derivative-filter (fopid); not given: none
+  CLI::App* command = nullptr;
+  CLI::Option* plant_option = nullptr;
+  std::vector<CLI::Option*> loop_options;  // --task, --horizon, --sample-time, --derivative-filter
+
+  void add_to(CLI::App& command);
+  bool given() const { return plant_option->count() > 0; }
+  // With --plant: the first of `robot_only` given is refused ("--scenario = "circle": a flag of the
+  // robot, not of --plant …"), and --controller must name a plant form; without --plant, a flag of
+  // the plant's loop given is refused so, and a plant form in --controller too. Throws InputError.
+  void check_mode(const ModelFlags& model, const std::vector<std::string>& robot_only) const;
+  // The plant and its tasks' scenarios (setpoint, load, or both in that order). Throws InputError.
+  std::vector<SisoScenario> scenarios() const;
+  // The loop's options from --controller, --derivative-filter, --criterion and --error-cap.
+  SisoOptions options(const ModelFlags& model) const;
+};
+
+// The controller of `gains_text` (--gains: Kp=..,Ki=.. of the spec's form, or its five values),
+// which must have been given: the robot's default, paper, names no plant's gains. Throws InputError.
+SisoController plant_gains(const PlantFlags& plant, const std::string& gains_text, const SisoControllerSpec& spec);
+// The plant as the terminal shows it: "fluid_tank: 66.16*exp(-1.93*s)/(…)", limits after it.
+std::string plant_label(const SisoPlant& plant);
+
+// The robot's flags of ModelFlags, which PlantFlags::check_mode refuses with --plant.
+const std::vector<std::string>& robot_model_flags();
 
 // --samples and --risk (tune, eval, study), with `validation` --validate and --validate-gains
 // (tune), and with `draw_seed` --draw-seed (tune, study; eval's --seed is its draws' seed): they
@@ -67,6 +108,7 @@ struct RobustFlags {
 
 struct SimulateCommand {
   ModelFlags model;
+  PlantFlags plant;
   std::string gains = "paper";
   std::string out_dir;
   std::int64_t draws = 0;  // --draws N: N validation-stream draws of --uncertainty (0: one nominal run)
@@ -192,6 +234,7 @@ int run_eval(const EvalCommand& command);
 // `fopid_tune analyze --gains G [model flags] --out FILE`: loop margins and long-horizon probes.
 struct AnalyzeCommand {
   ModelFlags model;
+  PlantFlags plant;
   std::string gains = "paper";
   double probe_horizon_s = 3600.0;
   int threads = 0;  // 0: all cores

@@ -10,7 +10,7 @@ namespace {
 
 // Every library field a flag sets, with that flag. The library's messages name these fields
 // (and only these) with their "Type::member" names.
-constexpr std::array<std::pair<std::string_view, std::string_view>, 46> kFlagOfField = {{
+constexpr std::array<std::pair<std::string_view, std::string_view>, 49> kFlagOfField = {{
     {"RunOptions::budget", "--budget"},
     {"RunOptions::population", "--population"},
     {"RunOptions::initial", "--initial"},
@@ -24,6 +24,9 @@ constexpr std::array<std::pair<std::string_view, std::string_view>, 46> kFlagOfF
     {"MpiEvaluator::threads", "--threads"},
     {"MpiEvaluator::answer_timeout_s", "--rank-timeout"},
     {"SimOptions::error_cap", "--error-cap"},
+    {"SisoOptions::error_cap", "--error-cap"},
+    {"SisoTiming::horizon_s", "--horizon"},
+    {"SisoTiming::sample_time_s", "--sample-time"},
     {"ControllerSettings::lookahead_m", "--lookahead"},
     {"ProbeSettings::horizon_s", "--probe-horizon"},
     {"StabilityConstraints::min_phase_margin_deg", "--min-phase-margin"},

@@ -43,14 +43,17 @@ void ModelFlags::add_to(CLI::App& command) {
                      "oustaloup: band high end, rad/s")
       ->check(finite_number())
       ->capture_default_str();
-  command.add_option("--controller", controller,
+  controller_option = command.add_option("--controller", controller,
                      "control law: paper (the paper's computed torque on the axle point) or "
-                     "offset_point (exact linearisation of a point --lookahead ahead of the axle)")
+                     "offset_point (exact linearisation of a point --lookahead ahead of the axle); with --plant: "
+                     "fopid (default) or fopid_series")
       ->capture_default_str();
   command.add_option("--lookahead", lookahead_m, "offset_point: look-ahead l in m, > 0")
       ->check(finite_number())
       ->capture_default_str();
-  command.add_option("--error-cap", error_cap, "cap on |e| and divergence threshold (m, rad)")
+  error_cap_option = command.add_option("--error-cap", error_cap,
+                                        "cap on |e| and divergence threshold (m, rad; with --plant: the "
+                                        "plant output's units, default 1000)")
       ->check(finite_number())
       ->capture_default_str();
   command.add_option("--uncertainty", uncertainty,

@@ -7,6 +7,7 @@
 #include "fopid/control/gains.hpp"
 #include "fopid/outputs/draw_report.hpp"
 #include "fopid/outputs/simulation_report.hpp"
+#include "fopid/outputs/siso_report.hpp"
 #include "fopid/support/atomic_file.hpp"
 #include "fopid/support/errors.hpp"
 #include "fopid/support/output_folder.hpp"
@@ -22,13 +23,16 @@ void add_simulate_command(CLI::App& app, SimulateCommand& command) {
   CLI::App* sub = app.add_subcommand(
       "simulate", "simulate the closed loop for given gains; write traces and metrics");
   command.model.add_to(*sub);
+  command.plant.add_to(*sub);
   sub->add_option("--gains", command.gains,
                   "paper (Table-1 optimum), initial, Kp=..,Ki=..,Kd=..,a=..,b=.., the five values Kp,Ki,Kd,a,b, "
-                  "or a JSON file (gains, a result of tune, or a metrics file of simulate)")
+                  "or a JSON file (gains, a result of tune, or a metrics file of simulate); with --plant: "
+                  "Kp=..,Ki=..,Kd=..,a=..,b=.. (fopid) or Kp=..,Ti=..,Td=..,nu=..,N=.. (fopid_series), or the "
+                  "five values in that order")
       ->capture_default_str();
   sub->add_option("--out", command.out_dir,
-                  "folder for <scenario>.csv and metrics.json (none: print the table only); the files an "
-                  "earlier simulate wrote there and this one does not are removed")
+                  "folder for <scenario>.csv (with --plant: <task>.csv) and metrics.json (none: print the table "
+                  "only); the files an earlier simulate wrote there and this one does not are removed")
       ->check(not_empty());
   command.draws_option =
       sub->add_option("--draws", command.draws,
@@ -84,8 +88,50 @@ int run_simulate_draws(const SimulateCommand& command, const Gains& gains, const
   return 0;
 }
 
+// The simulate flags of the robot alone, refused with --plant.
+std::vector<std::string> simulate_robot_flags() {
+  std::vector<std::string> flags = robot_model_flags();
+  flags.insert(flags.end(), {"--draws", "--seed", "--threads", "--rank-timeout"});
+  return flags;
+}
+
+// simulate --plant: every task of the plant under the given gains; the table on stdout, the
+// traces and metrics.json in --out.
+int run_simulate_plant(const SimulateCommand& command) {
+  const std::vector<SisoScenario> scenarios = command.plant.scenarios();
+  const SisoOptions base = command.plant.options(command.model);
+  const SisoController controller = plant_gains(command.plant, command.gains, base.controller);
+  if (!command.out_dir.empty()) {
+    OutputPlan outputs;
+    outputs.folder("--out", command.out_dir, /*create=*/false);
+    outputs.check();
+    for (const SisoScenario& s : scenarios) check_replaceable_file(command.out_dir + "/" + std::string(to_string(s.task)) + ".csv", "--out");
+    check_replaceable_file(command.out_dir + "/metrics.json", "--out");
+  }
+  const StopOnSignal stop;  // Ctrl-C: nothing written
+  std::optional<OutputFolder> folder;
+  if (!command.out_dir.empty()) folder.emplace(command.out_dir, "simulate", "--out");
+  SisoOptions options = base;
+  options.record_trace = !command.out_dir.empty();
+  std::vector<SisoRun> runs;
+  for (const SisoScenario& s : scenarios) {
+    runs.push_back({std::string(to_string(s.task)), s, simulate_siso(CompiledSisoScenario(s), controller.gains, options)});
+    if (stop.requested()) return interrupted();
+  }
+  if (folder) {
+    for (const SisoRun& run : runs) folder->write(run.id + ".csv", siso_trace_csv(run.result.trace));
+    folder->write("metrics.json", siso_metrics_file_json(controller, base, runs).dump(2) + "\n");
+    if (stop.requested()) return interrupted();
+    folder->commit();
+  }
+  std::cout << "Plant: " << plant_label(scenarios.front().plant) << "\n" << siso_metrics_table(controller, base, runs);
+  return 0;
+}
+
 int run_simulate(const SimulateCommand& command) {
   // Everything is checked and simulated before the first file is written.
+  command.plant.check_mode(command.model, simulate_robot_flags());
+  if (command.plant.given()) return run_simulate_plant(command);
   const Gains gains = parse_gains(command.gains, "--gains", paper_gains_names());
   check_simulation_gains(gains, "--gains");  // any gains, not only those in the paper's box
   const std::vector<Scenario> scenarios = command.model.scenarios();

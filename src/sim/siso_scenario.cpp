@@ -79,10 +79,10 @@ void check_step_count(double steps, const std::string& what) {
 
 SisoTiming siso_timing(const TransferFunction& plant, std::optional<double> horizon_s, std::optional<double> sample_time_s) {
   if (horizon_s && !(std::isfinite(*horizon_s) && *horizon_s > 0)) {
-    throw InputError("horizon_s = " + format_double(*horizon_s) + ": must be a finite number > 0");
+    throw InputError("SisoTiming::horizon_s = " + format_double(*horizon_s) + ": must be a finite number > 0");
   }
   if (sample_time_s && !(std::isfinite(*sample_time_s) && *sample_time_s > 0)) {
-    throw InputError("sample_time_s = " + format_double(*sample_time_s) + ": must be a finite number > 0");
+    throw InputError("SisoTiming::sample_time_s = " + format_double(*sample_time_s) + ": must be a finite number > 0");
   }
   const double horizon = horizon_s.value_or(kDefaultHorizonTimeScales * plant_time_scale_s(plant));
   const double L = plant.delay_s;
@@ -90,24 +90,24 @@ SisoTiming siso_timing(const TransferFunction& plant, std::optional<double> hori
   if (sample_time_s) {
     t.sample_time_s = *sample_time_s;
     if (!whole_steps(L, t.sample_time_s)) {
-      throw InputError("sample_time_s = " + format_double(t.sample_time_s) + ": the dead time " + format_double(L) +
+      throw InputError("SisoTiming::sample_time_s = " + format_double(t.sample_time_s) + ": the dead time " + format_double(L) +
                        " s must be a whole number of steps");
     }
   } else {
     t.sample_time_s = horizon / static_cast<double>(kDefaultSisoSteps);
     if (L > 0) {
       const double per_delay = std::ceil(L / t.sample_time_s - 1e-9);
-      check_step_count(per_delay * horizon / L, "the dead time " + format_double(L) + " s and horizon_s = " +
+      check_step_count(per_delay * horizon / L, "the dead time " + format_double(L) + " s and SisoTiming::horizon_s = " +
                                                     format_double(horizon) + " (steps of L/m)");
       t.sample_time_s = L / per_delay;
     }
   }
   const double steps = horizon / t.sample_time_s;
-  check_step_count(steps, "horizon_s = " + format_double(horizon) + " and sample_time_s = " + format_double(t.sample_time_s));
+  check_step_count(steps, "SisoTiming::horizon_s = " + format_double(horizon) + " and SisoTiming::sample_time_s = " + format_double(t.sample_time_s));
   if (horizon_s && sample_time_s) {
     const auto whole = whole_steps(horizon, t.sample_time_s);
     if (!whole) {
-      throw InputError("horizon_s = " + format_double(horizon) + ": must be a whole number of steps of sample_time_s = " +
+      throw InputError("SisoTiming::horizon_s = " + format_double(horizon) + ": must be a whole number of steps of SisoTiming::sample_time_s = " +
                        format_double(t.sample_time_s));
     }
     t.steps = *whole;
@@ -276,7 +276,7 @@ CompiledSisoScenario::CompiledSisoScenario(SisoScenario scenario) : scenario_(st
     double scale = 0.0;
     for (double w : s.output) scale = std::max(scale, std::fabs(w));
     if (!(std::fabs(s.output[0]) > 1e-12 * scale) || !std::isfinite(scale)) {
-      throw InputError("plant scenario: sample_time_s = " + format_double(h) +
+      throw InputError("plant scenario: SisoTiming::sample_time_s = " + format_double(h) +
                        ": the discrete plant is singular (its denominator vanishes at s = 3/(2h) = " +
                        format_double(1.5 / h) + ", an unstable pole there): choose another step");
     }

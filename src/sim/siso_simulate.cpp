@@ -13,10 +13,9 @@
 namespace fopid {
 
 void SisoOptions::validate() const {
-  // Plain field names until the program maps them to its flags (tuner/flag_names.cpp, phase 2).
   controller.validate("plant loop controller");
   if (!(std::isfinite(error_cap) && error_cap > 0)) {
-    throw InputError("plant loop error_cap = " + format_double(error_cap) + ": must be > 0");
+    throw InputError("SisoOptions::error_cap = " + format_double(error_cap) + ": must be > 0");
   }
 }
 

@@ -389,12 +389,12 @@ TEST(SisoGrid, DefaultsAndOverrides) {
   t = siso_timing(lag, 10.0, 0.05);
   EXPECT_EQ(t.steps, 200u);
   const std::vector<std::pair<std::function<void()>, std::string>> refused = {
-      {[&] { siso_timing(tank, std::nullopt, 0.3); }, "sample_time_s = 0.3: the dead time 1.93 s must be a whole number of steps"},
-      {[&] { siso_timing(lag, 10.01, 0.05); }, "horizon_s = 10.01: must be a whole number of steps of sample_time_s = 0.05"},
-      {[&] { siso_timing(lag, -1.0); }, "horizon_s = -1: must be a finite number > 0"},
-      {[&] { siso_timing(lag, std::nullopt, 0.0); }, "sample_time_s = 0: must be a finite number > 0"},
+      {[&] { siso_timing(tank, std::nullopt, 0.3); }, "SisoTiming::sample_time_s = 0.3: the dead time 1.93 s must be a whole number of steps"},
+      {[&] { siso_timing(lag, 10.01, 0.05); }, "SisoTiming::horizon_s = 10.01: must be a whole number of steps of SisoTiming::sample_time_s = 0.05"},
+      {[&] { siso_timing(lag, -1.0); }, "SisoTiming::horizon_s = -1: must be a finite number > 0"},
+      {[&] { siso_timing(lag, std::nullopt, 0.0); }, "SisoTiming::sample_time_s = 0: must be a finite number > 0"},
       {[&] { siso_timing(lag, 1000.0, 0.005); },
-       "horizon_s = 1000 and sample_time_s = 0.005 give 200000 steps: must be at most 100000 (the full-memory sums cost "
+       "SisoTiming::horizon_s = 1000 and SisoTiming::sample_time_s = 0.005 give 200000 steps: must be at most 100000 (the full-memory sums cost "
        "the square of the steps)"},
   };
   for (const auto& [call, message] : refused) {
@@ -412,7 +412,7 @@ TEST(SisoSimulate, BadInputIsRefused) {
     CompiledSisoScenario(make_siso_scenario(plant_of("1/(s-12)"), SisoTask::setpoint, 10.0, 0.125));
     ADD_FAILURE();
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), "plant scenario: sample_time_s = 0.125: the discrete plant is singular (its "
+    EXPECT_EQ(std::string(e.what()), "plant scenario: SisoTiming::sample_time_s = 0.125: the discrete plant is singular (its "
                                      "denominator vanishes at s = 3/(2h) = 12, an unstable pole there): choose another step");
   }
   const CompiledSisoScenario scenario = compiled(plant_of("1/(s+1)"), SisoTask::setpoint, 1.0, 10);

@@ -1,0 +1,38 @@
+#pragma once
+// What `fopid_tune simulate --plant` writes and prints: one CSV trace per task, metrics.json and
+// a table of the runs' metrics.
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "fopid/control/siso_controller.hpp"
+#include "fopid/sim/siso_simulate.hpp"
+
+namespace fopid {
+
+inline constexpr const char* kSisoSimulationSchema = "fopid-tune/plant-simulation/1";
+
+// One task as run: its id ("setpoint", "load"), the scenario and the result.
+struct SisoRun {
+  std::string id;
+  SisoScenario scenario;
+  SisoResult result;
+};
+
+// Header t,r,y,e,u,d and one row per sample (17 significant digits).
+std::string siso_trace_csv(const std::vector<SisoTraceRow>& trace);
+
+// {"schema", "plant" (siso_plant_to_json), "controller": {"form", "derivative_filter_s"},
+//  "gains": {name: value} (the form's names), "criterion", "error_cap", "task_ids" (in the order
+//  run), "tasks": {id: {"horizon_s", "sample_time_s", "steps", "delay_steps", metrics…}},
+//  "total_cost"}: total_cost is the sum of the runs' costs (the criterion).
+nlohmann::json siso_metrics_file_json(const SisoController& controller, const SisoOptions& options,
+                                      const std::vector<SisoRun>& runs);
+
+// The runs' metrics as a terminal table, the criterion named, the total last; a diverged run and a
+// run that did not settle within its horizon are said so under the table.
+std::string siso_metrics_table(const SisoController& controller, const SisoOptions& options,
+                               const std::vector<SisoRun>& runs);
+
+}  // namespace fopid

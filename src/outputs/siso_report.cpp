@@ -1,0 +1,112 @@
+#include "fopid/outputs/siso_report.hpp"
+
+#include <cmath>
+
+#include "fopid/model/siso_plant.hpp"
+#include "outputs/wording.hpp"
+
+namespace fopid {
+
+std::string siso_trace_csv(const std::vector<SisoTraceRow>& trace) {
+  std::string out = "t,r,y,e,u,d\n";
+  out.reserve(out.size() + trace.size() * 120);
+  for (const SisoTraceRow& row : trace) {
+    const double values[] = {row.t, row.r, row.y, row.e, row.u, row.d};
+    for (std::size_t i = 0; i < std::size(values); ++i) {
+      if (i > 0) out += ',';
+      out += format_number("%.17g", values[i]);
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+namespace {
+
+nlohmann::json gains_json(const SisoController& controller) {
+  nlohmann::json j = nlohmann::json::object();
+  const auto& names = siso_parameter_names(controller.spec.form);
+  for (std::size_t i = 0; i < names.size(); ++i) j[std::string(names[i])] = controller.gains[i];
+  return j;
+}
+
+// "Kp=1.14,Ki=0.454,Kd=0,a=1,b=1": what --gains takes back.
+std::string gains_text(const SisoController& controller) {
+  std::string out;
+  const auto& names = siso_parameter_names(controller.spec.form);
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (i > 0) out += ',';
+    out += std::string(names[i]) + "=" + format_number("%.10g", controller.gains[i]);
+  }
+  return out;
+}
+
+double total_cost(const std::vector<SisoRun>& runs) {
+  double total = 0.0;
+  for (const SisoRun& run : runs) total += run.result.cost;
+  return total;
+}
+
+std::string optional_number(const std::optional<double>& value, const char* pattern) {
+  return value ? format_number(pattern, *value) : std::string("-");
+}
+
+}  // namespace
+
+nlohmann::json siso_metrics_file_json(const SisoController& controller, const SisoOptions& options,
+                                      const std::vector<SisoRun>& runs) {
+  nlohmann::json j;
+  j["schema"] = kSisoSimulationSchema;
+  j["plant"] = runs.empty() ? nlohmann::json() : siso_plant_to_json(runs.front().scenario.plant);
+  j["controller"] = {{"form", std::string(to_string(controller.spec.form))},
+                     {"derivative_filter_s", controller.spec.derivative_filter_s
+                                                 ? nlohmann::json(*controller.spec.derivative_filter_s)
+                                                 : nlohmann::json()}};
+  j["gains"] = gains_json(controller);
+  j["criterion"] = std::string(to_string(options.criterion));
+  j["error_cap"] = options.error_cap;
+  nlohmann::json ids = nlohmann::json::array(), tasks = nlohmann::json::object();
+  for (const SisoRun& run : runs) {
+    ids.push_back(run.id);
+    nlohmann::json t = siso_metrics_to_json(run.result.metrics, run.result.cost);
+    t["horizon_s"] = run.scenario.timing.horizon_s();
+    t["sample_time_s"] = run.scenario.timing.sample_time_s;
+    t["steps"] = run.scenario.timing.steps;
+    t["delay_steps"] = run.scenario.delay_steps();
+    tasks[run.id] = t;
+  }
+  j["task_ids"] = ids;
+  j["tasks"] = tasks;
+  j["total_cost"] = total_cost(runs);
+  return j;
+}
+
+std::string siso_metrics_table(const SisoController& controller, const SisoOptions& options,
+                               const std::vector<SisoRun>& runs) {
+  const std::string criterion = upper(to_string(options.criterion));
+  std::string out = "| task | horizon s | step s | cost (" + criterion +
+                    ") | IAE | ISE | effort | overshoot % | settling s (2 %) | max abs u |\n";
+  out += "|---|---|---|---|---|---|---|---|---|---|\n";
+  std::string notes;
+  for (const SisoRun& run : runs) {
+    const SisoMetrics& m = run.result.metrics;
+    out += "| " + run.id + " | " + format_number("%.6g", run.scenario.timing.horizon_s()) + " | " +
+           format_number("%.6g", run.scenario.timing.sample_time_s) + " | " + format_number("%.6g", run.result.cost) +
+           " | " + format_number("%.6g", m.iae) + " | " + format_number("%.6g", m.ise) + " | " +
+           format_number("%.6g", m.effort) + " | " + optional_number(m.overshoot_percent, "%.4g") + " | " +
+           optional_number(m.settling_time_s, "%.4g") + " | " + format_number("%.4g", m.max_abs_input) + " |\n";
+    if (m.diverged) {
+      notes += "Warning: " + run.id + " diverged (|e| above the error cap " + format_number("%g", options.error_cap) +
+               " at step " + std::to_string(m.diverged_at_step) + "); its cost charges the cap from there.\n";
+    } else if (!m.settling_time_s) {
+      notes += "Warning: " + run.id + " did not settle within 2 % by the end of its horizon (" +
+               format_number("%g", run.scenario.timing.horizon_s()) + " s); its final error is " +
+               format_number("%.4g", m.final_error) + ".\n";
+    }
+  }
+  out += "| **total** | | | " + format_number("%.6g", total_cost(runs)) + " | | | | | | |\n";
+  return "Controller: " + std::string(to_string(controller.spec.form)) + " " + gains_text(controller) + "\n\n" +
+         out + notes;
+}
+
+}  // namespace fopid
