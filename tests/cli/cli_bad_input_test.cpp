@@ -533,6 +533,74 @@ const char* const kSimulateFlagCases[][2] = {
 INSTANTIATE_TEST_SUITE_P(Catalogue, SimulateFlag,
                          ::testing::ValuesIn(rows<BadInput>(kSimulateFlagCases)));
 
+// ---- simulate --plant (issue 23): the robot's flags refused with --plant, the plant's without ----
+
+class PlantSimulateFlag : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(PlantSimulateFlag, OneLineExitTwoOutputsUntouched) {
+  TempDir dir;
+  make_fixtures(dir);
+  write_file(dir.file("plant_typo.json"), R"({"fopdt": {"K": 1, "T": 2, "L": 0.5}, "u_mx": 1})");
+  const std::string command = with_defaults(
+      "simulate",
+      {{"--plant", "'1/(s+1)'"}, {"--gains", "Kp=1,Ki=0.5,Kd=0,a=1,b=1"}, {"--out", "{dir}/sim"}},
+      GetParam().arguments);
+  expect_refused(dir, command, GetParam().message);
+}
+
+const char* const kPlantSimulateFlagCases[][2] = {
+    // the robot's flags with --plant
+    {"--scenario circle", "--scenario = \"circle\": a flag of the robot, not used with --plant"},
+    {"--robot {dir}/missing.json", "--robot = \"{dir}/missing.json\": a flag of the robot, not used with --plant"},
+    {"--substeps 4", "--substeps = \"4\": a flag of the robot"},
+    {"--tau-max 1", "--tau-max = \"1\": a flag of the robot"},
+    {"--fractional oustaloup", "--fractional = \"oustaloup\": a flag of the robot"},
+    {"--lookahead 0.3", "--lookahead = \"0.3\": a flag of the robot"},
+    {"--uncertainty default", "--uncertainty = \"default\": a flag of the robot"},
+    {"--draws 5", "--draws = \"5\": a flag of the robot"},
+    {"--controller paper", "--controller = \"paper\": with --plant the controller is a plant controller's form (expected one of: fopid, fopid_series)"},
+    // the plant and its loop
+    {"--plant ''", "--plant = \"\": must not be empty"},
+    {"--plant '1/(s+1'", "--plant = \"1/(s+1\": column 7: expected an operator or ')' closing the '(' of column 3, got the end"},
+    {"--plant 's^2/(s+1)'", "--plant = \"s^2/(s+1)\": numerator exponent 2 > highest denominator exponent 1: the plant must be proper"},
+    {"--plant 'exp(0.5*s)/(s+1)'", "column 5: exp(0.5*s): the dead time L of exp(-L*s) must be >= 0"},
+    {"--plant {dir}/missing.json", "{dir}/missing.json: file not found"},
+    {"--plant {dir}/plant_typo.json", "{dir}/plant_typo.json: u_mx"},
+    {"--task both2", "--task = \"both2\": unknown task (expected one of: setpoint, load, both)"},
+    {"--horizon -1", "--horizon = -1: must be a finite number > 0"},
+    {"--horizon nan", "--horizon = \"nan\": must be a finite number"},
+    {"--plant 'exp(-1*s)/(s+1)' --sample-time 0.3", "--sample-time = 0.3: the dead time 1 s must be a whole number of steps"},
+    {"--horizon 10.01 --sample-time 0.05", "--horizon = 10.01: must be a whole number of steps of --sample-time = 0.05"},
+    {"--horizon 1000 --sample-time 0.001", "--horizon = 1000 and --sample-time = 0.001 give 1000000 steps: must be at most 100000"},
+    {"--derivative-filter 0", "--derivative-filter = \"0\": must be > 0"},
+    {"--controller fopid_series --gains Kp=1,Ti=2,Td=1,nu=1,N=10 --derivative-filter 0.1", "--derivative-filter = \"0.1\": the derivative filter is fopid's"},
+    {"--error-cap 0", "--error-cap = 0: must be > 0"},
+    {"--criterion foo", "--criterion = \"foo\": unknown criterion"},
+    // the gains of the form
+    {"--gains paper", "--gains = \"paper\": expected Kp, Ki, Kd, a, b as NAME=VALUE"},
+    {"--controller fopid_series", "--gains: Ki is a gain of fopid, not of fopid_series (expected Kp, Ti, Td, nu, N)"},
+    {"--gains Kp=1,Ki=1,Kd=1,a=2.5,b=1", "--gains a = 2.5: must be in (0, 2]"},
+    {"--controller fopid_series --gains Kp=1,Ti=0,Td=1,nu=1,N=10", "--gains Ti = 0: must be > 0"},
+    {"--controller pid", "--controller = \"pid\": with --plant the controller is a plant controller's form"},
+};
+
+INSTANTIATE_TEST_SUITE_P(Catalogue, PlantSimulateFlag, ::testing::ValuesIn(rows<BadInput>(kPlantSimulateFlagCases)));
+
+// Without --plant, --gains has the robot's default; a plant's flag or form is refused.
+TEST(PlantSimulateFlag, APlantsFlagWithoutPlantIsRefused) {
+  TempDir dir;
+  make_fixtures(dir);
+  for (const auto& [arguments, message] : std::vector<std::pair<std::string, std::string>>{
+           {"--task load", "--task = \"load\": a flag of a plant's loop, only used with --plant"},
+           {"--horizon 5", "--horizon = \"5\": a flag of a plant's loop, only used with --plant"},
+           {"--sample-time 0.1", "--sample-time = \"0.1\": a flag of a plant's loop"},
+           {"--derivative-filter 0.1", "--derivative-filter = \"0.1\": a flag of a plant's loop"},
+           {"--controller fopid_series", "--controller = \"fopid_series\": a plant controller's form, only used with --plant"}}) {
+    expect_refused(dir, "simulate --scenario line --out {dir}/sim " + arguments, message);
+  }
+  expect_refused(dir, "simulate --plant '1/(s+1)' --out {dir}/sim", "--gains: with --plant the controller's gains must be given (Kp=..,Ki=..,Kd=..,a=..,b=..)");
+}
+
 // ---- analyze -----------------------------------------------------------------------------------
 
 class AnalyzeFlag : public ::testing::TestWithParam<BadInput> {};
