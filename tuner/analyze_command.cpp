@@ -3,9 +3,12 @@
 #include "commands.hpp"
 #include "flag_checks.hpp"
 #include "output_plan.hpp"
+#include "fopid/analysis/plant_loop.hpp"
 #include "fopid/analysis/stability.hpp"
 #include "fopid/control/gains.hpp"
+#include "fopid/outputs/siso_report.hpp"
 #include "fopid/outputs/stability_report.hpp"
+#include "fopid/support/errors.hpp"
 #include "fopid/support/version.hpp"
 #include "fopid/tuning/paper_problem.hpp"
 #include "fopid/tuning/tuning_problem.hpp"
@@ -17,6 +20,7 @@ void add_analyze_command(CLI::App& app, AnalyzeCommand& command) {
   CLI::App* sub = app.add_subcommand(
       "analyze", "loop margins (continuous and discrete) and the long-horizon probe of given gains");
   command.model.add_to(*sub);
+  command.plant.add_to(*sub);
   sub->add_option("--gains", command.gains,
                   "paper (Table-1 optimum), initial, Kp=..,Ki=..,Kd=..,a=..,b=.., the five values Kp,Ki,Kd,a,b, "
                   "or a JSON file (gains, a result of tune, or a metrics file of simulate)")
@@ -33,7 +37,52 @@ void add_analyze_command(CLI::App& app, AnalyzeCommand& command) {
       ->check(not_empty());
 }
 
+namespace {
+
+// analyze --plant: the margins of C(jω)G(jω) and of the discrete loop; the table on stdout (or
+// --markdown), the record in --out.
+int run_analyze_plant(const AnalyzeCommand& command, const std::string& command_line) {
+  if (command.plant.loop_options[0]->count() > 0) {
+    throw InputError("--task = \"" + command.plant.task + "\": analyze studies the loop, not a task's response; leave it out");
+  }
+  const SisoScenario scenario = command.plant.scenarios().front();
+  const SisoOptions options = command.plant.options(command.model);
+  const SisoController controller = plant_gains(command.plant, command.gains, options.controller);
+  OutputPlan outputs;
+  if (!command.out_file.empty()) outputs.file("--out", command.out_file);
+  if (!command.markdown_file.empty()) outputs.file("--markdown", command.markdown_file);
+  outputs.input("--plant", command.plant.plant);
+  outputs.check();
+  const PlantLoopAnalysis analysis = analyze_plant_loop(controller, scenario.plant.transfer, scenario.timing.sample_time_s);
+  nlohmann::json result;
+  result["schema"] = kPlantAnalysisSchema;
+  result["version"] = std::string(version());
+  result["command"] = command_line;
+  result["plant"] = siso_plant_to_json(scenario.plant);
+  result["controller"] = {{"form", std::string(to_string(controller.spec.form))},
+                          {"derivative_filter_s", controller.spec.derivative_filter_s
+                                                      ? nlohmann::json(*controller.spec.derivative_filter_s)
+                                                      : nlohmann::json()}};
+  nlohmann::json gains = nlohmann::json::object();
+  for (std::size_t i = 0; i < kParameterCount; ++i) {
+    gains[std::string(siso_parameter_names(controller.spec.form)[i])] = controller.gains[i];
+  }
+  result["gains"] = gains;
+  result["margins"] = plant_loop_analysis_to_json(analysis);
+  const std::string table = "Plant: " + plant_label(scenario.plant) + "\n" + plant_loop_table(controller, analysis);
+  if (!command.out_file.empty()) write_output(command.out_file, result.dump(2) + "\n", "--out");
+  if (!command.markdown_file.empty()) write_output(command.markdown_file, table, "--markdown");
+  if (!outputs.uses_standard_output()) std::cout << table;
+  return 0;
+}
+
+}  // namespace
+
 int run_analyze(const AnalyzeCommand& command, const std::string& command_line) {
+  std::vector<std::string> robot_only = robot_model_flags();
+  robot_only.insert(robot_only.end(), {"--probe-horizon", "--threads"});
+  command.plant.check_mode(command.model, robot_only);
+  if (command.plant.given()) return run_analyze_plant(command, command_line);
   // Everything is checked before the probes run, and the files are written after them.
   command.model.refuse_uncertainty(
       "analyze studies the nominal loop (the margins of the idealised channel, probes of the nominal robot), not "

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <tuple>
 
 #include "analysis/loop_path.hpp"
 #include "analysis/nyquist_count.hpp"
@@ -140,6 +141,43 @@ void find_max_sensitivity(const Sweep& sweep, LoopMargins& margins) {
   }
 }
 
+// The largest value of f (a function of t = ln ω) over the sweep's samples, each local maximum
+// within kPeakCandidateFraction of the largest refined by golden-section search: {value, ω}.
+template <class F>
+std::pair<double, double> peak_of(const Sweep& sweep, F&& f) {
+  const std::size_t n = sweep.size();
+  std::vector<double> v(n);
+  for (std::size_t i = 0; i < n; ++i) v[i] = f(sweep.t(i));
+  const std::size_t top = static_cast<std::size_t>(std::max_element(v.begin(), v.end()) - v.begin());
+  std::pair<double, double> best{v[top], sweep.omega(top)};
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool local = (i == 0 || v[i] >= v[i - 1]) && (i + 1 == n || v[i] >= v[i + 1]);
+    if (!local || v[i] < kPeakCandidateFraction * v[top]) continue;
+    const auto [t, value] = golden_maximum(f, sweep.t(i == 0 ? 0 : i - 1), sweep.t(std::min(i + 1, n - 1)));
+    if (value > best.first) best = {value, sweep.omega_at(t)};
+  }
+  return best;
+}
+
+// A plant loop's Mt = max |L/(1 + L)| and max |C/(1 + L)| (the noise's way to the plant input).
+void find_plant_loop_peaks(const OpenLoop& loop, const Sweep& sweep, LoopMargins& margins) {
+  if (margins.nyquist.marginal) {
+    margins.max_complementary_sensitivity = std::numeric_limits<double>::infinity();
+    margins.max_noise_sensitivity = std::numeric_limits<double>::infinity();
+    return;
+  }
+  const auto complementary = [&](double t) {
+    const Complex L = sweep.L_at(t);
+    return std::abs(L / (1.0 + L));
+  };
+  const auto noise = [&](double t) {
+    const double omega = sweep.omega_at(t);
+    return std::abs(loop.controller_at_frequency(omega) / (1.0 + loop.at_frequency(omega)));
+  };
+  std::tie(margins.max_complementary_sensitivity, margins.max_complementary_sensitivity_rad_s) = peak_of(sweep, complementary);
+  std::tie(margins.max_noise_sensitivity, margins.max_noise_sensitivity_rad_s) = peak_of(sweep, noise);
+}
+
 }  // namespace
 
 LoopMargins loop_margins(const OpenLoop& loop, const LoopAnalysisSettings& settings) {
@@ -149,6 +187,7 @@ LoopMargins loop_margins(const OpenLoop& loop, const LoopAnalysisSettings& setti
   margins.domain = loop.domain();
   margins.nyquist = nyquist_from_sweep(loop, settings, sweep.path());
   find_max_sensitivity(sweep, margins);
+  if (loop.is_plant_loop()) find_plant_loop_peaks(loop, sweep, margins);
 
   // The highest interval where |L| falls through 1.
   std::optional<std::size_t> interval;
@@ -176,6 +215,17 @@ LoopMargins loop_margins(const OpenLoop& loop, const LoopAnalysisSettings& setti
     }
   }
   return margins;
+}
+
+nlohmann::json plant_loop_margins_to_json(const LoopMargins& m) {
+  const auto peak = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  nlohmann::json j = margins_to_json(m);
+  j["max_complementary_sensitivity"] = peak(m.max_complementary_sensitivity);
+  j["max_complementary_sensitivity_rad_s"] = m.max_complementary_sensitivity_rad_s;
+  j["max_noise_sensitivity"] = peak(m.max_noise_sensitivity);
+  j["max_noise_sensitivity_rad_s"] = m.max_noise_sensitivity_rad_s;
+  j["open_loop_unstable_poles"] = m.nyquist.open_loop_unstable_poles;
+  return j;
 }
 
 nlohmann::json margins_to_json(const LoopMargins& m) {

@@ -76,6 +76,39 @@ double return_difference_argument_change(const Path& path) {
   return total;
 }
 
+namespace {
+
+double refined_change(const std::function<Complex(double)>& f, double ta, Complex fa, double tb, Complex fb, int depth,
+                      bool& resolved) {
+  const double step = step_argument(fa, fb);
+  if (std::fabs(step) <= kMaxArgumentStepRad) return step;
+  const bool defined = std::isfinite(std::abs(fa)) && std::isfinite(std::abs(fb)) && fa != 0.0 && fb != 0.0;
+  if (depth == kMaxHalvings || !defined) {
+    resolved = false;
+    return step;
+  }
+  const double tm = 0.5 * (ta + tb);
+  const Complex fm = f(tm);
+  return refined_change(f, ta, fa, tm, fm, depth + 1, resolved) + refined_change(f, tm, fm, tb, fb, depth + 1, resolved);
+}
+
+}  // namespace
+
+double argument_change_of(const std::function<Complex(double)>& f, double t0, double t1, std::size_t intervals,
+                          bool& resolved) {
+  intervals = std::max<std::size_t>(intervals, 1);
+  double total = 0.0, t_previous = t0;
+  Complex previous = f(t0);
+  for (std::size_t i = 1; i <= intervals; ++i) {
+    const double t = i == intervals ? t1 : t0 + (t1 - t0) * static_cast<double>(i) / static_cast<double>(intervals);
+    const Complex next = f(t);
+    total += refined_change(f, t_previous, previous, t, next, 0, resolved);
+    t_previous = t;
+    previous = next;
+  }
+  return total;
+}
+
 double frequency_at(double t, double top_rad_s) { return std::min(std::exp(t), top_rad_s); }
 
 Path frequency_sweep(const OpenLoop& loop, const LoopAnalysisSettings& settings) {

@@ -35,6 +35,12 @@ Path sample(const std::function<std::complex<double>(double)>& L, double t0, dou
 double argument_change(const Path& path);
 double return_difference_argument_change(const Path& path);
 
+// The change of the argument of f(t) from t0 to t1: `intervals` equal steps, each halved until the
+// argument moves by at most kMaxArgumentStepRad; `resolved` is set false if 40 halvings did not
+// get there or f vanishes at a sample (a zero of f on the path).
+double argument_change_of(const std::function<std::complex<double>(double)>& f, double t0, double t1,
+                          std::size_t intervals, bool& resolved);
+
 // ω = e^t, never above the band's top (e^{ln(π/T0)} may round above π/T0, where the discrete
 // G changes sign).
 double frequency_at(double t, double top_rad_s);

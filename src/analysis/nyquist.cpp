@@ -4,6 +4,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "fopid/support/errors.hpp"
 #include "analysis/nyquist_count.hpp"
 #include "analysis/loop_path.hpp"
 
@@ -18,6 +19,37 @@ constexpr std::size_t kArcIntervals = 64;
 // |1 + L| below this on the contour counts as marginal: the closed loop has a pole on it.
 constexpr double kMarginalReturnDifference = 1e-9;
 }  // namespace
+
+int open_loop_unstable_poles(const OpenLoop& loop, const LoopAnalysisSettings& settings) {
+  if (!loop.is_plant_loop()) return 0;
+  // The zeros of the denominator inside the same contour, by the same count (its lower half the
+  // mirror image of the upper one).
+  bool resolved = true;
+  const double top = settings.band_top_rad_s(loop.domain(), loop.sample_time_s());
+  const double low = std::log(settings.band_low_rad_s), high = std::log(top);
+  const auto intervals = static_cast<std::size_t>(std::ceil((high - low) / std::log(10.0) * settings.points_per_decade));
+  const double sweep = loop_path::argument_change_of(
+      [&](double t) { return loop.denominator_at_frequency(loop_path::frequency_at(t, top)); }, low, high, intervals, resolved);
+  const auto along_arc = [&](double radius, double from, double to) {
+    return loop_path::argument_change_of([&](double phi) { return loop.denominator_at_offset(std::polar(radius, phi)); },
+                                         from, to, kArcIntervals, resolved);
+  };
+  const double epsilon = settings.band_low_rad_s;
+  double arcs = 0.0;
+  if (loop.domain() == LoopDomain::continuous) {
+    arcs = along_arc(epsilon, pi / 2, -pi / 2) + along_arc(settings.band_high_rad_s, -pi / 2, pi / 2);
+  } else {
+    const double delta = epsilon * loop.sample_time_s();
+    const double edge = (pi + delta) / 2;
+    arcs = along_arc(2.0 * std::sin(delta / 2), edge, -edge);
+  }
+  const double turns = (arcs - 2.0 * sweep) / (2.0 * pi);
+  if (!resolved || std::fabs(turns - std::round(turns)) > 1e-3) {
+    throw InputError("loop analysis plant: the poles of the plant on the stability boundary (its denominator "
+                     "vanishes there): the Nyquist count is not defined");
+  }
+  return static_cast<int>(std::lround(turns));
+}
 
 NyquistResult nyquist_from_sweep(const OpenLoop& loop, const LoopAnalysisSettings& settings,
                                  const loop_path::Path& sweep) {
@@ -44,12 +76,14 @@ NyquistResult nyquist_from_sweep(const OpenLoop& loop, const LoopAnalysisSetting
   }
   const double turns = (arcs - 2.0 * loop_path::return_difference_argument_change(sweep)) / (2.0 * pi);
   NyquistResult result;
-  result.unstable_closed_loop_poles = static_cast<int>(std::lround(turns));
+  // The argument principle counts zeros minus poles of 1 + L inside: Z = turns + P.
+  result.open_loop_unstable_poles = open_loop_unstable_poles(loop, settings);
+  result.unstable_closed_loop_poles = static_cast<int>(std::lround(turns)) + result.open_loop_unstable_poles;
   result.marginal = !resolved || closest < kMarginalReturnDifference;
-  if (!result.marginal && std::fabs(turns - result.unstable_closed_loop_poles) > 1e-3) {
+  if (!result.marginal && std::fabs(turns - std::round(turns)) > 1e-3) {
     throw std::logic_error("nyquist_stability: the contour's turns are not a whole number: " + std::to_string(turns));
   }
-  result.uncontrolled_origin = loop.gains().Kp == 0.0 && loop.gains().Ki == 0.0;
+  result.uncontrolled_origin = !loop.is_plant_loop() && loop.gains().Kp == 0.0 && loop.gains().Ki == 0.0;
   result.stable = result.unstable_closed_loop_poles == 0 && !result.marginal && !result.uncontrolled_origin;
   return result;
 }

@@ -109,4 +109,35 @@ std::string siso_metrics_table(const SisoController& controller, const SisoOptio
          out + notes;
 }
 
+std::string plant_loop_table(const SisoController& controller, const PlantLoopAnalysis& analysis) {
+  const auto cell = [](const std::optional<double>& v, const char* pattern) {
+    return v ? format_number(pattern, *v) : std::string("-");
+  };
+  const auto peak = [](double v) { return std::isfinite(v) ? format_number("%.4g", v) : std::string("inf"); };
+  std::string out = "Controller: " + std::string(to_string(controller.spec.form)) + " " + gains_text(controller) +
+                    "\n\n| loop | crossover rad/s | phase margin deg | gain margin dB | Ms | Mt | max abs CS | "
+                    "phase slope deg/dec | stable |\n|---|---|---|---|---|---|---|---|---|\n";
+  std::string notes;
+  for (const LoopMargins* m : {&analysis.continuous, &analysis.discrete}) {
+    const bool continuous = m == &analysis.continuous;
+    const std::string domain(to_string(m->domain));
+    std::string stable = m->nyquist.stable ? "yes" : "no";
+    if (continuous && !analysis.stability_decided) stable = "undecided";
+    else if (m->nyquist.marginal) stable = "marginal";
+    else if (!m->nyquist.stable) stable = "no (" + std::to_string(m->nyquist.unstable_closed_loop_poles) + " unstable poles)";
+    out += "| " + domain + (continuous ? "" : " (h = " + format_number("%.6g", analysis.sample_time_s) + " s)") + " | " +
+           cell(m->crossover_rad_s, "%.6g") + " | " + cell(m->phase_margin_deg, "%.4g") + " | " +
+           cell(m->gain_margin_upper_db, "%.4g") + " | " + peak(m->max_sensitivity) + " | " +
+           peak(m->max_complementary_sensitivity) + " | " + peak(m->max_noise_sensitivity) + " | " +
+           cell(m->phase_slope_deg_per_decade, "%.4g") + " | " + stable + " |\n";
+    if (continuous && !analysis.stability_decided) {
+      notes += "Warning: with its dead time the loop's gain does not fall below 1/2 at high frequency (a derivative "
+               "order at or above the plant's relative order): its stability is not decided; treat it as unstable.\n";
+    } else if (!m->nyquist.stable) {
+      notes += "Warning: the " + domain + " closed loop is " + (m->nyquist.marginal ? "marginal" : "unstable") + ".\n";
+    }
+  }
+  return out + notes;
+}
+
 }  // namespace fopid

@@ -40,6 +40,12 @@ struct LoopMargins {
   std::optional<double> lower_phase_crossover_rad_s;
   double max_sensitivity = 0.0;  // +inf when 1 + L vanishes on the band (marginal loop)
   double max_sensitivity_rad_s = 0.0;
+  // A plant's loop only (0 for the robot's): Mt = max |L/(1 + L)| and the noise sensitivity
+  // max |C/(1 + L)| over the band, found as Ms is; +inf when the loop is marginal.
+  double max_complementary_sensitivity = 0.0;
+  double max_complementary_sensitivity_rad_s = 0.0;
+  double max_noise_sensitivity = 0.0;
+  double max_noise_sensitivity_rad_s = 0.0;
   NyquistResult nyquist;
 };
 
@@ -51,6 +57,10 @@ LoopMargins loop_margins(const OpenLoop& loop, const LoopAnalysisSettings& setti
 // is missing (and for an infinite Ms), plus the phase crossovers, the frequency of Ms and
 // {"stable", "unstable_closed_loop_poles", "marginal"}.
 nlohmann::json margins_to_json(const LoopMargins& margins);
+
+// A plant loop's record: margins_to_json plus "max_complementary_sensitivity",
+// "max_noise_sensitivity" (null if infinite), their frequencies and "open_loop_unstable_poles".
+nlohmann::json plant_loop_margins_to_json(const LoopMargins& margins);
 
 // One frequency of a Bode or Nyquist figure.
 struct FrequencyPoint {

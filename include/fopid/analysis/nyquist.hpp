@@ -21,8 +21,12 @@
 
 namespace fopid {
 
+// A plant's loop (OpenLoop's second kind) may have open-loop poles inside the contour: the plant's
+// unstable poles P, the zeros of its denominator there, counted by the same contour's turns of
+// the denominator; then Z = (turns of 1 + L) + P. The robot loop has none.
 struct NyquistResult {
   int unstable_closed_loop_poles = 0;  // Z
+  int open_loop_unstable_poles = 0;    // P
   // 1 + L vanishes on the contour as far as doubles tell: poles on the stability boundary.
   bool marginal = false;
   // The controller has no gain at zero frequency (Kp = Ki = 0): C(0) = 0 cancels a pole of the

@@ -12,10 +12,19 @@
 //
 // On the stability boundary, s = jω or z = e^{jωT0} with 0 < ω (≤ π/T0), L is computed from
 // closed forms in sin(ωT0/2) and cos(ωT0/2), without the cancellation of 1 − e^{−jωT0} at low ω.
+//
+// The loop of a transfer-function plant (docs/plants.md, "Loop analysis") is the second kind:
+//   continuous  L(s) = C(s) G(s), G with its dead time e^{−Ls} (siso_controller, transfer_function);
+//   discrete    the loop the simulator runs at step h: C and the plant's rational part both at
+//               s_h = δ(e^{−jωh})/h, the BDF2 convolution quadrature's symbol, times the exact
+//               delay e^{−jωL} (L a whole number of steps).
 #include <complex>
+#include <optional>
 #include <string_view>
 
 #include "fopid/control/gains.hpp"
+#include "fopid/control/siso_controller.hpp"
+#include "fopid/model/transfer_function.hpp"
 
 namespace fopid {
 
@@ -46,7 +55,12 @@ class OpenLoop {
   // Throws InputError for gains that cannot be simulated (check_simulation_gains) or a sample time
   // that is not a finite number > 0 (it is used by the discrete domain only, but always checked).
   OpenLoop(const Gains& gains, LoopDomain domain, double sample_time_s);
+  // The loop of a transfer-function plant. Throws InputError for bad gains or plant, a sample time
+  // that is not a finite number > 0, or (discrete) a dead time that is not a whole number of steps.
+  OpenLoop(const SisoController& controller, const TransferFunction& plant, LoopDomain domain, double sample_time_s);
 
+  bool is_plant_loop() const { return plant_loop_.has_value(); }
+  // The robot loop's gains (all 0 for a plant's loop).
   const Gains& gains() const { return gains_; }
   LoopDomain domain() const { return domain_; }
   double sample_time_s() const { return sample_time_s_; }
@@ -63,8 +77,27 @@ class OpenLoop {
   // L at an offset δ from the open loop's pole, inside the region where closed-loop poles are
   // unstable: s = δ (Re δ ≥ 0), or z = 1 + δ (|1 + δ| ≥ 1). Accurate for small |δ|.
   std::complex<double> at_offset(std::complex<double> delta) const;
+  // The open loop's denominator, whose zeros in the region are its unstable poles: the plant's
+  // Σ a_i s^α_i at the boundary point of ω (at s_h, discrete) and at the offset δ of at_offset;
+  // the robot loop's has none there (1).
+  std::complex<double> denominator_at_frequency(double omega_rad_s) const;
+  std::complex<double> denominator_at_offset(std::complex<double> delta) const;
 
  private:
+  struct PlantLoop {
+    SisoController controller;
+    TransferFunction plant;           // with its dead time
+    TransferFunction rational_part;   // without it
+    int delay_steps = 0;              // L / h
+  };
+  // The point of the s-plane where a plant loop's operators are evaluated for ω on the boundary,
+  // and for z = 1 + δ off it (discrete), or jω and δ (continuous).
+  std::complex<double> plant_s_at_frequency(double omega_rad_s) const;
+  std::complex<double> plant_s_at_offset(std::complex<double> delta) const;
+  // The dead time's factor there: e^{−jωL}, or z^−m.
+  std::complex<double> plant_delay_at_offset(std::complex<double> delta) const;
+  std::optional<PlantLoop> plant_loop_;
+
   struct Terms {
     std::complex<double> integral, derivative;
   };

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "fopid/analysis/plant_loop.hpp"
 #include "fopid/control/siso_controller.hpp"
 #include "fopid/sim/siso_simulate.hpp"
 
@@ -34,5 +35,12 @@ nlohmann::json siso_metrics_file_json(const SisoController& controller, const Si
 // run that did not settle within its horizon are said so under the table.
 std::string siso_metrics_table(const SisoController& controller, const SisoOptions& options,
                                const std::vector<SisoRun>& runs);
+
+inline constexpr const char* kPlantAnalysisSchema = "fopid-tune/plant-analysis/1";
+
+// `analyze --plant`'s terminal table: both domains' crossover, phase margin, upper gain margin,
+// Ms, Mt, max |C S|, phase slope and stability; a loop that is not stable, or whose stability is
+// not decided, said so under it.
+std::string plant_loop_table(const SisoController& controller, const PlantLoopAnalysis& analysis);
 
 }  // namespace fopid
