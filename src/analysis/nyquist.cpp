@@ -68,7 +68,17 @@ NyquistResult nyquist_from_sweep(const OpenLoop& loop, const LoopAnalysisSetting
   const double epsilon = settings.band_low_rad_s;
   if (loop.domain() == LoopDomain::continuous) {
     add(along_arc(epsilon, pi / 2, -pi / 2));
-    add(along_arc(settings.band_high_rad_s, -pi / 2, pi / 2));
+    if (loop.is_plant_loop()) {
+      // A dead time makes L underflow to 0 on the large arc (|e^{−Ls}| = e^{−L Re s}), where its
+      // argument is undefined: only 1 + L's is followed there (the band's top keeps |L| small).
+      bool arc_resolved = true;
+      arcs += loop_path::argument_change_of(
+          [&](double phi) { return 1.0 + loop.at_offset(std::polar(settings.band_high_rad_s, phi)); }, -pi / 2, pi / 2,
+          kArcIntervals, arc_resolved);
+      resolved = resolved && arc_resolved;
+    } else {
+      add(along_arc(settings.band_high_rad_s, -pi / 2, pi / 2));
+    }
   } else {
     const double delta = epsilon * loop.sample_time_s();
     const double edge = (pi + delta) / 2;  // e^{jδ} − 1 = 2 sin(δ/2) e^{j(π+δ)/2}
