@@ -125,6 +125,7 @@ int run_simulate(const SimulateCommand& command);
 
 struct TuneCommand {
   ModelFlags model;
+  PlantFlags plant;
   std::int64_t budget = 4000;
   std::string optimizer = "ea";
   std::uint64_t seed = 1;
@@ -172,6 +173,8 @@ bool write_tune_outputs(const TuneCommand& command, const std::vector<Scenario>&
                         const nlohmann::json& result);
 // `command_line` is recorded in the result file.
 int run_tune(const TuneCommand& command, const std::string& command_line);
+// tune --plant (tune_plant.cpp): one optimiser on a plant's tasks; the result file in --out.
+int run_tune_plant(const TuneCommand& command, const std::string& command_line);
 
 // `fopid_tune study`: K seeds of each optimiser (and variant) with the study statistics.
 struct StudyCommand {

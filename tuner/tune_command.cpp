@@ -173,6 +173,7 @@ void add_tune_command(CLI::App& app, TuneCommand& command) {
   CLI::App* sub = app.add_subcommand(
       "tune", "tune (Kp, Ki, Kd, a, b) by evolutionary search (the default command)");
   command.model.add_to(*sub);
+  command.plant.add_to(*sub);
   sub->add_option("--budget", command.budget, "evaluations per optimiser run (exactly)")
       ->check(whole_number_of<std::int64_t>())
       ->capture_default_str();
@@ -239,6 +240,8 @@ void add_tune_command(CLI::App& app, TuneCommand& command) {
 }
 
 int run_tune(const TuneCommand& command, const std::string& command_line) {
+  command.plant.check_mode(command.model, {});
+  if (command.plant.given()) return run_tune_plant(command, command_line);
   TuneJob job;
   job.scenarios = command.model.scenarios();
   job.simulation = command.model.sim_options(job.scenarios);

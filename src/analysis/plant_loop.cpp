@@ -27,11 +27,11 @@ std::optional<double> band_top(const OpenLoop& loop, double delay_s) {
 
 }  // namespace
 
-PlantLoopAnalysis analyze_plant_loop(const SisoController& controller, const TransferFunction& plant, double sample_time_s) {
+PlantLoopAnalysis analyze_plant_loop(const SisoController& controller, const TransferFunction& plant, double sample_time_s,
+                                     bool with_discrete) {
   PlantLoopAnalysis analysis;
   analysis.sample_time_s = sample_time_s;
   const OpenLoop continuous(controller, plant, LoopDomain::continuous, sample_time_s);
-  const OpenLoop discrete(controller, plant, LoopDomain::discrete, sample_time_s);
   const std::optional<double> top = band_top(continuous, plant.delay_s);
   LoopAnalysisSettings settings;
   settings.band_low_rad_s = kBandBottomRadS;
@@ -40,6 +40,8 @@ PlantLoopAnalysis analyze_plant_loop(const SisoController& controller, const Tra
   analysis.stability_decided = top.has_value();
   analysis.continuous = loop_margins(continuous, settings);
   if (!analysis.stability_decided) analysis.continuous.nyquist.stable = false;
+  if (!with_discrete) return analysis;
+  const OpenLoop discrete(controller, plant, LoopDomain::discrete, sample_time_s);
   LoopAnalysisSettings discrete_settings;
   discrete_settings.band_low_rad_s = kBandBottomRadS;
   analysis.discrete = loop_margins(discrete, discrete_settings);

@@ -29,7 +29,9 @@ struct PlantLoopAnalysis {
 
 // Throws InputError for bad gains, plant or step (OpenLoop), or a plant with poles on the
 // stability boundary.
-PlantLoopAnalysis analyze_plant_loop(const SisoController& controller, const TransferFunction& plant, double sample_time_s);
+// Without `with_discrete` only the continuous loop is analysed (`discrete` left empty).
+PlantLoopAnalysis analyze_plant_loop(const SisoController& controller, const TransferFunction& plant, double sample_time_s,
+                                     bool with_discrete = true);
 
 // {"continuous": plant_loop_margins_to_json, "discrete": …, "band_high_rad_s", "stability_decided"}.
 nlohmann::json plant_loop_analysis_to_json(const PlantLoopAnalysis& analysis);

@@ -36,6 +36,7 @@ nlohmann::json siso_metrics_file_json(const SisoController& controller, const Si
 std::string siso_metrics_table(const SisoController& controller, const SisoOptions& options,
                                const std::vector<SisoRun>& runs);
 
+inline constexpr const char* kPlantTuneSchema = "fopid-tune/plant-tune/1";
 inline constexpr const char* kPlantAnalysisSchema = "fopid-tune/plant-analysis/1";
 
 // `analyze --plant`'s terminal table: both domains' crossover, phase margin, upper gain margin,
