@@ -22,10 +22,12 @@ _fopid_tune() {
 
   local model="--scenario --robot --substeps --tau-max --criterion --fractional --memory-length
     --block-length --oustaloup-order --band-low --band-high --controller --lookahead --error-cap --uncertainty"
+  # A transfer-function plant instead of the robot (docs/plants.md): tune, simulate, analyze.
+  local plant="--plant --task --horizon --sample-time --derivative-filter"
   local flags
   case "${command:-tune}" in
     tune)
-      flags="$model --budget --optimizer --seed --threads --rank-timeout --out --markdown --bounds
+      flags="$model $plant --budget --optimizer --seed --threads --rank-timeout --out --markdown --bounds
         --checkpoint --resume --initial --population --fix --quiet --plot --gnuplot --export --export-header
         --export-memory --require-stable --min-phase-margin --max-sensitivity --probe-horizon --samples --risk --validate --validate-gains --draw-seed --objectives --reference-gains"
       ;;
@@ -33,11 +35,11 @@ _fopid_tune() {
       flags="$model --optimizer --seeds --seed-base --budget --threads --rank-timeout --bounds --initial
         --population --fix --variants --samples --risk --draw-seed --best-known --out --csv --plot --gnuplot --quiet"
       ;;
-    simulate) flags="$model --gains --out --draws --seed --threads --rank-timeout" ;;
+    simulate) flags="$model $plant --gains --out --draws --seed --threads --rank-timeout" ;;
     eval) flags="$model --threads --rank-timeout --samples --risk --seed" ;;
     plot) flags="$model --gains --out --format --gnuplot" ;;
     report) flags="--figures --out --settle" ;;
-    analyze) flags="$model --gains --probe-horizon --threads --out --markdown" ;;
+    analyze) flags="$model $plant --gains --probe-horizon --threads --out --markdown" ;;
   esac
   flags="--help $flags"
 
@@ -65,6 +67,10 @@ _fopid_tune() {
       ;;
     --controller)
       COMPREPLY=($(compgen -W "paper offset_point" -- "$cur"))
+      return
+      ;;
+    --task)
+      COMPREPLY=($(compgen -W "setpoint load both" -- "$cur"))
       return
       ;;
     --format)

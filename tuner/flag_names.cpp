@@ -10,7 +10,7 @@ namespace {
 
 // Every library field a flag sets, with that flag. The library's messages name these fields
 // (and only these) with their "Type::member" names.
-constexpr std::array<std::pair<std::string_view, std::string_view>, 49> kFlagOfField = {{
+constexpr std::array<std::pair<std::string_view, std::string_view>, 51> kFlagOfField = {{
     {"RunOptions::budget", "--budget"},
     {"RunOptions::population", "--population"},
     {"RunOptions::initial", "--initial"},
@@ -25,6 +25,8 @@ constexpr std::array<std::pair<std::string_view, std::string_view>, 49> kFlagOfF
     {"MpiEvaluator::answer_timeout_s", "--rank-timeout"},
     {"SimOptions::error_cap", "--error-cap"},
     {"SisoOptions::error_cap", "--error-cap"},
+    {"PlantTuning::bounds", "--bounds"},
+    {"PlantTuning::fixed", "--fix"},
     {"SisoTiming::horizon_s", "--horizon"},
     {"SisoTiming::sample_time_s", "--sample-time"},
     {"ControllerSettings::lookahead_m", "--lookahead"},

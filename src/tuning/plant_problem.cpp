@@ -67,31 +67,31 @@ Bounds plant_default_bounds(const TransferFunction& plant, SisoControllerForm fo
 Bounds plant_bounds(Bounds bounds, SisoControllerForm form, const std::string& text, const std::string& fixed) {
   const auto& names = siso_parameter_names(form);
   if (!text.empty()) {
-    for (const auto& [name, range] : items_of(text, "--bounds")) {
-      const std::size_t i = index_of(form, name, "--bounds");
+    for (const auto& [name, range] : items_of(text, "PlantTuning::bounds")) {
+      const std::size_t i = index_of(form, name, "PlantTuning::bounds");
       const std::size_t colon = range.find(':');
-      if (colon == std::string::npos) throw InputError("--bounds " + name + " = \"" + range + "\": expected LOW:HIGH");
-      bounds.lower[i] = parse_double(range.substr(0, colon), "--bounds " + name + " lower bound");
-      bounds.upper[i] = parse_double(range.substr(colon + 1), "--bounds " + name + " upper bound");
+      if (colon == std::string::npos) throw InputError("PlantTuning::bounds " + name + " = \"" + range + "\": expected LOW:HIGH");
+      bounds.lower[i] = parse_double(range.substr(0, colon), "PlantTuning::bounds " + name + " lower bound");
+      bounds.upper[i] = parse_double(range.substr(colon + 1), "PlantTuning::bounds " + name + " upper bound");
     }
   }
   for (std::size_t i = 0; i < names.size(); ++i) {
     const std::string name(names[i]);
     if (!(bounds.lower[i] <= bounds.upper[i])) {
-      throw InputError("--bounds " + name + "=" + format_double(bounds.lower[i]) + ":" + format_double(bounds.upper[i]) +
+      throw InputError("PlantTuning::bounds " + name + "=" + format_double(bounds.lower[i]) + ":" + format_double(bounds.upper[i]) +
                        ": lower bound " + format_double(bounds.lower[i]) + " > upper bound " + format_double(bounds.upper[i]));
     }
     for (double bound : {bounds.lower[i], bounds.upper[i]}) {
       const std::string broken = siso_parameter_rule_error(form, i, bound);
-      if (!broken.empty()) throw InputError("--bounds " + name + " = " + format_double(bound) + ": " + broken);
+      if (!broken.empty()) throw InputError("PlantTuning::bounds " + name + " = " + format_double(bound) + ": " + broken);
     }
   }
   if (!fixed.empty()) {
-    for (const auto& [name, value_text] : items_of(fixed, "--fix")) {
-      const std::size_t i = index_of(form, name, "--fix");
-      const double value = parse_double(value_text, "--fix " + name);
+    for (const auto& [name, value_text] : items_of(fixed, "PlantTuning::fixed")) {
+      const std::size_t i = index_of(form, name, "PlantTuning::fixed");
+      const double value = parse_double(value_text, "PlantTuning::fixed " + name);
       const std::string broken = siso_parameter_rule_error(form, i, value);
-      if (!broken.empty()) throw InputError("--fix " + name + " = " + format_double(value) + ": " + broken);
+      if (!broken.empty()) throw InputError("PlantTuning::fixed " + name + " = " + format_double(value) + ": " + broken);
       bounds.lower[i] = bounds.upper[i] = value;
     }
   }

@@ -30,8 +30,8 @@ Bounds plant_default_bounds(const TransferFunction& plant, SisoControllerForm fo
 
 // `text` ("Kp=-0.01:0.1,a=0.5:1", the form's names) applied on top of `bounds`, and `fixed`
 // ("Kd=0,b=1") collapsing those boxes to the values; then every bound checked: finite, lower <=
-// upper, and the form's rule (siso_parameter_rule_error). Throws InputError prefixed by `where`
-// ("--bounds", "--fix") naming the parameter.
+// upper, and the form's rule (siso_parameter_rule_error). Throws InputError naming the field
+// (PlantTuning::bounds, PlantTuning::fixed) and the parameter.
 Bounds plant_bounds(Bounds bounds, SisoControllerForm form, const std::string& text, const std::string& fixed);
 
 class PlantTuningProblem : public Problem {
