@@ -31,7 +31,7 @@ const std::vector<std::string>& robot_model_flags() {
   static const std::vector<std::string> flags = {
       "--scenario",   "--robot",        "--substeps",        "--tau-max",   "--fractional",
       "--memory-length", "--block-length", "--oustaloup-order", "--band-low", "--band-high",
-      "--lookahead",  "--uncertainty"};
+      "--lookahead",  "--latency", "--torque-rate-limit", "--channel-weights", "--uncertainty"};
   return flags;
 }
 
@@ -54,10 +54,6 @@ void PlantFlags::add_to(CLI::App& app) {
                                         "with --plant: the simulation and controller step in s (default: the "
                                         "horizon / 4000, reduced to divide the dead time)")
                              ->check(finite_number()));
-  loop_options.push_back(app.add_option("--derivative-filter", derivative_filter_s,
-                                        "with --plant and --controller fopid: the time constant Tf of a "
-                                        "first-order filter on the derivative term, s (default: none)")
-                             ->check(finite_number()));
 }
 
 void PlantFlags::check_mode(const ModelFlags& model, const std::vector<std::string>& robot_only) const {
@@ -69,8 +65,8 @@ void PlantFlags::check_mode(const ModelFlags& model, const std::vector<std::stri
                          "--task, --horizon, --sample-time, --controller, --derivative-filter); leave it out");
       }
     }
-    if (model.controller_option->count() > 0 && !is_plant_form(model.controller)) {
-      throw InputError(typed(model.controller_option) +
+    if (model.given("--controller") && !is_plant_form(model.controller)) {
+      throw InputError(typed(command->get_option("--controller")) +
                        ": with --plant the controller is a plant controller's form (expected one of: fopid, fopid_series)");
     }
     return;
@@ -81,8 +77,8 @@ void PlantFlags::check_mode(const ModelFlags& model, const std::vector<std::stri
                        "leave it out");
     }
   }
-  if (model.controller_option->count() > 0 && is_plant_form(model.controller)) {
-    throw InputError(typed(model.controller_option) +
+  if (model.given("--controller") && is_plant_form(model.controller)) {
+    throw InputError(typed(command->get_option("--controller")) +
                      ": a plant controller's form, only used with --plant (the robot's control laws: paper, "
                      "offset_point); give --plant too");
   }
@@ -132,20 +128,19 @@ std::string plant_label(const SisoPlant& plant) {
 
 SisoOptions PlantFlags::options(const ModelFlags& model) const {
   SisoOptions options;
-  if (model.controller_option->count() > 0) {
+  if (model.given("--controller")) {
     options.controller.form = siso_controller_form_from_string(model.controller, "--controller");
   }
-  if (loop_options[3]->count() > 0) {
+  if (model.given("--derivative-filter")) {
+    const CLI::Option* filter = command->get_option("--derivative-filter");
     if (options.controller.form != SisoControllerForm::fopid) {
-      throw InputError(typed(loop_options[3]) + ": the derivative filter is fopid's (fopid_series filters by N)");
+      throw InputError(typed(filter) + ": the derivative filter is fopid's (fopid_series filters by N)");
     }
-    if (!(derivative_filter_s > 0)) {
-      throw InputError(typed(loop_options[3]) + ": must be > 0");
-    }
-    options.controller.derivative_filter_s = derivative_filter_s;
+    if (!(model.derivative_filter_s > 0)) throw InputError(typed(filter) + ": must be > 0");
+    options.controller.derivative_filter_s = model.derivative_filter_s;
   }
   options.criterion = criterion_from_string(model.criterion, "--criterion");
-  if (model.error_cap_option->count() > 0) options.error_cap = model.error_cap;
+  if (model.given("--error-cap")) options.error_cap = model.error_cap;
   options.validate();
   return options;
 }

@@ -2,12 +2,15 @@
 
 #include "commands.hpp"
 #include "flag_checks.hpp"
+#include "interruptible_figures.hpp"
 #include "output_plan.hpp"
+#include "program.hpp"
 #include "fopid/outputs/loop_figures.hpp"
 #include "fopid/outputs/plots.hpp"
 #include "fopid/outputs/study_figures.hpp"
 #include "fopid/outputs/study_file.hpp"
 #include "fopid/support/errors.hpp"
+#include "fopid/support/input_file.hpp"
 #include "fopid/tuning/paper_problem.hpp"
 #include "stop_signal.hpp"
 
@@ -19,27 +22,23 @@ namespace {
 const char* const kModelFlags[] = {"--scenario",      "--robot",      "--substeps",        "--tau-max",
                                    "--criterion",     "--fractional", "--memory-length",   "--block-length",
                                    "--oustaloup-order", "--band-low", "--band-high",       "--error-cap",
-                                   "--controller",    "--lookahead",  "--uncertainty"};
+                                   "--controller",    "--lookahead",  "--derivative-filter", "--latency",
+                                   "--torque-rate-limit", "--channel-weights", "--uncertainty"};
 
 // Draws with `draw(options)` (which returns the figure files), stopping cleanly on Ctrl-C.
 template <typename Draw>
 int draw_figures(const PlotCommand& command, PlotOptions& options, Draw draw) {
   require_gnuplot(options.gnuplot);
-  const StopOnSignal stop;
-  options.stop_flag = &stop.flag();
-  try {
-    const std::vector<std::string> files = draw(options);
-    std::cout << "wrote " << files.size() << " figures to " << command.out_dir << "\n";
-  } catch (const PlotInterrupted& e) {
-    std::cerr << "fopid_tune: " << e.what() << "\n";
-    return kInterruptedStatus;
-  }
+  if (checks_only()) return 0;
+  const std::optional<std::vector<std::string>> files = draw_unless_interrupted(options, draw);
+  if (!files) return kInterruptedStatus;
+  std::cout << "wrote " << files->size() << " figures to " << command.out_dir << "\n";
   return 0;
 }
 
 // The figures of a study file (study_figures.hpp), from its runs.
-int plot_study_file(const PlotCommand& command, PlotOptions& options) {
-  const StudyStatistics statistics = statistics_of(read_study_file(command.input_file));
+int plot_study_file(const PlotCommand& command, const nlohmann::json& file, PlotOptions& options) {
+  const StudyStatistics statistics = statistics_of(study_file_from_json(file, command.input_file));
   return draw_figures(command, options, [&](const PlotOptions& o) { return plot_study(statistics, command.out_dir, o); });
 }
 
@@ -91,23 +90,28 @@ int run_plot(const PlotCommand& command) {
                          " records the scenarios and settings it was made with)");
       }
     }
-    if (is_study_file(command.input_file)) return plot_study_file(command, options);
-    if (is_analysis_file(command.input_file)) {
-      // An analysis of `analyze`: the Bode and Nyquist figures of its gains.
-      return draw_figures(command, options,
-                          [&](const PlotOptions& o) { return plot_analysis_path(command.input_file, command.out_dir, o); });
+    // Read once: the file may be a pipe (plot <(...)).
+    const nlohmann::json file = read_json_file(command.input_file);
+    if (is_study_json(file)) return plot_study_file(command, file, options);
+    if (is_analysis_json(file)) {
+      // An analysis of `analyze`: the loop figures of its gains, and its probes.
+      return draw_figures(command, options, [&](const PlotOptions& o) {
+        return plot_analysis_figures(analysis_figures_of_file(file, command.input_file), command.out_dir, o);
+      });
     }
-    subject = figures_of_file(command.input_file);
+    subject = figures_of_json(file, command.input_file);
   } else {
-    const Gains gains = parse_gains(command.gains, "--gains", paper_gains_names());
-    check_simulation_gains(gains, "--gains");
-    if (!command.model.uncertainty.empty()) {
+    const RecordedController recorded = read_recorded_controller(command.gains, "--gains", paper_gains_names());
+    check_simulation_gains(recorded.gains, "--gains");
+    if (!command.model.uncertainty.empty() && command.model.uncertainty != "none") {
       throw InputError("--uncertainty = \"" + command.model.uncertainty +
                        "\": plot draws the held-out figures of a robust result file (tune --uncertainty); "
                        "for given gains use simulate --uncertainty --draws");
     }
-    const std::vector<Scenario> scenarios = command.model.scenarios();
-    subject = figures_of_gains(scenarios, command.model.sim_options(scenarios), gains, "--gains " + command.gains);
+    // The figures are of the nominal runs: a robust tuning's recorded set is not drawn here.
+    const ModelRun run = command.model.run(recorded);
+    subject = figures_of_gains(run.scenarios, run.options, recorded.gains, "--gains " + command.gains);
+    print_warnings(run);
   }
   return draw_figures(command, options, [&](const PlotOptions& o) { return plot_figures(subject, command.out_dir, o); });
 }

@@ -1,25 +1,25 @@
-#include <filesystem>
 #include <iostream>
 
 #include "commands.hpp"
 #include "flag_checks.hpp"
 #include "output_plan.hpp"
+#include "program.hpp"
 #include "shell_words.hpp"
 #include "fopid/outputs/report.hpp"
 #include "fopid/outputs/study_figures.hpp"
 #include "fopid/outputs/study_file.hpp"
 #include "fopid/outputs/study_report.hpp"
+#include "fopid/support/input_file.hpp"
 
 namespace fopid::cli {
 
 namespace {
 
-namespace fs = std::filesystem;
-
-// A study file's section: where it comes from, the statistics' tables (study_report.hpp) and the
-// study figures drawn into <figures>/<stem>/ (by `plot STUDY.json` or `study --plot`), if any.
-std::string study_section(const std::string& path, const ReportOptions& options) {
-  const StudyFile file = read_study_file(path);
+// A study file's section: where it comes from, the statistics' tables (study_report.hpp) and, with
+// --figures, the study figures drawn into <figures>/<stem>/ (by `plot STUDY.json` or `study --plot`),
+// each required as a result file's are.
+std::string study_section(const nlohmann::json& j, const std::string& path, const ReportOptions& options) {
+  const StudyFile file = study_file_from_json(j, path);
   const StudyStatistics statistics = statistics_of(file);
   std::string out = "# Optimiser study: `" + path + "`\n\n";
   out += "Made by `" + file.command + "`; " + std::to_string(file.runs.size()) + " runs.";
@@ -30,16 +30,9 @@ std::string study_section(const std::string& path, const ReportOptions& options)
   }
   if (file.interrupted) out += " **Interrupted**: only the runs that finished are counted.";
   out += "\n\n" + study_report_markdown(statistics);
-  const fs::path dir = fs::path(options.figures_dir) / fs::path(path).stem();
-  const fs::path base = fs::absolute(fs::path(options.out_file).parent_path()).lexically_normal();
-  std::string figures;
-  for (const std::string& name : study_figure_names()) {
-    const fs::path png = dir / (name + ".png");
-    if (!fs::is_regular_file(png)) continue;
-    figures += "![" + name + "](" + fs::absolute(png).lexically_normal().lexically_relative(base).generic_string() +
-               ")\n\n";
-  }
-  if (!figures.empty()) out += "\n### Figures\n\n" + figures;
+  if (options.figures_dir.empty()) return out;
+  out += "\n### Figures\n\n";
+  for (const std::string& name : study_figure_names()) out += report_figure_link(options, path, name, name) + "\n\n";
   return out;
 }
 
@@ -55,9 +48,9 @@ void add_report_command(CLI::App& app, ReportCommand& command) {
       ->required()
       ->check(not_empty());
   sub->add_option("--figures", command.figures_dir,
-                  "folder holding <result stem>/*.png, as drawn by fopid_tune plot")
-      ->check(not_empty())
-      ->capture_default_str();
+                  "folder holding <file stem>/*.png of every file, as drawn by fopid_tune plot; without it the "
+                  "report has no figures")
+      ->check(not_empty());
   sub->add_option("--out", command.out_file, "the Markdown file to write (-: standard output)")
       ->check(not_empty())
       ->capture_default_str();
@@ -66,7 +59,7 @@ void add_report_command(CLI::App& app, ReportCommand& command) {
       ->capture_default_str();
 }
 
-int run_report(const ReportCommand& command) {
+int run_report(const ReportCommand& command, const std::string& program) {
   ReportOptions options;
   options.figures_dir = command.figures_dir;
   // The figures are linked relative to the report's folder; on standard output, the current one.
@@ -74,31 +67,37 @@ int run_report(const ReportCommand& command) {
   options.settle_time_s = command.settle_time_s;
   std::vector<std::string> arguments = {"report"};
   arguments.insert(arguments.end(), command.result_files.begin(), command.result_files.end());
-  for (const std::string& a : {std::string("--figures"), command.figures_dir, std::string("--out"), command.out_file}) {
-    arguments.push_back(a);
+  if (!command.figures_dir.empty()) {
+    arguments.push_back("--figures");
+    arguments.push_back(command.figures_dir);
   }
+  arguments.push_back("--out");
+  arguments.push_back(command.out_file);
   if (command.settle_time_s != ReportCommand{}.settle_time_s) {
     arguments.push_back("--settle");
     arguments.push_back(std::to_string(command.settle_time_s));
   }
-  options.command = shell_command("fopid_tune", arguments);
+  options.command = shell_command(program, arguments);
   OutputPlan outputs;
   outputs.file("--out", command.out_file);
   for (const std::string& f : command.result_files) outputs.input("result file", f);
   outputs.check();
   std::vector<ReportInput> inputs;
-  std::vector<std::string> studies;
+  std::vector<std::pair<std::string, nlohmann::json>> studies;
   for (const std::string& f : command.result_files) {
-    if (is_study_file(f)) {
-      studies.push_back(f);
+    nlohmann::json j = read_json_file(f);  // once: the file may be a pipe
+    if (is_study_json(j)) {
+      studies.emplace_back(f, std::move(j));
     } else {
-      add_report_file(f, inputs, options);  // a result file, or an analysis of analyze
+      add_report_input(j, f, inputs, options);  // a result file, or an analysis of analyze
     }
   }
+  if (checks_only()) return 0;
   std::string report = inputs.empty() ? "" : results_report(inputs, options);
-  for (const std::string& f : studies) report += (report.empty() ? "" : "\n") + study_section(f, options);
-  write_output(command.out_file, report, "--out");
-  if (command.out_file != "-") std::cout << "wrote " << command.out_file << "\n";
+  for (const auto& [f, j] : studies) report += (report.empty() ? "" : "\n") + study_section(j, f, options);
+  if (write_output(command.out_file, report, "--out") && command.out_file != "-") {
+    std::cout << "wrote " << command.out_file << "\n";
+  }
   return 0;
 }
 

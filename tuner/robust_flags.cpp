@@ -8,14 +8,14 @@
 namespace fopid::cli {
 
 std::optional<UncertaintySet> ModelFlags::uncertainty_set(const std::vector<Scenario>& selected) const {
-  if (uncertainty.empty()) return std::nullopt;
+  if (uncertainty.empty() || uncertainty == "none") return std::nullopt;
   UncertaintySet set = resolve_uncertainty(uncertainty, "--uncertainty");
   set.check_for_run(selected);
   return set;
 }
 
 void ModelFlags::refuse_uncertainty(const std::string& why) const {
-  if (!uncertainty.empty()) throw InputError("--uncertainty = \"" + uncertainty + "\": " + why);
+  if (!uncertainty.empty() && uncertainty != "none") throw InputError("--uncertainty = \"" + uncertainty + "\": " + why);
 }
 
 void RobustFlags::add_to(CLI::App& command, bool validation, bool with_draw_seed) {
@@ -23,7 +23,7 @@ void RobustFlags::add_to(CLI::App& command, bool validation, bool with_draw_seed
                         .add_option("--samples", samples,
                                     "training draws per candidate (with --uncertainty; every candidate "
                                     "is scored on the same draws)")
-                        ->check(whole_number_of<std::int64_t>())
+                        ->check(whole_number_of<std::int64_t>(whole_number_rule(1, kMaxRobustSamples)))
                         ->capture_default_str());
   options.push_back(command
                         .add_option("--risk", risk,
@@ -44,13 +44,20 @@ void RobustFlags::add_to(CLI::App& command, bool validation, bool with_draw_seed
                                     "held-out draws that score the paper's gains, the initial point, "
                                     "every optimum and --validate-gains after tuning (0: none; with "
                                     "--uncertainty)")
-                        ->check(whole_number_of<std::int64_t>())
+                        ->check(whole_number_of<std::int64_t>(whole_number_rule(0, kMaxValidationDraws)))
                         ->capture_default_str());
   options.push_back(command
                         .add_option("--validate-gains", validate_gains,
                                     "also validate these gains: a result file of tune (its "
                                     "table1.optimal) or a gains file; repeatable (with --uncertainty)")
                         ->check(not_empty()));
+}
+
+const CLI::Option* RobustFlags::options_given(const std::string& name) const {
+  for (const CLI::Option* option : options) {
+    if (option->get_name() == name && option->count() > 0) return option;
+  }
+  return nullptr;
 }
 
 std::optional<RobustSettings> RobustFlags::settings(const std::optional<UncertaintySet>& set) const {

@@ -15,6 +15,8 @@
 #include "fopid/tuning/tuning_problem.hpp"
 #include "fopid/tuning/validation.hpp"
 #include "mpi_startup.hpp"
+#include "program.hpp"
+#include "progress_line.hpp"
 #include "stop_signal.hpp"
 
 namespace fopid::cli {
@@ -39,13 +41,13 @@ void add_simulate_command(CLI::App& app, SimulateCommand& command) {
                       "with --uncertainty: score the gains on this many held-out draws (the validation "
                       "stream of --seed) and write draws.csv (every draw's cost) and draws.json (the "
                       "summary) to --out instead of traces (default with --uncertainty: 1000)")
-          ->check(whole_number_of<std::int64_t>());
+          ->check(whole_number_of<std::int64_t>(whole_number_rule(1, kMaxValidationDraws)));
   command.seed_option = sub->add_option("--seed", command.seed, "seed of the draws (with --uncertainty)")
                             ->check(unsigned_whole_number())
                             ->capture_default_str();
   command.threads_option =
       sub->add_option("--threads", command.threads, "threads for the draws (0: all cores; with --uncertainty)")
-          ->check(whole_number_of<int>())
+          ->check(whole_number_of<int>(threads_rule()))
           ->capture_default_str();
   command.rank_timeout_option = add_rank_timeout_flag(*sub, command.rank_timeout_s);
 }
@@ -59,33 +61,61 @@ int interrupted() {
 
 }  // namespace
 
+// The seed of the draws: --seed, or the draw seed a recorded robust objective stands with.
+std::uint64_t draw_seed(const SimulateCommand& command, const ModelRun& run, const std::string& source) {
+  if (!run.robust) return command.seed;
+  if (command.seed_option->count() == 0) return run.robust->draw_seed;
+  if (command.seed != run.robust->draw_seed) {
+    std::cerr << "fopid_tune: warning: --seed = " << command.seed << " overrides the draw seed "
+              << run.robust->draw_seed << " recorded in " << source << "\n";
+  }
+  return command.seed;
+}
+
 // The gains on N validation draws: the summary on stdout, draws.csv and draws.json in --out.
-int run_simulate_draws(const SimulateCommand& command, const Gains& gains, const std::vector<Scenario>& scenarios,
-                       const SimOptions& options, const UncertaintySet& set) {
+// Ctrl-C stops after the current chunk of draws; the draws scored until then are printed and
+// written, marked interrupted (none scored: nothing written).
+int run_simulate_draws(const SimulateCommand& command, const Gains& gains, const ModelRun& run, const std::string& source) {
+  const std::vector<Scenario>& scenarios = run.scenarios;
+  const SimOptions& options = run.options;
+  const UncertaintySet& set = *run.uncertainty;
   const std::int64_t draws = command.draws_option->count() > 0 ? command.draws : kDefaultValidationDraws;
   if (draws < 1 || draws > kMaxValidationDraws) {
     throw InputError("--draws = " + std::to_string(draws) + ": must be in [1, " +
                      std::to_string(kMaxValidationDraws) + "]");
   }
+  print_warnings(run);
+  const std::uint64_t seed = draw_seed(command, run, source);
   const TuningProblem problem(scenarios, options, command.threads, set,
                               job_evaluator(command.threads, command.rank_timeout_s));
-  const StopOnSignal stop;  // Ctrl-C: nothing written
+  if (checks_only()) return 0;
+  const StopOnSignal stop;
   std::optional<OutputFolder> folder;
   if (!command.out_dir.empty()) folder.emplace(command.out_dir, "simulate", "--out");
-  const GainSetValidation scored =
-      validate_gain_sets(problem, command.seed, static_cast<std::size_t>(draws), {{"gains", gains}})[0];
-  if (stop.requested()) return interrupted();
+  const auto requested = static_cast<std::size_t>(draws);
+  ProgressLine line;
+  const ValidationProgress progress = [&](std::size_t done, std::size_t total) {
+    if (requested >= 2 * kValidationChunkDraws) line.update_validation(done, total);  // not for a second's work
+    return done == total || !stop.requested();
+  };
+  const GainSetValidation scored = validate_gain_sets(problem, seed, requested, {{"gains", gains}}, progress)[0];
+  line.finish();
+  if (scored.costs.empty()) return interrupted();
+  const bool cut = scored.costs.size() < requested;
+  // The table first: a folder that cannot be written then loses nothing the screen has not shown.
+  std::cout << "Gains: " << to_string(gains) << "\nUncertainty: " << set.file << ", seed " << seed
+            << ", validation stream\n\n"
+            << draw_summary_table(scored) << std::flush;
   if (folder) {
     folder->write("draws.csv", draw_costs_csv(scored));
     nlohmann::json settings = command.model.to_json(scenarios, options);
-    folder->write("draws.json", draw_summary_json(scored, set, command.seed, settings).dump(2) + "\n");
-    if (stop.requested()) return interrupted();
+    folder->write("draws.json", draw_summary_json(scored, set, seed, settings, requested).dump(2) + "\n");
     folder->commit();
   }
-  std::cout << "Gains: " << to_string(gains) << "\nUncertainty: " << set.file << ", seed " << command.seed
-            << ", validation stream\n\n"
-            << draw_summary_table(scored);
-  return 0;
+  if (!cut) return 0;
+  std::cerr << "fopid_tune: interrupted after " << scored.costs.size() << " of " << requested
+            << " draws; the table" << (folder ? " and the files" : "") << " hold those (\"interrupted\": true)\n";
+  return kInterruptedStatus;
 }
 
 // The simulate flags of the robot alone, refused with --plant.
@@ -132,18 +162,20 @@ int run_simulate(const SimulateCommand& command) {
   // Everything is checked and simulated before the first file is written.
   command.plant.check_mode(command.model, simulate_robot_flags());
   if (command.plant.given()) return run_simulate_plant(command);
-  const Gains gains = parse_gains(command.gains, "--gains", paper_gains_names());
+  const RecordedController recorded = read_recorded_controller(command.gains, "--gains", paper_gains_names());
+  const Gains gains = recorded.gains;
   check_simulation_gains(gains, "--gains");  // any gains, not only those in the paper's box
-  const std::vector<Scenario> scenarios = command.model.scenarios();
-  const SimOptions base = command.model.sim_options(scenarios);
-  const std::optional<UncertaintySet> set = command.model.uncertainty_set(scenarios);
+  const ModelRun model_run = command.model.run(recorded);
+  const std::vector<Scenario>& scenarios = model_run.scenarios;
+  const SimOptions& base = model_run.options;
+  const std::optional<UncertaintySet>& set = model_run.uncertainty;
   if (!set) {
     for (const CLI::Option* option : {command.draws_option, command.seed_option, command.threads_option,
                                         command.rank_timeout_option}) {
       if (option->count() > 0) {
         throw InputError(option->get_name() + " = \"" + option->as<std::string>() +
                          "\": only used with --uncertainty (the draws are of an uncertainty set); give "
-                         "--uncertainty too, or leave it out");
+                         "--uncertainty too (or --gains of a robust tuning), or leave it out");
       }
     }
   }
@@ -162,7 +194,9 @@ int run_simulate(const SimulateCommand& command) {
       check_replaceable_file(command.out_dir + "/metrics.json", "--out");
     }
   }
-  if (set) return run_simulate_draws(command, gains, scenarios, base, *set);
+  if (set) return run_simulate_draws(command, gains, model_run, recorded.source);
+  print_warnings(model_run);
+  if (checks_only()) return 0;
   const StopOnSignal stop;  // Ctrl-C: nothing written
   // The folder is checked (and made) before the work, and filled all at once after it; the
   // files an earlier simulate wrote there and this one does not (another scenario selection)
@@ -171,20 +205,25 @@ int run_simulate(const SimulateCommand& command) {
   if (!command.out_dir.empty()) folder.emplace(command.out_dir, "simulate", "--out");
   SimOptions options = base;
   options.record_trace = !command.out_dir.empty();
+  options.stop = &stop.flag();  // a long scenario's run stops within a second
   std::vector<ScenarioRun> runs;
-  for (const Scenario& s : scenarios) {
-    runs.push_back({s.id, simulate(CompiledScenario(s), gains, options)});
-    if (stop.requested()) return interrupted();
+  try {
+    for (const Scenario& s : scenarios) {
+      runs.push_back({s.id, simulate(CompiledScenario(s), gains, options)});
+      if (stop.requested()) return interrupted();
+    }
+  } catch (const SimulationStopped&) {
+    return interrupted();
   }
+  // The table first: a folder that cannot be written then loses nothing the screen has not shown.
+  std::cout << "Gains: " << to_string(gains) << "\n\n" << metrics_table(runs, base.criterion) << std::flush;
   if (folder) {
     for (const ScenarioRun& run : runs) folder->write(run.id + ".csv", trace_csv(run.result.trace));
     const nlohmann::json metrics =
         simulation_metrics_json(gains, command.model.to_json(scenarios, base), runs);
     folder->write("metrics.json", metrics.dump(2) + "\n");
-    if (stop.requested()) return interrupted();
     folder->commit();
   }
-  std::cout << "Gains: " << to_string(gains) << "\n\n" << metrics_table(runs, base.criterion);
   return 0;
 }
 

@@ -28,13 +28,14 @@ std::optional<double> band_top(const OpenLoop& loop, double delay_s) {
 }  // namespace
 
 PlantLoopAnalysis analyze_plant_loop(const SisoController& controller, const TransferFunction& plant, double sample_time_s,
-                                     bool with_discrete) {
+                                     bool with_discrete, int points_per_decade) {
   PlantLoopAnalysis analysis;
   analysis.sample_time_s = sample_time_s;
   const OpenLoop continuous(controller, plant, LoopDomain::continuous, sample_time_s);
   const std::optional<double> top = band_top(continuous, plant.delay_s);
   LoopAnalysisSettings settings;
   settings.band_low_rad_s = kBandBottomRadS;
+  settings.points_per_decade = points_per_decade;
   settings.band_high_rad_s = top.value_or(1e3 / plant.delay_s);
   analysis.band_high_rad_s = settings.band_high_rad_s;
   analysis.stability_decided = top.has_value();
@@ -44,6 +45,7 @@ PlantLoopAnalysis analyze_plant_loop(const SisoController& controller, const Tra
   const OpenLoop discrete(controller, plant, LoopDomain::discrete, sample_time_s);
   LoopAnalysisSettings discrete_settings;
   discrete_settings.band_low_rad_s = kBandBottomRadS;
+  discrete_settings.points_per_decade = points_per_decade;
   analysis.discrete = loop_margins(discrete, discrete_settings);
   return analysis;
 }

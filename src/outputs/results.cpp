@@ -5,6 +5,7 @@
 #include "fopid/support/version.hpp"
 #include "fopid/tuning/paper_problem.hpp"
 #include "outputs/problem_json.hpp"
+#include "outputs/robust_report.hpp"
 
 namespace fopid {
 
@@ -66,6 +67,10 @@ nlohmann::json robust_json(const TuneJob& job, const TuneOutcome& outcome) {
   nlohmann::json robust = job.robust->objective_json();
   robust["draw_seed"] = job.draw_seed();
   robust["validation"] = {{"draws", outcome.validation_draws}, {"gain_sets", gain_sets}};
+  // Only in an interrupted validation (a complete one's file is as before): the draws asked for.
+  if (outcome.validation_requested > outcome.validation_draws) {
+    robust["validation"]["requested_draws"] = outcome.validation_requested;
+  }
   return robust;
 }
 
@@ -170,8 +175,10 @@ nlohmann::json tune_result_json(const TuneJob& job, const TuneOutcome& outcome,
   return result;
 }
 
-std::string table1_markdown(const TuneJob& job, const TuneOutcome& outcome) {
-  return table1_markdown(result_file_from_json(tune_result_json(job, outcome, ""), "the run"));
+std::string tune_markdown(const TuneJob& job, const TuneOutcome& outcome) {
+  const ResultFile result = result_file_from_json(tune_result_json(job, outcome, ""), "the run");
+  const std::string heldout = heldout_validation_markdown(result);
+  return table1_markdown(result) + (heldout.empty() ? "" : "\n" + heldout);
 }
 
 }  // namespace fopid

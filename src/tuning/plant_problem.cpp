@@ -14,6 +14,10 @@ namespace fopid {
 namespace {
 
 constexpr double kInfeasibleViolation = 1000.0;
+// The constraint's sweep: a quarter of analyze's base grid (the grid is refined wherever the phase
+// of L or 1 + L moves fast, and each peak of |S| by golden-section search, so Ms keeps its digits;
+// the tuning test checks it against analyze's).
+constexpr int kConstraintPointsPerDecade = 25;
 
 // The largest cost a run can have: |e| = cap at every sample of [0, T].
 double largest_cost(Criterion criterion, double cap, double horizon_s) {
@@ -134,7 +138,8 @@ void PlantTuningProblem::evaluate_batch(std::span<const ParameterVector> points,
     for (std::size_t i = 0; i < count; ++i) {
       const SisoController controller{options_.controller, group[i]};
       const PlantLoopAnalysis loop = analyze_plant_loop(controller, scenarios_.front().scenario().plant.transfer,
-                                                        scenarios_.front().sample_time_s(), /*with_discrete=*/false);
+                                                        scenarios_.front().sample_time_s(), /*with_discrete=*/false,
+                                                        kConstraintPointsPerDecade);
       const LoopMargins& m = loop.continuous;
       double violation = 0.0;
       if (!m.nyquist.stable || !std::isfinite(m.max_sensitivity)) {

@@ -34,9 +34,10 @@ using testing_support::TempDir;
 using testing_support::write_file;
 
 // The five gains of an --export file (without its "tuned" record).
+// The five gains of an exported file (without what it says of their controller).
 nlohmann::json gains_of(const std::string& export_file) {
   nlohmann::json j = nlohmann::json::parse(read_file(export_file));
-  j.erase("tuned");
+  for (const char* key : {"schema", "controller_spec", "implementation", "closed_loop", "tuned"}) j.erase(key);
   return j;
 }
 
@@ -171,8 +172,8 @@ TEST(CliCommand, TheRecordedCommandRunsAgainWhenPastedIntoAShell) {
   const std::string expected = repeatable_result(out);
   fs::remove(out);
   fs::remove(markdown);
-  // Pasted as it is, with `fopid_tune` standing for the built program.
-  write_file(dir.file("again.sh"), std::string("fopid_tune() { '") + FOPID_TUNE_BINARY + "' \"$@\"; }\n" + command + "\n");
+  // Pasted as it is: it starts with the program as typed (here the built program's path).
+  write_file(dir.file("again.sh"), command + "\n");
   ASSERT_EQ(std::system(("bash " + shell_word(dir.file("again.sh")) + " >/dev/null").c_str()), 0) << command;
   EXPECT_EQ(repeatable_result(out), expected);
   EXPECT_EQ(nlohmann::json::parse(read_file(out))["command"], command);

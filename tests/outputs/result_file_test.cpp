@@ -1,6 +1,6 @@
-// The result file's schema /5 read back (a multi-objective front too, checked as it is read; a
-// robust file's draw seed), and schemas /4, /3 and /1 still read: the same runs, stop reasons and
-// messages from both.
+// The result file's schema /6 read back (a multi-objective front too, checked as it is read; a
+// robust file's draw seed), and schemas /5, /4, /3 and /1 still read: the same runs, stop reasons
+// and messages from both. (The controller spec it records: recorded_controller_test.cpp.)
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -99,10 +99,10 @@ TEST(ResultFile, SchemaOneIsStillReadToTheSameRuns) {
   old["runs"][1]["stop_reason"] = "sideways";
   EXPECT_THAT([&] { result_file_from_json(old, "old.json"); },
               ThrowsMessage<InputError>(HasSubstr("old.json: runs[1].stop_reason = \"sideways\": unknown stop reason")));
-  old["schema"] = "fopid-tune/result/6";
+  old["schema"] = "fopid-tune/result/7";
   EXPECT_THAT([&] { result_file_from_json(old, "old.json"); },
-              ThrowsMessage<InputError>(HasSubstr("expected \"fopid-tune/result/5\", \"fopid-tune/result/4\", "
-                                                  "\"fopid-tune/result/3\", "
+              ThrowsMessage<InputError>(HasSubstr("expected \"fopid-tune/result/6\", \"fopid-tune/result/5\", "
+                                                  "\"fopid-tune/result/4\", \"fopid-tune/result/3\", "
                                                   "\"fopid-tune/result/2\" or \"fopid-tune/result/1\"")));
 }
 
@@ -126,7 +126,9 @@ TEST(ResultFile, TheDrawSeedOfARobustFileAndOfOneOfSchemaFour) {
   EXPECT_EQ(r.robust->draw_seed, 17u);
   EXPECT_EQ(r.seed, 4u);
   // plot's held-out figures re-make the validation draws of the draw seed: the file's scores.
-  const RobustFigureData figures = robust_figure_data(r, 2);
+  const std::optional<RobustFigureData> made = robust_figure_data(r, 2);
+  ASSERT_TRUE(made.has_value());
+  const RobustFigureData& figures = *made;
   ASSERT_EQ(figures.validation.size(), r.robust->gain_sets.size());
   for (std::size_t i = 0; i < figures.validation.size(); ++i) {
     EXPECT_EQ(figures.validation[i].summary.cvar90, r.robust->gain_sets[i].summary.cvar90) << i;

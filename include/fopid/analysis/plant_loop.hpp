@@ -29,9 +29,10 @@ struct PlantLoopAnalysis {
 
 // Throws InputError for bad gains, plant or step (OpenLoop), or a plant with poles on the
 // stability boundary.
-// Without `with_discrete` only the continuous loop is analysed (`discrete` left empty).
+// Without `with_discrete` only the continuous loop is analysed (`discrete` left empty);
+// `points_per_decade` is the base grid's density (LoopAnalysisSettings).
 PlantLoopAnalysis analyze_plant_loop(const SisoController& controller, const TransferFunction& plant, double sample_time_s,
-                                     bool with_discrete = true);
+                                     bool with_discrete = true, int points_per_decade = 100);
 
 // {"continuous": plant_loop_margins_to_json, "discrete": …, "band_high_rad_s", "stability_decided"}.
 nlohmann::json plant_loop_analysis_to_json(const PlantLoopAnalysis& analysis);

@@ -6,8 +6,10 @@
 // RK4 stage time) is computed once in CompiledScenario, so the per-sample loop is arithmetic only
 // and allocates nothing. simulate_batch() runs several candidates in lock-step with the same
 // arithmetic per candidate, so both give the same results bit for bit.
+#include <atomic>
 #include <cstddef>
 #include <span>
+#include <stdexcept>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -15,22 +17,48 @@
 #include "fopid/control/control_structure.hpp"
 #include "fopid/control/fractional.hpp"
 #include "fopid/control/gains.hpp"
+#include "fopid/control/loop_elements.hpp"
 #include "fopid/model/scenario.hpp"
 #include "fopid/model/trajectory.hpp"
 #include "fopid/sim/cost.hpp"
 
 namespace fopid {
 
+inline constexpr std::size_t kStopPollSamples = 256;
+
+// A run stopped by SimOptions::stop: it has no result.
+class SimulationStopped : public std::runtime_error {
+ public:
+  SimulationStopped() : std::runtime_error("the simulation was stopped") {}
+};
+
 struct SimOptions {
   ControllerSettings controller;  // the paper's law (default) or the offset point, docs/model.md §9
   FractionalSettings fractional;
+  LoopElements loop;              // derivative filter, latency, torque-rate limit (docs/model.md §11)
   Criterion criterion = Criterion::iae;
+  // w_x, w_y, w_θ: a scenario's cost is Σ_c w_c criterion_c (docs/model.md §5); each finite and
+  // >= 0, not all 0. 1, 1, 1 (the default) is the paper's plain sum, bit for bit.
+  ChannelValues channel_weights = {1.0, 1.0, 1.0};
   double error_cap = 10.0;    // e_cap: |e| cap and divergence threshold (m or rad); > 0
   bool record_trace = false;  // keep one TraceRow per control sample
+  // Not null: polled every kStopPollSamples samples; once set, the run throws SimulationStopped
+  // (Ctrl-C within a second during a long run of `simulate`, `plot`, `analyze`, whose runs are
+  // their whole work). Not recorded, and changes no number of a run that ends.
+  const std::atomic<bool>* stop = nullptr;
 
   // Throws InputError naming the option. `sample_time_s` for the Oustaloup band check.
   void validate(double sample_time_s) const;
+  // The settings as files record them: criterion, fractional operator and its parameters,
+  // error_cap, controller; and derivative_filter_s, latency_samples, torque_rate_limit_N_m_s and
+  // channel_weights {x, y, theta} only where they differ from their defaults (so that every file
+  // and checkpoint of a run without them is what it was before they existed).
   nlohmann::json to_json() const;
+  // The inverse of to_json (record_trace false): a missing "controller" (files before the
+  // offset point) is the paper's law, and a missing loop element or weight its default. Throws
+  // InputError naming `file` and the field under `path` (e.g. "settings").
+  static SimOptions from_json(const nlohmann::json& j, const std::string& file, const std::string& path);
+  bool operator==(const SimOptions&) const = default;
 };
 
 // One control sample, as the CSV of `fopid_tune simulate` prints it.
@@ -40,7 +68,7 @@ struct TraceRow {
 
 struct SimResult {
   ScenarioMetrics metrics;
-  double cost = 0.0;  // metrics.cost(options.criterion)
+  double cost = 0.0;  // metrics.cost(options.criterion, options.channel_weights)
   std::vector<TraceRow> trace;
 };
 

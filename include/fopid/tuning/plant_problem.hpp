@@ -5,7 +5,8 @@
 // operations whatever the thread count, so a run is bit for bit the same on any number of threads.
 //
 // With a largest sensitivity, a candidate is feasible when the continuous loop C(jω)G(jω) is
-// Nyquist-stable with its stability decided and Ms <= max_sensitivity (analysis/plant_loop); an
+// Nyquist-stable with its stability decided and Ms <= max_sensitivity (analysis/plant_loop, on a
+// base grid of 25 points a decade); an
 // infeasible one is charged, as the robot's constraints are (stability_constraints.hpp),
 //     ceiling + 1 + violation,   violation = max(0, Ms / max Ms − 1), 1000 if Ms is infinite or
 //                                the loop not stable,
