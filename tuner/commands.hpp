@@ -7,12 +7,15 @@
 #include <string>
 #include <vector>
 
+#include "fopid/control/siso_controller.hpp"
 #include "fopid/model/scenario.hpp"
+#include "fopid/model/siso_plant.hpp"
 #include "fopid/model/uncertainty.hpp"
 #include "fopid/outputs/recorded_controller.hpp"
 #include "fopid/sim/controller_spec.hpp"
 #include "fopid/sim/simulate.hpp"
 #include "fopid/tuning/deployability.hpp"
+#include "fopid/sim/siso_simulate.hpp"
 #include "fopid/tuning/robust_settings.hpp"
 #include "fopid/tuning/study.hpp"
 #include "fopid/tuning/tuning.hpp"
@@ -82,6 +85,42 @@ struct ModelFlags {
   void refuse_uncertainty(const std::string& why) const;
 };
 
+// --plant and the flags of a plant's loop (plant_flags.cpp): with --plant, a command runs a
+// transfer-function plant (docs/plants.md) instead of the robot; --controller then names the
+// plant controller's form (fopid, the default, or fopid_series), --derivative-filter is fopid's
+// filter, and --criterion and --error-cap keep their meaning (the cap's default becomes
+// SisoOptions'). The robot's flags are refused with --plant and these without it (check_mode),
+// before any work.
+struct PlantFlags {
+  std::string plant;            // --plant: a built-in name, a plant .json file or an expression in s
+  std::string task = "setpoint";  // --task: setpoint, load or both
+  double horizon_s = 0.0;       // --horizon; not given: docs/plants.md's default
+  double sample_time_s = 0.0;   // --sample-time; not given: the default
+  CLI::App* command = nullptr;
+  CLI::Option* plant_option = nullptr;
+  std::vector<CLI::Option*> loop_options;  // --task, --horizon, --sample-time
+
+  void add_to(CLI::App& command);
+  bool given() const { return plant_option->count() > 0; }
+  // With --plant: the first of `robot_only` given is refused ("--scenario = "circle": a flag of the
+  // robot, not of --plant …"), and --controller must name a plant form; without --plant, a flag of
+  // the plant's loop given is refused so, and a plant form in --controller too. Throws InputError.
+  void check_mode(const ModelFlags& model, const std::vector<std::string>& robot_only) const;
+  // The plant and its tasks' scenarios (setpoint, load, or both in that order). Throws InputError.
+  std::vector<SisoScenario> scenarios() const;
+  // The loop's options from --controller, --derivative-filter, --criterion and --error-cap.
+  SisoOptions options(const ModelFlags& model) const;
+};
+
+// The controller of `gains_text` (--gains: Kp=..,Ki=.. of the spec's form, or its five values),
+// which must have been given: the robot's default, paper, names no plant's gains. Throws InputError.
+SisoController plant_gains(const PlantFlags& plant, const std::string& gains_text, const SisoControllerSpec& spec);
+// The plant as the terminal shows it: "fluid_tank: 66.16*exp(-1.93*s)/(…)", limits after it.
+std::string plant_label(const SisoPlant& plant);
+
+// The robot's flags of ModelFlags, which PlantFlags::check_mode refuses with --plant.
+const std::vector<std::string>& robot_model_flags();
+
 // --samples and --risk (tune, eval, study), with `validation` --validate and --validate-gains
 // (tune), and with `draw_seed` --draw-seed (tune, study; eval's --seed is its draws' seed): they
 // shape the robust objective, so they need --uncertainty.
@@ -142,6 +181,7 @@ int run_export(const ExportCommand& command);
 struct SimulateCommand {
   ModelFlags model;
   VerdictFlags verdict;
+  PlantFlags plant;
   std::string gains = "paper";
   std::string out_dir;
   std::int64_t draws = 0;  // --draws N: N validation-stream draws of --uncertainty (0: one nominal run)
@@ -159,6 +199,7 @@ int run_simulate(const SimulateCommand& command);
 struct TuneCommand {
   ModelFlags model;
   VerdictFlags verdict;
+  PlantFlags plant;
   std::int64_t budget = 4000;
   std::string optimizer = "ea";
   std::uint64_t seed = 1;
@@ -217,6 +258,8 @@ int run_tune(const TuneCommand& command, const std::string& command_line);
 // its robust settings and thresholds). Throw InputError for a flag the preset refuses.
 std::optional<UncertaintySet> deployable_uncertainty(const TuneCommand& command, const std::vector<Scenario>& scenarios);
 void apply_deployable_preset(const TuneCommand& command, TuneJob& job);
+// tune --plant (tune_plant.cpp): one optimiser on a plant's tasks; the result file in --out.
+int run_tune_plant(const TuneCommand& command, const std::string& command_line);
 
 // `fopid_tune study`: K seeds of each optimiser (and variant) with the study statistics.
 struct StudyCommand {
@@ -281,6 +324,7 @@ int run_eval(const EvalCommand& command);
 struct AnalyzeCommand {
   ModelFlags model;
   VerdictFlags verdict;
+  PlantFlags plant;
   std::string gains = "paper";
   double probe_horizon_s = 3600.0;
   int threads = 0;  // 0: all cores

@@ -113,7 +113,8 @@ void ModelFlags::add_to(CLI::App& command) {
       ->capture_default_str();
   command.add_option("--controller", controller,
                      "control law: paper (the paper's computed torque on the axle point) or "
-                     "offset_point (exact linearisation of a point --lookahead ahead of the axle)")
+                     "offset_point (exact linearisation of a point --lookahead ahead of the axle); with --plant: "
+                     "fopid (default) or fopid_series")
       ->capture_default_str();
   command.add_option("--lookahead", lookahead_m, "offset_point: look-ahead l in m, > 0")
       ->check(finite_number())
@@ -133,7 +134,8 @@ void ModelFlags::add_to(CLI::App& command) {
   command.add_option("--channel-weights", channel_weights,
                      "weights of the x, y and heading errors in the cost, x,y,theta (each >= 0, not all 0)")
       ->capture_default_str();
-  command.add_option("--error-cap", error_cap, "cap on |e| and divergence threshold (m, rad)")
+  command.add_option("--error-cap", error_cap,
+                     "cap on |e| and divergence threshold (m, rad; with --plant: the plant output's units, default 1000)")
       ->check(finite_number())
       ->capture_default_str();
   command.add_option("--uncertainty", uncertainty,

@@ -124,6 +124,7 @@ void add_tune_command(CLI::App& app, TuneCommand& command) {
       "tune", "tune (Kp, Ki, Kd, a, b) by evolutionary search (the default command)");
   command.model.add_to(*sub);
   command.controller_option = sub->get_option("--controller");
+  command.plant.add_to(*sub);
   sub->add_option("--budget", command.budget, "evaluations per optimiser run (exactly)")
       ->check(whole_number_of<std::int64_t>(whole_number_rule(1, kMaxBudget)))
       ->capture_default_str();
@@ -204,6 +205,8 @@ void add_tune_command(CLI::App& app, TuneCommand& command) {
 }
 
 int run_tune(const TuneCommand& command, const std::string& command_line) {
+  command.plant.check_mode(command.model, {});
+  if (command.plant.given()) return run_tune_plant(command, command_line);
   TuneJob job;
   job.scenarios = command.model.scenarios();
   job.simulation = command.model.sim_options(job.scenarios);
