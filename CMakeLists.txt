@@ -72,7 +72,9 @@ if(FOPID_FUZZ)
     message(FATAL_ERROR "FOPID_FUZZ needs clang++ (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
   endif()
   # At -O1 with sanitizers clang cannot vectorise the controller's `omp simd` loop, and says so.
-  add_compile_options(-fsanitize=fuzzer-no-link -Wno-pass-failed)
+  # The coverage instrumentation that guides the fuzzer goes into the library and the fuzzer
+  # only (below): the tests and the program do not need it.
+  add_compile_options(-Wno-pass-failed)
 endif()
 
 # ---- the library -------------------------------------------------------------------------------
@@ -82,6 +84,9 @@ if(NOT FOPID_HAVE_MPI)
 endif()
 add_library(fopid ${FOPID_SOURCES})
 add_library(fopid::fopid ALIAS fopid)
+if(FOPID_FUZZ)
+  target_compile_options(fopid PRIVATE -fsanitize=fuzzer-no-link)
+endif()
 # The public headers use C++20 (std::numbers, std::span, designated initialisers): every
 # consumer of the target, installed or not, is compiled as C++20 at least.
 target_compile_features(fopid PUBLIC cxx_std_20)
@@ -252,7 +257,25 @@ if(FOPID_BUILD_TESTS)
   endif()
   target_compile_definitions(fopid_tests PRIVATE FOPID_BUILD_DIR="${CMAKE_BINARY_DIR}"
                                                  FOPID_CMAKE_COMMAND="${CMAKE_COMMAND}")
-  gtest_discover_tests(fopid_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # The tests decode every PNG figure whole (tests/support/figure_checks.hpp).
+  find_package(ZLIB REQUIRED)
+  target_link_libraries(fopid_tests PRIVATE ZLIB::ZLIB)
+  # One CTest entry per suite, listed after each build (cmake/gtest_suites.cmake): one process a
+  # suite, not one a test (~1000 processes of 0.06-0.2 s each). The signal tests, in suites named
+  # ...Signal, stay one entry per test (label "signal"), with a timeout that a lost signal meets
+  # long before a test's finite budget would end: `ctest -L signal --repeat until-fail:20`.
+  set(FOPID_TEST_ENTRIES ${CMAKE_CURRENT_BINARY_DIR}/fopid_tests_entries.cmake)
+  add_custom_command(TARGET fopid_tests POST_BUILD
+    COMMAND ${CMAKE_COMMAND} -D TEST_EXECUTABLE=$<TARGET_FILE:fopid_tests> -D CTEST_FILE=${FOPID_TEST_ENTRIES}
+            -D "SINGLE_REGEX=Signal$" -D SINGLE_TIMEOUT=120 -D SINGLE_LABEL=signal
+            -D SUITE_TIMEOUT=300 -D SUITE_LABEL=suite
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/gtest_suites.cmake
+    COMMENT "Listing the suites of fopid_tests for CTest"
+    VERBATIM)
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/fopid_tests_include.cmake
+       "if(EXISTS [==[${FOPID_TEST_ENTRIES}]==])\n  include([==[${FOPID_TEST_ENTRIES}]==])\n"
+       "else()\n  add_test(fopid_tests_NOT_BUILT fopid_tests_NOT_BUILT)\nendif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_BINARY_DIR}/fopid_tests_include.cmake)
   # mpirun --oversubscribe -np 3 fopid_tune ... (tests/mpi/): OpenMPI refuses to run as root
   # without the two variables, and CI runs as root.
   if(FOPID_HAVE_MPI AND FOPID_MPIEXEC)
@@ -268,7 +291,9 @@ if(FOPID_BUILD_TESTS)
     # Listed from the source at configure time (gtest_discover_tests would mangle the
     # two-variable ENVIRONMENT list).
     gtest_add_tests(TARGET fopid_mpi_tests SOURCES ${FOPID_MPI_TEST_SOURCES} TEST_LIST FOPID_MPI_TESTS)
-    set_tests_properties(${FOPID_MPI_TESTS} PROPERTIES TIMEOUT 600
+    # Each runs 3 ranks (PROCESSORS 3: CTest gives it every slot of -j2 or -j3) and one at a time
+    # (RESOURCE_LOCK), so that two jobs never share the cores; label "mpi".
+    set_tests_properties(${FOPID_MPI_TESTS} PROPERTIES TIMEOUT 120 PROCESSORS 3 RESOURCE_LOCK mpirun LABELS mpi
                          ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
   endif()
   # The layer rule of src/ and include/fopid/ (cmake/check_layers.cmake).
@@ -290,15 +315,21 @@ if(FOPID_BUILD_TESTS)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/run_scipy_example.sh $<TARGET_FILE:fopid_tune>
                    ${CMAKE_CURRENT_SOURCE_DIR}/examples/scipy_de.py)
   set_tests_properties(example_scipy_de PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
-  # Short tuning runs whose recorded costs a second implementation of docs/model.md re-computes
-  # (tests/independent/: Python's standard library only).
-  find_package(Python3 COMPONENTS Interpreter)
-  if(Python3_Interpreter_FOUND)
-    add_test(NAME independent_model_costs
-             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/independent/tuned_costs_test.py
-                     $<TARGET_FILE:fopid_tune>)
-    set_tests_properties(independent_model_costs PROPERTIES TIMEOUT 300)
-  endif()
+  # The second implementation of docs/model.md (tests/independent/: Python's standard library
+  # only) against the tool: the costs recorded by short tuning runs, the closed loops of every
+  # law, operator, plant and model flag, and the loop margins of §10.
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME independent_model_costs
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/independent/tuned_costs_test.py
+                   $<TARGET_FILE:fopid_tune>)
+  add_test(NAME independent_simulated_costs
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/independent/simulated_costs_test.py
+                   $<TARGET_FILE:fopid_tune> ${CMAKE_CURRENT_SOURCE_DIR})
+  add_test(NAME independent_loop_margins
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/independent/loop_margins.py
+                   $<TARGET_FILE:fopid_tune>)
+  set_tests_properties(independent_model_costs independent_simulated_costs independent_loop_margins
+                       PROPERTIES TIMEOUT 300 LABELS independent)
   if(FOPID_BUILD_EXAMPLES)
     add_test(NAME example_standalone_controller COMMAND standalone_controller)
     add_test(NAME example_standalone_offset_point COMMAND standalone_controller --offset-point)
@@ -310,6 +341,7 @@ if(FOPID_FUZZ)
   add_executable(fopid_fuzz_json tests/fuzz/json_loader_fuzzer.cpp)
   target_link_libraries(fopid_fuzz_json PRIVATE fopid::fopid)
   target_include_directories(fopid_fuzz_json PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)  # json_reader
+  target_compile_options(fopid_fuzz_json PRIVATE -fsanitize=fuzzer-no-link)
   target_link_options(fopid_fuzz_json PRIVATE -fsanitize=fuzzer)
 endif()
 

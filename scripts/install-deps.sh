@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
 # Installs the Debian packages the project needs, if any is missing (run as root, or with sudo).
 set -euo pipefail
-packages=(cmake make g++ libeigen3-dev libnlopt-cxx-dev nlohmann-json3-dev libcli11-dev help2man groff-base
+packages=(cmake make ninja-build ccache  # ccache: scripts/build.sh's compiler launcher
+          g++ libeigen3-dev libnlopt-cxx-dev nlohmann-json3-dev libcli11-dev help2man groff-base
           libpagmo-dev
           libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox libfftw3-dev pkgconf
+          zlib1g-dev  # the tests decode every PNG figure (tests/support/figure_checks.hpp)
           libopenmpi-dev openmpi-bin  # MPI: mpirun -np N fopid_tune
           python3  # tests/independent/: the second implementation of docs/model.md
+          python3-scipy  # examples/scipy_de.py, CTest example_scipy_de (NumPy comes with it)
           clang libclang-rt-dev libomp-dev)  # clang, its sanitizer runtimes and OpenMP: the fuzzer
 missing=()
 for p in "${packages[@]}"; do

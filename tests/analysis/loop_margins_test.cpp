@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "analysis/loop_test_support.hpp"
+#include "support/reference_values.hpp"
 #include "fopid/analysis/loop_margins.hpp"
 #include "fopid/control/controller.hpp"
 #include "fopid/support/errors.hpp"
@@ -89,20 +90,25 @@ TEST(LoopMargins, IntegerPidMatchesItsClosedForms) {
   }
 }
 
-// The bar of issue 11: figures from an independent computation (docs/model.md §10).
+// The bar of issue 11: figures from an independent computation (docs/model.md §10,
+// tests/independent/loop_margins.py), to four digits at 1e-3.
 TEST(LoopMargins, PaperAndNominalOptimumMatchTheIndependentComputation) {
-  const LoopMargins c = margins(paper_optimal_gains(), LoopDomain::continuous);
-  EXPECT_NEAR(*c.crossover_rad_s, 3.237, 0.01 * 3.237);
-  EXPECT_NEAR(*c.phase_margin_deg, 16.8, 0.5);
-  EXPECT_NEAR(c.max_sensitivity, 3.44, 0.03 * 3.44);
-  const LoopMargins d = margins(paper_optimal_gains(), LoopDomain::discrete);
-  EXPECT_NEAR(*d.crossover_rad_s, 3.245, 0.01 * 3.245);
-  EXPECT_NEAR(*d.phase_margin_deg, 5.8, 0.5);
-  EXPECT_NEAR(d.max_sensitivity, 9.96, 0.03 * 9.96);
-  const LoopMargins o = margins({20, 5, 9.50682, 0, 0.67235}, LoopDomain::discrete);
-  EXPECT_NEAR(*o.phase_margin_deg, 6.3, 0.5);
-  EXPECT_NEAR(o.max_sensitivity, 9.5, 0.03 * 9.5);
-  for (const LoopMargins* m : {&c, &d, &o}) EXPECT_TRUE(m->nyquist.stable);
+  using testing_support::expect_reference_margins;
+  std::vector<LoopMargins> all;
+  for (const testing_support::ReferenceMargins* r : {&testing_support::kPaperGainsMargins,
+                                                     &testing_support::kOptimumMargins,
+                                                     &testing_support::kOffsetPointUntunedMargins}) {
+    const LoopMargins rc = margins(r->gains, LoopDomain::continuous), rd = margins(r->gains, LoopDomain::discrete);
+    expect_reference_margins(*rc.crossover_rad_s, *rc.phase_margin_deg, rc.max_sensitivity, r->continuous,
+                             to_string(r->gains) + " continuous");
+    expect_reference_margins(*rd.crossover_rad_s, *rd.phase_margin_deg, rd.max_sensitivity, r->discrete,
+                             to_string(r->gains) + " discrete");
+    all.push_back(rc);
+    all.push_back(rd);
+  }
+  for (const LoopMargins& m : all) EXPECT_TRUE(m.nyquist.stable);
+  const LoopMargins& c = all[0];
+  const LoopMargins& d = all[1];
   // The paper's integral order 0.893 makes the loop conditionally stable: a phase crossover below
   // ωc (lower margin < 0 dB) and, in discrete time, the hold's delay adds one above it.
   EXPECT_LT(*c.gain_margin_lower_db, 0);
@@ -264,7 +270,8 @@ TEST(LoopMargins, JsonRecordHasTheIssuesFieldsWithNullForMissingMargins) {
   EXPECT_TRUE(pd["stable"].get<bool>());
   EXPECT_EQ(pd["domain"], "continuous");
   const nlohmann::json d = margins_to_json(margins(paper_optimal_gains(), LoopDomain::discrete));
-  EXPECT_NEAR(d["phase_margin_deg"].get<double>(), 5.8, 0.5);
+  EXPECT_TRUE(testing_support::near_reference(d["phase_margin_deg"].get<double>(),
+                                              testing_support::kPaperGainsMargins.discrete.phase_margin_deg));
   EXPECT_TRUE(d["gain_margin_upper_db"].is_number());
   // A marginal loop: Ms is infinite, written as null.
   const LoopMargins marginal = margins({3, 0, 0, 1, 1}, LoopDomain::continuous);

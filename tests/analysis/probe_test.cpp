@@ -11,6 +11,7 @@
 #include "fopid/model/scenario.hpp"
 #include "fopid/support/errors.hpp"
 #include "fopid/tuning/paper_problem.hpp"
+#include "support/reference_values.hpp"
 
 namespace fopid {
 namespace {
@@ -126,14 +127,13 @@ TEST(Stability, AnalysisRecordsTheIssuesFields) {
                           "predicted_growth_rate_per_s"}) {
     EXPECT_TRUE(j["probes"][0].contains(key)) << key;
   }
-  // docs/model.md §10's independent computation: discrete ωc 3.245 rad/s, PM 5.8°, Ms 9.96;
-  // continuous ωc 3.237 rad/s, PM 16.8°, Ms 3.44.
-  EXPECT_NEAR(*a.discrete.crossover_rad_s, 3.245, 0.01 * 3.245);
-  EXPECT_NEAR(*a.discrete.phase_margin_deg, 5.8, 0.5);
-  EXPECT_NEAR(a.discrete.max_sensitivity, 9.96, 0.03 * 9.96);
-  EXPECT_NEAR(*a.continuous.crossover_rad_s, 3.237, 0.01 * 3.237);
-  EXPECT_NEAR(*a.continuous.phase_margin_deg, 16.8, 0.5);
-  EXPECT_NEAR(a.continuous.max_sensitivity, 3.44, 0.03 * 3.44);
+  // docs/model.md §10's independent computation (testing_support's table).
+  using testing_support::kPaperGainsMargins;
+  testing_support::expect_reference_margins(*a.discrete.crossover_rad_s, *a.discrete.phase_margin_deg,
+                                            a.discrete.max_sensitivity, kPaperGainsMargins.discrete, "discrete");
+  testing_support::expect_reference_margins(*a.continuous.crossover_rad_s, *a.continuous.phase_margin_deg,
+                                            a.continuous.max_sensitivity, kPaperGainsMargins.continuous,
+                                            "continuous");
   // Scenarios with different sample times have no one discrete loop.
   Scenario other = builtin_scenario("circle");
   other.sample_time_s = 0.05;

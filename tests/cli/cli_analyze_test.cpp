@@ -4,10 +4,13 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include <nlohmann/json.hpp>
 
+#include "support/figure_checks.hpp"
+#include "support/reference_values.hpp"
 #include "support/test_support.hpp"
 
 namespace fopid {
@@ -30,18 +33,18 @@ TEST(CliAnalyze, PaperGainsLineProbeIsUnstableAtTheRateOfE8AndMarginsMatch) {
   EXPECT_EQ(line["scenario"], "line");
   EXPECT_EQ(line["horizon_s"], 3600.0);
   EXPECT_EQ(line["stable"], false);
-  const double predicted = 0.65 * 0.01 * 0.1 / 0.36;
-  EXPECT_NEAR(line["growth_rate_per_s"].get<double>(), predicted, 0.1 * predicted);
+  const double predicted = testing_support::kLineDriftRatePerS;
+  EXPECT_TRUE(testing_support::near_reference(line["growth_rate_per_s"].get<double>(), predicted));
   EXPECT_NEAR(line["predicted_growth_rate_per_s"].get<double>(), predicted, 1e-12);
-  EXPECT_NEAR(line["doubling_time_s"].get<double>(), 384, 4);
-  const nlohmann::json& d = j["margins"]["discrete"];
-  EXPECT_NEAR(d["phase_margin_deg"].get<double>(), 5.8, 0.5);
-  EXPECT_NEAR(d["crossover_rad_s"].get<double>(), 3.245, 0.01 * 3.245);
-  EXPECT_NEAR(d["max_sensitivity"].get<double>(), 9.96, 0.03 * 9.96);
-  const nlohmann::json& c = j["margins"]["continuous"];
-  EXPECT_NEAR(c["phase_margin_deg"].get<double>(), 16.8, 0.5);
-  EXPECT_NEAR(c["crossover_rad_s"].get<double>(), 3.237, 0.01 * 3.237);
-  EXPECT_NEAR(c["max_sensitivity"].get<double>(), 3.44, 0.03 * 3.44);
+  EXPECT_TRUE(testing_support::near_reference(line["doubling_time_s"].get<double>(), std::log(2.0) / predicted));
+  for (const char* domain : {"continuous", "discrete"}) {
+    const nlohmann::json& m = j["margins"][domain];
+    testing_support::expect_reference_margins(
+        m["crossover_rad_s"].get<double>(), m["phase_margin_deg"].get<double>(), m["max_sensitivity"].get<double>(),
+        std::string(domain) == "continuous" ? testing_support::kPaperGainsMargins.continuous
+                                            : testing_support::kPaperGainsMargins.discrete,
+        domain);
+  }
   // The same bytes whatever the thread count (the command line aside).
   const auto again = run_cli("analyze --gains paper --scenario line,circle --threads 1 --out " + dir.file("b.json"));
   ASSERT_EQ(again.exit_code, 0) << again.err;
@@ -66,8 +69,7 @@ TEST(CliAnalyze, OffsetPointHoldsTheLineAndPlotAndReportTakeTheFile) {
   ASSERT_EQ(plot.exit_code, 0) << plot.err;
   for (const char* name : {"bode_continuous", "bode_discrete", "nyquist_continuous", "nyquist_discrete"}) {
     const auto png = std::filesystem::path(dir.file("figs")) / (std::string(name) + ".png");
-    EXPECT_TRUE(std::filesystem::is_regular_file(png)) << name;
-    EXPECT_GT(std::filesystem::file_size(png), 1000u) << name;
+    EXPECT_TRUE(testing_support::is_png(read_file(png.string()))) << name;
   }
 
   // The report's stability section: the paper's law drifts at m d v / I, the offset point holds.

@@ -98,7 +98,7 @@ struct BadInput {
   std::string arguments;  // {dir} stands for the test's folder
   std::string message;    // {dir} too
 };
-void PrintTo(const BadInput& p, std::ostream* os) { *os << p.arguments; }
+std::string case_name(const BadInput& p) { return p.arguments; }
 
 // Runs `command` (which has its own --out) and checks the one-line error and the untouched folder.
 void expect_refused(const TempDir& dir, const std::string& command, const std::string& message) {
@@ -128,17 +128,22 @@ std::string with_defaults(const std::string& command,
   return line + " " + arguments;
 }
 
+// A table's cases, each in its own folder with the fixtures, several at a time (one CTest entry a
+// table); in the sanitizer build a sample of them (for_each_case_in_parallel).
+template <typename Case>
+void run_catalogue(const std::vector<Case>& cases, void (*check)(const Case&)) {
+  testing_support::for_each_case_in_parallel<Case>(cases, check, [](const Case& c) { return case_name(c); });
+}
+
 // ---- tune --------------------------------------------------------------------------------------
 
-class TuneFlag : public ::testing::TestWithParam<BadInput> {};
-
-TEST_P(TuneFlag, OneLineExitTwoOutputsUntouched) {
+void check_tune_flag(const BadInput& bad) {
   TempDir dir;
   make_fixtures(dir);
   const std::string command = with_defaults(
       "tune", {{"--quiet", ""}, {"--scenario", "line"}, {"--budget", "20"}, {"--out", "{dir}/out.json"}},
-      GetParam().arguments);
-  expect_refused(dir, command, GetParam().message);
+      bad.arguments);
+  expect_refused(dir, command, bad.message);
 }
 
 const char* const kTuneFlagCases[][2] = {
@@ -350,20 +355,20 @@ const char* const kTuneFlagCases[][2] = {
     {"--scenario \"$(printf 'li\\nne')\"", "--scenario = \"li\\nne\": unknown scenario"}
 };
 
-INSTANTIATE_TEST_SUITE_P(Catalogue, TuneFlag, ::testing::ValuesIn(rows<BadInput>(kTuneFlagCases)));
+TEST(TuneFlagCatalogue, OneLineExitTwoOutputsUntouched) {
+  run_catalogue(rows<BadInput>(kTuneFlagCases), check_tune_flag);
+}
 
 // ---- study -----------------------------------------------------------------------------------
 
-class StudyFlag : public ::testing::TestWithParam<BadInput> {};
-
-TEST_P(StudyFlag, OneLineExitTwoOutputsUntouched) {
+void check_study_flag(const BadInput& bad) {
   TempDir dir;
   make_fixtures(dir);
   const std::string command = with_defaults(
       "study", {{"--quiet", ""}, {"--scenario", "line"}, {"--budget", "20"}, {"--seeds", "2"},
                 {"--out", "{dir}/out.json"}},
-      GetParam().arguments);
-  expect_refused(dir, command, GetParam().message);
+      bad.arguments);
+  expect_refused(dir, command, bad.message);
 }
 
 const char* const kStudyFlagCases[][2] = {
@@ -412,18 +417,18 @@ const char* const kStudyFlagCases[][2] = {
     {"--stray", "The following argument was not expected: --stray"},
 };
 
-INSTANTIATE_TEST_SUITE_P(Catalogue, StudyFlag, ::testing::ValuesIn(rows<BadInput>(kStudyFlagCases)));
+TEST(StudyFlagCatalogue, OneLineExitTwoOutputsUntouched) {
+  run_catalogue(rows<BadInput>(kStudyFlagCases), check_study_flag);
+}
 
 // ---- simulate --------------------------------------------------------------------------------
 
-class SimulateFlag : public ::testing::TestWithParam<BadInput> {};
-
-TEST_P(SimulateFlag, OneLineExitTwoOutputsUntouched) {
+void check_simulate_flag(const BadInput& bad) {
   TempDir dir;
   make_fixtures(dir);
   const std::string command = with_defaults(
-      "simulate", {{"--scenario", "line"}, {"--out", "{dir}/sim"}}, GetParam().arguments);
-  expect_refused(dir, command, GetParam().message);
+      "simulate", {{"--scenario", "line"}, {"--out", "{dir}/sim"}}, bad.arguments);
+  expect_refused(dir, command, bad.message);
 }
 
 const char* const kSimulateFlagCases[][2] = {
@@ -530,19 +535,18 @@ const char* const kSimulateFlagCases[][2] = {
     {"--frobnicate", "The following argument was not expected: --frobnicate"}
 };
 
-INSTANTIATE_TEST_SUITE_P(Catalogue, SimulateFlag,
-                         ::testing::ValuesIn(rows<BadInput>(kSimulateFlagCases)));
+TEST(SimulateFlagCatalogue, OneLineExitTwoOutputsUntouched) {
+  run_catalogue(rows<BadInput>(kSimulateFlagCases), check_simulate_flag);
+}
 
 // ---- analyze -----------------------------------------------------------------------------------
 
-class AnalyzeFlag : public ::testing::TestWithParam<BadInput> {};
-
-TEST_P(AnalyzeFlag, OneLineExitTwoOutputsUntouched) {
+void check_analyze_flag(const BadInput& bad) {
   TempDir dir;
   make_fixtures(dir);
   const std::string command = with_defaults(
-      "analyze", {{"--scenario", "line"}, {"--out", "{dir}/an.json"}}, GetParam().arguments);
-  expect_refused(dir, command, GetParam().message);
+      "analyze", {{"--scenario", "line"}, {"--out", "{dir}/an.json"}}, bad.arguments);
+  expect_refused(dir, command, bad.message);
 }
 
 const char* const kAnalyzeFlagCases[][2] = {
@@ -565,16 +569,16 @@ const char* const kAnalyzeFlagCases[][2] = {
     {"--budget 3", "The following arguments were not expected: 3 --budget"},
 };
 
-INSTANTIATE_TEST_SUITE_P(Catalogue, AnalyzeFlag, ::testing::ValuesIn(rows<BadInput>(kAnalyzeFlagCases)));
+TEST(AnalyzeFlagCatalogue, OneLineExitTwoOutputsUntouched) {
+  run_catalogue(rows<BadInput>(kAnalyzeFlagCases), check_analyze_flag);
+}
 
 // ---- plot and report: their outputs ----------------------------------------------------------
 
-class PlotReportFlag : public ::testing::TestWithParam<BadInput> {};
-
-TEST_P(PlotReportFlag, OneLineExitTwoOutputsUntouched) {
+void check_plot_report_flag(const BadInput& bad) {
   TempDir dir;
   make_fixtures(dir);
-  expect_refused(dir, GetParam().arguments, GetParam().message);
+  expect_refused(dir, bad.arguments, bad.message);
 }
 
 const char* const kPlotReportCases[][2] = {
@@ -586,7 +590,9 @@ const char* const kPlotReportCases[][2] = {
     {"report {dir}/gains_dup.json --out {dir}/r.md", "{dir}/gains_dup.json: Kp: key given twice in one object"},
 };
 
-INSTANTIATE_TEST_SUITE_P(Catalogue, PlotReportFlag, ::testing::ValuesIn(rows<BadInput>(kPlotReportCases)));
+TEST(PlotReportFlagCatalogue, OneLineExitTwoOutputsUntouched) {
+  run_catalogue(rows<BadInput>(kPlotReportCases), check_plot_report_flag);
+}
 
 // ---- scenario files: each field class, through `simulate --scenario FILE` ---------------------
 
@@ -596,28 +602,26 @@ struct BadField {
   std::string value;     // its new text, written as it is (so 1e999 and NaN can be tried); "" removes it
   std::string message;
 };
-void PrintTo(const BadField& p, std::ostream* os) { *os << p.scenario << p.pointer << " = " << p.value; }
+std::string case_name(const BadField& p) { return p.scenario + p.pointer + " = " + p.value; }
 
-class ScenarioField : public ::testing::TestWithParam<BadField> {};
-
-TEST_P(ScenarioField, OneLineExitTwoNamingFileFieldValueAndRule) {
+void check_scenario_field(const BadField& bad) {
   TempDir dir;
   make_fixtures(dir);
-  nlohmann::json j = nlohmann::json::parse(read_file(source_path("scenarios/" + GetParam().scenario + ".json")));
-  const nlohmann::json::json_pointer pointer(GetParam().pointer);
+  nlohmann::json j = nlohmann::json::parse(read_file(source_path("scenarios/" + bad.scenario + ".json")));
+  const nlohmann::json::json_pointer pointer(bad.pointer);
   std::string text;
-  if (GetParam().value.empty()) {
+  if (bad.value.empty()) {
     j[pointer.parent_pointer()].erase(pointer.back());
     text = j.dump(2);
   } else {
     j[pointer] = "@VALUE@";
-    text = replace_all(j.dump(2), "\"@VALUE@\"", GetParam().value);
+    text = replace_all(j.dump(2), "\"@VALUE@\"", bad.value);
   }
   write_file(dir.file("bad.json"), text);
-  expect_refused(dir, "simulate --out {dir}/sim --scenario {dir}/bad.json", "{dir}/bad.json: " + GetParam().message);
+  expect_refused(dir, "simulate --out {dir}/sim --scenario {dir}/bad.json", "{dir}/bad.json: " + bad.message);
   // The same file is refused by tune too, before any output.
   expect_refused(dir, "--quiet --budget 5 --out {dir}/out.json --scenario {dir}/bad.json",
-                 "{dir}/bad.json: " + GetParam().message);
+                 "{dir}/bad.json: " + bad.message);
 }
 
 const char* const kScenarioFieldCases[][4] = {
@@ -677,8 +681,9 @@ const char* const kScenarioFieldCases[][4] = {
     {"circle", "/disturbance/type", "\"gust\"", "disturbance.type = \"gust\": unknown disturbance type (expected one of: none, sinusoid)"}
 };
 
-INSTANTIATE_TEST_SUITE_P(Catalogue, ScenarioField,
-                         ::testing::ValuesIn(rows<BadField>(kScenarioFieldCases)));
+TEST(ScenarioFieldCatalogue, OneLineExitTwoNamingFileFieldValueAndRule) {
+  run_catalogue(rows<BadField>(kScenarioFieldCases), check_scenario_field);
+}
 
 }  // namespace
 }  // namespace fopid

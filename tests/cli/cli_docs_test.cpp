@@ -108,7 +108,7 @@ TEST(CliDocs, TheManPagesCoverEveryCommandAndEveryFlag) {
 }
 
 TEST(CliDocs, TheManPagesRenderWithoutWarnings) {
-  if (std::system("command -v groff >/dev/null 2>&1") != 0) GTEST_SKIP() << "groff not found (Debian: groff-base)";
+  if (std::system("command -v groff >/dev/null 2>&1") != 0) FOPID_SKIP_FOR_MISSING("groff (Debian: groff-base)");
   TempDir dir;
   std::vector<std::string> pages = {"fopid_tune.1"};
   for (const std::string& command : kCommands) pages.push_back("fopid_tune-" + command + ".1");

@@ -3,13 +3,17 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <thread>
 #include <vector>
 
 #include "fopid/model/scenario.hpp"
@@ -157,6 +161,59 @@ TEST(CliEval, TakesTheModelFlagsOfSimulate) {
   EXPECT_NE(iae.out, limited.out);
 }
 
+// Every model flag with a valid value gives the library's cost for the same settings, bit for bit
+// (the values the independent model checks: tests/independent/simulated_costs_test.py).
+TEST(CliEval, EveryModelFlagWithAValidValueGivesTheLibrarysCost) {
+  testing_support::TempDir dir;
+  const Robot robot{0.8, 0.3, 0.12, 0.035, 0.02, std::nullopt};
+  testing_support::write_file(dir.file("robot.json"), robot_to_json(robot).dump());
+  struct Flags {
+    std::string flags;
+    std::function<void(Scenario&, SimOptions&)> apply;
+  };
+  const std::vector<Flags> cases = {
+      {"--robot " + dir.file("robot.json"), [&](Scenario& s, SimOptions&) { s.robot = robot; }},
+      {"--substeps 4", [](Scenario& s, SimOptions&) { s.substeps = 4; }},
+      {"--tau-max 0.7", [](Scenario& s, SimOptions&) { s.robot.tau_max_N_m = 0.7; }},
+      {"--error-cap 3 --criterion itse", [](Scenario&, SimOptions& o) { o.error_cap = 3; o.criterion = Criterion::itse; }},
+      {"--fractional gl_short --memory-length 50",
+       [](Scenario&, SimOptions& o) { o.fractional.method = FractionalMethod::gl_short; o.fractional.memory_length = 50; }},
+      {"--fractional gl_blocked --memory-length 60 --block-length 5",
+       [](Scenario&, SimOptions& o) {
+         o.fractional.method = FractionalMethod::gl_blocked;
+         o.fractional.memory_length = 60;
+         o.fractional.block_length = 5;
+       }},
+      {"--fractional oustaloup --oustaloup-order 7 --band-low 0.01 --band-high 15",
+       [](Scenario&, SimOptions& o) {
+         o.fractional.method = FractionalMethod::oustaloup;
+         o.fractional.oustaloup_order = 7;
+         o.fractional.band_low_rad_s = 0.01;
+         o.fractional.band_high_rad_s = 15;
+       }},
+      {"--controller offset_point --lookahead 0.3",
+       [](Scenario&, SimOptions& o) {
+         o.controller.structure = ControlStructure::offset_point;
+         o.controller.lookahead_m = 0.3;
+       }},
+  };
+  for (const Flags& c : cases) {
+    const auto r = run_cli("eval --scenario circle,line " + c.flags, std::string(kPaper) + "\n");
+    ASSERT_EQ(r.exit_code, 0) << c.flags << ": " << r.err;
+    const nlohmann::json answer = answer_lines(r.out).at(0);
+    double total = 0.0;
+    for (const char* id : {"circle", "line"}) {
+      Scenario s = builtin_scenario(id);
+      SimOptions options;
+      c.apply(s, options);
+      const double cost = simulate(CompiledScenario(s), paper_optimal_gains(), options).cost;
+      EXPECT_EQ(answer["scenarios"][id].get<double>(), cost) << c.flags << ": " << id;
+      total += cost;
+    }
+    EXPECT_EQ(answer["cost"].get<double>(), 0.0 + total) << c.flags;
+  }
+}
+
 TEST(CliEval, BadFlagsAreRefusedBeforeReading) {
   const auto r = run_cli("eval --criterion iaee", std::string(kPaper) + "\n");
   EXPECT_EQ(r.exit_code, 2);
@@ -216,6 +273,89 @@ TEST(CliEval, AnswersEachBatchBeforeTheNextLineArrives) {
   EXPECT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 0);
   ::close(from_child[0]);
+}
+
+// The protocol's edges: a last line without its newline is answered; CRLF line ends (a Windows
+// client) answer as LF ones do; a batch line of thousands of candidates (some 200 kB) gets an
+// answer each, in order; a line of 20 MB that is no JSON gets one error line, and the stream goes
+// on after it.
+TEST(CliEval, ALastLineWithoutNewlineCrlfAndVeryLongLinesAreAnswered) {
+  const std::string paper(kPaper);
+  const auto plain = run_cli("eval --scenario line", paper + "\n");
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  ASSERT_EQ(answer_lines(plain.out).size(), 1u);
+  const auto unterminated = run_cli("eval --scenario line", paper);
+  EXPECT_EQ(unterminated.exit_code, 0) << unterminated.err;
+  EXPECT_EQ(unterminated.out, plain.out);
+  const auto crlf = run_cli("eval --scenario line", paper + "\r\n[" + paper + "]\r\n");
+  EXPECT_EQ(crlf.exit_code, 0) << crlf.err;
+  EXPECT_EQ(crlf.out, plain.out + plain.out);
+
+  const int candidates = testing_support::sized_for_build(3000, 200);
+  std::string batch = "[";
+  for (int i = 0; i < candidates; ++i) batch += (i == 0 ? "" : ", ") + paper;
+  batch += "]\n";
+  const auto big = run_cli("eval --scenario line --threads 2", batch + std::string(20'000'000, 'x') + "\n" + paper + "\n");
+  ASSERT_EQ(big.exit_code, 0) << big.err.substr(0, 1000);
+  const auto lines = answer_lines(big.out);
+  ASSERT_EQ(lines.size(), static_cast<std::size_t>(candidates) + 2);
+  for (int i = 0; i < candidates; ++i) ASSERT_EQ(lines[i], lines[0]) << i;
+  EXPECT_EQ(lines[0], answer_lines(plain.out)[0]);
+  EXPECT_THAT(lines[candidates]["error"].get<std::string>(), HasSubstr("line 2"));
+  EXPECT_LT(lines[candidates].dump().size(), 1000u) << "the error line does not echo the 20 MB";
+  EXPECT_EQ(lines[candidates + 1], lines[0]);
+}
+
+// A client that closes its end of the answers (it stopped reading) ends the session: eval ends
+// (by SIGPIPE, the rule of a program whose reader left, or by exiting) instead of waiting or
+// spinning, and says nothing of an internal error.
+TEST(CliEval, AClientThatClosesThePipeEndsTheSession) {
+  testing_support::TempDir dir;
+  int to_child[2], from_child[2];
+  ASSERT_EQ(::pipe(to_child), 0);
+  ASSERT_EQ(::pipe(from_child), 0);
+  const std::string err = dir.file("err.txt");
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    ::dup2(to_child[0], STDIN_FILENO);
+    ::dup2(from_child[1], STDOUT_FILENO);
+    const int err_fd = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(err_fd, STDERR_FILENO);
+    ::close(to_child[1]);
+    ::close(from_child[0]);
+    ::execl(FOPID_TUNE_BINARY, FOPID_TUNE_BINARY, "eval", "--scenario", "line", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ::close(to_child[0]);
+  ::close(from_child[1]);
+  ::close(from_child[0]);  // the client leaves before reading anything
+  // The test's own writes to a pipe whose reader died must not kill the test.
+  struct sigaction ignore {}, previous {};
+  ignore.sa_handler = SIG_IGN;
+  ::sigaction(SIGPIPE, &ignore, &previous);
+  std::string batch = "[";
+  for (int i = 0; i < 50; ++i) batch += std::string(i == 0 ? "" : ", ") + kPaper;
+  batch += "]\n";
+  for (int i = 0; i < 20; ++i) {
+    if (::write(to_child[1], batch.data(), batch.size()) < 0) break;  // eval has ended
+  }
+  ::close(to_child[1]);
+  ::sigaction(SIGPIPE, &previous, nullptr);
+  int status = 0;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  pid_t ended = 0;
+  while ((ended = ::waitpid(child, &status, WNOHANG)) == 0 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  if (ended == 0) {
+    ::kill(child, SIGKILL);
+    ::waitpid(child, &status, 0);
+    FAIL() << "eval went on for a minute after its reader left";
+  }
+  EXPECT_TRUE((WIFSIGNALED(status) && WTERMSIG(status) == SIGPIPE) || WIFEXITED(status)) << status;
+  const std::string said = testing_support::read_file(err);
+  EXPECT_EQ(said.find("internal error"), std::string::npos) << said;
 }
 
 TEST(EvalSession, EvaluationsCountCandidatesNotErrorsAndThreadsDoNotChangeAnswers) {

@@ -1,7 +1,9 @@
 // `fopid_tune` runs stopped from outside: SIGKILL mid-run and --resume from the checkpoint give
 // the uninterrupted result bit for bit; SIGINT and SIGTERM stop cleanly, after the current
 // batch, with the best result so far written, "stop_reason": "interrupted" and exit status 130,
-// for the EA and for NLopt.
+// for the EA and for NLopt. The tests that signal a running process are in suites named
+// ...Signal, each its own CTest entry with a timeout of 120 s, and run finite budgets that a lost
+// signal spends in well under a minute.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -47,7 +49,7 @@ std::vector<std::string> job_with(std::vector<std::string> extra) {
   return all;
 }
 
-TEST(CliInterrupt, KilledRunResumesToTheUninterruptedResultBitForBit) {
+TEST(TuneSignal, KilledRunResumesToTheUninterruptedResultBitForBit) {
   TempDir dir;
   const std::string checkpoint = dir.file("ck.json");
   std::int64_t generation_at_kill = 0;
@@ -106,12 +108,15 @@ void PrintTo(const Interruption& p, std::ostream* os) {
 
 class CliStopSignal : public ::testing::TestWithParam<Interruption> {};
 
+// Some 20 s of work on two threads (the sanitizer build is 15-20 times slower).
+const std::string kStopBudget = std::to_string(testing_support::sized_for_build(20000, 1500));
+
 TEST_P(CliStopSignal, StopsAfterTheBatchWritingTheBestSoFarWithStatus130) {
   TempDir dir;
   const std::string out = dir.file("r.json");
   const std::string checkpoint = dir.file("ck.json");
   // Not --quiet: the first progress line says that the run (and its signal handlers) started.
-  std::vector<std::string> arguments = {"--scenario", "all", "--budget", "200000", "--threads", "2",
+  std::vector<std::string> arguments = {"--scenario", "all", "--budget", kStopBudget, "--threads", "2",
                                         "--optimizer", GetParam().optimizer, "--out", out};
   if (GetParam().optimizer == "ea") arguments.insert(arguments.end(), {"--checkpoint", checkpoint});
   Background run(arguments, dir.file("out.txt"), dir.file("err.txt"));
@@ -135,7 +140,7 @@ TEST_P(CliStopSignal, StopsAfterTheBatchWritingTheBestSoFarWithStatus130) {
   EXPECT_EQ(r["stop_reason"], "interrupted");
   const auto evaluations = r["evaluations"].get<std::int64_t>();
   EXPECT_GT(evaluations, 0);
-  EXPECT_LT(evaluations, 200000);
+  EXPECT_LT(evaluations, std::stoll(kStopBudget));
   EXPECT_EQ(r["history"].back()["evaluation"], evaluations);
   EXPECT_EQ(j["table1"]["optimal_cost"], r["best_cost"]);
   EXPECT_TRUE(r["best_cost"].is_number());

@@ -83,11 +83,12 @@ TEST(CliPareto, TuneWritesTheFrontItsKneeAndTheReferencesTheSameForAnyThreadCoun
   EXPECT_THAT(md, HasSubstr("pareto_front.png"));
 }
 
-TEST(CliPareto, CtrlCStopsAfterTheGenerationWithTheFrontSoFar) {
+// A signal test (its own CTest entry): a finite budget that a lost signal spends in seconds.
+TEST(ParetoSignal, CtrlCStopsAfterTheGenerationWithTheFrontSoFar) {
   TempDir dir;
   const std::string out = dir.file("r.json");
   // Not --quiet: the first progress line says that the run (and its signal handlers) started.
-  Background run({"--scenario", "all", "--budget", "200000", "--threads", "2", "--objectives", "iae,effort",
+  Background run({"--scenario", "all", "--budget", "20000", "--threads", "2", "--objectives", "iae,effort",
                   "--optimizer", "nsga2", "--out", out},
                  dir.file("out.txt"), dir.file("err.txt"));
   ASSERT_TRUE(run.started());
@@ -101,7 +102,7 @@ TEST(CliPareto, CtrlCStopsAfterTheGenerationWithTheFrontSoFar) {
   EXPECT_EQ(j["runs"][0]["stop_reason"], "interrupted");
   const auto evaluations = j["runs"][0]["evaluations"].get<std::int64_t>();
   EXPECT_GT(evaluations, 0);
-  EXPECT_LT(evaluations, 200000);
+  EXPECT_LT(evaluations, 20000);
   EXPECT_EQ(evaluations % 40, 0) << "stopped after a whole generation of 40";
   EXPECT_EQ(j["multi_objective"]["evaluated"], evaluations);
   EXPECT_FALSE(j["pareto"].empty());

@@ -5,11 +5,13 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "fopid/sim/risk.hpp"
+#include "support/figure_checks.hpp"
 #include "support/test_support.hpp"
 
 namespace fopid {
@@ -75,6 +77,47 @@ TEST(CliRobust, TuneWritesTheRobustObjectTheSameForAnyThreadCount) {
   ASSERT_EQ(costs.size(), 12u);
   EXPECT_EQ(summarize_costs(costs).cvar90, summary["cvar90"].get<double>());
   EXPECT_EQ(mean_cost(costs), summary["mean"].get<double>());
+}
+
+std::string four_digits(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4g", value);
+  return text;
+}
+
+// A robust result's figures (the held-out cost distribution, the worst held-out draw's path and
+// errors: decodable PNGs of their SVG's size, the distribution naming every gain set) and the
+// report's held-out table: a row per validated gain set with the file's numbers.
+TEST(CliRobust, PlotDrawsTheHeldOutFiguresAndTheReportTablesTheValidation) {
+  SKIP_WITHOUT_GNUPLOT();
+  TempDir dir;
+  const auto tune = run_cli("--scenario line,circle --budget 40 --uncertainty default --samples 3 --validate 20 "
+                            "--quiet --out " + dir.file("r.json"));
+  ASSERT_EQ(tune.exit_code, 0) << tune.err;
+  const auto plot = run_cli("plot " + dir.file("r.json") + " --out " + dir.file("figures/r") + " --format png,svg");
+  ASSERT_EQ(plot.exit_code, 0) << plot.err;
+  const nlohmann::json result = nlohmann::json::parse(read_file(dir.file("r.json")));
+  const nlohmann::json& sets = result["robust"]["validation"]["gain_sets"];
+  ASSERT_EQ(sets.size(), 3u);  // the paper's gains, the initial point, the optimum
+  for (const char* name : {"heldout_ecdf", "worst_draw_path", "worst_draw_errors"}) {
+    const std::string base = dir.file("figures/r/") + name;
+    EXPECT_TRUE(testing_support::is_png_of_svg_size(read_file(base + ".png"), read_file(base + ".svg"))) << name;
+  }
+  const std::string ecdf = read_file(dir.file("figures/r/heldout_ecdf.svg"));
+  for (const auto& set : sets) EXPECT_THAT(ecdf, HasSubstr(set["label"].get<std::string>()));
+
+  const auto report = run_cli("report " + dir.file("r.json") + " --figures " + dir.file("figures") + " --out " +
+                              dir.file("README.md"));
+  ASSERT_EQ(report.exit_code, 0) << report.err;
+  const std::string text = read_file(dir.file("README.md"));
+  EXPECT_THAT(text, HasSubstr("20 held-out draws"));
+  for (const auto& set : sets) {
+    std::string cells;
+    for (const char* key : {"mean", "p50", "p90", "cvar90", "worst"}) cells += " | " + four_digits(set[key].get<double>());
+    EXPECT_THAT(text, HasSubstr(cells + " | ")) << set["label"];
+    EXPECT_THAT(text, HasSubstr(set["label"].get<std::string>()));
+  }
+  EXPECT_THAT(text, HasSubstr("heldout_ecdf.png"));
 }
 
 TEST(CliRobust, EvalAnswersTheRobustObjective) {

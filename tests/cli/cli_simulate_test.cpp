@@ -99,14 +99,21 @@ TEST(CliSimulate, AnOutThatCannotBeAFolderIsRefusedBeforeTheWork) {
   EXPECT_EQ(testing_support::read_file(dir.file("file")), "x");
 }
 
-TEST(CliSimulate, SigintWritesNothingAndExits130) {
+// A signal test (its own CTest entry).
+TEST(SimulateSignal, SigintWritesNothingAndExits130) {
   TempDir dir;
-  // A circle of 3000 s with the full-memory operator: long enough a run to be interrupted.
-  std::string text = testing_support::read_file(testing_support::source_path("scenarios/circle.json"));
-  text.replace(text.find("\"horizon_s\": 63"), 15, "\"horizon_s\": 3000");
-  testing_support::write_file(dir.file("long.json"), text);
+  // Eight circles of 3000 s with the full-memory operator: a run that cannot end before the
+  // signal, and that a lost signal ends within a minute.
+  std::string scenarios;
+  for (int i = 0; i < 8; ++i) {
+    std::string text = testing_support::read_file(testing_support::source_path("scenarios/circle.json"));
+    text.replace(text.find("\"horizon_s\": 63"), 15, "\"horizon_s\": 3000");
+    text.replace(text.find("\"id\": \"circle\""), 14, "\"id\": \"long" + std::to_string(i) + "\"");
+    testing_support::write_file(dir.file("long" + std::to_string(i) + ".json"), text);
+    scenarios += (i == 0 ? "" : ",") + dir.file("long" + std::to_string(i) + ".json");
+  }
   const std::string out = dir.file("out");
-  testing_support::Background run({"simulate", "--scenario", dir.file("long.json"), "--out", out}, dir.file("o.txt"),
+  testing_support::Background run({"simulate", "--scenario", scenarios, "--out", out}, dir.file("o.txt"),
                                   dir.file("e.txt"));
   ASSERT_TRUE(run.started());
   // The folder is made, before the work, once the signal handlers are in place.

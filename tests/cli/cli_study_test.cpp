@@ -189,14 +189,16 @@ TEST(CliStudy, PlotAndReportOfAStudyFile) {
   EXPECT_EQ(j["ert"]["esch"].size(), 4u);
 }
 
-TEST(CliStudy, CtrlCWritesTheFinishedRunsMarkedInterrupted) {
+// A signal test (suite ...Signal: its own CTest entry): 100 runs of a quarter of a second each, so
+// that the signal lands mid-study and a lost one fails in half a minute.
+TEST(StudySignal, CtrlCWritesTheFinishedRunsMarkedInterrupted) {
   TempDir dir;
   const std::string out = dir.file("s.json");
-  Background run({"study", "--scenario", "line", "--optimizer", "ea", "--seeds", "400", "--budget", "400",
+  Background run({"study", "--scenario", "line", "--optimizer", "ea", "--seeds", "100", "--budget", "400",
                   "--threads", "1", "--out", out},
                  dir.file("out.txt"), dir.file("err.txt"));
   ASSERT_TRUE(run.started());
-  ASSERT_TRUE(wait_until(run, [&] { return read_file(dir.file("err.txt")).find("[study] 2/400") != std::string::npos; }));
+  ASSERT_TRUE(wait_until(run, [&] { return read_file(dir.file("err.txt")).find("[study] 2/100") != std::string::npos; }));
   run.signal(SIGINT);
   const int status = run.wait();
   ASSERT_TRUE(WIFEXITED(status));
@@ -204,9 +206,9 @@ TEST(CliStudy, CtrlCWritesTheFinishedRunsMarkedInterrupted) {
   EXPECT_THAT(read_file(dir.file("err.txt")), HasSubstr("runs finished and written (\"interrupted\": true)"));
   const auto j = read_json(out);
   EXPECT_EQ(j["interrupted"], true);
-  EXPECT_EQ(j["planned_runs"], 400);
+  EXPECT_EQ(j["planned_runs"], 100);
   EXPECT_GE(j["runs"].size(), 2u);
-  EXPECT_LT(j["runs"].size(), 400u);
+  EXPECT_LT(j["runs"].size(), 100u);
   for (const auto& r : j["runs"]) EXPECT_EQ(r["evaluations"], 400);
 }
 

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <nlohmann/json.hpp>
 
+#include "support/reference_values.hpp"
 #include "support/test_support.hpp"
 
 namespace fopid {
@@ -43,7 +44,11 @@ TEST(CliTune, WritesEveryFieldOfTheResultAndTable1) {
   EXPECT_EQ(j["bounds"]["Kp"], nlohmann::json({0, 20}));
   EXPECT_EQ(j["table1"]["initial"], nlohmann::json({{"Kp", 1}, {"Ki", 1}, {"Kd", 1}, {"a", 0.7}, {"b", 0.1}}));
   EXPECT_EQ(j["paper"]["gains"]["Kp"], 5.7632);
-  EXPECT_TRUE(j["paper"]["cost"].is_number());
+  // The paper's row and the initial point's cost: the independent model's values.
+  EXPECT_NEAR(j["paper"]["cost"].get<double>(), testing_support::kPaperGainsCost,
+              testing_support::kIndependentTolerance * testing_support::kPaperGainsCost);
+  EXPECT_NEAR(j["table1"]["initial_cost"].get<double>(), testing_support::kInitialPointCost,
+              testing_support::kIndependentTolerance * testing_support::kInitialPointCost);
   // Every per-channel metric names its channels; metric_units gives their units.
   EXPECT_EQ(j["paper"]["scenarios"]["circle"]["iae"].size(), 3u);
   EXPECT_TRUE(j["paper"]["scenarios"]["circle"]["iae"]["theta"].is_number());
@@ -95,6 +100,26 @@ TEST(CliTune, WritesEveryFieldOfTheResultAndTable1) {
   }
   EXPECT_EQ(j["table1"]["optimizer"], best_name);  // table1.optimal is the best over the runs
   EXPECT_EQ(j["table1"]["optimal_cost"], best);
+}
+
+// The quality of the main job: `--scenario all --budget 4000 --seed 1` reaches the optimum of
+// results/table1.json (within 0.1 %), beside the paper's gains at their independent cost. In the
+// sanitizer build a tenth of the budget runs the same path, without the quality bar.
+TEST(CliTune, TheMainJobReachesItsOptimumWithinATenthOfAPercent) {
+  TempDir dir;
+  const int budget = testing_support::sized_for_build(4000, 400);
+  const auto r = run_cli("--scenario all --budget " + std::to_string(budget) + " --seed 1 --quiet --out " +
+                         dir.file("r.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(testing_support::read_file(dir.file("r.json")));
+  const double optimum = j["table1"]["optimal_cost"].get<double>();
+  if (budget == 4000) {
+    EXPECT_LE(optimum, testing_support::kMainJobOptimumCost * 1.001);
+    EXPECT_GE(optimum, testing_support::kMainJobOptimumCost * 0.999);
+  }
+  EXPECT_NEAR(j["paper"]["cost"].get<double>(), testing_support::kPaperGainsCost,
+              testing_support::kIndependentTolerance * testing_support::kPaperGainsCost);
+  EXPECT_THAT(r.out, HasSubstr("| Paper's optimum | 5.7632 | 0.005596 | 3.296 | 0.893 | 0.394 | 31.3482 |"));
 }
 
 TEST(CliTune, TuneIsTheDefaultCommandAndShowsProgress) {

@@ -158,7 +158,7 @@ class ExportCompiles : public ::testing::TestWithParam<std::pair<std::size_t, st
 
 TEST_P(ExportCompiles, AsStrictC99AndMatchesTheLibrarysController) {
   const std::string compiler = FOPID_C_COMPILER;
-  if (compiler.empty()) GTEST_SKIP() << "no C compiler found at configure time (gcc or cc)";
+  if (compiler.empty()) FOPID_SKIP_FOR_MISSING("a C compiler at configure time (gcc or cc; Debian: gcc)");
   const auto [memory, tau_max] = GetParam();
   TempDir dir;
   testing_support::write_file(dir.file("fopid_controller.h"), controller_c_header(make_export(memory, tau_max)));
@@ -217,7 +217,7 @@ int main(void) {
 
 TEST(Export, OffsetPointHeaderMatchesTheLibrarysLaw) {
   const std::string compiler = FOPID_C_COMPILER;
-  if (compiler.empty()) GTEST_SKIP() << "no C compiler found at configure time (gcc or cc)";
+  if (compiler.empty()) FOPID_SKIP_FOR_MISSING("a C compiler at configure time (gcc or cc; Debian: gcc)");
   ControllerExport e = make_export(50, 0.05);
   e.controller = {ControlStructure::offset_point, 0.15};
   TempDir dir;
@@ -276,7 +276,7 @@ TEST(CliExport, TuneWritesTheGainsAndTheHeader) {
 // line is a // comment that holds the recorded command verbatim, and the header compiles.
 TEST(CliExport, TheHeaderCommentHoldsACommentEndInAPathVerbatim) {
   const std::string compiler = FOPID_C_COMPILER;
-  if (compiler.empty()) GTEST_SKIP() << "no C compiler found at configure time (gcc or cc)";
+  if (compiler.empty()) FOPID_SKIP_FOR_MISSING("a C compiler at configure time (gcc or cc; Debian: gcc)");
   TempDir dir;
   const std::string header = dir.file("c/*x*/fopid_controller.h");
   const auto r = run_cli("--scenario circle --budget 20 --quiet --out " + dir.file("r.json") + " --export-header " +

@@ -1,6 +1,8 @@
 // libFuzzer target for everything that reads a user's JSON or flag text: scenario, robot and
-// gains objects, uncertainty sets, checkpoints, the --gains list, --bounds and --risk. An InputError is the expected
-// answer to a bad input; any other exception, a crash, a sanitizer report or a hang is a bug.
+// gains objects, uncertainty sets, checkpoints, the --gains list, --bounds and --risk, the --fix,
+// --variants and --objectives parsers, and the readers of result, study and metrics files. An
+// InputError is the expected answer to a bad input; any other exception, a crash, a sanitizer
+// report or a hang is a bug.
 //
 // Build: cmake -S . -B build-asan -DCMAKE_CXX_COMPILER=clang++ -DFOPID_FUZZ=ON, then
 //   build-asan/fopid_fuzz_json -max_total_time=60 NEW_INPUTS_DIR tests/fuzz/corpus  (.ci/run).
@@ -14,13 +16,19 @@
 #include <nlohmann/json.hpp>
 
 #include "fopid/control/gains.hpp"
+#include "fopid/outputs/result_file.hpp"
+#include "fopid/outputs/simulation_report.hpp"
+#include "fopid/outputs/study_file.hpp"
 #include "fopid/model/scenario.hpp"
 #include "fopid/model/uncertainty.hpp"
 #include "fopid/sim/risk.hpp"
 #include "fopid/support/errors.hpp"
 #include "fopid/tuning/checkpoint.hpp"
+#include "fopid/tuning/fixed_parameters.hpp"
 #include "fopid/tuning/paper_problem.hpp"
 #include "fopid/tuning/problem.hpp"
+#include "fopid/tuning/study.hpp"
+#include "fopid/tuning/tracking_effort_problem.hpp"
 #include "support/json_reader.hpp"  // parse_json_text, as read_json_file parses
 
 namespace {
@@ -45,6 +53,41 @@ void expect_only_input_errors(const char* what, Load load) {
   std::abort();
 }
 
+// The --fix, --variants and --objectives parsers: what they accept reads back as itself.
+void fuzz_list_parsers(const std::string& text) {
+  expect_only_input_errors("parse_fixed_parameters", [&] {
+    const fopid::FixedParameters fixed = fopid::parse_fixed_parameters(text, "--fix");
+    if (!fixed.empty() && fopid::parse_fixed_parameters(fixed.to_string(), "--fix").to_string() != fixed.to_string()) {
+      broken("fixed parameters do not read back as themselves");
+    }
+  });
+  expect_only_input_errors("parse_study_variants", [&] {
+    std::string again;
+    for (const fopid::StudyVariant& v : fopid::parse_study_variants(text, "--variants")) {
+      again += (again.empty() ? "" : ";") + v.name + ":" + v.fixed.to_string();
+    }
+    std::string twice;
+    for (const fopid::StudyVariant& v : fopid::parse_study_variants(again, "--variants")) {
+      twice += (twice.empty() ? "" : ";") + v.name + ":" + v.fixed.to_string();
+    }
+    if (twice != again) broken("study variants do not read back as themselves");
+  });
+  expect_only_input_errors("parse_objectives", [&] {
+    const fopid::TrackingEffortObjectives o = fopid::parse_objectives(text, "--objectives");
+    if (fopid::parse_objectives(o.to_string(), "--objectives").to_string() != o.to_string()) {
+      broken("objectives do not read back as themselves");
+    }
+  });
+}
+
+// The readers of the files the tool writes and reads back: result, study and metrics files.
+void fuzz_output_readers(const nlohmann::json& j) {
+  expect_only_input_errors("result_file_from_json", [&] { fopid::result_file_from_json(j, "fuzz.json"); });
+  expect_only_input_errors("study_file_from_json", [&] { fopid::study_file_from_json(j, "fuzz.json"); });
+  expect_only_input_errors("simulation_record_from_json",
+                           [&] { fopid::simulation_record_from_json(j, "fuzz.json"); });
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -59,6 +102,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     bounds.apply_overrides(text, "--bounds");
     if (!bounds.contains(bounds.lower) || !bounds.contains(bounds.upper)) broken("bounds accepted but empty");
   });
+  fuzz_list_parsers(text);
   expect_only_input_errors("parse_risk", [&] {
     const fopid::RiskMeasure risk = fopid::parse_risk(text, "--risk");
     if (!(fopid::parse_risk(risk.to_string(), "--risk") == risk)) broken("a risk measure does not read back as itself");
@@ -101,5 +145,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       broken("a checkpoint does not read back as itself");
     }
   });
+  fuzz_output_readers(j);
   return 0;
 }

@@ -1,24 +1,30 @@
 #!/usr/bin/env python3
 """The closed loop of docs/model.md, written from that page alone (not from the C++ code), to check
 the tool's costs against a second implementation: §1 (robot, reduced dynamics, clip, disturbance),
-§2 (the paper's computed-torque law with full-memory Grünwald–Letnikov operators), §3 (classic RK4,
-n_sub steps a sample), §4 (circle, lemniscate and segment references), §5 (IAE, ISE, ITAE, ITSE with
-the error cap and the divergence rule) and §9 (the offset-point law). Standard library only.
+§2 (the paper's computed-torque law and the four fractional operators: full-memory, short-memory
+and blocked Grünwald–Letnikov, and Oustaloup's filter), §3 (classic RK4, n_sub steps a sample),
+§4 (circle, lemniscate and segment references), §5 (IAE, ISE, ITAE, ITSE with the error cap and the
+divergence rule), §7 (a drawn plant: mismatched mass, inertia, centre of mass and wheel radii, a
+torque limit, no sensor noise), §8 (the control effort) and §9 (the offset-point law). Standard
+library only, so that any python3 runs it.
 
     fopid_model.py RESULT.json [--tolerance 1e-3]
 
 re-computes the costs of the result's Table-1 optimum, its initial point and the paper's gains on
 the scenarios the result records (their definitions as run: robot, limit, start, horizon,
-reference, disturbance) with its criterion, error cap and controller, prints each beside the cost
-the tool recorded with their relative difference, and exits 1 if one exceeds its tolerance
-(--tolerance for a row whose runs converge, --diverged-tolerance for one where a run diverges). Only full-memory GL (`gl`, or `gl_fft`: the same sum) and a nominal (not robust) result
-are modelled.
+reference, disturbance) with its criterion, error cap, fractional operator and controller, prints
+each beside the cost the tool recorded with their relative difference, and exits 1 if one exceeds
+its tolerance (--tolerance for a row whose runs converge, --diverged-tolerance for one where a run
+diverges). A robust result is modelled when its uncertainty set draws one plant only (every
+parameter "fixed", no pose noise): the tool's random draws come from its own generator, which
+docs/model.md does not define.
 """
 import argparse
 import json
 import math
 import operator
 import sys
+from collections import namedtuple
 
 
 def reference_function(ref):
@@ -94,11 +100,125 @@ def wrap(angle):
     return math.pi if a == -math.pi else a
 
 
-def simulate(scenario, gains, criterion="iae", error_cap=10.0, controller="paper", lookahead_m=0.2):
-    """The cost of one scenario (a dict in the scenario file format) for gains (Kp, Ki, Kd, a, b)."""
+# The fractional operator of §2 and its settings, as a result file's `settings` names them.
+DEFAULT_FRACTIONAL = {"fractional": "gl", "memory_length": 200, "block_length": 10, "oustaloup_order": 4,
+                      "band_low_rad_s": 0.001, "band_high_rad_s": 10.0}
+
+
+def fused_kernel(gains, T0, samples):
+    """c_j = Kp δ_j0 + Ki T0^a w_j(−a) + Kd T0^(−b) w_j(b), j = 0 … samples − 1 (§2)."""
+    kp, ki, kd, a, b = gains
+    wi, wd = gl_weights(-a, samples), gl_weights(b, samples)
+    kernel = [ki * T0 ** a * wi[j] + kd * T0 ** (-b) * wd[j] for j in range(samples)]
+    kernel[0] += kp
+    return kernel
+
+
+def blocked_kernel(kernel, memory, block):
+    """gl_blocked (§2): lags below `memory` exact, the older ones in blocks of `block` lags (the
+    last one shorter where the run ends), each lag of a block given the block's mean kernel."""
+    out = list(kernel[:memory])
+    for start in range(memory, len(kernel), block):
+        part = kernel[start:start + block]
+        out.extend([sum(part) / len(part)] * len(part))
+    return out
+
+
+class ConvolutionChannel:
+    """u_k = Σ_{j=0..min(k, window−1)} c_j e_{k−j}: gl, gl_fft (the same sum), gl_short (window
+    M) and gl_blocked (the blocked kernel, window N)."""
+
+    def __init__(self, kernel, window):
+        self.reversed_kernel = kernel[::-1]
+        self.window = window
+        self.history = []
+
+    def step(self, e):
+        self.history.append(e)
+        k, n = len(self.history) - 1, len(self.reversed_kernel)
+        lags = min(k + 1, self.window)
+        return sum(map(operator.mul, self.reversed_kernel[n - lags:], self.history[k + 1 - lags:]))
+
+
+def oustaloup_sections(alpha, order, low, high, T0):
+    """The 2N + 1 Tustin sections (b0, b1, a1) of s^α over [low, high] (§2), and the gain ωh^α."""
+    c, n = 2.0 / T0, order
+    sections = []
+    for i in range(-n, n + 1):
+        zero = low * (high / low) ** ((i + n + (1 - alpha) / 2) / (2 * n + 1))
+        pole = low * (high / low) ** ((i + n + (1 + alpha) / 2) / (2 * n + 1))
+        sections.append(((c + zero) / (c + pole), (zero - c) / (c + pole), (pole - c) / (c + pole)))
+    return sections, high ** alpha
+
+
+class OustaloupChannel:
+    """u_k = Kp e_k + Ki I^a[e]_k + Kd D^b[e]_k with each operator Oustaloup's filter (§2)."""
+
+    def __init__(self, gains, settings, T0):
+        kp, ki, kd, a, b = gains
+        self.kp, self.ki, self.kd = kp, ki, kd
+        args = (settings["oustaloup_order"], settings["band_low_rad_s"], settings["band_high_rad_s"], T0)
+        self.filters = [oustaloup_sections(-a, *args), oustaloup_sections(b, *args)]
+        self.states = [[(0.0, 0.0)] * len(f[0]) for f in self.filters]  # (x_{k−1}, y_{k−1}) a section
+
+    def filtered(self, which, e):
+        sections, gain = self.filters[which]
+        state, x = self.states[which], e
+        for i, (b0, b1, a1) in enumerate(sections):
+            x_previous, y_previous = state[i]
+            y = b0 * x + b1 * x_previous - a1 * y_previous
+            state[i] = (x, y)
+            x = y
+        return gain * x
+
+    def step(self, e):
+        return self.kp * e + self.ki * self.filtered(0, e) + self.kd * self.filtered(1, e)
+
+
+def make_channel(gains, settings, T0, samples):
+    method = settings["fractional"]
+    if method in ("gl", "gl_fft"):
+        return ConvolutionChannel(fused_kernel(gains, T0, samples), samples)
+    if method == "gl_short":
+        return ConvolutionChannel(fused_kernel(gains, T0, samples), settings["memory_length"])
+    if method == "gl_blocked":
+        kernel = blocked_kernel(fused_kernel(gains, T0, samples), settings["memory_length"], settings["block_length"])
+        return ConvolutionChannel(kernel, samples)
+    if method == "oustaloup":
+        return OustaloupChannel(gains, settings, T0)
+    raise ValueError("unknown fractional operator " + method)
+
+
+# One closed-loop run (§5): the cost, whether it diverged and at which sample (−1: never), and the
+# control effort of §8.
+Run = namedtuple("Run", "cost diverged diverged_at_sample effort")
+
+
+_runs_done = {}  # a run is a function of its arguments alone: each is computed once a process
+
+
+def run(scenario, gains, criterion="iae", error_cap=10.0, controller="paper", lookahead_m=0.2, fractional=None,
+        plant=None):
+    """The run of one scenario (a dict in the scenario file format) for gains (Kp, Ki, Kd, a, b).
+    `fractional`: the operator's settings (DEFAULT_FRACTIONAL's keys; missing ones take its values).
+    `plant`: the drawn robot of §7 the controller drives (drawn_plant()), or None for the nominal one."""
+    key = json.dumps([scenario, list(gains), criterion, error_cap, controller, lookahead_m, fractional, plant],
+                     sort_keys=True)
+    if key not in _runs_done:
+        _runs_done[key] = _run(scenario, gains, criterion, error_cap, controller, lookahead_m, fractional, plant)
+    return _runs_done[key]
+
+
+def _run(scenario, gains, criterion, error_cap, controller, lookahead_m, fractional, plant):
+    settings = dict(DEFAULT_FRACTIONAL, **(fractional or {}))
     robot = scenario["robot"]
     m, inertia, half_axle = robot["mass_kg"], robot["inertia_kg_m2"], robot["half_axle_m"]
     radius, d, tau_max = robot["wheel_radius_m"], robot["cg_offset_m"], robot.get("tau_max_N_m")
+    if plant is None:
+        plant = {"mass_kg": m, "inertia_kg_m2": inertia, "cg_offset_m": d, "wheel_radius_right_m": radius,
+                 "wheel_radius_left_m": radius, "tau_max_N_m": tau_max}
+    pm, pi, pd = plant["mass_kg"], plant["inertia_kg_m2"], plant["cg_offset_m"]
+    pr, pl, tau_max = plant["wheel_radius_right_m"], plant["wheel_radius_left_m"], plant["tau_max_N_m"]
     T0, n_sub = scenario["sample_time_s"], scenario["substeps"]
     samples = round(scenario["horizon_s"] / T0)
     reference = reference_function(scenario["reference"])
@@ -114,27 +234,20 @@ def simulate(scenario, gains, criterion="iae", error_cap=10.0, controller="paper
         def disturbance(t):
             return 0.0, 0.0
 
-    kp, ki, kd, a, b = gains
-    wi, wd = gl_weights(-a, samples), gl_weights(b, samples)
-    kernel = [ki * T0 ** a * wi[j] + kd * T0 ** (-b) * wd[j] for j in range(samples)]
-    kernel[0] += kp
-    reversed_kernel = kernel[::-1]  # u_k = Σ_i reversed_kernel[N−1−k+i] e_i, i = 0 … k
-    channels = 3 if controller == "paper" else 2
-    history = [[] for _ in range(channels)]
-
+    channels = [make_channel(gains, settings, T0, samples) for _ in range(3 if controller == "paper" else 2)]
     start = scenario["start"]
     state = [start["x_m"], start["y_m"], start["theta_rad"], start.get("v_m_s", 0.0), start.get("omega_rad_s", 0.0)]
     weight = {"iae": lambda t, e: abs(e), "ise": lambda t, e: e * e,
               "itae": lambda t, e: t * abs(e), "itse": lambda t, e: t * e * e}[criterion]
-    cost = 0.0
+    cost, effort = 0.0, 0.0
 
     def rates(s, tau_r, tau_l):
+        """§7's plant (§1's when every parameter is nominal), wheel torques after clip and disturbance."""
         _, _, th, v, w = s
         # A diverging run may overflow inside a sample; the next sample's test then stops it.
         c, s = (math.cos(th), math.sin(th)) if math.isfinite(th) else (math.nan, math.nan)
-        return [v * c, v * s, w,
-                (tau_r + tau_l) / (radius * m) - d * w * w,
-                (half_axle * (tau_r - tau_l) / radius + m * d * v * w) / inertia]
+        right, left = tau_r / pr, tau_l / pl
+        return [v * c, v * s, w, (right + left) / pm - pd * w * w, (half_axle * (right - left) + pm * pd * v * w) / pi]
 
     for k in range(samples):
         t = k * T0
@@ -143,7 +256,7 @@ def simulate(scenario, gains, criterion="iae", error_cap=10.0, controller="paper
         e = [q[0] - x, q[1] - y, wrap(q[2] - th) if math.isfinite(th) else math.nan]
         if not all(math.isfinite(z) for z in state) or e[0] * e[0] + e[1] * e[1] > error_cap * error_cap:
             cost += T0 * sum(3 * weight(j * T0, error_cap) for j in range(k, samples))
-            return cost, True
+            return Run(cost, True, k, effort)
         cost += T0 * sum(weight(t, min(abs(ec), error_cap)) for ec in e)
 
         c, s = math.cos(th), math.sin(th)
@@ -153,10 +266,7 @@ def simulate(scenario, gains, criterion="iae", error_cap=10.0, controller="paper
             l = lookahead_m
             cd, sd = math.cos(q[2]), math.sin(q[2])
             fed = [q[0] + l * cd - (x + l * c), q[1] + l * sd - (y + l * s)]
-        u = []
-        for ch in range(channels):
-            history[ch].append(fed[ch])
-            u.append(sum(map(operator.mul, reversed_kernel[samples - 1 - k:], history[ch])))
+        u = [channel.step(value) for channel, value in zip(channels, fed)]
         if controller == "paper":
             acc = [ddq[i] + u[i] for i in range(3)]
             force = m * (c * acc[0] + s * acc[1]) + m * d * w * w
@@ -175,43 +285,115 @@ def simulate(scenario, gains, criterion="iae", error_cap=10.0, controller="paper
         if tau_max is not None:
             tau_r = max(-tau_max, min(tau_max, tau_r))
             tau_l = max(-tau_max, min(tau_max, tau_l))
+        effort += T0 * (tau_r * tau_r + tau_l * tau_l)
 
         if k + 1 == samples:
             break
         h = T0 / n_sub
         for i in range(n_sub):
             ts = t + i * h
+            # The disturbance at each stage's own time (§3).
+            d0, d1, d2 = disturbance(ts), disturbance(ts + h / 2), disturbance(ts + h)
+            k1 = rates(state, tau_r + d0[0], tau_l + d0[1])
+            k2 = rates([z + h / 2 * dz for z, dz in zip(state, k1)], tau_r + d1[0], tau_l + d1[1])
+            k3 = rates([z + h / 2 * dz for z, dz in zip(state, k2)], tau_r + d1[0], tau_l + d1[1])
+            k4 = rates([z + h * dz for z, dz in zip(state, k3)], tau_r + d2[0], tau_l + d2[1])
+            state = [z + h / 6 * (a + 2 * b + 2 * c + d) for z, a, b, c, d in zip(state, k1, k2, k3, k4)]
+    return Run(cost, False, -1, effort)
 
-            def f(st, at):
-                dr, dl = disturbance(at)
-                return rates(st, tau_r + dr, tau_l + dl)
-            k1 = f(state, ts)
-            k2 = f([state[j] + h / 2 * k1[j] for j in range(5)], ts + h / 2)
-            k3 = f([state[j] + h / 2 * k2[j] for j in range(5)], ts + h / 2)
-            k4 = f([state[j] + h * k3[j] for j in range(5)], ts + h)
-            state = [state[j] + h / 6 * (k1[j] + 2 * k2[j] + 2 * k3[j] + k4[j]) for j in range(5)]
-    return cost, False
+
+def simulate(scenario, gains, criterion="iae", error_cap=10.0, controller="paper", lookahead_m=0.2, fractional=None,
+             plant=None):
+    """(cost, diverged) of run()."""
+    r = run(scenario, gains, criterion, error_cap, controller, lookahead_m, fractional, plant)
+    return r.cost, r.diverged
+
+
+# An uncertainty file's parameters (the tool's format, include/fopid/model/uncertainty.hpp): the
+# key with the unit gives the value, the "_scale" key a factor of the scenario's nominal robot.
+UNCERTAIN_PARAMETERS = [("mass_kg", "mass_scale", "mass_kg", "mass_kg"),
+                        ("inertia_kg_m2", "inertia_scale", "inertia_kg_m2", "inertia_kg_m2"),
+                        ("cg_offset_m", "cg_offset_scale", "cg_offset_m", "cg_offset_m"),
+                        ("wheel_radius_right_m", "wheel_radius_right_scale", "wheel_radius_m", "wheel_radius_right_m"),
+                        ("wheel_radius_left_m", "wheel_radius_left_scale", "wheel_radius_m", "wheel_radius_left_m")]
+
+
+def drawn_plant(uncertainty, scenario):
+    """The one plant (§7) that an uncertainty set of fixed values draws for `scenario`: a dict for
+    run(). Raises ValueError for a set with random parameters, pose noise or an extra disturbance."""
+    block = dict(uncertainty.get("default", {}))
+    block.update(uncertainty.get("scenarios", {}).get(scenario["id"], {}))
+    robot = scenario["robot"]
+
+    def fixed(spec, what):
+        if spec.get("type") != "fixed":
+            raise ValueError(f"{what}: a {spec.get('type')} distribution is drawn by the tool's generator, "
+                             "not modelled (only \"fixed\")")
+        return spec["value"]
+    plant = {"tau_max_N_m": robot.get("tau_max_N_m")}
+    for value_key, scale_key, nominal_key, plant_key in UNCERTAIN_PARAMETERS:
+        if value_key in block:
+            plant[plant_key] = fixed(block[value_key], value_key)
+        elif scale_key in block:
+            plant[plant_key] = fixed(block[scale_key], scale_key) * robot[nominal_key]
+        else:
+            plant[plant_key] = robot[nominal_key]
+    if "tau_max_N_m" in block:
+        plant["tau_max_N_m"] = fixed(block["tau_max_N_m"], "tau_max_N_m")
+    noise = block.get("pose_noise", {})
+    if any(noise.get(k, 0.0) != 0.0 for k in ("x_m", "y_m", "theta_rad")):
+        raise ValueError("pose noise is drawn by the tool's generator, not modelled")
+    if block.get("extra_disturbance", {"type": "none"})["type"] != "none":
+        raise ValueError("an extra disturbance is not modelled")
+    return plant
+
+
+def result_settings(result):
+    """A result file's run() keywords but the plant, and the drawn plant of each scenario (None if nominal)."""
+    settings = result["settings"]
+    controller = settings.get("controller", {"type": "paper", "lookahead_m": 0.2})
+    keywords = {"criterion": settings["criterion"], "error_cap": settings["error_cap"],
+                "controller": controller["type"], "lookahead_m": controller["lookahead_m"],
+                "fractional": {key: settings[key] for key in DEFAULT_FRACTIONAL if key in settings}}
+    robust = result.get("robust")
+    definitions = result["scenario_definitions"]
+    plants = {sid: (drawn_plant(robust["uncertainty"], definitions[sid]) if robust else None)
+              for sid in result["scenarios"]}
+    return keywords, plants
+
+
+def as_tuple(g):
+    return g["Kp"], g["Ki"], g["Kd"], g["a"], g["b"]
 
 
 def result_costs(result):
     """[(row, (independent cost, diverged), recorded cost)] for a result file's Table-1 optimum, its
     initial point and the paper's gains, on the result's own scenarios and settings."""
-    settings = result["settings"]
-    if settings["fractional"] not in ("gl", "gl_fft"):
-        raise ValueError("only full-memory GL is modelled, not " + settings["fractional"])
-    if result.get("robust") is not None:
-        raise ValueError("a robust result is not modelled")
-    controller = settings.get("controller", {"type": "paper", "lookahead_m": 0.2})
+    keywords, plants = result_settings(result)
+    definitions = result["scenario_definitions"]
 
     def total(g):
-        gains = (g["Kp"], g["Ki"], g["Kd"], g["a"], g["b"])
-        runs = [simulate(result["scenario_definitions"][sid], gains, settings["criterion"], settings["error_cap"],
-                         controller["type"], controller["lookahead_m"]) for sid in result["scenarios"]]
+        runs = [simulate(definitions[sid], as_tuple(g), plant=plants[sid], **keywords) for sid in result["scenarios"]]
+        # Every draw of a set of fixed values is the same plant, so every risk measure of the
+        # draws' costs is that plant's cost.
         return sum(cost for cost, _ in runs), any(diverged for _, diverged in runs)
     table1 = result["table1"]
     return [("optimum", total(table1["optimal"]), table1["optimal_cost"]),
             ("initial", total(table1["initial"]), table1["initial_cost"]),
             ("paper's gains", total(result["paper"]["gains"]), result["paper"]["cost"])]
+
+
+def result_scenario_runs(result):
+    """[(row, scenario id, independent Run, the metrics the result records)] for the best gains of
+    each run and the paper's gains of a nominal result, scenario by scenario."""
+    if result.get("robust") is not None:
+        raise ValueError("a robust result records no nominal per-scenario metrics")
+    keywords, _ = result_settings(result)
+    definitions = result["scenario_definitions"]
+    rows = [(f"{run['optimizer']} optimum", run["best_gains"], run["scenarios"]) for run in result["runs"]]
+    rows.append(("paper's gains", result["paper"]["gains"], result["paper"]["scenarios"]))
+    return [(row, sid, run(definitions[sid], as_tuple(gains), **keywords), metrics[sid])
+            for row, gains, metrics in rows for sid in result["scenarios"]]
 
 
 def main():

@@ -4,19 +4,26 @@ re-computed by the independent model (fopid_model.py, docs/model.md written out 
 
     tuned_costs_test.py FOPID_TUNE
 
-The optimum of every run converges, so the two implementations must agree to rounding (1e-9
-relative here; issue 11's bar is 1e-3); the initial point and the paper's gains diverge under the
-offset point, where rounding is amplified exponentially, so those rows get 1e-2.
+The runs cover both laws, every fractional operator, a torque limit, every criterion and a robust
+run on one drawn plant (drawn_plant.json). Table 1's rows (sums over the scenarios): where every
+run converges the two implementations agree to rounding (1e-9 relative here; issue 11's bar is
+1e-3); a row where some scenario diverges gets 1e-2, since an unstable run amplifies rounding
+exponentially. Scenario by scenario (the metrics a nominal result records for each optimum and
+the paper's gains): cost and control effort to 1e-9 where the run converges, and the same
+divergence sample where it does not.
 """
+import concurrent.futures
 import json
 import os
 import subprocess
 import sys
 import tempfile
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
 import fopid_model  # noqa: E402  (beside this file)
 
+TOLERANCE = 1e-9
 RUNS = {
     "offset_point": ["--controller", "offset_point", "--budget", "200"],
     "offset_point_limited": ["--controller", "offset_point", "--lookahead", "0.3", "--tau-max", "0.5",
@@ -25,30 +32,63 @@ RUNS = {
                              "--fractional", "gl_fft", "--budget", "100"],
     "paper_itae": ["--scenario", "circle,line_disturbed", "--criterion", "itae", "--error-cap", "2",
                    "--budget", "100"],
+    "paper_iae_all": ["--scenario", "all", "--budget", "60"],
+    "paper_tau_max_gl_short": ["--scenario", "all", "--tau-max", "0.5", "--fractional", "gl_short",
+                               "--memory-length", "150", "--budget", "40"],
+    "paper_oustaloup_itse": ["--scenario", "circle,s_shape,lemniscate", "--fractional", "oustaloup", "--criterion",
+                             "itse", "--budget", "40"],
+    "paper_gl_blocked": ["--scenario", "lemniscate,line_disturbed", "--fractional", "gl_blocked", "--block-length",
+                         "7", "--budget", "40"],
+    "robust_drawn_plant": ["--scenario", "all", "--uncertainty", os.path.join(HERE, "drawn_plant.json"),
+                           "--samples", "2", "--risk", "cvar:0.5", "--validate", "0", "--budget", "40"],
 }
+
+
+def check_run(tool, folder, name):
+    """The report lines of the tuning run RUNS[name] and whether one failed."""
+    lines, failed = [], False
+
+    def report(ok, line):
+        nonlocal failed
+        failed = failed or not ok
+        lines.append(line + ("" if ok else "  FAILED"))
+
+    out = os.path.join(folder, name + ".json")
+    subprocess.run([tool, "--quiet", "--seed", "3", "--threads", "1", "--out", out] + RUNS[name], check=True,
+                   stdout=subprocess.DEVNULL)
+    with open(out, encoding="utf-8") as f:
+        result = json.load(f)
+    for row, (model, diverged), recorded in fopid_model.result_costs(result):
+        tolerance = 1e-2 if diverged else TOLERANCE
+        difference = abs(model - recorded) / abs(recorded)
+        report(difference <= tolerance, f"{name}: {row}: model {model:.12g}, fopid_tune {recorded:.12g}, "
+               f"relative difference {difference:.2e} (tolerance {tolerance:g})")
+    if result.get("robust") is None:
+        for row, sid, model, metrics in fopid_model.result_scenario_runs(result):
+            if model.diverged or metrics["diverged"]:
+                report(model.diverged_at_sample == metrics["diverged_at_sample"],
+                       f"{name}: {row}, {sid}: diverges at sample {model.diverged_at_sample} in the model, "
+                       f"{metrics['diverged_at_sample']} in fopid_tune")
+                continue
+            differences = [abs(model.cost - metrics["cost"]) / metrics["cost"],
+                           abs(model.effort - metrics["effort"]) / metrics["effort"]]
+            report(max(differences) <= TOLERANCE,
+                   f"{name}: {row}, {sid}: cost {model.cost:.12g} against {metrics['cost']:.12g}, effort "
+                   f"{model.effort:.12g} against {metrics['effort']:.12g}, relative differences "
+                   f"{differences[0]:.1e} and {differences[1]:.1e} (tolerance {TOLERANCE:g})")
+    if name.startswith("offset_point") and result["settings"]["controller"]["type"] != "offset_point":
+        report(False, f"{name}: the result does not record the offset point")
+    return lines, failed
 
 
 def main():
     tool = sys.argv[1]
-    failed = False
     with tempfile.TemporaryDirectory() as folder:
-        for name, flags in RUNS.items():
-            out = os.path.join(folder, name + ".json")
-            subprocess.run([tool, "--quiet", "--seed", "3", "--threads", "1", "--out", out] + flags, check=True,
-                           stdout=subprocess.DEVNULL)
-            with open(out, encoding="utf-8") as f:
-                result = json.load(f)
-            for row, (model, diverged), recorded in fopid_model.result_costs(result):
-                tolerance = 1e-2 if diverged else 1e-9
-                difference = abs(model - recorded) / abs(recorded)
-                ok = difference <= tolerance
-                failed = failed or not ok
-                print(f"{name}: {row}: model {model:.12g}, fopid_tune {recorded:.12g}, "
-                      f"relative difference {difference:.2e} (tolerance {tolerance:g}){'' if ok else '  FAILED'}")
-            if name.startswith("offset_point") and result["settings"]["controller"]["type"] != "offset_point":
-                print(f"{name}: the result does not record the offset point  FAILED")
-                failed = True
-    return 1 if failed else 0
+        with concurrent.futures.ProcessPoolExecutor(max(1, min(len(RUNS), os.cpu_count() or 1))) as pool:
+            outcomes = list(pool.map(check_run, [tool] * len(RUNS), [folder] * len(RUNS), list(RUNS)))
+    for lines, _ in outcomes:
+        print("\n".join(lines))
+    return 1 if any(failed for _, failed in outcomes) else 0
 
 
 if __name__ == "__main__":

@@ -150,14 +150,16 @@ TEST(MpiRun, KilledRankEndsTheJobAndItsCheckpointResumesOnOtherRankCounts) {
 }
 
 // A worker that stops answering (SIGSTOP): rank 0 ends the job after --rank-timeout with one
-// line naming the rank, exit status 3, and mpirun ends the stopped rank too.
+// line naming the rank, exit status 3, and mpirun ends the stopped rank too. Two ranks, so that
+// the only rank that can fall silent is the stopped one, and a timeout of 5 s: a healthy rank
+// answers an item of these runs in milliseconds, even on a loaded machine.
 TEST(MpiRun, StoppedRankEndsTheJobAfterTheTimeoutWithOneLine) {
   TempDir dir;
   const std::string checkpoint = dir.file("run.ckpt");
-  std::vector<std::string> words = {"--scenario", "circle,line", "--budget", "4000", "--seed", "4",
+  std::vector<std::string> words = {"--scenario", "circle,line", "--budget", "20000", "--seed", "4",
                                     "--quiet", "--threads", "1", "--out", dir.file("stopped.json"),
-                                    "--checkpoint", checkpoint, "--rank-timeout", "2"};
-  Background mpirun(FOPID_MPIEXEC, mpi_words(3, words), dir.file("out"), dir.file("err"));
+                                    "--checkpoint", checkpoint, "--rank-timeout", "5"};
+  Background mpirun(FOPID_MPIEXEC, mpi_words(2, words), dir.file("out"), dir.file("err"));
   ASSERT_TRUE(wait_until(mpirun, [&] { return checkpoint_generation(checkpoint) >= 2; }))
       << read_file(dir.file("err"));
   const std::vector<pid_t> ranks = children_of(mpirun.pid());
@@ -169,54 +171,83 @@ TEST(MpiRun, StoppedRankEndsTheJobAfterTheTimeoutWithOneLine) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - stopped_at).count();
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 3);
-  EXPECT_GE(seconds, 2.0);
-  EXPECT_LT(seconds, 30.0);
+  EXPECT_GE(seconds, 5.0);
+  EXPECT_LT(seconds, 90.0);
   const std::string err = read_file(dir.file("err"));
   EXPECT_EQ(line_count(err), 1) << err;
-  EXPECT_THAT(err, HasSubstr("fopid_tune: rank 1 has not answered for 2 s"));
+  EXPECT_THAT(err, HasSubstr("fopid_tune: rank 1 has not answered for 5 s"));
   EXPECT_FALSE(std::filesystem::exists(dir.file("stopped.json")));
   EXPECT_GE(checkpoint_generation(checkpoint), 2) << "the last checkpoint stays";
   expect_no_rank_outlives_mpirun(ranks);
 }
 
 // Stopping a job: SIGUSR1 to mpirun reaches every rank, and rank 0 stops after the batch with
-// the interrupted result and exit status 130, as Ctrl-C stops one process. Ctrl-C (SIGINT) to
-// mpirun writes the same interrupted result while the batch takes less than the second mpirun
-// leaves before it kills the ranks, but mpirun itself then ends with status 1.
-struct MpiStop {
-  int signal_number;
-  int mpirun_status;
-};
-
-class MpiRunStop : public ::testing::TestWithParam<MpiStop> {};
-
-TEST_P(MpiRunStop, WritesTheInterruptedResult) {
+// the interrupted result and exit status 130, as Ctrl-C stops one process.
+TEST(MpiRun, Sigusr1StopsAfterTheBatchWithTheInterruptedResult) {
   TempDir dir;
   const std::string out = dir.file("r.json");
-  std::vector<std::string> words = {"--scenario", "circle,line", "--budget", "100000", "--seed", "4",
+  std::vector<std::string> words = {"--scenario", "circle,line", "--budget", "20000", "--seed", "4",
                                     "--threads", "1", "--out", out};
   Background mpirun(FOPID_MPIEXEC, mpi_words(3, words), dir.file("out"), dir.file("err"));
   // The progress line (not --quiet) shows that the optimiser is under way.
   ASSERT_TRUE(wait_until(mpirun, [&] { return read_file(dir.file("err")).find("eval/s") != std::string::npos; }))
       << read_file(dir.file("err"));
   const std::vector<pid_t> ranks = children_of(mpirun.pid());
-  mpirun.signal(GetParam().signal_number);
+  mpirun.signal(SIGUSR1);
   const int status = mpirun.wait();
   ASSERT_TRUE(WIFEXITED(status)) << read_file(dir.file("err"));
-  EXPECT_EQ(WEXITSTATUS(status), GetParam().mpirun_status) << read_file(dir.file("err"));
+  EXPECT_EQ(WEXITSTATUS(status), 130) << read_file(dir.file("err"));
   ASSERT_TRUE(std::filesystem::exists(out)) << read_file(dir.file("err"));
-  const auto j = nlohmann::json::parse(read_file(out));
-  EXPECT_EQ(j["ranks"], 3);
-  EXPECT_EQ(j["runs"][0]["stop_reason"], "interrupted");
-  EXPECT_LT(j["runs"][0]["evaluations"].get<std::int64_t>(), 100000);
+  EXPECT_EQ(not_an_interrupted_result(out, 20000), "");
+  EXPECT_EQ(nlohmann::json::parse(read_file(out))["ranks"], 3);
   expect_no_rank_outlives_mpirun(ranks);
 }
 
-INSTANTIATE_TEST_SUITE_P(Signals, MpiRunStop,
-                         ::testing::Values(MpiStop{SIGUSR1, 130}, MpiStop{SIGINT, 1}),
+// Ctrl-C (SIGINT) or SIGTERM to mpirun: mpirun sends SIGTERM to every rank and kills them about a
+// second later. Rank 0 stops after its batch and writes the interrupted result if the batch ends
+// inside that second, which depends on the machine's load: so the result is either absent or a
+// whole interrupted result (never a finished or half-written one), mpirun fails, and no rank
+// outlives it.
+class MpiRunTerminated : public ::testing::TestWithParam<int> {};
+
+TEST_P(MpiRunTerminated, EndsEveryRankAndLeavesNoResultOrAnInterruptedOne) {
+  TempDir dir;
+  const std::string out = dir.file("r.json");
+  std::vector<std::string> words = {"--scenario", "circle,line", "--budget", "20000", "--seed", "4",
+                                    "--threads", "1", "--out", out};
+  Background mpirun(FOPID_MPIEXEC, mpi_words(3, words), dir.file("out"), dir.file("err"));
+  ASSERT_TRUE(wait_until(mpirun, [&] { return read_file(dir.file("err")).find("eval/s") != std::string::npos; }))
+      << read_file(dir.file("err"));
+  const std::vector<pid_t> ranks = children_of(mpirun.pid());
+  mpirun.signal(GetParam());
+  const auto signalled_at = std::chrono::steady_clock::now();
+  const int status = mpirun.wait();
+  EXPECT_LT(std::chrono::steady_clock::now() - signalled_at, std::chrono::seconds(30));
+  EXPECT_FALSE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << read_file(dir.file("err"));
+  expect_no_rank_outlives_mpirun(ranks);
+  if (std::filesystem::exists(out)) {
+    EXPECT_EQ(not_an_interrupted_result(out, 20000), "") << read_file(out);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Signals, MpiRunTerminated, ::testing::Values(SIGINT, SIGTERM),
                          [](const auto& param_info) {
-                           return std::string(param_info.param.signal_number == SIGUSR1 ? "SIGUSR1" : "SIGINT");
+                           return std::string(param_info.param == SIGINT ? "SIGINT" : "SIGTERM");
                          });
+
+// A worker that cannot build the problem (here: its own command line names a file that is not
+// there, as a rank on another machine might not see rank 0's file) ends the job before any work:
+// rank 0 says which rank and why in one line, mpirun exits with status 2, nothing is written.
+TEST(MpiRun, AWorkerThatCannotBuildTheProblemEndsTheJobInOneLine) {
+  TempDir dir;
+  const std::string job = " --budget 50 --quiet --threads 1 --out " + dir.file("r.json");
+  const auto r = testing_support::run_command(
+      std::string(FOPID_MPIEXEC) + " -q --oversubscribe -np 1 " + FOPID_TUNE_BINARY + " --scenario line" + job +
+      " : -np 2 " + FOPID_TUNE_BINARY + " --scenario " + dir.file("missing.json") + job);
+  EXPECT_TRUE(testing_support::refused_in_one_line(r, "rank 1: ")) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("missing.json"));
+  EXPECT_TRUE(std::filesystem::is_empty(dir.path())) << "something was written";
+}
 
 // Bad input is found on rank 0 before any work: one line, exit status 2 from mpirun, nothing
 // written, whether the flag does not parse, the library refuses it or a file is missing.

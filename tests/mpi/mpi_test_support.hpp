@@ -53,24 +53,7 @@ inline std::vector<std::string> mpi_words(int ranks, const std::vector<std::stri
 
 using testing_support::line_count;
 
-// The processes whose parent is `parent` (mpirun's ranks), by /proc.
-inline std::vector<pid_t> children_of(pid_t parent) {
-  std::vector<pid_t> children;
-  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
-    const std::string name = entry.path().filename().string();
-    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
-    std::ifstream stat(entry.path() / "stat");
-    std::string text((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
-    const auto close = text.rfind(')');
-    if (close == std::string::npos) continue;
-    std::istringstream rest(text.substr(close + 2));
-    char state = 0;
-    pid_t ppid = 0;
-    rest >> state >> ppid;
-    if (ppid == parent && state != 'Z') children.push_back(static_cast<pid_t>(std::stoi(name)));
-  }
-  return children;
-}
+using testing_support::children_of;
 
 // The rank of a process started by mpirun, from its environment; -1 if unknown.
 inline int rank_of(pid_t pid) {
@@ -96,16 +79,17 @@ inline bool alive(pid_t pid) {
   return close != std::string::npos && stat.size() > close + 2 && stat[close + 2] != 'Z';
 }
 
-// Checks that no process of `ranks` outlives mpirun by more than a few seconds. mpirun may
-// return while a rank it has signalled is still in its exit (MPI_Finalize, the runtime's
-// teardown): on a loaded machine that takes a moment, so each rank gets until the deadline.
+// Checks that no process of `ranks` outlives mpirun. mpirun may return while a rank it has
+// signalled is still in its exit (MPI_Finalize, the runtime's teardown): on a loaded machine that
+// takes a moment, so each rank gets until a deadline far beyond it (an orphan never ends).
 inline void expect_no_rank_outlives_mpirun(const std::vector<pid_t>& ranks) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
   for (pid_t p : ranks) {
     while (alive(p) && std::chrono::steady_clock::now() < deadline) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
-    EXPECT_FALSE(alive(p)) << "rank process " << p << " outlived mpirun by more than 5 s";
+    EXPECT_FALSE(alive(p)) << "rank process " << p << " outlived mpirun by more than 30 s";
+    if (alive(p)) ::kill(p, SIGKILL);
   }
 }
 
@@ -124,10 +108,27 @@ inline std::vector<std::string> words_of(const std::string& text) {
   return words;
 }
 
+// Whether `file` is a whole result of a run that stopped before its budget of `budget`
+// evaluations: "interrupted", fewer evaluations. Empty if so, else what is wrong.
+inline std::string not_an_interrupted_result(const std::string& file, std::int64_t budget) {
+  const auto j = nlohmann::json::parse(read_file(file), nullptr, false);
+  if (j.is_discarded() || !j.contains("runs") || j["runs"].empty()) return "not a whole result file";
+  for (const auto& run : j["runs"]) {
+    if (run["stop_reason"] != "interrupted") return "a run stopped by " + run["stop_reason"].dump();
+    if (run["evaluations"].get<std::int64_t>() >= budget) return "a run spent its whole budget";
+  }
+  return "";
+}
+
 // `mpirun -np 3 fopid_tune JOB --out dir/killed.json --checkpoint CHECKPOINT` with rank 2 killed
 // (SIGKILL) once the checkpoint holds generation 3 of the EA's run of BUDGET evaluations. Checks
-// that mpirun ends within 10 s with a failure, that no rank outlives it, that no result was
-// written and that the checkpoint stopped mid-way. `err` gets mpirun's stderr.
+// that mpirun ends within 30 s with a failure, that no rank outlives it, and that the checkpoint
+// stopped mid-way. Two outcomes are correct, and which one comes depends on when the kill lands:
+// if rank 2 held items, rank 0 waits for them until mpirun (seeing a rank die) ends the job, and
+// no result is written; if rank 2 had answered its last items of the batch, rank 0 may finish the
+// batch and write the interrupted result on mpirun's SIGTERM before mpirun kills it. So the
+// result is either absent or a whole interrupted result, never a finished or half-written one.
+// `err` gets mpirun's stderr.
 inline void kill_a_worker_midway(const TempDir& dir, const std::string& job, const std::string& checkpoint,
                                  std::int64_t budget, std::string& err) {
   std::vector<std::string> words = words_of(job);
@@ -148,11 +149,13 @@ inline void kill_a_worker_midway(const TempDir& dir, const std::string& job, con
     ::kill(worker, SIGKILL);
     const auto killed_at = std::chrono::steady_clock::now();
     const int status = mpirun.wait();
-    EXPECT_LT(std::chrono::steady_clock::now() - killed_at, std::chrono::seconds(10));
+    EXPECT_LT(std::chrono::steady_clock::now() - killed_at, std::chrono::seconds(30));
     EXPECT_FALSE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "the job went on without a rank";
   }
   expect_no_rank_outlives_mpirun(ranks);
-  EXPECT_FALSE(std::filesystem::exists(dir.file("killed.json")));
+  if (std::filesystem::exists(dir.file("killed.json"))) {
+    EXPECT_EQ(not_an_interrupted_result(dir.file("killed.json"), budget), "") << read_file(dir.file("killed.json"));
+  }
   const auto saved = nlohmann::json::parse(read_file(checkpoint));
   EXPECT_LT(saved["current"]["problem"]["evaluations"].get<std::int64_t>(), budget) << "killed mid-way";
   err = read_file(dir.file("killed.err"));

@@ -22,10 +22,12 @@ using testing_support::read_file;
 using testing_support::run_cli;
 using testing_support::TempDir;
 
-TEST(InterruptedJob, EveryOutputOfTuneAndTheReportSayHowFarItGot) {
+// A signal test (suite ...Signal: its own CTest entry), with a budget that a lost signal spends in
+// seconds.
+TEST(InterruptedJobSignal, EveryOutputOfTuneAndTheReportSayHowFarItGot) {
   TempDir dir;
   // Not --quiet: the first progress line says the run, and its signal handlers, started.
-  Background run({"--scenario", "circle", "--budget", "200000", "--optimizer", "all", "--threads", "2", "--out",
+  Background run({"--scenario", "circle", "--budget", "20000", "--optimizer", "all", "--threads", "2", "--out",
                   dir.file("all.json"), "--markdown", dir.file("all.md"), "--export", dir.file("best.json"),
                   "--export-header", dir.file("best.h")},
                  dir.file("out.txt"), dir.file("err.txt"));
@@ -40,10 +42,10 @@ TEST(InterruptedJob, EveryOutputOfTuneAndTheReportSayHowFarItGot) {
   const auto result = nlohmann::json::parse(read_file(dir.file("all.json")));
   ASSERT_EQ(result["runs"].size(), 1u);
   const std::string evaluations = std::to_string(result["runs"][0]["evaluations"].get<std::int64_t>());
-  const std::string stopped = "ea stopped after " + evaluations + " of 200000 evaluations; crs2, isres and esch did not run";
+  const std::string stopped = "ea stopped after " + evaluations + " of 20000 evaluations; crs2, isres and esch did not run";
 
   const std::string table = read_file(dir.file("out.txt"));
-  EXPECT_THAT(table, HasSubstr("| Best so far (ea), interrupted after " + evaluations + " of 200000 evaluations |"));
+  EXPECT_THAT(table, HasSubstr("| Best so far (ea), interrupted after " + evaluations + " of 20000 evaluations |"));
   EXPECT_THAT(table, HasSubstr("\nInterrupted: " + stopped + ".\n"));
   EXPECT_EQ(read_file(dir.file("all.md")), table);
 

@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <cstdint>
+#include <functional>
 #include <cctype>
 #include <chrono>
 #include <csignal>
@@ -120,6 +123,60 @@ std::string xml_root(const std::string& s, std::string& error) {
   return root;
 }
 
+// A PNG of `width` x `height` RGB pixels, each row's filter `filter` (0: none, 2: up), pixel (x, y)
+// coloured by `colour(x, y)`: the figure checker's test input.
+std::string make_png(std::uint32_t width, std::uint32_t height, int filter,
+                     const std::function<std::array<unsigned char, 3>(std::uint32_t, std::uint32_t)>& colour) {
+  const auto be32 = [](std::uint32_t v) {
+    return std::string{static_cast<char>(v >> 24), static_cast<char>(v >> 16), static_cast<char>(v >> 8),
+                       static_cast<char>(v)};
+  };
+  const auto chunk = [&](const std::string& type, const std::string& body) {
+    const std::string typed = type + body;
+    return be32(static_cast<std::uint32_t>(body.size())) + typed +
+           be32(static_cast<std::uint32_t>(crc32(0, reinterpret_cast<const Bytef*>(typed.data()), typed.size())));
+  };
+  std::string raw;
+  for (std::uint32_t y = 0; y < height; ++y) {
+    raw.push_back(static_cast<char>(filter));
+    for (std::uint32_t x = 0; x < width; ++x) {
+      const auto c = colour(x, y), above = y == 0 ? std::array<unsigned char, 3>{} : colour(x, y - 1);
+      for (int i = 0; i < 3; ++i) raw.push_back(static_cast<char>(filter == 2 ? c[i] - above[i] : c[i]));
+    }
+  }
+  std::string packed(compressBound(static_cast<uLong>(raw.size())), '\0');
+  uLongf size = static_cast<uLongf>(packed.size());
+  compress(reinterpret_cast<Bytef*>(packed.data()), &size, reinterpret_cast<const Bytef*>(raw.data()),
+           static_cast<uLong>(raw.size()));
+  packed.resize(size);
+  const std::string header = be32(width) + be32(height) + std::string{8, 2, 0, 0, 0};  // 8-bit RGB
+  return "\x89PNG\r\n\x1a\n" + chunk("IHDR", header) + chunk("IDAT", packed) + chunk("IEND", "");
+}
+
+TEST(FigureCheck, DecodesAWholePngAndRejectsBrokenOrBlankOnes) {
+  const auto striped = [](std::uint32_t x, std::uint32_t y) {
+    return std::array<unsigned char, 3>{static_cast<unsigned char>(40 * (x % 3)), static_cast<unsigned char>(y), 9};
+  };
+  for (const int filter : {0, 2}) {
+    const std::string good = make_png(30, 20, filter, striped);
+    EXPECT_TRUE(testing_support::is_png(good)) << filter;
+    const testing_support::PngImage image = testing_support::decode_png(good);
+    EXPECT_EQ(image.width, 30u);
+    EXPECT_EQ(image.height, 20u);
+    EXPECT_TRUE(testing_support::is_png_of_svg_size(good, "<svg width=\"30\" height=\"20\">"));
+    EXPECT_FALSE(testing_support::is_png_of_svg_size(good, "<svg width=\"30\" height=\"21\">"));
+    EXPECT_FALSE(testing_support::is_png(good.substr(0, good.size() - 20))) << "truncated";
+    std::string flipped = good;
+    flipped[40] = static_cast<char>(flipped[40] ^ 1);  // inside IDAT: the CRC no longer matches
+    EXPECT_FALSE(testing_support::is_png(flipped));
+  }
+  EXPECT_FALSE(testing_support::is_png(make_png(30, 20, 0, [](std::uint32_t, std::uint32_t) {
+    return std::array<unsigned char, 3>{255, 255, 255};
+  }))) << "blank";
+  EXPECT_FALSE(testing_support::is_png(make_png(30, 20, 7, striped))) << "an unknown filter";
+  EXPECT_FALSE(testing_support::is_png(std::string(2000, 'x'))) << "no signature";
+}
+
 TEST(XmlCheck, AcceptsWellFormedAndRejectsBroken) {
   std::string error;
   EXPECT_EQ(xml_root("<?xml version=\"1.0\"?>\n<!-- c --><svg a='1'><g><text>x &amp; y</text></g><p/></svg>\n", error),
@@ -184,7 +241,8 @@ TEST_F(PlotFigures, TuneWithPlotDrawsEveryFigureAsPngAndSvg) {
                                           "convergence_parameters_ea", "convergence_parameters_crs2",
                                           "convergence_parameters_isres", "convergence_parameters_esch"};
   for (const std::string& name : names) {
-    EXPECT_TRUE(is_png(read_file(d + name + ".png"))) << name;
+    EXPECT_TRUE(testing_support::is_png_of_svg_size(read_file(d + name + ".png"), read_file(d + name + ".svg")))
+        << name;
     std::string error;
     EXPECT_EQ(xml_root(read_file(d + name + ".svg"), error), "svg") << name << ": " << error;
   }
@@ -279,7 +337,9 @@ INSTANTIATE_TEST_SUITE_P(
                        std::string("failed with status 1 on plots.gp: \"plots.gp\" line 7: undefined variable: foo")),
         std::make_pair(std::string("exit 0"), std::string("exited with status 0 but did not draw circle_path.svg"))));
 
-TEST(PlotInterrupt, SigintWhileGnuplotDrawsLeavesNoFileAndExits130) {
+// A signal test (suite ...Signal: its own CTest entry); a lost signal ends with the fake gnuplot's
+// minute.
+TEST(PlotSignal, SigintWhileGnuplotDrawsLeavesNoFileAndExits130) {
   SKIP_WITHOUT_GNUPLOT();
   TempDir dir;
   const std::string slow = fake_gnuplot(dir, "slow-gnuplot", "exec sleep 60");
@@ -507,8 +567,15 @@ TEST(ResultFile, ReadsTheCommittedTable1AndItsOptimumReSimulatesToItsCost) {
     tuned += simulate(compiled, r.optimal, r.options).cost;
     paper += simulate(compiled, r.paper, r.options).cost;
   }
-  EXPECT_DOUBLE_EQ(tuned, r.optimal_cost);
-  EXPECT_DOUBLE_EQ(paper, r.paper_cost);
+  if (testing_support::kSanitizedBuild) {
+    // The committed costs are a Release build's; the sanitizer build's -O1 does not vectorise the
+    // controller's `omp simd` sums, which then round in another order.
+    EXPECT_NEAR(tuned, r.optimal_cost, 1e-12 * r.optimal_cost);
+    EXPECT_NEAR(paper, r.paper_cost, 1e-12 * r.paper_cost);
+  } else {
+    EXPECT_DOUBLE_EQ(tuned, r.optimal_cost);
+    EXPECT_DOUBLE_EQ(paper, r.paper_cost);
+  }
 }
 
 TEST(ResultFile, TheTorqueLimitComesBackFromTheScenarioDefinitions) {

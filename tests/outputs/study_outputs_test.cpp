@@ -197,7 +197,8 @@ TEST(StudyFigures, GnuplotDrawsThemAll) {
     const std::string bytes = read_file(out + "/" + file);
     ASSERT_GT(bytes.size(), 1000u) << file;
     if (file.ends_with(".png")) {
-      EXPECT_TRUE(is_png(bytes)) << file;
+      const std::string svg = read_file(out + "/" + file.substr(0, file.size() - 4) + ".svg");
+      EXPECT_TRUE(testing_support::is_png_of_svg_size(bytes, svg)) << file;
     } else {
       EXPECT_THAT(bytes, HasSubstr("<svg")) << file;
     }

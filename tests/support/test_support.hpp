@@ -3,6 +3,7 @@
 // the CLI (to the end, or in the background), the check of a refused input, case tables as text,
 // and short scenarios.
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <csignal>
 #include <cstdint>
@@ -11,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -38,6 +40,14 @@ extern char** environ;
 
 namespace fopid::testing_support {
 
+// Whether a test may skip for a missing program or package: not where the environment says that
+// every dependency must be there (FOPID_REQUIRE_DEPENDENCIES=1: .ci/run, after
+// scripts/install-deps.sh, where a skip would hide that the script stopped installing one).
+inline bool dependencies_required() {
+  const char* value = std::getenv("FOPID_REQUIRE_DEPENDENCIES");
+  return value != nullptr && std::string(value) == "1";
+}
+
 // How much work a test takes (random cases, a budget): `full` in every build but the sanitizer one
 // (FOPID_SANITIZE), where the simulator runs 15-20 times slower and `sanitized` of them look for
 // memory errors and undefined behaviour on the same code paths; the Release run keeps the reach.
@@ -50,6 +60,9 @@ constexpr int sized_for_build(int full, int sanitized) {
   return full;
 #endif
 }
+
+// Whether this is the sanitizer build (its arithmetic may round differently: -O1).
+inline constexpr bool kSanitizedBuild = sized_for_build(0, 1) == 1;
 
 // A fresh, empty folder removed at the end of the test.
 class TempDir {
@@ -100,7 +113,7 @@ struct CommandResult {
 // Runs `command_line` (a program and its arguments) through the shell, stdin from `stdin_text`,
 // capturing both streams.
 inline CommandResult run_command(const std::string& command_line, const std::string& stdin_text = "") {
-  static int counter = 0;
+  static std::atomic<int> counter{0};  // atomic: the catalogues run their cases on several threads
   const std::string base = (std::filesystem::temp_directory_path() /
                             ("fopid-cli-" + std::to_string(::getpid()) + "-" + std::to_string(counter++)))
                                .string();
@@ -178,8 +191,39 @@ inline std::vector<Scenario> shortened_scenarios(const std::string& selector, do
   return scenarios;
 }
 
+// The live (not zombie) processes whose parent is `parent`, by /proc.
+inline std::vector<pid_t> children_of(pid_t parent) {
+  std::vector<pid_t> children;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc", ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream stat(entry.path() / "stat");
+    std::string text((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
+    const auto close = text.rfind(')');
+    if (close == std::string::npos) continue;
+    std::istringstream rest(text.substr(close + 2));
+    char state = 0;
+    pid_t ppid = 0;
+    rest >> state >> ppid;
+    if (ppid == parent && state != 'Z') children.push_back(static_cast<pid_t>(std::stoi(name)));
+  }
+  return children;
+}
+
+// `root` and every process below it (gnuplot under fopid_tune, the ranks under mpirun), parents
+// before their children.
+inline std::vector<pid_t> process_tree(pid_t root) {
+  std::vector<pid_t> tree = {root};
+  for (std::size_t i = 0; i < tree.size(); ++i) {
+    for (pid_t child : children_of(tree[i])) tree.push_back(child);
+  }
+  return tree;
+}
+
 // A fopid_tune process (or `program`, e.g. mpirun) running in the background, its stdout and
-// stderr going to files.
+// stderr going to files. Destroyed while it runs (a check failed), it is killed with everything
+// it started, so that no process outlives the test.
 class Background {
  public:
   Background(const std::vector<std::string>& arguments, const std::string& out_file,
@@ -203,8 +247,12 @@ class Background {
     posix_spawn_file_actions_destroy(&actions);
   }
   ~Background() {
-    if (pid_ > 0 && !finished_) {
-      ::kill(pid_, SIGKILL);
+    if (pid_ > 0 && !finished_ && running()) {
+      // Stopped first, so that none starts another process while the tree is read.
+      const std::vector<pid_t> tree = process_tree(pid_);
+      for (pid_t p : tree) ::kill(p, SIGSTOP);
+      for (pid_t p : process_tree(pid_)) ::kill(p, SIGKILL);
+      for (pid_t p : tree) ::kill(p, SIGKILL);
       wait();
     }
   }
@@ -237,6 +285,19 @@ class Background {
   int status_ = 0;
 };
 
+// Whether process `pid` catches `signal_number`, i.e. has installed its handler (/proc/PID/status,
+// SigCgt): a signal sent before that meets the default action instead of the program.
+inline bool catches(pid_t pid, int signal_number) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(status, line);) {
+    if (line.rfind("SigCgt:", 0) == 0) {
+      const unsigned long long mask = std::stoull(line.substr(7), nullptr, 16);
+      return ((mask >> (signal_number - 1)) & 1ULL) != 0;
+    }
+  }
+  return false;
+}
+
 // Polls `ready` every 2 ms while the process runs, for at most two minutes (sanitizer builds
 // are slow). False if the process ended first.
 inline bool wait_until(Background& process, const std::function<bool()>& ready) {
@@ -247,6 +308,29 @@ inline bool wait_until(Background& process, const std::function<bool()>& ready) 
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   return false;
+}
+
+// Runs check(cases[i]) for every i, or in the sanitizer build for every `sanitized_stride`-th
+// (the checked run looks for memory errors on the same code paths; the Release run checks every
+// case), on as many threads as the machine has cores, two at least: each case runs a program and
+// waits for it. GoogleTest's assertions are thread-safe; each case's are traced with `name(case)`.
+template <typename Case>
+void for_each_case_in_parallel(const std::vector<Case>& cases, const std::function<void(const Case&)>& check,
+                               const std::function<std::string(const Case&)>& name, int sanitized_stride = 8) {
+  const std::size_t stride = static_cast<std::size_t>(sized_for_build(1, sanitized_stride));
+  std::atomic<std::size_t> next{0};
+  const auto worker = [&] {
+    for (;;) {
+      const std::size_t i = next.fetch_add(1) * stride;
+      if (i >= cases.size()) return;
+      SCOPED_TRACE(name(cases[i]));
+      check(cases[i]);
+    }
+  };
+  const unsigned threads = std::max(2u, std::thread::hardware_concurrency());
+  std::vector<std::thread> pool;
+  for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);
+  for (std::thread& t : pool) t.join();
 }
 
 // The cases as plain text tables, turned into structs at run time: a long list of struct
@@ -263,3 +347,13 @@ std::vector<Case> rows(const char* const (&table)[N][M]) {
 }
 
 }  // namespace fopid::testing_support
+
+// Skips the test for want of `what` (a string literal naming it and its Debian package), or fails
+// it where dependencies_required(). One statement (no if-else), so `if (...) FOPID_SKIP_FOR_MISSING(...);`
+// reads as it should.
+#define FOPID_SKIP_FOR_MISSING(what)                                                                  \
+  return GTEST_MESSAGE_("missing " what ", which scripts/install-deps.sh installs (a failure under " \
+                        "FOPID_REQUIRE_DEPENDENCIES=1)",                                              \
+                        ::fopid::testing_support::dependencies_required()                             \
+                            ? ::testing::TestPartResult::kFatalFailure                                \
+                            : ::testing::TestPartResult::kSkip)

@@ -10,6 +10,7 @@
 #include "fopid/outputs/results.hpp"
 #include "fopid/support/errors.hpp"
 #include "fopid/tuning/checkpoint.hpp"
+#include "fopid/tuning/fixed_parameters.hpp"
 #include "fopid/tuning/optimizers/nlopt.hpp"
 #include "fopid/tuning/tuning.hpp"
 #include "support/test_support.hpp"
@@ -112,6 +113,47 @@ TEST_P(EaStoppedAfterGeneration, ResumesToTheUninterruptedResultBitForBit) {
 // After the first generation, in the middle, and before the last generations, where the
 // population has shrunk and the last batch is cut to the remaining budget.
 INSTANTIATE_TEST_SUITE_P(Generations, EaStoppedAfterGeneration, ::testing::Values(1, 2, 7, -2, -1));
+
+// A job whose EA restarts mid-run (one free gain: the population converges well inside the
+// budget, and a restart draws a new one), stopped a few generations after a restart and resumed:
+// the checkpoint (schema /4) carries the evaluation at which the population was drawn again, and
+// the resumed run is the uninterrupted one bit for bit. A restart evaluation lost, or reset on
+// resume, would shrink the population on another schedule.
+TEST(Checkpoint, AnEaRunResumesBitForBitAfterARestart) {
+  TuneJob job = small_job({"ea"}, 600);
+  job.scenarios = testing_support::shortened_scenarios("line");
+  const FixedParameters fixed = parse_fixed_parameters("Kp=20,Ki=5,a=0,b=0.67", "--fix");
+  fixed.apply_to_bounds(job.bounds, "--fix");
+  job.run.initial = fixed.apply_to_point(*job.run.initial);
+  const TuneOutcome whole = run_tune_job(job);
+  const std::string uninterrupted = repeatable_part(job, whole);
+
+  // The restarts: a generation larger than the one before it is a population drawn afresh.
+  const std::vector<GenerationStats>& generations = whole.runs[0].result.generations;
+  std::vector<std::int64_t> before = {0};  // evaluations before each generation
+  for (const GenerationStats& g : generations) before.push_back(g.evaluations);
+  std::vector<std::size_t> restarts;
+  for (std::size_t g = 2; g < generations.size(); ++g) {
+    if (before[g + 1] - before[g] > before[g] - before[g - 1]) restarts.push_back(g);
+  }
+  ASSERT_GE(restarts.size(), 2u) << "this job no longer restarts: choose another";
+
+  for (const std::size_t restart : {restarts[0], restarts[1]}) {
+    const int stop_after = static_cast<int>(restart) + 3;  // three generations of the new population
+    ASSERT_LT(stop_after, static_cast<int>(generations.size()));
+    TempDir dir;
+    TuneJob checkpointed = job;
+    checkpointed.checkpoint_file = dir.file("ck.json");
+    int batches = 0;
+    run_and_stop(checkpointed, [&](const std::string&, const Progress&) { return ++batches == stop_after; });
+    const Checkpoint checkpoint = load_checkpoint(dir.file("ck.json"));
+    ASSERT_TRUE(checkpoint.current.has_value());
+    EXPECT_EQ(checkpoint.current->state.generation, stop_after);
+    EXPECT_EQ(checkpoint.current->state.restart_evaluation, before[restart]) << "generation " << restart;
+    EXPECT_EQ(checkpoint.current->problem.evaluations, before[static_cast<std::size_t>(stop_after)]);
+    EXPECT_EQ(repeatable_part(job, resume(job, dir.file("ck.json"))), uninterrupted) << "generation " << restart;
+  }
+}
 
 TEST(Checkpoint, ARobustJobResumesToTheUninterruptedResultBitForBit) {
   // The training draws are made again from the seed on resume (and on another thread count):

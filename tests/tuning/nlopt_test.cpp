@@ -56,10 +56,17 @@ TEST_P(NloptEach, SpendsExactlyTheBudget) {
   }
 }
 
-TEST_P(NloptEach, ImprovesOnTheInitialPointOfASphere) {
-  RecordingProblem problem(paper_bounds(), 4000, shifted_sphere);
-  const RunResult result = run(problem, options_with(4000, 1));
-  EXPECT_LT(result.best_cost, 0.02);  // the initial point costs 0.79
+// The sphere's minimum 0 from an initial point at 0.79, where N points drawn at random reach
+// about (1/(5.26 N))^(2/5) (the 5-ball around the minimum that one of them falls in: 0.02 for
+// 4000, 0.01 for 20000): the bars take a search that converges. CRS2 reaches 1e-16 in 4000
+// evaluations, ISRES 1e-8 in 20000; ESCH, an evolutionary strategy without a local step, 2e-6 in
+// 20000 (measured, seeds 1-3: up to 1.4e-5), and needs 100 000 for about 1e-6.
+TEST_P(NloptEach, ReachesTheMinimumOfASphere) {
+  const std::int64_t budget = GetParam() == "crs2" ? 4000 : 20000;
+  const double bar = GetParam() == "esch" ? 1e-4 : 1e-6;
+  RecordingProblem problem(paper_bounds(), budget, shifted_sphere);
+  const RunResult result = run(problem, options_with(budget, 1));
+  EXPECT_LT(result.best_cost, bar);
   EXPECT_EQ(result.best_cost, problem.best_cost());
   EXPECT_EQ(result.best_point, problem.best_point());
 }

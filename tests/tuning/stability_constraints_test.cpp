@@ -13,6 +13,7 @@
 #include "fopid/tuning/stability_constraints.hpp"
 #include "fopid/tuning/tuning.hpp"
 #include "fopid/tuning/tuning_problem.hpp"
+#include "support/reference_values.hpp"
 #include "support/test_support.hpp"
 
 namespace fopid {
@@ -46,7 +47,8 @@ TEST(StabilityConstraints, MarginConstraintsChargeTheViolationAboveTheCeiling) {
   const ConstraintCheck check = constrained.check(paper_optimal_gains());
   ASSERT_FALSE(check.met);
   const double pm = *check.margins.discrete.phase_margin_deg, ms = check.margins.discrete.max_sensitivity;
-  EXPECT_NEAR(pm, 5.8, 0.05);
+  EXPECT_TRUE(testing_support::near_reference(pm, testing_support::kPaperGainsMargins.discrete.phase_margin_deg));
+  EXPECT_TRUE(testing_support::near_reference(ms, testing_support::kPaperGainsMargins.discrete.max_sensitivity));
   EXPECT_NEAR(check.violation, (20 - pm) + (ms / 3 - 1), 1e-12);
   EXPECT_DOUBLE_EQ(constrained.evaluate(paper), ceiling + 1 + check.violation);
   // ISRES's view of the latest point: g_PM = 20 − PM > 0, g_Ms = Ms − 3 > 0.
@@ -96,10 +98,11 @@ TEST(StabilityConstraints, BadBoundsAreRefused) {
 
 // A constrained job: every optimiser ends on a point that meets the constraints (the PID start
 // meets them, and nothing infeasible can beat a feasible point), bit-identical across threads.
+// The margins are the loop's, whatever the horizon: the line cut to 12 s (a sixth of its cost).
 TEST(StabilityConstraints, EveryOptimiserEndsFeasibleAndReproducibly) {
   for (const std::string optimizer : {"ea", "crs2", "isres", "esch"}) {
     TuneJob job;
-    job.scenarios = {builtin_scenario("line")};
+    job.scenarios = testing_support::shortened_scenarios("line");
     job.run.budget = 120;
     job.run.initial = kPid.to_vector();
     job.optimizers = {optimizer};
