@@ -197,7 +197,7 @@ Run = namedtuple("Run", "cost diverged diverged_at_sample effort")
 _runs_done = {}  # a run is a function of its arguments alone: each is computed once a process
 
 
-def run(scenario, gains, criterion="iae", error_cap=10.0, controller="paper", lookahead_m=0.2, fractional=None,
+def run(scenario, gains, criterion="iae", error_cap=10.0, controller="paper", lookahead_m=0.2, *, fractional=None,
         plant=None):
     """The run of one scenario (a dict in the scenario file format) for gains (Kp, Ki, Kd, a, b).
     `fractional`: the operator's settings (DEFAULT_FRACTIONAL's keys; missing ones take its values).
@@ -302,10 +302,10 @@ def _run(scenario, gains, criterion, error_cap, controller, lookahead_m, fractio
     return Run(cost, False, -1, effort)
 
 
-def simulate(scenario, gains, criterion="iae", error_cap=10.0, controller="paper", lookahead_m=0.2, fractional=None,
+def simulate(scenario, gains, criterion="iae", error_cap=10.0, controller="paper", lookahead_m=0.2, *, fractional=None,
              plant=None):
     """(cost, diverged) of run()."""
-    r = run(scenario, gains, criterion, error_cap, controller, lookahead_m, fractional, plant)
+    r = run(scenario, gains, criterion, error_cap, controller, lookahead_m, fractional=fractional, plant=plant)
     return r.cost, r.diverged
 
 

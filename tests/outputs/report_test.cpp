@@ -3,12 +3,17 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "fopid/outputs/plots.hpp"
 #include "fopid/outputs/report.hpp"
+#include "fopid/outputs/result_file.hpp"
+#include "fopid/sim/simulate.hpp"
 #include "fopid/support/errors.hpp"
 #include "support/output_fixtures.hpp"
 
@@ -100,6 +105,41 @@ TEST(Report, AMissingFigureIsAnInputErrorNamingThePlotCommand) {
   options.settle_time_s = -1;
   EXPECT_THAT([&] { results_report({{path, read_result_file(path)}}, options); },
               ::testing::ThrowsMessage<InputError>(HasSubstr("ReportOptions::settle_time_s = -1: must be >= 0")));
+}
+
+// `report --settle S` on the command line: the steady errors of each scenario are the largest |e|
+// per channel from t = S on, of the paper's gains and of the tuned ones, as the library's traces
+// give them.
+TEST(Report, SettleSetsTheTimeFromWhichTheSteadyErrorsAreTaken) {
+  TempDir dir;
+  const std::string result = source_path("results/table1.json");
+  const ResultFile r = read_result_file(result);
+  fake_figures(r, dir.path() / "figures" / "table1");
+  const auto report = run_cli("report " + result + " --settle 45 --figures " + dir.file("figures") + " --out " +
+                              dir.file("README.md"));
+  ASSERT_EQ(report.exit_code, 0) << report.err;
+  const std::string text = read_file(dir.file("README.md"));
+  EXPECT_THAT(text, HasSubstr("largest e_x, e_y, e_θ after t = 45 s"));
+  const auto steady = [](const SimResult& sim) {
+    std::array<double, 3> largest{};
+    for (const TraceRow& row : sim.trace) {
+      if (row.t < 45) continue;
+      largest[0] = std::max(largest[0], std::abs(row.e_x));
+      largest[1] = std::max(largest[1], std::abs(row.e_y));
+      largest[2] = std::max(largest[2], std::abs(row.e_theta));
+    }
+    char cell[96];
+    std::snprintf(cell, sizeof cell, "%.4f, %.4f, %.4f", largest[0], largest[1], largest[2]);
+    return std::string(cell);
+  };
+  SimOptions options = r.options;
+  options.record_trace = true;
+  for (const Scenario& s : r.scenarios) {
+    const CompiledScenario compiled(s);
+    const std::string cells = " | " + steady(simulate(compiled, r.paper, options)) + " | " +
+                              steady(simulate(compiled, r.optimal, options)) + " |";
+    EXPECT_THAT(text, HasSubstr(cells)) << s.id;
+  }
 }
 
 TEST(ReportWording, SaysWhatMadeItNotAProjectScriptAndNamesTheFiguresColours) {
