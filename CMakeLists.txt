@@ -242,8 +242,10 @@ if(FOPID_BUILD_TESTS)
   target_include_directories(fopid_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests
                                                  ${CMAKE_CURRENT_SOURCE_DIR}/tuner
                                                  ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  # zlib: the figure tests decode the PNGs (tests/support/figure_checks.hpp).
+  find_package(ZLIB REQUIRED)
   target_link_libraries(fopid_tests PRIVATE fopid::fopid GTest::gmock GTest::gtest_main
-                                            OpenMP::OpenMP_CXX)
+                                            OpenMP::OpenMP_CXX ZLIB::ZLIB)
   # The C compiler that checks the exported C header (tests/control/export_test.cpp); "" skips that test.
   find_program(FOPID_C_COMPILER NAMES gcc cc clang)
   if(NOT FOPID_C_COMPILER)
@@ -260,9 +262,6 @@ if(FOPID_BUILD_TESTS)
   endif()
   target_compile_definitions(fopid_tests PRIVATE FOPID_BUILD_DIR="${CMAKE_BINARY_DIR}"
                                                  FOPID_CMAKE_COMMAND="${CMAKE_COMMAND}")
-  # The tests decode every PNG figure whole (tests/support/figure_checks.hpp).
-  find_package(ZLIB REQUIRED)
-  target_link_libraries(fopid_tests PRIVATE ZLIB::ZLIB)
   # One CTest entry per suite, listed after each build (cmake/gtest_suites.cmake): one process a
   # suite, not one a test (~1000 processes of 0.06-0.2 s each). The signal tests, in suites named
   # ...Signal, stay one entry per test (label "signal"), with a timeout that a lost signal meets

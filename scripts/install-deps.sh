@@ -5,7 +5,7 @@ packages=(cmake make ninja-build ccache  # ccache: scripts/build.sh's compiler l
           g++ libeigen3-dev libnlopt-cxx-dev nlohmann-json3-dev libcli11-dev help2man groff-base
           libpagmo-dev
           libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox libfftw3-dev pkgconf
-          zlib1g-dev  # the tests decode every PNG figure (tests/support/figure_checks.hpp)
+          zlib1g-dev  # the figure tests decode the PNGs
           libopenmpi-dev openmpi-bin  # MPI: mpirun -np N fopid_tune
           python3  # tests/independent/: the second implementation of docs/model.md
           python3-scipy  # examples/scipy_de.py, CTest example_scipy_de (NumPy comes with it)
