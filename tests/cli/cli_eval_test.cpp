@@ -237,6 +237,24 @@ std::string read_line(int fd, int timeout_ms) {
   }
 }
 
+// A forked child that is killed if the test ends (a check failed) before it reaped the child.
+class ChildGuard {
+ public:
+  explicit ChildGuard(pid_t child) : child_(child) {}
+  ~ChildGuard() {
+    if (child_ > 0 && ::waitpid(child_, nullptr, WNOHANG) == 0) {
+      ::kill(child_, SIGKILL);
+      ::waitpid(child_, nullptr, 0);
+    }
+  }
+  ChildGuard(const ChildGuard&) = delete;
+  ChildGuard& operator=(const ChildGuard&) = delete;
+  void reaped() { child_ = -1; }
+
+ private:
+  pid_t child_;
+};
+
 TEST(CliEval, AnswersEachBatchBeforeTheNextLineArrives) {
   int to_child[2], from_child[2];
   ASSERT_EQ(::pipe(to_child), 0);
@@ -251,6 +269,7 @@ TEST(CliEval, AnswersEachBatchBeforeTheNextLineArrives) {
     ::execl(FOPID_TUNE_BINARY, FOPID_TUNE_BINARY, "eval", "--scenario", "circle", static_cast<char*>(nullptr));
     ::_exit(127);
   }
+  ChildGuard guard(child);
   ::close(to_child[0]);
   ::close(from_child[1]);
   auto send = [&](const std::string& text) {
@@ -270,6 +289,7 @@ TEST(CliEval, AnswersEachBatchBeforeTheNextLineArrives) {
   EXPECT_EQ(read_line(from_child[0], 60000), "");
   int status = 0;
   ::waitpid(child, &status, 0);
+  guard.reaped();
   EXPECT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 0);
   ::close(from_child[0]);
@@ -327,6 +347,7 @@ TEST(CliEval, AClientThatClosesThePipeEndsTheSession) {
     ::execl(FOPID_TUNE_BINARY, FOPID_TUNE_BINARY, "eval", "--scenario", "line", static_cast<char*>(nullptr));
     ::_exit(127);
   }
+  ChildGuard guard(child);
   ::close(to_child[0]);
   ::close(from_child[1]);
   ::close(from_child[0]);  // the client leaves before reading anything
@@ -348,11 +369,8 @@ TEST(CliEval, AClientThatClosesThePipeEndsTheSession) {
   while ((ended = ::waitpid(child, &status, WNOHANG)) == 0 && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  if (ended == 0) {
-    ::kill(child, SIGKILL);
-    ::waitpid(child, &status, 0);
-    FAIL() << "eval went on for a minute after its reader left";
-  }
+  if (ended == 0) FAIL() << "eval went on for a minute after its reader left";  // the guard kills it
+  guard.reaped();
   EXPECT_TRUE((WIFSIGNALED(status) && WTERMSIG(status) == SIGPIPE) || WIFEXITED(status)) << status;
   const std::string said = testing_support::read_file(err);
   EXPECT_EQ(said.find("internal error"), std::string::npos) << said;

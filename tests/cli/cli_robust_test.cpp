@@ -150,7 +150,7 @@ TEST(CliRobust, PlotDrawsTheHeldOutFiguresAndTheReportTablesTheValidation) {
                               dir.file("README.md"));
   ASSERT_EQ(report.exit_code, 0) << report.err;
   const std::string text = read_file(dir.file("README.md"));
-  EXPECT_THAT(text, HasSubstr("20 held-out draws"));
+  EXPECT_THAT(text, HasSubstr("Held-out validation: 20 draws of the validation stream"));
   for (const auto& set : sets) {
     std::string cells;
     for (const char* key : {"mean", "p50", "p90", "cvar90", "worst"}) cells += " | " + g4(set[key].get<double>());

@@ -181,17 +181,24 @@ TEST(MpiRun, StoppedRankEndsTheJobAfterTheTimeoutWithOneLine) {
   expect_no_rank_outlives_mpirun(ranks);
 }
 
+// A tuning job of 3 ranks with a budget that a lost signal spends in well under a minute, writing
+// to `out`, its progress lines (not --quiet) to dir/err.
+std::vector<std::string> stoppable_job(const std::string& out) {
+  return mpi_words(3, {"--scenario", "circle,line", "--budget", "20000", "--seed", "4", "--threads", "1", "--out", out});
+}
+
+// Whether the job's progress line, which shows a speed, says that the optimiser is under way.
+bool under_way(Background& mpirun, const TempDir& dir) {
+  return wait_until(mpirun, [&] { return read_file(dir.file("err")).find("eval/s") != std::string::npos; });
+}
+
 // Stopping a job: SIGUSR1 to mpirun reaches every rank, and rank 0 stops after the batch with
 // the interrupted result and exit status 130, as Ctrl-C stops one process.
 TEST(MpiRun, Sigusr1StopsAfterTheBatchWithTheInterruptedResult) {
   TempDir dir;
   const std::string out = dir.file("r.json");
-  std::vector<std::string> words = {"--scenario", "circle,line", "--budget", "20000", "--seed", "4",
-                                    "--threads", "1", "--out", out};
-  Background mpirun(FOPID_MPIEXEC, mpi_words(3, words), dir.file("out"), dir.file("err"));
-  // The progress line (not --quiet) shows that the optimiser is under way.
-  ASSERT_TRUE(wait_until(mpirun, [&] { return read_file(dir.file("err")).find("eval/s") != std::string::npos; }))
-      << read_file(dir.file("err"));
+  Background mpirun(FOPID_MPIEXEC, stoppable_job(out), dir.file("out"), dir.file("err"));
+  ASSERT_TRUE(under_way(mpirun, dir)) << read_file(dir.file("err"));
   const std::vector<pid_t> ranks = children_of(mpirun.pid());
   mpirun.signal(SIGUSR1);
   const int status = mpirun.wait();
@@ -213,11 +220,8 @@ class MpiRunTerminated : public ::testing::TestWithParam<int> {};
 TEST_P(MpiRunTerminated, EndsEveryRankAndLeavesNoResultOrAnInterruptedOne) {
   TempDir dir;
   const std::string out = dir.file("r.json");
-  std::vector<std::string> words = {"--scenario", "circle,line", "--budget", "20000", "--seed", "4",
-                                    "--threads", "1", "--out", out};
-  Background mpirun(FOPID_MPIEXEC, mpi_words(3, words), dir.file("out"), dir.file("err"));
-  ASSERT_TRUE(wait_until(mpirun, [&] { return read_file(dir.file("err")).find("eval/s") != std::string::npos; }))
-      << read_file(dir.file("err"));
+  Background mpirun(FOPID_MPIEXEC, stoppable_job(out), dir.file("out"), dir.file("err"));
+  ASSERT_TRUE(under_way(mpirun, dir)) << read_file(dir.file("err"));
   const std::vector<pid_t> ranks = children_of(mpirun.pid());
   mpirun.signal(GetParam());
   const auto signalled_at = std::chrono::steady_clock::now();

@@ -137,7 +137,8 @@ std::string make_png(std::uint32_t width, std::uint32_t height, int filter,
   const auto chunk = [&](const std::string& type, const std::string& body) {
     const std::string typed = type + body;
     return be32(static_cast<std::uint32_t>(body.size())) + typed +
-           be32(static_cast<std::uint32_t>(crc32(0, reinterpret_cast<const Bytef*>(typed.data()), typed.size())));
+           be32(static_cast<std::uint32_t>(
+               crc32(0, reinterpret_cast<const Bytef*>(typed.data()), static_cast<uInt>(typed.size()))));
   };
   std::string raw;
   for (std::uint32_t y = 0; y < height; ++y) {
