@@ -111,7 +111,7 @@ double median_of(std::vector<double> v) {
 
 TEST(CliAnalyze, PlotDrawsTheLoopAndProbeFiguresDirectly) {
   testing_support::TempDir dir;
-  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) GTEST_SKIP() << "gnuplot not found";
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) FOPID_SKIP_FOR_MISSING("gnuplot (Debian: gnuplot-nox)");
   const auto r = run_cli("analyze --gains paper --scenario line,circle --probe-horizon 1000 --out " + dir.file("a.json") +
                          " --plot " + dir.file("figs"));
   ASSERT_EQ(r.exit_code, 0) << r.err;

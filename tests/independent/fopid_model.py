@@ -4,15 +4,17 @@ the tool's costs against a second implementation: §1 (robot, reduced dynamics, 
 §2 (the paper's computed-torque law and the four fractional operators: full-memory, short-memory
 and blocked Grünwald–Letnikov, and Oustaloup's filter), §3 (classic RK4, n_sub steps a sample),
 §4 (circle, lemniscate and segment references), §5 (IAE, ISE, ITAE, ITSE with the error cap and the
-divergence rule), §7 (a drawn plant: mismatched mass, inertia, centre of mass and wheel radii, a
-torque limit, no sensor noise), §8 (the control effort) and §9 (the offset-point law). Standard
+divergence rule, and the channel weights), §7 (a drawn plant: mismatched mass, inertia, centre of
+mass and wheel radii, a torque limit, no sensor noise), §8 (the control effort), §9 (the
+offset-point law) and §11 (the derivative filter, the latency, the torque-rate limit). Standard
 library only, so that any python3 runs it.
 
     fopid_model.py RESULT.json [--tolerance 1e-3]
 
 re-computes the costs of the result's Table-1 optimum, its initial point and the paper's gains on
 the scenarios the result records (their definitions as run: robot, limit, start, horizon,
-reference, disturbance) with its criterion, error cap, fractional operator and controller, prints
+reference, disturbance) with its criterion, error cap, channel weights, fractional operator,
+controller and loop elements, prints
 each beside the cost the tool recorded with their relative difference, and exits 1 if one exceeds
 its tolerance (--tolerance for a row whose runs converge, --diverged-tolerance for one where a run
 diverges). A robust result is modelled when its uncertainty set draws one plant only (every
@@ -114,6 +116,16 @@ def fused_kernel(gains, T0, samples):
     return kernel
 
 
+def split_kernels(gains, T0, samples):
+    """The fused kernel taken apart for the derivative filter (§11): (Kp δ_j0 + Ki T0^a w_j(−a),
+    Kd T0^(−b) w_j(b)), j = 0 … samples − 1."""
+    kp, ki, kd, a, b = gains
+    wi, wd = gl_weights(-a, samples), gl_weights(b, samples)
+    proportional_integral = [ki * T0 ** a * wi[j] for j in range(samples)]
+    proportional_integral[0] += kp
+    return proportional_integral, [kd * T0 ** (-b) * wd[j] for j in range(samples)]
+
+
 def blocked_kernel(kernel, memory, block):
     """gl_blocked (§2): lags below `memory` exact, the older ones in blocks of `block` lags (the
     last one shorter where the run ends), each lag of a block given the block's mean kernel."""
@@ -152,11 +164,16 @@ def oustaloup_sections(alpha, order, low, high, T0):
 
 
 class OustaloupChannel:
-    """u_k = Kp e_k + Ki I^a[e]_k + Kd D^b[e]_k with each operator Oustaloup's filter (§2)."""
+    """u_k = Kp e_k + Ki I^a[e]_k + Kd D^b[e]_k with each operator Oustaloup's filter (§2); with
+    `part` "proportional_integral" or "derivative" only those terms (the two parts of §11's filter)."""
 
-    def __init__(self, gains, settings, T0):
+    def __init__(self, gains, settings, T0, part="all"):
         kp, ki, kd, a, b = gains
         self.kp, self.ki, self.kd = kp, ki, kd
+        if part == "proportional_integral":
+            self.kd = 0.0
+        elif part == "derivative":
+            self.kp = self.ki = 0.0
         args = (settings["oustaloup_order"], settings["band_low_rad_s"], settings["band_high_rad_s"], T0)
         self.filters = [oustaloup_sections(-a, *args), oustaloup_sections(b, *args)]
         self.states = [[(0.0, 0.0)] * len(f[0]) for f in self.filters]  # (x_{k−1}, y_{k−1}) a section
@@ -175,18 +192,43 @@ class OustaloupChannel:
         return self.kp * e + self.ki * self.filtered(0, e) + self.kd * self.filtered(1, e)
 
 
-def make_channel(gains, settings, T0, samples):
+class FilteredDerivativeChannel:
+    """§11: u_k = (Kp e_k + Ki I^a[e]_k) + D_k, D_k = p D_{k−1} + (1 − p) d_k, d_k = Kd D^b[e]_k,
+    from two channels giving the two parts."""
+
+    def __init__(self, proportional_integral, derivative, filter_s, T0):
+        self.parts = proportional_integral, derivative
+        self.pole, self.gain = filter_s / (filter_s + T0), T0 / (filter_s + T0)
+        self.smoothed = 0.0
+
+    def step(self, e):
+        self.smoothed = self.pole * self.smoothed + self.gain * self.parts[1].step(e)
+        return self.parts[0].step(e) + self.smoothed
+
+
+def convolution_channel(kernel, settings, samples):
+    """The GL operator of settings["fractional"] on one (fused or partial) kernel."""
     method = settings["fractional"]
     if method in ("gl", "gl_fft"):
-        return ConvolutionChannel(fused_kernel(gains, T0, samples), samples)
-    if method == "gl_short":
-        return ConvolutionChannel(fused_kernel(gains, T0, samples), settings["memory_length"])
-    if method == "gl_blocked":
-        kernel = blocked_kernel(fused_kernel(gains, T0, samples), settings["memory_length"], settings["block_length"])
         return ConvolutionChannel(kernel, samples)
-    if method == "oustaloup":
-        return OustaloupChannel(gains, settings, T0)
+    if method == "gl_short":
+        return ConvolutionChannel(kernel, settings["memory_length"])
+    if method == "gl_blocked":
+        return ConvolutionChannel(blocked_kernel(kernel, settings["memory_length"], settings["block_length"]), samples)
     raise ValueError("unknown fractional operator " + method)
+
+
+def make_channel(gains, settings, T0, samples, derivative_filter_s=0.0):
+    oustaloup = settings["fractional"] == "oustaloup"
+    if derivative_filter_s <= 0:  # no filter: the fused kernel of §2
+        if oustaloup:
+            return OustaloupChannel(gains, settings, T0)
+        return convolution_channel(fused_kernel(gains, T0, samples), settings, samples)
+    if oustaloup:
+        parts = [OustaloupChannel(gains, settings, T0, part) for part in ("proportional_integral", "derivative")]
+    else:
+        parts = [convolution_channel(kernel, settings, samples) for kernel in split_kernels(gains, T0, samples)]
+    return FilteredDerivativeChannel(*parts, derivative_filter_s, T0)
 
 
 # One closed-loop run (§5): the cost, whether it diverged and at which sample (−1: never), and the
@@ -197,20 +239,28 @@ Run = namedtuple("Run", "cost diverged diverged_at_sample effort")
 _runs_done = {}  # a run is a function of its arguments alone: each is computed once a process
 
 
+# The loop elements of §11 and the channel weights of §5, as run() takes them: all off.
+DEFAULT_LOOP = {"derivative_filter_s": 0.0, "latency_samples": 0, "torque_rate_limit_N_m_s": None,
+                "channel_weights": (1.0, 1.0, 1.0)}
+
+
 def run(scenario, gains, criterion="iae", error_cap=10.0, controller="paper", lookahead_m=0.2, *, fractional=None,
-        plant=None):
+        plant=None, loop=None):
     """The run of one scenario (a dict in the scenario file format) for gains (Kp, Ki, Kd, a, b).
     `fractional`: the operator's settings (DEFAULT_FRACTIONAL's keys; missing ones take its values).
-    `plant`: the drawn robot of §7 the controller drives (drawn_plant()), or None for the nominal one."""
-    key = json.dumps([scenario, list(gains), criterion, error_cap, controller, lookahead_m, fractional, plant],
+    `plant`: the drawn robot of §7 the controller drives (drawn_plant()), or None for the nominal one.
+    `loop`: the loop elements and channel weights (DEFAULT_LOOP's keys; missing ones take its values)."""
+    key = json.dumps([scenario, list(gains), criterion, error_cap, controller, lookahead_m, fractional, plant, loop],
                      sort_keys=True)
     if key not in _runs_done:
-        _runs_done[key] = _run(scenario, gains, criterion, error_cap, controller, lookahead_m, fractional, plant)
+        _runs_done[key] = _run(scenario, gains, criterion, error_cap, controller, lookahead_m, fractional, plant,
+                               dict(DEFAULT_LOOP, **(loop or {})))
     return _runs_done[key]
 
 
-def _run(scenario, gains, criterion, error_cap, controller, lookahead_m, fractional, plant):
+def _run(scenario, gains, criterion, error_cap, controller, lookahead_m, fractional, plant, loop):
     settings = dict(DEFAULT_FRACTIONAL, **(fractional or {}))
+    channel_weights, latency, rate_limit = loop["channel_weights"], loop["latency_samples"], loop["torque_rate_limit_N_m_s"]
     robot = scenario["robot"]
     m, inertia, half_axle = robot["mass_kg"], robot["inertia_kg_m2"], robot["half_axle_m"]
     radius, d, tau_max = robot["wheel_radius_m"], robot["cg_offset_m"], robot.get("tau_max_N_m")
@@ -234,7 +284,9 @@ def _run(scenario, gains, criterion, error_cap, controller, lookahead_m, fractio
         def disturbance(t):
             return 0.0, 0.0
 
-    channels = [make_channel(gains, settings, T0, samples) for _ in range(3 if controller == "paper" else 2)]
+    channels = [make_channel(gains, settings, T0, samples, loop["derivative_filter_s"])
+                for _ in range(3 if controller == "paper" else 2)]
+    computed, applied = [], (0.0, 0.0)  # §11: torques in flight, the last applied
     start = scenario["start"]
     state = [start["x_m"], start["y_m"], start["theta_rad"], start.get("v_m_s", 0.0), start.get("omega_rad_s", 0.0)]
     weight = {"iae": lambda t, e: abs(e), "ise": lambda t, e: e * e,
@@ -255,9 +307,9 @@ def _run(scenario, gains, criterion, error_cap, controller, lookahead_m, fractio
         x, y, th, v, w = state
         e = [q[0] - x, q[1] - y, wrap(q[2] - th) if math.isfinite(th) else math.nan]
         if not all(math.isfinite(z) for z in state) or e[0] * e[0] + e[1] * e[1] > error_cap * error_cap:
-            cost += T0 * sum(3 * weight(j * T0, error_cap) for j in range(k, samples))
+            cost += T0 * sum(sum(channel_weights) * weight(j * T0, error_cap) for j in range(k, samples))
             return Run(cost, True, k, effort)
-        cost += T0 * sum(weight(t, min(abs(ec), error_cap)) for ec in e)
+        cost += T0 * sum(cw * weight(t, min(abs(ec), error_cap)) for cw, ec in zip(channel_weights, e))
 
         c, s = math.cos(th), math.sin(th)
         if controller == "paper":
@@ -285,7 +337,15 @@ def _run(scenario, gains, criterion, error_cap, controller, lookahead_m, fractio
         if tau_max is not None:
             tau_r = max(-tau_max, min(tau_max, tau_r))
             tau_l = max(-tau_max, min(tau_max, tau_l))
-        effort += T0 * (tau_r * tau_r + tau_l * tau_l)
+        # §11: what was computed latency samples ago (nothing before), then the rate limit.
+        computed.append((tau_r, tau_l))
+        tau_r, tau_l = computed[k - latency] if k >= latency else (0.0, 0.0)
+        if rate_limit is not None:
+            step = rate_limit * T0
+            tau_r = min(max(tau_r, applied[0] - step), applied[0] + step)
+            tau_l = min(max(tau_l, applied[1] - step), applied[1] + step)
+        applied = (tau_r, tau_l)
+        effort += T0 * (tau_r * tau_r + tau_l * tau_l)  # §8: of the applied torques
 
         if k + 1 == samples:
             break
@@ -303,9 +363,10 @@ def _run(scenario, gains, criterion, error_cap, controller, lookahead_m, fractio
 
 
 def simulate(scenario, gains, criterion="iae", error_cap=10.0, controller="paper", lookahead_m=0.2, *, fractional=None,
-             plant=None):
+             plant=None, loop=None):
     """(cost, diverged) of run()."""
-    r = run(scenario, gains, criterion, error_cap, controller, lookahead_m, fractional=fractional, plant=plant)
+    r = run(scenario, gains, criterion, error_cap, controller, lookahead_m, fractional=fractional, plant=plant,
+            loop=loop)
     return r.cost, r.diverged
 
 
@@ -355,6 +416,11 @@ def result_settings(result):
     keywords = {"criterion": settings["criterion"], "error_cap": settings["error_cap"],
                 "controller": controller["type"], "lookahead_m": controller["lookahead_m"],
                 "fractional": {key: settings[key] for key in DEFAULT_FRACTIONAL if key in settings}}
+    weights = settings.get("channel_weights", {"x": 1.0, "y": 1.0, "theta": 1.0})
+    keywords["loop"] = {"derivative_filter_s": settings.get("derivative_filter_s", 0.0),
+                        "latency_samples": settings.get("latency_samples", 0),
+                        "torque_rate_limit_N_m_s": settings.get("torque_rate_limit_N_m_s"),
+                        "channel_weights": (weights["x"], weights["y"], weights["theta"])}
     robust = result.get("robust")
     definitions = result["scenario_definitions"]
     plants = {sid: (drawn_plant(robust["uncertainty"], definitions[sid]) if robust else None)
