@@ -72,6 +72,25 @@ CASES = [
     ("drawn plant, offset point, gl_short",
      ["--uncertainty", DRAWN_FILE, "--controller", "offset_point", "--fractional", "gl_short"],
      [OFFSET_UNTUNED], ["circle", "line_disturbed"]),
+    # What a real loop adds (§11) on every operator, and the channel weights (§5). A latency turns
+    # most gains not tuned for it into a chaotic loop (two correct implementations then part after
+    # a few hundred samples, from rounding); it is here only where the loop stays damped, and with
+    # gains tuned for it in tuned_costs_test.py.
+    ("gl, --derivative-filter 0.1", ["--derivative-filter", "0.1"], [PAPER, MID], IDS),
+    ("gl_fft, --latency 2 --torque-rate-limit 4", ["--fractional", "gl_fft", "--latency", "2", "--torque-rate-limit", "4"],
+     [PAPER], IDS),
+    ("gl_short, --derivative-filter 0.05 --torque-rate-limit 4",
+     ["--fractional", "gl_short", "--derivative-filter", "0.05", "--torque-rate-limit", "4"], [PAPER], IDS),
+    ("gl_blocked, --derivative-filter 0.05 --channel-weights 1,2,0.5",
+     ["--fractional", "gl_blocked", "--block-length", "7", "--derivative-filter", "0.05", "--channel-weights", "1,2,0.5"],
+     [PAPER, MID], IDS),
+    ("oustaloup, --derivative-filter 0.05", ["--fractional", "oustaloup", "--derivative-filter", "0.05"],
+     [PAPER, MID], IDS),
+    ("offset point, oustaloup, --derivative-filter 0.1 --torque-rate-limit 3",
+     ["--controller", "offset_point", "--fractional", "oustaloup", "--derivative-filter", "0.1",
+      "--torque-rate-limit", "3"], [OFFSET_UNTUNED], IDS),
+    ("drawn plant, --derivative-filter 0.1 --latency 1", ["--uncertainty", DRAWN_FILE, "--derivative-filter", "0.1",
+                                                         "--latency", "1"], [PAPER], IDS),
 ]
 
 
@@ -106,6 +125,11 @@ def model_inputs(flags, source_dir, folder):
     keywords = {"criterion": f.get("--criterion", "iae"), "error_cap": float(f.get("--error-cap", 10)),
                 "controller": f.get("--controller", "paper"), "lookahead_m": float(f.get("--lookahead", 0.2)),
                 "fractional": fractional}
+    weights = [float(w) for w in f.get("--channel-weights", "1,1,1").split(",")]
+    keywords["loop"] = {"derivative_filter_s": float(f.get("--derivative-filter", 0)),
+                        "latency_samples": int(f.get("--latency", 0)),
+                        "torque_rate_limit_N_m_s": float(f["--torque-rate-limit"]) if "--torque-rate-limit" in f else None,
+                        "channel_weights": tuple(weights)}
     uncertainty = None
     if "--uncertainty" in f:
         with open(f["--uncertainty"], encoding="utf-8") as file:

@@ -53,7 +53,7 @@ RUNS = {
                            "--budget", "100"],
     # The derivative filter on the other operators: their two parts taken apart (§11).
     "oustaloup_filter_latency": ["--scenario", "circle,lemniscate", "--fractional", "oustaloup", "--derivative-filter",
-                                 "0.05", "--latency", "2", "--budget", "40"],
+                                 "0.05", "--latency", "1", "--budget", "100"],
     "gl_blocked_short_filter": ["--scenario", "s_shape,line", "--fractional", "gl_blocked", "--block-length", "7",
                                 "--derivative-filter", "0.1", "--torque-rate-limit", "3", "--budget", "40"],
 }
