@@ -269,10 +269,14 @@ if(FOPID_BUILD_TESTS)
   # ...Signal, stay one entry per test (label "signal"), with a timeout that a lost signal meets
   # long before a test's finite budget would end: `ctest -L signal --repeat until-fail:20`.
   set(FOPID_TEST_ENTRIES ${CMAKE_CURRENT_BINARY_DIR}/fopid_tests_entries.cmake)
+  # The sources, for each suite's folder label (library, cli, docs).
+  set(FOPID_TEST_SOURCES_FILE ${CMAKE_CURRENT_BINARY_DIR}/fopid_tests_sources.txt)
+  list(JOIN FOPID_TEST_SOURCES "\n" FOPID_TEST_SOURCES_TEXT)
+  file(WRITE ${FOPID_TEST_SOURCES_FILE} "${FOPID_TEST_SOURCES_TEXT}\n")
   add_custom_command(TARGET fopid_tests POST_BUILD
     COMMAND ${CMAKE_COMMAND} -D TEST_EXECUTABLE=$<TARGET_FILE:fopid_tests> -D CTEST_FILE=${FOPID_TEST_ENTRIES}
             -D "SINGLE_REGEX=Signal$" -D SINGLE_TIMEOUT=120 -D SINGLE_LABEL=signal
-            -D SUITE_TIMEOUT=300 -D SUITE_LABEL=suite
+            -D SUITE_TIMEOUT=300 -D SUITE_LABEL=suite -D SOURCES_FILE=${FOPID_TEST_SOURCES_FILE}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/gtest_suites.cmake
     COMMENT "Listing the suites of fopid_tests for CTest"
     VERBATIM)

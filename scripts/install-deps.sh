@@ -8,7 +8,7 @@ packages=(cmake make ninja-build ccache  # ccache: scripts/build.sh's compiler l
           zlib1g-dev  # the figure tests decode the PNGs
           libopenmpi-dev openmpi-bin  # MPI: mpirun -np N fopid_tune
           python3  # tests/independent/: the second implementation of docs/model.md
-          python3-scipy  # examples/scipy_de.py, CTest example_scipy_de (NumPy comes with it)
+          python3-numpy python3-scipy  # examples/scipy_de.py, CTest example_scipy_de
           clang libclang-rt-dev libomp-dev)  # clang, its sanitizer runtimes and OpenMP: the fuzzer
 missing=()
 for p in "${packages[@]}"; do

@@ -16,6 +16,7 @@ stop_loops() {
   for pid in "${loops[@]}"; do kill "$pid" 2>/dev/null || true; done
 }
 trap stop_loops EXIT
+trap "exit 130" INT TERM  # the EXIT trap then stops the loops too
 for _ in $(seq "$cores"); do
   (while :; do :; done) &
   loops+=("$!")
