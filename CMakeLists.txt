@@ -253,17 +253,31 @@ if(FOPID_BUILD_TESTS)
   if(NOT FOPID_C_COMPILER)
     set(FOPID_C_COMPILER "")
   endif()
-  target_compile_definitions(fopid_tests PRIVATE
-    FOPID_TUNE_BINARY="$<TARGET_FILE:fopid_tune>"
-    FOPID_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
-    FOPID_C_COMPILER="${FOPID_C_COMPILER}")
+  # The paths the tests need (the tool, the source and build trees, the C compiler, CMake, the man
+  # pages) in one generated source file, not in compile definitions: a definition that holds an
+  # absolute path differs between two clones and makes ccache miss every test file of a fresh
+  # clone (.ci/run), where now only this file misses (tests/support/build_paths.hpp).
+  set(FOPID_MAN_DIR_FOR_TESTS "")
+  if(FOPID_MAN_PAGE)
+    set(FOPID_MAN_DIR_FOR_TESTS "${FOPID_MAN_DIR}")
+  endif()
+  file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/fopid_build_paths.cpp CONTENT
+       "// Written by CMakeLists.txt (file(GENERATE)): tests/support/build_paths.hpp declares these.\n\
+#include \"support/build_paths.hpp\"\n\
+namespace fopid::testing_support::build_paths {\n\
+const char* const kTuneBinary = R\"==($<TARGET_FILE:fopid_tune>)==\";\n\
+const char* const kSourceDir = R\"==(${CMAKE_CURRENT_SOURCE_DIR})==\";\n\
+const char* const kBuildDir = R\"==(${CMAKE_BINARY_DIR})==\";\n\
+const char* const kCCompiler = R\"==(${FOPID_C_COMPILER})==\";\n\
+const char* const kCMakeCommand = R\"==(${CMAKE_COMMAND})==\";\n\
+const char* const kManDir = R\"==(${FOPID_MAN_DIR_FOR_TESTS})==\";\n\
+}  // namespace fopid::testing_support::build_paths\n")
+  target_sources(fopid_tests PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/fopid_build_paths.cpp)
   add_dependencies(fopid_tests fopid_tune)
   if(FOPID_MAN_PAGE)
     add_dependencies(fopid_tests fopid_tune_man)
-    target_compile_definitions(fopid_tests PRIVATE FOPID_MAN_DIR="${FOPID_MAN_DIR}")
+    target_compile_definitions(fopid_tests PRIVATE FOPID_HAVE_MAN_PAGES=1)
   endif()
-  target_compile_definitions(fopid_tests PRIVATE FOPID_BUILD_DIR="${CMAKE_BINARY_DIR}"
-                                                 FOPID_CMAKE_COMMAND="${CMAKE_COMMAND}")
   # One CTest entry per suite, listed after each build (cmake/gtest_suites.cmake): one process a
   # suite, not one a test (~1000 processes of 0.06-0.2 s each). The signal tests, in suites named
   # ...Signal, stay one entry per test (label "signal"), with a timeout that a lost signal meets
@@ -288,13 +302,11 @@ if(FOPID_BUILD_TESTS)
   # without the two variables, and CI runs as root.
   if(FOPID_HAVE_MPI AND FOPID_MPIEXEC)
     file(GLOB FOPID_MPI_TEST_SOURCES CONFIGURE_DEPENDS tests/mpi/*_test.cpp)
-    add_executable(fopid_mpi_tests ${FOPID_MPI_TEST_SOURCES})
+    add_executable(fopid_mpi_tests ${FOPID_MPI_TEST_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/fopid_build_paths.cpp)
     target_include_directories(fopid_mpi_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
     target_link_libraries(fopid_mpi_tests PRIVATE fopid nlohmann_json::nlohmann_json GTest::gmock
                                                   GTest::gtest_main)
-    target_compile_definitions(fopid_mpi_tests PRIVATE
-      FOPID_TUNE_BINARY="$<TARGET_FILE:fopid_tune>" FOPID_MPIEXEC="${FOPID_MPIEXEC}"
-      FOPID_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+    target_compile_definitions(fopid_mpi_tests PRIVATE FOPID_MPIEXEC="${FOPID_MPIEXEC}")
     add_dependencies(fopid_mpi_tests fopid_tune)
     # Listed from the source at configure time (gtest_discover_tests would mangle the
     # two-variable ENVIRONMENT list).

@@ -22,6 +22,7 @@
 #include <nlohmann/json.hpp>
 
 #include "fopid/model/scenario.hpp"
+#include "support/build_paths.hpp"
 
 #include <fcntl.h>
 #include <spawn.h>
