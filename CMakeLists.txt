@@ -76,7 +76,9 @@ if(FOPID_FUZZ)
     message(FATAL_ERROR "FOPID_FUZZ needs clang++ (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
   endif()
   # At -O1 with sanitizers clang cannot vectorise the controller's `omp simd` loop, and says so.
-  add_compile_options(-fsanitize=fuzzer-no-link -Wno-pass-failed)
+  # The coverage instrumentation that guides the fuzzer goes into the library and the fuzzer
+  # only (below): the tests and the program do not need it.
+  add_compile_options(-Wno-pass-failed)
 endif()
 
 # ---- the library -------------------------------------------------------------------------------
@@ -86,6 +88,9 @@ if(NOT FOPID_HAVE_MPI)
 endif()
 add_library(fopid ${FOPID_SOURCES})
 add_library(fopid::fopid ALIAS fopid)
+if(FOPID_FUZZ)
+  target_compile_options(fopid PRIVATE -fsanitize=fuzzer-no-link)
+endif()
 # The public headers use C++20 (std::numbers, std::span, designated initialisers): every
 # consumer of the target, installed or not, is compiled as C++20 at least.
 target_compile_features(fopid PUBLIC cxx_std_20)
@@ -240,6 +245,9 @@ if(FOPID_BUILD_TESTS)
   list(FILTER FOPID_TEST_SOURCES EXCLUDE REGEX "/tests/(consumer|fuzz|mpi)/")
   # The program's one table from library fields to flags is tested on its own too.
   add_executable(fopid_tests ${FOPID_TEST_SOURCES} tuner/flag_names.cpp)
+  # The test code itself at -O1 (the library it tests keeps the build type's -O3): it compiles a
+  # quarter faster, and without -ffast-math the optimisation level changes no IEEE result.
+  target_compile_options(fopid_tests PRIVATE -O1)
   # src/: the internal headers some tests check directly (tuning/simulation_batch.hpp).
   target_include_directories(fopid_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests
                                                  ${CMAKE_CURRENT_SOURCE_DIR}/tuner
@@ -254,34 +262,67 @@ if(FOPID_BUILD_TESTS)
   if(NOT FOPID_C_COMPILER)
     set(FOPID_C_COMPILER "")
   endif()
-  target_compile_definitions(fopid_tests PRIVATE
-    FOPID_TUNE_BINARY="$<TARGET_FILE:fopid_tune>"
-    FOPID_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
-    FOPID_C_COMPILER="${FOPID_C_COMPILER}")
+  # The paths the tests need (the tool, the source and build trees, the C compiler, CMake, the man
+  # pages) in one generated source file, not in compile definitions: a definition that holds an
+  # absolute path differs between two clones and makes ccache miss every test file of a fresh
+  # clone (.ci/run), where now only this file misses (tests/support/build_paths.hpp).
+  set(FOPID_MAN_DIR_FOR_TESTS "")
+  if(FOPID_MAN_PAGE)
+    set(FOPID_MAN_DIR_FOR_TESTS "${FOPID_MAN_DIR}")
+  endif()
+  file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/fopid_build_paths.cpp CONTENT
+       "// Written by CMakeLists.txt (file(GENERATE)): tests/support/build_paths.hpp declares these.\n\
+#include \"support/build_paths.hpp\"\n\
+namespace fopid::testing_support::build_paths {\n\
+const char* const kTuneBinary = R\"==($<TARGET_FILE:fopid_tune>)==\";\n\
+const char* const kSourceDir = R\"==(${CMAKE_CURRENT_SOURCE_DIR})==\";\n\
+const char* const kBuildDir = R\"==(${CMAKE_BINARY_DIR})==\";\n\
+const char* const kCCompiler = R\"==(${FOPID_C_COMPILER})==\";\n\
+const char* const kCMakeCommand = R\"==(${CMAKE_COMMAND})==\";\n\
+const char* const kManDir = R\"==(${FOPID_MAN_DIR_FOR_TESTS})==\";\n\
+}  // namespace fopid::testing_support::build_paths\n")
+  target_sources(fopid_tests PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/fopid_build_paths.cpp)
   add_dependencies(fopid_tests fopid_tune)
   if(FOPID_MAN_PAGE)
     add_dependencies(fopid_tests fopid_tune_man)
-    target_compile_definitions(fopid_tests PRIVATE FOPID_MAN_DIR="${FOPID_MAN_DIR}")
+    target_compile_definitions(fopid_tests PRIVATE FOPID_HAVE_MAN_PAGES=1)
   endif()
-  target_compile_definitions(fopid_tests PRIVATE FOPID_BUILD_DIR="${CMAKE_BINARY_DIR}"
-                                                 FOPID_CMAKE_COMMAND="${CMAKE_COMMAND}")
-  gtest_discover_tests(fopid_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # One CTest entry per suite, listed after each build (cmake/gtest_suites.cmake): one process a
+  # suite, not one a test (~1000 processes of 0.06-0.2 s each). The signal tests, in suites named
+  # ...Signal, stay one entry per test (label "signal"), with a timeout that a lost signal meets
+  # long before a test's finite budget would end: `ctest -L signal --repeat until-fail:20`.
+  set(FOPID_TEST_ENTRIES ${CMAKE_CURRENT_BINARY_DIR}/fopid_tests_entries.cmake)
+  # The sources, for each suite's folder label (library, cli, docs).
+  set(FOPID_TEST_SOURCES_FILE ${CMAKE_CURRENT_BINARY_DIR}/fopid_tests_sources.txt)
+  list(JOIN FOPID_TEST_SOURCES "\n" FOPID_TEST_SOURCES_TEXT)
+  file(WRITE ${FOPID_TEST_SOURCES_FILE} "${FOPID_TEST_SOURCES_TEXT}\n")
+  add_custom_command(TARGET fopid_tests POST_BUILD
+    COMMAND ${CMAKE_COMMAND} -D TEST_EXECUTABLE=$<TARGET_FILE:fopid_tests> -D CTEST_FILE=${FOPID_TEST_ENTRIES}
+            -D "SINGLE_REGEX=Signal$" -D SINGLE_TIMEOUT=120 -D SINGLE_LABEL=signal
+            -D SUITE_TIMEOUT=300 -D SUITE_LABEL=suite -D SOURCES_FILE=${FOPID_TEST_SOURCES_FILE}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/gtest_suites.cmake
+    COMMENT "Listing the suites of fopid_tests for CTest"
+    VERBATIM)
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/fopid_tests_include.cmake
+       "if(EXISTS [==[${FOPID_TEST_ENTRIES}]==])\n  include([==[${FOPID_TEST_ENTRIES}]==])\n"
+       "else()\n  add_test(fopid_tests_NOT_BUILT fopid_tests_NOT_BUILT)\nendif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_BINARY_DIR}/fopid_tests_include.cmake)
   # mpirun --oversubscribe -np 3 fopid_tune ... (tests/mpi/): OpenMPI refuses to run as root
   # without the two variables, and CI runs as root.
   if(FOPID_HAVE_MPI AND FOPID_MPIEXEC)
     file(GLOB FOPID_MPI_TEST_SOURCES CONFIGURE_DEPENDS tests/mpi/*_test.cpp)
-    add_executable(fopid_mpi_tests ${FOPID_MPI_TEST_SOURCES})
+    add_executable(fopid_mpi_tests ${FOPID_MPI_TEST_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/fopid_build_paths.cpp)
     target_include_directories(fopid_mpi_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
     target_link_libraries(fopid_mpi_tests PRIVATE fopid nlohmann_json::nlohmann_json GTest::gmock
                                                   GTest::gtest_main)
-    target_compile_definitions(fopid_mpi_tests PRIVATE
-      FOPID_TUNE_BINARY="$<TARGET_FILE:fopid_tune>" FOPID_MPIEXEC="${FOPID_MPIEXEC}"
-      FOPID_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+    target_compile_definitions(fopid_mpi_tests PRIVATE FOPID_MPIEXEC="${FOPID_MPIEXEC}")
     add_dependencies(fopid_mpi_tests fopid_tune)
     # Listed from the source at configure time (gtest_discover_tests would mangle the
     # two-variable ENVIRONMENT list).
     gtest_add_tests(TARGET fopid_mpi_tests SOURCES ${FOPID_MPI_TEST_SOURCES} TEST_LIST FOPID_MPI_TESTS)
-    set_tests_properties(${FOPID_MPI_TESTS} PROPERTIES TIMEOUT 600
+    # Each runs 3 ranks (PROCESSORS 3: CTest gives it every slot of -j2 or -j3) and one at a time
+    # (RESOURCE_LOCK), so that two jobs never share the cores; label "mpi".
+    set_tests_properties(${FOPID_MPI_TESTS} PROPERTIES TIMEOUT 120 PROCESSORS 3 RESOURCE_LOCK mpirun LABELS mpi
                          ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
   endif()
   # The layer rule of src/ and include/fopid/ (cmake/check_layers.cmake).
@@ -303,23 +344,28 @@ if(FOPID_BUILD_TESTS)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/run_scipy_example.sh $<TARGET_FILE:fopid_tune>
                    ${CMAKE_CURRENT_SOURCE_DIR}/examples/scipy_de.py)
   set_tests_properties(example_scipy_de PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
-  # Short tuning runs whose recorded costs a second implementation of docs/model.md re-computes
-  # (tests/independent/: Python's standard library only).
-  find_package(Python3 COMPONENTS Interpreter)
-  if(Python3_Interpreter_FOUND)
-    add_test(NAME independent_model_costs
-             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/independent/tuned_costs_test.py
-                     $<TARGET_FILE:fopid_tune>)
-    set_tests_properties(independent_model_costs PROPERTIES TIMEOUT 300)
-    # The committed gains to deploy (results/deployable.json, tune --deployable) and a short
-    # --deployable run of this build, re-checked with the torque limit applied and on the linear
-    # loop by a second implementation (tests/independent/deployable_check.py).
-    add_test(NAME independent_deployable
-             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/independent/deployable_check.py
-                     ${CMAKE_CURRENT_SOURCE_DIR}/results/deployable.json --require-deployable
-                     --fopid-tune $<TARGET_FILE:fopid_tune>)
-    set_tests_properties(independent_deployable PROPERTIES TIMEOUT 300)
-  endif()
+  # The second implementation of docs/model.md (tests/independent/: Python's standard library
+  # only) against the tool: the costs recorded by short tuning runs, the closed loops of every
+  # law, operator, plant and model flag, and the loop margins of §10.
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME independent_model_costs
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/independent/tuned_costs_test.py
+                   $<TARGET_FILE:fopid_tune>)
+  add_test(NAME independent_simulated_costs
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/independent/simulated_costs_test.py
+                   $<TARGET_FILE:fopid_tune> ${CMAKE_CURRENT_SOURCE_DIR})
+  add_test(NAME independent_loop_margins
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/independent/loop_margins.py
+                   $<TARGET_FILE:fopid_tune>)
+  # The committed gains to deploy (results/deployable.json, tune --deployable) and a short
+  # --deployable run of this build, re-checked with the torque limit applied and on the linear
+  # loop by a second implementation (tests/independent/deployable_check.py).
+  add_test(NAME independent_deployable
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/independent/deployable_check.py
+                   ${CMAKE_CURRENT_SOURCE_DIR}/results/deployable.json --require-deployable
+                   --fopid-tune $<TARGET_FILE:fopid_tune>)
+  set_tests_properties(independent_model_costs independent_simulated_costs independent_loop_margins
+                       independent_deployable PROPERTIES TIMEOUT 300 LABELS independent)
   if(FOPID_BUILD_EXAMPLES)
     add_test(NAME example_standalone_controller COMMAND standalone_controller)
     add_test(NAME example_standalone_offset_point COMMAND standalone_controller --offset-point)
@@ -334,6 +380,7 @@ if(FOPID_FUZZ)
   target_link_libraries(fopid_fuzz_json PRIVATE fopid::fopid fopid_cli)
   target_include_directories(fopid_fuzz_json PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src   # json_reader
                                                      ${CMAKE_CURRENT_SOURCE_DIR}/tuner)  # program.hpp
+  target_compile_options(fopid_fuzz_json PRIVATE -fsanitize=fuzzer-no-link)
   target_link_options(fopid_fuzz_json PRIVATE -fsanitize=fuzzer)
   # The --plant expression and plant files (seeds: tests/fuzz/plant_corpus/).
   add_executable(fopid_fuzz_plant_expression tests/fuzz/plant_expression_fuzzer.cpp)

@@ -189,5 +189,43 @@ TEST(CliSignal, ASecondSignalTwoSecondsLaterEndsAtOnce) {
   EXPECT_FALSE(fs::exists(dir.file("r.json")));
 }
 
+// A robust tune stopped in its search: the result of the batches done, marked interrupted.
+TEST(CliSignal, ARobustTuneStoppedInItsSearchWritesTheInterruptedResult) {
+  TempDir dir;
+  const std::string out = dir.file("r.json");
+  const std::string budget = std::to_string(testing_support::sized_for_build(20000, 1500));
+  // Not --quiet: the first progress line says that evaluations have been made.
+  const Stopped stopped = stop_when(dir,
+                                    {"--scenario", "circle,line", "--uncertainty", "default", "--samples", "8",
+                                     "--budget", budget, "--threads", "2", "--out", out},
+                                    [&] { return read_file(dir.file("e.txt")).find("evaluations") != std::string::npos; });
+  ASSERT_EQ(stopped.status, std::optional<int>(130)) << stopped.err;
+  const auto j = nlohmann::json::parse(read_file(out));
+  ASSERT_EQ(j["runs"].size(), 1u);
+  EXPECT_EQ(j["runs"][0]["stop_reason"], "interrupted");
+  EXPECT_GT(j["runs"][0]["evaluations"].get<std::int64_t>(), 0);
+  EXPECT_LT(j["runs"][0]["evaluations"].get<std::int64_t>(), std::stoll(budget));
+  EXPECT_EQ(j["robust"]["samples"], 8);
+  EXPECT_EQ(j["table1"]["optimal_cost"], j["runs"][0]["best_cost"]);
+}
+
+// A robust study stopped after its first run: the whole runs, the file marked interrupted.
+TEST(CliSignal, ARobustStudyStoppedWritesTheFinishedRunsMarkedInterrupted) {
+  TempDir dir;
+  const std::string out = dir.file("s.json");
+  const Stopped stopped = stop_when(dir,
+                                    {"study", "--scenario", "line", "--optimizer", "ea", "--seeds", "60", "--budget",
+                                     "200", "--uncertainty", "default", "--samples", "4", "--threads", "1", "--out", out},
+                                    [&] { return read_file(dir.file("e.txt")).find("[study] 1/60") != std::string::npos; });
+  ASSERT_EQ(stopped.status, std::optional<int>(130)) << stopped.err;
+  const auto j = nlohmann::json::parse(read_file(out));
+  EXPECT_EQ(j["interrupted"], true);
+  EXPECT_EQ(j["planned_runs"], 60);
+  EXPECT_GE(j["runs"].size(), 1u);
+  EXPECT_LT(j["runs"].size(), 60u);
+  for (const auto& r : j["runs"]) EXPECT_EQ(r["evaluations"], 200) << "only whole runs are kept";
+  EXPECT_EQ(j["robust"]["samples"], 4);
+}
+
 }  // namespace
 }  // namespace fopid

@@ -163,7 +163,7 @@ Gains gains_of(const Case& c) {
 class ExportedInClosedLoop : public ::testing::TestWithParam<Case> {};
 
 TEST_P(ExportedInClosedLoop, TheCompiledHeaderReproducesTheToolsCostInDoubleAndTheEmulationsBitsInBoth) {
-  if (std::string(FOPID_C_COMPILER).empty()) GTEST_SKIP() << "no C compiler found at configure time (gcc or cc)";
+  if (std::string(FOPID_C_COMPILER).empty()) FOPID_SKIP_FOR_MISSING("a C compiler at configure time (gcc or cc; Debian: gcc)");
   const Case c = GetParam();
   const SimOptions options = options_of(c);
   const std::vector<Scenario> scenarios = scenarios_of(c);

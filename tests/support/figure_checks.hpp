@@ -1,8 +1,8 @@
 #pragma once
 // Shared by the tests of the figures (plots.hpp, study_figures.hpp, loop_figures.hpp): whether
-// gnuplot is there, what a PNG file starts with, and a PNG decoded to its pixels (zlib's inflate
-// and CRC-32), so that a test checks what a figure shows: its size, that it is not blank, and
-// which line colours it draws.
+// gnuplot is there, and a PNG decoded to its pixels (zlib's inflate and CRC-32), so that a test
+// checks what a figure shows: that it decodes whole, its size (given, or its SVG twin's), that it
+// is not blank, and which line colours it draws.
 #include <gtest/gtest.h>
 #include <zlib.h>
 
@@ -17,6 +17,7 @@
 
 #include "fopid/outputs/plots.hpp"
 #include "fopid/support/errors.hpp"
+#include "support/test_support.hpp"
 
 namespace fopid::testing_support {
 
@@ -27,12 +28,6 @@ inline bool have_gnuplot() {
   } catch (const InputError&) {
     return false;
   }
-}
-
-// A PNG signature and more than a header's worth of bytes.
-inline bool is_png(const std::string& bytes) {
-  static const std::string magic = "\x89PNG\r\n\x1a\n";
-  return bytes.size() > 1000 && bytes.compare(0, magic.size(), magic) == 0;
 }
 
 using Rgb = std::array<std::uint8_t, 3>;
@@ -138,6 +133,46 @@ inline DecodedPng decode_png(const std::string& bytes) {
   return out;
 }
 
+// A PNG that decodes whole and has something drawn on it: a background, a frame and a curve are
+// at least three colours.
+inline ::testing::AssertionResult is_png(const std::string& bytes) {
+  const DecodedPng png = decode_png(bytes);
+  if (!png.error.empty()) return ::testing::AssertionFailure() << png.error;
+  std::set<Rgb> seen;
+  for (const Rgb& p : png.pixels) {
+    if (seen.insert(p).second && seen.size() >= 3) return ::testing::AssertionSuccess();
+  }
+  return ::testing::AssertionFailure() << "a blank image (" << seen.size() << " colours)";
+}
+
+// The width and height an SVG's root element declares (gnuplot: <svg width="800" height="560" ...>).
+inline std::array<std::uint32_t, 2> svg_size(const std::string& svg) {
+  const auto root = svg.find("<svg");
+  const auto end = svg.find('>', root);
+  if (root == std::string::npos || end == std::string::npos) return {0, 0};
+  const std::string tag = svg.substr(root, end - root);
+  const auto attribute = [&](const std::string& name) -> std::uint32_t {
+    const auto at = tag.find(" " + name + "=\"");
+    return at == std::string::npos
+               ? 0
+               : static_cast<std::uint32_t>(std::strtoul(tag.c_str() + at + name.size() + 3, nullptr, 10));
+  };
+  return {attribute("width"), attribute("height")};
+}
+
+// A PNG that decodes whole, has something drawn on it and is the size its SVG twin declares
+// (both drawn by one gnuplot script, with one size).
+inline ::testing::AssertionResult is_png_of_svg_size(const std::string& png, const std::string& svg) {
+  if (::testing::AssertionResult drawn = is_png(png); !drawn) return drawn;
+  const DecodedPng image = decode_png(png);
+  const std::array<std::uint32_t, 2> size = svg_size(svg);
+  if (size[0] == 0 || image.width != size[0] || image.height != size[1]) {
+    return ::testing::AssertionFailure() << "the PNG is " << image.width << "x" << image.height << ", its SVG "
+                                         << size[0] << "x" << size[1];
+  }
+  return ::testing::AssertionSuccess();
+}
+
 // "#RRGGBB" as a colour.
 inline Rgb rgb(const std::string& hex) {
   const auto byte = [&hex](std::size_t at) { return std::uint8_t(std::stoi(hex.substr(at, 2), nullptr, 16)); };
@@ -210,6 +245,5 @@ inline ::testing::AssertionResult is_figure(const std::string& path, std::uint32
 
 }  // namespace fopid::testing_support
 
-#define SKIP_WITHOUT_GNUPLOT()                   \
-  if (!::fopid::testing_support::have_gnuplot()) \
-  GTEST_SKIP() << "gnuplot not found on PATH (Debian: apt-get install gnuplot-nox)"
+#define SKIP_WITHOUT_GNUPLOT() \
+  if (!::fopid::testing_support::have_gnuplot()) FOPID_SKIP_FOR_MISSING("gnuplot (Debian: gnuplot-nox)")
