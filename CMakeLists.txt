@@ -372,7 +372,7 @@ const char* const kManDir = R\"==(${FOPID_MAN_DIR_FOR_TESTS})==\";\n\
   endif()
 endif()
 
-# ---- fuzzing: the JSON and flag-text loaders (tests/fuzz/, run by .ci/run) ---------------------
+# ---- fuzzing: the JSON and flag-text loaders, the plant expressions (tests/fuzz/, run by .ci/run) -
 # The one target also runs the command line (argv through to its refusal, without the work) and
 # the lines of `eval`, from the same inputs.
 if(FOPID_FUZZ)
@@ -386,6 +386,7 @@ if(FOPID_FUZZ)
   add_executable(fopid_fuzz_plant_expression tests/fuzz/plant_expression_fuzzer.cpp)
   target_link_libraries(fopid_fuzz_plant_expression PRIVATE fopid::fopid)
   target_include_directories(fopid_fuzz_plant_expression PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_compile_options(fopid_fuzz_plant_expression PRIVATE -fsanitize=fuzzer-no-link)
   target_link_options(fopid_fuzz_plant_expression PRIVATE -fsanitize=fuzzer)
 endif()
 

@@ -131,7 +131,7 @@ int run_analyze(const AnalyzeCommand& command, const std::string& command_line) 
   const int threads = resolve_thread_count(command.threads, "TuningProblem::threads");
   common_sample_time(scenarios, "--scenario");
   const DeploymentThresholds thresholds = command.verdict.deployment();
-  const DeploymentCase judged{scenarios, options, gains, tuned_box(command.gains), std::nullopt, std::nullopt};
+  const DeploymentCase judged{scenarios, options, gains, tuned_box(command.gains, recorded), std::nullopt, std::nullopt};
   check_plot_program(command.plot_dir, command.gnuplot, command.gnuplot_option->count());
   OutputPlan outputs;
   if (!command.out_file.empty()) outputs.file("--out", command.out_file);

@@ -77,8 +77,10 @@ std::uint64_t draw_seed(const SimulateCommand& command, const ModelRun& run, con
 // The gains on N validation draws: the summary on stdout, draws.csv and draws.json in --out.
 // Ctrl-C stops after the current chunk of draws; the draws scored until then are printed and
 // written, marked interrupted (none scored: nothing written), without a verdict (it needs them all).
-int run_simulate_draws(const SimulateCommand& command, const Gains& gains, const ModelRun& run, const std::string& source,
+int run_simulate_draws(const SimulateCommand& command, const RecordedController& recorded, const ModelRun& run,
                        const DeploymentThresholds& thresholds) {
+  const Gains& gains = recorded.gains;
+  const std::string& source = recorded.source;
   const std::vector<Scenario>& scenarios = run.scenarios;
   const SimOptions& options = run.options;
   const UncertaintySet& set = *run.uncertainty;
@@ -107,7 +109,7 @@ int run_simulate_draws(const SimulateCommand& command, const Gains& gains, const
   const bool cut = scored.costs.size() < requested;
   std::optional<Deployability> verdict;
   if (!cut) {
-    const DeploymentCase judged{scenarios, options, gains, tuned_box(command.gains), set,
+    const DeploymentCase judged{scenarios, options, gains, tuned_box(command.gains, recorded), set,
                                 HeldOutScore{draws, scored.summary.worst, scored.diverged_fraction}};
     verdict = judge_deployability(judged, thresholds, problem.threads());
     if (stop.requested()) return interrupted();
@@ -208,7 +210,7 @@ int run_simulate(const SimulateCommand& command) {
       check_replaceable_file(command.out_dir + "/metrics.json", "--out");
     }
   }
-  if (set) return run_simulate_draws(command, gains, model_run, recorded.source, thresholds);
+  if (set) return run_simulate_draws(command, recorded, model_run, thresholds);
   print_warnings(model_run);
   if (checks_only()) return 0;
   const StopOnSignal stop;  // Ctrl-C: nothing written
@@ -229,7 +231,7 @@ int run_simulate(const SimulateCommand& command) {
   } catch (const SimulationStopped&) {
     return interrupted();
   }
-  const DeploymentCase judged{scenarios, base, gains, tuned_box(command.gains), std::nullopt, std::nullopt};
+  const DeploymentCase judged{scenarios, base, gains, tuned_box(command.gains, recorded), std::nullopt, std::nullopt};
   const Deployability verdict = judge_deployability(judged, thresholds, 1);
   if (stop.requested()) return interrupted();
   // The table first: a folder that cannot be written then loses nothing the screen has not shown.

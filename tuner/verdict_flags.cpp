@@ -42,14 +42,9 @@ void VerdictFlags::add_to(CLI::App& command) {
       ->check(not_empty());
 }
 
-std::optional<Bounds> tuned_box(const std::string& gains_text) {
-  const std::string text = gains_text;
-  if (text == "paper") return paper_bounds();  // the paper's Table 1 was tuned in its box
-  std::error_code ec;
-  if (text.find('=') != std::string::npos || !std::filesystem::is_regular_file(text, ec)) return std::nullopt;
-  const std::optional<ResultFile> result = read_result_file_if_any(text);
-  if (!result) return std::nullopt;
-  return result->bounds;
+std::optional<Bounds> tuned_box(const std::string& gains_text, const RecordedController& recorded) {
+  if (gains_text == "paper") return paper_bounds();  // the paper's Table 1 was tuned in its box
+  return recorded.bounds;
 }
 
 DeploymentThresholds VerdictFlags::deployment() const {

@@ -79,10 +79,11 @@ Gains parse_bare_list(const std::string& text, const std::string& where) {
   return Gains::from_vector(p);
 }
 
-// The gains a JSON file holds: a result file's table1.optimal, a `simulate` metrics file's
-// gains, or a gains object (an exported one may say in "tuned" where it comes from).
-Gains gains_in_file(const std::string& path) {
-  const nlohmann::json j = read_json_file(path);
+}  // namespace
+
+// A result file's table1.optimal, a `simulate` metrics file's gains, or a gains object (an
+// exported one may say in "tuned" where it comes from).
+Gains gains_in_json(const nlohmann::json& j, const std::string& path) {
   if (j.is_object() && j.contains("table1") && j["table1"].is_object() && j["table1"].contains("optimal")) {
     return gains_from_json(j["table1"]["optimal"], path + ": table1.optimal");
   }
@@ -102,7 +103,15 @@ Gains gains_in_file(const std::string& path) {
   return gains_from_json(j, path);
 }
 
-}  // namespace
+bool names_a_gains_file(const std::string& text, std::span<const NamedGains> named) {
+  const std::string t = trim(text);
+  for (const NamedGains& known : named) {
+    if (t == known.name) return false;
+  }
+  if (t.empty() || t.find('=') != std::string::npos) return false;
+  std::error_code ec;
+  return t.find(',') == std::string::npos || std::filesystem::exists(t, ec);
+}
 
 Gains parse_gains(const std::string& text, const std::string& where,
                   std::span<const NamedGains> named) {
@@ -119,7 +128,7 @@ Gains parse_gains(const std::string& text, const std::string& where,
   }
   std::error_code ec;
   if (t.find(',') != std::string::npos && !std::filesystem::exists(t, ec)) return parse_bare_list(t, where);
-  return gains_in_file(t);
+  return gains_in_json(read_json_file(t), t);
 }
 
 void check_simulation_gains(const Gains& g, const std::string& where) {

@@ -31,16 +31,16 @@ ControllerSpec spec_of_older_export(const nlohmann::json& tuned, const std::stri
 RecordedController read_recorded_controller(const std::string& text, const std::string& where,
                                             std::span<const NamedGains> named) {
   RecordedController recorded;
-  recorded.gains = parse_gains(text, where, named);  // every form, and every check of the gains
   recorded.tuned = nullptr;
+  if (!names_a_gains_file(text, named)) {
+    recorded.gains = parse_gains(text, where, named);  // a name or a list: the gains alone
+    return recorded;
+  }
+  // Read once: the file may be a pipe (--gains <(cat r.json)).
   const std::string path = trim(text);
-  std::error_code ec;
-  const bool is_file = path.find('=') == std::string::npos && std::filesystem::is_regular_file(path, ec);
-  bool named_text = false;
-  for (const NamedGains& known : named) named_text = named_text || path == known.name;
-  if (!is_file || named_text) return recorded;
-  recorded.source = path;
   const nlohmann::json j = read_json_file(path);
+  recorded.gains = gains_in_json(j, path);  // every form, and every check of the gains
+  recorded.source = path;
   if (!j.is_object()) return recorded;
   if (j.contains("table1")) {
     RecordedController of_result = recorded_controller_of(result_file_from_json(j, path));
@@ -68,6 +68,7 @@ RecordedController recorded_controller_of(const ResultFile& result) {
   recorded.spec = result_spec(result);
   recorded.scenarios = result.scenarios;
   recorded.tuned = tuned_json(result);
+  recorded.bounds = result.bounds;
   return recorded;
 }
 

@@ -62,7 +62,7 @@ TEST(CliInputs, EveryInputFlagTakesAPipeAsItTakesTheFile) {
   const std::string result = source_path("results/table1.json");
   const auto gains = run_in_bash("simulate --scenario line --gains <(cat " + result + ")");
   ASSERT_EQ(gains.exit_code, 0) << gains.err;
-  EXPECT_EQ(gains.out, run_cli("simulate --scenario line --gains " + result).out);
+  EXPECT_EQ(gains.out, run_cli("simulate --scenario line --gains " + result).out);  // the verdict too
   // report reads it as a result (and then wants its figures, which this test does not draw).
   const auto report = run_in_bash("report <(cat " + result + ") --figures " + dir.file("none") + " --out -");
   EXPECT_THAT(report.err, HasSubstr("draw the figures first: fopid_tune plot /dev/fd/"));

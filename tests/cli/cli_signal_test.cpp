@@ -146,9 +146,10 @@ TEST(CliSignal, ALongSimulationStopsWithinTheRunAndWritesNothing) {
 }
 
 // analyze's probes (here a million samples of a long-memory operator each) stop within a probe.
+// The circle: the paper's gains hold it (on the line their probe diverges within a second).
 TEST(CliSignal, AnalyzeStopsWithinItsProbes) {
   TempDir dir;
-  const Stopped r = stop_when(dir, {"analyze", "--scenario", "line", "--fractional", "gl_short", "--memory-length", "50000",
+  const Stopped r = stop_when(dir, {"analyze", "--scenario", "circle", "--fractional", "gl_short", "--memory-length", "50000",
                                     "--probe-horizon", "100000", "--out", dir.file("a.json")},
                               after(2.0));
   ASSERT_TRUE(r.status) << "still probing a minute after SIGINT";

@@ -65,7 +65,10 @@ TEST(CliWriteFailure, AFullDiskKeepsTheResultInTheTemporaryFolderAndTable1IsPrin
             repeatable_part(nlohmann::json::parse(read_file(dir.file("good.json")))).dump());
   bool markdown_kept = false;
   for (const auto& e : fs::directory_iterator(dir.file("tmp"))) {
-    if (e.path().filename().string().ends_with("-markdown-t.md")) markdown_kept = read_file(e.path()) == good.out;
+    if (e.path().filename().string().ends_with("-markdown-t.md")) {
+      // The same Table 1 (the verdict after it is a table in Markdown, lines on the terminal).
+      markdown_kept = testing_support::before_verdict(read_file(e.path())) == testing_support::before_verdict(good.out);
+    }
   }
   EXPECT_TRUE(markdown_kept) << "the kept Table 1 is the printed one";
 }

@@ -101,8 +101,9 @@ TEST(InputFile, AFifoNobodyWritesToIsRefusedAfterTheWait) {
               ThrowsMessage<InputError>(dir.file("fifo") +
                                         ": a pipe or FIFO that nothing was written to within 0.2 s (start its "
                                         "writer first, or give a regular file)"));
-  // It waited: the refusal is not of an empty file read at once.
-  EXPECT_GE(std::chrono::steady_clock::now() - start, std::chrono::milliseconds(200));
+  // It waited: the refusal is not of an empty file read at once (poll's own clock may end the
+  // wait a fraction of a millisecond before this one has seen 200 ms pass).
+  EXPECT_GE(std::chrono::steady_clock::now() - start, std::chrono::milliseconds(190));
 }
 
 TEST(InputFile, AFifoIsReadOnceAWriterComesAndAWriterThatFallsSilentIsRefused) {

@@ -58,6 +58,11 @@ nlohmann::json gains_to_json(const Gains& g);
 // gains). `where` names the text's source in messages (a flag, a file). Throws InputError.
 Gains parse_gains(const std::string& text, const std::string& where = "gains",
                   std::span<const NamedGains> named = {});
+// Whether parse_gains takes `text` as the path of a JSON file (not a name, a list or five values).
+bool names_a_gains_file(const std::string& text, std::span<const NamedGains> named = {});
+// The gains of the JSON document `j` read from the file `path`, as parse_gains takes them from a
+// file (for a caller that reads the file once for more than its gains: a pipe reads only once).
+Gains gains_in_json(const nlohmann::json& j, const std::string& path);
 
 // Gains that can be simulated: finite, and the rule of parameter_rule_error (any box). Throws
 // InputError prefixed by `where`, naming the parameter, e.g. "gains Kp = -1: gains must be >= 0".

@@ -31,6 +31,7 @@ struct RecordedController {
   std::optional<std::vector<Scenario>> scenarios;  // a result's or metrics file's, as run
   nlohmann::json tuned;                            // where the gains come from (result_export.hpp): a
                                                    // result's, an export's "tuned"; null if unknown
+  std::optional<Bounds> bounds;                    // a result's search box; none for other sources
 };
 
 // `text` as parse_gains (control/gains.hpp) takes it; `where` names it in messages. Throws
