@@ -123,7 +123,11 @@ void check_command_line(const std::string& text) {
     std::fprintf(stderr, "the command line threw: %s\n", err.c_str());
     std::abort();
   }
-  if (status == 1 || err.find("internal error") != std::string::npos) {
+  // The program's own internal-error line (report_internal_error), not the words "internal
+  // error" that a refusal quotes back from the arguments.
+  const bool internal_line = err.starts_with("fopid_tune: internal error:") ||
+                             err.find("\nfopid_tune: internal error:") != std::string::npos;
+  if (status == 1 || internal_line) {
     std::fprintf(stderr, "the command line reached an internal error (status %d): %s\n", status, err.c_str());
     std::abort();
   }
