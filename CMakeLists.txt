@@ -84,7 +84,7 @@ endif()
 # ---- the library -------------------------------------------------------------------------------
 file(GLOB_RECURSE FOPID_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 if(NOT FOPID_HAVE_MPI)
-  list(FILTER FOPID_SOURCES EXCLUDE REGEX "/src/tuning/mpi_evaluator\\.cpp$")
+  list(FILTER FOPID_SOURCES EXCLUDE REGEX "/src/engine/mpi_evaluator\\.cpp$")
 endif()
 add_library(fopid ${FOPID_SOURCES})
 add_library(fopid::fopid ALIAS fopid)
@@ -248,7 +248,7 @@ if(FOPID_BUILD_TESTS)
   # The test code itself at -O1 (the library it tests keeps the build type's -O3): it compiles a
   # quarter faster, and without -ffast-math the optimisation level changes no IEEE result.
   target_compile_options(fopid_tests PRIVATE -O1)
-  # src/: the internal headers some tests check directly (tuning/simulation_batch.hpp).
+  # src/: the internal headers some tests check directly (engine/simulation_batch.hpp).
   target_include_directories(fopid_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests
                                                  ${CMAKE_CURRENT_SOURCE_DIR}/tuner
                                                  ${CMAKE_CURRENT_SOURCE_DIR}/src)

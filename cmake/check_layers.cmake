@@ -2,8 +2,8 @@
 # The layer rule (docs/design.md): each layer of src/ and include/fopid/ may include its own
 # headers and those of the layers below it, never one above. Run by the CTest test `layering`,
 # so that, say, a model file that includes a tuning header fails the tests (and CI).
-#   support ← model ← control ← sim ← analysis ← tuning ← outputs
-set(layers support model control sim analysis tuning outputs)
+#   support ← model ← control ← sim ← analysis ← engine ← tuning ← outputs
+set(layers support model control sim analysis engine tuning outputs)
 if(NOT DEFINED FOPID_SOURCE_DIR)
   message(FATAL_ERROR "FOPID_SOURCE_DIR is not set")
 endif()

@@ -8,9 +8,9 @@
 #include <system_error>
 #include <vector>
 
+#include "fopid/engine/batch_evaluator.hpp"
 #include "fopid/support/errors.hpp"
 #include "fopid/support/utf8.hpp"
-#include "fopid/tuning/batch_evaluator.hpp"
 #include "fopid/tuning/optimizer.hpp"
 
 namespace fopid::cli {

@@ -17,7 +17,7 @@
 #if FOPID_HAVE_MPI
 #include <mpi.h>
 
-#include "fopid/tuning/mpi_evaluator.hpp"
+#include "fopid/engine/mpi_evaluator.hpp"
 #endif
 
 namespace fopid::cli {

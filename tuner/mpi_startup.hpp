@@ -13,7 +13,7 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
-#include "fopid/tuning/batch_evaluator.hpp"
+#include "fopid/engine/batch_evaluator.hpp"
 
 namespace fopid::cli {
 

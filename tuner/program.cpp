@@ -10,12 +10,12 @@
 #include "commands.hpp"
 #include "flag_checks.hpp"
 #include "flag_names.hpp"
-#include "output_plan.hpp"
-#include "shell_words.hpp"
 #include "fopid/support/errors.hpp"
 #include "fopid/support/version.hpp"
+#include "output_plan.hpp"
+#include "shell_words.hpp"
 #if FOPID_HAVE_MPI
-#include "fopid/tuning/mpi_evaluator.hpp"
+#include "fopid/engine/mpi_evaluator.hpp"
 #endif
 
 namespace fopid::cli {

@@ -5,15 +5,15 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "output_plan.hpp"
-#include "stop_signal.hpp"
 #include "fopid/analysis/plant_loop.hpp"
+#include "fopid/engine/batch_evaluator.hpp"
 #include "fopid/outputs/siso_report.hpp"
 #include "fopid/support/errors.hpp"
 #include "fopid/support/version.hpp"
-#include "fopid/tuning/batch_evaluator.hpp"
 #include "fopid/tuning/optimizer_registry.hpp"
 #include "fopid/tuning/plant_problem.hpp"
+#include "output_plan.hpp"
+#include "stop_signal.hpp"
 
 namespace fopid::cli {
 

@@ -4,8 +4,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "fopid/engine/draw_set.hpp"
 #include "fopid/sim/drawn_scenario.hpp"
-#include "fopid/tuning/draw_set.hpp"
 #include "fopid/tuning/tuning_problem.hpp"
 
 namespace fopid {

@@ -8,13 +8,13 @@
 #include <set>
 #include <utility>
 
+#include "engine/parallel_for.hpp"
 #include "fopid/analysis/probe.hpp"
 #include "fopid/analysis/stability.hpp"
 #include "fopid/sim/run_profile.hpp"
 #include "fopid/support/errors.hpp"
 #include "support/json_reader.hpp"
 #include "support/text.hpp"
-#include "tuning/parallel_for.hpp"
 
 namespace fopid {
 

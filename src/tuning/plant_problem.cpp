@@ -3,11 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/parallel_for.hpp"
 #include "fopid/analysis/plant_loop.hpp"
 #include "fopid/sim/simulate.hpp"
 #include "fopid/support/errors.hpp"
 #include "support/text.hpp"
-#include "tuning/parallel_for.hpp"
 
 namespace fopid {
 

@@ -4,11 +4,11 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "engine/batch_kind.hpp"
+#include "engine/draw_batch.hpp"
+#include "engine/parallel_for.hpp"
+#include "engine/simulation_batch.hpp"
 #include "fopid/support/errors.hpp"
-#include "tuning/batch_kind.hpp"
-#include "tuning/draw_batch.hpp"
-#include "tuning/parallel_for.hpp"
-#include "tuning/simulation_batch.hpp"
 
 namespace fopid {
 

@@ -9,7 +9,7 @@
 #include <memory>
 #include <vector>
 
-#include "fopid/tuning/batch_evaluator.hpp"
+#include "fopid/engine/batch_evaluator.hpp"
 
 namespace fopid::testing_support {
 

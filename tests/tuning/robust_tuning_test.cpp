@@ -8,9 +8,9 @@
 #include <numeric>
 #include <vector>
 
+#include "fopid/engine/draw_set.hpp"
 #include "fopid/sim/risk.hpp"
 #include "fopid/support/errors.hpp"
-#include "fopid/tuning/draw_set.hpp"
 #include "fopid/tuning/paper_problem.hpp"
 #include "fopid/tuning/tuning.hpp"
 #include "fopid/tuning/tuning_problem.hpp"

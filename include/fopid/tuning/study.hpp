@@ -29,9 +29,9 @@
 #include <string>
 #include <vector>
 
+#include "fopid/engine/batch_evaluator.hpp"
 #include "fopid/model/scenario.hpp"
 #include "fopid/sim/simulate.hpp"
-#include "fopid/tuning/batch_evaluator.hpp"
 #include "fopid/tuning/fixed_parameters.hpp"
 #include "fopid/tuning/optimizer.hpp"
 #include "fopid/tuning/paper_problem.hpp"

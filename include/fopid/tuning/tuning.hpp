@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
+#include "fopid/engine/batch_evaluator.hpp"
 #include "fopid/model/scenario.hpp"
 #include "fopid/sim/simulate.hpp"
-#include "fopid/tuning/batch_evaluator.hpp"
 #include "fopid/tuning/deployability.hpp"
 #include "fopid/tuning/optimizer.hpp"
 #include "fopid/tuning/paper_problem.hpp"

@@ -23,10 +23,10 @@
 #include <string>
 #include <vector>
 
+#include "fopid/engine/batch_evaluator.hpp"
+#include "fopid/engine/draw_set.hpp"
 #include "fopid/model/scenario.hpp"
 #include "fopid/sim/simulate.hpp"
-#include "fopid/tuning/batch_evaluator.hpp"
-#include "fopid/tuning/draw_set.hpp"
 #include "fopid/tuning/problem.hpp"
 #include "fopid/tuning/robust_settings.hpp"
 #include "fopid/tuning/stability_constraints.hpp"
@@ -39,12 +39,6 @@ struct DrawCosts {
   std::size_t draws = 0;
   std::vector<double> cost;
   std::vector<char> diverged;
-};
-
-// One candidate's run on one draw of one scenario.
-struct DrawRun {
-  double cost = 0.0;
-  bool diverged = false;
 };
 
 class TuningProblem final : public Problem, public WorkSource {

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "fopid/tuning/work_batch.hpp"
+#include "fopid/engine/work_batch.hpp"
 
 namespace fopid {
 
@@ -41,7 +41,7 @@ std::vector<std::size_t> longest_first(const WorkBatch& batch);
 // the first exception an item threw once all threads are done.
 void run_items(WorkBatch& batch, const std::vector<std::size_t>& items, int threads);
 
-class ScheduleChoice;  // tuning/schedule_choice.hpp (internal)
+class ScheduleChoice;  // engine/schedule_choice.hpp (internal)
 
 // Every item on this process's OpenMP threads, longest first. A batch runs on all of them or on
 // one, whichever has been the faster lately for batches of its size (schedule_choice.hpp): on a

@@ -1,13 +1,13 @@
-#include "fopid/tuning/batch_evaluator.hpp"
+#include "fopid/engine/batch_evaluator.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <numeric>
 #include <thread>
 
+#include "engine/parallel_for.hpp"
+#include "engine/schedule_choice.hpp"
 #include "fopid/support/errors.hpp"
-#include "tuning/parallel_for.hpp"
-#include "tuning/schedule_choice.hpp"
 
 namespace fopid {
 

@@ -23,7 +23,7 @@
 #include <string>
 #include <vector>
 
-#include "fopid/tuning/batch_evaluator.hpp"
+#include "fopid/engine/batch_evaluator.hpp"
 
 namespace fopid {
 

@@ -1,12 +1,12 @@
-#include "tuning/draw_batch.hpp"
+#include "engine/draw_batch.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-#include "tuning/batch_kind.hpp"
-#include "tuning/simulation_batch.hpp"
+#include "engine/batch_kind.hpp"
+#include "engine/simulation_batch.hpp"
 
 namespace fopid {
 

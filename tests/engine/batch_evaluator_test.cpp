@@ -8,12 +8,12 @@
 #include <cstdint>
 #include <stdexcept>
 
-#include "fopid/tuning/batch_evaluator.hpp"
+#include "engine/draw_batch.hpp"
+#include "engine/simulation_batch.hpp"
+#include "fopid/engine/batch_evaluator.hpp"
 #include "fopid/tuning/paper_problem.hpp"
 #include "fopid/tuning/tuning_problem.hpp"
 #include "fopid/tuning/validation.hpp"
-#include "tuning/draw_batch.hpp"
-#include "tuning/simulation_batch.hpp"
 #include "support/loopback_evaluator.hpp"
 
 namespace fopid {

@@ -1,4 +1,4 @@
-#include "fopid/tuning/mpi_evaluator.hpp"
+#include "fopid/engine/mpi_evaluator.hpp"
 
 #include <mpi.h>
 

@@ -1,4 +1,4 @@
-#include "tuning/schedule_choice.hpp"
+#include "engine/schedule_choice.hpp"
 
 #include <algorithm>
 #include <bit>

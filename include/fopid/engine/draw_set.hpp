@@ -51,4 +51,11 @@ class DrawSet {
   mutable std::vector<std::optional<DrawnScenario>> drawn_;
 };
 
+// One candidate's run on one draw of one scenario: all that the robust objective, the validation
+// and `eval` use of it, and two numbers to carry between ranks.
+struct DrawRun {
+  double cost = 0.0;
+  bool diverged = false;
+};
+
 }  // namespace fopid

@@ -1,6 +1,6 @@
 #pragma once
-// TuningProblem's batch of candidates on draws of an uncertainty set (the robust objective, the
-// held-out validation, `simulate --draws`) as work items. The runs are (candidate c, draw d) in
+// A batch of candidates on draws of an uncertainty set as work items (TuningProblem's robust
+// objective, the held-out validation, `simulate --draws`). The runs are (candidate c, draw d) in
 // the order p = c · D + d, so that a group of lanes holds one candidate on consecutive draws
 // (their lanes diverge alike: bench/README.md); every (group of up to kSimulationLanes runs,
 // scenario) pair is one item, which runs simulate_drawn_batch on its lanes and writes its runs'
@@ -17,10 +17,9 @@
 #include <span>
 #include <vector>
 
+#include "fopid/engine/draw_set.hpp"
+#include "fopid/engine/work_batch.hpp"
 #include "fopid/sim/simulate.hpp"
-#include "fopid/tuning/draw_set.hpp"
-#include "fopid/tuning/tuning_problem.hpp"
-#include "fopid/tuning/work_batch.hpp"
 
 namespace fopid {
 

@@ -1,4 +1,4 @@
-#include "fopid/tuning/draw_set.hpp"
+#include "fopid/engine/draw_set.hpp"
 
 namespace fopid {
 

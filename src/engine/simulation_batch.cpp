@@ -1,9 +1,9 @@
-#include "tuning/simulation_batch.hpp"
+#include "engine/simulation_batch.hpp"
 
 #include <algorithm>
 #include <stdexcept>
 
-#include "tuning/batch_kind.hpp"
+#include "engine/batch_kind.hpp"
 
 namespace fopid {
 

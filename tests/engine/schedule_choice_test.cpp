@@ -1,11 +1,11 @@
-// The choice between one thread and all of them for a batch (src/tuning/schedule_choice.cpp), on
+// The choice between one thread and all of them for a batch (src/engine/schedule_choice.cpp), on
 // made-up timings: each way measured first, the cheaper taken, the other retried after 8, 16, 32
 // ... batches while it stays dearer, and taken again once it is cheaper; sizes kept apart.
 #include <gtest/gtest.h>
 
 #include <vector>
 
-#include "tuning/schedule_choice.hpp"
+#include "engine/schedule_choice.hpp"
 
 namespace fopid {
 namespace {

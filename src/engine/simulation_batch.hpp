@@ -1,5 +1,5 @@
 #pragma once
-// TuningProblem's batch as work items: every (group of up to kSimulationLanes candidates,
+// A batch of candidates on the nominal plant as work items (TuningProblem's evaluate): every (group of up to kSimulationLanes candidates,
 // scenario) pair is one item, which runs simulate_batch on its lanes and writes its candidates'
 // results by index. A worker rebuilds the same batch from the candidates' parameters (the kind,
 // BatchKind::nominal, then 5 numbers a candidate: description()), and an item's results travel
@@ -8,8 +8,8 @@
 #include <span>
 #include <vector>
 
+#include "fopid/engine/work_batch.hpp"
 #include "fopid/sim/simulate.hpp"
-#include "fopid/tuning/work_batch.hpp"
 
 namespace fopid {
 
