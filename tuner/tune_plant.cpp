@@ -3,8 +3,10 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <sstream>
 
 #include "commands.hpp"
+#include "optimizer_list.hpp"
 #include "output_plan.hpp"
 #include "stop_signal.hpp"
 #include "fopid/analysis/plant_loop.hpp"
@@ -25,8 +27,84 @@ const std::vector<std::string>& plant_tune_flags() {
   static const std::vector<std::string> flags = {
       "--plant",  "--task",   "--horizon", "--sample-time", "--derivative-filter", "--controller", "--criterion",
       "--error-cap", "--budget", "--optimizer", "--seed", "--threads", "--out", "--bounds", "--fix",
-      "--population", "--quiet", "--max-sensitivity"};
+      "--population", "--quiet", "--max-sensitivity", "--require-stable", "--min-phase-margin", "--uncertainty",
+      "--samples", "--risk", "--draw-seed", "--validate", "--initial", "--markdown"};
   return flags;
+}
+
+std::string flag_list() {
+  std::string out;
+  for (const std::string& flag : plant_tune_flags()) out += (out.empty() ? "" : ", ") + flag;
+  return out;
+}
+
+// The constraints of --max-sensitivity, --require-stable and --min-phase-margin.
+PlantConstraints plant_constraints(const TuneCommand& command) {
+  PlantConstraints c;
+  if (command.max_sensitivity_option->count() > 0) c.max_sensitivity = command.max_sensitivity;
+  c.require_stable = command.require_stable;
+  if (command.min_phase_margin_option->count() > 0) c.min_phase_margin_deg = command.min_phase_margin_deg;
+  return c;
+}
+
+// --uncertainty with its --samples, --risk, --draw-seed and --validate; none without it (then
+// each of those given is refused, as for the robot).
+std::optional<PlantRobustSettings> plant_robust(const TuneCommand& command, const SisoScenario& nominal) {
+  const std::string& text = command.model.uncertainty;
+  if (text.empty() || text == "none") {
+    command.robust.settings(std::nullopt);  // refuses a robust flag given without --uncertainty
+    return std::nullopt;
+  }
+  PlantRobustSettings r;
+  r.uncertainty = parse_plant_uncertainty(text, nominal.plant.transfer, "--uncertainty");
+  const CLI::App& app = *command.plant.command;
+  r.grid.horizon_s = app.get_option("--horizon")->count() > 0
+                         ? command.plant.horizon_s
+                         : kDefaultHorizonTimeScales * plant_time_scale_s(nominal.plant.transfer);
+  if (app.get_option("--sample-time")->count() > 0) r.grid.sample_time_s = command.plant.sample_time_s;
+  r.samples = command.robust.samples;
+  r.risk = parse_risk(command.robust.risk, "--risk");
+  r.validation_draws = command.robust.validate;
+  const bool seeded = command.robust.draw_seed_option != nullptr && command.robust.draw_seed_option->count() > 0;
+  r.draw_seed = seeded ? command.robust.draw_seed : command.seed;
+  r.validate();
+  return r;
+}
+
+// The result's "robust": the settings, the optimum's training draw costs (its cost is their risk)
+// and its held-out validation with the worst draw's plant and grid.
+nlohmann::json robust_json(const PlantTuningProblem& problem, const ParameterVector& best, const PlantValidation& v,
+                           const SisoPlant& nominal) {
+  const PlantRobustSettings& r = *problem.robust();
+  nlohmann::json j = r.to_json();
+  j["training_costs"] = problem.training_costs(best);
+  nlohmann::json validation = {{"draws", v.costs.size()},
+                               {"mean", v.summary.mean},
+                               {"p50", v.summary.p50},
+                               {"p90", v.summary.p90},
+                               {"cvar90", v.summary.cvar90},
+                               {"worst", v.summary.worst},
+                               {"diverged_fraction", v.diverged_fraction},
+                               {"costs", v.costs}};
+  if (!v.costs.empty()) {
+    const DrawKey key{r.draw_seed, DrawStream::validation, v.worst_draw};
+    const PlantDraw draw = draw_plant(r.uncertainty, nominal.transfer, key);
+    SisoPlant plant = nominal;
+    plant.transfer = draw.transfer;
+    const SisoTiming timing = drawn_siso_timing(draw.transfer, r.grid);
+    nlohmann::json factors = nlohmann::json::object();
+    for (std::size_t k = 0; k < draw.factors.size(); ++k) factors[r.uncertainty.parameters[k].name] = draw.factors[k];
+    validation["worst_draw"] = {{"index", v.worst_draw},
+                                {"cost", v.costs[v.worst_draw]},
+                                {"factors", factors},
+                                {"plant", siso_plant_to_json(plant)},
+                                {"sample_time_s", timing.sample_time_s},
+                                {"steps", timing.steps}};
+  } else {
+    validation["worst_draw"] = nullptr;
+  }
+  j["validation"] = validation;
+  return j;
 }
 
 class StopObserver final : public RunObserver {
@@ -57,6 +135,48 @@ std::vector<std::string> bounds_hit(const ParameterVector& best, const Bounds& b
   return out;
 }
 
+// Each run's one-line report; with several, the one whose optimum is the result marked.
+std::string runs_text(const std::vector<RunResult>& results, std::size_t best_run) {
+  std::string out;
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    out += results[i].brief_report() + (results.size() > 1 && i == best_run ? "   <- the best: the result" : "") + "\n";
+  }
+  return out;
+}
+
+// "--max-sensitivity 1.4, --require-stable, --min-phase-margin 45".
+std::string constraints_text(const PlantConstraints& c) {
+  std::string out;
+  const auto add = [&](const std::string& item) { out += (out.empty() ? "" : ", ") + item; };
+  const auto text = [](double x) {
+    std::ostringstream s;
+    s << x;
+    return s.str();
+  };
+  if (c.max_sensitivity) add("--max-sensitivity " + text(*c.max_sensitivity) + " with a stable loop");
+  if (c.require_stable) add("--require-stable");
+  if (c.min_phase_margin_deg) add("--min-phase-margin " + text(*c.min_phase_margin_deg));
+  return out;
+}
+
+// The held-out summary where the user looks, with what it cannot promise.
+std::string held_out_lines(const PlantRobustSettings& r, const PlantValidation& v) {
+  std::ostringstream out;
+  out << "\nRobust: " << r.risk.to_string() << " over " << r.samples << " training draws of --uncertainty "
+      << r.uncertainty.to_string() << " (draw seed " << r.draw_seed << "); the table above is the nominal plant.\n";
+  if (v.costs.empty()) {
+    out << "Held-out: none (--validate 0): the gains were not checked on draws the search did not see.\n";
+    return out.str();
+  }
+  out << "Held-out (" << v.costs.size() << " draws): mean " << v.summary.mean << ", p90 " << v.summary.p90
+      << ", CVaR90 " << v.summary.cvar90 << ", worst " << v.summary.worst << " (draw " << v.worst_draw << ")\n";
+  if (v.diverged_fraction > 0) {
+    out << "Warning: the loop diverged on " << 100 * v.diverged_fraction
+        << " % of the held-out draws: these gains do not hold the plant over the whole --uncertainty set.\n";
+  }
+  return out.str();
+}
+
 }  // namespace
 
 int run_tune_plant(const TuneCommand& command, const std::string& command_line) {
@@ -66,9 +186,7 @@ int run_tune_plant(const TuneCommand& command, const std::string& command_line) 
     if (option->count() > 0 && option->get_name().rfind("--", 0) == 0 &&
         std::find(allowed.begin(), allowed.end(), option->get_name()) == allowed.end()) {
       throw InputError(option->get_name() + " = \"" + option->as<std::string>() +
-                       "\": not used with --plant (tune --plant takes --task, --horizon, --sample-time, --controller, "
-                       "--derivative-filter, --criterion, --error-cap, --budget, --optimizer, --seed, --threads, --out, "
-                       "--bounds, --fix, --population, --quiet, --max-sensitivity); leave it out");
+                       "\": not used with --plant (tune --plant takes " + flag_list() + "); leave it out");
     }
   }
   const std::vector<SisoScenario> scenarios = command.plant.scenarios();
@@ -80,23 +198,49 @@ int run_tune_plant(const TuneCommand& command, const std::string& command_line) 
   run.budget = command.budget;
   run.seed = command.seed;
   run.population = command.population;
+  if (command.plant.command->get_option("--initial")->count() > 0) {
+    run.initial = parse_siso_controller(command.initial, options.controller, "--initial").gains;
+  }
   run.validate();
-  const std::unique_ptr<Optimizer> optimizer = make_optimizer(command.optimizer, "--optimizer");
+  // Every optimiser of the list runs the whole budget from the same seed and start; the best of
+  // their optima (the first of equal ones) is the result.
+  std::vector<std::unique_ptr<Optimizer>> optimizers;
+  for (const std::string& name : optimizer_list(command.optimizer, {{"all", optimizer_names()}})) {
+    optimizers.push_back(make_optimizer(name, "--optimizer"));
+  }
   const int threads = resolve_thread_count(command.threads, "--threads");
-  std::optional<double> max_sensitivity;
-  if (command.max_sensitivity_option->count() > 0) max_sensitivity = command.max_sensitivity;
-  PlantTuningProblem problem(scenarios, options, bounds, run.budget, threads, max_sensitivity);
+  const PlantConstraints constraints = plant_constraints(command);
+  PlantTuningProblem problem(scenarios, options, bounds, run.budget, threads, constraints,
+                             plant_robust(command, scenarios.front()));
   OutputPlan outputs;
   outputs.file("--out", command.out_file);
+  if (!command.markdown_file.empty()) outputs.file("--markdown", command.markdown_file);
   outputs.input("--plant", command.plant.plant);
   outputs.check();
 
   const StopOnSignal stop;
   StopObserver observer(stop);
-  const RunResult result = optimizer->run(problem, run, &observer);
-  if (stop.requested()) {
-    std::cerr << "fopid_tune: interrupted; nothing written\n";
-    return kInterruptedStatus;
+  std::vector<RunResult> results;
+  for (const std::unique_ptr<Optimizer>& optimizer : optimizers) {
+    problem.reset(run.budget);
+    results.push_back(optimizer->run(problem, run, &observer));
+    if (stop.requested()) {
+      std::cerr << "fopid_tune: interrupted; nothing written\n";
+      return kInterruptedStatus;
+    }
+  }
+  std::size_t best_run = 0;
+  for (std::size_t i = 1; i < results.size(); ++i) {
+    if (results[i].best_cost < results[best_run].best_cost) best_run = i;
+  }
+  const RunResult& result = results[best_run];
+  std::optional<PlantValidation> validation;
+  if (problem.robust()) {
+    validation = problem.validate(result.best_point, [&](std::size_t, std::size_t) { return !stop.requested(); });
+    if (stop.requested()) {
+      std::cerr << "fopid_tune: interrupted; nothing written\n";
+      return kInterruptedStatus;
+    }
   }
   const SisoController best{options.controller, result.best_point};
   const std::vector<SisoResult> runs = problem.simulate(result.best_point);
@@ -115,28 +259,41 @@ int run_tune_plant(const TuneCommand& command, const std::string& command_line) 
   j["command"] = command_line;
   j["threads"] = threads;
   j["bounds"] = {{"lower", named(bounds.lower, form)}, {"upper", named(bounds.upper, form)}};
-  j["max_sensitivity"] = max_sensitivity ? nlohmann::json(*max_sensitivity) : nlohmann::json();
+  j["max_sensitivity"] = constraints.max_sensitivity ? nlohmann::json(*constraints.max_sensitivity) : nlohmann::json();
+  j["require_stable"] = constraints.require_stable;
+  j["min_phase_margin_deg"] =
+      constraints.min_phase_margin_deg ? nlohmann::json(*constraints.min_phase_margin_deg) : nlohmann::json();
+  j["robust"] = validation ? robust_json(problem, result.best_point, *validation, scenarios.front().plant) : nlohmann::json();
   j["feasible"] = feasible;
   j["bounds_hit"] = hit;
   j["margins"] = plant_loop_analysis_to_json(loop);
-  j["runs"] = nlohmann::json::array({{{"optimizer", result.optimizer},
-                                      {"seed", run.seed},
-                                      {"budget", run.budget},
-                                      {"evaluations", result.evaluations},
-                                      {"best_cost", result.best_cost},
-                                      {"stop_reason", std::string(to_string(result.stop_reason))},
-                                      {"wall_seconds", result.wall_seconds}}});
-  write_output(command.out_file, j.dump(2) + "\n", "--out");
-  if (command.quiet || outputs.uses_standard_output()) return 0;
-  std::cout << "Plant: " << plant_label(scenarios.front().plant) << "\n"
-            << result.brief_report() << "\n\n"
-            << siso_metrics_table(best, options, task_runs) << "\n"
-            << plant_loop_table(best, loop);
-  if (!feasible) {
-    std::cout << "Warning: no candidate met --max-sensitivity " << *max_sensitivity
-              << " (with a stable loop): these gains break it; widen --bounds or raise the budget.\n";
+  j["best_run"] = best_run;
+  j["runs"] = nlohmann::json::array();
+  for (const RunResult& r : results) {
+    j["runs"].push_back({{"optimizer", r.optimizer},
+                         {"seed", run.seed},
+                         {"budget", run.budget},
+                         {"evaluations", r.evaluations},
+                         {"best_cost", r.best_cost},
+                         {"gains", named(r.best_point, form)},
+                         {"stop_reason", std::string(to_string(r.stop_reason))},
+                         {"wall_seconds", r.wall_seconds}});
   }
-  for (const std::string& h : hit) std::cout << "Warning: " << h << " (the optimum may lie outside the box: --bounds).\n";
+  // The tables and what the gains cannot do: the terminal's text, and --markdown's.
+  std::string tables = siso_metrics_table(best, options, task_runs) + "\n" + plant_loop_table(best, loop);
+  if (validation) tables += held_out_lines(*problem.robust(), *validation);
+  if (!feasible) {
+    tables += "Warning: no candidate met the constraints (" + constraints_text(constraints) +
+              "): these gains break them; widen --bounds or raise the budget.\n";
+  }
+  for (const std::string& h : hit) tables += "Warning: " + h + " (the optimum may lie outside the box: --bounds).\n";
+  const std::string plant_line = "Plant: " + plant_label(scenarios.front().plant) + "\n";
+  write_output(command.out_file, j.dump(2) + "\n", "--out");
+  if (!command.markdown_file.empty()) {
+    write_output(command.markdown_file, "# " + command_line + "\n\n" + plant_line + "\n" + tables, "--markdown");
+  }
+  if (command.quiet || outputs.uses_standard_output()) return 0;
+  std::cout << plant_line << runs_text(results, best_run) << "\n" << tables;
   return 0;
 }
 

@@ -5,6 +5,8 @@
 
 #include "fopid/analysis/plant_loop.hpp"
 #include "fopid/sim/simulate.hpp"
+#include "fopid/tuning/stability_constraints.hpp"
+#include "fopid/tuning/validation.hpp"
 #include "fopid/support/errors.hpp"
 #include "support/text.hpp"
 #include "tuning/parallel_for.hpp"
@@ -14,6 +16,7 @@ namespace fopid {
 namespace {
 
 constexpr double kInfeasibleViolation = 1000.0;
+constexpr double kUnstablePhaseMargin = 180.0;
 // The constraint's sweep: a quarter of analyze's base grid (the grid is refined wherever the phase
 // of L or 1 + L moves fast, and each peak of |S| by golden-section search, so Ms keeps its digits;
 // the tuning test checks it against analyze's).
@@ -102,18 +105,57 @@ Bounds plant_bounds(Bounds bounds, SisoControllerForm form, const std::string& t
   return bounds;
 }
 
+void PlantConstraints::validate() const {
+  if (max_sensitivity && !(*max_sensitivity > 1.0 && *max_sensitivity <= kMaxSensitivityLimit)) {
+    throw InputError("StabilityConstraints::max_sensitivity = " + format_double(*max_sensitivity) + ": must be in (1, " +
+                     format_double(kMaxSensitivityLimit) + "]");
+  }
+  if (min_phase_margin_deg && !(*min_phase_margin_deg > 0.0 && *min_phase_margin_deg <= kMaxPhaseMarginDeg)) {
+    throw InputError("StabilityConstraints::min_phase_margin_deg = " + format_double(*min_phase_margin_deg) +
+                     ": must be in (0, " + format_double(kMaxPhaseMarginDeg) + "] degrees");
+  }
+}
+
+double plant_constraint_violation(const PlantConstraints& constraints, const LoopMargins& m) {
+  const bool stable = m.nyquist.stable;
+  double violation = 0.0;
+  if ((constraints.require_stable || constraints.max_sensitivity) && !stable) violation += kInfeasibleViolation;
+  if (constraints.max_sensitivity && stable) {
+    violation += std::isfinite(m.max_sensitivity) ? std::max(0.0, m.max_sensitivity / *constraints.max_sensitivity - 1.0)
+                                                  : kInfeasibleViolation;
+  }
+  if (constraints.min_phase_margin_deg) {
+    double g = *constraints.min_phase_margin_deg - m.phase_margin_deg.value_or(-180.0);
+    if (!stable) g = std::max(g, 0.0) + kUnstablePhaseMargin;
+    violation += std::max(g, 0.0);
+  }
+  return violation;
+}
+
 PlantTuningProblem::PlantTuningProblem(const std::vector<SisoScenario>& scenarios, SisoOptions options, Bounds bounds,
-                                       std::int64_t budget, int threads, std::optional<double> max_sensitivity)
-    : Problem(bounds, budget), options_(options), threads_(threads), max_sensitivity_(max_sensitivity) {
+                                       std::int64_t budget, int threads, PlantConstraints constraints,
+                                       std::optional<PlantRobustSettings> robust)
+    : Problem(bounds, budget), options_(options), threads_(threads), constraints_(constraints), robust_(std::move(robust)) {
   options_.validate();
   options_.record_trace = false;
   if (threads < 1) throw InputError("TuningProblem::threads = " + std::to_string(threads) + ": must be >= 1");
-  if (max_sensitivity && !(*max_sensitivity > 1.0 && *max_sensitivity <= 1000.0)) {
-    throw InputError("StabilityConstraints::max_sensitivity = " + format_double(*max_sensitivity) + ": must be in (1, 1000]");
-  }
+  constraints_.validate();
   for (const SisoScenario& s : scenarios) {
     scenarios_.emplace_back(s);
     ceiling_ += largest_cost(options_.criterion, options_.error_cap, s.timing.horizon_s());
+  }
+  if (!robust_) return;
+  robust_->validate();
+  ceiling_ = 0.0;
+  for (std::int64_t d = 0; d < robust_->samples; ++d) {
+    const DrawKey key{robust_->draw_seed, DrawStream::training, static_cast<std::uint64_t>(d)};
+    double draw_ceiling = 0.0;
+    std::vector<CompiledSisoScenario>& tasks = training_.emplace_back();
+    for (const SisoScenario& s : draw_siso_scenarios(scenarios, robust_->uncertainty, key, robust_->grid)) {
+      draw_ceiling += largest_cost(options_.criterion, options_.error_cap, s.timing.horizon_s());
+      tasks.emplace_back(s);
+    }
+    ceiling_ = std::max(ceiling_, draw_ceiling);
   }
 }
 
@@ -123,32 +165,78 @@ std::vector<SisoResult> PlantTuningProblem::simulate(const ParameterVector& gain
   return out;
 }
 
+std::pair<double, bool> PlantTuningProblem::draw_cost(const std::vector<CompiledSisoScenario>& scenarios,
+                                                      const ParameterVector& gains) const {
+  double cost = 0.0;
+  bool diverged = false;
+  for (const CompiledSisoScenario& s : scenarios) {
+    const SisoResult r = simulate_siso(s, gains, options_);
+    cost += r.cost;
+    diverged = diverged || r.metrics.diverged;
+  }
+  return {cost, diverged};
+}
+
+std::vector<double> PlantTuningProblem::training_costs(const ParameterVector& gains) const {
+  std::vector<double> out;
+  for (const auto& draw : training_) out.push_back(draw_cost(draw, gains).first);
+  return out;
+}
+
+PlantValidation PlantTuningProblem::validate(const ParameterVector& gains,
+                                             const std::function<bool(std::size_t, std::size_t)>& progress) const {
+  const auto total = static_cast<std::size_t>(robust_->validation_draws);
+  std::vector<SisoScenario> nominal;
+  for (const CompiledSisoScenario& s : scenarios_) nominal.push_back(s.scenario());
+  std::vector<double> costs;
+  std::vector<char> diverged;
+  for (std::size_t first = 0; first < total; first += kValidationChunkDraws) {
+    if (progress && !progress(first, total)) break;
+    const std::size_t count = std::min(kValidationChunkDraws, total - first);
+    costs.resize(first + count);
+    diverged.resize(first + count);
+    parallel_for(count, threads_, [&](std::size_t i) {
+      const DrawKey key{robust_->draw_seed, DrawStream::validation, first + i};
+      std::vector<CompiledSisoScenario> tasks;
+      for (const SisoScenario& s : draw_siso_scenarios(nominal, robust_->uncertainty, key, robust_->grid)) {
+        tasks.emplace_back(s);
+      }
+      const auto [cost, broke] = draw_cost(tasks, gains);
+      costs[first + i] = cost;
+      diverged[first + i] = broke ? 1 : 0;
+    });
+  }
+  if (progress) progress(costs.size(), total);
+  return summarize_plant_validation(std::move(costs), std::move(diverged));
+}
+
 void PlantTuningProblem::evaluate_batch(std::span<const ParameterVector> points, std::span<double> costs) {
   const std::size_t groups = (points.size() + kSimulationLanes - 1) / kSimulationLanes;
-  parallel_for(groups, threads_, [&](std::size_t g) {
+  const std::size_t draws = robust_ ? training_.size() : 1;
+  // draw_costs[p · draws + d]: point p's cost on draw d (the nominal plant when not robust).
+  std::vector<double> draw_costs(points.size() * draws, 0.0);
+  parallel_for(groups * draws, threads_, [&](std::size_t item) {
+    const std::size_t g = item / draws, d = item % draws;
     const std::size_t first = g * kSimulationLanes, count = std::min(kSimulationLanes, points.size() - first);
     const auto group = points.subspan(first, count);
     std::vector<SisoResult> results(count);
-    for (std::size_t i = 0; i < count; ++i) costs[first + i] = 0.0;
-    for (const CompiledSisoScenario& s : scenarios_) {
+    for (const CompiledSisoScenario& s : robust_ ? training_[d] : scenarios_) {
       simulate_siso_batch(s, group, options_, results);
-      for (std::size_t i = 0; i < count; ++i) costs[first + i] += results[i].cost;
+      for (std::size_t i = 0; i < count; ++i) draw_costs[(first + i) * draws + d] += results[i].cost;
     }
-    if (!max_sensitivity_) return;
-    for (std::size_t i = 0; i < count; ++i) {
-      const SisoController controller{options_.controller, group[i]};
-      const PlantLoopAnalysis loop = analyze_plant_loop(controller, scenarios_.front().scenario().plant.transfer,
-                                                        scenarios_.front().sample_time_s(), /*with_discrete=*/false,
-                                                        kConstraintPointsPerDecade);
-      const LoopMargins& m = loop.continuous;
-      double violation = 0.0;
-      if (!m.nyquist.stable || !std::isfinite(m.max_sensitivity)) {
-        violation = kInfeasibleViolation;
-      } else {
-        violation = std::max(0.0, m.max_sensitivity / *max_sensitivity_ - 1.0);
-      }
-      if (violation > 0.0) costs[first + i] = ceiling_ + 1.0 + violation;
-    }
+  });
+  for (std::size_t p = 0; p < points.size(); ++p) {
+    const std::span<const double> of_point(draw_costs.data() + p * draws, draws);
+    costs[p] = robust_ ? robust_->risk.of(of_point) : of_point[0];
+  }
+  if (!constraints_.any()) return;
+  parallel_for(points.size(), threads_, [&](std::size_t p) {
+    const SisoController controller{options_.controller, points[p]};
+    const PlantLoopAnalysis loop = analyze_plant_loop(controller, scenarios_.front().scenario().plant.transfer,
+                                                      scenarios_.front().sample_time_s(), /*with_discrete=*/false,
+                                                      kConstraintPointsPerDecade);
+    const double violation = plant_constraint_violation(constraints_, loop.continuous);
+    if (violation > 0.0) costs[p] = ceiling_ + 1.0 + violation;
   });
 }
 

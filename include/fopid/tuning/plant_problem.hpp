@@ -4,25 +4,38 @@
 // lock-step batches of kSimulationLanes on `threads` threads; every batch is the same IEEE
 // operations whatever the thread count, so a run is bit for bit the same on any number of threads.
 //
-// With a largest sensitivity, a candidate is feasible when the continuous loop C(jω)G(jω) is
-// Nyquist-stable with its stability decided and Ms <= max_sensitivity (analysis/plant_loop, on a
-// base grid of 25 points a decade); an
-// infeasible one is charged, as the robot's constraints are (stability_constraints.hpp),
-//     ceiling + 1 + violation,   violation = max(0, Ms / max Ms − 1), 1000 if Ms is infinite or
-//                                the loop not stable,
-// `ceiling` the sum over the tasks of the largest cost a run can have (|e| = error cap at every
-// sample), so every infeasible candidate ranks after every feasible one.
+// The constraints (PlantConstraints) are of the continuous loop C(jω)G(jω) of the nominal plant,
+// exact, dead time included (analysis/plant_loop, on a base grid of 25 points a decade). A
+// candidate that breaks one is charged, as the robot's constraints are (stability_constraints.hpp),
+//     ceiling + 1 + violation,   violation = the sum of
+//       stable (--require-stable or --max-sensitivity): 1000 if the loop is not Nyquist-stable
+//                              with its stability decided;
+//       Ms: max(0, Ms / max Ms − 1) for a stable loop, 1000 if Ms is infinite;
+//       phase margin: max(0, min PM − PM) degrees, PM = −180 without a gain crossover, plus 180
+//                              if the loop is not stable;
+// `ceiling` the largest cost a candidate can have (the sum over the tasks of the largest cost a
+// run can have, |e| = error cap at every sample; the largest over the draws when robust), so every
+// infeasible candidate ranks after every feasible one.
+//
+// Robust (PlantRobustSettings): a candidate's cost is the risk of its costs on the M training
+// draws of the plant; the constraints stay those of the nominal plant. Batches run as items of
+// (a group of kSimulationLanes candidates, one draw) on the threads, each draw's costs summed over
+// its tasks in task order and the risk taken in draw order: the same bits on any thread count.
 //
 // The box (plant_default_bounds): with g = |G(j/τ)| (the plant's gain at its time scale τ,
 // sim/siso_scenario.hpp) — fopid: Kp in [0, 10/g], Ki in [0, 10/(g τ)], Kd in [0, 10 τ/g], a and b
 // in [0.5, 1.5]; fopid_series: Kp in [0, 10/g], Ti in [τ/100, 10 τ], Td in [0, 10 τ], nu in
 // [0.5, 1.5], N in [1, 100]. The user's box replaces any of these, of any sign the form allows.
+#include <functional>
 #include <optional>
+#include <utility>
 #include <string>
 #include <vector>
 
+#include "fopid/analysis/loop_margins.hpp"
 #include "fopid/control/siso_controller.hpp"
 #include "fopid/sim/siso_simulate.hpp"
+#include "fopid/tuning/plant_robust.hpp"
 #include "fopid/tuning/problem.hpp"
 
 namespace fopid {
@@ -35,25 +48,52 @@ Bounds plant_default_bounds(const TransferFunction& plant, SisoControllerForm fo
 // (PlantTuning::bounds, PlantTuning::fixed) and the parameter.
 Bounds plant_bounds(Bounds bounds, SisoControllerForm form, const std::string& text, const std::string& fixed);
 
+// What a feasible candidate's nominal loop must meet (none given: every candidate is feasible).
+struct PlantConstraints {
+  std::optional<double> max_sensitivity;       // --max-sensitivity, in (1, 1000]
+  bool require_stable = false;                 // --require-stable
+  std::optional<double> min_phase_margin_deg;  // --min-phase-margin, in (0, 90] degrees
+  bool any() const { return max_sensitivity || require_stable || min_phase_margin_deg; }
+  // Throws InputError "StabilityConstraints::max_sensitivity = 0.5: must be in (1, 1000]".
+  void validate() const;
+};
+
+// The constraints' violation for the margins of a loop (0: met).
+double plant_constraint_violation(const PlantConstraints& constraints, const LoopMargins& margins);
+
 class PlantTuningProblem : public Problem {
  public:
-  // Throws InputError for bad scenarios, options, threads (>= 1) or a max_sensitivity outside
-  // (1, 1000].
+  // Throws InputError for bad scenarios, options, threads (>= 1), constraints or robust settings
+  // (and a training draw that breaks the plant's rules).
   PlantTuningProblem(const std::vector<SisoScenario>& scenarios, SisoOptions options, Bounds bounds,
-                     std::int64_t budget, int threads, std::optional<double> max_sensitivity);
+                     std::int64_t budget, int threads, PlantConstraints constraints,
+                     std::optional<PlantRobustSettings> robust = std::nullopt);
 
-  // The tasks' runs of one candidate (metrics of the best point, for the result).
+  // The tasks' runs of one candidate on the nominal plant (metrics of the best point, for the result).
   std::vector<SisoResult> simulate(const ParameterVector& gains) const;
   double ceiling() const { return ceiling_; }
+  const std::optional<PlantRobustSettings>& robust() const { return robust_; }
+  // Robust only: the candidate's cost on each training draw (its cost is robust()->risk of them).
+  std::vector<double> training_costs(const ParameterVector& gains) const;
+  // Robust only: the gains on held-out draws 0 … robust()->validation_draws − 1, in chunks of
+  // kValidationChunkDraws on the problem's threads (the numbers do not depend on either); uncounted.
+  // `progress(done, total)` before each chunk; false stops there (the draws scored so far kept).
+  PlantValidation validate(const ParameterVector& gains,
+                           const std::function<bool(std::size_t, std::size_t)>& progress = {}) const;
 
  protected:
   void evaluate_batch(std::span<const ParameterVector> points, std::span<double> costs) override;
 
  private:
-  std::vector<CompiledSisoScenario> scenarios_;
+  // Each task's cost of `gains` on draw `scenarios` summed in task order, and whether some diverged.
+  std::pair<double, bool> draw_cost(const std::vector<CompiledSisoScenario>& scenarios, const ParameterVector& gains) const;
+
+  std::vector<CompiledSisoScenario> scenarios_;         // nominal, one a task
+  std::vector<std::vector<CompiledSisoScenario>> training_;  // robust: draw d's tasks
   SisoOptions options_;
   int threads_;
-  std::optional<double> max_sensitivity_;
+  PlantConstraints constraints_;
+  std::optional<PlantRobustSettings> robust_;
   double ceiling_ = 0.0;
 };
 
