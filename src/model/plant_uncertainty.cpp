@@ -51,6 +51,8 @@ void apply(TransferFunction& g, const std::string& name, double factor) {
   }
 }
 
+std::string terms(std::size_t n) { return std::to_string(n) + (n == 1 ? " term" : " terms"); }
+
 // Why `name` is not a parameter of `plant`; empty if it is.
 std::string name_error(const std::string& name, const TransferFunction& plant) {
   if (name == "K") return "";
@@ -59,10 +61,10 @@ std::string name_error(const std::string& name, const TransferFunction& plant) {
     return lag_term(plant) ? "" : "T and alpha name the lag T s^alpha + c of a two-term denominator, which this plant has not";
   }
   if (const auto i = term_index(name, 'a')) {
-    return *i < plant.denominator.size() ? "" : "the denominator has " + std::to_string(plant.denominator.size()) + " terms (a0 …)";
+    return *i < plant.denominator.size() ? "" : "the denominator has " + terms(plant.denominator.size()) + " (a0 …)";
   }
   if (const auto j = term_index(name, 'b')) {
-    return *j < plant.numerator.size() ? "" : "the numerator has " + std::to_string(plant.numerator.size()) + " terms (b0 …)";
+    return *j < plant.numerator.size() ? "" : "the numerator has " + terms(plant.numerator.size()) + " (b0 …)";
   }
   return "unknown parameter (expected K, L, T, alpha, a<i> or b<j>)";
 }

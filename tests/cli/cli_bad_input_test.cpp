@@ -694,6 +694,51 @@ const char* const kPlantSimulateFlagCases[][2] = {
 
 INSTANTIATE_TEST_SUITE_P(Catalogue, PlantSimulateFlag, ::testing::ValuesIn(rows<BadInput>(kPlantSimulateFlagCases)));
 
+// ---- tune --plant (issue 23, item 6): robust draws, constraints, optimiser lists, start ----------
+
+class PlantTuneFlag : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(PlantTuneFlag, OneLineExitTwoOutputsUntouched) {
+  TempDir dir;
+  make_fixtures(dir);
+  const std::string command = with_defaults(
+      "tune", {{"--plant", "'exp(-0.5*s)/(s+1)'"}, {"--budget", "8"}, {"--out", "{dir}/t.json"}}, GetParam().arguments);
+  expect_refused(dir, command, GetParam().message);
+}
+
+const char* const kPlantTuneFlagCases[][2] = {
+    {"--uncertainty K=1.5", "--uncertainty K = 1.5: the relative spread must be in (0, 1)"},
+    {"--uncertainty K=0", "--uncertainty K = 0: the relative spread must be in (0, 1)"},
+    {"--uncertainty K=x", "--uncertainty K = \"x\": must be a number"},
+    {"--uncertainty Q=0.1", "--uncertainty Q = \"0.1\": unknown parameter (expected K, L, T, alpha, a<i> or b<j>)"},
+    {"--uncertainty default", "--uncertainty = \"default\": item \"default\": expected NAME=R, a relative spread"},
+    {"--uncertainty K=0.2,,T=0.1", "--uncertainty = \"K=0.2,,T=0.1\": item \"\": expected NAME=R"},
+    {"--plant '1/(s+1)^3' --uncertainty T=0.1", "--uncertainty T = \"0.1\": T and alpha name the lag T s^alpha + c of a two-term denominator"},
+    {"--plant '1/(s+1)' --uncertainty L=0.1", "--uncertainty L = \"0.1\": the plant has no dead time to vary"},
+    {"--uncertainty a5=0.1", "--uncertainty a5 = \"0.1\": the denominator has 2 terms (a0 …)"},
+    {"--uncertainty b1=0.1", "--uncertainty b1 = \"0.1\": the numerator has 1 term (b0 …)"},
+    {"--uncertainty K=0.2,b0=0.1", "--uncertainty b0 = 0.1: varies the same coefficient as K; name each coefficient once"},
+    {"--uncertainty T=0.2,a0=0.1", "--uncertainty a0 = 0.1: varies the same coefficient as T; name each coefficient once"},
+    {"--uncertainty L=0.1,L=0.2", "--uncertainty L = 0.2: varies the same coefficient as L"},
+    {"--plant '1/(s^3.5+1)' --uncertainty alpha=0.5", "--uncertainty = \"alpha=0.5\": an extreme draw breaks the plant's rules (the drawn plant: denominator[0] exponent = 5.25"},
+    {"--samples 4", "--samples = \"4\": only used with --uncertainty (robust tuning)"},
+    {"--validate 10", "--validate = \"10\": only used with --uncertainty (robust tuning)"},
+    {"--draw-seed 3", "--draw-seed = \"3\": only used with --uncertainty (robust tuning)"},
+    {"--uncertainty K=0.2 --risk cvar:1.5", "--risk = \"cvar:1.5\": Q = 1.5 must be in (0, 1)"},
+    {"--uncertainty K=0.2 --samples 0", "--samples = 0: must be"},
+    {"--uncertainty K=0.2 --validate-gains {dir}/out.json", "--validate-gains = \"{dir}/out.json\": not used with --plant"},
+    {"--min-phase-margin 95", "--min-phase-margin = 95: must be in (0, 90] degrees"},
+    {"--min-phase-margin 0", "--min-phase-margin = 0: must be in (0, 90] degrees"},
+    {"--initial Kp=1", "--initial = \"Kp=1\": Ki is missing (give all of Kp, Ki, Kd, a, b)"},
+    {"--initial Ti=1,Kp=1,Kd=0,a=1,b=1", "--initial: Ti is a gain of fopid_series, not of fopid"},
+    {"--optimizer ea,foo", "--optimizer = \"foo\": unknown optimiser"},
+    {"--markdown ''", "--markdown = \"\": must not be empty"},
+    {"--checkpoint {dir}/c.json", "--checkpoint = \"{dir}/c.json\": not used with --plant"},
+    {"--objectives iae,effort", "--objectives = \"iae,effort\": not used with --plant"},
+};
+
+INSTANTIATE_TEST_SUITE_P(Catalogue, PlantTuneFlag, ::testing::ValuesIn(rows<BadInput>(kPlantTuneFlagCases)));
+
 // Without --plant, --gains has the robot's default; a plant's flag or form is refused.
 TEST(PlantSimulateFlag, APlantsFlagWithoutPlantIsRefused) {
   TempDir dir;

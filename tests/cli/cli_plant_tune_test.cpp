@@ -5,7 +5,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <complex>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -88,11 +91,124 @@ TEST(CliPlantTune, AFopidOnTheFluidTankInABoxWithNegativeGains) {
   }
 }
 
+// The ultimate gain of e^{−s}/(s + 1) under P control, from the phase condition atan ω + ω = π
+// (bisection) and Kc = 1/|G(jω)| = √(1 + ω²).
+double ultimate_gain_of_the_unit_fopdt() {
+  double low = 1.0, high = 3.0;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = (low + high) / 2;
+    (std::atan(mid) + mid < M_PI ? low : high) = mid;
+  }
+  return std::sqrt(1 + low * low);
+}
+
+const std::string kFopdtP =
+    "tune --plant 'exp(-1*s)/(s+1)' --horizon 1.5 --fix Ki=0,Kd=0,a=1,b=1 --budget 60 --seed 1 --quiet ";
+
+TEST(CliPlantTune, RequireStableRejectsTheLoopsAboveTheUltimateGain) {
+  TempDir dir;
+  const double kc = ultimate_gain_of_the_unit_fopdt();  // 2.2618
+  ASSERT_NEAR(kc, 2.2618, 1e-4);
+  // Over 1.5 s the least IAE is at the top of the box, an unstable loop; the constraint moves the
+  // optimum to just below Kc.
+  ASSERT_EQ(run_cli(kFopdtP + "--bounds Kp=1:3 --out " + dir.file("free.json")).exit_code, 0);
+  const nlohmann::json free = nlohmann::json::parse(read_file(dir.file("free.json")));
+  EXPECT_GT(free["gains"]["Kp"].get<double>(), kc);
+  EXPECT_FALSE(free["margins"]["continuous"]["stable"].get<bool>());
+  ASSERT_EQ(run_cli(kFopdtP + "--bounds Kp=1:3 --require-stable --out " + dir.file("stable.json")).exit_code, 0);
+  const nlohmann::json stable = nlohmann::json::parse(read_file(dir.file("stable.json")));
+  EXPECT_TRUE(stable["feasible"].get<bool>());
+  EXPECT_TRUE(stable["require_stable"].get<bool>());
+  EXPECT_LT(stable["gains"]["Kp"].get<double>(), kc);
+  EXPECT_GT(stable["gains"]["Kp"].get<double>(), 0.98 * kc);  // binding
+  // A box above Kc: every candidate is rejected, and the terminal says so.
+  const auto r = run_cli("tune --plant 'exp(-1*s)/(s+1)' --horizon 1.5 --fix Ki=0,Kd=0,a=1,b=1 --budget 20 "
+                         "--bounds Kp=2.3:3 --require-stable --out " + dir.file("none.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("Warning: no candidate met the constraints (--require-stable)"));
+  const nlohmann::json none = nlohmann::json::parse(read_file(dir.file("none.json")));
+  EXPECT_FALSE(none["feasible"].get<bool>());
+  EXPECT_GT(none["runs"][0]["best_cost"].get<double>(), 1000.0);  // charged above the ceiling
+}
+
+// The phase margin of the PI on 1/(s + 1)^3, from L(jω) = (Kp + Ki/(jω))/(jω + 1)^3 written here:
+// the crossover |L| = 1 by bisection (|L| falls monotonically for these gains), PM = 180° + arg L.
+double pi_lag_phase_margin_deg(double kp, double ki) {
+  const auto loop = [&](double w) {
+    const std::complex<double> s(0, w);
+    return (kp + ki / s) / std::pow(s + 1.0, 3);
+  };
+  double low = 1e-3, high = 10.0;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = std::sqrt(low * high);
+    (std::abs(loop(mid)) > 1 ? low : high) = mid;
+  }
+  return 180.0 + std::arg(loop(low)) * 180.0 / M_PI;
+}
+
+TEST(CliPlantTune, MinPhaseMarginHoldsOnTheExactLoopAndBinds) {
+  TempDir dir;
+  ASSERT_EQ(run_cli(kLagPi + "--min-phase-margin 60 --budget 200 --seed 1 --quiet --out " + dir.file("pm.json")).exit_code, 0);
+  const nlohmann::json r = nlohmann::json::parse(read_file(dir.file("pm.json")));
+  EXPECT_TRUE(r["feasible"].get<bool>());
+  EXPECT_EQ(r["min_phase_margin_deg"].get<double>(), 60.0);
+  const double pm = pi_lag_phase_margin_deg(r["gains"]["Kp"].get<double>(), r["gains"]["Ki"].get<double>());
+  EXPECT_GE(pm, 60.0 - 1e-6);
+  EXPECT_LT(pm, 62.0);  // the least IAE wants less: the constraint binds
+  EXPECT_NEAR(r["margins"]["continuous"]["phase_margin_deg"].get<double>(), pm, 0.01);
+  // A box of loops all under 60°: none meets it.
+  const auto none = run_cli(kLagPi + "--bounds Kp=3:4,Ki=1:2 --min-phase-margin 60 --budget 16 --out " + dir.file("none.json"));
+  ASSERT_EQ(none.exit_code, 0) << none.err;
+  EXPECT_THAT(none.out, HasSubstr("Warning: no candidate met the constraints (--min-phase-margin 60)"));
+  EXPECT_FALSE(nlohmann::json::parse(read_file(dir.file("none.json")))["feasible"].get<bool>());
+}
+
+TEST(CliPlantTune, AnOptimiserListRunsEachOnTheWholeBudgetAndKeepsTheBest) {
+  TempDir dir;
+  ASSERT_EQ(run_cli(kLagPi + "--optimizer ea,random,neldermead --budget 60 --seed 4 --quiet --out " + dir.file("l.json")).exit_code, 0);
+  const nlohmann::json r = nlohmann::json::parse(read_file(dir.file("l.json")));
+  ASSERT_EQ(r["runs"].size(), 3u);
+  std::size_t best = 0;
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(r["runs"][i]["evaluations"].get<int>(), 60);
+    if (r["runs"][i]["best_cost"].get<double>() < r["runs"][best]["best_cost"].get<double>()) best = i;
+  }
+  EXPECT_EQ(r["runs"][0]["optimizer"], "ea");
+  EXPECT_EQ(r["best_run"].get<std::size_t>(), best);
+  EXPECT_EQ(r["gains"], r["runs"][best]["gains"]);
+  EXPECT_EQ(r["total_cost"].get<double>(), r["runs"][best]["best_cost"].get<double>());
+  // Each run is the run of that optimiser alone.
+  ASSERT_EQ(run_cli(kLagPi + "--optimizer random --budget 60 --seed 4 --quiet --out " + dir.file("one.json")).exit_code, 0);
+  EXPECT_EQ(nlohmann::json::parse(read_file(dir.file("one.json")))["runs"][0]["gains"], r["runs"][1]["gains"]);
+}
+
+TEST(CliPlantTune, TheInitialPointIsTheFirstEvaluated) {
+  TempDir dir;
+  ASSERT_EQ(run_cli(kLagPi + "--initial Kp=1.14,Ki=0.454,Kd=0,a=1,b=1 --budget 1 --quiet --out " + dir.file("i.json")).exit_code, 0);
+  const nlohmann::json r = nlohmann::json::parse(read_file(dir.file("i.json")));
+  EXPECT_EQ(r["gains"]["Kp"].get<double>(), 1.14);
+  EXPECT_EQ(r["gains"]["Ki"].get<double>(), 0.454);
+  EXPECT_NEAR(r["total_cost"].get<double>(), 2.50189, 1e-3 * 2.50189);  // plant_model.py's IAE of pidtune's PI
+}
+
+TEST(CliPlantTune, MarkdownHoldsTheTerminalsTables) {
+  TempDir dir;
+  const auto r = run_cli(kLagPi + "--budget 16 --out " + dir.file("m.json") + " --markdown " + dir.file("m.md"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string md = read_file(dir.file("m.md"));
+  EXPECT_THAT(md, HasSubstr("Plant: 1/(s^3+3*s^2+3*s+1)"));
+  EXPECT_THAT(md, HasSubstr("| task | horizon s |"));
+  EXPECT_THAT(md, HasSubstr("| continuous |"));
+  const std::size_t table = md.find("Controller:");
+  ASSERT_NE(table, std::string::npos);
+  EXPECT_THAT(r.out, HasSubstr(md.substr(table)));
+}
+
 TEST(CliPlantTune, BadInputIsRefusedBeforeAnyWork) {
   TempDir dir;
   const std::string out = " --out " + dir.file("r.json");
   EXPECT_TRUE(refused_in_one_line(run_cli(kLagPi + "--scenario circle" + out), "--scenario = \"circle\": not used with --plant"));
-  EXPECT_TRUE(refused_in_one_line(run_cli(kLagPi + "--require-stable" + out), "--require-stable = \"true\": not used with --plant"));
+  EXPECT_TRUE(refused_in_one_line(run_cli(kLagPi + "--checkpoint " + dir.file("c.json") + out), "--checkpoint = \"" + dir.file("c.json") + "\": not used with --plant"));
   EXPECT_TRUE(refused_in_one_line(run_cli(kLagPi + "--bounds Ti=1:2" + out), "--bounds: unknown parameter \"Ti\" of fopid"));
   EXPECT_TRUE(refused_in_one_line(run_cli(kLagPi + "--bounds a=0:1" + out), "--bounds a = 0: must be in (0, 2]"));
   EXPECT_TRUE(refused_in_one_line(run_cli(kLagPi + "--max-sensitivity 1" + out), "--max-sensitivity = 1: must be in (1, 1000]"));
