@@ -142,7 +142,8 @@ void ModelFlags::add_to(CLI::App& command) {
                      "the robot as it will be (plant mismatch, pose noise, torque limit, loop elements): default "
                      "(docs/model.md section 7's set, scenarios/uncertainty.json), an uncertainty .json file, or "
                      "none (the nominal robot, also for gains recorded with a set); not given: the nominal robot, "
-                     "or the set recorded with --gains FILE")
+                     "or the set recorded with --gains FILE; with tune --plant: relative spreads of the plant's "
+                     "parameters, e.g. K=0.2,T=0.2,L=0.1 (docs/plants.md)")
       ->check(not_empty());
 }
 

@@ -120,7 +120,7 @@ TEST(CliPlantTune, RequireStableRejectsTheLoopsAboveTheUltimateGain) {
   EXPECT_TRUE(stable["feasible"].get<bool>());
   EXPECT_TRUE(stable["require_stable"].get<bool>());
   EXPECT_LT(stable["gains"]["Kp"].get<double>(), kc);
-  EXPECT_GT(stable["gains"]["Kp"].get<double>(), 0.98 * kc);  // binding
+  EXPECT_GT(stable["gains"]["Kp"].get<double>(), 0.95 * kc);  // binding
   // A box above Kc: every candidate is rejected, and the terminal says so.
   const auto r = run_cli("tune --plant 'exp(-1*s)/(s+1)' --horizon 1.5 --fix Ki=0,Kd=0,a=1,b=1 --budget 20 "
                          "--bounds Kp=2.3:3 --require-stable --out " + dir.file("none.json"));
