@@ -15,7 +15,9 @@
 #include "fopid/support/version.hpp"
 #include "fopid/tuning/batch_evaluator.hpp"
 #include "fopid/tuning/optimizer_registry.hpp"
+#include "fopid/tuning/plant_pareto_problem.hpp"
 #include "fopid/tuning/plant_problem.hpp"
+#include "fopid/tuning/tracking_effort_problem.hpp"
 
 namespace fopid::cli {
 
@@ -28,7 +30,7 @@ const std::vector<std::string>& plant_tune_flags() {
       "--plant",  "--task",   "--horizon", "--sample-time", "--derivative-filter", "--controller", "--criterion",
       "--error-cap", "--budget", "--optimizer", "--seed", "--threads", "--out", "--bounds", "--fix",
       "--population", "--quiet", "--max-sensitivity", "--require-stable", "--min-phase-margin", "--uncertainty",
-      "--samples", "--risk", "--draw-seed", "--validate", "--initial", "--markdown"};
+      "--samples", "--risk", "--draw-seed", "--validate", "--initial", "--markdown", "--objectives"};
   return flags;
 }
 
@@ -135,6 +137,57 @@ std::vector<std::string> bounds_hit(const ParameterVector& best, const Bounds& b
   return out;
 }
 
+// --objectives with --plant: a criterion then effort; the criterion is the run's (a different
+// --criterion is refused, as for the robot).
+std::optional<TrackingEffortObjectives> plant_objectives(const TuneCommand& command, SisoOptions& options) {
+  if (command.objectives.empty()) return std::nullopt;
+  const TrackingEffortObjectives objectives = parse_objectives(command.objectives, "--objectives");
+  if (command.model.given("--criterion") && objectives.criterion != options.criterion) {
+    throw InputError("--objectives = \"" + command.objectives + "\": its tracking objective " +
+                     std::string(to_string(objectives.criterion)) + " is not --criterion " + command.model.criterion +
+                     " (name the criterion once, in --objectives)");
+  }
+  options.criterion = objectives.criterion;
+  return objectives;
+}
+
+// The result's "pareto": the objectives' names, the front (gains, objectives, the evaluation that
+// found each point) by the first objective, the knee's index and the candidates left out.
+nlohmann::json pareto_json(const PlantParetoProblem& problem, const TrackingEffortObjectives& objectives,
+                           SisoControllerForm form) {
+  const auto& front = problem.archive().points();
+  nlohmann::json points = nlohmann::json::array();
+  const std::vector<std::string> names = objectives.names();
+  for (const ParetoPoint& p : front) {
+    points.push_back({{"gains", named(p.point, form)}, {names[0], p.objectives[0]}, {names[1], p.objectives[1]},
+                      {"evaluation", p.evaluation}});
+  }
+  return {{"objectives", names},
+          {"front", points},
+          {"knee", front.empty() ? nlohmann::json() : nlohmann::json(knee_of(front).index)},
+          {"inadmissible", problem.inadmissible()}};
+}
+
+// The front as a table, the knee marked.
+std::string pareto_table(const PlantParetoProblem& problem, const TrackingEffortObjectives& objectives,
+                         SisoControllerForm form) {
+  const auto& front = problem.archive().points();
+  std::ostringstream out;
+  out << "\nPareto front (" << front.size() << " points, " << problem.inadmissible() << " diverged candidates left out):\n\n| # |";
+  for (const auto name : siso_parameter_names(form)) out << " " << name << " |";
+  const std::vector<std::string> names = objectives.names();
+  out << " " << names[0] << " | " << names[1] << " | knee |\n|---|";
+  for (std::size_t i = 0; i < kParameterCount + 3; ++i) out << "---|";
+  out << "\n";
+  const std::size_t knee = front.empty() ? 0 : knee_of(front).index;
+  for (std::size_t i = 0; i < front.size(); ++i) {
+    out << "| " << i << " |";
+    for (const double g : front[i].point) out << " " << g << " |";
+    out << " " << front[i].objectives[0] << " | " << front[i].objectives[1] << " | " << (i == knee ? "knee" : "") << " |\n";
+  }
+  return out.str();
+}
+
 // Each run's one-line report; with several, the one whose optimum is the result marked.
 std::string runs_text(const std::vector<RunResult>& results, std::size_t best_run) {
   std::string out;
@@ -190,7 +243,8 @@ int run_tune_plant(const TuneCommand& command, const std::string& command_line) 
     }
   }
   const std::vector<SisoScenario> scenarios = command.plant.scenarios();
-  const SisoOptions options = command.plant.options(command.model);
+  SisoOptions options = command.plant.options(command.model);
+  const std::optional<TrackingEffortObjectives> objectives = plant_objectives(command, options);
   const SisoControllerForm form = options.controller.form;
   const Bounds bounds = plant_bounds(plant_default_bounds(scenarios.front().plant.transfer, form), form, command.bounds,
                                      command.fix);
@@ -212,6 +266,14 @@ int run_tune_plant(const TuneCommand& command, const std::string& command_line) 
   const PlantConstraints constraints = plant_constraints(command);
   PlantTuningProblem problem(scenarios, options, bounds, run.budget, threads, constraints,
                              plant_robust(command, scenarios.front()));
+  if (objectives && (constraints.any() || problem.robust() || optimizers.size() > 1)) {
+    throw InputError("--objectives = \"" + command.objectives +
+                     "\": with --plant a Pareto front takes one optimiser and neither constraints nor --uncertainty; "
+                     "leave those out");
+  }
+  std::optional<PlantParetoProblem> pareto;
+  if (objectives) pareto.emplace(problem, run.budget);
+  Problem& searched = pareto ? static_cast<Problem&>(*pareto) : problem;
   OutputPlan outputs;
   outputs.file("--out", command.out_file);
   if (!command.markdown_file.empty()) outputs.file("--markdown", command.markdown_file);
@@ -222,8 +284,8 @@ int run_tune_plant(const TuneCommand& command, const std::string& command_line) 
   StopObserver observer(stop);
   std::vector<RunResult> results;
   for (const std::unique_ptr<Optimizer>& optimizer : optimizers) {
-    problem.reset(run.budget);
-    results.push_back(optimizer->run(problem, run, &observer));
+    searched.reset(run.budget);
+    results.push_back(optimizer->run(searched, run, &observer));
     if (stop.requested()) {
       std::cerr << "fopid_tune: interrupted; nothing written\n";
       return kInterruptedStatus;
@@ -263,6 +325,7 @@ int run_tune_plant(const TuneCommand& command, const std::string& command_line) 
   j["require_stable"] = constraints.require_stable;
   j["min_phase_margin_deg"] =
       constraints.min_phase_margin_deg ? nlohmann::json(*constraints.min_phase_margin_deg) : nlohmann::json();
+  j["pareto"] = pareto ? pareto_json(*pareto, *objectives, form) : nlohmann::json();
   j["robust"] = validation ? robust_json(problem, result.best_point, *validation, scenarios.front().plant) : nlohmann::json();
   j["feasible"] = feasible;
   j["bounds_hit"] = hit;
@@ -281,6 +344,7 @@ int run_tune_plant(const TuneCommand& command, const std::string& command_line) 
   }
   // The tables and what the gains cannot do: the terminal's text, and --markdown's.
   std::string tables = siso_metrics_table(best, options, task_runs) + "\n" + plant_loop_table(best, loop);
+  if (pareto) tables += pareto_table(*pareto, *objectives, form);
   if (validation) tables += held_out_lines(*problem.robust(), *validation);
   if (!feasible) {
     tables += "Warning: no candidate met the constraints (" + constraints_text(constraints) +

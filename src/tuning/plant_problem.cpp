@@ -210,27 +210,52 @@ PlantValidation PlantTuningProblem::validate(const ParameterVector& gains,
   return summarize_plant_validation(std::move(costs), std::move(diverged));
 }
 
-void PlantTuningProblem::evaluate_batch(std::span<const ParameterVector> points, std::span<double> costs) {
+void PlantTuningProblem::nominal_batch(std::span<const ParameterVector> points, std::span<double> costs,
+                                       std::span<double> efforts, std::span<char> diverged) const {
   const std::size_t groups = (points.size() + kSimulationLanes - 1) / kSimulationLanes;
-  const std::size_t draws = robust_ ? training_.size() : 1;
-  // draw_costs[p · draws + d]: point p's cost on draw d (the nominal plant when not robust).
-  std::vector<double> draw_costs(points.size() * draws, 0.0);
-  parallel_for(groups * draws, threads_, [&](std::size_t item) {
-    const std::size_t g = item / draws, d = item % draws;
+  parallel_for(groups, threads_, [&](std::size_t g) {
     const std::size_t first = g * kSimulationLanes, count = std::min(kSimulationLanes, points.size() - first);
-    const auto group = points.subspan(first, count);
     std::vector<SisoResult> results(count);
-    for (const CompiledSisoScenario& s : robust_ ? training_[d] : scenarios_) {
-      simulate_siso_batch(s, group, options_, results);
-      for (std::size_t i = 0; i < count; ++i) draw_costs[(first + i) * draws + d] += results[i].cost;
+    for (std::size_t i = 0; i < count; ++i) {
+      costs[first + i] = efforts[first + i] = 0.0;
+      diverged[first + i] = 0;
+    }
+    for (const CompiledSisoScenario& s : scenarios_) {
+      simulate_siso_batch(s, points.subspan(first, count), options_, results);
+      for (std::size_t i = 0; i < count; ++i) {
+        costs[first + i] += results[i].cost;
+        efforts[first + i] += results[i].metrics.effort;
+        if (results[i].metrics.diverged) diverged[first + i] = 1;
+      }
     }
   });
-  for (std::size_t p = 0; p < points.size(); ++p) {
-    const std::span<const double> of_point(draw_costs.data() + p * draws, draws);
-    costs[p] = robust_ ? robust_->risk.of(of_point) : of_point[0];
+}
+
+void PlantTuningProblem::evaluate_batch(std::span<const ParameterVector> points, std::span<double> costs) {
+  if (!robust_) {
+    std::vector<double> efforts(points.size());
+    std::vector<char> diverged(points.size());
+    nominal_batch(points, costs, efforts, diverged);
+  } else {
+    const std::size_t groups = (points.size() + kSimulationLanes - 1) / kSimulationLanes;
+    const std::size_t draws = training_.size();
+    // draw_costs[p · draws + d]: point p's cost on training draw d.
+    std::vector<double> draw_costs(points.size() * draws, 0.0);
+    parallel_for(groups * draws, threads_, [&](std::size_t item) {
+      const std::size_t g = item / draws, d = item % draws;
+      const std::size_t first = g * kSimulationLanes, count = std::min(kSimulationLanes, points.size() - first);
+      std::vector<SisoResult> results(count);
+      for (const CompiledSisoScenario& s : training_[d]) {
+        simulate_siso_batch(s, points.subspan(first, count), options_, results);
+        for (std::size_t i = 0; i < count; ++i) draw_costs[(first + i) * draws + d] += results[i].cost;
+      }
+    });
+    for (std::size_t p = 0; p < points.size(); ++p) {
+      costs[p] = robust_->risk.of(std::span<const double>(draw_costs.data() + p * draws, draws));
+    }
   }
   if (!constraints_.any()) return;
-  // The loop analysis (some ten evaluations' worth) only for a candidate that could become the
+  // The loop analysis (several evaluations' worth) only for a candidate that could become the
   // best point: a cost below the best before this batch (the header says why this keeps the
   // optimum checked and the bits thread-independent).
   const double best_before = best_cost();

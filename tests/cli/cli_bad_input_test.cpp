@@ -734,7 +734,10 @@ const char* const kPlantTuneFlagCases[][2] = {
     {"--optimizer ea,foo", "--optimizer = \"foo\": unknown optimiser"},
     {"--markdown ''", "--markdown = \"\": must not be empty"},
     {"--checkpoint {dir}/c.json", "--checkpoint = \"{dir}/c.json\": not used with --plant"},
-    {"--objectives iae,effort", "--objectives = \"iae,effort\": not used with --plant"},
+    {"--objectives iae,effort --max-sensitivity 1.5", "--objectives = \"iae,effort\": with --plant a Pareto front takes one optimiser and neither constraints nor --uncertainty"},
+    {"--objectives iae,effort --optimizer ea,nsga2", "--objectives = \"iae,effort\": with --plant a Pareto front takes one optimiser"},
+    {"--objectives iae,foo", "--objectives = \"iae,foo\""},
+    {"--objectives ise,effort --criterion iae", "--objectives = \"ise,effort\": its tracking objective ise is not --criterion iae"},
 };
 
 INSTANTIATE_TEST_SUITE_P(Catalogue, PlantTuneFlag, ::testing::ValuesIn(rows<BadInput>(kPlantTuneFlagCases)));

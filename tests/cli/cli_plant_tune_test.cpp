@@ -204,6 +204,40 @@ TEST(CliPlantTune, MarkdownHoldsTheTerminalsTables) {
   EXPECT_THAT(r.out, HasSubstr(md.substr(table)));
 }
 
+TEST(CliPlantTune, AParetoFrontOfIaeAndEffortIsNonDominatedAndEachPointIsWhatSimulateGives) {
+  TempDir dir;
+  ASSERT_EQ(run_cli(kLagPi + "--objectives iae,effort --optimizer nsga2 --budget 240 --seed 1 --quiet --out " +
+                    dir.file("p.json")).exit_code, 0);
+  const nlohmann::json r = nlohmann::json::parse(read_file(dir.file("p.json")));
+  const nlohmann::json& front = r["pareto"]["front"];
+  ASSERT_GE(front.size(), 3u);
+  // Sorted by IAE, and so (non-dominated) by falling effort; no point dominates another.
+  for (std::size_t i = 0; i + 1 < front.size(); ++i) {
+    EXPECT_LT(front[i]["iae"].get<double>(), front[i + 1]["iae"].get<double>());
+    EXPECT_GT(front[i]["effort"].get<double>(), front[i + 1]["effort"].get<double>());
+  }
+  // The knee by its definition (pareto_front.hpp): the largest 1 − u − v in objectives normalised
+  // between the front's ends.
+  const double i0 = front.front()["iae"], i1 = front.back()["iae"];
+  const double e0 = front.back()["effort"], e1 = front.front()["effort"];
+  std::size_t knee = 0;
+  double farthest = -1;
+  for (std::size_t i = 0; i < front.size(); ++i) {
+    const double d = 1 - (front[i]["iae"].get<double>() - i0) / (i1 - i0) - (front[i]["effort"].get<double>() - e0) / (e1 - e0);
+    if (d > farthest) farthest = d, knee = i;
+  }
+  EXPECT_EQ(r["pareto"]["knee"].get<std::size_t>(), knee);
+  // Both ends are what simulate finds for their gains, bit for bit.
+  for (const std::size_t i : {std::size_t{0}, front.size() - 1}) {
+    const std::string out = dir.file("sim" + std::to_string(i));
+    ASSERT_EQ(run_cli("simulate --plant '1/(s+1)^3' --gains " + gains_text(front[i]["gains"], {"Kp", "Ki", "Kd", "a", "b"}) +
+                      " --out " + out).exit_code, 0);
+    const nlohmann::json m = nlohmann::json::parse(read_file(out + "/metrics.json"))["tasks"]["setpoint"];
+    EXPECT_EQ(m["iae"].get<double>(), front[i]["iae"].get<double>());
+    EXPECT_EQ(m["effort"].get<double>(), front[i]["effort"].get<double>());
+  }
+}
+
 TEST(CliPlantTune, BadInputIsRefusedBeforeAnyWork) {
   TempDir dir;
   const std::string out = " --out " + dir.file("r.json");

@@ -79,6 +79,12 @@ class PlantTuningProblem : public Problem {
   std::vector<SisoResult> simulate(const ParameterVector& gains) const;
   double ceiling() const { return ceiling_; }
   const std::optional<PlantRobustSettings>& robust() const { return robust_; }
+  bool constrained() const { return constraints_.any(); }
+  // The nominal tasks' runs of a batch, uncounted (for the Pareto problem): each point's
+  // criterion and effort summed over the tasks in task order, and whether some run diverged.
+  // costs[i] is the cost evaluate gives points[i] without constraints and draws, bit for bit.
+  void nominal_batch(std::span<const ParameterVector> points, std::span<double> costs, std::span<double> efforts,
+                     std::span<char> diverged) const;
   // Robust only: the candidate's cost on each training draw (its cost is robust()->risk of them).
   std::vector<double> training_costs(const ParameterVector& gains) const;
   // Robust only: the gains on held-out draws 0 … robust()->validation_draws − 1, in chunks of
