@@ -6,6 +6,7 @@
 #include <numbers>
 #include <tuple>
 
+#include "analysis/loop_margins_parts.hpp"
 #include "analysis/loop_path.hpp"
 #include "analysis/nyquist_count.hpp"
 #include "fopid/support/errors.hpp"
@@ -181,13 +182,17 @@ void find_plant_loop_peaks(const OpenLoop& loop, const Sweep& sweep, LoopMargins
 }  // namespace
 
 LoopMargins loop_margins(const OpenLoop& loop, const LoopAnalysisSettings& settings) {
+  return loop_margins_of(loop, settings, /*plant_peaks=*/true);
+}
+
+LoopMargins loop_margins_of(const OpenLoop& loop, const LoopAnalysisSettings& settings, bool plant_peaks) {
   settings.validate(loop.domain(), loop.sample_time_s());
   const Sweep sweep(loop, settings);
   LoopMargins margins;
   margins.domain = loop.domain();
   margins.nyquist = nyquist_from_sweep(loop, settings, sweep.path());
   find_max_sensitivity(sweep, margins);
-  if (loop.is_plant_loop()) find_plant_loop_peaks(loop, sweep, margins);
+  if (loop.is_plant_loop() && plant_peaks) find_plant_loop_peaks(loop, sweep, margins);
 
   // The highest interval where |L| falls through 1.
   std::optional<std::size_t> interval;

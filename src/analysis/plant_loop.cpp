@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "analysis/loop_margins_parts.hpp"
+
 namespace fopid {
 
 namespace {
@@ -28,7 +30,7 @@ std::optional<double> band_top(const OpenLoop& loop, double delay_s) {
 }  // namespace
 
 PlantLoopAnalysis analyze_plant_loop(const SisoController& controller, const TransferFunction& plant, double sample_time_s,
-                                     bool with_discrete, int points_per_decade) {
+                                     bool with_discrete, int points_per_decade, bool plant_peaks) {
   PlantLoopAnalysis analysis;
   analysis.sample_time_s = sample_time_s;
   const OpenLoop continuous(controller, plant, LoopDomain::continuous, sample_time_s);
@@ -39,14 +41,14 @@ PlantLoopAnalysis analyze_plant_loop(const SisoController& controller, const Tra
   settings.band_high_rad_s = top.value_or(1e3 / plant.delay_s);
   analysis.band_high_rad_s = settings.band_high_rad_s;
   analysis.stability_decided = top.has_value();
-  analysis.continuous = loop_margins(continuous, settings);
+  analysis.continuous = loop_margins_of(continuous, settings, plant_peaks);
   if (!analysis.stability_decided) analysis.continuous.nyquist.stable = false;
   if (!with_discrete) return analysis;
   const OpenLoop discrete(controller, plant, LoopDomain::discrete, sample_time_s);
   LoopAnalysisSettings discrete_settings;
   discrete_settings.band_low_rad_s = kBandBottomRadS;
   discrete_settings.points_per_decade = points_per_decade;
-  analysis.discrete = loop_margins(discrete, discrete_settings);
+  analysis.discrete = loop_margins_of(discrete, discrete_settings, plant_peaks);
   return analysis;
 }
 

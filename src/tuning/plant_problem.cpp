@@ -255,16 +255,11 @@ void PlantTuningProblem::evaluate_batch(std::span<const ParameterVector> points,
     }
   }
   if (!constraints_.any()) return;
-  // The loop analysis (several evaluations' worth) only for a candidate that could become the
-  // best point: a cost below the best before this batch (the header says why this keeps the
-  // optimum checked and the bits thread-independent).
-  const double best_before = best_cost();
   parallel_for(points.size(), threads_, [&](std::size_t p) {
-    if (!(costs[p] < best_before)) return;
     const SisoController controller{options_.controller, points[p]};
     const PlantLoopAnalysis loop = analyze_plant_loop(controller, scenarios_.front().scenario().plant.transfer,
                                                       scenarios_.front().sample_time_s(), /*with_discrete=*/false,
-                                                      kConstraintPointsPerDecade);
+                                                      kConstraintPointsPerDecade, /*plant_peaks=*/false);
     const double violation = plant_constraint_violation(constraints_, loop.continuous);
     if (violation > 0.0) costs[p] = ceiling_ + 1.0 + violation;
   });

@@ -30,9 +30,11 @@ struct PlantLoopAnalysis {
 // Throws InputError for bad gains, plant or step (OpenLoop), or a plant with poles on the
 // stability boundary.
 // Without `with_discrete` only the continuous loop is analysed (`discrete` left empty);
-// `points_per_decade` is the base grid's density (LoopAnalysisSettings).
+// `points_per_decade` is the base grid's density (LoopAnalysisSettings). Without `plant_peaks`
+// the margins' Mt and max |C S| are left 0 (not searched for: a tuning constraint's analysis);
+// every other value is the same bits.
 PlantLoopAnalysis analyze_plant_loop(const SisoController& controller, const TransferFunction& plant, double sample_time_s,
-                                     bool with_discrete = true, int points_per_decade = 100);
+                                     bool with_discrete = true, int points_per_decade = 100, bool plant_peaks = true);
 
 // {"continuous": plant_loop_margins_to_json, "discrete": …, "band_high_rad_s", "stability_decided"}.
 nlohmann::json plant_loop_analysis_to_json(const PlantLoopAnalysis& analysis);

@@ -13,12 +13,6 @@
 //       Ms: max(0, Ms / max Ms − 1) for a stable loop, 1000 if Ms is infinite;
 //       phase margin: max(0, min PM − PM) degrees, PM = −180 without a gain crossover, plus 180
 //                              if the loop is not stable;
-// The analysis runs only for a candidate whose cost is below the best cost before its batch (one
-// that could become the best point), as the robot's probes do (stability_constraints.hpp): any
-// other keeps its cost unchecked (it cannot displace the best point, which is always checked).
-// So the optimum always meets the constraints (or is charged), the choice depends on the costs
-// alone (the same bits on any thread count), and a run is several times cheaper; the population
-// may hold unchecked candidates that break a constraint.
 // `ceiling` the largest cost a candidate can have (the sum over the tasks of the largest cost a
 // run can have, |e| = error cap at every sample; the largest over the draws when robust), so every
 // infeasible candidate ranks after every feasible one.
