@@ -10,10 +10,10 @@
 #include "commands.hpp"
 #include "flag_checks.hpp"
 #include "flag_names.hpp"
-#include "fopid/support/errors.hpp"
-#include "fopid/support/version.hpp"
 #include "output_plan.hpp"
 #include "shell_words.hpp"
+#include "fopid/support/errors.hpp"
+#include "fopid/support/version.hpp"
 #if FOPID_HAVE_MPI
 #include "fopid/engine/mpi_evaluator.hpp"
 #endif
