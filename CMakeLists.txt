@@ -14,6 +14,7 @@ option(FOPID_MAN_PAGE "Generate the man page fopid_tune.1 with help2man" ON)
 option(FOPID_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (-O1 -g1)" OFF)
 option(FOPID_FUZZ "Also build the libFuzzer target fopid_fuzz_json (clang; implies the above)" OFF)
 option(FOPID_MPI "Spread batches over MPI ranks under mpirun when MPI is found (OpenMPI)" ON)
+option(FOPID_PYTHON "Build the Python module `import fopid` (pybind11; python/, docs/python.md)" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -100,6 +101,12 @@ target_include_directories(fopid PUBLIC
 target_link_libraries(fopid PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
                             PRIVATE NLopt::nlopt Pagmo::pagmo OpenMP::OpenMP_CXX PkgConfig::FOPID_FFTW3)
 target_compile_definitions(fopid PRIVATE FOPID_VERSION="${PROJECT_VERSION}")
+# The Python module (python/) is a shared object that holds the library: its code must be
+# position-independent. This changes no arithmetic (-ffp-contract=off, no fast-math), only how
+# addresses are formed.
+if(FOPID_PYTHON)
+  set_target_properties(fopid PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endif()
 # pagmo's classes hold Eigen matrices and are copied and destroyed in our code as well as in
 # libpagmo, which Debian builds for baseline x86-64: with -march=native (AVX-512) Eigen aligns its
 # heap blocks to 64 bytes and frees them its own way, and a block made on one side and freed on
@@ -229,6 +236,11 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/fopidConfigVersion.
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/fopidConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/fopidConfigVersion.cmake
         DESTINATION ${FOPID_INSTALL_CMAKEDIR})
+
+# ---- the Python module `import fopid` (python/CMakeLists.txt) --------------------------------------
+if(FOPID_PYTHON)
+  add_subdirectory(python)
+endif()
 
 # ---- examples ----------------------------------------------------------------------------------
 if(FOPID_BUILD_EXAMPLES)

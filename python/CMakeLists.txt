@@ -1,0 +1,47 @@
+# The Python module `import fopid` (docs/python.md): a thin pybind11 binding over the library,
+# built into <build>/python/fopid/ (a package folder: PYTHONPATH=<build>/python finds it) and
+# installed where Debian's python3 looks.
+#
+# Debian's interpreter (/usr/bin/python3, with python3-numpy) is preferred over the first python3
+# on PATH, which may be another one without NumPy; -DPython3_EXECUTABLE=... chooses another.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python interpreter of the module and its tests")
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module)
+if(NOT Python3_Development.Module_FOUND)
+  message(FATAL_ERROR "The Python module needs Python's headers (Debian: python3-dev, see scripts/install-deps.sh); "
+                      "install them or configure with -DFOPID_PYTHON=OFF")
+endif()
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 2.6 CONFIG QUIET)
+if(NOT pybind11_FOUND)
+  message(FATAL_ERROR "pybind11 not found (Debian: pybind11-dev python3-pybind11, see scripts/install-deps.sh); "
+                      "install it or configure with -DFOPID_PYTHON=OFF")
+endif()
+message(STATUS "Python module fopid: pybind11 ${pybind11_VERSION} for ${Python3_EXECUTABLE} (${Python3_VERSION})")
+
+file(GLOB FOPID_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+pybind11_add_module(fopid_python ${FOPID_PYTHON_SOURCES})
+set(FOPID_PYTHON_PACKAGE_DIR ${CMAKE_BINARY_DIR}/python/fopid)
+set_target_properties(fopid_python PROPERTIES OUTPUT_NAME _fopid LIBRARY_OUTPUT_DIRECTORY ${FOPID_PYTHON_PACKAGE_DIR})
+# The library's internal headers (src/) are not used: the binding sees the public API only.
+target_link_libraries(fopid_python PRIVATE fopid::fopid)
+target_compile_definitions(fopid_python PRIVATE FOPID_VERSION="${PROJECT_VERSION}")
+# The package's Python files beside the compiled module.
+file(GLOB FOPID_PYTHON_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fopid/*.py)
+foreach(python_file ${FOPID_PYTHON_FILES})
+  get_filename_component(python_name ${python_file} NAME)
+  configure_file(${python_file} ${FOPID_PYTHON_PACKAGE_DIR}/${python_name} COPYONLY)
+endforeach()
+
+# Installed where Debian's python3 finds it: /usr/lib/python3/dist-packages under the prefix /usr
+# (a Debian package's place), lib/python3.X/dist-packages under any other prefix (/usr/local's is
+# on Debian's sys.path). -DFOPID_PYTHON_INSTALL_DIR=... chooses another folder.
+if(CMAKE_INSTALL_PREFIX STREQUAL "/usr")
+  set(FOPID_PYTHON_DEFAULT_DIR lib/python3/dist-packages)
+else()
+  set(FOPID_PYTHON_DEFAULT_DIR lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages)
+endif()
+set(FOPID_PYTHON_INSTALL_DIR ${FOPID_PYTHON_DEFAULT_DIR} CACHE PATH "Where cmake --install puts the fopid package")
+install(TARGETS fopid_python LIBRARY DESTINATION ${FOPID_PYTHON_INSTALL_DIR}/fopid)
+install(FILES ${FOPID_PYTHON_FILES} DESTINATION ${FOPID_PYTHON_INSTALL_DIR}/fopid)
