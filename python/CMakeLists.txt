@@ -21,7 +21,9 @@ endif()
 message(STATUS "Python module fopid: pybind11 ${pybind11_VERSION} for ${Python3_EXECUTABLE} (${Python3_VERSION})")
 
 file(GLOB FOPID_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-pybind11_add_module(fopid_python ${FOPID_PYTHON_SOURCES})
+# NO_EXTRAS: no link-time optimisation of the binding (it only converts and calls the library; a
+# quicker link).
+pybind11_add_module(fopid_python NO_EXTRAS ${FOPID_PYTHON_SOURCES})
 set(FOPID_PYTHON_PACKAGE_DIR ${CMAKE_BINARY_DIR}/python/fopid)
 set_target_properties(fopid_python PROPERTIES OUTPUT_NAME _fopid LIBRARY_OUTPUT_DIRECTORY ${FOPID_PYTHON_PACKAGE_DIR})
 # The library's internal headers (src/) are not used: the binding sees the public API only.

@@ -20,7 +20,7 @@ __all__ = ["Problem", "Result", "tune", "simulate", "analyze", "read_result", "s
 
 
 def _model(scenario=None, plant=None, task=None, horizon=None, sample_time=None, criterion="iae",
-           fractional="gl", controller=None, lookahead=None, derivative_filter=None, latency=None,
+           fractional=None, controller=None, lookahead=None, derivative_filter=None, latency=None,
            error_cap=None, uncertainty=None):
     """The loop's arguments as python/src/model_choice.hpp reads them."""
     if plant is not None and task is None:
@@ -41,7 +41,7 @@ class Problem:
     """The cost `fopid_tune tune` minimises, for batches of candidate gains.
 
     Robot: ``Problem(scenario="all" | "circle,line" | [...], criterion="iae", controller="paper",
-    fractional="gl", uncertainty=None, samples=16, risk="cvar:0.9", seed=1, threads=0, bounds=None)``;
+    fractional=None, uncertainty=None, samples=16, risk="cvar:0.9", seed=1, threads=0, bounds=None)``;
     with ``uncertainty`` ("default", a file) the cost is the robust objective over `samples` training
     draws of `seed`, as ``fopid_tune eval --uncertainty``. Plant: ``Problem(plant="1/(s+1)^3",
     task="setpoint" | "load" | "both", controller="fopid" | "fopid_series", max_sensitivity=None, ...)``,
@@ -55,7 +55,7 @@ class Problem:
     """
 
     def __init__(self, scenario=None, *, plant=None, task=None, horizon=None, sample_time=None,
-                 criterion="iae", controller=None, fractional="gl", lookahead=None,
+                 criterion="iae", controller=None, fractional=None, lookahead=None,
                  derivative_filter=None, latency=None, error_cap=None, uncertainty=None, samples=16,
                  risk="cvar:0.9", seed=1, threads=0, bounds=None, max_sensitivity=None):
         arguments = _model(scenario, plant, task, horizon, sample_time, criterion, fractional, controller,
@@ -143,7 +143,7 @@ class Result:
 
 
 def tune(scenario="all", *, budget=4000, seed=1, optimizer="ea", callback=None, criterion="iae",
-         controller=None, fractional="gl", lookahead=None, derivative_filter=None, latency=None,
+         controller=None, fractional=None, lookahead=None, derivative_filter=None, latency=None,
          error_cap=None, uncertainty=None, samples=16, risk="cvar:0.9", validate=1000, population=0,
          threads=0, bounds=None, fix=None, initial="initial"):
     """Tune the robot's gains as ``fopid_tune tune`` does, with the same result for the same seed.
@@ -163,7 +163,7 @@ def tune(scenario="all", *, budget=4000, seed=1, optimizer="ea", callback=None, 
 
 
 def simulate(gains="paper", scenario=None, *, plant=None, task=None, horizon=None, sample_time=None,
-             criterion="iae", controller=None, fractional="gl", lookahead=None, derivative_filter=None,
+             criterion="iae", controller=None, fractional=None, lookahead=None, derivative_filter=None,
              latency=None, error_cap=None):
     """The closed loop of `gains` as ``fopid_tune simulate`` runs it.
 
@@ -181,7 +181,7 @@ def simulate(gains="paper", scenario=None, *, plant=None, task=None, horizon=Non
 
 
 def analyze(gains="paper", scenario=None, *, plant=None, horizon=None, sample_time=None, controller=None,
-            fractional="gl", lookahead=None, derivative_filter=None, latency=None, probes=True,
+            fractional=None, lookahead=None, derivative_filter=None, latency=None, probes=True,
             probe_horizon=3600.0, threads=0):
     """The loop margins of ``fopid_tune analyze``: ``{"margins": {"continuous": ..., "discrete": ...}}``
     and, for the robot with ``probes``, the long-horizon ``"probes"`` of every scenario."""

@@ -85,7 +85,9 @@ ModelChoice model_choice(const py::dict& arguments) {
                                        "scenario");
   SimOptions& o = choice.options;
   o.criterion = criterion_from_string(text(arguments, "criterion"), "criterion");
-  o.fractional.method = fractional_method_from_string(text(arguments, "fractional"), "fractional");
+  if (given(arguments, "fractional")) {
+    o.fractional.method = fractional_method_from_string(text(arguments, "fractional"), "fractional");
+  }
   if (given(arguments, "controller")) {
     o.controller.structure = control_structure_from_string(text(arguments, "controller"), "controller");
   }

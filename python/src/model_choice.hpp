@@ -29,7 +29,7 @@ struct ModelChoice {
 };
 
 // Keys: scenario (None, a selector or a list of them), plant (None or text), task, horizon,
-// sample_time, criterion, fractional, controller (None: the kind's default), lookahead,
+// sample_time, criterion, fractional (None: gl), controller (None: the kind's default), lookahead,
 // derivative_filter, latency, error_cap (None: the kind's default), uncertainty (None or a
 // selector). A robot's argument given with a plant, or a plant's without one, is refused. Throws
 // InputError (ValueError).
