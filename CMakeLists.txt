@@ -237,11 +237,6 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/fopidConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/fopidConfigVersion.cmake
         DESTINATION ${FOPID_INSTALL_CMAKEDIR})
 
-# ---- the Python module `import fopid` (python/CMakeLists.txt) --------------------------------------
-if(FOPID_PYTHON)
-  add_subdirectory(python)
-endif()
-
 # ---- examples ----------------------------------------------------------------------------------
 if(FOPID_BUILD_EXAMPLES)
   add_executable(standalone_controller examples/standalone_controller.cpp)
@@ -382,6 +377,11 @@ const char* const kManDir = R\"==(${FOPID_MAN_DIR_FOR_TESTS})==\";\n\
     add_test(NAME example_standalone_controller COMMAND standalone_controller)
     add_test(NAME example_standalone_offset_point COMMAND standalone_controller --offset-point)
   endif()
+endif()
+
+# ---- the Python module `import fopid` (python/CMakeLists.txt; after the tests: its pytest entry) -
+if(FOPID_PYTHON)
+  add_subdirectory(python)
 endif()
 
 # ---- fuzzing: the JSON and flag-text loaders, the plant expressions (tests/fuzz/, run by .ci/run) -

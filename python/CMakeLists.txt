@@ -47,3 +47,12 @@ endif()
 set(FOPID_PYTHON_INSTALL_DIR ${FOPID_PYTHON_DEFAULT_DIR} CACHE PATH "Where cmake --install puts the fopid package")
 install(TARGETS fopid_python LIBRARY DESTINATION ${FOPID_PYTHON_INSTALL_DIR}/fopid)
 install(FILES ${FOPID_PYTHON_FILES} DESTINATION ${FOPID_PYTHON_INSTALL_DIR}/fopid)
+
+# tests/python/ with pytest (Debian python3-pytest) against this build's module and program. A
+# missing pytest, NumPy or SciPy fails the entry (python -m pytest exits non-zero): nothing skips.
+if(FOPID_BUILD_TESTS)
+  add_test(NAME python_module
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/tests/python)
+  set_tests_properties(python_module PROPERTIES TIMEOUT 600 LABELS python
+                       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FOPID_TUNE=$<TARGET_FILE:fopid_tune>")
+endif()
