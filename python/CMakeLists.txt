@@ -45,8 +45,8 @@ else()
   set(FOPID_PYTHON_DEFAULT_DIR lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages)
 endif()
 set(FOPID_PYTHON_INSTALL_DIR ${FOPID_PYTHON_DEFAULT_DIR} CACHE PATH "Where cmake --install puts the fopid package")
-install(TARGETS fopid_python LIBRARY DESTINATION ${FOPID_PYTHON_INSTALL_DIR}/fopid)
-install(FILES ${FOPID_PYTHON_FILES} DESTINATION ${FOPID_PYTHON_INSTALL_DIR}/fopid)
+install(TARGETS fopid_python LIBRARY DESTINATION ${FOPID_PYTHON_INSTALL_DIR}/fopid COMPONENT python)
+install(FILES ${FOPID_PYTHON_FILES} DESTINATION ${FOPID_PYTHON_INSTALL_DIR}/fopid COMPONENT python)
 
 # tests/python/ with pytest (Debian python3-pytest) against this build's module and program. A
 # missing pytest, NumPy or SciPy fails the entry (python -m pytest exits non-zero): nothing skips.
