@@ -9,6 +9,7 @@ packages=(cmake make ninja-build ccache  # ccache: scripts/build.sh's compiler l
           libopenmpi-dev openmpi-bin  # MPI: mpirun -np N fopid_tune
           python3  # tests/independent/: the second implementation of docs/model.md
           python3-numpy python3-scipy  # tests/independent/plant_model.py; examples/scipy_de.py
+          python3-dev pybind11-dev python3-pybind11 python3-pytest  # import fopid (python/) and tests/python/
           clang libclang-rt-dev libomp-dev)  # clang, its sanitizer runtimes and OpenMP: the fuzzer
 missing=()
 for p in "${packages[@]}"; do
