@@ -61,6 +61,15 @@ def test_fixed_orders_and_bounds_equal_the_cli(run_cli, tmp_path):
     assert result.gains["a"] == 1 and result.gains["b"] == 1 and result.gains["Kp"] <= 10
 
 
+def test_robust_job_equals_the_cli(run_cli, tmp_path):
+    args = ["--scenario", "circle", "--uncertainty", "default", "--samples", "2", "--validate", "10", "--budget", "60"]
+    text, _ = cli_tune(run_cli, tmp_path, args)
+    result = fopid.tune(scenario="circle", uncertainty="default", samples=2, validate=10, budget=60, threads=2)
+    cli = json.loads(text)
+    assert without(json.loads(result.to_json())) == without(cli)
+    assert cli["robust"]["validation"]["draws"] == 10  # validated on held-out draws, as the command
+
+
 def test_callback_sees_every_generation_and_stops_the_run():
     seen = []
 
