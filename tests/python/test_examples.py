@@ -18,7 +18,9 @@ def test_tune_robot(tmp_path, run_cli):
     out = run("tune_robot.py", "--budget", "150", "--out", str(tmp_path / "tuned"))
     assert "| Optimal value (ea) |" in out
     # The result file is the command's: `report` reads it.
-    assert run_cli(["report", str(tmp_path / "tuned" / "result.json")]).returncode == 0
+    report = tmp_path / "report.md"
+    assert run_cli(["report", str(tmp_path / "tuned" / "result.json"), "--out", str(report)]).returncode == 0
+    assert "| Optimal value (ea) |" in report.read_text()
     files = os.listdir(tmp_path / "tuned")
     assert "paths.png" in files or "circle.csv" in files
     assert json.loads((tmp_path / "tuned" / "result.json").read_text())["budget"] == 150
