@@ -2,6 +2,7 @@
 bit, whatever the array's memory order; shapes and dtypes refused clearly; the pygmo face; Python
 threads on one Problem."""
 import json
+import sys
 import threading
 
 import numpy as np
@@ -128,3 +129,29 @@ def test_python_threads_share_one_problem():
     for t in threads:
         t.join()
     assert answers == serial
+
+
+def test_the_gil_is_released_during_a_batch():
+    # With a switch interval far longer than the test, a thread that holds the GIL keeps it until
+    # it blocks or releases it: the main thread, waiting for the worker's `started`, can run again
+    # before the worker's batch has finished only if evaluate releases the GIL for the batch.
+    problem = fopid.Problem(scenario="all", threads=1)
+    X = candidates(problem, 160, seed=1)  # some 0.3 s of simulation on one thread
+    started, finished = threading.Event(), threading.Event()
+
+    def work():
+        started.set()
+        problem.evaluate(X)
+        finished.set()
+
+    interval = sys.getswitchinterval()
+    sys.setswitchinterval(1000.0)
+    try:
+        worker = threading.Thread(target=work)
+        worker.start()
+        started.wait()
+        during_batch = not finished.is_set()
+        worker.join()
+    finally:
+        sys.setswitchinterval(interval)
+    assert during_batch
