@@ -77,7 +77,7 @@ int run_program(int argc, char** argv, MpiStartup& mpi) {
   app.footer(
       "Each command's flags: fopid_tune COMMAND --help. The user guide is in the source tree: README.md, then "
       "docs/README.md (its index) and one page per topic: docs/tuning.md, docs/optimizers.md, docs/robust.md, "
-      "docs/stability.md, docs/studies.md, docs/pareto.md, docs/mpi.md, docs/eval.md, docs/export.md, "
+      "docs/stability.md, docs/studies.md, docs/pareto.md, docs/mpi.md, docs/eval.md, docs/python.md, docs/export.md, "
       "docs/deploying.md, docs/figures.md, docs/files.md, docs/bad-input.md, docs/inputs.md, docs/speed.md, "
       "docs/results.md, docs/install.md, docs/testing.md, docs/design.md; the model's equations in docs/model.md "
       "(transfer-function plants: docs/plants.md), the paper's errata in docs/errata.md.");
