@@ -15,6 +15,12 @@ option(FOPID_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitize
 option(FOPID_FUZZ "Also build the libFuzzer target fopid_fuzz_json (clang; implies the above)" OFF)
 option(FOPID_MPI "Spread batches over MPI ranks under mpirun when MPI is found (OpenMPI)" ON)
 option(FOPID_PYTHON "Build the Python module `import fopid` (pybind11; python/, docs/python.md)" ON)
+# Debian's interpreter (/usr/bin/python3, with python3-numpy and pytest) is preferred over the first
+# python3 on PATH, which may be another one without them: the module is built for it and its tests
+# and tests/independent/ run with it. -DPython3_EXECUTABLE=... chooses another.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python interpreter of the module and the tests")
+endif()
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -1,12 +1,7 @@
 # The Python module `import fopid` (docs/python.md): a thin pybind11 binding over the library,
 # built into <build>/python/fopid/ (a package folder: PYTHONPATH=<build>/python finds it) and
 # installed where Debian's python3 looks.
-#
-# Debian's interpreter (/usr/bin/python3, with python3-numpy) is preferred over the first python3
-# on PATH, which may be another one without NumPy; -DPython3_EXECUTABLE=... chooses another.
-if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
-  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python interpreter of the module and its tests")
-endif()
+# The interpreter is the top level's Python3_EXECUTABLE (Debian's /usr/bin/python3 by default).
 find_package(Python3 COMPONENTS Interpreter Development.Module)
 if(NOT Python3_Development.Module_FOUND)
   message(FATAL_ERROR "The Python module needs Python's headers (Debian: python3-dev, see scripts/install-deps.sh); "
