@@ -14,6 +14,13 @@ option(FOPID_MAN_PAGE "Generate the man page fopid_tune.1 with help2man" ON)
 option(FOPID_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (-O1 -g1)" OFF)
 option(FOPID_FUZZ "Also build the libFuzzer target fopid_fuzz_json (clang; implies the above)" OFF)
 option(FOPID_MPI "Spread batches over MPI ranks under mpirun when MPI is found (OpenMPI)" ON)
+option(FOPID_PYTHON "Build the Python module `import fopid` (pybind11; python/, docs/python.md)" ON)
+# Debian's interpreter (/usr/bin/python3, with python3-numpy and pytest) is preferred over the first
+# python3 on PATH, which may be another one without them: the module is built for it and its tests
+# and tests/independent/ run with it. -DPython3_EXECUTABLE=... chooses another.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python interpreter of the module and the tests")
+endif()
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -100,6 +107,12 @@ target_include_directories(fopid PUBLIC
 target_link_libraries(fopid PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
                             PRIVATE NLopt::nlopt Pagmo::pagmo OpenMP::OpenMP_CXX PkgConfig::FOPID_FFTW3)
 target_compile_definitions(fopid PRIVATE FOPID_VERSION="${PROJECT_VERSION}")
+# The Python module (python/) is a shared object that holds the library: its code must be
+# position-independent. This changes no arithmetic (-ffp-contract=off, no fast-math), only how
+# addresses are formed.
+if(FOPID_PYTHON)
+  set_target_properties(fopid PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endif()
 # pagmo's classes hold Eigen matrices and are copied and destroyed in our code as well as in
 # libpagmo, which Debian builds for baseline x86-64: with -march=native (AVX-512) Eigen aligns its
 # heap blocks to 64 bytes and frees them its own way, and a block made on one side and freed on
@@ -370,6 +383,11 @@ const char* const kManDir = R\"==(${FOPID_MAN_DIR_FOR_TESTS})==\";\n\
     add_test(NAME example_standalone_controller COMMAND standalone_controller)
     add_test(NAME example_standalone_offset_point COMMAND standalone_controller --offset-point)
   endif()
+endif()
+
+# ---- the Python module `import fopid` (python/CMakeLists.txt; after the tests: its pytest entry) -
+if(FOPID_PYTHON)
+  add_subdirectory(python)
 endif()
 
 # ---- fuzzing: the JSON and flag-text loaders, the plant expressions (tests/fuzz/, run by .ci/run) -
