@@ -10,8 +10,8 @@
 #include "plant_gains.hpp"
 #include "fopid/analysis/plant_loop.hpp"
 #include "fopid/analysis/stability.hpp"
+#include "fopid/engine/batch_evaluator.hpp"
 #include "fopid/support/errors.hpp"
-#include "fopid/tuning/batch_evaluator.hpp"
 
 namespace py = pybind11;
 
