@@ -11,6 +11,7 @@
 #include "fopid/model/scenario.hpp"
 #include "fopid/model/siso_plant.hpp"
 #include "fopid/model/uncertainty.hpp"
+#include "fopid/outputs/plant_record.hpp"
 #include "fopid/outputs/recorded_controller.hpp"
 #include "fopid/sim/controller_spec.hpp"
 #include "fopid/sim/simulate.hpp"
@@ -112,6 +113,10 @@ struct PlantFlags {
   SisoOptions options(const ModelFlags& model) const;
 };
 
+// The loop of --plant and its flags under the controller of `gains_text` (plant_gains), as a file
+// of simulate --plant would record it. Throws InputError.
+PlantRecord plant_record_of_flags(const PlantFlags& plant, const ModelFlags& model, const std::string& gains_text);
+
 // The controller of `gains_text` (--gains: Kp=..,Ki=.. of the spec's form, or its five values),
 // which must have been given: the robot's default, paper, names no plant's gains. Throws InputError.
 SisoController plant_gains(const PlantFlags& plant, const std::string& gains_text, const SisoControllerSpec& spec);
@@ -160,11 +165,14 @@ std::optional<Bounds> tuned_box(const std::string& gains_text, const RecordedCon
 struct ExportCommand {
   std::string input;
   ModelFlags model;  // override the recorded values (one warning each)
+  PlantFlags plant;  // --plant with --gains: a plant's controller; --sample-time also on a plant file
+  std::string gains;  // --gains, with --plant only
   std::string format;
   std::string precision = "double";
   std::string out_file;
   std::int64_t memory = 0;  // --memory: full-memory GL's history (0: the longest run tuned on)
   CLI::Option* memory_option = nullptr;
+  CLI::App* app = nullptr;
 };
 void add_export_command(CLI::App& app, ExportCommand& command);
 // What `export` writes for `recorded` in command.format ("json" or "c"), with the closed-loop
@@ -300,6 +308,7 @@ struct PlotCommand {
   std::string input_file;
   std::string gains;
   ModelFlags model;  // with --gains only
+  PlantFlags plant;  // with --gains only: a plant's loop instead of the robot's
   std::string out_dir;
   std::string formats = "png,svg";
   std::string gnuplot = "gnuplot";

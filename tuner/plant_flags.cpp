@@ -1,9 +1,9 @@
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
 #include "commands.hpp"
 #include "flag_checks.hpp"
+#include "fopid/outputs/siso_report.hpp"
 #include "fopid/sim/siso_scenario.hpp"
 #include "fopid/support/errors.hpp"
 
@@ -13,12 +13,6 @@ namespace {
 
 // The value of a given option as typed, quoted as the messages quote values.
 std::string typed(const CLI::Option* option) { return option->get_name() + " = \"" + option->as<std::string>() + "\""; }
-
-std::string number_text(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.10g", value);
-  return text;
-}
 
 bool is_plant_form(const std::string& name) {
   const auto& forms = siso_controller_form_names();
@@ -116,15 +110,7 @@ SisoController plant_gains(const PlantFlags& plant, const std::string& gains_tex
   return parse_siso_controller(gains_text, spec, "--gains");
 }
 
-std::string plant_label(const SisoPlant& plant) {
-  std::string out = plant.name.empty() ? "" : plant.name + ": ";
-  out += plant.transfer.to_expression();
-  if (plant.limits.min || plant.limits.max) {
-    out += ", u in [" + (plant.limits.min ? number_text(*plant.limits.min) : std::string("-inf")) + ", " +
-           (plant.limits.max ? number_text(*plant.limits.max) : std::string("inf")) + "]";
-  }
-  return out;
-}
+std::string plant_label(const SisoPlant& plant) { return siso_plant_label(plant); }
 
 SisoOptions PlantFlags::options(const ModelFlags& model) const {
   SisoOptions options;
@@ -143,6 +129,15 @@ SisoOptions PlantFlags::options(const ModelFlags& model) const {
   if (model.given("--error-cap")) options.error_cap = model.error_cap;
   options.validate();
   return options;
+}
+
+PlantRecord plant_record_of_flags(const PlantFlags& plant, const ModelFlags& model, const std::string& gains_text) {
+  PlantRecord record;
+  record.source = "--plant " + plant.plant;
+  record.scenarios = plant.scenarios();
+  record.options = plant.options(model);
+  record.controller = plant_gains(plant, gains_text, record.options.controller);
+  return record;
 }
 
 }  // namespace fopid::cli

@@ -6,6 +6,7 @@
 #include "output_plan.hpp"
 #include "program.hpp"
 #include "fopid/outputs/loop_figures.hpp"
+#include "fopid/outputs/plant_figures.hpp"
 #include "fopid/outputs/plots.hpp"
 #include "fopid/outputs/study_figures.hpp"
 #include "fopid/outputs/study_file.hpp"
@@ -23,7 +24,8 @@ const char* const kModelFlags[] = {"--scenario",      "--robot",      "--substep
                                    "--criterion",     "--fractional", "--memory-length",   "--block-length",
                                    "--oustaloup-order", "--band-low", "--band-high",       "--error-cap",
                                    "--controller",    "--lookahead",  "--derivative-filter", "--latency",
-                                   "--torque-rate-limit", "--channel-weights", "--uncertainty"};
+                                   "--torque-rate-limit", "--channel-weights", "--uncertainty",
+                                   "--plant",         "--task",       "--horizon",         "--sample-time"};
 
 // Draws with `draw(options)` (which returns the figure files), stopping cleanly on Ctrl-C.
 template <typename Draw>
@@ -42,6 +44,11 @@ int plot_study_file(const PlotCommand& command, const nlohmann::json& file, Plot
   return draw_figures(command, options, [&](const PlotOptions& o) { return plot_study(statistics, command.out_dir, o); });
 }
 
+// The figures of a plant's loop (plant_figures.hpp).
+int plot_plant(const PlotCommand& command, const PlantRecord& loop, PlotOptions& options) {
+  return draw_figures(command, options, [&](const PlotOptions& o) { return plot_plant_figures(loop, command.out_dir, o); });
+}
+
 }  // namespace
 
 void add_plot_command(CLI::App& app, PlotCommand& command) {
@@ -50,13 +57,15 @@ void add_plot_command(CLI::App& app, PlotCommand& command) {
               "(and its convergence), of a metrics file of simulate, or of --gains on --scenario");
   sub->add_option("input", command.input_file,
                   "result JSON file of fopid_tune tune, metrics.json of simulate, a study JSON file of fopid_tune "
-                  "study, or an analysis file of analyze (its Bode and Nyquist figures)")
+                  "study, or an analysis file of analyze (its Bode and Nyquist figures); of a plant: a result of "
+                  "tune --plant or metrics.json of simulate --plant (its responses, Bode and Nyquist figures)")
       ->check(not_empty());
   sub->add_option("--gains", command.gains,
                   "instead of a file: paper, initial, Kp=..,Ki=..,Kd=..,a=..,b=.., Kp,Ki,Kd,a,b, or a JSON file; "
                   "simulated on --scenario with the model flags")
       ->check(not_empty());
   command.model.add_to(*sub);
+  command.plant.add_to(*sub);
   sub->add_option("--out", command.out_dir, "folder for the figures (created if missing)")
       ->required()
       ->check(not_empty());
@@ -75,12 +84,13 @@ int run_plot(const PlotCommand& command) {
   OutputPlan outputs;  // "-", a device or a file as the folder: refused before any work
   outputs.folder("--out", command.out_dir, /*create=*/false);  // plot_figures makes it
   outputs.check();
+  command.plant.check_mode(command.model, robot_model_flags());
   const bool from_file = !command.input_file.empty();
   const bool from_gains = !command.gains.empty();
   if (from_file == from_gains) {
     throw InputError(from_file ? "plot: give a file or --gains, not both"
                                : "plot: nothing to draw (give a result file of tune, a metrics file of simulate, "
-                                 "or --gains with --scenario)");
+                                 "or --gains with --scenario or --plant)");
   }
   FigureSubject subject;
   if (from_file) {
@@ -93,6 +103,7 @@ int run_plot(const PlotCommand& command) {
     // Read once: the file may be a pipe (plot <(...)).
     const nlohmann::json file = read_json_file(command.input_file);
     if (is_study_json(file)) return plot_study_file(command, file, options);
+    if (is_plant_record_json(file)) return plot_plant(command, plant_record_of_json(file, command.input_file), options);
     if (is_analysis_json(file)) {
       // An analysis of `analyze`: the loop figures of its gains, and its probes.
       return draw_figures(command, options, [&](const PlotOptions& o) {
@@ -100,6 +111,8 @@ int run_plot(const PlotCommand& command) {
       });
     }
     subject = figures_of_json(file, command.input_file);
+  } else if (command.plant.given()) {
+    return plot_plant(command, plant_record_of_flags(command.plant, command.model, command.gains), options);
   } else {
     const RecordedController recorded = read_recorded_controller(command.gains, "--gains", paper_gains_names());
     check_simulation_gains(recorded.gains, "--gains");

@@ -5,6 +5,7 @@
 #include "output_plan.hpp"
 #include "program.hpp"
 #include "shell_words.hpp"
+#include "fopid/outputs/plant_report.hpp"
 #include "fopid/outputs/report.hpp"
 #include "fopid/outputs/study_figures.hpp"
 #include "fopid/outputs/study_file.hpp"
@@ -43,8 +44,9 @@ void add_report_command(CLI::App& app, ReportCommand& command) {
       "report", "write the Markdown report of result files: Table 1, per-scenario costs and errors, "
                 "the comparison with the paper and the figures of fopid_tune plot");
   sub->add_option("results", command.result_files,
-                  "result JSON files of fopid_tune tune, study JSON files of fopid_tune study, or analysis files "
-                  "of fopid_tune analyze (a section on stability)")
+                  "result JSON files of fopid_tune tune, study JSON files of fopid_tune study, analysis files "
+                  "of fopid_tune analyze (a section on stability), or results of tune --plant (a plant's section "
+                  "with its warnings)")
       ->required()
       ->check(not_empty());
   sub->add_option("--figures", command.figures_dir,
@@ -84,10 +86,13 @@ int run_report(const ReportCommand& command, const std::string& program) {
   outputs.check();
   std::vector<ReportInput> inputs;
   std::vector<std::pair<std::string, nlohmann::json>> studies;
+  std::vector<std::pair<std::string, PlantReport>> plants;
   for (const std::string& f : command.result_files) {
     nlohmann::json j = read_json_file(f);  // once: the file may be a pipe
     if (is_study_json(j)) {
       studies.emplace_back(f, std::move(j));
+    } else if (is_plant_tune_json(j)) {
+      plants.emplace_back(f, plant_tune_report(j, f, options));
     } else {
       add_report_input(j, f, inputs, options);  // a result file, or an analysis of analyze
     }
@@ -95,6 +100,11 @@ int run_report(const ReportCommand& command, const std::string& program) {
   if (checks_only()) return 0;
   std::string report = inputs.empty() ? "" : results_report(inputs, options);
   for (const auto& [f, j] : studies) report += (report.empty() ? "" : "\n") + study_section(j, f, options);
+  for (const auto& [f, p] : plants) report += (report.empty() ? "" : "\n") + p.markdown;
+  // The terminal first: what the gains of a plant cannot do.
+  for (const auto& [f, p] : plants) {
+    for (const std::string& line : p.warnings) std::cerr << "Warning: " << f << ": " << line << ".\n";
+  }
   if (write_output(command.out_file, report, "--out") && command.out_file != "-") {
     std::cout << "wrote " << command.out_file << "\n";
   }

@@ -239,26 +239,6 @@ std::string define(const std::string& name, const std::string& value, const std:
   return line + " /* " + comment + " */\n";
 }
 
-// The note as the text of a C99 `//` comment: verbatim (so a "*/" in a path stays as it is,
-// which a /* */ comment could not hold), except what would end the line or join the next one
-// to it: a control character, and a backslash (or the trigraph ??/) at the end, are written as
-// \xNN.
-std::string line_comment_text(const std::string& note) {
-  std::string out;
-  for (std::size_t i = 0; i < note.size(); ++i) {
-    const auto byte = static_cast<unsigned char>(note[i]);
-    const bool last = i + 1 == note.size();
-    const bool splices = last && (note[i] == '\\' || (note[i] == '/' && i >= 2 && note.compare(i - 2, 2, "??") == 0));
-    if (byte < 0x20 || byte == 0x7f || splices) {
-      char escaped[8];
-      std::snprintf(escaped, sizeof escaped, "\\x%02x", byte);
-      out += escaped;
-    } else {
-      out += note[i];
-    }
-  }
-  return out;
-}
 
 // ---- the C code, piece by piece; $(x) is a literal of fopid_real ---------------------------------
 
@@ -559,7 +539,7 @@ std::string controller_c_header(const ControllerImplementation& im, const std::v
   h += " * Then the law's torques, clipped to the torque limit, delayed by the latency and rate-limited.\n";
   for (const std::string& note : notes) h += " * " + note + "\n";
   h += " */\n";
-  if (!im.tuned_with.empty()) h += "// Tuned with: " + line_comment_text(im.tuned_with) + "\n";
+  if (!im.tuned_with.empty()) h += "// Tuned with: " + c_line_comment_text(im.tuned_with) + "\n";
   h += "#ifndef FOPID_CONTROLLER_H\n#define FOPID_CONTROLLER_H\n\n#include <math.h>\n\n";
   h += std::string("typedef ") + (single ? "float" : "double") + " fopid_real;\n";
   h += define("FOPID_PRECISION", single ? "\"float\"" : "\"double\"", "the type of every number and operation");
@@ -637,6 +617,23 @@ std::string controller_c_header(const ControllerImplementation& im, const std::v
   code += control_function(im);
   code += kLaws;
   return h + with_literals(code, p);
+}
+
+std::string c_line_comment_text(const std::string& note) {
+  std::string out;
+  for (std::size_t i = 0; i < note.size(); ++i) {
+    const auto byte = static_cast<unsigned char>(note[i]);
+    const bool last = i + 1 == note.size();
+    const bool splices = last && (note[i] == '\\' || (note[i] == '/' && i >= 2 && note.compare(i - 2, 2, "??") == 0));
+    if (byte < 0x20 || byte == 0x7f || splices) {
+      char escaped[8];
+      std::snprintf(escaped, sizeof escaped, "\\x%02x", byte);
+      out += escaped;
+    } else {
+      out += note[i];
+    }
+  }
+  return out;
 }
 
 }  // namespace fopid

@@ -118,4 +118,23 @@ void run_gnuplot_script(const PlotOptions& options, const std::string& dir, cons
   fs::remove(log, ec);
 }
 
+std::string gnuplot_quoted(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '\n') {
+      out += "\\n";
+      continue;
+    }
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string gnuplot_terminal(const std::string& format, int width, int height) {
+  const std::string size = std::to_string(width) + "," + std::to_string(height);
+  if (format == "png") return "set terminal png enhanced size " + size + " font 'DejaVuSans,9' background '#ffffff'\n";
+  return "set terminal svg enhanced size " + size + " font 'Sans,10' background '#ffffff'\n";
+}
+
 }  // namespace fopid

@@ -24,24 +24,9 @@ constexpr double kLowest_rad_s = 1e-2;
 constexpr double kHighestContinuous_rad_s = 1e2;
 constexpr double kNyquistClip = 10.0;
 
-std::string terminal(const std::string& format) {
-  if (format == "png") return "set terminal png enhanced size 900,650 font 'DejaVuSans,9' background '#ffffff'\n";
-  return "set terminal svg enhanced size 900,650 font 'Sans,10' background '#ffffff'\n";
-}
+std::string terminal(const std::string& format) { return gnuplot_terminal(format, 900, 650); }
 
-// Text as a gnuplot double-quoted string: backslash and double quote escaped, a line break as \n.
-std::string quoted(const std::string& text) {
-  std::string out = "\"";
-  for (const char c : text) {
-    if (c == '\n') {
-      out += "\\n";
-      continue;
-    }
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
-}
+std::string quoted(const std::string& text) { return gnuplot_quoted(text); }
 
 std::string csv(const std::vector<FrequencyPoint>& points) {
   std::string out = "omega,magnitude,phase_deg,real,imag\n";

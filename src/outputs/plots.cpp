@@ -170,13 +170,7 @@ const char* kPaperColour = "#D55E00";   // vermilion, an orange
 const char* kReferenceColour = "#000000";
 const char* kParameterColours[] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00"};
 
-std::string terminal(const std::string& format, int width, int height) {
-  const std::string size = std::to_string(width) + "," + std::to_string(height);
-  // PNG with libgd rather than cairo: no anti-aliasing, but files a fifth of the size, which
-  // matters for the figures committed under results/.
-  if (format == "png") return "set terminal png enhanced size " + size + " font 'DejaVuSans,9' background '#ffffff'\n";
-  return "set terminal svg enhanced size " + size + " font 'Sans,10' background '#ffffff'\n";
-}
+std::string terminal(const std::string& format, int width, int height) { return gnuplot_terminal(format, width, height); }
 
 // The start of every figure: the axes reset, the terminal and the output NAME.FORMAT.
 std::string figure_start(const std::string& name, const std::string& format, int width, int height) {

@@ -30,8 +30,19 @@ nlohmann::json gains_json(const SisoController& controller) {
   return j;
 }
 
-// "Kp=1.14,Ki=0.454,Kd=0,a=1,b=1": what --gains takes back.
-std::string gains_text(const SisoController& controller) {
+}  // namespace
+
+std::string siso_plant_label(const SisoPlant& plant) {
+  std::string out = plant.name.empty() ? "" : plant.name + ": ";
+  out += plant.transfer.to_expression();
+  if (plant.limits.min || plant.limits.max) {
+    out += ", u in [" + (plant.limits.min ? format_number("%.10g", *plant.limits.min) : std::string("-inf")) + ", " +
+           (plant.limits.max ? format_number("%.10g", *plant.limits.max) : std::string("inf")) + "]";
+  }
+  return out;
+}
+
+std::string siso_gains_text(const SisoController& controller) {
   std::string out;
   const auto& names = siso_parameter_names(controller.spec.form);
   for (std::size_t i = 0; i < names.size(); ++i) {
@@ -40,6 +51,8 @@ std::string gains_text(const SisoController& controller) {
   }
   return out;
 }
+
+namespace {
 
 double total_cost(const std::vector<SisoRun>& runs) {
   double total = 0.0;
@@ -105,7 +118,7 @@ std::string siso_metrics_table(const SisoController& controller, const SisoOptio
     }
   }
   out += "| **total** | | | " + format_number("%.6g", total_cost(runs)) + " | | | | | | |\n";
-  return "Controller: " + std::string(to_string(controller.spec.form)) + " " + gains_text(controller) + "\n\n" +
+  return "Controller: " + std::string(to_string(controller.spec.form)) + " " + siso_gains_text(controller) + "\n\n" +
          out + notes;
 }
 
@@ -114,7 +127,7 @@ std::string plant_loop_table(const SisoController& controller, const PlantLoopAn
     return v ? format_number(pattern, *v) : std::string("-");
   };
   const auto peak = [](double v) { return std::isfinite(v) ? format_number("%.4g", v) : std::string("inf"); };
-  std::string out = "Controller: " + std::string(to_string(controller.spec.form)) + " " + gains_text(controller) +
+  std::string out = "Controller: " + std::string(to_string(controller.spec.form)) + " " + siso_gains_text(controller) +
                     "\n\n| loop | crossover rad/s | phase margin deg | gain margin dB | Ms | Mt | max abs CS | "
                     "phase slope deg/dec | stable |\n|---|---|---|---|---|---|---|---|---|\n";
   std::string notes;

@@ -121,4 +121,9 @@ nlohmann::json implementation_json(const ControllerImplementation& implementatio
 std::string controller_c_header(const ControllerImplementation& implementation,
                                 const std::vector<std::string>& notes = {});
 
+// `note` as the text of a C99 `//` comment: verbatim (so a "*/" in a path stays as it is, which a
+// /* */ comment could not hold), except what would end the line or join the next one to it: a
+// control character, and a backslash (or the trigraph ??/) at the end, written as \xNN.
+std::string c_line_comment_text(const std::string& note);
+
 }  // namespace fopid

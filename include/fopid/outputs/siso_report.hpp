@@ -21,6 +21,13 @@ struct SisoRun {
   SisoResult result;
 };
 
+// "fluid_tank: 66.16*exp(-1.93*s)/(12.72*s^0.5+1)", with ", u in [-1, 1]" for limits: the
+// plant as the terminal and the figures name it.
+std::string siso_plant_label(const SisoPlant& plant);
+
+// "Kp=1.14,Ki=0.454,Kd=0,a=1,b=1" (ten significant digits): what --gains takes back.
+std::string siso_gains_text(const SisoController& controller);
+
 // Header t,r,y,e,u,d and one row per sample (17 significant digits).
 std::string siso_trace_csv(const std::vector<SisoTraceRow>& trace);
 
