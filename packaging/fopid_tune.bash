@@ -38,11 +38,11 @@ _fopid_tune() {
         --population --fix --variants --samples --risk --draw-seed --best-known --out --csv --plot --gnuplot --quiet"
       ;;
     simulate) flags="$model $plant --gains --out --draws --seed --threads --rank-timeout --verdict-thresholds" ;;
-    eval) flags="$model --gains --threads --rank-timeout --samples --risk --seed" ;;
-    plot) flags="$model --gains --out --format --gnuplot" ;;
+    eval) flags="$model $plant --gains --threads --rank-timeout --samples --risk --seed" ;;
+    plot) flags="$model $plant --gains --out --format --gnuplot" ;;
     report) flags="--figures --out --settle" ;;
     analyze) flags="$model $plant --gains --probe-horizon --threads --out --markdown --plot --gnuplot --verdict-thresholds" ;;
-    export) flags="$model --format --precision --out --memory" ;;
+    export) flags="$model $plant --gains --format --precision --out --memory" ;;
   esac
   flags="--help $flags"
 

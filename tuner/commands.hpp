@@ -320,6 +320,7 @@ int run_plot(const PlotCommand& command);
 // `fopid_tune eval`: candidate gains as JSON lines on stdin, one JSON answer line per candidate.
 struct EvalCommand {
   ModelFlags model;
+  PlantFlags plant;  // --plant: the candidates are a plant controller's gains
   std::string gains;  // --gains FILE: the controller the candidates are evaluated with
   int threads = 0;  // 0: all cores
   double rank_timeout_s = 60.0;  // under mpirun (mpi_startup.hpp)

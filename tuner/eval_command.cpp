@@ -33,8 +33,10 @@ void add_eval_command(CLI::App& app, EvalCommand& command) {
   CLI::App* sub = app.add_subcommand(
       "eval",
       "evaluate candidate gains given as JSON lines on stdin (a gains object, or an array of them "
-      "for a batch); answer one JSON line per candidate, flushed after each input line");
+      "for a batch); answer one JSON line per candidate, flushed after each input line; with --plant, a plant "
+      "controller's gains in its form's names");
   command.model.add_to(*sub);
+  command.plant.add_to(*sub);
   sub->add_option("--gains", command.gains,
                   "a result of tune, a gains file or a metrics file of simulate: evaluate the candidates with the "
                   "controller it records (law, operator, loop elements, limits, weights, uncertainty set); the "
@@ -92,7 +94,29 @@ std::uint64_t eval_seed(const EvalCommand& command, ModelRun& run, const std::st
 
 }  // namespace
 
+// The JSON lines of stdin answered by `session` on stdout, each line flushed.
+template <typename Session>
+int answer_lines(Session& session) {
+  std::string line;
+  std::int64_t line_number = 0;
+  while (read_line(std::cin, line)) {
+    ++line_number;
+    for (const std::string& answer : session.answer(line, line_number)) std::cout << answer << '\n';
+    std::cout.flush();
+    if (!std::cout) return 1;  // the reader went away
+  }
+  return 0;
+}
+
 int run_eval(const EvalCommand& command) {
+  std::vector<std::string> robot_only = robot_model_flags();
+  robot_only.insert(robot_only.end(), {"--gains", "--rank-timeout", "--samples", "--risk", "--seed"});
+  command.plant.check_mode(command.model, robot_only);
+  if (command.plant.given()) {
+    PlantEvalSession session(command.plant.scenarios(), command.plant.options(command.model), command.threads);
+    if (checks_only()) return 0;
+    return answer_lines(session);
+  }
   const RecordedController recorded = command.gains.empty()
                                           ? RecordedController{}
                                           : read_recorded_controller(command.gains, "--gains", paper_gains_names());
@@ -107,15 +131,7 @@ int run_eval(const EvalCommand& command) {
                                : EvalSession(scenarios, options, command.threads, evaluator);
   print_warnings(run);
   if (checks_only()) return 0;
-  std::string line;
-  std::int64_t line_number = 0;
-  while (read_line(std::cin, line)) {
-    ++line_number;
-    for (const std::string& answer : session.answer(line, line_number)) std::cout << answer << '\n';
-    std::cout.flush();
-    if (!std::cout) return 1;  // the reader went away
-  }
-  return 0;
+  return answer_lines(session);
 }
 
 }  // namespace fopid::cli

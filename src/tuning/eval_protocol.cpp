@@ -1,10 +1,15 @@
 #include "fopid/tuning/eval_protocol.hpp"
 
 
+#include <algorithm>
+#include <span>
+
 #include "fopid/support/errors.hpp"
+#include "fopid/tuning/batch_evaluator.hpp"
 #include "fopid/support/utf8.hpp"
 #include "support/json_reader.hpp"
 #include "support/text.hpp"
+#include "tuning/parallel_for.hpp"
 
 namespace fopid {
 
@@ -73,7 +78,15 @@ std::string parse_message(const std::exception& e) {
 
 }  // namespace
 
-std::vector<std::string> EvalSession::answer(std::string_view line, std::int64_t line_number) {
+namespace {
+
+// One input line of either session: candidates are parsed by `parse` (item, where; throws
+// InputError for a bad one, answered as an error line), and the valid ones answered together by
+// `evaluate` (one JSON text each, in order). `expected` names a candidate's fields for the message
+// of a line that is neither an object nor an array.
+template <typename Candidate, typename Parse, typename Evaluate>
+std::vector<std::string> answer_line(std::string_view line, std::int64_t line_number, const std::string& expected,
+                                     Parse parse, Evaluate evaluate, std::int64_t& evaluations) {
   const std::string where = "line " + std::to_string(line_number);
   if (line.size() > kMaxEvalLineBytes) {
     return {error_line(where + ": longer than " + std::to_string(kMaxEvalLineBytes) + " bytes (" +
@@ -91,8 +104,7 @@ std::vector<std::string> EvalSession::answer(std::string_view line, std::int64_t
   }
   const bool batch = input.is_array();
   if (!batch && !input.is_object()) {
-    return {error_line(where + ": expected a gains object {\"Kp\":..,\"Ki\":..,\"Kd\":..,\"a\":..,\"b\":..} "
-                               "or an array of them, got " +
+    return {error_line(where + ": expected a gains object " + expected + " or an array of them, got " +
                        std::string(input.type_name()))};
   }
   // An empty batch is answered by an empty batch, so that a client waiting for its answer line
@@ -100,34 +112,109 @@ std::vector<std::string> EvalSession::answer(std::string_view line, std::int64_t
   if (batch && input.empty()) return {"[]"};
   const std::size_t n = batch ? input.size() : 1;
   std::vector<std::string> answers(n);
-  std::vector<Gains> valid;
+  std::vector<Candidate> valid;
   std::vector<std::size_t> valid_index;
   for (std::size_t i = 0; i < n; ++i) {
     const nlohmann::json& item = batch ? input[i] : input;
     const std::string item_where = batch ? where + "[" + std::to_string(i) + "]" : where;
     try {
-      const Gains g = gains_from_json(item, item_where);
-      check_simulation_gains(g, item_where + ":");  // the rule of `simulate --gains`: "line 7: Kp = -1: ..."
-      valid.push_back(g);
+      valid.push_back(parse(item, item_where));
       valid_index.push_back(i);
     } catch (const InputError& e) {
       answers[i] = error_line(e.what());
     }
   }
-  const std::vector<CandidateCost> costs = evaluate(valid);
-  evaluations_ += static_cast<std::int64_t>(valid.size());
-  for (std::size_t v = 0; v < valid.size(); ++v) {
-    nlohmann::ordered_json scenarios = nlohmann::ordered_json::object();
-    for (std::size_t s = 0; s < problem_->scenarios().size(); ++s) {
-      scenarios[problem_->scenarios()[s].scenario().id] = costs[v].scenario_costs[s];
-    }
-    nlohmann::ordered_json out;
-    out["cost"] = costs[v].cost;
-    out["diverged"] = costs[v].diverged;
-    out["scenarios"] = std::move(scenarios);
-    answers[valid_index[v]] = out.dump();
-  }
+  const std::vector<std::string> costs = evaluate(valid);
+  evaluations += static_cast<std::int64_t>(valid.size());
+  for (std::size_t v = 0; v < valid.size(); ++v) answers[valid_index[v]] = costs[v];
   return answers;
+}
+
+}  // namespace
+
+std::vector<std::string> EvalSession::answer(std::string_view line, std::int64_t line_number) {
+  const auto parse = [](const nlohmann::json& item, const std::string& where) {
+    const Gains g = gains_from_json(item, where);
+    check_simulation_gains(g, where + ":");  // the rule of `simulate --gains`: "line 7: Kp = -1: ..."
+    return g;
+  };
+  const auto evaluate = [this](const std::vector<Gains>& valid) {
+    const std::vector<CandidateCost> costs = this->evaluate(valid);
+    std::vector<std::string> out;
+    for (const CandidateCost& cost : costs) {
+      nlohmann::ordered_json scenarios = nlohmann::ordered_json::object();
+      for (std::size_t s = 0; s < problem_->scenarios().size(); ++s) {
+        scenarios[problem_->scenarios()[s].scenario().id] = cost.scenario_costs[s];
+      }
+      nlohmann::ordered_json answer;
+      answer["cost"] = cost.cost;
+      answer["diverged"] = cost.diverged;
+      answer["scenarios"] = std::move(scenarios);
+      out.push_back(answer.dump());
+    }
+    return out;
+  };
+  return answer_line<Gains>(line, line_number, "{\"Kp\":..,\"Ki\":..,\"Kd\":..,\"a\":..,\"b\":..}", parse, evaluate,
+                            evaluations_);
+}
+
+PlantEvalSession::PlantEvalSession(const std::vector<SisoScenario>& scenarios, const SisoOptions& options, int threads)
+    : options_(options), threads_(resolve_thread_count(threads, "PlantEvalSession::threads")) {
+  options_.validate();
+  options_.record_trace = false;
+  if (scenarios.empty()) throw InputError("PlantEvalSession::scenarios: must not be empty");
+  for (const SisoScenario& s : scenarios) scenarios_.emplace_back(s);
+}
+
+std::vector<CandidateCost> PlantEvalSession::evaluate(const std::vector<ParameterVector>& gains) const {
+  std::vector<CandidateCost> costs(gains.size());
+  const std::span<const ParameterVector> points(gains);
+  const std::size_t groups = (points.size() + kSimulationLanes - 1) / kSimulationLanes;
+  parallel_for(groups, threads_, [&](std::size_t g) {
+    const std::size_t first = g * kSimulationLanes, count = std::min(kSimulationLanes, points.size() - first);
+    std::vector<SisoResult> results(count);
+    for (const CompiledSisoScenario& s : scenarios_) {
+      simulate_siso_batch(s, points.subspan(first, count), options_, results);
+      for (std::size_t i = 0; i < count; ++i) {
+        CandidateCost& out = costs[first + i];
+        out.cost += results[i].cost;  // in task order from 0, as tune --plant and simulate --plant sum
+        out.diverged = out.diverged || results[i].metrics.diverged;
+        out.scenario_costs.push_back(results[i].cost);
+      }
+    }
+  });
+  return costs;
+}
+
+std::vector<std::string> PlantEvalSession::answer(std::string_view line, std::int64_t line_number) {
+  const SisoControllerSpec spec = options_.controller;
+  const auto& names = siso_parameter_names(spec.form);
+  const auto parse = [&](const nlohmann::json& item, const std::string& where) {
+    const ObjectReader reader(item, where, "");
+    SisoController controller{spec, {}};
+    for (std::size_t i = 0; i < names.size(); ++i) controller.gains[i] = reader.number(std::string(names[i]), NumberRule::any());
+    reader.finish();
+    controller.validate(where + ":");
+    return controller.gains;
+  };
+  const auto evaluate = [this](const std::vector<ParameterVector>& valid) {
+    std::vector<std::string> out;
+    for (const CandidateCost& cost : this->evaluate(valid)) {
+      nlohmann::ordered_json tasks = nlohmann::ordered_json::object();
+      for (std::size_t s = 0; s < scenarios_.size(); ++s) {
+        tasks[std::string(to_string(scenarios_[s].scenario().task))] = cost.scenario_costs[s];
+      }
+      nlohmann::ordered_json answer;
+      answer["cost"] = cost.cost;
+      answer["diverged"] = cost.diverged;
+      answer["tasks"] = std::move(tasks);
+      out.push_back(answer.dump());
+    }
+    return out;
+  };
+  std::string expected = "{";
+  for (std::size_t i = 0; i < names.size(); ++i) expected += (i ? ",\"" : "\"") + std::string(names[i]) + "\":..";
+  return answer_line<ParameterVector>(line, line_number, expected + "}", parse, evaluate, evaluations_);
 }
 
 }  // namespace fopid

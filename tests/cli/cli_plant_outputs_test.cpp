@@ -287,3 +287,65 @@ TEST(CliPlantReport, AConstraintNotMetAndAnOvershootAreWarned) {
 
 }  // namespace
 }  // namespace fopid
+
+namespace fopid {
+namespace {
+
+// eval --plant: the costs tune --plant minimises and simulate --plant totals, bit for bit.
+TEST(CliPlantEval, CostsAreTunesObjectiveAndSimulatesTotalBitForBit) {
+  TempDir dir;
+  const std::string result = tuned(dir);
+  const auto tune = nlohmann::json::parse(read_file(result));
+  nlohmann::json best = tune["gains"];
+  // A batch of 9 (more than one lock-step group), the tuned gains among them, then errors.
+  nlohmann::json batch = nlohmann::json::array();
+  for (int i = 0; i < 9; ++i) {
+    nlohmann::json g = {{"Kp", 0.3 + 0.1 * i}, {"Ki", 0.2 + 0.03 * i}, {"Kd", 0.0}, {"a", 1.0}, {"b", 1.0}};
+    batch.push_back(i == 4 ? best : g);
+  }
+  const std::string input = best.dump() + "\n" + batch.dump() + "\n" +
+                            R"({"Kp":1,"Ti":1,"Td":0,"nu":1,"N":10})" + "\n" + R"({"Kp":1,"Ki":1,"Kd":0,"a":2.5,"b":1})" + "\n";
+  const auto r = run_cli("eval --plant " + shell_word(kLag) + " --threads 2", input);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::istringstream lines(r.out);
+  std::vector<nlohmann::json> answers;
+  for (std::string line; std::getline(lines, line);) answers.push_back(nlohmann::json::parse(line));
+  ASSERT_EQ(answers.size(), 12u) << r.out;
+  const double tuned_cost = tune["runs"][0]["best_cost"].get<double>();
+  EXPECT_EQ(answers[0]["cost"].get<double>(), tuned_cost);
+  EXPECT_EQ(answers[0]["tasks"]["setpoint"].get<double>(), tuned_cost);
+  EXPECT_EQ(answers[5]["cost"].get<double>(), tuned_cost);  // batch element 4
+  EXPECT_THAT(answers[10]["error"].get<std::string>(), HasSubstr("line 3:"));
+  EXPECT_THAT(answers[11]["error"].get<std::string>(), HasSubstr("line 4: a = 2.5: must be in (0, 2]"));
+  // Each batch element against simulate --plant's total_cost on both tasks.
+  const auto both = run_cli("eval --plant " + shell_word(kLag) + " --task both --criterion ise", batch.dump() + "\n");
+  ASSERT_EQ(both.exit_code, 0) << both.err;
+  for (int i : {0, 8}) {
+    std::string gains;
+    for (const char* name : {"Kp", "Ki", "Kd", "a", "b"}) {
+      char text[64];
+      std::snprintf(text, sizeof text, "%s%s=%.17g", gains.empty() ? "" : ",", name, batch[i][name].get<double>());
+      gains += text;
+    }
+    const std::string out = dir.file("sim" + std::to_string(i));
+    const auto s = run_cli("simulate --plant " + shell_word(kLag) + " --task both --criterion ise --gains " + gains + " --out " + out);
+    ASSERT_EQ(s.exit_code, 0) << s.err;
+    const auto metrics = nlohmann::json::parse(read_file(out + "/metrics.json"));
+    std::istringstream each(both.out);
+    std::string line;
+    for (int k = 0; k <= i; ++k) std::getline(each, line);
+    const auto answer = nlohmann::json::parse(line);
+    EXPECT_EQ(answer["cost"].get<double>(), metrics["total_cost"].get<double>()) << i;
+    EXPECT_EQ(answer["tasks"]["load"].get<double>(), metrics["tasks"]["load"]["cost"].get<double>()) << i;
+  }
+}
+
+TEST(CliPlantEval, RobotFlagsAreRefusedWithAPlant) {
+  EXPECT_TRUE(refused_in_one_line(run_cli("eval --plant " + shell_word(kLag) + " --scenario circle", ""),
+                                  "--scenario = \"circle\": a flag of the robot"));
+  EXPECT_TRUE(refused_in_one_line(run_cli("eval --plant " + shell_word(kLag) + " --samples 4", ""), "--samples = \"4\""));
+  EXPECT_TRUE(refused_in_one_line(run_cli("eval --task load", ""), "--task = \"load\": a flag of a plant's loop"));
+}
+
+}  // namespace
+}  // namespace fopid

@@ -41,6 +41,7 @@
 #include "fopid/control/gains.hpp"
 #include "fopid/model/scenario.hpp"
 #include "fopid/sim/simulate.hpp"
+#include "fopid/sim/siso_simulate.hpp"
 #include "fopid/tuning/tuning_problem.hpp"
 
 namespace fopid {
@@ -80,6 +81,32 @@ class EvalSession {
  private:
   // Only its uncounted simulate_batch_all and draw costs are used: no budget, no box.
   std::unique_ptr<TuningProblem> problem_;
+  std::int64_t evaluations_ = 0;
+};
+
+// The session of a transfer-function plant (`eval --plant`; docs/plants.md, "eval"): a candidate
+// is a gains object in the form's names, {"Kp":..,"Ki":..,"Kd":..,"a":..,"b":..} (fopid) or
+// {"Kp":..,"Ti":..,"Td":..,"nu":..,"N":..} (fopid_series), all five, no other key, with the
+// form's rules (SisoController::validate: any sign the form allows). The answer line is
+//   {"cost": 2.50197, "diverged": false, "tasks": {"setpoint": 2.50197}}
+// with `cost` the criterion summed over the tasks in order from 0: bit for bit the objective
+// `tune --plant` minimises (without --max-sensitivity) and `simulate --plant`'s total_cost. The
+// rest of the protocol (batches, blank lines, errors, long lines) is EvalSession's. A batch runs
+// in lock-step groups of kSimulationLanes candidates over the threads (the same bits on any
+// thread count: every group is the same IEEE operations).
+class PlantEvalSession {
+ public:
+  // Throws InputError for bad options, a bad thread count or no scenario.
+  PlantEvalSession(const std::vector<SisoScenario>& scenarios, const SisoOptions& options, int threads);
+
+  std::vector<CandidateCost> evaluate(const std::vector<ParameterVector>& gains) const;
+  std::vector<std::string> answer(std::string_view line, std::int64_t line_number);
+  std::int64_t evaluations() const { return evaluations_; }
+
+ private:
+  std::vector<CompiledSisoScenario> scenarios_;
+  SisoOptions options_;
+  int threads_ = 1;
   std::int64_t evaluations_ = 0;
 };
 
