@@ -708,6 +708,49 @@ TEST(PlantSimulateFlag, APlantsFlagWithoutPlantIsRefused) {
   expect_refused(dir, "simulate --plant '1/(s+1)' --out {dir}/sim", "--gains: with --plant the controller's gains must be given (Kp=..,Ki=..,Kd=..,a=..,b=..)");
 }
 
+// ---- plot, export and eval on a plant (issue 23): each new flag and input refused -------------------
+
+const char* const kPlantOutputFlagCases[][2] = {
+    {"plot --plant '1/(s+1)' --gains Kp=1,Ki=0.5,Kd=0,a=1,b=1 --out {dir}/fig --scenario circle",
+     "--scenario = \"circle\": a flag of the robot, not used with --plant"},
+    {"plot --plant '1/(s+1)' --out {dir}/fig", "--gains: with --plant the controller's gains must be given (Kp=..,Ki=..,Kd=..,a=..,b=..)"},
+    {"plot --plant '1/(s+1)' --gains Kp=1,Ti=1,Td=0,nu=1,N=10 --out {dir}/fig", "--gains: Ti is a gain of fopid_series, not of fopid"},
+    {"plot --plant '1/(s+' --gains Kp=1,Ki=0.5,Kd=0,a=1,b=1 --out {dir}/fig", "--plant = \"1/(s+\": column 6: expected"},
+    {"plot --plant '1/(s+1)' --gains Kp=1,Ki=0.5,Kd=0,a=1,b=1 --horizon -1 --out {dir}/fig", "--horizon = -1: must be a finite number > 0"},
+    {"plot --gains paper --task load --out {dir}/fig", "--task = \"load\": a flag of a plant's loop, only used with --plant"},
+    {"plot --gains paper --controller fopid --out {dir}/fig", "--controller = \"fopid\": a plant controller's form, only used with --plant"},
+    {"export --plant '1/(s+1)' --gains Kp=1,Ki=0.5,Kd=0,a=1,b=1 --format c --precision float --out {dir}/c.h",
+     "--precision = \"float\": a plant's controller is exported in double only"},
+    {"export --plant '1/(s+1)' --gains Kp=1,Ki=0.5,Kd=0,a=1,b=1 --format c --memory 0 --out {dir}/c.h", "--memory = 0: must be in [1, 1000000]"},
+    {"export --plant '1/(s+1)' --gains Kp=1,Ki=0.5,Kd=0,a=1,b=1 --format yaml --out {dir}/c.h",
+     "--format = \"yaml\": unknown format (expected one of: json, c)"},
+    {"export --plant '1/(s+1)' --gains Kp=1,Ki=0.5,Kd=0,a=1,b=1 --format c --fractional gl --out {dir}/c.h",
+     "--fractional = \"gl\": a flag of the robot, not used with --plant"},
+    {"export --plant '1/(s+1)' --gains Kp=1,Ki=0.5,Kd=0,a=1,b=1 --format c --sample-time 0 --out {dir}/c.h",
+     "--sample-time = 0: must be a finite number > 0"},
+    {"export {dir}/gains_ok.json --plant '1/(s+1)' --gains Kp=1,Ki=0.5,Kd=0,a=1,b=1 --format c --out {dir}/c.h",
+     "input = \"{dir}/gains_ok.json\": with --plant the controller is --gains; give a file or --plant, not both"},
+    {"export {dir}/gains_ok.json --format c --gains Kp=1,Ki=0.5,Kd=0,a=1,b=1 --out {dir}/c.h",
+     "--gains = \"Kp=1,Ki=0.5,Kd=0,a=1,b=1\": only with --plant (the input file holds the robot's gains)"},
+    {"export {dir}/gains_ok.json --format c --task load --out {dir}/c.h", "--task = \"load\": a flag of a plant's loop, only used with --plant"},
+    {"export --format c --out {dir}/c.h", "input: required (a result file of tune, a gains file or a metrics file of simulate; or --plant with --gains)"},
+    {"eval --plant '1/(s+1)' --seed 3", "--seed = \"3\": a flag of the robot, not used with --plant"},
+    {"eval --plant '1/(s+1)' --samples 4", "--samples = \"4\": a flag of the robot, not used with --plant"},
+    {"eval --plant '1/(s+1)' --gains {dir}/gains_ok.json", "--gains = \"{dir}/gains_ok.json\": a flag of the robot, not used with --plant"},
+    {"eval --plant '1/(s+1)' --controller fopid_series --derivative-filter 0.1",
+     "--derivative-filter = \"0.1\": the derivative filter is fopid's (fopid_series filters by N)"},
+    {"eval --task both", "--task = \"both\": a flag of a plant's loop, only used with --plant"},
+};
+
+TEST(PlantOutputFlagCatalogue, OneLineExitTwoOutputsUntouched) {
+  TempDir dir;
+  make_fixtures(dir);
+  for (const BadInput& bad : rows<BadInput>(kPlantOutputFlagCases)) {
+    SCOPED_TRACE(bad.arguments);
+    expect_refused(dir, bad.arguments, bad.message);
+  }
+}
+
 // ---- export ------------------------------------------------------------------------------------
 
 void check_export_flag(const BadInput& bad) {
