@@ -63,7 +63,7 @@ std::string response_figure(const PlantRecord& loop, const SisoRun& run, const s
   std::string s = figure_start(run.id + "_response", format, 900, 700);
   s += "set multiplot layout 2,1 title " +
        gnuplot_quoted((load ? "Load step at the plant input: " : "Set-point step: ") + title_of(loop) + "\n" + summary) +
-       "\nset key top right opaque\nset xrange [0:" + number(run.scenario.timing.horizon_s()) + "]\n";
+       "\nset key top right opaque\nset offsets 0, 0, graph 0.05, graph 0.05\nset xrange [0:" + number(run.scenario.timing.horizon_s()) + "]\n";
   s += "set ylabel 'output'\nplot " + data + " skip 1 using 1:3 with lines lw 2 lc rgb '" + kOutputColour +
        "' title 'y', " + data + " skip 1 using 1:2 with lines lw 1 dt 2 lc rgb '" + kReferenceColour + "' title 'r'";
   if (load) s += ", " + data + " skip 1 using 1:6 with lines lw 1 dt 3 lc rgb '" + kLoadColour + "' title 'load d'";

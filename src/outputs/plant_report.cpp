@@ -1,5 +1,6 @@
 #include "fopid/outputs/plant_report.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "fopid/analysis/plant_loop.hpp"
@@ -52,8 +53,10 @@ PlantReport plant_tune_report(const nlohmann::json& j, const std::string& path, 
 
   // The loop again, from the gains: the numbers simulate --plant and analyze --plant give.
   std::vector<SisoRun> runs;
+  SisoOptions traced = loop.options;
+  traced.record_trace = true;  // for the input's extremes, against the limits
   for (const SisoScenario& s : loop.scenarios) {
-    runs.push_back({std::string(to_string(s.task)), s, simulate_siso(CompiledSisoScenario(s), loop.controller.gains, loop.options)});
+    runs.push_back({std::string(to_string(s.task)), s, simulate_siso(CompiledSisoScenario(s), loop.controller.gains, traced)});
   }
   const SisoPlant& plant = loop.scenarios.front().plant;
   const PlantLoopAnalysis analysis =
@@ -115,11 +118,15 @@ PlantReport plant_tune_report(const nlohmann::json& j, const std::string& path, 
       w.push_back(run.id + " overshoots by " + format_number("%.4g", *r.overshoot_percent) + " % (above " +
                   six_digits(kWarnedOvershootPercent) + " %)");
     }
-    for (const std::optional<double>& bound : {plant.limits.min, plant.limits.max}) {
-      if (bound && *bound != 0.0 && r.max_abs_input >= std::abs(*bound)) {
-        w.push_back(run.id + ": the actuator reaches its limit " + six_digits(*bound) + " (the loop saturates)");
-      }
+    double lowest = 0.0, highest = 0.0;
+    for (const SisoTraceRow& row : run.result.trace) {
+      lowest = std::min(lowest, row.u);
+      highest = std::max(highest, row.u);
     }
+    const std::optional<double> reached = plant.limits.min && lowest <= *plant.limits.min   ? plant.limits.min
+                                          : plant.limits.max && highest >= *plant.limits.max ? plant.limits.max
+                                                                                               : std::nullopt;
+    if (reached) w.push_back(run.id + ": the actuator reaches its limit " + six_digits(*reached) + " (the loop saturates)");
   }
 
   std::string& out = report.markdown;
