@@ -87,7 +87,7 @@ int run_plot(const PlotCommand& command) {
   command.plant.check_mode(command.model, robot_model_flags());
   const bool from_file = !command.input_file.empty();
   const bool from_gains = !command.gains.empty();
-  if (from_file == from_gains) {
+  if (from_file == from_gains && !(command.plant.given() && !from_file)) {  // --plant alone: its --gains message
     throw InputError(from_file ? "plot: give a file or --gains, not both"
                                : "plot: nothing to draw (give a result file of tune, a metrics file of simulate, "
                                  "or --gains with --scenario or --plant)");
@@ -111,7 +111,7 @@ int run_plot(const PlotCommand& command) {
       });
     }
     subject = figures_of_json(file, command.input_file);
-  } else if (command.plant.given()) {
+  } else if (command.plant.given()) {  // the plant's loop under --gains (required: plant_gains says so)
     return plot_plant(command, plant_record_of_flags(command.plant, command.model, command.gains), options);
   } else {
     const RecordedController recorded = read_recorded_controller(command.gains, "--gains", paper_gains_names());

@@ -124,17 +124,22 @@ TEST(PlantControllerExport, TheCompiledHeaderRunsTheSimulatorsController) {
     double largest = 0.0;
     std::size_t clipped = 0;
     for (const SisoTraceRow& row : run.trace) largest = std::max(largest, std::abs(row.u));
-    const double tolerance = 1e-12 * std::max(1.0, largest);
+    // Rounding only: the sums run in other orders (and the C header under another compiler).
+    const double tolerance = 1e-10 * std::max(1.0, largest);
     for (std::size_t n = 0; n < samples; ++n) {
       const double jump = n == 0 ? 0.5 : 1.0;
       const double c_n = scalar.step(jump * run.trace[n].e);
       // The header clips at the limits; the simulated start (a sample of half the jump) at half of them.
       EXPECT_NEAR(by_c[n], std::min(std::max(c_n, low), high), tolerance) << n;
       EXPECT_NEAR(jump * run.trace[n].u, std::min(std::max(c_n, jump * low), jump * high), tolerance) << n;
-      if (n > 0) EXPECT_NEAR(by_c[n], run.trace[n].u, tolerance) << n;
+      if (n > 0) {
+        EXPECT_NEAR(by_c[n], run.trace[n].u, tolerance) << n;
+      }
       clipped += (c_n < low || c_n > high) ? 1 : 0;
     }
-    if (scenario.plant.limits.max) EXPECT_GT(clipped, 10u);  // the limits are exercised
+    if (scenario.plant.limits.max) {
+      EXPECT_GT(clipped, 10u);  // the limits are exercised
+    }
 
     // The closed loop of the export against the tool's run (FFT sums): equal to rounding.
     const PlantExportCheck check = plant_closed_loop_check(loop, implementation);
