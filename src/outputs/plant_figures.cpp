@@ -83,7 +83,7 @@ std::string bode_figure(const PlantRecord& loop, const PlantLoopAnalysis& analys
                      ", closed loop " +
                      (!analysis.stability_decided ? std::string("undecided") : m.nyquist.stable ? "stable" : "unstable");
   s += "set multiplot layout 2,1 title " + gnuplot_quoted("Bode: " + title_of(loop) + "\n" + head) +
-       "\nset logscale x\nset key bottom left opaque\n";
+       "\nset logscale x\nset format x '%g'\nset key bottom left opaque\n";
   const std::string continuous = "'data/loop_continuous.csv'", discrete = "'data/loop_discrete.csv'";
   if (m.crossover_rad_s) {
     s += "set arrow 1 from " + number(*m.crossover_rad_s) + ", graph 0 to " + number(*m.crossover_rad_s) +
