@@ -424,7 +424,7 @@ const char* const kTuneFlagCases[][2] = {
     {"--budgte 5", "The following arguments were not expected: 5 --budgte (--budgte: did you mean --budget?)"},
     {"--optimiser=ea", "(--optimiser: did you mean --optimizer?)"},
     {"--draws 5", "The following arguments were not expected: 5 --draws (--draws: a flag of simulate, not of tune)"},
-    {"--gains paper", "The following arguments were not expected: paper --gains (--gains: a flag of simulate, plot, eval and analyze, not of tune)"},
+    {"--gains paper", "The following arguments were not expected: paper --gains (--gains: a flag of simulate, plot, eval, analyze and export, not of tune)"},
     // bytes that are not UTF-8: refused before any work, shown escaped (\xHH)
     {"--out \"{dir}/$(printf 'r\\377.json')\"", "--out = \"{dir}/r\\xff.json\": must be UTF-8 text (the bytes shown as \\xHH are not; result files record paths and the command as JSON text, which is UTF-8)"},
     {"--markdown \"$(printf '\\376t.md')\"", "--markdown = \"\\xfet.md\": must be UTF-8 text"},
