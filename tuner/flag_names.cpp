@@ -10,7 +10,7 @@ namespace {
 
 // Every library field a flag sets, with that flag. The library's messages name these fields
 // (and only these) with their "Type::member" names.
-constexpr std::array<std::pair<std::string_view, std::string_view>, 69> kFlagOfField = {{
+constexpr std::array<std::pair<std::string_view, std::string_view>, 70> kFlagOfField = {{
     {"RunOptions::budget", "--budget"},
     {"RunOptions::population", "--population"},
     {"RunOptions::initial", "--initial"},
@@ -20,6 +20,7 @@ constexpr std::array<std::pair<std::string_view, std::string_view>, 69> kFlagOfF
     {"TuneJob::checkpoint_file", "--checkpoint"},
     {"TuneJob::resume_from", "--resume"},
     {"TuningProblem::threads", "--threads"},
+    {"PlantEvalSession::threads", "--threads"},
     {"ThreadEvaluator::threads", "--threads"},
     {"MpiEvaluator::threads", "--threads"},
     {"MpiEvaluator::answer_timeout_s", "--rank-timeout"},

@@ -40,7 +40,7 @@ bool is_plant_tune_json(const nlohmann::json& j) {
 PlantReport plant_tune_report(const nlohmann::json& j, const std::string& path, const ReportOptions& options) {
   const ObjectReader top(j, path, "");
   if (top.string("schema") != kPlantTuneSchema) {
-    top.fail("schema", " = \"" + top.string("schema") + "\": not a result of tune --plant (expected \"" +
+    top.fail("schema", " = \"" + top.string("schema") + "\": not a plant tuning result (expected \"" +
                            kPlantTuneSchema + "\")");
   }
   const PlantRecord loop = plant_record_of_json(j, path);
@@ -76,7 +76,7 @@ PlantReport plant_tune_report(const nlohmann::json& j, const std::string& path, 
     if (note.rfind("**at", 0) == 0) {
       w.push_back(name + " = " + six_digits(value) + " is at its " + (note.find("lower") != std::string::npos ? "lower" : "upper") +
                   " bound " + six_digits(note.find("lower") != std::string::npos ? lo : hi) +
-                  " of the box searched: the optimum may lie outside it (widen --bounds)");
+                  " of the box searched: the optimum may lie outside it (widen the box)");
     }
     gains += "| " + name + " | " + format_number("%.10g", value) + " | " + six_digits(lo) + " | " + six_digits(hi) +
              " | " + note + " |\n";
@@ -146,7 +146,7 @@ PlantReport plant_tune_report(const nlohmann::json& j, const std::string& path, 
          (loop.controller.spec.derivative_filter_s
               ? " with a derivative filter Tf = " + six_digits(*loop.controller.spec.derivative_filter_s) + " s"
               : std::string()) +
-         ": `--gains " + siso_gains_text(loop.controller) + "`\n\n" + gains;
+         ", gains `" + siso_gains_text(loop.controller) + "`\n\n" + gains;
   out += "\n## Loop\n\n| loop | crossover rad/s | phase margin deg | gain margin dB | Ms | Mt | max abs CS | closed loop |\n"
          "|---|---|---|---|---|---|---|---|\n" +
          margins_row("continuous", m, analysis.stability_decided) +

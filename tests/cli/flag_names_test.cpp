@@ -98,6 +98,7 @@ const std::set<std::string> kFieldsWithoutFlag = {
     "OutputFolder::add",             "ParetoArchive::add",
     "OutputFolder::write",           "PlotOptions::png",              "PlotOptions::svg",
     "Problem::evaluate",             "Problem::restore",              "TuningProblem::simulate_draws_all",
+    "PlantEvalSession::scenarios",
 };
 
 TEST(FlagNames, EveryFieldALibraryMessageNamesIsKnown) {
