@@ -1,15 +1,14 @@
 #include "fopid/tuning/eval_protocol.hpp"
 
-
 #include <algorithm>
 #include <span>
 
+#include "engine/parallel_for.hpp"
+#include "fopid/engine/batch_evaluator.hpp"
 #include "fopid/support/errors.hpp"
-#include "fopid/tuning/batch_evaluator.hpp"
 #include "fopid/support/utf8.hpp"
 #include "support/json_reader.hpp"
 #include "support/text.hpp"
-#include "tuning/parallel_for.hpp"
 
 namespace fopid {
 
