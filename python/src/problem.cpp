@@ -69,10 +69,12 @@ class PythonProblem {
       bounds_ = plant_bounds(plant_default_bounds(choice_.plant_scenarios.front().plant.transfer, form), form,
                              bounds_text, "");
       for (const std::string_view name : siso_parameter_names(form)) names_.emplace_back(name);
-      std::optional<double> max_sensitivity;
-      if (!arguments["max_sensitivity"].is_none()) max_sensitivity = py::cast<double>(arguments["max_sensitivity"]);
+      PlantConstraints constraints;
+      if (!arguments["max_sensitivity"].is_none()) {
+        constraints.max_sensitivity = py::cast<double>(arguments["max_sensitivity"]);
+      }
       plant_ = std::make_unique<PlantCosts>(choice_.plant_scenarios, choice_.plant_options, bounds_, 0,
-                                            resolve_thread_count(threads, "threads"), max_sensitivity);
+                                            resolve_thread_count(threads, "threads"), constraints);
       return;
     }
     if (!arguments["max_sensitivity"].is_none()) {
