@@ -141,6 +141,10 @@ endif()
 add_executable(fopid_tune tuner/main.cpp)
 target_link_libraries(fopid_tune PRIVATE fopid_cli)
 
+# The Padula–Visioli rule controllers that scripts/reproduce-benchmarks.sh starts from.
+add_executable(padula_visioli_cells bench/padula_visioli_cells.cpp)
+target_link_libraries(padula_visioli_cells PRIVATE fopid::fopid)
+
 # The man pages, made by help2man from the program's own --help and --version, so that they
 # cannot drift from the flags: fopid_tune.1 (the commands, with packaging/fopid_tune.h2m for what
 # --help has not: exit status, outputs, examples) and fopid_tune-<command>.1 with each command's
@@ -364,8 +368,12 @@ const char* const kManDir = R\"==(${FOPID_MAN_DIR_FOR_TESTS})==\";\n\
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/independent/deployable_check.py
                    ${CMAKE_CURRENT_SOURCE_DIR}/results/deployable.json --require-deployable
                    --fopid-tune $<TARGET_FILE:fopid_tune>)
+  # The committed Padula–Visioli benchmark (results/benchmarks/padula_visioli.json) against its
+  # own rule tables, frequency response and plant_model.py's loop (tests/independent/).
+  add_test(NAME independent_padula_visioli
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/independent/padula_visioli_check.py)
   set_tests_properties(independent_model_costs independent_simulated_costs independent_loop_margins
-                       independent_deployable PROPERTIES TIMEOUT 300 LABELS independent)
+                       independent_deployable independent_padula_visioli PROPERTIES TIMEOUT 300 LABELS independent)
   if(FOPID_BUILD_EXAMPLES)
     add_test(NAME example_standalone_controller COMMAND standalone_controller)
     add_test(NAME example_standalone_offset_point COMMAND standalone_controller --offset-point)
