@@ -371,7 +371,7 @@ const char* const kManDir = R\"==(${FOPID_MAN_DIR_FOR_TESTS})==\";\n\
   # The committed Padula–Visioli benchmark (results/benchmarks/padula_visioli.json) against its
   # own rule tables, frequency response and plant_model.py's loop (tests/independent/).
   add_test(NAME independent_padula_visioli
-           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/independent/padula_visioli_check.py)
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/independent/padula_visioli_check.py)  # NumPy
   set_tests_properties(independent_model_costs independent_simulated_costs independent_loop_margins
                        independent_deployable independent_padula_visioli PROPERTIES TIMEOUT 300 LABELS independent)
   if(FOPID_BUILD_EXAMPLES)

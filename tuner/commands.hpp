@@ -240,6 +240,13 @@ struct TuneCommand {
   CLI::Option* probe_horizon_option = nullptr;   // given: --require-stable must be too
   CLI::Option* gnuplot_option = nullptr;        // given: --plot must be too
   CLI::Option* export_memory_option = nullptr;  // given: --export or --export-header must be too
+  // Frequency-domain specifications with --plant (issue 24, tuning/frequency_specs.hpp).
+  double crossover_rad_s = 0.0;      // --crossover
+  double spec_phase_margin_deg = 0.0;  // --phase-margin
+  bool flat_phase = false;           // --flat-phase
+  std::string noise_rejection;       // --noise-rejection W:A_dB
+  std::string disturbance_rejection;  // --disturbance-rejection W:B_dB
+  std::vector<CLI::Option*> spec_options;  // the five, in that order
 };
 void add_tune_command(CLI::App& app, TuneCommand& command);
 // tune_outputs.cpp: --plot, --gnuplot, --export, --export-header, --export-memory.

@@ -9,6 +9,7 @@
 #include "flag_names.hpp"
 #include "mpi_startup.hpp"
 #include "output_plan.hpp"
+#include "fopid/support/errors.hpp"
 #include "fopid/outputs/deployability_report.hpp"
 #include "fopid/outputs/recorded_controller.hpp"
 #include "fopid/outputs/result_file.hpp"
@@ -183,6 +184,20 @@ void add_tune_command(CLI::App& app, TuneCommand& command) {
   command.max_sensitivity_option =
       sub->add_option("--max-sensitivity", command.max_sensitivity, "largest discrete Ms, in (1, 1000]")
           ->check(finite_number());
+  command.spec_options = {
+      sub->add_option("--crossover", command.crossover_rad_s,
+                      "with --plant: design for this gain crossover ωc in rad/s (|L(jωc)| = 1) instead of a "
+                      "criterion; needs --phase-margin (docs/benchmarks.md)")
+          ->check(finite_number()),
+      sub->add_option("--phase-margin", command.spec_phase_margin_deg,
+                      "with --crossover: the phase margin at ωc in degrees, in (0, 180)")
+          ->check(finite_number()),
+      sub->add_flag("--flat-phase", command.flat_phase,
+                    "with --crossover: a flat phase at ωc (d∠L/d ln ω = 0, iso-damping)"),
+      sub->add_option("--noise-rejection", command.noise_rejection,
+                      "with --crossover: W:A_dB, |T(jW)| <= A dB"),
+      sub->add_option("--disturbance-rejection", command.disturbance_rejection,
+                      "with --crossover: W:B_dB, |S(jW)| <= B dB")};
   command.probe_horizon_option =
       sub->add_option("--probe-horizon", command.probe_horizon_s,
                       "--require-stable: seconds of each probe, in [100, 100000] (--deployable: 1000)")
@@ -207,6 +222,12 @@ void add_tune_command(CLI::App& app, TuneCommand& command) {
 int run_tune(const TuneCommand& command, const std::string& command_line) {
   command.plant.check_mode(command.model, {});
   if (command.plant.given()) return run_tune_plant(command, command_line);
+  for (const CLI::Option* option : command.spec_options) {
+    if (option->count() > 0) {
+      throw InputError(option->get_name() + ": a frequency-domain specification of a plant's loop, only used with "
+                       "--plant; give --plant too, or leave it out");
+    }
+  }
   TuneJob job;
   job.scenarios = command.model.scenarios();
   job.simulation = command.model.sim_options(job.scenarios);

@@ -2,7 +2,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cmath>
 #include <iostream>
+#include <optional>
 
 #include "commands.hpp"
 #include "output_plan.hpp"
@@ -12,6 +14,7 @@
 #include "fopid/support/errors.hpp"
 #include "fopid/support/version.hpp"
 #include "fopid/tuning/batch_evaluator.hpp"
+#include "fopid/tuning/frequency_specs.hpp"
 #include "fopid/tuning/optimizer_registry.hpp"
 #include "fopid/tuning/plant_problem.hpp"
 
@@ -25,7 +28,8 @@ const std::vector<std::string>& plant_tune_flags() {
   static const std::vector<std::string> flags = {
       "--plant",  "--task",   "--horizon", "--sample-time", "--derivative-filter", "--controller", "--criterion",
       "--error-cap", "--budget", "--optimizer", "--seed", "--threads", "--out", "--bounds", "--fix",
-      "--population", "--quiet", "--max-sensitivity"};
+      "--population", "--quiet", "--max-sensitivity", "--crossover", "--phase-margin", "--flat-phase",
+      "--noise-rejection", "--disturbance-rejection"};
   return flags;
 }
 
@@ -57,6 +61,50 @@ std::vector<std::string> bounds_hit(const ParameterVector& best, const Bounds& b
   return out;
 }
 
+// The frequency-domain specifications of --crossover and its companions, if --crossover is given;
+// each companion without it, --crossover without --phase-margin, and --max-sensitivity beside it
+// (the specifications replace the criterion and its constraint) are refused.
+std::optional<FrequencySpecs> frequency_specs_of(const TuneCommand& command) {
+  const std::vector<CLI::Option*>& o = command.spec_options;  // crossover, phase margin, flat, noise, disturbance
+  if (o[0]->count() == 0) {
+    for (std::size_t i = 1; i < o.size(); ++i) {
+      if (o[i]->count() > 0) throw InputError(o[i]->get_name() + ": a specification at the crossover; give --crossover too");
+    }
+    return std::nullopt;
+  }
+  if (o[1]->count() == 0) {
+    throw InputError("--crossover = " + o[0]->as<std::string>() + ": needs --phase-margin (the phase margin at it, degrees)");
+  }
+  if (command.max_sensitivity_option->count() > 0) {
+    throw InputError("--max-sensitivity: not used with --crossover (the specifications are the objective; bound Ms "
+                     "with --disturbance-rejection instead)");
+  }
+  FrequencySpecs specs;
+  specs.crossover_rad_s = command.crossover_rad_s;
+  specs.phase_margin_deg = command.spec_phase_margin_deg;
+  specs.flat_phase = command.flat_phase;
+  if (o[3]->count() > 0) specs.noise_rejection = parse_frequency_bound(command.noise_rejection, "--noise-rejection");
+  if (o[4]->count() > 0) {
+    specs.disturbance_rejection = parse_frequency_bound(command.disturbance_rejection, "--disturbance-rejection");
+  }
+  specs.validate();
+  return specs;
+}
+
+nlohmann::json specs_json(const FrequencySpecs& specs, const FrequencySpecResiduals& r) {
+  const auto bound = [](const std::optional<FrequencyBound>& b) {
+    return b ? nlohmann::json{{"omega_rad_s", b->omega_rad_s}, {"limit_db", b->limit_db}} : nlohmann::json();
+  };
+  return {{"crossover_rad_s", specs.crossover_rad_s},
+          {"phase_margin_deg", specs.phase_margin_deg},
+          {"flat_phase", specs.flat_phase},
+          {"noise_rejection", bound(specs.noise_rejection)},
+          {"disturbance_rejection", bound(specs.disturbance_rejection)},
+          {"residuals", {{"log_magnitude", r.magnitude}, {"phase_rad", r.phase_rad}, {"phase_slope_rad", r.slope_rad},
+                         {"noise_excess_db", r.noise_excess_db}, {"disturbance_excess_db", r.disturbance_excess_db}}},
+          {"cost", frequency_spec_cost(r)}};
+}
+
 }  // namespace
 
 int run_tune_plant(const TuneCommand& command, const std::string& command_line) {
@@ -68,7 +116,8 @@ int run_tune_plant(const TuneCommand& command, const std::string& command_line) 
       throw InputError(option->get_name() + " = \"" + option->as<std::string>() +
                        "\": not used with --plant (tune --plant takes --task, --horizon, --sample-time, --controller, "
                        "--derivative-filter, --criterion, --error-cap, --budget, --optimizer, --seed, --threads, --out, "
-                       "--bounds, --fix, --population, --quiet, --max-sensitivity); leave it out");
+                       "--bounds, --fix, --population, --quiet, --max-sensitivity, --crossover, --phase-margin, "
+                       "--flat-phase, --noise-rejection, --disturbance-rejection); leave it out");
     }
   }
   const std::vector<SisoScenario> scenarios = command.plant.scenarios();
@@ -85,7 +134,10 @@ int run_tune_plant(const TuneCommand& command, const std::string& command_line) 
   const int threads = resolve_thread_count(command.threads, "--threads");
   std::optional<double> max_sensitivity;
   if (command.max_sensitivity_option->count() > 0) max_sensitivity = command.max_sensitivity;
+  const std::optional<FrequencySpecs> specs = frequency_specs_of(command);
   PlantTuningProblem problem(scenarios, options, bounds, run.budget, threads, max_sensitivity);
+  std::optional<FrequencySpecProblem> spec_problem;
+  if (specs) spec_problem.emplace(scenarios.front().plant.transfer, options.controller, *specs, bounds, run.budget);
   OutputPlan outputs;
   outputs.file("--out", command.out_file);
   outputs.input("--plant", command.plant.plant);
@@ -93,7 +145,8 @@ int run_tune_plant(const TuneCommand& command, const std::string& command_line) 
 
   const StopOnSignal stop;
   StopObserver observer(stop);
-  const RunResult result = optimizer->run(problem, run, &observer);
+  const RunResult result =
+      spec_problem ? optimizer->run(*spec_problem, run, &observer) : optimizer->run(problem, run, &observer);
   if (stop.requested()) {
     std::cerr << "fopid_tune: interrupted; nothing written\n";
     return kInterruptedStatus;
@@ -106,7 +159,9 @@ int run_tune_plant(const TuneCommand& command, const std::string& command_line) 
   for (std::size_t i = 0; i < scenarios.size(); ++i) {
     task_runs.push_back({std::string(to_string(scenarios[i].task)), scenarios[i], runs[i]});
   }
-  const bool feasible = result.best_cost <= problem.ceiling();
+  const bool feasible = specs ? result.best_cost < kSpecInfeasible : result.best_cost <= problem.ceiling();
+  std::optional<FrequencySpecResiduals> residuals;
+  if (specs) residuals = frequency_spec_residuals(best, scenarios.front().plant.transfer, *specs);
   const std::vector<std::string> hit = bounds_hit(result.best_point, bounds, form);
 
   nlohmann::json j = siso_metrics_file_json(best, options, task_runs);
@@ -117,6 +172,7 @@ int run_tune_plant(const TuneCommand& command, const std::string& command_line) 
   j["bounds"] = {{"lower", named(bounds.lower, form)}, {"upper", named(bounds.upper, form)}};
   j["max_sensitivity"] = max_sensitivity ? nlohmann::json(*max_sensitivity) : nlohmann::json();
   j["feasible"] = feasible;
+  j["frequency_specs"] = specs ? specs_json(*specs, *residuals) : nlohmann::json();
   j["bounds_hit"] = hit;
   j["margins"] = plant_loop_analysis_to_json(loop);
   j["runs"] = nlohmann::json::array({{{"optimizer", result.optimizer},
@@ -132,7 +188,18 @@ int run_tune_plant(const TuneCommand& command, const std::string& command_line) 
             << result.brief_report() << "\n\n"
             << siso_metrics_table(best, options, task_runs) << "\n"
             << plant_loop_table(best, loop);
-  if (!feasible) {
+  if (specs) {
+    std::cout << "Specifications: |ln|L(jwc)|| = " << std::abs(residuals->magnitude) << ", phase error "
+              << residuals->phase_rad * 180 / 3.141592653589793 << " deg"
+              << (specs->flat_phase ? ", phase slope " + std::to_string(residuals->slope_rad) + " rad per unit ln w" : "")
+              << "\n";
+    if (!feasible) std::cout << "Warning: the --noise-rejection / --disturbance-rejection bounds are not met.\n";
+    if (result.best_cost > 1e-3) {
+      std::cout << "Warning: the equalities are met only to " << result.best_cost
+                << " (largest residual): these gains do not meet the specifications; widen --bounds, free a "
+                   "parameter or raise the budget.\n";
+    }
+  } else if (!feasible) {
     std::cout << "Warning: no candidate met --max-sensitivity " << *max_sensitivity
               << " (with a stable loop): these gains break it; widen --bounds or raise the budget.\n";
   }

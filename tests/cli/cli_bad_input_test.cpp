@@ -708,6 +708,34 @@ TEST(PlantSimulateFlag, APlantsFlagWithoutPlantIsRefused) {
   expect_refused(dir, "simulate --plant '1/(s+1)' --out {dir}/sim", "--gains: with --plant the controller's gains must be given (Kp=..,Ki=..,Kd=..,a=..,b=..)");
 }
 
+// ---- tune --plant's frequency-domain specifications (issue 24) ----------------------------------
+
+TEST(PlantTuneSpecFlag, OneLineExitTwoOutputsUntouched) {
+  TempDir dir;
+  make_fixtures(dir);
+  const std::string base = "tune --plant dc_servo --budget 16 --quiet --out {dir}/t.json ";
+  for (const auto& [arguments, message] : std::vector<std::pair<std::string, std::string>>{
+           {"--crossover 2.51", "--crossover = 2.51: needs --phase-margin (the phase margin at it, degrees)"},
+           {"--phase-margin 60", "--phase-margin: a specification at the crossover; give --crossover too"},
+           {"--flat-phase", "--flat-phase: a specification at the crossover; give --crossover too"},
+           {"--noise-rejection 10:-20", "--noise-rejection: a specification at the crossover; give --crossover too"},
+           {"--crossover 0 --phase-margin 60", "--crossover = 0: must be a finite number > 0 rad/s"},
+           {"--crossover -1 --phase-margin 60", "--crossover = -1: must be a finite number > 0 rad/s"},
+           {"--crossover nan --phase-margin 60", "--crossover = \"nan\": must be a finite number"},
+           {"--crossover 1 --phase-margin 180", "--phase-margin = 180: must lie in (0, 180) degrees"},
+           {"--crossover 1 --phase-margin 0", "--phase-margin = 0: must lie in (0, 180) degrees"},
+           {"--crossover 1 --phase-margin 60 --noise-rejection 10", "--noise-rejection = \"10\": expected W:A_dB, a frequency in rad/s and a limit in dB (e.g. 10:-20)"},
+           {"--crossover 1 --phase-margin 60 --noise-rejection x:-20", "--noise-rejection frequency = \"x\""},
+           {"--crossover 1 --phase-margin 60 --noise-rejection 0:-20", "--noise-rejection frequency = 0: must be a finite number > 0 rad/s"},
+           {"--crossover 1 --phase-margin 60 --disturbance-rejection 0.1:inf", "--disturbance-rejection limit = \"inf\""},
+           {"--crossover 1 --phase-margin 60 --disturbance-rejection 1:2:3", "--disturbance-rejection = \"1:2:3\": expected W:A_dB"},
+           {"--crossover 1 --phase-margin 60 --max-sensitivity 1.4", "--max-sensitivity: not used with --crossover"}}) {
+    expect_refused(dir, base + arguments, message);
+  }
+  expect_refused(dir, "tune --scenario line --budget 16 --out {dir}/t.json --crossover 1 --phase-margin 60",
+                 "--crossover: a frequency-domain specification of a plant's loop, only used with --plant");
+}
+
 // ---- export ------------------------------------------------------------------------------------
 
 void check_export_flag(const BadInput& bad) {
