@@ -4,8 +4,9 @@
 #   padula_visioli.json, .md   Padula and Visioli (2011): the 16 rule cells, their IAE and Ms, and
 #                              our series FOPID, parallel FOPID and PID under the rule's own Ms
 # Run from a built tree (cmake --build build --target fopid_tune padula_visioli_cells).
-# FOPID_TUNE=path/to/fopid_tune picks another build; BUDGET=N the evaluations of each tuning
-# (default 4000); JOBS=J the cells run at once (default 2).
+# FOPID_TUNE=path/to/fopid_tune picks another build; BUDGET=N the evaluations of each `tuned`
+# series FOPID (default 4000), SIDE_BUDGET=M of the others (default 2000); JOBS=J the cells run at
+# once (default 2).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tool=${FOPID_TUNE:-build/fopid_tune}
@@ -14,4 +15,4 @@ python=${PYTHON:-/usr/bin/python3}
 mkdir -p results/benchmarks
 "$python" scripts/benchmarks/padula_visioli.py "$tool" "$cells" \
   results/benchmarks/padula_visioli.json results/benchmarks/padula_visioli.md \
-  --budget "${BUDGET:-4000}" --jobs "${JOBS:-2}"
+  --budget "${BUDGET:-4000}" --side-budget "${SIDE_BUDGET:-2000}" --jobs "${JOBS:-2}"

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Padula and Visioli (2011) reproduced and beaten (issue 24, item 1), by fopid_tune alone.
 
-    padula_visioli.py FOPID_TUNE PADULA_VISIOLI_CELLS OUT.json OUT.md [--budget N] [--jobs J]
+    padula_visioli.py FOPID_TUNE PADULA_VISIOLI_CELLS OUT.json OUT.md [--budget N] [--side-budget M] [--jobs J]
 
 For each of the 16 cells (K = T = 1, τ ∈ {0.1, 0.3, 0.5, 0.7}, set point / load, Ms target 1.4 /
 2.0) it takes the rule's controller from the library (the program padula_visioli_cells), measures
@@ -14,7 +14,7 @@ its IAE (`simulate`) and its Ms on the exact frequency response (`analyze`), the
                    rule (its derivative filter's corner), Ms <= the rule's Ms
   pid              the same parallel form with a = b = 1 (--fix a=1,b=1), Ms <= the rule's Ms
 
-and re-measures every tuned controller with `simulate` and `analyze`. The horizon: 20 (T + L) at
+(`tuned` with --budget evaluations, the other three with --side-budget) and re-measures every tuned controller with `simulate` and `analyze`. The horizon: 20 (T + L) at
 the default step (T + L)/200 for τ >= 0.3; 10 (T + L) at (T + L)/400 for τ = 0.1, where the rule
 loops are fast (Kp up to 7) and the default step resolves them less well (docs/benchmarks.md).
 Every number written comes from a fopid_tune output file; nothing is computed here but ratios.
@@ -108,7 +108,7 @@ def tune(tool, cell, form, bounds, fix, ms_bound, budget, workdir, tag, tf=None)
     return measured
 
 
-def do_cell(tool, cell, budget, workdir):
+def do_cell(tool, cell, budget, side_budget, workdir):
     tag = f"{cell['task']}_{cell['ms_target']}_{cell['tau']}"
     rule_gains = cell["gains"]
     rule = measure(tool, cell, "fopid_series", rule_gains, workdir, tag + "_rule")
@@ -122,24 +122,24 @@ def do_cell(tool, cell, budget, workdir):
     entry["rule"] = rule
     entry["tuned"] = tune(tool, cell, "fopid_series", series_box, {"N": N_FIXED}, rule["ms"], budget, workdir, tag + "_tuned")
     if not rule["meets_target"]:
-        entry["tuned_at_target"] = tune(tool, cell, "fopid_series", series_box, {"N": N_FIXED}, cell["ms_target"], budget,
+        entry["tuned_at_target"] = tune(tool, cell, "fopid_series", series_box, {"N": N_FIXED}, cell["ms_target"], side_budget,
                                         workdir, tag + "_target")
     tf = (rule_gains["Td"] / rule_gains["N"]) ** (1 / rule_gains["nu"])
     parallel_box = {"Kp": (0.0, 3.0 * kp), "Ki": (0.0, 6.0 * kp / rule_gains["Ti"]), "Kd": (0.0, 3.0 * kp * rule_gains["Td"] + 1.0),
                     "a": (0.5, 1.5), "b": (0.5, 1.5)}
     entry["derivative_filter_s"] = tf
-    entry["fopid"] = tune(tool, cell, "fopid", parallel_box, {}, rule["ms"], budget, workdir, tag + "_fopid", tf)
-    entry["pid"] = tune(tool, cell, "fopid", parallel_box, {"a": 1.0, "b": 1.0}, rule["ms"], budget, workdir, tag + "_pid", tf)
+    entry["fopid"] = tune(tool, cell, "fopid", parallel_box, {}, rule["ms"], side_budget, workdir, tag + "_fopid", tf)
+    entry["pid"] = tune(tool, cell, "fopid", parallel_box, {"a": 1.0, "b": 1.0}, rule["ms"], side_budget, workdir, tag + "_pid", tf)
     entry["tuned_vs_rule_pct"] = 100 * (entry["tuned"]["iae"] - rule["iae"]) / rule["iae"]
     entry["fopid_vs_pid_pct"] = 100 * (entry["fopid"]["iae"] - entry["pid"]["iae"]) / entry["pid"]["iae"]
     return entry
 
 
-def markdown(cells, budget):
+def markdown(cells, budget, side_budget):
     lines = [
         "# Padula and Visioli (2011): the rules, and fopid_tune on their own terms",
         "",
-        f"Made by `scripts/reproduce-benchmarks.sh` (budget {budget} evaluations a tuning, seed {SEED}). IAE of a unit",
+        f"Made by `scripts/reproduce-benchmarks.sh` (budget {budget} evaluations for `tuned`, {side_budget} for the others; seed {SEED}). IAE of a unit",
         "step over the cell's horizon; Ms of the continuous loop (exact frequency response, `analyze`). `tuned`:",
         "the rule's series FOPID structure (N = 10) tuned for least IAE under Ms <= the rule's own Ms; `at target`:",
         "under Ms <= the target, where the rule misses it; `FOPID`/`PID`: the parallel form with the rule's",
@@ -165,6 +165,7 @@ def main():
     p.add_argument("out_json")
     p.add_argument("out_md")
     p.add_argument("--budget", type=int, default=4000)
+    p.add_argument("--side-budget", type=int, default=2000)
     p.add_argument("--jobs", type=int, default=2)
     p.add_argument("--only", default=None, help="task_ms_tau of one cell, e.g. load_2.0_0.7 (for trials)")
     a = p.parse_args()
@@ -173,12 +174,12 @@ def main():
         cells = [c for c in cells if f"{c['task']}_{c['ms_target']}_{c['tau']}" == a.only]
     with tempfile.TemporaryDirectory() as workdir:
         with concurrent.futures.ThreadPoolExecutor(a.jobs) as pool:
-            entries = list(pool.map(lambda c: do_cell(a.tool, c, a.budget, workdir), cells))
+            entries = list(pool.map(lambda c: do_cell(a.tool, c, a.budget, a.side_budget, workdir), cells))
     result = {"schema": "fopid-tune/benchmark-padula-visioli/1",
               "source": "Padula, Visioli (2011) J. Process Control 21:69-81; rules as transcribed in "
                         "github.com/mariuszmatusiak/pvfopid pv_controller.m (not checked against the paper's text)",
-              "budget": a.budget, "seed": SEED, "cells": entries}
-    for path, text in ((a.out_json, json.dumps(result, indent=1) + "\n"), (a.out_md, markdown(entries, a.budget))):
+              "budget": a.budget, "side_budget": a.side_budget, "seed": SEED, "cells": entries}
+    for path, text in ((a.out_json, json.dumps(result, indent=1) + "\n"), (a.out_md, markdown(entries, a.budget, a.side_budget))):
         tmp = path + ".part"
         with open(tmp, "w") as f:
             f.write(text)
