@@ -372,8 +372,10 @@ const char* const kManDir = R\"==(${FOPID_MAN_DIR_FOR_TESTS})==\";\n\
   # own rule tables, frequency response and plant_model.py's loop (tests/independent/).
   add_test(NAME independent_padula_visioli
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/independent/padula_visioli_check.py)  # NumPy
+  add_test(NAME independent_frequency_specs
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/independent/frequency_specs_check.py)
   set_tests_properties(independent_model_costs independent_simulated_costs independent_loop_margins
-                       independent_deployable independent_padula_visioli PROPERTIES TIMEOUT 300 LABELS independent)
+                       independent_deployable independent_padula_visioli independent_frequency_specs PROPERTIES TIMEOUT 300 LABELS independent)
   if(FOPID_BUILD_EXAMPLES)
     add_test(NAME example_standalone_controller COMMAND standalone_controller)
     add_test(NAME example_standalone_offset_point COMMAND standalone_controller --offset-point)

@@ -3,6 +3,8 @@
 # reproduced with fopid_tune and tuned against on their own terms.
 #   padula_visioli.json, .md   Padula and Visioli (2011): the 16 rule cells, their IAE and Ms, and
 #                              our series FOPID, parallel FOPID and PID under the rule's own Ms
+#   frequency_specs.json, .md  the fluid tank and DC servo designs for a crossover, a phase margin
+#                              and a flat phase: published, ours (tune --crossover), an integer one
 # Run from a built tree (cmake --build build --target fopid_tune padula_visioli_cells).
 # FOPID_TUNE=path/to/fopid_tune picks another build; BUDGET=N the evaluations of each `tuned`
 # series FOPID (default 4000), SIDE_BUDGET=M of the others (default 2000); JOBS=J the cells run at
@@ -16,3 +18,6 @@ mkdir -p results/benchmarks
 "$python" scripts/benchmarks/padula_visioli.py "$tool" "$cells" \
   results/benchmarks/padula_visioli.json results/benchmarks/padula_visioli.md \
   --budget "${BUDGET:-4000}" --side-budget "${SIDE_BUDGET:-2000}" --jobs "${JOBS:-2}"
+# The frequency-domain specification designs (fluid tank, DC servo): published, ours, integer.
+"$python" scripts/benchmarks/frequency_specs.py "$tool" \
+  results/benchmarks/frequency_specs.json results/benchmarks/frequency_specs.md --budget "${SPEC_BUDGET:-20000}"

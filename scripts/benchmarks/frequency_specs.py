@@ -84,7 +84,7 @@ def measure(tool, design, gains, workdir, tag):
         with open(os.path.join(sim, "metrics.json")) as f:
             metrics = json.load(f)
         task = metrics["tasks"][0] if isinstance(metrics["tasks"], list) else metrics["tasks"]["setpoint"]
-        overshoot[repr(factor)] = task["overshoot_pct"]
+        overshoot[repr(factor)] = task["overshoot_percent"]
     achieved["overshoot_pct_by_gain_factor"] = overshoot
     achieved["overshoot_spread_pct"] = max(overshoot.values()) - min(overshoot.values())
     return achieved
@@ -102,6 +102,11 @@ def tune(tool, design, fix, bounds, flat, budget, workdir, tag):
     with open(out) as f:
         result = json.load(f)
     return {n: result["gains"][n] for n in NAMES}, result["frequency_specs"], result["command"]
+
+
+def gm(value):
+    """The upper gain margin; none (null): no phase crossover above ωc, an infinite margin."""
+    return "∞" if value is None else f"{value:.3g}"
 
 
 def main():
@@ -139,7 +144,7 @@ def main():
             o = m["overshoot_pct_by_gain_factor"]
             lines.append(f"| {e['name']} | {label} | {g['Kp']:.6g} | {g['Ki']:.6g} | {g['Kd']:.6g} | {g['a']:.4g} | {g['b']:.4g} | "
                          f"{m['crossover_rad_s']:.5g} | {m['phase_margin_deg']:.3f} | {m['phase_slope_rad_per_ln_w']:.2e} | "
-                         f"{m['max_sensitivity']:.4g} | {m['gain_margin_upper_db']:.3g} | "
+                         f"{m['max_sensitivity']:.4g} | {gm(m['gain_margin_upper_db'])} | "
                          + " / ".join(f"{o[k]:.2f}" for k in sorted(o, key=float)) + " |")
     for path, text in ((a.out_json, json.dumps(result, indent=1) + "\n"), (a.out_md, "\n".join(lines) + "\n")):
         with open(path + ".part", "w") as f:

@@ -81,7 +81,7 @@ def measure(tool, cell, form, gains, workdir, tag, tf=None):
         "crossover_rad_s": margins["crossover_rad_s"],
         "max_noise_sensitivity": margins["max_noise_sensitivity"],
         "stable": margins["stable"],
-        "overshoot_pct": task.get("overshoot_pct"),
+        "overshoot_pct": task.get("overshoot_percent"),
         "sample_time_s": task["sample_time_s"],
         "horizon_s": task["horizon_s"],
     }
