@@ -31,7 +31,8 @@ _fopid_tune() {
       flags="$model $plant --budget --optimizer --seed --threads --rank-timeout --out --markdown --bounds
         --checkpoint --resume --initial --population --fix --quiet --plot --gnuplot --export --export-header
         --export-memory --require-stable --min-phase-margin --max-sensitivity --probe-horizon --samples --risk --validate --validate-gains --draw-seed --objectives --reference-gains
-        --max-torque --max-steady-error --deployable --verdict-thresholds"
+        --max-torque --max-steady-error --deployable --verdict-thresholds
+        --crossover --phase-margin --flat-phase --noise-rejection --disturbance-rejection"
       ;;
     study)
       flags="$model --optimizer --seeds --seed-base --budget --threads --rank-timeout --bounds --initial
@@ -141,7 +142,7 @@ _fopid_tune() {
       --error-cap | --export-memory | --settle | --seeds | --seed-base | --fix | --best-known | \
       --lookahead | --probe-horizon | --min-phase-margin | --max-sensitivity | --rank-timeout | --samples | --validate | --draws | --draw-seed | \
       --derivative-filter | --latency | --torque-rate-limit | --channel-weights | --memory | --max-torque | \
-      --max-steady-error)
+      --max-steady-error | --crossover | --phase-margin | --noise-rejection | --disturbance-rejection)
       return  # a number or a list typed by hand
       ;;
   esac

@@ -21,3 +21,6 @@ mkdir -p results/benchmarks
 # The frequency-domain specification designs (fluid tank, DC servo): published, ours, integer.
 "$python" scripts/benchmarks/frequency_specs.py "$tool" \
   results/benchmarks/frequency_specs.json results/benchmarks/frequency_specs.md --budget "${SPEC_BUDGET:-20000}"
+# MATLAB pidtune's PI and PIDF on 1/(s + 1)^3: at the same crossover and margin, least IAE at their Ms.
+"$python" scripts/benchmarks/pidtune.py "$tool" results/benchmarks/pidtune.json results/benchmarks/pidtune.md \
+  --budget "${SIDE_BUDGET:-2000}"

@@ -80,7 +80,7 @@ int run_program(int argc, char** argv, MpiStartup& mpi) {
       "docs/stability.md, docs/studies.md, docs/pareto.md, docs/mpi.md, docs/eval.md, docs/export.md, "
       "docs/deploying.md, docs/figures.md, docs/files.md, docs/bad-input.md, docs/inputs.md, docs/speed.md, "
       "docs/results.md, docs/install.md, docs/testing.md, docs/design.md; the model's equations in docs/model.md "
-      "(transfer-function plants: docs/plants.md), the paper's errata in docs/errata.md.");
+      "(transfer-function plants: docs/plants.md; published benchmarks: docs/benchmarks.md), the paper's errata in docs/errata.md.");
   app.require_subcommand(1);
   TuneCommand tune;
   add_tune_command(app, tune);

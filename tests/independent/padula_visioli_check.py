@@ -9,7 +9,7 @@ scripts/reproduce-benchmarks.sh) with implementations of its own:
     section), within 0.5 % of the file's (analyze's);
   - the rule's IAE in all 16 cells, and the tuned series FOPID's, by plant_model.py's
     Grünwald–Letnikov loop Richardson-extrapolated (its own method), within 0.5 %;
-  - the bar: tuned IAE <= rule IAE in every cell, tuned Ms <= rule Ms (1 + 1e-4) by this file's
+  - the bar: tuned IAE <= rule IAE in every cell (the file's and this file's), tuned Ms <= rule Ms (1 + 1e-4) by this file's
     Ms; where the rule misses its Ms target, tuned_at_target's Ms <= target (1 + 1e-4).
 
     padula_visioli_check.py [RESULT.json]     exit 1 on the first failure, naming the cell
@@ -115,10 +115,12 @@ def main():
             ms[key] = max_sensitivity(cell[key], L, tf)
             check(abs(ms[key] - cell[key]["ms"]) <= MS_TOLERANCE * ms[key],
                   f"{name}: {key} Ms {cell[key]['ms']:.6f} vs {ms[key]:.6f} here")
+        reference = {}
         for key in ("rule", "tuned"):
-            reference = iae(cell, cell[key], tf)
-            check(abs(cell[key]["iae"] - reference) <= IAE_TOLERANCE * reference,
-                  f"{name}: {key} IAE {cell[key]['iae']:.6f} vs {reference:.6f} by GL + Richardson")
+            reference[key] = iae(cell, cell[key], tf)
+            check(abs(cell[key]["iae"] - reference[key]) <= IAE_TOLERANCE * reference[key],
+                  f"{name}: {key} IAE {cell[key]['iae']:.6f} vs {reference[key]:.6f} by GL + Richardson")
+        check(reference["tuned"] <= reference["rule"], f"{name}: tuned IAE <= rule's by GL + Richardson too")
         check(cell["tuned"]["iae"] <= cell["rule"]["iae"],
               f"{name}: tuned IAE {cell['tuned']['iae']:.6f} <= rule's {cell['rule']['iae']:.6f}")
         check(ms["tuned"] <= ms["rule"] * (1 + MS_BOUND_SLACK), f"{name}: tuned Ms {ms['tuned']:.6f} <= rule's {ms['rule']:.6f}")
