@@ -81,14 +81,16 @@ TEST(PadulaVisioliRules, MatchTheResearchNotesIndependentTableOfTheBenchmarkCell
     Task task;
     double ms, tau, Kp, Ti, Td, nu;
   };
-  // The research note of issue 24 (its own Python rules; 4 decimals).
+  // The research note of issue 24 (its own Python rules; 4 decimals). Its table gives ν = 1.0 at
+  // τ = 0.1 for the three tables with a 1.0 branch, against its own reading of the thresholds as
+  // strict (τ < 0.1): with K = T = 1 Kp, Ti and Td do not depend on ν, and ν here is the strict one.
   const Row rows[] = {{Task::setpoint, 1.4, 0.1, 4.6927, 1.0110, 0.0258, 1.2},
                       {Task::setpoint, 1.4, 0.7, 0.2277, 0.9653, 0.9852, 1.2},
-                      {Task::setpoint, 2.0, 0.1, 7.0448, 1.0181, 0.0465, 1.0},
+                      {Task::setpoint, 2.0, 0.1, 7.0448, 1.0181, 0.0465, 1.1},
                       {Task::setpoint, 2.0, 0.5, 0.8539, 1.0296, 0.4385, 1.2},
                       {Task::load, 1.4, 0.3, 0.8949, 0.4334, 0.2306, 1.1},
                       {Task::load, 1.4, 0.7, 0.2676, 1.0450, 0.8786, 1.2},
-                      {Task::load, 2.0, 0.1, 5.3046, 0.1654, 0.0803, 1.0},
+                      {Task::load, 2.0, 0.1, 5.3046, 0.1654, 0.0803, 1.1},
                       {Task::load, 2.0, 0.7, 0.5344, 1.3294, 0.8615, 1.2}};
   for (const Row& r : rows) {
     const SeriesFopidGains g = padula_visioli_gains(r.task, r.ms, 1, 1, r.tau / (1 - r.tau), "t");
