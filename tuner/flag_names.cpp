@@ -10,7 +10,7 @@ namespace {
 
 // Every library field a flag sets, with that flag. The library's messages name these fields
 // (and only these) with their "Type::member" names.
-constexpr std::array<std::pair<std::string_view, std::string_view>, 69> kFlagOfField = {{
+constexpr std::array<std::pair<std::string_view, std::string_view>, 73> kFlagOfField = {{
     {"RunOptions::budget", "--budget"},
     {"RunOptions::population", "--population"},
     {"RunOptions::initial", "--initial"},
@@ -33,6 +33,10 @@ constexpr std::array<std::pair<std::string_view, std::string_view>, 69> kFlagOfF
     {"ProbeSettings::horizon_s", "--probe-horizon"},
     {"StabilityConstraints::min_phase_margin_deg", "--min-phase-margin"},
     {"StabilityConstraints::max_sensitivity", "--max-sensitivity"},
+    {"FrequencySpecs::crossover_rad_s", "--crossover"},
+    {"FrequencySpecs::phase_margin_deg", "--phase-margin"},
+    {"FrequencySpecs::noise_rejection", "--noise-rejection"},
+    {"FrequencySpecs::disturbance_rejection", "--disturbance-rejection"},
     {"StabilityConstraints::probe_horizon_s", "--probe-horizon"},
     {"StabilityConstraints::max_torque_N_m", "--max-torque"},
     {"StabilityConstraints::max_steady_error_m", "--max-steady-error"},

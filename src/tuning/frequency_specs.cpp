@@ -26,13 +26,13 @@ double db(double magnitude) { return 20.0 * std::log10(magnitude); }
 
 void FrequencySpecs::validate() const {
   if (!std::isfinite(crossover_rad_s) || crossover_rad_s <= 0) {
-    throw InputError("--crossover = " + format_double(crossover_rad_s) + ": must be a finite number > 0 rad/s");
+    throw InputError("FrequencySpecs::crossover_rad_s = " + format_double(crossover_rad_s) + ": must be a finite number > 0 rad/s");
   }
   if (!std::isfinite(phase_margin_deg) || phase_margin_deg <= 0 || phase_margin_deg >= 180) {
-    throw InputError("--phase-margin = " + format_double(phase_margin_deg) + ": must lie in (0, 180) degrees");
+    throw InputError("FrequencySpecs::phase_margin_deg = " + format_double(phase_margin_deg) + ": must lie in (0, 180) degrees");
   }
-  check_bound(noise_rejection, "--noise-rejection");
-  check_bound(disturbance_rejection, "--disturbance-rejection");
+  check_bound(noise_rejection, "FrequencySpecs::noise_rejection");
+  check_bound(disturbance_rejection, "FrequencySpecs::disturbance_rejection");
 }
 
 FrequencyBound parse_frequency_bound(const std::string& text, const std::string& flag) {

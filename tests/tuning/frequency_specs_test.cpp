@@ -77,12 +77,12 @@ TEST(FrequencySpecs, BadSpecificationsAreRefusedNamingTheFlag) {
   FrequencySpecs no_crossover;
   no_crossover.phase_margin_deg = 60;
   EXPECT_THAT([&] { no_crossover.validate(); },
-              ::testing::ThrowsMessage<InputError>(HasSubstr("--crossover = 0: must be a finite number > 0 rad/s")));
+              ::testing::ThrowsMessage<InputError>(HasSubstr("FrequencySpecs::crossover_rad_s = 0: must be a finite number > 0 rad/s")));
   FrequencySpecs too_much_margin;
   too_much_margin.crossover_rad_s = 1;
   too_much_margin.phase_margin_deg = 190;
   EXPECT_THAT([&] { too_much_margin.validate(); },
-              ::testing::ThrowsMessage<InputError>(HasSubstr("--phase-margin = 190: must lie in (0, 180) degrees")));
+              ::testing::ThrowsMessage<InputError>(HasSubstr("FrequencySpecs::phase_margin_deg = 190: must lie in (0, 180) degrees")));
   EXPECT_THAT([] { parse_frequency_bound("10", "--noise-rejection"); },
               ::testing::ThrowsMessage<InputError>(HasSubstr("--noise-rejection = \"10\": expected W:A_dB")));
   const FrequencyBound b = parse_frequency_bound(" 10 : -20 ", "--noise-rejection");

@@ -33,8 +33,8 @@ struct FrequencySpecs {
   std::optional<FrequencyBound> noise_rejection;        // on T
   std::optional<FrequencyBound> disturbance_rejection;  // on S
 
-  // Throws InputError naming the flag: crossover finite and > 0, phase margin in (0, 180), each
-  // bound's frequency finite and > 0 and its limit finite.
+  // Throws InputError naming the field (FrequencySpecs::crossover_rad_s, …): crossover finite and
+  // > 0, phase margin in (0, 180), each bound's frequency finite and > 0 and its limit finite.
   void validate() const;
 };
 
