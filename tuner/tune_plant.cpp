@@ -1,11 +1,14 @@
 // tune --plant: one optimiser's search of a plant controller's gains (tuning/plant_problem).
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "commands.hpp"
+#include "frequency_spec_flags.hpp"
 #include "optimizer_list.hpp"
 #include "output_plan.hpp"
 #include "stop_signal.hpp"
@@ -30,7 +33,8 @@ const std::vector<std::string>& plant_tune_flags() {
       "--plant",  "--task",   "--horizon", "--sample-time", "--derivative-filter", "--controller", "--criterion",
       "--error-cap", "--budget", "--optimizer", "--seed", "--threads", "--out", "--bounds", "--fix",
       "--population", "--quiet", "--max-sensitivity", "--require-stable", "--min-phase-margin", "--uncertainty",
-      "--samples", "--risk", "--draw-seed", "--validate", "--initial", "--markdown", "--objectives"};
+      "--samples", "--risk", "--draw-seed", "--validate", "--initial", "--markdown", "--objectives", "--crossover",
+      "--phase-margin", "--flat-phase", "--noise-rejection", "--disturbance-rejection"};
   return flags;
 }
 
@@ -264,6 +268,7 @@ int run_tune_plant(const TuneCommand& command, const std::string& command_line) 
   }
   const int threads = resolve_thread_count(command.threads, "--threads");
   const PlantConstraints constraints = plant_constraints(command);
+  const std::optional<FrequencySpecs> specs = frequency_specs_of(command);
   PlantTuningProblem problem(scenarios, options, bounds, run.budget, threads, constraints,
                              plant_robust(command, scenarios.front()));
   if (objectives && (constraints.any() || problem.robust() || optimizers.size() > 1)) {
@@ -271,9 +276,20 @@ int run_tune_plant(const TuneCommand& command, const std::string& command_line) 
                      "\": with --plant a Pareto front takes one optimiser and neither constraints nor --uncertainty; "
                      "leave those out");
   }
+  if (specs && (objectives || problem.robust() || constraints.any())) {
+    std::ostringstream crossover;
+    crossover << specs->crossover_rad_s;
+    throw InputError("--crossover = " + crossover.str() +
+                     ": a frequency-domain design takes neither --objectives, --uncertainty, --require-stable nor "
+                     "--min-phase-margin; leave those out");
+  }
   std::optional<PlantParetoProblem> pareto;
   if (objectives) pareto.emplace(problem, run.budget);
-  Problem& searched = pareto ? static_cast<Problem&>(*pareto) : problem;
+  std::optional<FrequencySpecProblem> spec_problem;
+  if (specs) spec_problem.emplace(scenarios.front().plant.transfer, options.controller, *specs, bounds, run.budget);
+  Problem& searched = pareto         ? static_cast<Problem&>(*pareto)
+                      : spec_problem ? static_cast<Problem&>(*spec_problem)
+                                     : problem;
   OutputPlan outputs;
   outputs.file("--out", command.out_file);
   if (!command.markdown_file.empty()) outputs.file("--markdown", command.markdown_file);
@@ -312,7 +328,9 @@ int run_tune_plant(const TuneCommand& command, const std::string& command_line) 
   for (std::size_t i = 0; i < scenarios.size(); ++i) {
     task_runs.push_back({std::string(to_string(scenarios[i].task)), scenarios[i], runs[i]});
   }
-  const bool feasible = result.best_cost <= problem.ceiling();
+  const bool feasible = specs ? result.best_cost < kSpecInfeasible : result.best_cost <= problem.ceiling();
+  std::optional<FrequencySpecResiduals> residuals;
+  if (specs) residuals = frequency_spec_residuals(best, scenarios.front().plant.transfer, *specs);
   const std::vector<std::string> hit = bounds_hit(result.best_point, bounds, form);
 
   nlohmann::json j = siso_metrics_file_json(best, options, task_runs);
@@ -327,7 +345,9 @@ int run_tune_plant(const TuneCommand& command, const std::string& command_line) 
       constraints.min_phase_margin_deg ? nlohmann::json(*constraints.min_phase_margin_deg) : nlohmann::json();
   j["pareto"] = pareto ? pareto_json(*pareto, *objectives, form) : nlohmann::json();
   j["robust"] = validation ? robust_json(problem, result.best_point, *validation, scenarios.front().plant) : nlohmann::json();
+  j["frequency_specs"] = specs ? frequency_specs_json(*specs, *residuals) : nlohmann::json();
   j["feasible"] = feasible;
+  j["frequency_specs"] = specs ? frequency_specs_json(*specs, *residuals) : nlohmann::json();
   j["bounds_hit"] = hit;
   j["margins"] = plant_loop_analysis_to_json(loop);
   j["best_run"] = best_run;
@@ -346,7 +366,20 @@ int run_tune_plant(const TuneCommand& command, const std::string& command_line) 
   std::string tables = siso_metrics_table(best, options, task_runs) + "\n" + plant_loop_table(best, loop);
   if (pareto) tables += pareto_table(*pareto, *objectives, form);
   if (validation) tables += held_out_lines(*problem.robust(), *validation);
-  if (!feasible) {
+  if (specs) {
+    std::ostringstream lines;
+    lines << "Specifications: |ln|L(jwc)|| = " << std::abs(residuals->magnitude) << ", phase error "
+          << residuals->phase_rad * 180 / 3.141592653589793 << " deg"
+          << (specs->flat_phase ? ", phase slope " + std::to_string(residuals->slope_rad) + " rad per unit ln w" : "")
+          << "\n";
+    if (!feasible) lines << "Warning: the --noise-rejection / --disturbance-rejection bounds are not met.\n";
+    if (result.best_cost > 1e-3) {
+      lines << "Warning: the equalities are met only to " << result.best_cost
+            << " (largest residual): these gains do not meet the specifications; widen --bounds, free a "
+               "parameter or raise the budget.\n";
+    }
+    tables += lines.str();
+  } else if (!feasible) {
     tables += "Warning: no candidate met the constraints (" + constraints_text(constraints) +
               "): these gains break them; widen --bounds or raise the budget.\n";
   }
