@@ -820,7 +820,12 @@ TEST(PlantTuneSpecFlag, OneLineExitTwoOutputsUntouched) {
            {"--crossover 1 --phase-margin 60 --noise-rejection 0:-20", "--noise-rejection frequency = 0: must be a finite number > 0 rad/s"},
            {"--crossover 1 --phase-margin 60 --disturbance-rejection 0.1:inf", "--disturbance-rejection limit = \"inf\""},
            {"--crossover 1 --phase-margin 60 --disturbance-rejection 1:2:3", "--disturbance-rejection = \"1:2:3\": expected W:A_dB"},
-           {"--crossover 1 --phase-margin 60 --max-sensitivity 1.4", "--max-sensitivity: not used with --crossover"}}) {
+           {"--crossover 1 --phase-margin 60 --max-sensitivity 1.4", "--max-sensitivity: not used with --crossover"},
+           {"--crossover 1 --phase-margin 60 --require-stable",
+            "--crossover = 1: a frequency-domain design takes neither --objectives, --uncertainty, --require-stable nor "
+            "--min-phase-margin; leave those out"},
+           {"--crossover 1 --phase-margin 60 --uncertainty K=0.2",
+            "--crossover = 1: a frequency-domain design takes neither --objectives"}}) {
     expect_refused(dir, base + arguments, message);
   }
   expect_refused(dir, "tune --scenario line --budget 16 --out {dir}/t.json --crossover 1 --phase-margin 60",
