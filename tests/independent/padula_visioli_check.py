@@ -11,6 +11,13 @@ scripts/reproduce-benchmarks.sh) with implementations of its own:
     Grünwald–Letnikov loop Richardson-extrapolated (its own method), within 0.5 %;
   - the bar: tuned IAE <= rule IAE in every cell (the file's and this file's), tuned Ms <= rule Ms (1 + 1e-4) by this file's
     Ms; where the rule misses its Ms target, tuned_at_target's Ms <= target (1 + 1e-4).
+  - the robust variant (`robust`, where present): the robust optimum's Ms <= the rule's (1 + 1e-4) by
+    this file's Ms; the three held-out sets (rule, nominal, robust) have the settings' number of
+    draws, and their mean, worst and CVaR90 (the mean of the worst ceil(0.1 V)) recomputed from the
+    recorded costs; each worst draw's factors rebuilt from (draw seed, stream 2, index) by
+    plant_draw.py bit for bit (so the three are scored on the same draws), its plant the nominal one
+    times them; and in the ROBUST_COST_CELLS the worst draw's IAE recomputed by plant_model.py's
+    GL + Richardson on the drawn plant within 0.5 %.
 
     padula_visioli_check.py [RESULT.json]     exit 1 on the first failure, naming the cell
 """
@@ -22,6 +29,7 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
+import plant_draw  # noqa: E402
 import plant_model  # noqa: E402
 
 TABLES = {  # (task, Ms): ((a, b, c) Kp in τ, Ti in L/T, Td in L/T)
@@ -33,6 +41,8 @@ TABLES = {  # (task, Ms): ((a, b, c) Kp in τ, Ti in L/T, Td in L/T)
 IAE_TOLERANCE = 5e-3
 MS_TOLERANCE = 5e-3
 MS_BOUND_SLACK = 1e-4
+# The cells whose held-out worst draws are re-simulated here (each a GL + Richardson run of a few seconds).
+ROBUST_COST_CELLS = {("setpoint", 1.4, 0.3), ("load", 1.4, 0.7)}
 
 
 def rule_gains(task, ms, tau):
@@ -87,6 +97,47 @@ def iae(cell, row, tf):
     return plant_model.gl_richardson(case, h, steps)["iae"]
 
 
+def fopdt(L):
+    return {"numerator": [[1.0, 0]], "denominator": [[1.0, 1], [1.0, 0]], "delay_s": L}
+
+
+def check_robust(cell, name, ms_rule, tf, check):
+    robust = cell["robust"]
+    settings = robust["settings"]
+    spreads = [(item.split("=")[0], float(item.split("=")[1])) for item in settings["uncertainty"].split(",")]
+    ms = max_sensitivity(robust["robust"], cell["plant"]["L"], tf)
+    check(abs(ms - robust["robust"]["ms"]) <= MS_TOLERANCE * ms, f"{name}: robust Ms {robust['robust']['ms']:.6f} vs {ms:.6f} here")
+    check(ms <= ms_rule * (1 + MS_BOUND_SLACK), f"{name}: robust Ms {ms:.6f} <= rule's {ms_rule:.6f}")
+    for key in ("rule", "nominal", "robust"):
+        v = robust[key]["validation"]
+        costs = v["costs"]
+        check(len(costs) == settings["validate"], f"{name}: {key} held-out draws {len(costs)} = {settings['validate']}")
+        worst_n = math.ceil(0.1 * len(costs) - 1e-9)
+        cvar = sum(sorted(costs)[-worst_n:]) / worst_n
+        check(abs(v["cvar90"] - cvar) <= 1e-12 * cvar, f"{name}: {key} held-out CVaR90 {v['cvar90']:.6f} = mean of the worst {worst_n}")
+        check(abs(v["mean"] - sum(costs) / len(costs)) <= 1e-12 * v["mean"] and v["worst"] == max(costs),
+              f"{name}: {key} held-out mean and worst from the costs")
+        w = v["worst_draw"]
+        factors, drawn = plant_draw.draw(fopdt(cell["plant"]["L"]), settings["draw_seed"], 2, w["index"], spreads)
+        check(factors == w["factors"] and costs[w["index"]] == w["cost"] == v["worst"],
+              f"{name}: {key} worst draw {w['index']}'s factors {factors} rebuilt bit for bit")
+        check(all(abs(a[0] - b[0]) <= 1e-15 * abs(a[0]) and a[1] == b[1] for a, b in
+                  zip(drawn["numerator"] + drawn["denominator"], w["plant"]["numerator"] + w["plant"]["denominator"]))
+              and abs(drawn["delay_s"] - w["plant"]["delay_s"]) <= 1e-15 * drawn["delay_s"],
+              f"{name}: {key} worst draw's plant = the nominal one times its factors")
+        if "--sample-time" not in robust[key]["command"]:  # the default grid: the nominal horizon, its step reduced to L/m
+            h, steps = plant_model.default_grid(drawn, cell["horizon_s"])
+            check(abs(h - w["sample_time_s"]) <= 1e-12 * h and steps == w["steps"],
+                  f"{name}: {key} worst draw's grid h {w['sample_time_s']:.6g}, {w['steps']} steps by the default rule")
+        if (cell["task"], cell["ms_target"], cell["tau"]) in ROBUST_COST_CELLS:
+            g = robust[key]["gains"]
+            case = {"plant": drawn, "form": "fopid_series", "gains": [g[k] for k in ("Kp", "Ti", "Td", "nu", "N")],
+                    "task": cell["task"]}
+            here = plant_model.gl_richardson(case, w["sample_time_s"], w["steps"])["iae"]
+            check(abs(w["cost"] - here) <= IAE_TOLERANCE * here,
+                  f"{name}: {key} worst held-out IAE {w['cost']:.6f} vs {here:.6f} by GL + Richardson on the drawn plant")
+
+
 def main():
     path = sys.argv[1] if len(sys.argv) > 1 else os.path.join(HERE, "..", "..", "results", "benchmarks",
                                                                 "padula_visioli.json")
@@ -131,6 +182,8 @@ def main():
         if misses and "tuned_at_target" in cell:
             check(ms["tuned_at_target"] <= cell["ms_target"] * (1 + MS_BOUND_SLACK),
                   f"{name}: tuned_at_target Ms {ms['tuned_at_target']:.6f} <= {cell['ms_target']}")
+        if "robust" in cell:
+            check_robust(cell, name, ms["rule"], tf, check)
     if failures:
         print(f"{len(failures)} failure(s)")
         sys.exit(1)
