@@ -19,7 +19,8 @@ its IAE (`simulate`) and its Ms on the exact frequency response (`analyze`), the
 With --robust-budget B > 0 (default 1000) it adds the robust variant (`robust` per cell): the series
 FOPID tuned under --uncertainty K=0.2,T=0.2,L=0.2 (--robust-samples training draws, risk cvar:0.9,
 Ms <= the rule's Ms on the nominal loop), and the held-out CVaR90 of the rule, of `tuned` and of it
-on the same --robust-validate held-out draws (draw seed 1): given gains are scored by a tune that
+on the same --robust-validate held-out draws (draw seed 1); the robust search starts (--initial)
+from whichever of the rule and `tuned` has the lower training risk. Given gains are scored by a tune that
 holds all five (--fix) with --budget 1, so its one candidate, validated, is those gains. The horizon: 20 (T + L) at
 the default step (T + L)/200 for τ >= 0.3; 10 (T + L) at (T + L)/400 for τ = 0.1, where the rule
 loops are fast (Kp up to 7) and the default step resolves them less well (docs/benchmarks.md).
@@ -126,12 +127,13 @@ def robust_args(cell, settings):
             "--draw-seed", str(settings["draw_seed"]), "--validate", str(settings["validate"])]
 
 
-def robust_tune(tool, cell, bounds, fix, ms_bound, settings, workdir, tag):
+def robust_tune(tool, cell, bounds, fix, ms_bound, settings, workdir, tag, initial=None):
     """The series FOPID tuned for the risk of its training draws, Ms <= ms_bound on the nominal loop."""
     out = os.path.join(workdir, tag + "_tune.json")
     args = ["tune", "--plant", plant_name(cell["tau"]), "--controller", "fopid_series", "--task", cell["task"]] + grid(cell["tau"])
     args += ["--bounds", ",".join(f"{k}={lo!r}:{hi!r}" for k, (lo, hi) in bounds.items())]
     args += ["--fix", ",".join(f"{k}={v!r}" for k, v in fix.items())]
+    args += ["--initial", gains_text(initial, SERIES)] if initial is not None else []
     args += ["--max-sensitivity", repr(ms_bound)] if ms_bound is not None else []
     args += robust_args(cell, settings)
     args += ["--budget", str(settings["budget"]), "--seed", str(SEED), "--threads", "1", "--quiet", "--out", out]
@@ -139,6 +141,11 @@ def robust_tune(tool, cell, bounds, fix, ms_bound, settings, workdir, tag):
     with open(out) as f:
         result = json.load(f)
     return result
+
+
+def training_cost(result):
+    """The risk of the optimum's training draw costs: what the search minimised."""
+    return result["runs"][result["best_run"]]["best_cost"]
 
 
 def held_out(tool, cell, bounds, gains, settings, workdir, tag):
@@ -149,21 +156,28 @@ def held_out(tool, cell, bounds, gains, settings, workdir, tag):
     if any(result["gains"][n] != gains[n] for n in SERIES):
         sys.exit(f"padula_visioli.py: {tag}: the held tune evaluated {result['gains']}, not {gains}")
     v = result["robust"]["validation"]
-    return {"gains": dict(gains), "validation": {k: v[k] for k in ROBUST_KEYS}, "command": result["command"]}
+    return {"gains": dict(gains), "training_cost": training_cost(result), "validation": {k: v[k] for k in ROBUST_KEYS},
+            "command": result["command"]}
 
 
 def do_robust(tool, cell, entry, series_box, settings, workdir, tag):
-    result = robust_tune(tool, cell, series_box, {"N": N_FIXED}, entry["rule"]["ms"], settings, workdir, tag + "_robust")
+    """The rule and the nominal optimum on the held-out draws, then the robust tune, started from
+    whichever of the two has the lower training risk (the training draws only: the held-out ones
+    judge, they do not choose)."""
+    out = {"settings": dict(settings, seed=SEED, ms_bound="the rule's Ms, nominal loop"),
+           "rule": held_out(tool, cell, series_box, entry["rule"]["gains"], settings, workdir, tag + "_rule_held"),
+           "nominal": held_out(tool, cell, series_box, entry["tuned"]["gains"], settings, workdir, tag + "_nominal_held")}
+    start = min(("rule", "nominal"), key=lambda k: out[k]["training_cost"])
+    result = robust_tune(tool, cell, series_box, {"N": N_FIXED}, entry["rule"]["ms"], settings, workdir, tag + "_robust",
+                         initial=out[start]["gains"])
     gains = {n: result["gains"][n] for n in SERIES}
     tuned = measure(tool, cell, "fopid_series", gains, workdir, tag + "_robust")
     v = result["robust"]["validation"]
-    tuned.update({"validation": {k: v[k] for k in ROBUST_KEYS}, "training_costs": result["robust"]["training_costs"],
-                  "training_cost": result["best_cost"], "feasible": result["feasible"], "bounds_hit": result["bounds_hit"],
-                  "ms_bound": entry["rule"]["ms"], "command": result["command"]})
-    out = {"settings": dict(settings, seed=SEED, ms_bound="the rule's Ms, nominal loop"),
-           "rule": held_out(tool, cell, series_box, entry["rule"]["gains"], settings, workdir, tag + "_rule_held"),
-           "nominal": held_out(tool, cell, series_box, entry["tuned"]["gains"], settings, workdir, tag + "_nominal_held"),
-           "robust": tuned}
+    tuned.update({"initial": start, "validation": {k: v[k] for k in ROBUST_KEYS},
+                  "training_costs": result["robust"]["training_costs"], "training_cost": training_cost(result),
+                  "feasible": result["feasible"], "bounds_hit": result["bounds_hit"], "ms_bound": entry["rule"]["ms"],
+                  "command": result["command"]})
+    out["robust"] = tuned
     cvar = {k: out[k]["validation"]["cvar90"] for k in ("rule", "nominal", "robust")}
     out["robust_vs_rule_pct"] = 100 * (cvar["robust"] - cvar["rule"]) / cvar["rule"]
     out["robust_vs_nominal_pct"] = 100 * (cvar["robust"] - cvar["nominal"]) / cvar["nominal"]
@@ -230,17 +244,18 @@ def markdown(cells, budget, side_budget):
             f"`robust`: the series FOPID (N = 10) tuned for the {st['risk']} risk of {st['samples']} training draws, budget {st['budget']},",
             "Ms <= the rule's Ms on the nominal loop. Each controller's CVaR90 (mean of the worst 10 %) of the IAE over",
             f"the same {st['validate']} held-out draws (draw seed {st['draw_seed']}, stream 2): the rule's, the nominal optimum's (`tuned`)",
-            "and the robust one's, the first two by a tune with every gain held (`--fix`, `--budget 1`).",
+            "and the robust one's, the first two by a tune with every gain held (`--fix`, `--budget 1`). The robust search",
+            "starts from whichever of the rule and `tuned` has the lower training risk (`start`).",
             "",
-            "| task | Ms target | τ | rule CVaR90 | nominal CVaR90 | robust CVaR90 | robust vs rule | robust vs nominal | robust nominal IAE (Ms) |",
-            "|---|---|---|---|---|---|---|---|---|",
+            "| task | Ms target | τ | rule CVaR90 | nominal CVaR90 | robust CVaR90 | robust vs rule | robust vs nominal | start | robust nominal IAE (Ms) |",
+            "|---|---|---|---|---|---|---|---|---|---|",
         ]
         for c in robust:
             r = c["robust"]
             lines.append(
                 f"| {c['task']} | {c['ms_target']} | {c['tau']} | {r['rule']['validation']['cvar90']:.5f} | "
                 f"{r['nominal']['validation']['cvar90']:.5f} | {r['robust']['validation']['cvar90']:.5f} | "
-                f"{r['robust_vs_rule_pct']:+.2f} % | {r['robust_vs_nominal_pct']:+.2f} % | "
+                f"{r['robust_vs_rule_pct']:+.2f} % | {r['robust_vs_nominal_pct']:+.2f} % | {r['robust']['initial']} | "
                 f"{r['robust']['iae']:.5f} ({r['robust']['ms']:.4f}) |")
     return "\n".join(lines) + "\n"
 
@@ -256,7 +271,7 @@ def main():
     p.add_argument("--jobs", type=int, default=2)
     p.add_argument("--robust-budget", type=int, default=1000, help="evaluations of each robust tune (0: no robust variant)")
     p.add_argument("--robust-samples", type=int, default=8)
-    p.add_argument("--robust-validate", type=int, default=200)
+    p.add_argument("--robust-validate", type=int, default=500)
     p.add_argument("--only", default=None, help="task_ms_tau of one cell, e.g. load_2.0_0.7 (for trials)")
     a = p.parse_args()
     cells = json.loads(subprocess.run([a.cells_program], check=True, capture_output=True, text=True).stdout)["cells"]

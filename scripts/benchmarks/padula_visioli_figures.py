@@ -49,10 +49,10 @@ def response_script(cell, runs, name, task):
     load = task == "load"
     title = (f"{'Load step at the plant input' if load else 'Set-point step'}: "
              f"e^(-{cell['plant']['L']:.4g} s)/(s + 1), tau {cell['tau']}, Ms target {cell['ms_target']}")
-    s = [f"set terminal pngcairo size {WIDTH},{HEIGHT} font ',9'", f"set output {quoted(name + '_response.png')}",
+    s = ["reset", f"set terminal pngcairo size {WIDTH},{HEIGHT} font ',9'", f"set output {quoted(name + '_response.png')}",
          "set encoding utf8", "set datafile separator ','", "set termoption noenhanced", "set grid lc rgb '#d0d0d0'",
          f"set multiplot layout 2,1 title {quoted(title)}", f"set xrange [0:{cell['horizon_s']!r}]",
-         "set key top right opaque", "set ylabel 'output y'"]
+         f"set key {'top' if load else 'bottom'} right opaque", "set ylabel 'output y'"]
     curves = [f"{quoted(d)} skip 1 using 1:3 with lines lw 2 lc rgb '{COLOURS[k]}' title {quoted(f'{LABELS[k]}: IAE {iae:.4f}, Ms {ms:.3f}')}"
               for k, d, iae, ms in runs]
     reference = runs[0][1]
@@ -67,7 +67,7 @@ def response_script(cell, runs, name, task):
 
 def bode_script(cell, runs, name):
     title = f"Bode, exact L(jw) with the dead time: {cell['task']}, tau {cell['tau']}, Ms target {cell['ms_target']}"
-    s = [f"set terminal pngcairo size {WIDTH},{HEIGHT} font ',9'", f"set output {quoted(name + '_bode.png')}",
+    s = ["reset", f"set terminal pngcairo size {WIDTH},{HEIGHT} font ',9'", f"set output {quoted(name + '_bode.png')}",
          "set encoding utf8", "set datafile separator ','", "set termoption noenhanced", "set grid lc rgb '#d0d0d0'",
          f"set multiplot layout 2,1 title {quoted(title)}", "set logscale x", "set format x '%g'", "set xrange [0.01:100]",
          "set key bottom left opaque", "set ylabel '|L| (dB)'"]
