@@ -8,7 +8,7 @@
 #   figures/                   step/load responses and Bode plots of rule vs ours for four cells
 #   frequency_specs.json, .md  the fluid tank and DC servo designs for a crossover, a phase margin
 #                              and a flat phase: published, ours (tune --crossover), an integer one
-# Run from a built tree (cmake --build build --target fopid_tune padula_visioli_cells).
+# Run from a built tree (cmake --build build --target fopid_tune padula_visioli_cells); the figures need gnuplot.
 # FOPID_TUNE=path/to/fopid_tune picks another build; BUDGET=N the evaluations of each `tuned`
 # series FOPID (default 4000), SIDE_BUDGET=M of the others (default 2000); JOBS=J the cells run at
 # once (default 2); ROBUST_BUDGET=B the evaluations of each robust tune (default 1000; 0: none),
