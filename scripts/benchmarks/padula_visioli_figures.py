@@ -52,7 +52,7 @@ def response_script(cell, runs, name, task):
     s = ["reset", f"set terminal pngcairo size {WIDTH},{HEIGHT} font ',9'", f"set output {quoted(name + '_response.png')}",
          "set encoding utf8", "set datafile separator ','", "set termoption noenhanced", "set grid lc rgb '#d0d0d0'",
          f"set multiplot layout 2,1 title {quoted(title)}", f"set xrange [0:{cell['horizon_s']!r}]",
-         f"set key {'top' if load else 'bottom'} right opaque", "set ylabel 'output y'"]
+         f"set key {'top' if load else 'bottom'} right opaque", "set offsets 0, 0, graph 0.05, graph 0.05", "set ylabel 'output y'"]
     curves = [f"{quoted(d)} skip 1 using 1:3 with lines lw 2 lc rgb '{COLOURS[k]}' title {quoted(f'{LABELS[k]}: IAE {iae:.4f}, Ms {ms:.3f}')}"
               for k, d, iae, ms in runs]
     reference = runs[0][1]
