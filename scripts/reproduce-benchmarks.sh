@@ -12,7 +12,7 @@
 # FOPID_TUNE=path/to/fopid_tune picks another build; BUDGET=N the evaluations of each `tuned`
 # series FOPID (default 4000), SIDE_BUDGET=M of the others (default 2000); JOBS=J the cells run at
 # once (default 2); ROBUST_BUDGET=B the evaluations of each robust tune (default 1000; 0: none),
-# ROBUST_SAMPLES=S its training draws (default 8), ROBUST_VALIDATE=V the held-out draws (default 500).
+# ROBUST_SAMPLES=S its training draws (default 32), ROBUST_VALIDATE=V the held-out draws (default 500).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tool=${FOPID_TUNE:-build/fopid_tune}
@@ -22,7 +22,7 @@ mkdir -p results/benchmarks
 "$python" scripts/benchmarks/padula_visioli.py "$tool" "$cells" \
   results/benchmarks/padula_visioli.json results/benchmarks/padula_visioli.md \
   --budget "${BUDGET:-4000}" --side-budget "${SIDE_BUDGET:-2000}" --jobs "${JOBS:-2}" \
-  --robust-budget "${ROBUST_BUDGET:-1000}" --robust-samples "${ROBUST_SAMPLES:-8}" --robust-validate "${ROBUST_VALIDATE:-500}"
+  --robust-budget "${ROBUST_BUDGET:-1000}" --robust-samples "${ROBUST_SAMPLES:-32}" --robust-validate "${ROBUST_VALIDATE:-500}"
 # Rule vs ours (nominal and robust) for four cells: responses and Bode plots from `plot --plant`'s data.
 "$python" scripts/benchmarks/padula_visioli_figures.py "$tool" results/benchmarks/padula_visioli.json \
   results/benchmarks/figures

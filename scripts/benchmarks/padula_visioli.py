@@ -270,7 +270,7 @@ def main():
     p.add_argument("--side-budget", type=int, default=2000)
     p.add_argument("--jobs", type=int, default=2)
     p.add_argument("--robust-budget", type=int, default=1000, help="evaluations of each robust tune (0: no robust variant)")
-    p.add_argument("--robust-samples", type=int, default=8)
+    p.add_argument("--robust-samples", type=int, default=32)
     p.add_argument("--robust-validate", type=int, default=500)
     p.add_argument("--only", default=None, help="task_ms_tau of one cell, e.g. load_2.0_0.7 (for trials)")
     a = p.parse_args()
