@@ -14,21 +14,6 @@ namespace fopid {
 
 namespace {
 
-// Text as a gnuplot double-quoted string. The terminals are `noenhanced`, so only the string's
-// own escapes matter: backslash, double quote, and a line break written as \n.
-std::string quoted(const std::string& text) {
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '\n') {
-      out += "\\n";
-      continue;
-    }
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
-}
-
 std::string terminal(const std::string& format, int width, int height) {
   const std::string size = std::to_string(width) + "," + std::to_string(height);
   // pngcairo, not libgd's png: it draws the dash patterns that tell up to 16 optimisers apart
@@ -63,7 +48,7 @@ std::string setting(const StudyStatistics& s) {
 std::string ecdf_figure(const StudyStatistics& s, const std::string& format) {
   std::string g = header("study_ecdf", format, 800, 560);
   g += "set title " +
-       quoted("Runtime ECDF: share of (runs x " + std::to_string(s.ecdf_precisions.size()) +
+       gnuplot_quoted("Runtime ECDF: share of (runs x " + std::to_string(s.ecdf_precisions.size()) +
               " targets) reached, targets best known x (1 + 1e-4 ... 10)\n" + setting(s)) +
        "\n";
   g += "set xlabel 'evaluations (log scale)'\nset ylabel 'share of (run, target) pairs reached'\n";
@@ -73,7 +58,7 @@ std::string ecdf_figure(const StudyStatistics& s, const std::string& format) {
   for (std::size_t i = 0; i < s.optimizers.size(); ++i) {
     if (i > 0) g += ", \\\n     ";
     g += "'data/study_ecdf.csv' skip 1 using 1:" + std::to_string(2 + i) + " with steps lw 2 " +
-         line_style(i) + " title " + quoted(s.optimizers[i].optimizer);
+         line_style(i) + " title " + gnuplot_quoted(s.optimizers[i].optimizer);
   }
   return g + "\nset output\n";
 }
@@ -101,7 +86,7 @@ std::pair<double, double> regret_range(const StudyStatistics& s) {
 std::string regret_figure(const StudyStatistics& s, const std::string& format) {
   std::string g = header("study_regret", format, 800, 560);
   g += "set title " +
-       quoted("Median regret (best cost so far - best known) with the interquartile band\n" + setting(s)) +
+       gnuplot_quoted("Median regret (best cost so far - best known) with the interquartile band\n" + setting(s)) +
        "\n";
   g += "set xlabel 'evaluations (log scale)'\nset ylabel 'regret (log scale)'\n";
   const auto [low, high] = regret_range(s);
@@ -116,7 +101,7 @@ std::string regret_figure(const StudyStatistics& s, const std::string& format) {
     g += "'data/study_regret.csv' skip 1 using 1:" + q1 + ":" + q3 +
          " with filledcurves fs transparent solid 0.15 noborder " + line_style(i) + " notitle, \\\n     ";
     g += "'data/study_regret.csv' skip 1 using 1:" + median + " with lines lw 2 " + line_style(i) +
-         " title " + quoted(s.optimizers[i].optimizer);
+         " title " + gnuplot_quoted(s.optimizers[i].optimizer);
   }
   return g + "\nset output\n";
 }
@@ -127,7 +112,7 @@ std::string win_rate_figure(const StudyStatistics& s, const std::string& format)
   std::string g = header("study_win_rate", format, side + 160, side);
   g +=
       "set title " +
-      quoted("Win rate: share of seed pairs in which the row's final cost beats the column's (ties: half)\n" +
+      gnuplot_quoted("Win rate: share of seed pairs in which the row's final cost beats the column's (ties: half)\n" +
              setting(s)) +
       "\n";
   g += "unset grid\nset size ratio 1\nset xlabel 'column: the optimiser beaten'\nset ylabel 'row: the "
