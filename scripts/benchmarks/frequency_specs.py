@@ -21,9 +21,11 @@ import argparse
 import json
 import math
 import os
-import subprocess
 import sys
 import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from fopid_cli import gains_text, recorded_command, run  # noqa: E402
 
 GAIN_FACTORS = (0.8, 1.0, 1.2)
 NAMES = ("Kp", "Ki", "Kd", "a", "b")
@@ -48,23 +50,13 @@ DESIGNS = [
 ]
 
 
-def run(tool, args):
-    done = subprocess.run([tool] + args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    if done.returncode != 0:
-        sys.exit(f"frequency_specs.py: {' '.join([tool] + args)} failed: {done.stderr.strip()}")
-
-
-def gains_text(g):
-    return ",".join(f"{n}={g[n]!r}" for n in NAMES)
-
-
 def expression(design, factor):
     return f"{factor * design['gain']!r}{design['rest']}"
 
 
 def measure(tool, design, gains, workdir, tag):
     analysis = os.path.join(workdir, tag + ".json")
-    run(tool, ["analyze", "--plant", design["name"], "--gains", gains_text(gains)] + design["grid"] + ["--out", analysis])
+    run(tool, ["analyze", "--plant", design["name"], "--gains", gains_text(gains, NAMES)] + design["grid"] + ["--out", analysis])
     with open(analysis) as f:
         m = json.load(f)["margins"]["continuous"]
     achieved = {
@@ -79,7 +71,7 @@ def measure(tool, design, gains, workdir, tag):
     overshoot = {}
     for factor in GAIN_FACTORS:
         sim = os.path.join(workdir, f"{tag}_{factor}")
-        run(tool, ["simulate", "--plant", expression(design, factor), "--task", "setpoint", "--gains", gains_text(gains)]
+        run(tool, ["simulate", "--plant", expression(design, factor), "--task", "setpoint", "--gains", gains_text(gains, NAMES)]
             + design["grid"] + ["--out", sim])
         with open(os.path.join(sim, "metrics.json")) as f:
             metrics = json.load(f)
@@ -101,7 +93,7 @@ def tune(tool, design, fix, bounds, flat, budget, workdir, tag):
     run(tool, args)
     with open(out) as f:
         result = json.load(f)
-    return {n: result["gains"][n] for n in NAMES}, result["frequency_specs"], result["command"]
+    return {n: result["gains"][n] for n in NAMES}, result["frequency_specs"], recorded_command(result, workdir)
 
 
 def gm(value):

@@ -34,15 +34,12 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from fopid_cli import gains_text, recorded_command, run  # noqa: E402
+
 SEED = 1
 N_FIXED = 10.0
 ROBUST_UNCERTAINTY = "K=0.2,T=0.2,L=0.2"
-
-
-def run(tool, args):
-    done = subprocess.run([tool] + args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    if done.returncode != 0:
-        sys.exit(f"padula_visioli.py: {' '.join([tool] + args)} failed: {done.stderr.strip()}")
 
 
 def grid(tau):
@@ -55,10 +52,6 @@ def grid(tau):
 
 def plant_name(tau):
     return "padula_visioli_tau0" + str(int(round(tau * 10)))
-
-
-def gains_text(gains, names):
-    return ",".join(f"{n}={gains[n]!r}" for n in names)
 
 
 SERIES = ["Kp", "Ti", "Td", "nu", "N"]
@@ -114,7 +107,7 @@ def tune(tool, cell, form, bounds, fix, ms_bound, budget, workdir, tag, tf=None)
     gains = {n: result["gains"][n] for n in names}
     measured = measure(tool, cell, form, gains, workdir, tag, tf)
     measured.update({"ms_bound": ms_bound, "budget": budget, "seed": SEED, "feasible": result["feasible"],
-                     "bounds_hit": result["bounds_hit"], "command": result["command"]})
+                     "bounds_hit": result["bounds_hit"], "command": recorded_command(result, workdir)})
     return measured
 
 
@@ -157,7 +150,7 @@ def held_out(tool, cell, bounds, gains, settings, workdir, tag):
         sys.exit(f"padula_visioli.py: {tag}: the held tune evaluated {result['gains']}, not {gains}")
     v = result["robust"]["validation"]
     return {"gains": dict(gains), "training_cost": training_cost(result), "validation": {k: v[k] for k in ROBUST_KEYS},
-            "command": result["command"]}
+            "command": recorded_command(result, workdir)}
 
 
 def do_robust(tool, cell, entry, series_box, settings, workdir, tag):
@@ -176,7 +169,7 @@ def do_robust(tool, cell, entry, series_box, settings, workdir, tag):
     tuned.update({"initial": start, "validation": {k: v[k] for k in ROBUST_KEYS},
                   "training_costs": result["robust"]["training_costs"], "training_cost": training_cost(result),
                   "feasible": result["feasible"], "bounds_hit": result["bounds_hit"], "ms_bound": entry["rule"]["ms"],
-                  "command": result["command"]})
+                  "command": recorded_command(result, workdir)})
     out["robust"] = tuned
     cvar = {k: out[k]["validation"]["cvar90"] for k in ("rule", "nominal", "robust")}
     out["robust_vs_rule_pct"] = 100 * (cvar["robust"] - cvar["rule"]) / cvar["rule"]

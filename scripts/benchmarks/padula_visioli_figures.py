@@ -25,7 +25,8 @@ import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
-from padula_visioli import SERIES, gains_text, grid, plant_name  # noqa: E402
+from fopid_cli import gains_text, run  # noqa: E402
+from padula_visioli import SERIES, grid, plant_name  # noqa: E402
 
 CELLS = [("setpoint", 1.4, 0.3), ("setpoint", 1.4, 0.7), ("load", 1.4, 0.3), ("load", 1.4, 0.7)]
 COLOURS = {"rule": "#000000", "tuned": "#0072B2", "robust": "#D55E00"}
@@ -98,12 +99,9 @@ def main():
             traces, loops = [], []
             for k, gains, iae, ms in controllers(cell):
                 folder = os.path.join(work, name, k)
-                args = [a.tool, "plot", "--plant", plant_name(cell["tau"]), "--controller", "fopid_series",
+                args = ["plot", "--plant", plant_name(cell["tau"]), "--controller", "fopid_series",
                         "--gains", gains_text(gains, SERIES), "--task", cell["task"]] + grid(cell["tau"])
-                args += ["--format", "png", "--gnuplot", a.gnuplot, "--out", folder]
-                done = subprocess.run(args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-                if done.returncode != 0:
-                    sys.exit(f"padula_visioli_figures.py: {' '.join(args)} failed: {done.stderr.strip()}")
+                run(a.tool, args + ["--format", "png", "--gnuplot", a.gnuplot, "--out", folder])
                 traces.append((k, os.path.join(folder, "data", cell["task"] + ".csv"), iae, ms))
                 loops.append((k, os.path.join(folder, "data", "loop_continuous.csv"), iae, ms))
             script = os.path.join(work, name + ".gp")

@@ -16,9 +16,11 @@ default step 0.015 s).
 import argparse
 import json
 import os
-import subprocess
 import sys
 import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from fopid_cli import gains_text, recorded_command, run  # noqa: E402
 
 PLANT = "third_order_lag"
 NAMES = ("Kp", "Ki", "Kd", "a", "b")
@@ -30,27 +32,17 @@ PUBLISHED = [
 ]
 
 
-def run(tool, args):
-    done = subprocess.run([tool] + args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    if done.returncode != 0:
-        sys.exit(f"pidtune.py: {' '.join([tool] + args)} failed: {done.stderr.strip()}")
-
-
-def gains_text(g):
-    return ",".join(f"{n}={g[n]!r}" for n in NAMES)
-
-
 def filt(tf):
     return [] if tf is None else ["--derivative-filter", repr(tf)]
 
 
 def measure(tool, gains, tf, workdir, tag):
     analysis = os.path.join(workdir, tag + ".json")
-    run(tool, ["analyze", "--plant", PLANT, "--gains", gains_text(gains)] + filt(tf) + ["--out", analysis])
+    run(tool, ["analyze", "--plant", PLANT, "--gains", gains_text(gains, NAMES)] + filt(tf) + ["--out", analysis])
     with open(analysis) as f:
         m = json.load(f)["margins"]["continuous"]
     sim = os.path.join(workdir, tag + "_sim")
-    run(tool, ["simulate", "--plant", PLANT, "--task", "both", "--gains", gains_text(gains)] + filt(tf) + ["--out", sim])
+    run(tool, ["simulate", "--plant", PLANT, "--task", "both", "--gains", gains_text(gains, NAMES)] + filt(tf) + ["--out", sim])
     with open(os.path.join(sim, "metrics.json")) as f:
         tasks = json.load(f)["tasks"]
     return {"gains": dict(gains), "derivative_filter_s": tf, "crossover_rad_s": m["crossover_rad_s"],
@@ -66,7 +58,7 @@ def tune(tool, args, tf, workdir, tag):
     with open(out) as f:
         result = json.load(f)
     row = measure(tool, {n: result["gains"][n] for n in NAMES}, tf, workdir, tag)
-    row["command"] = result["command"]
+    row["command"] = recorded_command(result, workdir)
     return row
 
 
