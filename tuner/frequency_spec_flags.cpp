@@ -31,18 +31,4 @@ std::optional<FrequencySpecs> frequency_specs_of(const TuneCommand& command) {
   return specs;
 }
 
-nlohmann::json frequency_specs_json(const FrequencySpecs& specs, const FrequencySpecResiduals& r) {
-  const auto bound = [](const std::optional<FrequencyBound>& b) {
-    return b ? nlohmann::json{{"omega_rad_s", b->omega_rad_s}, {"limit_db", b->limit_db}} : nlohmann::json();
-  };
-  return {{"crossover_rad_s", specs.crossover_rad_s},
-          {"phase_margin_deg", specs.phase_margin_deg},
-          {"flat_phase", specs.flat_phase},
-          {"noise_rejection", bound(specs.noise_rejection)},
-          {"disturbance_rejection", bound(specs.disturbance_rejection)},
-          {"residuals", {{"log_magnitude", r.magnitude}, {"phase_rad", r.phase_rad}, {"phase_slope_rad", r.slope_rad},
-                         {"noise_excess_db", r.noise_excess_db}, {"disturbance_excess_db", r.disturbance_excess_db}}},
-          {"cost", frequency_spec_cost(r)}};
-}
-
 }  // namespace fopid::cli
