@@ -156,10 +156,6 @@ struct VerdictFlags {
   DeploymentThresholds deployment() const;
 };
 
-// The search box of gains as --gains names them, for the verdict's box check: a result file's
-// (its `bounds`), the paper's for `paper`; none for other gains (no search stopped at a bound).
-std::optional<Bounds> tuned_box(const std::string& gains_text, const RecordedController& recorded);
-
 // `fopid_tune export RESULT|GAINS --format json|c [--precision double|float] --out FILE`: the
 // controller exactly as tuned (outputs/controller_export.hpp, docs/export.md).
 struct ExportCommand {

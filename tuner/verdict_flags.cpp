@@ -6,7 +6,6 @@
 #include <filesystem>
 
 #include "fopid/outputs/result_file.hpp"
-#include "fopid/tuning/paper_problem.hpp"
 
 namespace fopid::cli {
 
@@ -40,11 +39,6 @@ void VerdictFlags::add_to(CLI::App& command) {
                   "thresholds of the deployability verdict, NAME=VALUE,... over the defaults " + defaults_text() +
                       " (docs/deploying.md)")
       ->check(not_empty());
-}
-
-std::optional<Bounds> tuned_box(const std::string& gains_text, const RecordedController& recorded) {
-  if (gains_text == "paper") return paper_bounds();  // the paper's Table 1 was tuned in its box
-  return recorded.bounds;
 }
 
 DeploymentThresholds VerdictFlags::deployment() const {

@@ -44,8 +44,11 @@ class Problem:
     fractional=None, uncertainty=None, samples=16, risk="cvar:0.9", seed=1, threads=0, bounds=None)``;
     with ``uncertainty`` ("default", a file) the cost is the robust objective over `samples` training
     draws of `seed`, as ``fopid_tune eval --uncertainty``. Plant: ``Problem(plant="1/(s+1)^3",
-    task="setpoint" | "load" | "both", controller="fopid" | "fopid_series", max_sensitivity=None, ...)``,
-    the cost of ``fopid_tune tune --plant``.
+    task="setpoint" | "load" | "both", controller="fopid" | "fopid_series", max_sensitivity=None,
+    require_stable=False, min_phase_margin=None, uncertainty=None | "K=0.2,T=0.2,L=0.1", samples=16,
+    risk="cvar:0.9", seed=1, draw_seed=None, ...)``, the cost of ``fopid_tune tune --plant`` with the
+    same flags (a candidate that breaks a constraint costs more than every one that keeps them;
+    with ``uncertainty`` the risk over `samples` training draws of `draw_seed`, default `seed`).
 
     ``evaluate(X)`` takes an (n, 5) float64 array (C or Fortran order, read in place), one row per
     candidate in the order of ``names``, and returns the (n,) costs; the batch runs on the library's
@@ -57,11 +60,13 @@ class Problem:
     def __init__(self, scenario=None, *, plant=None, task=None, horizon=None, sample_time=None,
                  criterion="iae", controller=None, fractional=None, lookahead=None,
                  derivative_filter=None, latency=None, error_cap=None, uncertainty=None, samples=16,
-                 risk="cvar:0.9", seed=1, threads=0, bounds=None, max_sensitivity=None):
+                 risk="cvar:0.9", seed=1, threads=0, bounds=None, max_sensitivity=None,
+                 require_stable=False, min_phase_margin=None, draw_seed=None):
         arguments = _model(scenario, plant, task, horizon, sample_time, criterion, fractional, controller,
                            lookahead, derivative_filter, latency, error_cap, uncertainty)
         arguments.update(samples=samples, risk=risk, seed=seed, threads=threads, bounds=bounds,
-                         max_sensitivity=max_sensitivity)
+                         max_sensitivity=max_sensitivity, require_stable=require_stable,
+                         min_phase_margin=min_phase_margin, draw_seed=draw_seed)
         self._problem = _fopid._Problem(arguments)
 
     def evaluate(self, X):
@@ -105,7 +110,9 @@ class Problem:
 class Result:
     """A tuning result: ``gains`` (dict), ``cost``, ``history`` and ``generations`` (dicts of NumPy
     arrays: the best run's improvements and per-generation statistics), ``interrupted``,
-    ``to_json()`` (the command's result file), ``table1()`` (its Table 1 and verdict text)."""
+    ``warnings`` (what the gains cannot do, as the command prints it), ``to_json()`` (the command's
+    result file), ``table1()`` (its Table 1 and verdict text; a plant's: its metrics and loop
+    tables). A plant's result also has ``feasible`` (the constraints met) and ``bounds_hit``."""
 
     def __init__(self, raw):
         self._json = raw["json"]
@@ -119,6 +126,8 @@ class Result:
         self.history = dict(raw["history"])
         self.generations = dict(raw["generations"])
         self.warnings = list(raw["warnings"])
+        self.feasible = raw.get("feasible")
+        self.bounds_hit = list(raw.get("bounds_hit", []))
 
     def to_json(self):
         """The result file `fopid_tune tune --out` writes, byte for byte (but for its command line and
@@ -142,42 +151,63 @@ class Result:
         return f"Result(cost={self.cost:.6g}, {gains}{', interrupted' if self.interrupted else ''})"
 
 
-def tune(scenario="all", *, budget=4000, seed=1, optimizer="ea", callback=None, criterion="iae",
-         controller=None, fractional=None, lookahead=None, derivative_filter=None, latency=None,
-         error_cap=None, uncertainty=None, samples=16, risk="cvar:0.9", validate=1000, population=0,
-         threads=0, bounds=None, fix=None, initial="initial"):
-    """Tune the robot's gains as ``fopid_tune tune`` does, with the same result for the same seed.
+def tune(scenario=None, *, plant=None, task=None, horizon=None, sample_time=None, budget=4000, seed=1,
+         optimizer="ea", callback=None, criterion="iae", controller=None, fractional=None, lookahead=None,
+         derivative_filter=None, latency=None, error_cap=None, uncertainty=None, samples=16, risk="cvar:0.9",
+         draw_seed=None, validate=1000, population=0, threads=0, bounds=None, fix=None, initial=None,
+         max_sensitivity=None, require_stable=False, min_phase_margin=None):
+    """Tune gains as ``fopid_tune tune`` does, with the same result for the same seed.
+
+    Robot: ``scenario`` (default "all"), ``uncertainty`` an uncertainty set. Plant (``plant="1/(s+1)^3"``,
+    ``task``, ``controller``, ``horizon``, ``sample_time``): ``fopid_tune tune --plant`` with its
+    ``bounds``/``fix`` in the form's names, ``max_sensitivity``, ``require_stable``,
+    ``min_phase_margin``, and ``uncertainty="K=0.2,T=0.2"`` with ``samples``, ``risk``, ``draw_seed``
+    (default `seed`) and ``validate`` held-out draws; ``optimizer`` a name, "a,b" or a list (every one
+    runs the whole budget; the best optimum is the result). ``Result.to_json()`` is the command's
+    result file; ``Result.warnings`` what the gains cannot do (bounds hit, constraints broken,
+    held-out draws diverged), ``Result.table1()`` the tables the command prints.
 
     ``callback(state)`` is called after every generation with a dict (optimizer, generation,
     evaluations, best_cost, median_cost, worst_cost, best_point); a true return stops the run.
-    Ctrl-C (KeyboardInterrupt) stops it after the batch in progress; the best found so far is
-    returned with ``interrupted`` True (KeyboardInterrupt is raised only if nothing was evaluated).
+    Ctrl-C (KeyboardInterrupt) stops it after the batch in progress; the robot's best found so far is
+    returned with ``interrupted`` True (KeyboardInterrupt is raised only if nothing was evaluated);
+    a plant's run raises KeyboardInterrupt, as the command writes nothing then.
     """
-    arguments = _model(scenario, None, None, None, None, criterion, fractional, controller, lookahead,
+    arguments = _model(scenario, plant, task, horizon, sample_time, criterion, fractional, controller, lookahead,
                        derivative_filter, latency, error_cap, uncertainty)
     arguments.update(budget=budget, seed=seed, optimizer=optimizer, callback=callback, samples=samples,
-                     risk=risk, validate=validate, population=population, threads=threads, bounds=bounds,
-                     fix=fix, initial=initial,
-                     command=f"fopid.tune(scenario={scenario!r}, budget={budget}, seed={seed}, optimizer={optimizer!r})")
+                     risk=risk, draw_seed=draw_seed, validate=validate, population=population, threads=threads,
+                     bounds=bounds, fix=fix, initial=initial, max_sensitivity=max_sensitivity,
+                     require_stable=require_stable, min_phase_margin=min_phase_margin)
+    where = f"plant={plant!r}" if plant is not None else f"scenario={_selector(scenario)!r}"
+    arguments["command"] = f"fopid.tune({where}, budget={budget}, seed={seed}, optimizer={optimizer!r})"
     return Result(_fopid._tune(arguments))
 
 
 def simulate(gains="paper", scenario=None, *, plant=None, task=None, horizon=None, sample_time=None,
              criterion="iae", controller=None, fractional=None, lookahead=None, derivative_filter=None,
-             latency=None, error_cap=None):
-    """The closed loop of `gains` as ``fopid_tune simulate`` runs it.
+             latency=None, error_cap=None, verdict_thresholds=None):
+    """The closed loop of `gains` as ``fopid_tune simulate`` runs it, and what the command says of it.
 
-    Returns ``{"runs": {id: {"t", "reference", "state", "error", "control", ...}}, "metrics": ...}``:
-    per scenario (robot; reference, state and error are (n, 3) arrays of x, y, theta, control (n, 2)
-    the wheel torques) or task (plant; (n,) arrays of r, y, e, u and the load d), and the dict the
-    command writes to metrics.json (without its deployability verdict). Robot gains: a dict, five
-    numbers or the command's --gains text ("paper"); a plant's: a dict of its form's names.
+    Returns ``{"runs": {id: {"t", "reference", "state", "error", "control", ...}}, "metrics": ...,
+    "text": ..., "warnings": [...]}``: per scenario (robot; reference, state and error are (n, 3)
+    arrays of x, y, theta, control (n, 2) the wheel torques) or task (plant; (n,) arrays of r, y, e,
+    u and the load d); the dict the command writes to metrics.json; the text it prints; and what
+    the gains cannot do. Robot: the metrics hold the deployability verdict (``metrics["deployability"]``,
+    docs/deploying.md: the box of "paper" or of a result file given as `gains`, margins, torque,
+    probes, steady error) and ``warnings`` names every failed check ("discrete Ms: ...");
+    ``verdict_thresholds`` is the command's --verdict-thresholds text. Plant: ``warnings`` are the
+    command's (a run that diverged or did not settle, an unstable loop). Robot gains: a dict, five
+    numbers or the command's --gains text ("paper", a result file); a plant's: a dict of its
+    form's names.
     """
     arguments = _model(scenario, plant, task, horizon, sample_time, criterion, fractional, controller,
                        lookahead, derivative_filter, latency, error_cap, None)
     arguments["scenario_selector"] = _selector(scenario)
+    arguments["verdict_thresholds"] = verdict_thresholds
     raw = _fopid._simulate(gains, arguments)
-    return {"runs": {k: dict(v) for k, v in raw["runs"].items()}, "metrics": _json.loads(raw["metrics_json"])}
+    return {"runs": {k: dict(v) for k, v in raw["runs"].items()}, "metrics": _json.loads(raw["metrics_json"]),
+            "text": raw["text"], "warnings": list(raw["warnings"])}
 
 
 def analyze(gains="paper", scenario=None, *, plant=None, horizon=None, sample_time=None, controller=None,

@@ -1,6 +1,7 @@
 #pragma once
 // What each file of python/src binds, and the conversions they share.
 #include <string>
+#include <vector>
 
 #include <pybind11/pybind11.h>
 
@@ -20,6 +21,10 @@ void bind_catalogue(pybind11::module_& m);  // catalogue.cpp: scenarios, paper_g
 Gains gains_from_python(const pybind11::handle& value, const std::string& name);
 // {"Kp":..,...} of `gains`.
 pybind11::dict gains_to_python(const Gains& gains);
+
+// The lines of a command's printed `text` that begin with "Warning: ", without it (simulate.cpp):
+// what the gains cannot do, as the terminal says it.
+std::vector<std::string> warning_lines(const std::string& text);
 
 // The whole file `path` (read_input_file's rules); raises OSError with its message when it
 // cannot be read.

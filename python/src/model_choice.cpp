@@ -46,7 +46,8 @@ ModelChoice model_choice(const py::dict& arguments) {
   ModelChoice choice;
   choice.plant = given(arguments, "plant");
   if (choice.plant) {
-    for (const char* key : {"scenario", "fractional", "lookahead", "latency", "uncertainty"}) {
+    // uncertainty is a plant's too (plant_settings.hpp reads it where it is used).
+    for (const char* key : {"scenario", "fractional", "lookahead", "latency"}) {
       refuse(arguments, key, "an argument of the robot, not used with plant; leave it out");
     }
     const std::string task = text(arguments, "task");

@@ -31,8 +31,8 @@ struct ModelChoice {
 // Keys: scenario (None, a selector or a list of them), plant (None or text), task, horizon,
 // sample_time, criterion, fractional (None: gl), controller (None: the kind's default), lookahead,
 // derivative_filter, latency, error_cap (None: the kind's default), uncertainty (None or a
-// selector). A robot's argument given with a plant, or a plant's without one, is refused. Throws
-// InputError (ValueError).
+// selector; a plant's is left to plant_settings.hpp). A robot's argument given with a plant, or a
+// plant's without one, is refused. Throws InputError (ValueError).
 ModelChoice model_choice(const pybind11::dict& arguments);
 
 }  // namespace fopid::python

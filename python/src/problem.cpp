@@ -1,7 +1,8 @@
 // fopid.Problem: the cost of candidate gains, batched, on the problem `tune` minimises
 // (docs/python.md, "Problem"). The robot's costs come from the EvalSession of `fopid_tune eval`
-// (tuning/eval_protocol), a plant's from the PlantTuningProblem of `tune --plant`: the same
-// library calls, so every cost is the command's bit for bit.
+// (tuning/eval_protocol), a plant's from the PlantTuningProblem of `tune --plant` with its
+// constraints and robust objective (plant_settings.hpp): the same library calls, so every cost is
+// the command's bit for bit.
 #include <memory>
 #include <optional>
 #include <string>
@@ -13,6 +14,7 @@
 
 #include "bindings.hpp"
 #include "model_choice.hpp"
+#include "plant_settings.hpp"
 #include "fopid/control/siso_controller.hpp"
 #include "fopid/engine/batch_evaluator.hpp"
 #include "fopid/sim/risk.hpp"
@@ -64,22 +66,16 @@ class PythonProblem {
     const int threads = py::cast<int>(arguments["threads"]);
     const std::string bounds_text = arguments["bounds"].is_none() ? "" : py::cast<std::string>(arguments["bounds"]);
     if (choice_.plant) {
-      if (!arguments["uncertainty"].is_none()) throw InputError("uncertainty: not used with plant");
       const SisoControllerForm form = choice_.plant_options.controller.form;
       bounds_ = plant_bounds(plant_default_bounds(choice_.plant_scenarios.front().plant.transfer, form), form,
                              bounds_text, "");
       for (const std::string_view name : siso_parameter_names(form)) names_.emplace_back(name);
-      PlantConstraints constraints;
-      if (!arguments["max_sensitivity"].is_none()) {
-        constraints.max_sensitivity = py::cast<double>(arguments["max_sensitivity"]);
-      }
       plant_ = std::make_unique<PlantCosts>(choice_.plant_scenarios, choice_.plant_options, bounds_, 0,
-                                            resolve_thread_count(threads, "threads"), constraints);
+                                            resolve_thread_count(threads, "threads"), plant_constraints_of(arguments),
+                                            plant_robust_of(arguments, choice_.plant_scenarios.front()));
       return;
     }
-    if (!arguments["max_sensitivity"].is_none()) {
-      throw InputError("max_sensitivity: only used with plant (the robot's constraints are tune's)");
-    }
+    refuse_plant_settings(arguments);
     bounds_ = paper_bounds();
     if (!bounds_text.empty()) bounds_.apply_overrides(bounds_text, "bounds");
     for (const std::string_view name : kParameterNames) names_.emplace_back(name);

@@ -1,10 +1,13 @@
 // fopid.tune: the robot's tuning job of `fopid_tune tune` (tuning/tuning.hpp's run_tune_job), its
-// result file (outputs/results.hpp's tune_result_json) and Table 1 (tune_markdown), built from the
+// result file (outputs/results.hpp's tune_result_json) and Table 1 (tune_markdown), or a plant's
+// search of `tune --plant` and its result file (outputs/plant_result_file.hpp), built from the
 // same library calls as the command, so that the same seed gives the command's result bit for bit.
 // A callback sees every generation and may stop the run; Ctrl-C (KeyboardInterrupt) stops it
 // after the batch in progress, through the library's one stop channel (RunObserver::
 // stop_requested), and the best found so far is returned, marked interrupted.
+#include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -14,6 +17,9 @@
 
 #include "bindings.hpp"
 #include "model_choice.hpp"
+#include "plant_settings.hpp"
+#include "fopid/engine/batch_evaluator.hpp"
+#include "fopid/outputs/plant_result_file.hpp"
 #include "fopid/outputs/result_file.hpp"
 #include "fopid/outputs/results.hpp"
 #include "fopid/sim/risk.hpp"
@@ -95,14 +101,16 @@ class PythonObserver final : public RunObserver {
   std::optional<py::error_already_set> error_;
 };
 
-std::vector<std::string> optimizer_names_of(const py::handle& value) {
+// NAME, "NAME,NAME" or a list of names; "all" gives `all` (tune's classic optimisers for the
+// robot, every optimiser for a plant, as the command's --optimizer all), "every" every optimiser.
+std::vector<std::string> optimizer_names_of(const py::handle& value, const std::vector<std::string>& all) {
   std::string text;
   if (py::isinstance<py::str>(value)) {
     text = py::cast<std::string>(value);
   } else {
     for (const py::handle item : value) text += (text.empty() ? "" : ",") + py::cast<std::string>(item);
   }
-  if (text == "all") return classic_optimizer_names();
+  if (text == "all") return all;
   if (text == "every") return optimizer_names();
   std::vector<std::string> names;
   for (std::size_t start = 0;;) {
@@ -117,12 +125,131 @@ std::string optional_text(const py::dict& arguments, const char* key) {
   return arguments[key].is_none() ? "" : py::cast<std::string>(arguments[key]);
 }
 
+// The fields every Result has, from the run that is the result: its gains (named by `names`),
+// cost, history and per-generation statistics.
+void add_run(py::dict& out, const RunResult& run, std::span<const std::string_view> names) {
+  py::dict gains;
+  for (std::size_t i = 0; i < kParameterCount; ++i) gains[py::str(std::string(names[i]))] = run.best_point[i];
+  out["gains"] = gains;
+  out["cost"] = run.best_cost;
+  out["optimizer"] = run.optimizer;
+  out["evaluations"] = run.evaluations;
+  out["stop_reason"] = std::string(to_string(run.stop_reason));
+  const std::vector<HistoryEntry>& history = run.history;
+  py::array_t<std::int64_t> evaluation(static_cast<py::ssize_t>(history.size()));
+  py::array_t<double> best_cost(static_cast<py::ssize_t>(history.size()));
+  py::array_t<double> points({static_cast<py::ssize_t>(history.size()), static_cast<py::ssize_t>(kParameterCount)});
+  for (std::size_t i = 0; i < history.size(); ++i) {
+    evaluation.mutable_at(i) = history[i].evaluation;
+    best_cost.mutable_at(i) = history[i].best_cost;
+    for (std::size_t j = 0; j < kParameterCount; ++j) points.mutable_at(i, j) = history[i].point[j];
+  }
+  py::dict h;
+  h["evaluation"] = evaluation;
+  h["best_cost"] = best_cost;
+  h["point"] = points;
+  out["history"] = h;
+  const std::vector<GenerationStats>& generations = run.generations;
+  py::array_t<std::int64_t> gen_evaluations(static_cast<py::ssize_t>(generations.size()));
+  py::array_t<double> gen_best(static_cast<py::ssize_t>(generations.size()));
+  py::array_t<double> gen_median(static_cast<py::ssize_t>(generations.size()));
+  for (std::size_t i = 0; i < generations.size(); ++i) {
+    gen_evaluations.mutable_at(i) = generations[i].evaluations;
+    gen_best.mutable_at(i) = generations[i].best;
+    gen_median.mutable_at(i) = generations[i].median;
+  }
+  py::dict g;
+  g["evaluations"] = gen_evaluations;
+  g["best_cost"] = gen_best;
+  g["median_cost"] = gen_median;
+  out["generations"] = g;
+}
+
+void raise_keyboard_interrupt() {
+  PyErr_SetNone(PyExc_KeyboardInterrupt);
+  throw py::error_already_set();
+}
+
+// tune --plant (tuner/tune_plant.cpp) from the same library calls: the box of plant_bounds, every
+// optimiser of the list on the whole budget from the same seed (the first best optimum the
+// result), the held-out draws of a robust objective, and the result file of plant_result_file.
+// Ctrl-C raises KeyboardInterrupt (the command writes nothing then); a callback's stop keeps the
+// runs so far, each with its stop reason.
+py::dict run_tune_plant(const py::dict& arguments, const ModelChoice& choice) {
+  const std::vector<SisoScenario>& scenarios = choice.plant_scenarios;
+  const SisoOptions& options = choice.plant_options;
+  const SisoControllerForm form = options.controller.form;
+  const Bounds bounds = plant_bounds(plant_default_bounds(scenarios.front().plant.transfer, form), form,
+                                     optional_text(arguments, "bounds"), optional_text(arguments, "fix"));
+  RunOptions run;
+  run.budget = py::cast<std::int64_t>(arguments["budget"]);
+  run.seed = py::cast<std::uint64_t>(arguments["seed"]);
+  run.population = py::cast<int>(arguments["population"]);
+  if (!arguments["initial"].is_none()) {
+    run.initial = parse_siso_controller(py::cast<std::string>(arguments["initial"]), options.controller, "initial").gains;
+  }
+  run.validate();
+  std::vector<std::unique_ptr<Optimizer>> optimizers;
+  for (const std::string& name : optimizer_names_of(arguments["optimizer"], optimizer_names())) {
+    optimizers.push_back(make_optimizer(name, "optimizer"));
+  }
+  const int threads = resolve_thread_count(py::cast<int>(arguments["threads"]), "threads");
+  const PlantConstraints constraints = plant_constraints_of(arguments);
+  PlantTuningProblem problem(scenarios, options, bounds, run.budget, threads, constraints,
+                             plant_robust_of(arguments, scenarios.front()));
+
+  PythonObserver observer(arguments["callback"]);
+  std::vector<RunResult> results;
+  std::optional<PlantValidation> validation;
+  {
+    py::gil_scoped_release released;
+    for (const std::unique_ptr<Optimizer>& optimizer : optimizers) {
+      problem.reset(run.budget);
+      results.push_back(optimizer->run(problem, run, &observer));
+      if (observer.keyboard_interrupt()) break;
+    }
+  }
+  observer.raise_pending();
+  if (observer.keyboard_interrupt()) raise_keyboard_interrupt();
+  std::size_t best_run = 0;
+  for (std::size_t i = 1; i < results.size(); ++i) {
+    if (results[i].best_cost < results[best_run].best_cost) best_run = i;
+  }
+  const RunResult& result = results[best_run];
+  if (result.evaluations == 0) throw InputError("budget: the run stopped before any evaluation");
+  if (problem.robust()) {
+    {
+      py::gil_scoped_release released;
+      validation = problem.validate(result.best_point,
+                                    [&](std::size_t, std::size_t) { return !observer.stop_requested(); });
+    }
+    observer.raise_pending();
+    if (observer.keyboard_interrupt()) raise_keyboard_interrupt();
+  }
+  const std::optional<PlantParetoProblem> pareto;
+  const std::optional<TrackingEffortObjectives> objectives;
+  const std::optional<FrequencySpecs> specs;
+  const PlantResultFile file =
+      plant_result_file({problem, scenarios, options, bounds, constraints, run, threads, results, best_run, pareto,
+                         objectives, specs, validation},
+                        py::cast<std::string>(arguments["command"]));
+  py::dict out;
+  out["json"] = file.json.dump(2) + "\n";
+  out["table1"] = file.plant_line + "\n" + file.tables;
+  out["interrupted"] = result.stop_reason == StopReason::interrupted;
+  out["keyboard_interrupt"] = false;
+  add_run(out, result, siso_parameter_names(form));
+  // What the gains cannot do, as the command prints it: every warning line of the tables.
+  out["warnings"] = warning_lines(file.tables);
+  out["feasible"] = file.json["feasible"].get<bool>();
+  out["bounds_hit"] = file.json["bounds_hit"].get<std::vector<std::string>>();
+  return out;
+}
+
 py::dict run_tune(const py::dict& arguments) {
   const ModelChoice choice = model_choice(arguments);
-  if (choice.plant) {
-    throw InputError("plant: fopid.tune tunes the robot; for a plant, drive fopid.Problem(plant=...) with an "
-                     "optimiser (docs/python.md) or run fopid_tune tune --plant");
-  }
+  if (choice.plant) return run_tune_plant(arguments, choice);
+  refuse_plant_settings(arguments);
   // As run_tune (tuner/tune_command.cpp) builds the job from its flags.
   TuneJob job;
   job.scenarios = choice.scenarios;
@@ -136,8 +263,9 @@ py::dict run_tune(const py::dict& arguments) {
   const FixedParameters fixed = parse_fixed_parameters(optional_text(arguments, "fix"), "fix");
   fixed.apply_to_bounds(job.bounds, "fix");
   job.run.initial = fixed.apply_to_point(
-      parse_gains(py::cast<std::string>(arguments["initial"]), "initial", paper_gains_names()).to_vector());
-  job.optimizers = optimizer_names_of(arguments["optimizer"]);
+      parse_gains(arguments["initial"].is_none() ? std::string("initial") : py::cast<std::string>(arguments["initial"]),
+                  "initial", paper_gains_names()).to_vector());
+  job.optimizers = optimizer_names_of(arguments["optimizer"], classic_optimizer_names());
   job.threads = py::cast<int>(arguments["threads"]);
   job.constraints.settle_time_s = job.deployment.settle_time_s;
   if (choice.uncertainty) {
@@ -162,10 +290,7 @@ py::dict run_tune(const py::dict& arguments) {
   }
   observer.raise_pending();
   if (outcome.runs.empty()) {
-    if (observer.keyboard_interrupt()) {
-      PyErr_SetNone(PyExc_KeyboardInterrupt);
-      throw py::error_already_set();
-    }
+    if (observer.keyboard_interrupt()) raise_keyboard_interrupt();
     throw InputError("budget: the run stopped before any evaluation");
   }
   const nlohmann::json result = tune_result_json(job, outcome, py::cast<std::string>(arguments["command"]));
@@ -177,39 +302,7 @@ py::dict run_tune(const py::dict& arguments) {
   out["table1"] = tune_markdown(recorded);
   out["interrupted"] = outcome.interrupted;
   out["keyboard_interrupt"] = observer.keyboard_interrupt();
-  out["gains"] = gains_to_python(Gains::from_vector(best.result.best_point));
-  out["cost"] = best.result.best_cost;
-  out["optimizer"] = best.result.optimizer;
-  out["evaluations"] = best.result.evaluations;
-  out["stop_reason"] = std::string(to_string(best.result.stop_reason));
-  const std::vector<HistoryEntry>& history = best.result.history;
-  py::array_t<std::int64_t> evaluation(static_cast<py::ssize_t>(history.size()));
-  py::array_t<double> best_cost(static_cast<py::ssize_t>(history.size()));
-  py::array_t<double> points({static_cast<py::ssize_t>(history.size()), static_cast<py::ssize_t>(kParameterCount)});
-  for (std::size_t i = 0; i < history.size(); ++i) {
-    evaluation.mutable_at(i) = history[i].evaluation;
-    best_cost.mutable_at(i) = history[i].best_cost;
-    for (std::size_t j = 0; j < kParameterCount; ++j) points.mutable_at(i, j) = history[i].point[j];
-  }
-  py::dict h;
-  h["evaluation"] = evaluation;
-  h["best_cost"] = best_cost;
-  h["point"] = points;
-  out["history"] = h;
-  const std::vector<GenerationStats>& generations = best.result.generations;
-  py::array_t<std::int64_t> gen_evaluations(static_cast<py::ssize_t>(generations.size()));
-  py::array_t<double> gen_best(static_cast<py::ssize_t>(generations.size()));
-  py::array_t<double> gen_median(static_cast<py::ssize_t>(generations.size()));
-  for (std::size_t i = 0; i < generations.size(); ++i) {
-    gen_evaluations.mutable_at(i) = generations[i].evaluations;
-    gen_best.mutable_at(i) = generations[i].best;
-    gen_median.mutable_at(i) = generations[i].median;
-  }
-  py::dict g;
-  g["evaluations"] = gen_evaluations;
-  g["best_cost"] = gen_best;
-  g["median_cost"] = gen_median;
-  out["generations"] = g;
+  add_run(out, best.result, kParameterNames);
   out["warnings"] = warnings;
   return out;
 }

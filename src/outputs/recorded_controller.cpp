@@ -6,6 +6,7 @@
 #include "fopid/outputs/result_export.hpp"
 #include "fopid/outputs/result_file.hpp"
 #include "fopid/outputs/simulation_report.hpp"
+#include "fopid/tuning/paper_problem.hpp"
 #include "support/json_reader.hpp"
 #include "support/text.hpp"
 
@@ -70,6 +71,11 @@ RecordedController recorded_controller_of(const ResultFile& result) {
   recorded.tuned = tuned_json(result);
   recorded.bounds = result.bounds;
   return recorded;
+}
+
+std::optional<Bounds> tuned_box(const std::string& gains_text, const RecordedController& recorded) {
+  if (gains_text == "paper") return paper_bounds();  // the paper's Table 1 was tuned in its box
+  return recorded.bounds;
 }
 
 }  // namespace fopid

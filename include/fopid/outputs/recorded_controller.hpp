@@ -42,4 +42,8 @@ RecordedController read_recorded_controller(const std::string& text, const std::
 // The optimum of a result with everything it records (`source` is result.source).
 RecordedController recorded_controller_of(const ResultFile& result);
 
+// The search box of gains as --gains names them, for the verdict's box check: a result file's
+// (its `bounds`), the paper's for `paper`; none for other gains (no search stopped at a bound).
+std::optional<Bounds> tuned_box(const std::string& gains_text, const RecordedController& recorded);
+
 }  // namespace fopid
