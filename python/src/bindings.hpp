@@ -26,6 +26,11 @@ pybind11::dict gains_to_python(const Gains& gains);
 // what the gains cannot do, as the terminal says it.
 std::vector<std::string> warning_lines(const std::string& text);
 
+// `message` with the library field it begins with ("StabilityConstraints::max_sensitivity")
+// replaced by the argument that sets it ("max_sensitivity"), as the command names its flag
+// (argument_names.cpp); other messages as they are.
+std::string in_argument_names(const std::string& message);
+
 // The whole file `path` (read_input_file's rules); raises OSError with its message when it
 // cannot be read.
 std::string read_file(const std::string& path, const char* expected);

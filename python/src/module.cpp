@@ -12,13 +12,13 @@ PYBIND11_MODULE(_fopid, m) {
   m.doc() = "fopid-tune's engine: fractional-order PID tuning, simulation and loop analysis";
   m.attr("__version__") = std::string(fopid::version());
   // A value the user got wrong is a ValueError with the library's one-line message (the CLI's
-  // words: "name = value: rule"); a file that cannot be read is raised as OSError where it is read
+  // words: "name = value: rule", the field named as the argument that sets it); a file that cannot be read is raised as OSError where it is read
   // (fopid::python::read_file). Broken invariants (std::logic_error) stay RuntimeError.
   py::register_exception_translator([](std::exception_ptr error) {
     try {
       if (error) std::rethrow_exception(error);
     } catch (const fopid::InputError& e) {
-      PyErr_SetString(PyExc_ValueError, e.what());
+      PyErr_SetString(PyExc_ValueError, fopid::python::in_argument_names(e.what()).c_str());
     }
   });
   fopid::python::bind_problem(m);

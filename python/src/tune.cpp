@@ -235,7 +235,7 @@ py::dict run_tune_plant(const py::dict& arguments, const ModelChoice& choice) {
                         py::cast<std::string>(arguments["command"]));
   py::dict out;
   out["json"] = file.json.dump(2) + "\n";
-  out["table1"] = file.plant_line + "\n" + file.tables;
+  out["table1"] = file.tables;
   out["interrupted"] = result.stop_reason == StopReason::interrupted;
   out["keyboard_interrupt"] = false;
   add_run(out, result, siso_parameter_names(form));
