@@ -23,8 +23,15 @@ def test_robot_simulation_equals_simulate(run_cli, tmp_path):
     assert done.returncode == 0, done.stderr
     cli = json.loads((tmp_path / "metrics.json").read_text())
     ours = fopid.simulate("paper", scenario=["circle", "line_disturbed"])
-    cli.pop("deployability")  # the verdict is analyze's and the command's (docs/python.md)
-    assert ours["metrics"] == cli
+    assert ours["metrics"] == cli  # with the deployability verdict
+    assert ours["text"] == done.stdout  # the table and the verdict as the command prints them
+    # The paper's gains are not deployable: their box check (Ki on its lower bound in the paper's
+    # box) and margins fail, and every failed check is a warning.
+    verdict = cli["deployability"]
+    failed = [c["name"] for c in verdict["checks"] if not c["ok"]]
+    assert verdict["verdict"] == "not deployable" and "inside the box" in failed and "discrete Ms" in failed
+    assert len(ours["warnings"]) == len(failed)
+    assert all(w.startswith(name + ": ") for w, name in zip(ours["warnings"], failed))
     for sid in ("circle", "line_disturbed"):
         header, rows = read_csv(tmp_path / f"{sid}.csv")
         run = ours["runs"][sid]
@@ -50,6 +57,34 @@ def test_plant_simulation_equals_simulate_plant(run_cli, tmp_path):
         assert got.tolist() == [[float(v) for v in row] for row in rows]  # 17 digits: every bit
 
 
+def test_verdict_of_given_gains_and_thresholds_equals_simulate(run_cli, tmp_path):
+    # Gains given as numbers have no box (no check "inside the box"); --verdict-thresholds moves a limit.
+    gains = "Kp=5.7632,Ki=0.005596,Kd=3.296,a=0.893,b=0.394"
+    done = run_cli(["simulate", "--scenario", "circle", "--gains", gains, "--verdict-thresholds", "sensitivity=12",
+                    "--out", str(tmp_path)])
+    assert done.returncode == 0, done.stderr
+    cli = json.loads((tmp_path / "metrics.json").read_text())
+    ours = fopid.simulate(gains, scenario="circle", verdict_thresholds="sensitivity=12")
+    assert ours["metrics"]["deployability"] == cli["deployability"] and ours["text"] == done.stdout
+    names = [c["name"] for c in cli["deployability"]["checks"]]
+    assert "inside the box" not in names
+    assert next(c for c in cli["deployability"]["checks"] if c["name"] == "discrete Ms")["ok"]  # 9.955 < 12
+    with pytest.raises(ValueError, match=r"^verdict_thresholds sensitivity = 0.5: must be in \(1, 1000\]"):
+        fopid.simulate("paper", scenario="circle", verdict_thresholds="sensitivity=0.5")
+
+
+def test_plant_warnings_equal_simulate_plant(run_cli):
+    # P control of a dead-time lag that does not settle within its horizon: the command's warning.
+    plant, gains = "exp(-1*s)/(s+1)", "Kp=5,Ki=0,Kd=0,a=1,b=1"
+    done = run_cli(["simulate", "--plant", plant, "--horizon", "3", "--gains", gains])
+    assert done.returncode == 0, done.stderr
+    ours = fopid.simulate(gains, plant=plant, horizon=3)
+    assert ours["text"] == done.stdout
+    assert ["Warning: " + w for w in ours["warnings"]] == [l for l in done.stdout.splitlines() if l.startswith("Warning: ")]
+    assert any("did not settle" in w for w in ours["warnings"])
+    assert fopid.simulate(PLANT_GAINS, plant="exp(-0.4286*s)/(s+1)", horizon=40)["warnings"] == []
+
+
 def test_plant_margins_equal_analyze(run_cli, tmp_path):
     out = tmp_path / "analysis.json"
     done = run_cli(["analyze", "--plant", "1/(s+1)^3", "--gains", PLANT_TEXT, "--out", str(out)])
@@ -73,8 +108,12 @@ def test_robot_margins_equal_analyze(run_cli, tmp_path):
 def test_catalogue():
     assert fopid.scenarios() == ["circle", "s_shape", "lemniscate", "line", "line_disturbed"]
     assert fopid.paper_gains == {"Kp": 5.7632, "Ki": 0.005596, "Kd": 3.296, "a": 0.893, "b": 0.394}
-    assert fopid.simulate(fopid.paper_gains, scenario="circle")["metrics"] == \
-        fopid.simulate("paper", scenario="circle")["metrics"]
+    by_value = fopid.simulate(fopid.paper_gains, scenario="circle")["metrics"]
+    by_name = fopid.simulate("paper", scenario="circle")["metrics"]
+    # The same runs; only "paper" names a search box, so only its verdict checks the box.
+    checks = lambda m: [c["name"] for c in m.pop("deployability")["checks"]]
+    assert checks(by_name) == ["inside the box"] + checks(by_value)
+    assert by_value == by_name
 
 
 def test_errors(tmp_path):
