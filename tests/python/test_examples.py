@@ -31,6 +31,12 @@ def test_scipy_vs_ea():
     assert "| fopid EA (tune) | 200 |" in out and "| scipy differential_evolution | 200 |" in out
 
 
-def test_plant_ms():
-    out = run("plant_ms.py", "--maxiter", "15")
-    assert "(limit 1.4)" in out and "stable True" in out
+def test_plant_ms(tmp_path, run_cli):
+    out = run("plant_ms.py", "--budget", "200", "--out", str(tmp_path / "plant.json"))
+    assert "| fopid.tune (ea) | 200 |" in out and "| scipy differential_evolution | 200 |" in out
+    # The tune's Ms keeps the limit; its result file is the command's (report reads it).
+    ea = next(line for line in out.splitlines() if line.startswith("| fopid.tune (ea) |")).split("|")
+    assert float(ea[4]) <= 1.4
+    record = json.loads((tmp_path / "plant.json").read_text())
+    assert record["max_sensitivity"] == 1.4 and record["feasible"] is True
+    assert run_cli(["report", str(tmp_path / "plant.json"), "--out", str(tmp_path / "plant.md")]).returncode == 0
