@@ -69,8 +69,12 @@ class PythonObserver final : public RunObserver {
     }
   }
 
-  bool stop_requested() override {
-    if (stop_) return true;
+  bool stop_requested() override { return stop_ || signalled(); }
+
+  // Whether Ctrl-C (or a signal handler's exception) came, checked now: what stops the held-out
+  // validation, which a callback's stop of the search does not cut short.
+  bool signalled() {
+    if (keyboard_interrupt_ || error_) return true;
     py::gil_scoped_acquire gil;
     if (PyErr_CheckSignals() != 0) {
       if (PyErr_ExceptionMatches(PyExc_KeyboardInterrupt)) {
@@ -81,7 +85,7 @@ class PythonObserver final : public RunObserver {
       }
       stop_ = true;
     }
-    return stop_;
+    return keyboard_interrupt_ || error_.has_value();
   }
 
   bool keyboard_interrupt() const { return keyboard_interrupt_; }
@@ -206,7 +210,7 @@ py::dict run_tune_plant(const py::dict& arguments, const ModelChoice& choice) {
     for (const std::unique_ptr<Optimizer>& optimizer : optimizers) {
       problem.reset(run.budget);
       results.push_back(optimizer->run(problem, run, &observer));
-      if (observer.keyboard_interrupt()) break;
+      if (observer.stop_requested()) break;  // the callback's stop or Ctrl-C: no further optimiser
     }
   }
   observer.raise_pending();
@@ -221,7 +225,7 @@ py::dict run_tune_plant(const py::dict& arguments, const ModelChoice& choice) {
     {
       py::gil_scoped_release released;
       validation = problem.validate(result.best_point,
-                                    [&](std::size_t, std::size_t) { return !observer.stop_requested(); });
+                                    [&](std::size_t, std::size_t) { return !observer.signalled(); });
     }
     observer.raise_pending();
     if (observer.keyboard_interrupt()) raise_keyboard_interrupt();

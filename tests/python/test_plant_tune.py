@@ -144,6 +144,14 @@ def test_a_callback_stops_a_plant_tuning():
     assert record["runs"][0]["stop_reason"] == "interrupted" and record["runs"][0]["evaluations"] == seen[-1]
 
 
+def test_a_callback_stop_keeps_the_held_out_draws_and_runs_no_further_optimiser():
+    result = fopid.tune(plant=DEAD, uncertainty="K=0.3", samples=2, validate=5, optimizer="ea,pso", budget=3000,
+                        callback=lambda state: True, threads=1)
+    record = json.loads(result.to_json())
+    assert [run["optimizer"] for run in record["runs"]] == ["ea"] and result.stop_reason == "interrupted"
+    assert record["robust"]["validation"]["draws"] == 5  # the stopped search's optimum still validated
+
+
 def test_ctrl_c_stops_a_plant_tuning_with_keyboard_interrupt():
     script = textwrap.dedent("""
         import os, signal, threading, fopid
