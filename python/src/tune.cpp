@@ -4,7 +4,8 @@
 // same library calls as the command, so that the same seed gives the command's result bit for bit.
 // A callback sees every generation and may stop the run; Ctrl-C (KeyboardInterrupt) stops it
 // after the batch in progress, through the library's one stop channel (RunObserver::
-// stop_requested), and the best found so far is returned, marked interrupted.
+// stop_requested): the robot's best found so far is returned, marked interrupted; a plant's
+// search raises KeyboardInterrupt, as `tune --plant` writes nothing then.
 #include <memory>
 #include <optional>
 #include <span>
