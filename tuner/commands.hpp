@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -16,6 +17,7 @@
 #include "fopid/sim/controller_spec.hpp"
 #include "fopid/sim/simulate.hpp"
 #include "fopid/tuning/deployability.hpp"
+#include "fopid/tuning/plant_problem.hpp"
 #include "fopid/sim/siso_simulate.hpp"
 #include "fopid/tuning/robust_settings.hpp"
 #include "fopid/tuning/study.hpp"
@@ -275,6 +277,10 @@ std::optional<UncertaintySet> deployable_uncertainty(const TuneCommand& command,
 void apply_deployable_preset(const TuneCommand& command, TuneJob& job);
 // tune --plant (tune_plant.cpp): one optimiser on a plant's tasks; the result file in --out.
 int run_tune_plant(const TuneCommand& command, const std::string& command_line);
+// The problem tune --plant searches: its tasks, options, constraints and --uncertainty's training
+// draws, with `evaluator` behind it (null: its own threads). Rank 0 and every MPI worker build it
+// from the same flags, so a worker rebuilds rank 0's batches. Throws InputError.
+std::unique_ptr<PlantTuningProblem> plant_tune_problem(const TuneCommand& command, BatchEvaluator* evaluator);
 
 // `fopid_tune study`: K seeds of each optimiser (and variant) with the study statistics.
 struct StudyCommand {

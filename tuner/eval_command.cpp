@@ -110,10 +110,12 @@ int answer_lines(Session& session) {
 
 int run_eval(const EvalCommand& command) {
   std::vector<std::string> robot_only = robot_model_flags();
-  robot_only.insert(robot_only.end(), {"--gains", "--rank-timeout", "--samples", "--risk", "--seed"});
+  robot_only.insert(robot_only.end(), {"--gains", "--samples", "--risk", "--seed"});
   command.plant.check_mode(command.model, robot_only);
   if (command.plant.given()) {
-    PlantEvalSession session(command.plant.scenarios(), command.plant.options(command.model), command.threads);
+    // The batches go to the job's evaluator (MPI ranks under mpirun), as the robot's.
+    PlantEvalSession session(command.plant.scenarios(), command.plant.options(command.model), command.threads,
+                             job_evaluator(command.threads, command.rank_timeout_s));
     if (checks_only()) return 0;
     return answer_lines(session);
   }

@@ -11,6 +11,7 @@
 #include "flag_checks.hpp"
 #include "fopid/support/errors.hpp"
 #include "fopid/tuning/paper_problem.hpp"
+#include "fopid/tuning/plant_problem.hpp"
 #include "fopid/tuning/study.hpp"
 #include "fopid/tuning/tuning_problem.hpp"
 
@@ -89,7 +90,25 @@ int MpiStartup::run_worker([[maybe_unused]] const CLI::App& app,
     try {
       const ModelFlags* model = nullptr;
       std::string gains;  // --gains of eval and simulate: the controller they restore
-      if (app.got_subcommand("eval")) {
+      // A transfer-function plant (--plant): tune and eval build the plant's problem, whose batches
+      // rank 0 sends; rank 0 runs a plant's simulate, plot, analyze and export alone, as the robot's.
+      const std::vector<CLI::App*> parsed = app.get_subcommands();
+      const CLI::App* command = parsed.empty() ? nullptr : parsed.front();
+      const CLI::Option* plant_flag = command == nullptr ? nullptr : command->get_option_no_throw("--plant");
+      const bool on_plant = plant_flag != nullptr && plant_flag->count() > 0 && !app.got_subcommand("study");
+      if (on_plant && app.got_subcommand("eval")) {
+        auto problem = std::make_unique<PlantTuningProblem>(
+            eval.plant.scenarios(), eval.plant.options(eval.model), Bounds{}, 0,
+            resolve_thread_count(eval.threads, "--threads"), PlantConstraints{});
+        threads = problem->threads();
+        source = std::move(problem);
+      } else if (on_plant && app.got_subcommand("tune")) {
+        auto problem = plant_tune_problem(tune, nullptr);
+        threads = problem->threads();
+        source = std::move(problem);
+      } else if (on_plant) {
+        threads = 1;  // this rank waits for the end
+      } else if (app.got_subcommand("eval")) {
         model = &eval.model;
         gains = eval.gains;
         threads = eval.threads;

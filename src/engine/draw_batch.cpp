@@ -115,7 +115,7 @@ DrawBatchKey DrawBatch::key_from_description(std::span<const double> description
   key.first = whole(description[4], kTwoTo53, "the first draw");
   key.count = whole(description[5], kTwoTo53, "the draw count");
   if (key.count == 0) throw std::invalid_argument("DrawBatch: no draws");
-  key.gains = SimulationBatch::gains_from_description(description.subspan(kHeaderNumbers));
+  key.gains = SimulationBatch::candidates_from_description(description.subspan(kHeaderNumbers));
   return key;
 }
 

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <span>
 
-#include "engine/parallel_for.hpp"
 #include "fopid/engine/batch_evaluator.hpp"
 #include "fopid/support/errors.hpp"
 #include "fopid/support/utf8.hpp"
@@ -157,36 +156,34 @@ std::vector<std::string> EvalSession::answer(std::string_view line, std::int64_t
                             evaluations_);
 }
 
-PlantEvalSession::PlantEvalSession(const std::vector<SisoScenario>& scenarios, const SisoOptions& options, int threads)
-    : options_(options), threads_(resolve_thread_count(threads, "PlantEvalSession::threads")) {
-  options_.validate();
-  options_.record_trace = false;
+PlantEvalSession::PlantEvalSession(const std::vector<SisoScenario>& scenarios, const SisoOptions& options, int threads,
+                                   BatchEvaluator* evaluator)
+    : controller_(options.controller) {
+  options.validate();
+  const int resolved = resolve_thread_count(threads, "PlantEvalSession::threads");
   if (scenarios.empty()) throw InputError("PlantEvalSession::scenarios: must not be empty");
-  for (const SisoScenario& s : scenarios) scenarios_.emplace_back(s);
+  for (const SisoScenario& s : scenarios) tasks_.push_back(s.task);
+  problem_ = std::make_unique<PlantTuningProblem>(scenarios, options, Bounds{}, 0, resolved, PlantConstraints{},
+                                                  std::nullopt, evaluator);
 }
 
 std::vector<CandidateCost> PlantEvalSession::evaluate(const std::vector<ParameterVector>& gains) const {
+  const std::vector<SisoResult> results = problem_->nominal_results(gains);
   std::vector<CandidateCost> costs(gains.size());
-  const std::span<const ParameterVector> points(gains);
-  const std::size_t groups = (points.size() + kSimulationLanes - 1) / kSimulationLanes;
-  parallel_for(groups, threads_, [&](std::size_t g) {
-    const std::size_t first = g * kSimulationLanes, count = std::min(kSimulationLanes, points.size() - first);
-    std::vector<SisoResult> results(count);
-    for (const CompiledSisoScenario& s : scenarios_) {
-      simulate_siso_batch(s, points.subspan(first, count), options_, results);
-      for (std::size_t i = 0; i < count; ++i) {
-        CandidateCost& out = costs[first + i];
-        out.cost += results[i].cost;  // in task order from 0, as tune --plant and simulate --plant sum
-        out.diverged = out.diverged || results[i].metrics.diverged;
-        out.scenario_costs.push_back(results[i].cost);
-      }
+  for (std::size_t c = 0; c < gains.size(); ++c) {
+    CandidateCost& out = costs[c];
+    for (std::size_t t = 0; t < tasks_.size(); ++t) {
+      const SisoResult& r = results[t * gains.size() + c];
+      out.cost += r.cost;  // in task order from 0, as tune --plant and simulate --plant sum
+      out.diverged = out.diverged || r.metrics.diverged;
+      out.scenario_costs.push_back(r.cost);
     }
-  });
+  }
   return costs;
 }
 
 std::vector<std::string> PlantEvalSession::answer(std::string_view line, std::int64_t line_number) {
-  const SisoControllerSpec spec = options_.controller;
+  const SisoControllerSpec spec = controller_;
   const auto& names = siso_parameter_names(spec.form);
   const auto parse = [&](const nlohmann::json& item, const std::string& where) {
     const ObjectReader reader(item, where, "");
@@ -200,9 +197,7 @@ std::vector<std::string> PlantEvalSession::answer(std::string_view line, std::in
     std::vector<std::string> out;
     for (const CandidateCost& cost : this->evaluate(valid)) {
       nlohmann::ordered_json tasks = nlohmann::ordered_json::object();
-      for (std::size_t s = 0; s < scenarios_.size(); ++s) {
-        tasks[std::string(to_string(scenarios_[s].scenario().task))] = cost.scenario_costs[s];
-      }
+      for (std::size_t t = 0; t < tasks_.size(); ++t) tasks[std::string(to_string(tasks_[t]))] = cost.scenario_costs[t];
       nlohmann::ordered_json answer;
       answer["cost"] = cost.cost;
       answer["diverged"] = cost.diverged;

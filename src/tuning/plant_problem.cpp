@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
-#include "engine/parallel_for.hpp"
+#include "engine/batch_kind.hpp"
+#include "engine/lane_batch.hpp"
 #include "fopid/analysis/plant_loop.hpp"
 #include "fopid/sim/simulate.hpp"
 #include "fopid/tuning/stability_constraints.hpp"
@@ -132,13 +134,61 @@ double plant_constraint_violation(const PlantConstraints& constraints, const Loo
   return violation;
 }
 
+namespace {
+
+using PlantBatch = LaneBatch<PlantLoop>;
+
+// The constraints' loop analyses of a batch of candidates as work items, one a candidate; an
+// item's result is its violation (one number). Description: BatchKind::plant_constraints, then
+// 5 numbers a candidate.
+class ConstraintBatch final : public WorkBatch {
+ public:
+  ConstraintBatch(std::function<double(const ParameterVector&)> violation, std::vector<ParameterVector> points)
+      : violation_(std::move(violation)), points_(std::move(points)), violations_(points_.size(), 0.0) {}
+
+  std::size_t item_count() const override { return points_.size(); }
+  double estimated_cost(std::size_t) const override { return 1.0; }
+  void run(std::size_t item) override { violations_[item] = violation_(points_[item]); }
+  std::size_t result_size(std::size_t) const override { return 1; }
+  void write_result(std::size_t item, std::span<double> out) const override { out[0] = violations_[item]; }
+  void read_result(std::size_t item, std::span<const double> in) override { violations_[item] = in[0]; }
+  std::vector<double> description() const override {
+    std::vector<double> numbers(1 + points_.size() * kParameterCount);
+    numbers[0] = static_cast<double>(BatchKind::plant_constraints);
+    for (std::size_t c = 0; c < points_.size(); ++c) {
+      std::copy(points_[c].begin(), points_[c].end(), numbers.begin() + static_cast<std::ptrdiff_t>(1 + c * kParameterCount));
+    }
+    return numbers;
+  }
+  const std::vector<double>& violations() const { return violations_; }
+
+ private:
+  std::function<double(const ParameterVector&)> violation_;
+  std::vector<ParameterVector> points_;
+  std::vector<double> violations_;
+};
+
+// A held-out batch's header: the first draw and the count, whole numbers.
+std::pair<std::size_t, std::size_t> validation_header(std::span<const double> description) {
+  if (description.size() < 3 || !(description[1] >= 0 && description[2] >= 1) ||
+      description[1] != std::floor(description[1]) || description[2] != std::floor(description[2]) ||
+      description[1] + description[2] > 9007199254740992.0) {
+    throw std::invalid_argument("PlantTuningProblem: no held-out batch's header");
+  }
+  return {static_cast<std::size_t>(description[1]), static_cast<std::size_t>(description[2])};
+}
+
+}  // namespace
+
 PlantTuningProblem::PlantTuningProblem(const std::vector<SisoScenario>& scenarios, SisoOptions options, Bounds bounds,
                                        std::int64_t budget, int threads, PlantConstraints constraints,
-                                       std::optional<PlantRobustSettings> robust)
+                                       std::optional<PlantRobustSettings> robust, BatchEvaluator* evaluator)
     : Problem(bounds, budget), options_(options), threads_(threads), constraints_(constraints), robust_(std::move(robust)) {
   options_.validate();
   options_.record_trace = false;
   if (threads < 1) throw InputError("TuningProblem::threads = " + std::to_string(threads) + ": must be >= 1");
+  own_evaluator_ = evaluator == nullptr ? std::make_unique<ThreadEvaluator>(threads_) : nullptr;
+  evaluator_ = evaluator == nullptr ? own_evaluator_.get() : evaluator;
   constraints_.validate();
   for (const SisoScenario& s : scenarios) {
     scenarios_.emplace_back(s);
@@ -150,10 +200,9 @@ PlantTuningProblem::PlantTuningProblem(const std::vector<SisoScenario>& scenario
   for (std::int64_t d = 0; d < robust_->samples; ++d) {
     const DrawKey key{robust_->draw_seed, DrawStream::training, static_cast<std::uint64_t>(d)};
     double draw_ceiling = 0.0;
-    std::vector<CompiledSisoScenario>& tasks = training_.emplace_back();
     for (const SisoScenario& s : draw_siso_scenarios(scenarios, robust_->uncertainty, key, robust_->grid)) {
       draw_ceiling += largest_cost(options_.criterion, options_.error_cap, s.timing.horizon_s());
-      tasks.emplace_back(s);
+      training_.emplace_back(s);
     }
     ceiling_ = std::max(ceiling_, draw_ceiling);
   }
@@ -165,11 +214,11 @@ std::vector<SisoResult> PlantTuningProblem::simulate(const ParameterVector& gain
   return out;
 }
 
-std::pair<double, bool> PlantTuningProblem::draw_cost(const std::vector<CompiledSisoScenario>& scenarios,
+std::pair<double, bool> PlantTuningProblem::draw_cost(std::span<const CompiledSisoScenario> tasks,
                                                       const ParameterVector& gains) const {
   double cost = 0.0;
   bool diverged = false;
-  for (const CompiledSisoScenario& s : scenarios) {
+  for (const CompiledSisoScenario& s : tasks) {
     const SisoResult r = simulate_siso(s, gains, options_);
     cost += r.cost;
     diverged = diverged || r.metrics.diverged;
@@ -179,56 +228,110 @@ std::pair<double, bool> PlantTuningProblem::draw_cost(const std::vector<Compiled
 
 std::vector<double> PlantTuningProblem::training_costs(const ParameterVector& gains) const {
   std::vector<double> out;
-  for (const auto& draw : training_) out.push_back(draw_cost(draw, gains).first);
+  const std::size_t tasks = scenarios_.size();
+  for (std::size_t first = 0; first < training_.size(); first += tasks) {
+    out.push_back(draw_cost(std::span<const CompiledSisoScenario>(training_).subspan(first, tasks), gains).first);
+  }
+  return out;
+}
+
+std::vector<CompiledSisoScenario> PlantTuningProblem::validation_draws(std::size_t first, std::size_t count) const {
+  std::vector<SisoScenario> nominal;
+  for (const CompiledSisoScenario& s : scenarios_) nominal.push_back(s.scenario());
+  std::vector<CompiledSisoScenario> out;
+  for (std::size_t i = 0; i < count; ++i) {
+    const DrawKey key{robust_->draw_seed, DrawStream::validation, first + i};
+    for (const SisoScenario& s : draw_siso_scenarios(nominal, robust_->uncertainty, key, robust_->grid)) out.emplace_back(s);
+  }
   return out;
 }
 
 PlantValidation PlantTuningProblem::validate(const ParameterVector& gains,
                                              const std::function<bool(std::size_t, std::size_t)>& progress) const {
   const auto total = static_cast<std::size_t>(robust_->validation_draws);
-  std::vector<SisoScenario> nominal;
-  for (const CompiledSisoScenario& s : scenarios_) nominal.push_back(s.scenario());
+  const std::size_t tasks = scenarios_.size();
   std::vector<double> costs;
   std::vector<char> diverged;
   for (std::size_t first = 0; first < total; first += kValidationChunkDraws) {
     if (progress && !progress(first, total)) break;
     const std::size_t count = std::min(kValidationChunkDraws, total - first);
-    costs.resize(first + count);
-    diverged.resize(first + count);
-    parallel_for(count, threads_, [&](std::size_t i) {
-      const DrawKey key{robust_->draw_seed, DrawStream::validation, first + i};
-      std::vector<CompiledSisoScenario> tasks;
-      for (const SisoScenario& s : draw_siso_scenarios(nominal, robust_->uncertainty, key, robust_->grid)) {
-        tasks.emplace_back(s);
+    const std::vector<CompiledSisoScenario> drawn = validation_draws(first, count);
+    PlantBatch batch(BatchKind::plant_validation, {static_cast<double>(first), static_cast<double>(count)}, drawn,
+                     options_, {gains});
+    evaluator_->run(batch);
+    for (std::size_t i = 0; i < count; ++i) {
+      double cost = 0.0;  // in task order from 0, as draw_cost sums
+      bool broke = false;
+      for (std::size_t t = 0; t < tasks; ++t) {
+        const SisoResult& r = batch.results()[i * tasks + t];
+        cost += r.cost;
+        broke = broke || r.metrics.diverged;
       }
-      const auto [cost, broke] = draw_cost(tasks, gains);
-      costs[first + i] = cost;
-      diverged[first + i] = broke ? 1 : 0;
-    });
+      costs.push_back(cost);
+      diverged.push_back(broke ? 1 : 0);
+    }
   }
   if (progress) progress(costs.size(), total);
   return summarize_plant_validation(std::move(costs), std::move(diverged));
 }
 
+std::vector<SisoResult> PlantTuningProblem::nominal_results(std::span<const ParameterVector> points) const {
+  PlantBatch batch(BatchKind::plant_nominal, {}, scenarios_, options_,
+                   std::vector<ParameterVector>(points.begin(), points.end()));
+  evaluator_->run(batch);
+  return std::move(batch.results());
+}
+
 void PlantTuningProblem::nominal_batch(std::span<const ParameterVector> points, std::span<double> costs,
                                        std::span<double> efforts, std::span<char> diverged) const {
-  const std::size_t groups = (points.size() + kSimulationLanes - 1) / kSimulationLanes;
-  parallel_for(groups, threads_, [&](std::size_t g) {
-    const std::size_t first = g * kSimulationLanes, count = std::min(kSimulationLanes, points.size() - first);
-    std::vector<SisoResult> results(count);
-    for (std::size_t i = 0; i < count; ++i) {
-      costs[first + i] = efforts[first + i] = 0.0;
-      diverged[first + i] = 0;
+  const std::vector<SisoResult> results = nominal_results(points);
+  for (std::size_t c = 0; c < points.size(); ++c) {
+    costs[c] = efforts[c] = 0.0;  // summed in task order from 0
+    diverged[c] = 0;
+    for (std::size_t t = 0; t < scenarios_.size(); ++t) {
+      const SisoResult& r = results[t * points.size() + c];
+      costs[c] += r.cost;
+      efforts[c] += r.metrics.effort;
+      if (r.metrics.diverged) diverged[c] = 1;
     }
-    for (const CompiledSisoScenario& s : scenarios_) {
-      simulate_siso_batch(s, points.subspan(first, count), options_, results);
-      for (std::size_t i = 0; i < count; ++i) {
-        costs[first + i] += results[i].cost;
-        efforts[first + i] += results[i].metrics.effort;
-        if (results[i].metrics.diverged) diverged[first + i] = 1;
-      }
-    }
-  });
+  }
+}
+
+double PlantTuningProblem::constraint_violation(const ParameterVector& gains) const {
+  const SisoController controller{options_.controller, gains};
+  const PlantLoopAnalysis loop = analyze_plant_loop(controller, scenarios_.front().scenario().plant.transfer,
+                                                    scenarios_.front().sample_time_s(), /*with_discrete=*/false,
+                                                    kConstraintPointsPerDecade, /*plant_peaks=*/false);
+  return plant_constraint_violation(constraints_, loop.continuous);
+}
+
+std::unique_ptr<WorkBatch> PlantTuningProblem::rebuild(std::span<const double> description) const {
+  if (description.empty()) throw std::invalid_argument("PlantTuningProblem: an empty batch description");
+  const double kind = description[0];
+  const auto candidates = [&](std::size_t header) {
+    return PlantBatch::candidates_from_description(description.subspan(1 + header));
+  };
+  if (kind == static_cast<double>(BatchKind::plant_nominal)) {
+    return std::make_unique<PlantBatch>(BatchKind::plant_nominal, std::vector<double>{}, scenarios_, options_,
+                                        candidates(0));
+  }
+  if (kind == static_cast<double>(BatchKind::plant_constraints)) {
+    return std::make_unique<ConstraintBatch>([this](const ParameterVector& g) { return constraint_violation(g); },
+                                             candidates(0));
+  }
+  if (kind != static_cast<double>(BatchKind::plant_training) && kind != static_cast<double>(BatchKind::plant_validation)) {
+    throw std::invalid_argument("PlantTuningProblem: no plant batch's kind: " + format_double(kind));
+  }
+  if (!robust_) throw std::invalid_argument("PlantTuningProblem: a batch of draws, but this problem has no uncertainty");
+  if (kind == static_cast<double>(BatchKind::plant_training)) {
+    return std::make_unique<PlantBatch>(BatchKind::plant_training, std::vector<double>{}, training_, options_,
+                                        candidates(0));
+  }
+  const auto [first, count] = validation_header(description);
+  auto drawn = std::make_shared<const std::vector<CompiledSisoScenario>>(validation_draws(first, count));
+  return std::make_unique<PlantBatch>(BatchKind::plant_validation,
+                                      std::vector<double>{static_cast<double>(first), static_cast<double>(count)}, *drawn,
+                                      options_, candidates(2), drawn);
 }
 
 void PlantTuningProblem::evaluate_batch(std::span<const ParameterVector> points, std::span<double> costs) {
@@ -237,32 +340,27 @@ void PlantTuningProblem::evaluate_batch(std::span<const ParameterVector> points,
     std::vector<char> diverged(points.size());
     nominal_batch(points, costs, efforts, diverged);
   } else {
-    const std::size_t groups = (points.size() + kSimulationLanes - 1) / kSimulationLanes;
-    const std::size_t draws = training_.size();
-    // draw_costs[p · draws + d]: point p's cost on training draw d.
+    const std::size_t tasks = scenarios_.size();
+    const std::size_t draws = training_.size() / tasks;
+    PlantBatch batch(BatchKind::plant_training, {}, training_, options_,
+                     std::vector<ParameterVector>(points.begin(), points.end()));
+    evaluator_->run(batch);
+    // draw_costs[p · draws + d]: point p's cost on training draw d, summed in task order from 0.
     std::vector<double> draw_costs(points.size() * draws, 0.0);
-    parallel_for(groups * draws, threads_, [&](std::size_t item) {
-      const std::size_t g = item / draws, d = item % draws;
-      const std::size_t first = g * kSimulationLanes, count = std::min(kSimulationLanes, points.size() - first);
-      std::vector<SisoResult> results(count);
-      for (const CompiledSisoScenario& s : training_[d]) {
-        simulate_siso_batch(s, points.subspan(first, count), options_, results);
-        for (std::size_t i = 0; i < count; ++i) draw_costs[(first + i) * draws + d] += results[i].cost;
-      }
-    });
     for (std::size_t p = 0; p < points.size(); ++p) {
+      for (std::size_t d = 0; d < draws; ++d) {
+        for (std::size_t t = 0; t < tasks; ++t) draw_costs[p * draws + d] += batch.results()[(d * tasks + t) * points.size() + p].cost;
+      }
       costs[p] = robust_->risk.of(std::span<const double>(draw_costs.data() + p * draws, draws));
     }
   }
   if (!constraints_.any()) return;
-  parallel_for(points.size(), threads_, [&](std::size_t p) {
-    const SisoController controller{options_.controller, points[p]};
-    const PlantLoopAnalysis loop = analyze_plant_loop(controller, scenarios_.front().scenario().plant.transfer,
-                                                      scenarios_.front().sample_time_s(), /*with_discrete=*/false,
-                                                      kConstraintPointsPerDecade, /*plant_peaks=*/false);
-    const double violation = plant_constraint_violation(constraints_, loop.continuous);
-    if (violation > 0.0) costs[p] = ceiling_ + 1.0 + violation;
-  });
+  ConstraintBatch batch([this](const ParameterVector& g) { return constraint_violation(g); },
+                        std::vector<ParameterVector>(points.begin(), points.end()));
+  evaluator_->run(batch);
+  for (std::size_t p = 0; p < points.size(); ++p) {
+    if (batch.violations()[p] > 0.0) costs[p] = ceiling_ + 1.0 + batch.violations()[p];
+  }
 }
 
 }  // namespace fopid

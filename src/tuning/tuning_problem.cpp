@@ -57,8 +57,8 @@ TuningProblem::TuningProblem(const std::vector<Scenario>& scenarios, const SimOp
 
 std::unique_ptr<WorkBatch> TuningProblem::rebuild(std::span<const double> description) const {
   if (!description.empty() && description[0] == static_cast<double>(BatchKind::nominal)) {
-    return std::make_unique<SimulationBatch>(scenarios_, options_,
-                                             SimulationBatch::gains_from_description(description.subspan(1)));
+    return std::make_unique<SimulationBatch>(BatchKind::nominal, std::vector<double>{}, scenarios_, options_,
+                                             SimulationBatch::candidates_from_description(description.subspan(1)));
   }
   DrawBatchKey key = DrawBatch::key_from_description(description);
   if (!uncertainty_) {
@@ -76,7 +76,7 @@ std::unique_ptr<WorkBatch> TuningProblem::rebuild(std::span<const double> descri
 }
 
 std::vector<SimResult> TuningProblem::simulate_batch_all(std::span<const Gains> gains) const {
-  SimulationBatch batch(scenarios_, options_, std::vector<Gains>(gains.begin(), gains.end()));
+  SimulationBatch batch(BatchKind::nominal, {}, scenarios_, options_, std::vector<Gains>(gains.begin(), gains.end()));
   evaluator_->run(batch);
   return std::move(batch.results());
 }

@@ -42,6 +42,7 @@
 #include "fopid/model/scenario.hpp"
 #include "fopid/sim/simulate.hpp"
 #include "fopid/sim/siso_simulate.hpp"
+#include "fopid/tuning/plant_problem.hpp"
 #include "fopid/tuning/tuning_problem.hpp"
 
 namespace fopid {
@@ -91,22 +92,25 @@ class EvalSession {
 //   {"cost": 2.50197, "diverged": false, "tasks": {"setpoint": 2.50197}}
 // with `cost` the criterion summed over the tasks in order from 0: bit for bit the objective
 // `tune --plant` minimises (without --max-sensitivity) and `simulate --plant`'s total_cost. The
-// rest of the protocol (batches, blank lines, errors, long lines) is EvalSession's. A batch runs
-// in lock-step groups of kSimulationLanes candidates over the threads (the same bits on any
-// thread count: every group is the same IEEE operations).
+// rest of the protocol (batches, blank lines, errors, long lines) is EvalSession's. A batch is
+// PlantTuningProblem's nominal batch (lock-step groups of kSimulationLanes candidates × task, by
+// its evaluator: this process's threads or MPI ranks; the same bits on any count).
 class PlantEvalSession {
  public:
-  // Throws InputError for bad options, a bad thread count or no scenario.
-  PlantEvalSession(const std::vector<SisoScenario>& scenarios, const SisoOptions& options, int threads);
+  // `evaluator` runs the batches (not owned; null: this process's threads). Throws InputError for
+  // bad options, a bad thread count or no scenario.
+  PlantEvalSession(const std::vector<SisoScenario>& scenarios, const SisoOptions& options, int threads,
+                   BatchEvaluator* evaluator = nullptr);
 
   std::vector<CandidateCost> evaluate(const std::vector<ParameterVector>& gains) const;
   std::vector<std::string> answer(std::string_view line, std::int64_t line_number);
   std::int64_t evaluations() const { return evaluations_; }
 
  private:
-  std::vector<CompiledSisoScenario> scenarios_;
-  SisoOptions options_;
-  int threads_ = 1;
+  SisoControllerSpec controller_;
+  std::vector<SisoTask> tasks_;  // in run order
+  // Only its uncounted nominal_results are used: no budget, no box.
+  std::unique_ptr<PlantTuningProblem> problem_;
   std::int64_t evaluations_ = 0;
 };
 
