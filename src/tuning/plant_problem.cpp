@@ -187,8 +187,7 @@ PlantTuningProblem::PlantTuningProblem(const std::vector<SisoScenario>& scenario
   options_.validate();
   options_.record_trace = false;
   if (threads < 1) throw InputError("TuningProblem::threads = " + std::to_string(threads) + ": must be >= 1");
-  own_evaluator_ = evaluator == nullptr ? std::make_unique<ThreadEvaluator>(threads_) : nullptr;
-  evaluator_ = evaluator == nullptr ? own_evaluator_.get() : evaluator;
+  set_evaluator(evaluator);
   constraints_.validate();
   for (const SisoScenario& s : scenarios) {
     scenarios_.emplace_back(s);
@@ -206,6 +205,11 @@ PlantTuningProblem::PlantTuningProblem(const std::vector<SisoScenario>& scenario
     }
     ceiling_ = std::max(ceiling_, draw_ceiling);
   }
+}
+
+void PlantTuningProblem::set_evaluator(BatchEvaluator* evaluator) {
+  if (evaluator == nullptr && own_evaluator_ == nullptr) own_evaluator_ = std::make_unique<ThreadEvaluator>(threads_);
+  evaluator_ = evaluator == nullptr ? own_evaluator_.get() : evaluator;
 }
 
 std::vector<SisoResult> PlantTuningProblem::simulate(const ParameterVector& gains) const {

@@ -222,7 +222,7 @@ TEST(PlantBatch, RebuildRefusesWhatIsNoBatchOfTheProblem) {
   EXPECT_THROW(nominal.rebuild(std::vector<double>{}), std::invalid_argument);
   EXPECT_THROW(nominal.rebuild(with_kind(BatchKind::nominal)), std::invalid_argument) << "the robot's kind";
   EXPECT_THROW(nominal.rebuild(with_kind(BatchKind::plant_training)), std::invalid_argument) << "no draws";
-  EXPECT_THROW(nominal.rebuild({static_cast<double>(BatchKind::plant_nominal), 1, 2}), std::invalid_argument);
+  EXPECT_THROW(nominal.rebuild(std::vector<double>{static_cast<double>(BatchKind::plant_nominal), 1, 2}), std::invalid_argument);
   EXPECT_EQ(nominal.rebuild(with_kind(BatchKind::plant_nominal))->item_count(), 2u);
   const PlantTuningProblem robust(tasks(), pi_options(), Bounds{}, 0, 1, PlantConstraints{}, robust_settings());
   EXPECT_EQ(robust.rebuild(with_kind(BatchKind::plant_training))->item_count(), 10u);

@@ -86,6 +86,10 @@ class PlantTuningProblem : public Problem, public WorkSource {
   bool constrained() const { return constraints_.any(); }
   int threads() const { return threads_; }
   int ranks() const { return evaluator_->ranks(); }  // processes evaluating the batches
+  // From now on the batches go to `evaluator` (not owned; null: the problem's own threads). For
+  // the program under mpirun: it checks everything on a problem of its own threads first, then
+  // takes the workers' start-up messages (job_evaluator) and hands the problem the MpiEvaluator.
+  void set_evaluator(BatchEvaluator* evaluator);
   // Every (task, candidate) run of a batch on the nominal plant, by the evaluator and in
   // lock-step, uncounted and not limited to the box: results[t · points.size() + c] for task t and
   // candidate c, without traces (evaluate sums these; `eval --plant` reports them).
