@@ -8,8 +8,6 @@
 
 namespace fopid::cli {
 
-namespace {
-
 PlantConstraints plant_constraints(const TuneCommand& command) {
   PlantConstraints c;
   if (command.max_sensitivity_option->count() > 0) c.max_sensitivity = command.max_sensitivity;
@@ -51,8 +49,6 @@ std::optional<TrackingEffortObjectives> plant_objectives(const TuneCommand& comm
   options.criterion = objectives.criterion;
   return objectives;
 }
-
-}  // namespace
 
 std::unique_ptr<PlantTuningProblem> plant_tune_problem(const TuneCommand& command, BatchEvaluator* evaluator) {
   const std::vector<SisoScenario> scenarios = command.plant.scenarios();

@@ -175,6 +175,7 @@ PlantResultFile plant_result_file(const PlantTuneOutcome& outcome, const std::st
   j["version"] = std::string(version());
   j["command"] = command_line;
   j["threads"] = threads;
+  j["ranks"] = outcome.problem.ranks();  // MPI ranks that evaluated the batches (1: one process)
   j["bounds"] = {{"lower", named(bounds.lower, form)}, {"upper", named(bounds.upper, form)}};
   j["max_sensitivity"] = constraints.max_sensitivity ? nlohmann::json(*constraints.max_sensitivity) : nlohmann::json();
   j["require_stable"] = constraints.require_stable;
