@@ -57,8 +57,8 @@ TEST(MpiPlant, ConstrainedPiOverRanksWritesTheBytesOfOneProcess) {
 
 TEST(MpiPlant, RobustFopidWithHeldOutDrawsOverRanksWritesTheBytesOfOneProcess) {
   TempDir dir;
-  const std::string job = kLag + " --horizon 20 --uncertainty K=0.2,T=0.2 --samples 4 --risk cvar:0.5 --validate 40 "
-                                 "--budget 60";
+  const std::string job = "tune --plant \"exp(-0.5*s)/(2*s+1)\" --seed 1 --quiet --horizon 20 "
+                          "--uncertainty K=0.2,T=0.2,L=0.3 --samples 4 --risk cvar:0.5 --validate 40 --budget 60";
   expect_one_process_bytes(job);
   const auto one = run_cli(job + " --threads 1 --out " + dir.file("one.json"));
   ASSERT_EQ(one.exit_code, 0) << one.err;
@@ -110,6 +110,20 @@ TEST(MpiPlant, CommandsWithoutBatchesRunOnRankZeroAlone) {
     }
     EXPECT_EQ(b.dump(), a.dump()) << job;
   }
+}
+
+// A worker that cannot build the plant's problem (its command line names a plant file it does not
+// see) ends the job before any work: rank 0 names the rank and why in one line, exit status 2,
+// nothing written.
+TEST(MpiPlant, AWorkerThatCannotBuildThePlantProblemEndsTheJobInOneLine) {
+  TempDir dir;
+  const std::string job = " --budget 50 --quiet --threads 1 --out " + dir.file("r.json");
+  const auto r = testing_support::run_command(std::string(FOPID_MPIEXEC) + " -q --oversubscribe -np 1 " +
+                                              FOPID_TUNE_BINARY + " tune --plant \"1/(s+1)^3\"" + job + " : -np 2 " +
+                                              FOPID_TUNE_BINARY + " tune --plant " + dir.file("missing.json") + job);
+  EXPECT_TRUE(testing_support::refused_in_one_line(r, "rank 1: ")) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("missing.json"));
+  EXPECT_TRUE(std::filesystem::is_empty(dir.path())) << "something was written";
 }
 
 // Bad input of a plant's tune is found on rank 0 before any work: one line, exit status 2,
