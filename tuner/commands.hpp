@@ -277,17 +277,10 @@ std::optional<UncertaintySet> deployable_uncertainty(const TuneCommand& command,
 void apply_deployable_preset(const TuneCommand& command, TuneJob& job);
 // tune --plant (tune_plant.cpp): one optimiser on a plant's tasks; the result file in --out.
 int run_tune_plant(const TuneCommand& command, const std::string& command_line);
-// tune --plant's parts of its problem (plant_tune_problem.cpp): the constraints of
-// --max-sensitivity, --require-stable and --min-phase-margin; --uncertainty with its --samples,
-// --risk, --draw-seed and --validate (none without it: then each of those given is refused, as
-// for the robot); --objectives (a criterion then effort; the criterion becomes the run's, a
-// different --criterion is refused, as for the robot). Throw InputError.
-PlantConstraints plant_constraints(const TuneCommand& command);
-std::optional<PlantRobustSettings> plant_robust(const TuneCommand& command, const SisoScenario& nominal);
-std::optional<TrackingEffortObjectives> plant_objectives(const TuneCommand& command, SisoOptions& options);
-// The problem tune --plant searches: its tasks, options, constraints and --uncertainty's training
-// draws, with `evaluator` behind it (null: its own threads). Rank 0 and every MPI worker build it
-// from the same flags, so a worker rebuilds rank 0's batches. Throws InputError.
+// The problem tune --plant searches (tune_plant.cpp): its tasks, options, box, constraints and
+// --uncertainty's training draws, with `evaluator` behind it (null: its own threads). Rank 0 and
+// every MPI worker build it from the same flags, so a worker rebuilds rank 0's batches. Throws
+// InputError.
 std::unique_ptr<PlantTuningProblem> plant_tune_problem(const TuneCommand& command, BatchEvaluator* evaluator);
 
 // `fopid_tune study`: K seeds of each optimiser (and variant) with the study statistics.

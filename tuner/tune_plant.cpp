@@ -8,8 +8,8 @@
 
 #include "commands.hpp"
 #include "frequency_spec_flags.hpp"
-#include "optimizer_list.hpp"
 #include "mpi_startup.hpp"
+#include "optimizer_list.hpp"
 #include "output_plan.hpp"
 #include "stop_signal.hpp"
 #include "fopid/engine/batch_evaluator.hpp"
@@ -42,6 +42,39 @@ std::string flag_list() {
   return out;
 }
 
+// The constraints of --max-sensitivity, --require-stable and --min-phase-margin.
+PlantConstraints plant_constraints(const TuneCommand& command) {
+  PlantConstraints c;
+  if (command.max_sensitivity_option->count() > 0) c.max_sensitivity = command.max_sensitivity;
+  c.require_stable = command.require_stable;
+  if (command.min_phase_margin_option->count() > 0) c.min_phase_margin_deg = command.min_phase_margin_deg;
+  return c;
+}
+
+// --uncertainty with its --samples, --risk, --draw-seed and --validate; none without it (then
+// each of those given is refused, as for the robot).
+std::optional<PlantRobustSettings> plant_robust(const TuneCommand& command, const SisoScenario& nominal) {
+  const std::string& text = command.model.uncertainty;
+  if (text.empty() || text == "none") {
+    command.robust.settings(std::nullopt);  // refuses a robust flag given without --uncertainty
+    return std::nullopt;
+  }
+  PlantRobustSettings r;
+  r.uncertainty = parse_plant_uncertainty(text, nominal.plant.transfer, "--uncertainty");
+  const CLI::App& app = *command.plant.command;
+  r.grid.horizon_s = app.get_option("--horizon")->count() > 0
+                         ? command.plant.horizon_s
+                         : kDefaultHorizonTimeScales * plant_time_scale_s(nominal.plant.transfer);
+  if (app.get_option("--sample-time")->count() > 0) r.grid.sample_time_s = command.plant.sample_time_s;
+  r.samples = command.robust.samples;
+  r.risk = parse_risk(command.robust.risk, "--risk");
+  r.validation_draws = command.robust.validate;
+  const bool seeded = command.robust.draw_seed_option != nullptr && command.robust.draw_seed_option->count() > 0;
+  r.draw_seed = seeded ? command.robust.draw_seed : command.seed;
+  r.validate();
+  return r;
+}
+
 class StopObserver final : public RunObserver {
  public:
   explicit StopObserver(const StopOnSignal& stop) : stop_(stop) {}
@@ -50,6 +83,20 @@ class StopObserver final : public RunObserver {
  private:
   const StopOnSignal& stop_;
 };
+
+// --objectives with --plant: a criterion then effort; the criterion is the run's (a different
+// --criterion is refused, as for the robot).
+std::optional<TrackingEffortObjectives> plant_objectives(const TuneCommand& command, SisoOptions& options) {
+  if (command.objectives.empty()) return std::nullopt;
+  const TrackingEffortObjectives objectives = parse_objectives(command.objectives, "--objectives");
+  if (command.model.given("--criterion") && objectives.criterion != options.criterion) {
+    throw InputError("--objectives = \"" + command.objectives + "\": its tracking objective " +
+                     std::string(to_string(objectives.criterion)) + " is not --criterion " + command.model.criterion +
+                     " (name the criterion once, in --objectives)");
+  }
+  options.criterion = objectives.criterion;
+  return objectives;
+}
 
 // Each run's one-line report; with several, the one whose optimum is the result marked.
 std::string runs_text(const std::vector<RunResult>& results, std::size_t best_run) {
@@ -61,6 +108,19 @@ std::string runs_text(const std::vector<RunResult>& results, std::size_t best_ru
 }
 
 }  // namespace
+
+std::unique_ptr<PlantTuningProblem> plant_tune_problem(const TuneCommand& command, BatchEvaluator* evaluator) {
+  const std::vector<SisoScenario> scenarios = command.plant.scenarios();
+  SisoOptions options = command.plant.options(command.model);
+  plant_objectives(command, options);  // a Pareto front's criterion is the run's
+  const SisoControllerForm form = options.controller.form;
+  const Bounds bounds = plant_bounds(plant_default_bounds(scenarios.front().plant.transfer, form), form, command.bounds,
+                                     command.fix);
+  return std::make_unique<PlantTuningProblem>(scenarios, options, bounds, command.budget,
+                                              resolve_thread_count(command.threads, "--threads"),
+                                              plant_constraints(command), plant_robust(command, scenarios.front()),
+                                              evaluator);
+}
 
 int run_tune_plant(const TuneCommand& command, const std::string& command_line) {
   // Everything is checked before the search, and the file written after it.
@@ -95,8 +155,7 @@ int run_tune_plant(const TuneCommand& command, const std::string& command_line) 
   const int threads = resolve_thread_count(command.threads, "--threads");
   const PlantConstraints constraints = plant_constraints(command);
   const std::optional<FrequencySpecs> specs = frequency_specs_of(command);
-  // The problem every MPI worker builds too (plant_tune_problem.cpp), on this process's threads
-  // until every check is done.
+  // The problem every MPI worker builds too, on this process's threads until every check is done.
   const std::unique_ptr<PlantTuningProblem> owned_problem = plant_tune_problem(command, nullptr);
   PlantTuningProblem& problem = *owned_problem;
   if (objectives && (constraints.any() || problem.robust() || optimizers.size() > 1)) {
