@@ -132,7 +132,18 @@ TEST(FlagNames, TheLibraryNamesNoFlagButTheseFew) {
   }
   // report.cpp tells the user which command draws the missing figures: "fopid_tune plot R --out D",
   // and, in a report without figures, how to add them ("... and give `--figures DIR`").
-  EXPECT_THAT(found, ::testing::ElementsAre(::testing::StartsWith("report.cpp: "), ::testing::StartsWith("report.cpp: ")));
+  // plant_result_file.cpp holds `tune --plant`'s tables and warnings (moved from tuner/ so that the
+  // Python module prints what the command prints): they name the flags that change the outcome
+  // ("widen --bounds", "--max-sensitivity 1.4 with a stable loop", "--validate 0").
+  std::size_t report = 0;
+  std::size_t plant_result = 0;
+  for (const std::string& s : found) {
+    report += s.starts_with("report.cpp: ") ? 1 : 0;
+    plant_result += s.starts_with("plant_result_file.cpp: ") ? 1 : 0;
+  }
+  EXPECT_EQ(report, 2u);
+  EXPECT_EQ(plant_result, 10u);
+  EXPECT_EQ(found.size(), report + plant_result) << ::testing::PrintToString(found);
 }
 
 }  // namespace
