@@ -8,6 +8,7 @@
 
 #include "commands.hpp"
 #include "frequency_spec_flags.hpp"
+#include "mpi_startup.hpp"
 #include "optimizer_list.hpp"
 #include "output_plan.hpp"
 #include "stop_signal.hpp"
@@ -29,7 +30,7 @@ const std::vector<std::string>& plant_tune_flags() {
   static const std::vector<std::string> flags = {
       "--plant",  "--task",   "--horizon", "--sample-time", "--derivative-filter", "--controller", "--criterion",
       "--error-cap", "--budget", "--optimizer", "--seed", "--threads", "--out", "--bounds", "--fix",
-      "--population", "--quiet", "--max-sensitivity", "--require-stable", "--min-phase-margin", "--uncertainty",
+      "--population", "--quiet", "--rank-timeout", "--max-sensitivity", "--require-stable", "--min-phase-margin", "--uncertainty",
       "--samples", "--risk", "--draw-seed", "--validate", "--initial", "--markdown", "--objectives", "--crossover",
       "--phase-margin", "--flat-phase", "--noise-rejection", "--disturbance-rejection"};
   return flags;
@@ -108,6 +109,19 @@ std::string runs_text(const std::vector<RunResult>& results, std::size_t best_ru
 
 }  // namespace
 
+std::unique_ptr<PlantTuningProblem> plant_tune_problem(const TuneCommand& command, BatchEvaluator* evaluator) {
+  const std::vector<SisoScenario> scenarios = command.plant.scenarios();
+  SisoOptions options = command.plant.options(command.model);
+  plant_objectives(command, options);  // a Pareto front's criterion is the run's
+  const SisoControllerForm form = options.controller.form;
+  const Bounds bounds = plant_bounds(plant_default_bounds(scenarios.front().plant.transfer, form), form, command.bounds,
+                                     command.fix);
+  return std::make_unique<PlantTuningProblem>(scenarios, options, bounds, command.budget,
+                                              resolve_thread_count(command.threads, "--threads"),
+                                              plant_constraints(command), plant_robust(command, scenarios.front()),
+                                              evaluator);
+}
+
 int run_tune_plant(const TuneCommand& command, const std::string& command_line) {
   // Everything is checked before the search, and the file written after it.
   for (const CLI::Option* option : command.plant.command->get_options()) {
@@ -141,8 +155,9 @@ int run_tune_plant(const TuneCommand& command, const std::string& command_line) 
   const int threads = resolve_thread_count(command.threads, "--threads");
   const PlantConstraints constraints = plant_constraints(command);
   const std::optional<FrequencySpecs> specs = frequency_specs_of(command);
-  PlantTuningProblem problem(scenarios, options, bounds, run.budget, threads, constraints,
-                             plant_robust(command, scenarios.front()));
+  // The problem every MPI worker builds too, on this process's threads until every check is done.
+  const std::unique_ptr<PlantTuningProblem> owned_problem = plant_tune_problem(command, nullptr);
+  PlantTuningProblem& problem = *owned_problem;
   if (objectives && (constraints.any() || problem.robust() || optimizers.size() > 1)) {
     throw InputError("--objectives = \"" + command.objectives +
                      "\": with --plant a Pareto front takes one optimiser and neither constraints nor --uncertainty; "
@@ -167,6 +182,9 @@ int run_tune_plant(const TuneCommand& command, const std::string& command_line) 
   if (!command.markdown_file.empty()) outputs.file("--markdown", command.markdown_file);
   outputs.input("--plant", command.plant.plant);
   outputs.check();
+  // Under mpirun the workers' start-up messages are taken here (a rank that cannot build the
+  // problem ends the job before any work), and the batches go over the ranks from now on.
+  problem.set_evaluator(job_evaluator(threads, command.rank_timeout_s));
 
   const StopOnSignal stop;
   StopObserver observer(stop);
@@ -204,6 +222,7 @@ int run_tune_plant(const TuneCommand& command, const std::string& command_line) 
   }
   if (command.quiet || outputs.uses_standard_output()) return 0;
   std::cout << plant_line << runs_text(results, best_run) << "\n" << tables;
+  if (const std::string traffic = mpi_traffic_summary(); !traffic.empty()) std::cerr << traffic << "\n";
   return 0;
 }
 
