@@ -16,6 +16,7 @@
 #include "fopid/sim/controller_spec.hpp"
 #include "fopid/sim/simulate.hpp"
 #include "fopid/tuning/deployability.hpp"
+#include "fopid/tuning/plant_robust.hpp"
 #include "fopid/sim/siso_simulate.hpp"
 #include "fopid/tuning/robust_settings.hpp"
 #include "fopid/tuning/study.hpp"
@@ -125,6 +126,19 @@ std::string plant_label(const SisoPlant& plant);
 
 // The robot's flags of ModelFlags, which PlantFlags::check_mode refuses with --plant.
 const std::vector<std::string>& robot_model_flags();
+
+// With --plant: the first flag of `command` given that is not in `allowed` is refused, "--scenario
+// = "circle": not used with --plant (<name> --plant takes --plant, …); leave it out". Throws InputError.
+void refuse_flags_outside(const CLI::App& command, const std::vector<std::string>& allowed, const std::string& name);
+
+struct RobustFlags;
+// --uncertainty on a plant (model/plant_uncertainty.hpp) with the robust flags of `robust`: the
+// grid of each draw at the nominal horizon (--horizon, else the default) and --sample-time as an
+// upper bound, the draw seed --draw-seed, else `default_draw_seed`. None for "" or "none" (then a
+// robust flag given is refused, naming it). Throws InputError.
+std::optional<PlantRobustSettings> plant_robust_settings(const PlantFlags& plant, const std::string& uncertainty,
+                                                         const RobustFlags& robust, std::uint64_t default_draw_seed,
+                                                         const SisoScenario& nominal);
 
 // --samples and --risk (tune, eval, study), with `validation` --validate and --validate-gains
 // (tune), and with `draw_seed` --draw-seed (tune, study; eval's --seed is its draws' seed): they
@@ -279,6 +293,7 @@ int run_tune_plant(const TuneCommand& command, const std::string& command_line);
 // `fopid_tune study`: K seeds of each optimiser (and variant) with the study statistics.
 struct StudyCommand {
   ModelFlags model;
+  PlantFlags plant;  // --plant: every run tunes a plant's controller (tune --plant's problem)
   std::string optimizer = "ea";
   int seeds = 15;
   std::uint64_t seed_base = 1;
@@ -301,6 +316,11 @@ struct StudyCommand {
   CLI::Option* best_known_option = nullptr;  // given or not
   std::string objectives;                    // --objectives (hidden): refused, with the reason
   CLI::Option* objectives_option = nullptr;
+  // With --plant: the constraints of tune --plant on every run (tuning/plant_problem.hpp).
+  bool require_stable = false;
+  double min_phase_margin_deg = 0.0;
+  double max_sensitivity = 0.0;
+  std::vector<CLI::Option*> constraint_options;  // --max-sensitivity, --require-stable, --min-phase-margin
 };
 void add_study_command(CLI::App& app, StudyCommand& command);
 // The job the flags describe, checked (StudyJob::validate); without observer or evaluator. Throws

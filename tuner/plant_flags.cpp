@@ -78,6 +78,39 @@ void PlantFlags::check_mode(const ModelFlags& model, const std::vector<std::stri
   }
 }
 
+void refuse_flags_outside(const CLI::App& command, const std::vector<std::string>& allowed, const std::string& name) {
+  for (const CLI::Option* option : command.get_options()) {
+    if (option->count() > 0 && option->get_name().rfind("--", 0) == 0 &&
+        std::find(allowed.begin(), allowed.end(), option->get_name()) == allowed.end()) {
+      std::string list;
+      for (const std::string& flag : allowed) list += (list.empty() ? "" : ", ") + flag;
+      throw InputError(typed(option) + ": not used with --plant (" + name + " --plant takes " + list + "); leave it out");
+    }
+  }
+}
+
+std::optional<PlantRobustSettings> plant_robust_settings(const PlantFlags& plant, const std::string& uncertainty,
+                                                         const RobustFlags& robust, std::uint64_t default_draw_seed,
+                                                         const SisoScenario& nominal) {
+  if (uncertainty.empty() || uncertainty == "none") {
+    robust.settings(std::nullopt);  // refuses a robust flag given without --uncertainty
+    return std::nullopt;
+  }
+  PlantRobustSettings r;
+  r.uncertainty = parse_plant_uncertainty(uncertainty, nominal.plant.transfer, "--uncertainty");
+  r.grid.horizon_s = plant.loop_options[1]->count() > 0
+                         ? plant.horizon_s
+                         : kDefaultHorizonTimeScales * plant_time_scale_s(nominal.plant.transfer);
+  if (plant.loop_options[2]->count() > 0) r.grid.sample_time_s = plant.sample_time_s;
+  r.samples = robust.samples;
+  r.risk = parse_risk(robust.risk, "--risk");
+  r.validation_draws = robust.validate;
+  const bool seeded = robust.draw_seed_option != nullptr && robust.draw_seed_option->count() > 0;
+  r.draw_seed = seeded ? robust.draw_seed : default_draw_seed;
+  r.validate();
+  return r;
+}
+
 std::vector<SisoScenario> PlantFlags::scenarios() const {
   std::vector<SisoTask> tasks;
   if (task == "both") {

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <iostream>
 #include <optional>
 
@@ -13,6 +14,7 @@
 #include "fopid/support/errors.hpp"
 #include "fopid/support/output_folder.hpp"
 #include "fopid/tuning/paper_problem.hpp"
+#include "fopid/tuning/plant_problem.hpp"
 #include "fopid/tuning/tuning_problem.hpp"
 #include "fopid/tuning/validation.hpp"
 #include "mpi_startup.hpp"
@@ -133,11 +135,70 @@ int run_simulate_draws(const SimulateCommand& command, const RecordedController&
   return kInterruptedStatus;
 }
 
-// The simulate flags of the robot alone, refused with --plant.
+// The simulate flags of the robot alone, refused with --plant (--uncertainty, --draws, --seed and
+// --threads are a plant's too: its parameter draws).
 std::vector<std::string> simulate_robot_flags() {
   std::vector<std::string> flags = robot_model_flags();
-  flags.insert(flags.end(), {"--draws", "--seed", "--threads", "--rank-timeout"});
+  flags.erase(std::find(flags.begin(), flags.end(), "--uncertainty"));
+  flags.push_back("--rank-timeout");
   return flags;
+}
+
+// simulate --plant --uncertainty: the gains on N held-out draws of the plant, the validation
+// stream of --seed: the draws `tune --plant --uncertainty ... --draw-seed S --validate N` judges
+// its optimum on (PlantTuningProblem::validate), so the numbers are the same bit for bit. The
+// summary on stdout, draws.csv and draws.json in --out; Ctrl-C as the robot's --draws.
+int run_simulate_plant_draws(const SimulateCommand& command, const std::vector<SisoScenario>& scenarios,
+                             const SisoOptions& options, const SisoController& controller) {
+  const std::int64_t draws = command.draws_option->count() > 0 ? command.draws : kDefaultValidationDraws;
+  RobustFlags draw_flags;  // no robust flag of tune's: one (unused) training draw, N held out
+  draw_flags.samples = 1;
+  draw_flags.validate = draws;
+  const PlantRobustSettings settings =
+      *plant_robust_settings(command.plant, command.model.uncertainty, draw_flags, command.seed, scenarios.front());
+  const int threads = resolve_thread_count(command.threads, "--threads");
+  const PlantTuningProblem problem(scenarios, options, plant_default_bounds(scenarios.front().plant.transfer,
+                                                                            options.controller.form),
+                                   1, threads, PlantConstraints{}, settings);
+  if (!command.out_dir.empty()) {
+    OutputPlan outputs;
+    outputs.folder("--out", command.out_dir, /*create=*/false);
+    outputs.check();
+    check_replaceable_file(command.out_dir + "/draws.csv", "--out");
+    check_replaceable_file(command.out_dir + "/draws.json", "--out");
+  }
+  if (checks_only()) return 0;
+  const StopOnSignal stop;
+  std::optional<OutputFolder> folder;
+  if (!command.out_dir.empty()) folder.emplace(command.out_dir, "simulate", "--out");
+  const auto requested = static_cast<std::size_t>(draws);
+  ProgressLine line;
+  const PlantValidation validation = problem.validate(controller.gains, [&](std::size_t done, std::size_t total) {
+    if (requested >= 2 * kValidationChunkDraws) line.update_validation(done, total);  // not for a second's work
+    return done == total || !stop.requested();
+  });
+  line.finish();
+  if (validation.costs.empty()) return interrupted();
+  const GainSetValidation scored = gain_set_validation_of(validation, "gains");
+  const bool cut = scored.costs.size() < requested;
+  std::cout << "Plant: " << plant_label(scenarios.front().plant) << "\nGains: " << siso_gains_text(controller)
+            << "\nUncertainty: " << settings.uncertainty.to_string() << ", seed " << settings.draw_seed
+            << ", validation stream\n\n"
+            << draw_summary_table(scored) << std::flush;
+  if (validation.diverged_fraction > 0) {
+    std::cout << "Warning: the loop diverged on " << 100 * validation.diverged_fraction
+              << " % of the draws: these gains do not hold the plant over the whole --uncertainty set.\n";
+  }
+  if (folder) {
+    folder->write("draws.csv", draw_costs_csv(scored));
+    folder->write("draws.json",
+                  plant_draw_summary_json(scored, controller, options, scenarios, settings, requested).dump(2) + "\n");
+    folder->commit();
+  }
+  if (!cut) return 0;
+  std::cerr << "fopid_tune: interrupted after " << scored.costs.size() << " of " << requested
+            << " draws; the table" << (folder ? " and the files" : "") << " hold those (\"interrupted\": true)\n";
+  return kInterruptedStatus;
 }
 
 // simulate --plant: every task of the plant under the given gains; the table on stdout, the
@@ -146,6 +207,15 @@ int run_simulate_plant(const SimulateCommand& command) {
   const std::vector<SisoScenario> scenarios = command.plant.scenarios();
   const SisoOptions base = command.plant.options(command.model);
   const SisoController controller = plant_gains(command.plant, command.gains, base.controller);
+  const std::string& uncertainty = command.model.uncertainty;
+  if (!uncertainty.empty() && uncertainty != "none") return run_simulate_plant_draws(command, scenarios, base, controller);
+  for (const CLI::Option* option : {command.draws_option, command.seed_option, command.threads_option}) {
+    if (option->count() > 0) {
+      throw InputError(option->get_name() + " = \"" + option->as<std::string>() +
+                       "\": only used with --uncertainty (the draws are of the plant's parameters); give "
+                       "--uncertainty too, or leave it out");
+    }
+  }
   if (!command.out_dir.empty()) {
     OutputPlan outputs;
     outputs.folder("--out", command.out_dir, /*create=*/false);

@@ -52,6 +52,57 @@ std::string function_id(const std::vector<Scenario>& scenarios, const SimOptions
   return id;
 }
 
+// The IOHanalyzer function id of a plant study: the criterion and the tasks.
+std::string plant_function_id(const PlantStudy& plant) {
+  std::string id = "fopid_tune_plant_" + std::string(to_string(plant.options.criterion));
+  for (const SisoScenario& s : plant.scenarios) id += "_" + std::string(to_string(s.task));
+  return id;
+}
+
+// The flags study takes with --plant; any other given is refused (the robot's).
+const std::vector<std::string>& plant_study_flags() {
+  static const std::vector<std::string> flags = {
+      "--plant", "--task", "--horizon", "--sample-time", "--controller", "--derivative-filter", "--criterion",
+      "--error-cap", "--optimizer", "--seeds", "--seed-base", "--budget", "--threads", "--rank-timeout", "--bounds",
+      "--initial", "--population", "--fix", "--variants", "--uncertainty", "--samples", "--risk", "--draw-seed",
+      "--max-sensitivity", "--require-stable", "--min-phase-margin", "--best-known", "--out", "--csv", "--plot",
+      "--gnuplot", "--quiet"};
+  return flags;
+}
+
+// study --plant: the runs of tune --plant (its box, start, constraints and training draws).
+StudyJob plant_study_job(const StudyCommand& command) {
+  refuse_flags_outside(*command.plant.command, plant_study_flags(), "study");
+  command.plant.check_mode(command.model, {});
+  StudyJob job;
+  PlantStudy plant;
+  plant.scenarios = command.plant.scenarios();
+  plant.options = command.plant.options(command.model);
+  const SisoControllerForm form = plant.options.controller.form;
+  job.bounds = plant_bounds(plant_default_bounds(plant.scenarios.front().plant.transfer, form), form, command.bounds,
+                            command.fix);
+  plant.fixed = command.fix;
+  if (command.constraint_options[0]->count() > 0) plant.constraints.max_sensitivity = command.max_sensitivity;
+  plant.constraints.require_stable = command.require_stable;
+  if (command.constraint_options[2]->count() > 0) plant.constraints.min_phase_margin_deg = command.min_phase_margin_deg;
+  plant.robust = plant_robust_settings(command.plant, command.model.uncertainty, command.robust, command.seed_base,
+                                       plant.scenarios.front());
+  job.run.budget = command.budget;
+  job.run.population = command.population;
+  job.run.initial.reset();  // tune --plant's start: the optimiser's own, unless --initial
+  if (command.plant.command->get_option("--initial")->count() > 0) {
+    job.run.initial = parse_siso_controller(command.initial, plant.options.controller, "--initial").gains;
+  }
+  job.plant = std::move(plant);
+  job.optimizers = optimizer_list(command.optimizer, {{"all", optimizer_names()}});
+  if (!command.variants.empty()) job.variants = parse_study_variants(command.variants, "--variants");
+  job.seed_base = command.seed_base;
+  job.seeds = command.seeds;
+  job.threads = command.threads;
+  job.validate();
+  return job;
+}
+
 OutputPlan output_plan(const StudyCommand& command) {
   OutputPlan plan;
   plan.file("--out", command.out_file);
@@ -60,6 +111,7 @@ OutputPlan output_plan(const StudyCommand& command) {
   plan.input("--robot", command.model.robot_file);
   plan.input("--initial", command.initial);
   plan.input("--uncertainty", command.model.uncertainty);
+  plan.input("--plant", command.plant.plant);
   for (const std::string& file : scenario_files(command.model.scenario)) plan.input("--scenario", file);
   return plan;
 }
@@ -72,6 +124,7 @@ void add_study_command(CLI::App& app, StudyCommand& command) {
                "intervals, fixed-budget quartiles, win rates, rank-sum tests, ECDF; study JSON, "
                "IOHanalyzer CSV, figures");
   command.model.add_to(*sub);
+  command.plant.add_to(*sub);
   sub->add_option("--optimizer", command.optimizer, "comma-separated optimisers (e.g. ea,crs2), or all")
       ->check(not_empty())
       ->capture_default_str();
@@ -122,6 +175,15 @@ void add_study_command(CLI::App& app, StudyCommand& command) {
   // with the reason, rather than as an unknown flag.
   command.objectives_option = sub->add_option("--objectives", command.objectives)->group("");
   command.best_known_option = sub->get_option("--best-known");
+  command.constraint_options = {
+      sub->add_option("--max-sensitivity", command.max_sensitivity,
+                      "with --plant: largest Ms of the loop (with a stable loop), in (1, 1000], as tune --plant")
+          ->check(finite_number()),
+      sub->add_flag("--require-stable", command.require_stable,
+                    "with --plant: the loop must be Nyquist-stable, as tune --plant"),
+      sub->add_option("--min-phase-margin", command.min_phase_margin_deg,
+                      "with --plant: smallest phase margin in degrees, in (0, 90], as tune --plant")
+          ->check(finite_number())};
 }
 
 StudyJob study_job(const StudyCommand& command) {
@@ -129,6 +191,14 @@ StudyJob study_job(const StudyCommand& command) {
     throw InputError("--objectives = \"" + command.objectives +
                      "\": not for study, whose statistics (ERT, win rates, rank sums) are of one cost; "
                      "a Pareto front is tune's: fopid_tune --objectives iae,effort --optimizer nsga2");
+  }
+  if (command.plant.given()) return plant_study_job(command);
+  command.plant.check_mode(command.model, {});
+  for (const CLI::Option* option : command.constraint_options) {
+    if (option->count() > 0) {
+      throw InputError(option->get_name() + ": a constraint of study --plant (the robot's study has none: "
+                       "tune takes the robot's); give --plant too, or leave it out");
+    }
   }
   StudyJob job;
   job.scenarios = command.model.scenarios();
@@ -179,7 +249,9 @@ int run_study(const StudyCommand& command, const std::string& command_line) {
   const bool written = write_output(command.out_file, file.dump(2) + "\n", "--out");
   const bool csv_written =
       command.csv_file.empty() ||
-      write_output(command.csv_file, iohanalyzer_csv(runs, function_id(job.scenarios, job.simulation)), "--csv");
+      write_output(command.csv_file,
+                   iohanalyzer_csv(runs, job.plant ? plant_function_id(*job.plant) : function_id(job.scenarios, job.simulation)),
+                   "--csv");
   if (!command.quiet) {
     if (command.out_file != "-" && written) std::cerr << "wrote " << command.out_file << "\n";
     if (!command.csv_file.empty() && command.csv_file != "-" && csv_written) {

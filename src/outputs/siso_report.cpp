@@ -21,16 +21,12 @@ std::string siso_trace_csv(const std::vector<SisoTraceRow>& trace) {
   return out;
 }
 
-namespace {
-
-nlohmann::json gains_json(const SisoController& controller) {
+nlohmann::json siso_gains_json(const SisoController& controller) {
   nlohmann::json j = nlohmann::json::object();
   const auto& names = siso_parameter_names(controller.spec.form);
   for (std::size_t i = 0; i < names.size(); ++i) j[std::string(names[i])] = controller.gains[i];
   return j;
 }
-
-}  // namespace
 
 std::string siso_plant_label(const SisoPlant& plant) {
   std::string out = plant.name.empty() ? "" : plant.name + ": ";
@@ -75,7 +71,7 @@ nlohmann::json siso_metrics_file_json(const SisoController& controller, const Si
                      {"derivative_filter_s", controller.spec.derivative_filter_s
                                                  ? nlohmann::json(*controller.spec.derivative_filter_s)
                                                  : nlohmann::json()}};
-  j["gains"] = gains_json(controller);
+  j["gains"] = siso_gains_json(controller);
   j["criterion"] = std::string(to_string(options.criterion));
   j["error_cap"] = options.error_cap;
   nlohmann::json ids = nlohmann::json::array(), tasks = nlohmann::json::object();

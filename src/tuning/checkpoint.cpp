@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "fopid/model/siso_plant.hpp"
 #include "fopid/support/atomic_file.hpp"
 #include "fopid/support/errors.hpp"
 #include "fopid/support/version.hpp"
@@ -399,9 +400,71 @@ Checkpoint load_checkpoint(const std::string& path) {
   return checkpoint_from_json(read_json_file(path), path);
 }
 
+json plant_job_identity_json(const std::vector<SisoScenario>& scenarios, const SisoOptions& options,
+                             const Bounds& bounds, const RunOptions& run, const std::vector<std::string>& optimizers,
+                             const PlantConstraints& constraints, const std::optional<PlantRobustSettings>& robust,
+                             const json& frequency_specs) {
+  const auto& names = siso_parameter_names(options.controller.form);
+  json box = json::object(), initial = json::object();
+  const ParameterVector start = run.start_point(bounds);
+  for (std::size_t i = 0; i < kParameterCount; ++i) {
+    box[std::string(names[i])] = {bounds.lower[i], bounds.upper[i]};
+    initial[std::string(names[i])] = start[i];
+  }
+  json tasks = json::array();
+  for (const SisoScenario& s : scenarios) {
+    tasks.push_back({{"task", std::string(to_string(s.task))},
+                     {"horizon_s", s.timing.horizon_s()},
+                     {"sample_time_s", s.timing.sample_time_s},
+                     {"steps", s.timing.steps}});
+  }
+  const auto optional = [](const std::optional<double>& x) { return x ? json(*x) : json(nullptr); };
+  return {{"kind", "plant"},
+          {"version", std::string(version())},
+          {"plant", scenarios.empty() ? json(nullptr) : siso_plant_to_json(scenarios.front().plant)},
+          {"tasks", tasks},
+          {"controller",
+           {{"form", std::string(to_string(options.controller.form))},
+            {"derivative_filter_s", optional(options.controller.derivative_filter_s)}}},
+          {"criterion", std::string(to_string(options.criterion))},
+          {"error_cap", options.error_cap},
+          {"bounds", box},
+          {"budget", run.budget},
+          {"seed", run.seed},
+          {"initial", initial},
+          {"population", run.population},
+          {"optimizers", optimizers},
+          {"constraints",
+           {{"max_sensitivity", optional(constraints.max_sensitivity)},
+            {"require_stable", constraints.require_stable},
+            {"min_phase_margin_deg", optional(constraints.min_phase_margin_deg)}}},
+          {"robust", robust ? robust->to_json() : json(nullptr)},
+          {"frequency_specs", frequency_specs}};
+}
+
 void check_checkpoint_fits(const Checkpoint& checkpoint, const TuneJob& job,
                            const std::string& file) {
-  if (const auto d = first_difference(checkpoint.job, job_identity_json(job), "")) {
+  check_checkpoint_fits(checkpoint, job_identity_json(job), job.optimizers, job.run, job.bounds, file);
+}
+
+void check_checkpoint_fits(const Checkpoint& checkpoint, const json& identity, const std::vector<std::string>& optimizers,
+                           const RunOptions& run, const Bounds& bounds, const std::string& file) {
+  const auto is_plant = [](const json& job) { return job.contains("kind") && job["kind"] == "plant"; };
+  if (is_plant(checkpoint.job) && !is_plant(identity)) {
+    throw InputError(file + ": checkpoint of a tune --plant job, not of the robot: resume it with tune --plant and "
+                     "the flags that made it");
+  }
+  if (!is_plant(checkpoint.job) && is_plant(identity)) {
+    throw InputError(file + ": checkpoint of a robot job, not of a plant: resume it with tune without --plant");
+  }
+  // A plant job's plant, tasks and controller first: a box of another form differs too, but
+  // what the user changed is the controller.
+  std::optional<Difference> d;
+  for (const char* key : {"plant", "tasks", "controller"}) {
+    if (!d && is_plant(identity) && checkpoint.job.contains(key)) d = first_difference(checkpoint.job[key], identity[key], key);
+  }
+  if (!d) d = first_difference(checkpoint.job, identity, "");
+  if (d) {
     throw InputError(file + ": checkpoint of another job: " + d->path + " = " + d->ours +
                      " there, " + d->theirs + " in this run");
   }
@@ -409,22 +472,22 @@ void check_checkpoint_fits(const Checkpoint& checkpoint, const TuneJob& job,
   const auto fail = [&](const std::string& what) {
     throw InputError(file + ": " + what + ": the checkpoint does not fit its job");
   };
-  if (checkpoint.completed.size() > job.optimizers.size()) fail("completed has too many runs");
+  if (checkpoint.completed.size() > optimizers.size()) fail("completed has too many runs");
   for (std::size_t i = 0; i < checkpoint.completed.size(); ++i) {
-    const RunResult& run = checkpoint.completed[i];
+    const RunResult& finished = checkpoint.completed[i];
     const std::string at = "completed[" + std::to_string(i) + "]";
-    if (run.optimizer != job.optimizers[i]) fail(at + ".optimizer = \"" + run.optimizer + "\"");
-    if (run.evaluations > job.run.budget) fail(at + ".evaluations exceeds the budget");
+    if (finished.optimizer != optimizers[i]) fail(at + ".optimizer = \"" + finished.optimizer + "\"");
+    if (finished.evaluations > run.budget) fail(at + ".evaluations exceeds the budget");
   }
   if (!checkpoint.current) return;
   const EaCheckpoint& c = *checkpoint.current;
   const std::size_t index = checkpoint.completed.size();
-  if (index == job.optimizers.size() || job.optimizers[index] != "ea") {
+  if (index == optimizers.size() || optimizers[index] != "ea") {
     fail("current: the next run is not the EA's");
   }
-  if (c.problem.budget != job.run.budget) fail("current.problem.budget differs from the budget");
+  if (c.problem.budget != run.budget) fail("current.problem.budget differs from the budget");
   const std::string state_error =
-      ea_state_problem(c.state, job.bounds, c.problem.evaluations, c.problem.budget, EaSettings{});
+      ea_state_problem(c.state, bounds, c.problem.evaluations, c.problem.budget, EaSettings{});
   if (!state_error.empty()) fail("current: " + state_error);
   if (c.generations.size() != static_cast<std::size_t>(c.state.generation) ||
       c.generations.back().evaluations != c.problem.evaluations) {

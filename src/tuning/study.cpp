@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cctype>
 #include <exception>
+#include <memory>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
@@ -95,6 +96,10 @@ void StudyJob::validate() const {
   }
   if (optimizers.empty()) throw InputError("StudyJob::optimizers: empty (no optimiser to run)");
   make_optimizers(optimizers, "StudyJob::optimizers");
+  if (plant) {
+    validate_plant_study();
+    return;
+  }
   // Every run's job as tune checks it (bounds, options, initial point inside the fixed box, the
   // robust settings and their set against the scenarios).
   for (const StudyRunSpec& spec : plan_study(*this)) {
@@ -107,6 +112,20 @@ void StudyJob::validate() const {
     tune.robust = robust;
     tune.validate();
   }
+}
+
+void StudyJob::validate_plant_study() const {
+  if (!variants.empty() && plant->options.controller.form != SisoControllerForm::fopid) {
+    throw InputError("StudyJob::variants = " + variants.front().name + ": with a plant, variants fix fopid's Kp, Ki, "
+                     "Kd, a, b; the controller is " + std::string(to_string(plant->options.controller.form)) +
+                     " (fix its parameters with --fix instead)");
+  }
+  // What tune --plant checks before its search (the problem checks the rest when it is made).
+  plant->options.validate();
+  plant->constraints.validate();
+  if (plant->robust) plant->robust->validate();
+  resolve_thread_count(threads, "StudyJob::threads");
+  for (const StudyRunSpec& spec : plan_study(*this)) spec.run.validate();
 }
 
 std::string study_group_name(const StudyJob& job, const std::string& optimizer,
@@ -142,12 +161,16 @@ namespace {
 
 // The problem of one run, on `threads` threads: its box is the run's (the variants' fixes
 // differ); a robust study's draws are the job's, whatever the run's seed.
-TuningProblem run_problem(const StudyJob& job, const StudyRunSpec& spec, int threads) {
-  if (job.robust) {
-    return TuningProblem(job.scenarios, job.simulation, spec.bounds, spec.run.budget, threads, *job.robust,
-                         job.draw_seed());
+std::unique_ptr<Problem> run_problem(const StudyJob& job, const StudyRunSpec& spec, int threads) {
+  if (job.plant) {
+    return std::make_unique<PlantTuningProblem>(job.plant->scenarios, job.plant->options, spec.bounds, spec.run.budget,
+                                                threads, job.plant->constraints, job.plant->robust);
   }
-  return TuningProblem(job.scenarios, job.simulation, spec.bounds, spec.run.budget, threads);
+  if (job.robust) {
+    return std::make_unique<TuningProblem>(job.scenarios, job.simulation, spec.bounds, spec.run.budget, threads,
+                                           *job.robust, job.draw_seed());
+  }
+  return std::make_unique<TuningProblem>(job.scenarios, job.simulation, spec.bounds, spec.run.budget, threads);
 }
 
 // One run's observer: the job's stop requests and end-of-run reports, one thread at a time.
@@ -217,8 +240,8 @@ class StudyBatch final : public WorkBatch {
   void run(std::size_t item) override {
     if (cancelled()) return;
     const StudyRunSpec& spec = plan_[item];
-    TuningProblem problem = run_problem(job_, spec, 1);
-    RunResult result = make_optimizer(spec.optimizer)->run(problem, spec.run, observer_);
+    const std::unique_ptr<Problem> problem = run_problem(job_, spec, 1);
+    RunResult result = make_optimizer(spec.optimizer)->run(*problem, spec.run, observer_);
     if (result.stop_reason == StopReason::interrupted) {
       stopped_.store(true);
       return;
@@ -311,9 +334,9 @@ StudyOutcome run_study_job(const StudyJob& job) {
         const std::size_t index = next.fetch_add(1);
         if (index >= plan.size()) return;
         const StudyRunSpec& spec = plan[index];
-        TuningProblem problem = run_problem(job, spec, outcome.threads_per_run);
+        const std::unique_ptr<Problem> problem = run_problem(job, spec, outcome.threads_per_run);
         SerialisedObserver observer(job.observer, observer_mutex);
-        RunResult result = make_optimizer(spec.optimizer)->run(problem, spec.run, &observer);
+        RunResult result = make_optimizer(spec.optimizer)->run(*problem, spec.run, &observer);
         if (result.stop_reason == StopReason::interrupted) {
           stopped.store(true);
           return;

@@ -664,8 +664,8 @@ const char* const kPlantSimulateFlagCases[][2] = {
     {"--tau-max 1", "--tau-max = \"1\": a flag of the robot"},
     {"--fractional oustaloup", "--fractional = \"oustaloup\": a flag of the robot"},
     {"--lookahead 0.3", "--lookahead = \"0.3\": a flag of the robot"},
-    {"--uncertainty default", "--uncertainty = \"default\": a flag of the robot"},
-    {"--draws 5", "--draws = \"5\": a flag of the robot"},
+    {"--uncertainty default", "--uncertainty = \"default\": item \"default\": expected NAME=R, a relative spread"},
+    {"--draws 5", "--draws = \"5\": only used with --uncertainty (the draws are of the plant's parameters)"},
     {"--controller paper", "--controller = \"paper\": with --plant the controller is a plant controller's form (expected one of: fopid, fopid_series)"},
     // the plant and its loop
     {"--plant ''", "--plant = \"\": must not be empty"},
@@ -741,6 +741,98 @@ const char* const kPlantTuneFlagCases[][2] = {
 };
 
 INSTANTIATE_TEST_SUITE_P(Catalogue, PlantTuneFlag, ::testing::ValuesIn(rows<BadInput>(kPlantTuneFlagCases)));
+
+// ---- study --plant and simulate --plant --uncertainty --draws (issue 23, item 6) -----------------
+
+class PlantStudyFlag : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(PlantStudyFlag, OneLineExitTwoOutputsUntouched) {
+  TempDir dir;
+  make_fixtures(dir);
+  const std::string command = with_defaults(
+      "study", {{"--quiet", ""}, {"--plant", "'exp(-0.5*s)/(s+1)'"}, {"--budget", "8"}, {"--seeds", "2"}, {"--out", "{dir}/out.json"}},
+      GetParam().arguments);
+  expect_refused(dir, command, GetParam().message);
+}
+
+const char* const kPlantStudyFlagCases[][2] = {
+    {"--scenario line", "--scenario = \"line\": not used with --plant (study --plant takes --plant, --task"},
+    {"--fractional gl_fft", "--fractional = \"gl_fft\": not used with --plant (study --plant takes"},
+    {"--robot {dir}/missing.json", "--robot = \"{dir}/missing.json\": not used with --plant"},
+    {"--controller paper", "--controller = \"paper\": with --plant the controller is a plant controller's form"},
+    {"--controller fopid_series --variants pid", "--variants = pid: with a plant, variants fix fopid's Kp, Ki, Kd, a, b; the controller is fopid_series"},
+    {"--variants foo", "--variants = \"foo\": unknown variant"},
+    {"--fix Ti=1", "--fix: unknown parameter \"Ti\" of fopid (expected Kp, Ki, Kd, a, b)"},
+    {"--fix a=3", "--fix a = 3: must be in (0, 2]"},
+    {"--bounds Kp=2:1", "--bounds Kp=2:1: lower bound 2 > upper bound 1"},
+    {"--bounds Kp=1", "--bounds Kp = \"1\": expected LOW:HIGH"},
+    {"--max-sensitivity 0.5", "--max-sensitivity = 0.5: must be in (1, 1000]"},
+    {"--min-phase-margin 95", "--min-phase-margin = 95: must be in (0, 90] degrees"},
+    {"--min-phase-margin x", "--min-phase-margin = \"x\": must be a finite number"},
+    {"--uncertainty K=1.5", "--uncertainty K = 1.5: the relative spread must be in (0, 1)"},
+    {"--uncertainty T=0.1,T=0.2", "--uncertainty T = 0.2: varies the same coefficient as T"},
+    {"--samples 4", "--samples = \"4\": only used with --uncertainty (robust tuning)"},
+    {"--draw-seed 4", "--draw-seed = \"4\": only used with --uncertainty (robust tuning)"},
+    {"--uncertainty K=0.2 --risk cvar:1.5", "--risk = \"cvar:1.5\": Q = 1.5 must be in (0, 1)"},
+    {"--uncertainty K=0.2 --samples 0", "--samples = 0: must be in [1, 100000]"},
+    {"--initial Kp=1", "--initial = \"Kp=1\": Ki is missing (give all of Kp, Ki, Kd, a, b)"},
+    {"--initial Ti=1,Kp=1,Kd=0,a=1,b=1", "--initial: Ti is a gain of fopid_series, not of fopid"},
+    {"--task foo", "--task = \"foo\": unknown task (expected one of: setpoint, load, both)"},
+    {"--horizon -1", "--horizon = -1: must be a finite number > 0"},
+    {"--sample-time 0.3", "--sample-time = 0.3: the dead time 0.5 s must be a whole number of steps"},
+    {"--error-cap 0", "--error-cap = 0: must be > 0"},
+    {"--optimizer ea,foo", "--optimizer = \"foo\": unknown optimiser"},
+    {"--seeds 0", "--seeds = 0: must be in [1, 100000]"},
+    {"--objectives iae,effort", "--objectives = \"iae,effort\": not for study"},
+    {"--plant '1/(s+1'", "--plant = \"1/(s+1\": column 7: expected"},
+    {"--plant {dir}/missing.json", "{dir}/missing.json: file not found"},
+};
+
+INSTANTIATE_TEST_SUITE_P(Catalogue, PlantStudyFlag, ::testing::ValuesIn(rows<BadInput>(kPlantStudyFlagCases)));
+
+// The robot's study: a plant's constraints and loop flags refused without --plant.
+TEST(PlantStudyFlag, APlantsFlagWithoutPlantIsRefused) {
+  TempDir dir;
+  make_fixtures(dir);
+  for (const auto& [arguments, message] : std::vector<std::pair<std::string, std::string>>{
+           {"--max-sensitivity 1.4", "--max-sensitivity: a constraint of study --plant (the robot's study has none"},
+           {"--require-stable", "--require-stable: a constraint of study --plant"},
+           {"--min-phase-margin 30", "--min-phase-margin: a constraint of study --plant"},
+           {"--task load", "--task = \"load\": a flag of a plant's loop, only used with --plant"},
+           {"--controller fopid", "--controller = \"fopid\": a plant controller's form, only used with --plant"}}) {
+    expect_refused(dir, "study --quiet --scenario line --budget 8 --seeds 2 --out {dir}/out.json " + arguments, message);
+  }
+}
+
+class PlantDrawsFlag : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(PlantDrawsFlag, OneLineExitTwoOutputsUntouched) {
+  TempDir dir;
+  make_fixtures(dir);
+  const std::string command = with_defaults(
+      "simulate",
+      {{"--plant", "'exp(-0.5*s)/(s+1)'"}, {"--gains", "Kp=1,Ki=0.5,Kd=0,a=1,b=1"}, {"--out", "{dir}/sim"}},
+      GetParam().arguments);
+  expect_refused(dir, command, GetParam().message);
+}
+
+const char* const kPlantDrawsFlagCases[][2] = {
+    {"--seed 3", "--seed = \"3\": only used with --uncertainty (the draws are of the plant's parameters)"},
+    {"--threads 2", "--threads = \"2\": only used with --uncertainty"},
+    {"--uncertainty K=1.5 --draws 5", "--uncertainty K = 1.5: the relative spread must be in (0, 1)"},
+    {"--uncertainty Q=0.1", "--uncertainty Q = \"0.1\": unknown parameter (expected K, L, T, alpha, a<i> or b<j>)"},
+    {"--plant '1/(s+1)' --uncertainty L=0.1", "--uncertainty L = \"0.1\": the plant has no dead time to vary"},
+    {"--uncertainty K=0.2 --draws 0", "--draws = 0: must be"},
+    {"--uncertainty K=0.2 --draws x", "--draws = \"x\": must be a whole number"},
+    {"--uncertainty K=0.2 --seed -1", "--seed = \"-1\": must be a whole number in [0, 18446744073709551615]"},
+    {"--uncertainty K=0.2 --threads -1", "--threads = -1"},
+    {"--uncertainty K=0.2 --rank-timeout 5", "--rank-timeout = \"5\": a flag of the robot, not used with --plant"},
+    {"--uncertainty K=0.2 --out {dir}/a_file", "--out = {dir}/a_file"},
+    {"--uncertainty K=0.2 --gains Kp=1,Ki=0.5", "--gains = \"Kp=1,Ki=0.5\": Kd is missing"},
+    {"--uncertainty K=0.2 --samples 3", "The following arguments were not expected: 3 --samples"},
+};
+
+INSTANTIATE_TEST_SUITE_P(Catalogue, PlantDrawsFlag, ::testing::ValuesIn(rows<BadInput>(kPlantDrawsFlagCases)));
 
 // Without --plant, --gains has the robot's default; a plant's flag or form is refused.
 TEST(PlantSimulateFlag, APlantsFlagWithoutPlantIsRefused) {

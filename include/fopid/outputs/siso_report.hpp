@@ -28,6 +28,9 @@ std::string siso_plant_label(const SisoPlant& plant);
 // "Kp=1.14,Ki=0.454,Kd=0,a=1,b=1" (ten significant digits): what --gains takes back.
 std::string siso_gains_text(const SisoController& controller);
 
+// {name: value} in the form's names.
+nlohmann::json siso_gains_json(const SisoController& controller);
+
 // Header t,r,y,e,u,d and one row per sample (17 significant digits).
 std::string siso_trace_csv(const std::vector<SisoTraceRow>& trace);
 

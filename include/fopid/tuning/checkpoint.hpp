@@ -35,6 +35,7 @@
 
 #include "fopid/tuning/optimizer.hpp"
 #include "fopid/tuning/optimizers/ea.hpp"
+#include "fopid/tuning/plant_problem.hpp"
 #include "fopid/tuning/problem.hpp"
 #include "fopid/tuning/tuning.hpp"
 
@@ -64,6 +65,18 @@ struct Checkpoint {
 // population, optimizers}.
 nlohmann::json job_identity_json(const TuneJob& job);
 
+// What identifies a tune --plant job's results (docs/plants.md, "Checkpoints"): {kind: "plant",
+// version, plant, tasks [{task, horizon_s, sample_time_s, steps}], controller {form,
+// derivative_filter_s}, criterion, error_cap, bounds {name: [low, high]} (the form's names),
+// budget, seed, initial (the start point), population, optimizers, constraints, robust (the
+// objective: uncertainty, samples, risk, draw seed, grid; the held-out count does not steer the
+// search), frequency_specs (`frequency_specs`, null without)}.
+nlohmann::json plant_job_identity_json(const std::vector<SisoScenario>& scenarios, const SisoOptions& options,
+                                       const Bounds& bounds, const RunOptions& run,
+                                       const std::vector<std::string>& optimizers, const PlantConstraints& constraints,
+                                       const std::optional<PlantRobustSettings>& robust,
+                                       const nlohmann::json& frequency_specs);
+
 nlohmann::json checkpoint_to_json(const Checkpoint& checkpoint);
 // Every field is checked (type, size, range, the consistency of the EA and problem states);
 // throws InputError naming `file` and the field, e.g. "ck.json: current.costs[3] = "x": ...".
@@ -84,6 +97,12 @@ Checkpoint load_checkpoint(const std::string& path);
 // Throws InputError unless `checkpoint` was made for `job` and can continue it, naming the first
 // difference, e.g. "ck.json: checkpoint of another job: budget = 4000 there, 300 in this run".
 void check_checkpoint_fits(const Checkpoint& checkpoint, const TuneJob& job,
+                           const std::string& file);
+// The same for a job of `identity` (job_identity_json or plant_job_identity_json), its optimisers,
+// run options and box. A robot job's checkpoint for a plant job, or the reverse, is refused in one
+// line saying which it is.
+void check_checkpoint_fits(const Checkpoint& checkpoint, const nlohmann::json& identity,
+                           const std::vector<std::string>& optimizers, const RunOptions& run, const Bounds& bounds,
                            const std::string& file);
 
 }  // namespace fopid

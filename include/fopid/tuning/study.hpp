@@ -19,6 +19,12 @@
 // are the same bits for any thread count (tuning_problem.hpp), so every run, and the study, is
 // the same whatever `threads` is.
 //
+// On a transfer-function plant (StudyJob::plant, docs/plants.md): every run tunes the
+// PlantTuningProblem that `tune --plant` tunes (the same tasks, options, box, constraints and
+// training draws), so run (o, s) is `tune --plant ... --optimizer o --seed s` bit for bit; a
+// robust plant study's draws are those of its draw seed (PlantRobustSettings::draw_seed, which
+// the command sets to --draw-seed, else the seed base), whatever the run's seed.
+//
 // Over MPI ranks (StudyJob::evaluator, an MpiEvaluator): each planned run is one work item, which
 // rank 0 hands out through the evaluator's dynamic scheduler, and every rank runs one run on each
 // of its threads (one thread a run); a run's result travels back whole (as a checkpoint's
@@ -35,6 +41,7 @@
 #include "fopid/tuning/fixed_parameters.hpp"
 #include "fopid/tuning/optimizer.hpp"
 #include "fopid/tuning/paper_problem.hpp"
+#include "fopid/tuning/plant_problem.hpp"
 #include "fopid/tuning/robust_settings.hpp"
 #include "fopid/tuning/run_observer.hpp"
 #include "fopid/tuning/study_statistics.hpp"
@@ -59,8 +66,17 @@ const std::vector<StudyVariant>& named_variants();
 // unknown name without FIXES, bad FIXES.
 std::vector<StudyVariant> parse_study_variants(const std::string& text, const std::string& where);
 
+// What a study on a plant tunes: PlantTuningProblem's arguments but the box, budget and threads.
+struct PlantStudy {
+  std::vector<SisoScenario> scenarios;  // the plant's tasks, in the order run
+  SisoOptions options;                  // the controller's form, criterion, error cap
+  PlantConstraints constraints;
+  std::optional<PlantRobustSettings> robust;  // its validation_draws are unused
+  std::string fixed;                    // the --fix text already applied to StudyJob::bounds (for the file)
+};
+
 struct StudyJob {
-  std::vector<Scenario> scenarios;
+  std::vector<Scenario> scenarios;  // the robot's (empty on a plant)
   SimOptions simulation;
   Bounds bounds = paper_bounds();
   RunOptions run = paper_run_options();  // budget, initial point, population; seed is unused
@@ -73,6 +89,9 @@ struct StudyJob {
   // Set: every run tunes the robust objective (robust_settings.hpp) on the training draws of
   // draw_seed(); its validation_draws are unused (a study scores runs by their training cost).
   std::optional<RobustSettings> robust;
+  // Set: the runs tune a plant's controller (scenarios, simulation and robust are unused; bounds
+  // are in the form's names, its --fix applied; variants need the fopid form).
+  std::optional<PlantStudy> plant;
   // Told stop_requested() (polled before every batch of every run, from several threads at once,
   // serialised by the job) and run_finished() after each run, also serialised (over ranks: for a
   // run of another rank, when its result arrives). Not owned; may be null.
@@ -89,6 +108,9 @@ struct StudyJob {
   std::int64_t run_count() const;
   // The seed of a robust study's training draws: robust->draw_seed, else seed_base (robust only).
   std::uint64_t draw_seed() const { return robust->draw_seed_or(seed_base); }
+
+ private:
+  void validate_plant_study() const;  // validate()'s checks of a plant study
 };
 
 // One planned run of the job.
