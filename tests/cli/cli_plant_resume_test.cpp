@@ -148,7 +148,7 @@ TEST(CliPlantResume, ACheckpointOfAnotherPlantControllerOrSettingIsRefusedNaming
       {"--fix b=0.9", "bounds.b[0] = 1.0 there, 0.9 in this run"},
       {"--max-sensitivity 1.4", "constraints.max_sensitivity = null there, 1.4 in this run"},
       {"--uncertainty K=0.2 --samples 2 --validate 0", "robust = null there, {"},
-      {"--optimizer ea,cobyla", "optimizers = [\"ea\"] there, [\"ea\",\"cobyla\"] in this run"},
+      {"--optimizer ea,neldermead", "optimizers = [\"ea\"] there, [\"ea\",\"neldermead\"] in this run"},
   };
   for (const OtherPlantJob& c : cases) {
     SCOPED_TRACE(c.resumed);

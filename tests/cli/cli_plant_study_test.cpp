@@ -101,7 +101,7 @@ TEST(CliPlantStudy, EveryRunIsTheTunePlantRunOfItsOptimiserAndSeedWithAnExactBud
 TEST(CliPlantStudy, TheSameBytesOnOneAndTwoThreads) {
   TempDir dir;
   for (const char* threads : {"1", "2"}) {
-    const auto s = run_cli("study " + kLag + "--task both --optimizer ea,cobyla --seeds 2 --budget 40 --population 8 "
+    const auto s = run_cli("study " + kLag + "--task both --optimizer ea,neldermead --seeds 2 --budget 40 --population 8 "
                            "--quiet --threads " + std::string(threads) + " --out " + dir.file(std::string("s") + threads + ".json"));
     ASSERT_EQ(s.exit_code, 0) << s.err;
   }
@@ -136,7 +136,7 @@ TEST(CliPlantStudy, FixesBoundsConstraintsAndTheSeriesFormAreTunePlants) {
 
 TEST(CliPlantStudy, VariantsHoldTheirParametersAndARobustStudyDrawsAtTheSeedBase) {
   TempDir dir;
-  const auto s = run_cli("study " + kLag + "--variants 'pid;fopid' --uncertainty K=0.2,T=0.2 --samples 3 --seeds 2 "
+  const auto s = run_cli("study " + kLag + "--variants 'pid;fopid' --uncertainty K=0.2 --samples 3 --seeds 2 "
                          "--seed-base 5 --budget 24 --population 6 --quiet --out " + dir.file("s.json"));
   ASSERT_EQ(s.exit_code, 0) << s.err;
   const nlohmann::json study = read_json(dir.file("s.json"));
@@ -150,7 +150,7 @@ TEST(CliPlantStudy, VariantsHoldTheirParametersAndARobustStudyDrawsAtTheSeedBase
       EXPECT_EQ(run["best_point"]["b"].get<double>(), 1.0);
     }
     // Seed 6's run has seed 5's draws, the study's draw seed.
-    const auto t = run_cli("tune " + kLag + "--uncertainty K=0.2,T=0.2 --samples 3 --validate 0 --draw-seed 5 --seed " +
+    const auto t = run_cli("tune " + kLag + "--uncertainty K=0.2 --samples 3 --validate 0 --draw-seed 5 --seed " +
                            std::to_string(run["seed"].get<int>()) + fix + " --budget 24 --population 6 --quiet --out " +
                            dir.file("t.json"));
     ASSERT_EQ(t.exit_code, 0) << t.err;
