@@ -8,6 +8,8 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "flag_checks.hpp"
+#include "flag_names.hpp"
 #include "frequency_spec_flags.hpp"
 #include "optimizer_list.hpp"
 #include "output_plan.hpp"
@@ -17,6 +19,9 @@
 #include "fopid/outputs/siso_report.hpp"
 #include "fopid/support/errors.hpp"
 #include "fopid/support/version.hpp"
+#include "fopid/support/input_file.hpp"
+#include "fopid/tuning/checkpoint.hpp"
+#include "fopid/tuning/checkpoint_writer.hpp"
 #include "fopid/tuning/optimizer_registry.hpp"
 #include "fopid/tuning/plant_pareto_problem.hpp"
 #include "fopid/tuning/plant_problem.hpp"
@@ -34,7 +39,8 @@ const std::vector<std::string>& plant_tune_flags() {
       "--error-cap", "--budget", "--optimizer", "--seed", "--threads", "--out", "--bounds", "--fix",
       "--population", "--quiet", "--max-sensitivity", "--require-stable", "--min-phase-margin", "--uncertainty",
       "--samples", "--risk", "--draw-seed", "--validate", "--initial", "--markdown", "--objectives", "--crossover",
-      "--phase-margin", "--flat-phase", "--noise-rejection", "--disturbance-rejection"};
+      "--phase-margin", "--flat-phase", "--noise-rejection", "--disturbance-rejection", "--checkpoint", "--resume",
+      "--validate-gains"};
   return flags;
 }
 
@@ -51,30 +57,6 @@ PlantConstraints plant_constraints(const TuneCommand& command) {
   c.require_stable = command.require_stable;
   if (command.min_phase_margin_option->count() > 0) c.min_phase_margin_deg = command.min_phase_margin_deg;
   return c;
-}
-
-// --uncertainty with its --samples, --risk, --draw-seed and --validate; none without it (then
-// each of those given is refused, as for the robot).
-std::optional<PlantRobustSettings> plant_robust(const TuneCommand& command, const SisoScenario& nominal) {
-  const std::string& text = command.model.uncertainty;
-  if (text.empty() || text == "none") {
-    command.robust.settings(std::nullopt);  // refuses a robust flag given without --uncertainty
-    return std::nullopt;
-  }
-  PlantRobustSettings r;
-  r.uncertainty = parse_plant_uncertainty(text, nominal.plant.transfer, "--uncertainty");
-  const CLI::App& app = *command.plant.command;
-  r.grid.horizon_s = app.get_option("--horizon")->count() > 0
-                         ? command.plant.horizon_s
-                         : kDefaultHorizonTimeScales * plant_time_scale_s(nominal.plant.transfer);
-  if (app.get_option("--sample-time")->count() > 0) r.grid.sample_time_s = command.plant.sample_time_s;
-  r.samples = command.robust.samples;
-  r.risk = parse_risk(command.robust.risk, "--risk");
-  r.validation_draws = command.robust.validate;
-  const bool seeded = command.robust.draw_seed_option != nullptr && command.robust.draw_seed_option->count() > 0;
-  r.draw_seed = seeded ? command.robust.draw_seed : command.seed;
-  r.validate();
-  return r;
 }
 
 // The result's "robust": the settings, the optimum's training draw costs (its cost is their risk)
@@ -234,6 +216,82 @@ std::string held_out_lines(const PlantRobustSettings& r, const PlantValidation& 
   return out.str();
 }
 
+// --validate-gains with --plant: each a text of the run's form (Kp=..,…, or the five values) or a
+// file that records a plant's gains (a result of tune --plant, a metrics file of simulate --plant)
+// of the run's form.
+std::vector<std::pair<std::string, ParameterVector>> validation_gain_sets(const TuneCommand& command,
+                                                                          const SisoControllerSpec& spec) {
+  std::vector<std::pair<std::string, ParameterVector>> sets;
+  for (const std::string& text : command.robust.validate_gains) {
+    if (text.find('=') != std::string::npos || text.find(',') != std::string::npos) {
+      sets.emplace_back(text, parse_siso_controller(text, spec, "--validate-gains").gains);
+      continue;
+    }
+    const PlantRecord record = plant_record_of_json(read_json_file(text), text);
+    if (record.controller.spec.form != spec.form) {
+      throw InputError("--validate-gains = \"" + text + "\": gains of " + std::string(to_string(record.controller.spec.form)) +
+                       ", not of this run's " + std::string(to_string(spec.form)) + " (--controller)");
+    }
+    sets.emplace_back(text, record.controller.gains);
+  }
+  return sets;
+}
+
+// The result's "validation_gains": each set's held-out judgement on the optimum's draws.
+nlohmann::json validation_gains_json(const std::vector<std::pair<std::string, ParameterVector>>& sets,
+                                     const std::vector<PlantValidation>& scored, SisoControllerForm form) {
+  nlohmann::json out = nlohmann::json::array();
+  for (std::size_t i = 0; i < scored.size(); ++i) {
+    const PlantValidation& v = scored[i];
+    out.push_back({{"label", sets[i].first},
+                   {"gains", named(sets[i].second, form)},
+                   {"draws", v.costs.size()},
+                   {"mean", v.summary.mean},
+                   {"p50", v.summary.p50},
+                   {"p90", v.summary.p90},
+                   {"cvar90", v.summary.cvar90},
+                   {"worst", v.summary.worst},
+                   {"worst_draw", v.worst_draw},
+                   {"diverged_fraction", v.diverged_fraction},
+                   {"costs", v.costs}});
+  }
+  return out;
+}
+
+std::string validation_gains_lines(const std::vector<std::pair<std::string, ParameterVector>>& sets,
+                                   const std::vector<PlantValidation>& scored) {
+  std::ostringstream out;
+  for (std::size_t i = 0; i < scored.size(); ++i) {
+    const PlantValidation& v = scored[i];
+    out << "Held-out, --validate-gains " << sets[i].first << ": mean " << v.summary.mean << ", p90 " << v.summary.p90
+        << ", CVaR90 " << v.summary.cvar90 << ", worst " << v.summary.worst << " (draw " << v.worst_draw << ")"
+        << (v.diverged_fraction > 0 ? ", diverged on " + std::to_string(100 * v.diverged_fraction) + " % of the draws" : "")
+        << "\n";
+  }
+  return out.str();
+}
+
+// The specifications as the result records them, without the residuals (the result's): what a
+// checkpoint's job holds of them.
+nlohmann::json spec_identity_json(const FrequencySpecs& specs) {
+  nlohmann::json j = frequency_specs_json(specs, FrequencySpecResiduals{});
+  j.erase("residuals");
+  j.erase("cost");
+  return j;
+}
+
+// --checkpoint and --resume with --plant: refused for what the checkpoint cannot hold (a Pareto
+// front's archive, NLopt's or pagmo's state alone).
+void check_plant_checkpoint_flags(const TuneCommand& command, const std::vector<std::string>& names) {
+  if (command.checkpoint_file.empty() && command.resume_file.empty()) return;
+  const std::string flag = command.resume_file.empty() ? "--checkpoint" : "--resume";
+  if (!command.objectives.empty()) {
+    throw InputError(flag + " with --objectives = " + command.objectives +
+                     ": a Pareto front's archive is not in the checkpoint; leave one of them out");
+  }
+  check_checkpointable(names, !command.resume_file.empty());
+}
+
 }  // namespace
 
 int run_tune_plant(const TuneCommand& command, const std::string& command_line) {
@@ -262,15 +320,14 @@ int run_tune_plant(const TuneCommand& command, const std::string& command_line) 
   run.validate();
   // Every optimiser of the list runs the whole budget from the same seed and start; the best of
   // their optima (the first of equal ones) is the result.
+  const std::vector<std::string> names = optimizer_list(command.optimizer, {{"all", optimizer_names()}});
   std::vector<std::unique_ptr<Optimizer>> optimizers;
-  for (const std::string& name : optimizer_list(command.optimizer, {{"all", optimizer_names()}})) {
-    optimizers.push_back(make_optimizer(name, "--optimizer"));
-  }
+  for (const std::string& name : names) optimizers.push_back(make_optimizer(name, "--optimizer"));
   const int threads = resolve_thread_count(command.threads, "--threads");
   const PlantConstraints constraints = plant_constraints(command);
   const std::optional<FrequencySpecs> specs = frequency_specs_of(command);
   PlantTuningProblem problem(scenarios, options, bounds, run.budget, threads, constraints,
-                             plant_robust(command, scenarios.front()));
+                             plant_robust_settings(command.plant, command.model.uncertainty, command.robust, command.seed, scenarios.front()));
   if (objectives && (constraints.any() || problem.robust() || optimizers.size() > 1)) {
     throw InputError("--objectives = \"" + command.objectives +
                      "\": with --plant a Pareto front takes one optimiser and neither constraints nor --uncertainty; "
@@ -283,6 +340,20 @@ int run_tune_plant(const TuneCommand& command, const std::string& command_line) 
                      ": a frequency-domain design takes neither --objectives, --uncertainty, --require-stable nor "
                      "--min-phase-margin; leave those out");
   }
+  check_plant_checkpoint_flags(command, names);
+  const std::vector<std::pair<std::string, ParameterVector>> gain_sets = validation_gain_sets(command, options.controller);
+  if (!gain_sets.empty() && problem.robust()->validation_draws == 0) {
+    throw InputError("--validate-gains = \"" + gain_sets.front().first +
+                     "\": with --validate 0 there are no held-out draws to score it on");
+  }
+  const nlohmann::json identity =
+      plant_job_identity_json(scenarios, options, bounds, run, names, constraints, problem.robust(),
+                              specs ? spec_identity_json(*specs) : nlohmann::json());
+  Checkpoint resumed;
+  if (!command.resume_file.empty()) {
+    resumed = load_checkpoint(command.resume_file);
+    check_checkpoint_fits(resumed, identity, names, run, bounds, command.resume_file);
+  }
   std::optional<PlantParetoProblem> pareto;
   if (objectives) pareto.emplace(problem, run.budget);
   std::optional<FrequencySpecProblem> spec_problem;
@@ -293,17 +364,36 @@ int run_tune_plant(const TuneCommand& command, const std::string& command_line) 
   OutputPlan outputs;
   outputs.file("--out", command.out_file);
   if (!command.markdown_file.empty()) outputs.file("--markdown", command.markdown_file);
+  if (!command.checkpoint_file.empty()) outputs.file("--checkpoint", command.checkpoint_file, false);
   outputs.input("--plant", command.plant.plant);
+  outputs.input("--resume", command.resume_file, "--checkpoint");
   outputs.check();
 
   const StopOnSignal stop;
   StopObserver observer(stop);
-  std::vector<RunResult> results;
-  for (const std::unique_ptr<Optimizer>& optimizer : optimizers) {
+  // The runs a checkpoint finished are taken as they are; the EA run it holds in progress goes on
+  // from its state (checkpoint.hpp); the checkpoint is written after every generation and run.
+  std::vector<RunResult> results = resumed.completed;
+  std::optional<CheckpointWriter> checkpoints;
+  if (!command.checkpoint_file.empty()) {
+    checkpoints.emplace(command.checkpoint_file, identity, results, [](const std::string& message) {
+      std::cerr << "fopid_tune: warning: " << one_line(in_flag_names(message)) << "\n";
+    });
+  }
+  ObserverList observers{&observer, checkpoints ? &*checkpoints : nullptr};
+  for (std::size_t index = results.size(); index < optimizers.size(); ++index) {
     searched.reset(run.budget);
-    results.push_back(optimizer->run(searched, run, &observer));
+    if (index == resumed.completed.size() && resumed.current) {
+      const EaCheckpoint& saved = *resumed.current;
+      results.push_back(optimizers[index]->resume(searched, run, saved.state,
+                                                  {saved.problem, saved.generations, saved.wall_seconds}, &observers));
+    } else {
+      results.push_back(optimizers[index]->run(searched, run, &observers));
+    }
     if (stop.requested()) {
-      std::cerr << "fopid_tune: interrupted; nothing written\n";
+      std::cerr << "fopid_tune: interrupted; nothing written"
+                << (checkpoints ? " (the checkpoint " + command.checkpoint_file + " holds the run so far: --resume it)" : "")
+                << "\n";
       return kInterruptedStatus;
     }
   }
@@ -315,6 +405,14 @@ int run_tune_plant(const TuneCommand& command, const std::string& command_line) 
   std::optional<PlantValidation> validation;
   if (problem.robust()) {
     validation = problem.validate(result.best_point, [&](std::size_t, std::size_t) { return !stop.requested(); });
+    if (stop.requested()) {
+      std::cerr << "fopid_tune: interrupted; nothing written\n";
+      return kInterruptedStatus;
+    }
+  }
+  std::vector<PlantValidation> gain_set_validations;
+  for (const auto& set : gain_sets) {
+    gain_set_validations.push_back(problem.validate(set.second, [&](std::size_t, std::size_t) { return !stop.requested(); }));
     if (stop.requested()) {
       std::cerr << "fopid_tune: interrupted; nothing written\n";
       return kInterruptedStatus;
@@ -345,6 +443,7 @@ int run_tune_plant(const TuneCommand& command, const std::string& command_line) 
       constraints.min_phase_margin_deg ? nlohmann::json(*constraints.min_phase_margin_deg) : nlohmann::json();
   j["pareto"] = pareto ? pareto_json(*pareto, *objectives, form) : nlohmann::json();
   j["robust"] = validation ? robust_json(problem, result.best_point, *validation, scenarios.front().plant) : nlohmann::json();
+  if (!gain_sets.empty()) j["robust"]["validation_gains"] = validation_gains_json(gain_sets, gain_set_validations, form);
   j["frequency_specs"] = specs ? frequency_specs_json(*specs, *residuals) : nlohmann::json();
   j["feasible"] = feasible;
   j["frequency_specs"] = specs ? frequency_specs_json(*specs, *residuals) : nlohmann::json();
@@ -365,7 +464,7 @@ int run_tune_plant(const TuneCommand& command, const std::string& command_line) 
   // The tables and what the gains cannot do: the terminal's text, and --markdown's.
   std::string tables = siso_metrics_table(best, options, task_runs) + "\n" + plant_loop_table(best, loop);
   if (pareto) tables += pareto_table(*pareto, *objectives, form);
-  if (validation) tables += held_out_lines(*problem.robust(), *validation);
+  if (validation) tables += held_out_lines(*problem.robust(), *validation) + validation_gains_lines(gain_sets, gain_set_validations);
   if (specs) {
     std::ostringstream lines;
     lines << "Specifications: |ln|L(jwc)|| = " << std::abs(residuals->magnitude) << ", phase error "

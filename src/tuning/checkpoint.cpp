@@ -9,6 +9,7 @@
 #include "fopid/support/atomic_file.hpp"
 #include "fopid/support/errors.hpp"
 #include "fopid/support/version.hpp"
+#include "fopid/tuning/optimizer_registry.hpp"
 #include "fopid/tuning/schema_v1.hpp"
 #include "support/json_reader.hpp"
 #include "support/text.hpp"
@@ -348,6 +349,22 @@ json job_identity_json(const TuneJob& job) {
   // A job without constraints keeps the identity it had before they existed.
   if (job.constraints.any()) identity["constraints"] = job.constraints.to_json();
   return identity;
+}
+
+void check_checkpointable(const std::vector<std::string>& optimizers, bool resuming) {
+  std::string names;
+  bool can_resume = false;
+  for (const std::string& name : optimizers) {
+    can_resume = make_optimizer(name)->can_resume() || can_resume;
+    names += (names.empty() ? "" : ",") + name;
+  }
+  if (can_resume) return;
+  throw InputError(std::string(resuming ? "TuneJob::resume_from" : "TuneJob::checkpoint_file") +
+                   " with TuneJob::optimizers " + names +
+                   ": none of these runs can be checkpointed or resumed (only the EA's state "
+                   "can be saved: NLopt keeps its state inside the library, and pagmo's "
+                   "adapted state is not in the checkpoint): TuneJob::optimizers must include "
+                   "ea");
 }
 
 json checkpoint_to_json(const Checkpoint& checkpoint) {

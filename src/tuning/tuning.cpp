@@ -17,12 +17,10 @@ void TuneJob::validate() const {
   bounds.validate("TuneJob::bounds");
   run.validate();
   if (optimizers.empty()) throw InputError("TuneJob::optimizers: empty (no optimiser to run)");
-  bool can_resume = false;
   std::string names;
   const std::vector<std::unique_ptr<Optimizer>> made = make_optimizers(optimizers, "TuneJob::optimizers");
   for (std::size_t i = 0; i < optimizers.size(); ++i) {
     made[i]->check_options(run, bounds);
-    can_resume = made[i]->can_resume() || can_resume;
     names += (names.empty() ? "" : ",") + optimizers[i];
   }
   if (run.initial) {
@@ -73,15 +71,7 @@ void TuneJob::validate() const {
     throw InputError("TuneJob::validate_gains = " + validate_gains.front().label +
                      ": held-out validation needs an uncertainty set (TuneJob::robust)");
   }
-  if ((!checkpoint_file.empty() || resume_from != nullptr) && !can_resume) {
-    throw InputError(std::string(resume_from != nullptr ? "TuneJob::resume_from"
-                                                        : "TuneJob::checkpoint_file") +
-                     " with TuneJob::optimizers " + names +
-                     ": none of these runs can be checkpointed or resumed (only the EA's state "
-                     "can be saved: NLopt keeps its state inside the library, and pagmo's "
-                     "adapted state is not in the checkpoint): TuneJob::optimizers must include "
-                     "ea");
-  }
+  if (!checkpoint_file.empty() || resume_from != nullptr) check_checkpointable(optimizers, resume_from != nullptr);
 }
 
 namespace {

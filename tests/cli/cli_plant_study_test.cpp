@@ -226,6 +226,36 @@ TEST(CliPlantDraws, SimulateDrawsAreTheHeldOutDrawsOfTuneBitForBit) {
   for (std::size_t d = 0; d < 2; ++d) EXPECT_NEAR(costs[d], reference[d]["iae"].get<double>(), 1e-3 * costs[d]) << d;
 }
 
+// tune --plant --validate-gains G scores G on the held-out draws of the optimum: simulate's draws
+// for G bit for bit, and a result file given as G is scored as its gains.
+TEST(CliPlantDraws, ValidateGainsScoresGivenGainsOnTheOptimumsDraws) {
+  TempDir dir;
+  const std::string plant = "--plant 'exp(-0.5*s)/(s+1)' ";
+  const std::string robust = "--uncertainty K=0.3,T=0.3,L=0.3 ";
+  const auto first = run_cli("tune " + plant + "--fix Kd=0,a=1,b=1 " + robust + "--samples 4 --validate 30 --draw-seed 7 "
+                             "--budget 24 --population 6 --seed 2 --quiet --out " + dir.file("first.json"));
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  const auto t = run_cli("tune " + plant + "--fix Kd=0,a=1,b=1 " + robust + "--samples 4 --validate 30 --draw-seed 7 "
+                         "--budget 12 --population 6 --seed 5 --validate-gains Kp=0.5,Ki=0.5,Kd=0,a=1,b=1 --validate-gains " +
+                         dir.file("first.json") + " --out " + dir.file("t.json"));
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  EXPECT_THAT(t.out, HasSubstr("Held-out, --validate-gains Kp=0.5,Ki=0.5,Kd=0,a=1,b=1: mean "));
+  const nlohmann::json sets = read_json(dir.file("t.json"))["robust"]["validation_gains"];
+  ASSERT_EQ(sets.size(), 2u);
+  const auto s = run_cli("simulate " + plant + "--gains Kp=0.5,Ki=0.5,Kd=0,a=1,b=1 " + robust + "--draws 30 --seed 7 --out " +
+                         dir.file("d"));
+  ASSERT_EQ(s.exit_code, 0) << s.err;
+  const nlohmann::json summary = read_json(dir.file("d/draws.json"));
+  EXPECT_EQ(sets[0]["label"], "Kp=0.5,Ki=0.5,Kd=0,a=1,b=1");
+  for (const char* key : {"mean", "p50", "p90", "cvar90", "worst", "worst_draw", "diverged_fraction", "draws"}) {
+    EXPECT_EQ(sets[0][key].dump(), summary[key].dump()) << key;
+  }
+  // The first run's optimum, given by its file: scored as that run's own held-out report said.
+  const nlohmann::json& own = read_json(dir.file("first.json"))["robust"]["validation"];
+  EXPECT_EQ(sets[1]["costs"].dump(), own["costs"].dump());
+  EXPECT_EQ(sets[1]["gains"].dump(), read_json(dir.file("first.json"))["gains"].dump());
+}
+
 TEST(CliPlantDraws, ThreadsChangeNoBitAndAnotherSeedOtherDraws) {
   TempDir dir;
   const std::string base = "simulate --plant fluid_tank --horizon 100 --gains Kp=-0.002934,Ki=0.01030,Kd=0.05335,a=0.9,b=0.5 "

@@ -77,6 +77,11 @@ nlohmann::json plant_job_identity_json(const std::vector<SisoScenario>& scenario
                                        const std::optional<PlantRobustSettings>& robust,
                                        const nlohmann::json& frequency_specs);
 
+// Throws InputError "TuneJob::checkpoint_file with TuneJob::optimizers crs2: none of these runs can
+// be checkpointed or resumed (...)" (TuneJob::resume_from when `resuming`) unless one of the
+// optimisers can resume (the EA).
+void check_checkpointable(const std::vector<std::string>& optimizers, bool resuming);
+
 nlohmann::json checkpoint_to_json(const Checkpoint& checkpoint);
 // Every field is checked (type, size, range, the consistency of the EA and problem states);
 // throws InputError naming `file` and the field, e.g. "ck.json: current.costs[3] = "x": ...".
