@@ -65,6 +65,16 @@ int interrupted() {
 
 }  // namespace
 
+// --draws, or its default. Throws InputError for a count out of range.
+std::int64_t draw_count(const SimulateCommand& command) {
+  const std::int64_t draws = command.draws_option->count() > 0 ? command.draws : kDefaultValidationDraws;
+  if (draws < 1 || draws > kMaxValidationDraws) {
+    throw InputError("--draws = " + std::to_string(draws) + ": must be in [1, " +
+                     std::to_string(kMaxValidationDraws) + "]");
+  }
+  return draws;
+}
+
 // The seed of the draws: --seed, or the draw seed a recorded robust objective stands with.
 std::uint64_t draw_seed(const SimulateCommand& command, const ModelRun& run, const std::string& source) {
   if (!run.robust) return command.seed;
@@ -86,11 +96,7 @@ int run_simulate_draws(const SimulateCommand& command, const RecordedController&
   const std::vector<Scenario>& scenarios = run.scenarios;
   const SimOptions& options = run.options;
   const UncertaintySet& set = *run.uncertainty;
-  const std::int64_t draws = command.draws_option->count() > 0 ? command.draws : kDefaultValidationDraws;
-  if (draws < 1 || draws > kMaxValidationDraws) {
-    throw InputError("--draws = " + std::to_string(draws) + ": must be in [1, " +
-                     std::to_string(kMaxValidationDraws) + "]");
-  }
+  const std::int64_t draws = draw_count(command);
   print_warnings(run);
   const std::uint64_t seed = draw_seed(command, run, source);
   const TuningProblem problem(scenarios, options, command.threads, set,
@@ -150,7 +156,7 @@ std::vector<std::string> simulate_robot_flags() {
 // summary on stdout, draws.csv and draws.json in --out; Ctrl-C as the robot's --draws.
 int run_simulate_plant_draws(const SimulateCommand& command, const std::vector<SisoScenario>& scenarios,
                              const SisoOptions& options, const SisoController& controller) {
-  const std::int64_t draws = command.draws_option->count() > 0 ? command.draws : kDefaultValidationDraws;
+  const std::int64_t draws = draw_count(command);
   RobustFlags draw_flags;  // no robust flag of tune's: one (unused) training draw, N held out
   draw_flags.samples = 1;
   draw_flags.validate = draws;

@@ -141,7 +141,7 @@ TEST(CliPlantResume, ACheckpointOfAnotherPlantControllerOrSettingIsRefusedNaming
       {"--controller fopid_series --fix nu=1", "controller.form = \"fopid\" there, \"fopid_series\" in this run"},
       {"--derivative-filter 0.1", "controller.derivative_filter_s = null there, 0.1 in this run"},
       {"--task setpoint", "tasks = "},
-      {"--horizon 30", "tasks[0].horizon_s = 20.0 there, 30.0 in this run"},
+      {"--horizon 30", "tasks[0].horizon_s = 60.0 there, 30.0 in this run"},
       {"--budget 200", "budget = 120 there, 200 in this run"},
       {"--seed 4", "seed = 3 there, 4 in this run"},
       {"--criterion ise", "criterion = \"iae\" there, \"ise\" in this run"},

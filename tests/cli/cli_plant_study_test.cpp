@@ -251,9 +251,9 @@ TEST(CliPlantDraws, ValidateGainsScoresGivenGainsOnTheOptimumsDraws) {
     EXPECT_EQ(sets[0][key].dump(), summary[key].dump()) << key;
   }
   // The first run's optimum, given by its file: scored as that run's own held-out report said.
-  const nlohmann::json& own = read_json(dir.file("first.json"))["robust"]["validation"];
-  EXPECT_EQ(sets[1]["costs"].dump(), own["costs"].dump());
-  EXPECT_EQ(sets[1]["gains"].dump(), read_json(dir.file("first.json"))["gains"].dump());
+  const nlohmann::json own = read_json(dir.file("first.json"));
+  EXPECT_EQ(sets[1]["costs"].dump(), own["robust"]["validation"]["costs"].dump());
+  EXPECT_EQ(sets[1]["gains"].dump(), own["gains"].dump());
 }
 
 TEST(CliPlantDraws, ThreadsChangeNoBitAndAnotherSeedOtherDraws) {
