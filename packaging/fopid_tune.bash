@@ -35,8 +35,9 @@ _fopid_tune() {
         --crossover --phase-margin --flat-phase --noise-rejection --disturbance-rejection"
       ;;
     study)
-      flags="$model --optimizer --seeds --seed-base --budget --threads --rank-timeout --bounds --initial
-        --population --fix --variants --samples --risk --draw-seed --best-known --out --csv --plot --gnuplot --quiet"
+      flags="$model $plant --optimizer --seeds --seed-base --budget --threads --rank-timeout --bounds --initial
+        --population --fix --variants --samples --risk --draw-seed --best-known --out --csv --plot --gnuplot --quiet
+        --max-sensitivity --require-stable --min-phase-margin"
       ;;
     simulate) flags="$model $plant --gains --out --draws --seed --threads --rank-timeout --verdict-thresholds" ;;
     eval) flags="$model $plant --gains --threads --rank-timeout --samples --risk --seed" ;;

@@ -468,11 +468,11 @@ void check_checkpoint_fits(const Checkpoint& checkpoint, const json& identity, c
                            const RunOptions& run, const Bounds& bounds, const std::string& file) {
   const auto is_plant = [](const json& job) { return job.contains("kind") && job["kind"] == "plant"; };
   if (is_plant(checkpoint.job) && !is_plant(identity)) {
-    throw InputError(file + ": checkpoint of a tune --plant job, not of the robot: resume it with tune --plant and "
-                     "the flags that made it");
+    throw InputError(file + ": checkpoint of a plant's job, not of the robot's: resume it on the plant, with the "
+                     "settings that made it");
   }
   if (!is_plant(checkpoint.job) && is_plant(identity)) {
-    throw InputError(file + ": checkpoint of a robot job, not of a plant: resume it with tune without --plant");
+    throw InputError(file + ": checkpoint of the robot's job, not of a plant's: resume it on the robot");
   }
   // A plant job's plant, tasks and controller first: a box of another form differs too, but
   // what the user changed is the controller.

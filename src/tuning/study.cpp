@@ -118,7 +118,7 @@ void StudyJob::validate_plant_study() const {
   if (!variants.empty() && plant->options.controller.form != SisoControllerForm::fopid) {
     throw InputError("StudyJob::variants = " + variants.front().name + ": with a plant, variants fix fopid's Kp, Ki, "
                      "Kd, a, b; the controller is " + std::string(to_string(plant->options.controller.form)) +
-                     " (fix its parameters with --fix instead)");
+                     ", whose parameters have other names (hold them at values in the job's box instead)");
   }
   // What tune --plant checks before its search (the problem checks the rest when it is made).
   plant->options.validate();

@@ -120,10 +120,10 @@ TEST(CliPlantResume, ARobotCheckpointIsRefusedByAPlantRunAndTheReverse) {
   ASSERT_EQ(plant.exit_code, 0) << plant.err;
   write_file(dir.file("out.json"), "previous\n");
   EXPECT_TRUE(refused_in_one_line(run_cli(kJob + "--resume " + dir.file("robot.json") + " --out " + dir.file("out.json")),
-                                  dir.file("robot.json") + ": checkpoint of a robot job, not of a plant"));
+                                  dir.file("robot.json") + ": checkpoint of the robot's job, not of a plant's: resume it on the robot"));
   EXPECT_TRUE(refused_in_one_line(run_cli("tune --scenario line --budget 8 --population 8 --quiet --resume " +
                                           dir.file("plant.json") + " --out " + dir.file("out.json")),
-                                  dir.file("plant.json") + ": checkpoint of a tune --plant job, not of the robot"));
+                                  dir.file("plant.json") + ": checkpoint of a plant's job, not of the robot's"));
   EXPECT_EQ(read_file(dir.file("out.json")), "previous\n");
 }
 

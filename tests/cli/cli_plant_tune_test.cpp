@@ -242,7 +242,7 @@ TEST(CliPlantTune, BadInputIsRefusedBeforeAnyWork) {
   TempDir dir;
   const std::string out = " --out " + dir.file("r.json");
   EXPECT_TRUE(refused_in_one_line(run_cli(kLagPi + "--scenario circle" + out), "--scenario = \"circle\": not used with --plant"));
-  EXPECT_TRUE(refused_in_one_line(run_cli(kLagPi + "--checkpoint " + dir.file("c.json") + out), "--checkpoint = \"" + dir.file("c.json") + "\": not used with --plant"));
+  EXPECT_TRUE(refused_in_one_line(run_cli(kLagPi + "--rank-timeout 5" + out), "--rank-timeout = \"5\": not used with --plant"));
   EXPECT_TRUE(refused_in_one_line(run_cli(kLagPi + "--bounds Ti=1:2" + out), "--bounds: unknown parameter \"Ti\" of fopid"));
   EXPECT_TRUE(refused_in_one_line(run_cli(kLagPi + "--bounds a=0:1" + out), "--bounds a = 0: must be in (0, 2]"));
   EXPECT_TRUE(refused_in_one_line(run_cli(kLagPi + "--max-sensitivity 1" + out), "--max-sensitivity = 1: must be in (1, 1000]"));
