@@ -14,6 +14,12 @@
 // stop_reason, history [{evaluation, best_cost}]}] (the finished runs, in the order optimiser,
 // variant, seed), then the statistics of study_json.hpp at the top level: best_known,
 // best_known_given, bootstrap, ert, fixed_budget, win_rate, rank_sum.
+//
+// A study on a plant (StudyJob::plant) also has "plant": {plant, tasks {id: {horizon_s,
+// sample_time_s, steps, delay_steps}}, controller {form, derivative_filter_s}, error_cap, fix (the
+// --fix text), max_sensitivity, require_stable, min_phase_margin_deg}; its scenarios are the task
+// ids, bounds, initial and every best_point in the controller form's names (read back so),
+// settings, fractional and scenario_definitions null, robust the plant's PlantRobustSettings::to_json.
 #include <cstdint>
 #include <optional>
 #include <string>
