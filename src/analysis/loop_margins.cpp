@@ -51,7 +51,7 @@ class Sweep {
     const auto& s = path_.samples;
     phase_.resize(s.size());
     phase_[0] = anchor_phase(loop, omega(0));
-    for (std::size_t i = 1; i < s.size(); ++i) phase_[i] = phase_[i - 1] + std::arg(s[i].L / s[i - 1].L);
+    for (std::size_t i = 1; i < s.size(); ++i) phase_[i] = phase_[i - 1] + s[i].argument_step;
   }
 
   const loop_path::Path& path() const { return path_; }
@@ -106,17 +106,38 @@ struct PhaseCrossover {
   double omega, magnitude;
 };
 
-std::vector<PhaseCrossover> phase_crossovers(const Sweep& sweep) {
-  std::vector<PhaseCrossover> out;
+// The phase crossover in interval i of the sweep, if the phase passes −180° + k 360° there (once
+// at most: it moves by at most π/8 an interval).
+std::optional<PhaseCrossover> phase_crossover_in(const Sweep& sweep, std::size_t i) {
   const auto level = [](double phase) { return std::floor((phase + pi) / (2.0 * pi)); };
-  for (std::size_t i = 0; i + 1 < sweep.size(); ++i) {
-    const double n0 = level(sweep.phase(i)), n1 = level(sweep.phase(i + 1));
-    if (n0 == n1) continue;
-    const double target = 2.0 * pi * std::max(n0, n1) - pi;
-    const double t = bisect([&](double x) { return sweep.phase_at(i, x) - target; }, sweep.t(i), sweep.t(i + 1));
-    out.push_back({sweep.omega_at(t), std::abs(sweep.L_at(t))});
+  const double n0 = level(sweep.phase(i)), n1 = level(sweep.phase(i + 1));
+  if (n0 == n1) return std::nullopt;
+  const double target = 2.0 * pi * std::max(n0, n1) - pi;
+  const double t = bisect([&](double x) { return sweep.phase_at(i, x) - target; }, sweep.t(i), sweep.t(i + 1));
+  return PhaseCrossover{sweep.omega_at(t), std::abs(sweep.L_at(t))};
+}
+
+// The gain margins at the phase crossovers nearest to the gain crossover ωc, which lies in
+// interval `crossover_interval`: the crossovers' ω rise with the interval, so the first one above
+// ωc and the last one below are searched for outward from there (a dead time puts hundreds of
+// crossovers in the band, and only these two are read).
+void find_gain_margins(const Sweep& sweep, std::size_t crossover_interval, double crossover, LoopMargins& margins) {
+  for (std::size_t i = crossover_interval; i + 1 < sweep.size(); ++i) {
+    const std::optional<PhaseCrossover> pc = phase_crossover_in(sweep, i);
+    if (pc && pc->omega > crossover) {
+      margins.upper_phase_crossover_rad_s = pc->omega;
+      margins.gain_margin_upper_db = -to_db(pc->magnitude);
+      break;
+    }
   }
-  return out;
+  for (std::size_t i = crossover_interval + 1; i-- > 0;) {
+    const std::optional<PhaseCrossover> pc = phase_crossover_in(sweep, i);
+    if (pc && pc->omega < crossover) {
+      margins.lower_phase_crossover_rad_s = pc->omega;
+      margins.gain_margin_lower_db = -to_db(pc->magnitude);
+      break;
+    }
+  }
 }
 
 void find_max_sensitivity(const Sweep& sweep, LoopMargins& margins) {
@@ -209,16 +230,7 @@ LoopMargins loop_margins_of(const OpenLoop& loop, const LoopAnalysisSettings& se
   margins.crossover_rad_s = crossover;
   margins.phase_margin_deg = wrap_degrees(180.0 + kDegreesPerRadian * sweep.phase_at(i, t));
   margins.phase_slope_deg_per_decade = loop.log_slope(crossover).imag() * std::log(10.0) * kDegreesPerRadian;
-  for (const PhaseCrossover& pc : phase_crossovers(sweep)) {
-    if (pc.omega > crossover && !margins.upper_phase_crossover_rad_s) {
-      margins.upper_phase_crossover_rad_s = pc.omega;
-      margins.gain_margin_upper_db = -to_db(pc.magnitude);
-    }
-    if (pc.omega < crossover) {
-      margins.lower_phase_crossover_rad_s = pc.omega;
-      margins.gain_margin_lower_db = -to_db(pc.magnitude);
-    }
-  }
+  find_gain_margins(sweep, i, crossover, margins);
   return margins;
 }
 

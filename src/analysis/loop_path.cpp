@@ -18,22 +18,45 @@ bool argument_defined(Complex z) {
   return std::isfinite(z.real()) && std::isfinite(z.imag()) && z != 0.0 && 1.0 + z != 0.0;
 }
 
-bool fine_enough(Complex a, Complex b) {
-  return std::fabs(step_argument(a, b)) <= kMaxArgumentStepRad &&
-         std::fabs(step_argument(1.0 + a, 1.0 + b)) <= kMaxArgumentStepRad;
+// tan(π/8): |arg w| <= π/8 exactly when |Im w| <= tan(π/8) Re w.
+constexpr double kTanMaxArgumentStep = 0.41421356237309503;
+
+// True only when |arg(b / a)| is beyond kMaxArgumentStepRad by far more than rounding (a relative
+// 1e-9 of |b conj a|), so that the exact test (step_argument) would say so too: it spares the
+// division and atan2 of most refused steps, and never changes a decision. arg(b conj a) is
+// arg(b / a); false for a product near underflow or not finite (the exact test decides those).
+bool clearly_too_far(Complex a, Complex b) {
+  const double x = b.real() * a.real() + b.imag() * a.imag();
+  const double y = b.imag() * a.real() - b.real() * a.imag();
+  const double size = std::fabs(x) + std::fabs(y);
+  return size > 1e-290 && std::fabs(y) - kTanMaxArgumentStep * x > 1e-9 * size;
+}
+
+// The sample b after a, with the steps from a (Sample's comment).
+Sample stepped(const Sample& a, const Sample& b) {
+  return {b.t, b.L, step_argument(a.L, b.L), step_argument(1.0 + a.L, 1.0 + b.L)};
+}
+
+bool fine_enough(const Sample& stepped_sample) {
+  return std::fabs(stepped_sample.argument_step) <= kMaxArgumentStepRad &&
+         std::fabs(stepped_sample.return_argument_step) <= kMaxArgumentStepRad;
 }
 
 constexpr int kMaxHalvings = 40;
 
 // Appends the samples of (t0, t1], halving [t0, t1] while the step is too coarse.
 void refine(const std::function<Complex(double)>& L, const Sample& a, const Sample& b, int depth, Path& path) {
-  if (fine_enough(a.L, b.L)) {
-    path.samples.push_back(b);
-    return;
+  const bool too_far = clearly_too_far(a.L, b.L) || clearly_too_far(1.0 + a.L, 1.0 + b.L);
+  if (!too_far) {
+    const Sample next = stepped(a, b);
+    if (fine_enough(next)) {
+      path.samples.push_back(next);
+      return;
+    }
   }
   if (depth == kMaxHalvings || !argument_defined(a.L) || !argument_defined(b.L)) {
     path.resolved = false;
-    path.samples.push_back(b);
+    path.samples.push_back(stepped(a, b));
     return;
   }
   const double mid = 0.5 * (a.t + b.t);
@@ -64,15 +87,13 @@ Path sample(const std::function<Complex(double)>& L, double t0, double t1, std::
 
 double argument_change(const Path& path) {
   double total = 0.0;
-  for (std::size_t i = 1; i < path.samples.size(); ++i) total += step_argument(path.samples[i - 1].L, path.samples[i].L);
+  for (std::size_t i = 1; i < path.samples.size(); ++i) total += path.samples[i].argument_step;
   return total;
 }
 
 double return_difference_argument_change(const Path& path) {
   double total = 0.0;
-  for (std::size_t i = 1; i < path.samples.size(); ++i) {
-    total += step_argument(1.0 + path.samples[i - 1].L, 1.0 + path.samples[i].L);
-  }
+  for (std::size_t i = 1; i < path.samples.size(); ++i) total += path.samples[i].return_argument_step;
   return total;
 }
 

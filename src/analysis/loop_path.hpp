@@ -13,6 +13,10 @@ namespace fopid::loop_path {
 struct Sample {
   double t;               // the path's parameter (ln ω on the boundary, an angle on an arc)
   std::complex<double> L;
+  // The principal steps arg(L / L_previous) and arg((1 + L) / (1 + L_previous)) from the sample
+  // before (0 at the first): the refinement computes them to accept the step, and the sums of
+  // the phase and the Nyquist count reuse them.
+  double argument_step = 0.0, return_argument_step = 0.0;
 };
 
 struct Path {
