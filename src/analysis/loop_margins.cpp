@@ -41,13 +41,28 @@ double anchor_phase(const OpenLoop& loop, double omega) {
   return std::arg(loop.controller_at_frequency(omega)) + loop.plant_phase_rad(omega);
 }
 
+// The buffers of a sweep, kept per thread from one analysis to the next: a constrained tuning run
+// analyses thousands of loops, a dead time's sweep has some 10^4 samples, and fresh pages for
+// each analysis cost about a sixth of its time (page faults).
+struct SweepBuffers {
+  loop_path::Path path;
+  std::vector<double> phase, sensitivity;
+};
+
+SweepBuffers& thread_sweep_buffers() {
+  thread_local SweepBuffers buffers;
+  return buffers;
+}
+
 // The sweep with ω and the continuous phase at every sample, and L between samples.
 class Sweep {
  public:
-  Sweep(const OpenLoop& loop, const LoopAnalysisSettings& settings)
+  Sweep(const OpenLoop& loop, const LoopAnalysisSettings& settings, SweepBuffers& buffers)
       : loop_(loop),
         top_(settings.band_top_rad_s(loop.domain(), loop.sample_time_s())),
-        path_(loop_path::frequency_sweep(loop, settings)) {
+        path_(buffers.path),
+        phase_(buffers.phase) {
+    loop_path::frequency_sweep_into(loop, settings, path_);
     const auto& s = path_.samples;
     phase_.resize(s.size());
     phase_[0] = anchor_phase(loop, omega(0));
@@ -69,8 +84,8 @@ class Sweep {
  private:
   const OpenLoop& loop_;
   double top_;
-  loop_path::Path path_;
-  std::vector<double> phase_;
+  loop_path::Path& path_;
+  std::vector<double>& phase_;
 };
 
 // The root of f in [lo, hi] when f(lo) and f(hi) have opposite signs (or one is zero).
@@ -140,9 +155,9 @@ void find_gain_margins(const Sweep& sweep, std::size_t crossover_interval, doubl
   }
 }
 
-void find_max_sensitivity(const Sweep& sweep, LoopMargins& margins) {
+void find_max_sensitivity(const Sweep& sweep, std::vector<double>& s, LoopMargins& margins) {
   const std::size_t n = sweep.size();
-  std::vector<double> s(n);
+  s.resize(n);
   for (std::size_t i = 0; i < n; ++i) s[i] = 1.0 / std::abs(1.0 + sweep.L(i));
   const std::size_t top = static_cast<std::size_t>(std::max_element(s.begin(), s.end()) - s.begin());
   margins.max_sensitivity = s[top];
@@ -208,11 +223,12 @@ LoopMargins loop_margins(const OpenLoop& loop, const LoopAnalysisSettings& setti
 
 LoopMargins loop_margins_of(const OpenLoop& loop, const LoopAnalysisSettings& settings, bool plant_peaks) {
   settings.validate(loop.domain(), loop.sample_time_s());
-  const Sweep sweep(loop, settings);
+  SweepBuffers& buffers = thread_sweep_buffers();
+  const Sweep sweep(loop, settings, buffers);
   LoopMargins margins;
   margins.domain = loop.domain();
   margins.nyquist = nyquist_from_sweep(loop, settings, sweep.path());
-  find_max_sensitivity(sweep, margins);
+  find_max_sensitivity(sweep, buffers.sensitivity, margins);
   if (loop.is_plant_loop() && plant_peaks) find_plant_loop_peaks(loop, sweep, margins);
 
   // The highest interval where |L| falls through 1.

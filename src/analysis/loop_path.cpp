@@ -69,6 +69,13 @@ void refine(const std::function<Complex(double)>& L, const Sample& a, const Samp
 
 Path sample(const std::function<Complex(double)>& L, double t0, double t1, std::size_t intervals) {
   Path path;
+  sample_into(L, t0, t1, intervals, path);
+  return path;
+}
+
+void sample_into(const std::function<Complex(double)>& L, double t0, double t1, std::size_t intervals, Path& path) {
+  path.samples.clear();
+  path.resolved = true;
   intervals = std::max<std::size_t>(intervals, 1);
   path.samples.reserve(intervals + 1);
   Sample previous{t0, L(t0)};
@@ -82,7 +89,6 @@ Path sample(const std::function<Complex(double)>& L, double t0, double t1, std::
   }
   path.min_return_difference = std::numeric_limits<double>::infinity();
   for (const Sample& s : path.samples) path.min_return_difference = std::min(path.min_return_difference, std::abs(1.0 + s.L));
-  return path;
 }
 
 double argument_change(const Path& path) {
@@ -133,12 +139,18 @@ double argument_change_of(const std::function<Complex(double)>& f, double t0, do
 double frequency_at(double t, double top_rad_s) { return std::min(std::exp(t), top_rad_s); }
 
 Path frequency_sweep(const OpenLoop& loop, const LoopAnalysisSettings& settings) {
+  Path path;
+  frequency_sweep_into(loop, settings, path);
+  return path;
+}
+
+void frequency_sweep_into(const OpenLoop& loop, const LoopAnalysisSettings& settings, Path& path) {
   const double top = settings.band_top_rad_s(loop.domain(), loop.sample_time_s());
   const double low = std::log(settings.band_low_rad_s);
   const double high = std::log(top);
   const double decades = (high - low) / std::log(10.0);
   const auto intervals = static_cast<std::size_t>(std::ceil(decades * settings.points_per_decade));
-  return sample([&](double t) { return loop.at_frequency(frequency_at(t, top)); }, low, high, intervals);
+  sample_into([&](double t) { return loop.at_frequency(frequency_at(t, top)); }, low, high, intervals, path);
 }
 
 }  // namespace fopid::loop_path

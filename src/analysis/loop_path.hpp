@@ -34,6 +34,10 @@ inline constexpr double kMaxArgumentStepRad = 0.39269908169872414;  // π/8
 // Samples L(t) from t0 to t1 (both included): `intervals` equal steps of t, each halved until
 // the arguments of L and 1 + L move by at most kMaxArgumentStepRad between neighbours.
 Path sample(const std::function<std::complex<double>(double)>& L, double t0, double t1, std::size_t intervals);
+// The same into `path`, whose buffer is reused (a tuning run's thousands of sweeps of some 10^4
+// samples each would otherwise pay fresh pages every time).
+void sample_into(const std::function<std::complex<double>(double)>& L, double t0, double t1, std::size_t intervals,
+                 Path& path);
 
 // The total change of arg L, and of arg (1 + L), along the samples (sums of principal steps).
 double argument_change(const Path& path);
@@ -52,5 +56,6 @@ double frequency_at(double t, double top_rad_s);
 // The boundary sweep: L at ω = e^t for t from ln band_low to ln of the band's top, with
 // settings.points_per_decade base points per decade.
 Path frequency_sweep(const OpenLoop& loop, const LoopAnalysisSettings& settings);
+void frequency_sweep_into(const OpenLoop& loop, const LoopAnalysisSettings& settings, Path& path);
 
 }  // namespace fopid::loop_path
