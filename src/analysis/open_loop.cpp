@@ -58,7 +58,7 @@ OpenLoop::OpenLoop(const SisoController& controller, const TransferFunction& pla
   if (!std::isfinite(sample_time_s) || sample_time_s <= 0) {
     throw InputError("loop analysis T0 = " + format_double(sample_time_s) + ": must be a finite number > 0");
   }
-  PlantLoop loop{controller, plant, plant, 0};
+  PlantLoop loop{controller, plant, plant, 0, SisoControllerOnAxis(controller), TransferFunctionOnAxis(plant)};
   loop.rational_part.delay_s = 0.0;
   const double steps = plant.delay_s / sample_time_s;
   loop.delay_steps = static_cast<int>(std::lround(steps));
@@ -149,7 +149,8 @@ Complex OpenLoop::filter_log_slope(double omega) const {
 Complex OpenLoop::controller_at_frequency(double omega) const {
   if (plant_loop_) {
     const SisoController& c = plant_loop_->controller;
-    return domain_ == LoopDomain::continuous ? c.frequency_response(omega) : c.discrete_frequency_response(omega, sample_time_s_);
+    return domain_ == LoopDomain::continuous ? plant_loop_->controller_on_axis(omega)
+                                             : c.discrete_frequency_response(omega, sample_time_s_);
   }  const Terms t = terms_at_frequency(omega);
   return gains_.Kp + t.integral + t.derivative;
 }
@@ -173,7 +174,7 @@ double OpenLoop::plant_phase_rad(double omega) const {
 
 Complex OpenLoop::at_frequency(double omega) const {
   if (plant_loop_) {
-    if (domain_ == LoopDomain::continuous) return controller_at_frequency(omega) * plant_loop_->plant.frequency_response(omega);
+    if (domain_ == LoopDomain::continuous) return controller_at_frequency(omega) * plant_loop_->plant_on_axis(omega);
     return controller_at_frequency(omega) * plant_loop_->rational_part.at(plant_s_at_frequency(omega)) *
            std::polar(1.0, -omega * plant_loop_->plant.delay_s);
   }  double plant_magnitude;

@@ -121,8 +121,24 @@ Complex SisoController::at(Complex s) const {
   return evaluate(*this, s, [s](double p) { return p == 0.0 ? Complex(1.0) : std::pow(s, p); });
 }
 
-Complex SisoController::frequency_response(double omega) const {
-  return evaluate(*this, Complex(0.0, omega), [omega](double p) { return on_axis(omega, p); });
+Complex SisoController::frequency_response(double omega) const { return SisoControllerOnAxis(*this)(omega); }
+
+SisoControllerOnAxis::SisoControllerOnAxis(const SisoController& controller) : controller_(controller) {
+  const ParameterVector& g = controller.gains;
+  exponents_ = controller.spec.form == SisoControllerForm::fopid ? std::array{-g[3], g[4]} : std::array{g[3], g[3]};
+  for (std::size_t i = 0; i < exponents_.size(); ++i) {
+    const double angle = exponents_[i] * std::numbers::pi / 2;
+    units_[i] = Complex(std::cos(angle), std::sin(angle));
+  }
+}
+
+// on_axis's polar form ω^p e^{jpπ/2} with the factor looked up (so the same bits).
+Complex SisoControllerOnAxis::operator()(double omega) const {
+  return evaluate(controller_, Complex(0.0, omega), [&](double p) {
+    const Complex& unit = p == exponents_[0] ? units_[0] : units_[1];
+    const double magnitude = std::pow(omega, p);
+    return Complex(magnitude * unit.real(), magnitude * unit.imag());
+  });
 }
 
 Complex SisoController::discrete_frequency_response(double omega, double step_s) const {

@@ -130,9 +130,38 @@ Complex TransferFunction::at(Complex s) const {
   return delay_s == 0.0 ? g : g * std::exp(-delay_s * s);
 }
 
-Complex TransferFunction::frequency_response(double omega) const {
-  const Complex g = polynomial_on_axis(numerator, omega).value / polynomial_on_axis(denominator, omega).value;
-  return delay_s == 0.0 ? g : g * std::polar(1.0, -omega * delay_s);
+Complex TransferFunction::frequency_response(double omega) const { return TransferFunctionOnAxis(*this)(omega); }
+
+namespace {
+
+// The terms with their phase factors: (jω)^p = ω^p e^{jpπ/2} is power_on_axis's polar form.
+std::vector<TransferFunctionOnAxis::Term> on_axis_terms(const std::vector<PowerTerm>& terms) {
+  std::vector<TransferFunctionOnAxis::Term> out;
+  for (const PowerTerm& t : terms) {
+    const double angle = t.exponent * std::numbers::pi / 2;
+    out.push_back({t.coefficient, t.exponent, t.exponent == 0.0 ? Complex(1.0) : Complex(std::cos(angle), std::sin(angle))});
+  }
+  return out;
+}
+
+// Σ c (jω)^p in the operations of polynomial_on_axis (so the same bits).
+Complex on_axis_sum(const std::vector<TransferFunctionOnAxis::Term>& terms, double omega) {
+  Complex sum = 0.0;
+  for (const TransferFunctionOnAxis::Term& t : terms) {
+    const double magnitude = t.exponent == 0.0 ? 1.0 : std::pow(omega, t.exponent);
+    sum += t.coefficient * Complex(magnitude * t.unit.real(), magnitude * t.unit.imag());
+  }
+  return sum;
+}
+
+}  // namespace
+
+TransferFunctionOnAxis::TransferFunctionOnAxis(const TransferFunction& g)
+    : numerator_(on_axis_terms(g.numerator)), denominator_(on_axis_terms(g.denominator)), delay_s_(g.delay_s) {}
+
+Complex TransferFunctionOnAxis::operator()(double omega) const {
+  const Complex g = on_axis_sum(numerator_, omega) / on_axis_sum(denominator_, omega);
+  return delay_s_ == 0.0 ? g : g * std::polar(1.0, -omega * delay_s_);
 }
 
 Complex TransferFunction::log_slope(double omega) const {

@@ -99,6 +99,10 @@ class OpenLoop {
     TransferFunction plant;           // with its dead time
     TransferFunction rational_part;   // without it
     int delay_steps = 0;              // L / h
+    // C(jω) and G(jω) with their phase factors computed once (the same bits as
+    // frequency_response): the sweep evaluates them at every sample.
+    SisoControllerOnAxis controller_on_axis;
+    TransferFunctionOnAxis plant_on_axis;
   };
   // The point of the s-plane where a plant loop's operators are evaluated for ω on the boundary,
   // and for z = 1 + δ off it (discrete), or jω and δ (continuous).

@@ -77,6 +77,20 @@ struct SisoController {
   bool operator==(const SisoController&) const = default;
 };
 
+// C(jω) at many ω (a loop analysis evaluates it at some 10^4 frequencies): frequency_response's
+// value bit for bit, with the phase factors e^{jpπ/2} of its powers of s computed once.
+class SisoControllerOnAxis {
+ public:
+  explicit SisoControllerOnAxis(const SisoController& controller);
+  std::complex<double> operator()(double omega_rad_s) const;
+
+ private:
+  SisoController controller_;
+  // The exponents of s in C (fopid: −a, b; fopid_series: ν twice) and their e^{jpπ/2}.
+  std::array<double, 2> exponents_{};
+  std::array<std::complex<double>, 2> units_{};
+};
+
 // The weights A_j (on the error) and B_j (on the output) of the discrete controller. Their lengths
 // depend on the form alone (so that the kernels of a lock-step batch line up): A has `samples` taps
 // (zeros past a finite stencil), B one for fopid, min(3, samples) with its filter, `samples` for

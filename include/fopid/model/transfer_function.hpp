@@ -71,4 +71,21 @@ struct TransferFunction {
   bool operator==(const TransferFunction&) const = default;
 };
 
+// G(jω) at many ω (a loop analysis evaluates it at some 10^4 frequencies): frequency_response's
+// value bit for bit, with the phase factors e^{jpπ/2} of the terms computed once.
+class TransferFunctionOnAxis {
+ public:
+  explicit TransferFunctionOnAxis(const TransferFunction& g);
+  std::complex<double> operator()(double omega_rad_s) const;
+
+  struct Term {
+    double coefficient, exponent;
+    std::complex<double> unit;  // e^{j exponent π/2}
+  };
+
+ private:
+  std::vector<Term> numerator_, denominator_;
+  double delay_s_;
+};
+
 }  // namespace fopid
