@@ -45,8 +45,9 @@ int open_loop_unstable_poles(const OpenLoop& loop, const LoopAnalysisSettings& s
   }
   const double turns = (arcs - 2.0 * sweep) / (2.0 * pi);
   if (!resolved || std::fabs(turns - std::round(turns)) > 1e-3) {
-    throw InputError("loop analysis plant: the poles of the plant on the stability boundary (its denominator "
-                     "vanishes there): the Nyquist count is not defined");
+    throw InputError("loop analysis plant: a pole on the stability boundary other than s = 0 (its denominator vanishes "
+                     "at some s = j*w, w > 0, as 1/(s^2+1)'s at w = 1): not analysed, the Nyquist count takes "
+                     "boundary poles at s = 0 only");
   }
   return static_cast<int>(std::lround(turns));
 }
