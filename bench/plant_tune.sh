@@ -20,7 +20,7 @@ declare -A jobs=(
 )
 for name in ${JOBS:-lag_pi lag_pi_free tank_fopid}; do
   declare -A times=()
-  for i in $(seq 1 "$runs"); do
+  for _ in $(seq 1 "$runs"); do
     for b in "${builds[@]}"; do
       start=$(date +%s.%N)
       # shellcheck disable=SC2086  # the job's flags are words
@@ -30,6 +30,7 @@ for name in ${JOBS:-lag_pi lag_pi_free tank_fopid}; do
     done
   done
   for b in "${builds[@]}"; do
+    # shellcheck disable=SC2086  # the times are words
     sorted=$(printf '%s\n' ${times[$b]} | sort -g)
     median=$(echo "$sorted" | sed -n "$(( (runs + 1) / 2 ))p")
     printf '%-12s %-24s runs:%s  median %.3f s\n' "$name" "$b" "${times[$b]}" "$median"
