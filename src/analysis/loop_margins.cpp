@@ -41,17 +41,32 @@ double anchor_phase(const OpenLoop& loop, double omega) {
   return std::arg(loop.controller_at_frequency(omega)) + loop.plant_phase_rad(omega);
 }
 
+// The buffers of a sweep, kept per thread from one analysis to the next: a constrained tuning run
+// analyses thousands of loops, a dead time's sweep has some 10^4 samples, and fresh pages for
+// each analysis cost about a sixth of its time (page faults).
+struct SweepBuffers {
+  loop_path::Path path;
+  std::vector<double> phase, sensitivity;
+};
+
+SweepBuffers& thread_sweep_buffers() {
+  thread_local SweepBuffers buffers;
+  return buffers;
+}
+
 // The sweep with ω and the continuous phase at every sample, and L between samples.
 class Sweep {
  public:
-  Sweep(const OpenLoop& loop, const LoopAnalysisSettings& settings)
+  Sweep(const OpenLoop& loop, const LoopAnalysisSettings& settings, SweepBuffers& buffers)
       : loop_(loop),
         top_(settings.band_top_rad_s(loop.domain(), loop.sample_time_s())),
-        path_(loop_path::frequency_sweep(loop, settings)) {
+        path_(buffers.path),
+        phase_(buffers.phase) {
+    loop_path::frequency_sweep_into(loop, settings, path_);
     const auto& s = path_.samples;
     phase_.resize(s.size());
     phase_[0] = anchor_phase(loop, omega(0));
-    for (std::size_t i = 1; i < s.size(); ++i) phase_[i] = phase_[i - 1] + std::arg(s[i].L / s[i - 1].L);
+    for (std::size_t i = 1; i < s.size(); ++i) phase_[i] = phase_[i - 1] + s[i].argument_step;
   }
 
   const loop_path::Path& path() const { return path_; }
@@ -69,8 +84,8 @@ class Sweep {
  private:
   const OpenLoop& loop_;
   double top_;
-  loop_path::Path path_;
-  std::vector<double> phase_;
+  loop_path::Path& path_;
+  std::vector<double>& phase_;
 };
 
 // The root of f in [lo, hi] when f(lo) and f(hi) have opposite signs (or one is zero).
@@ -106,22 +121,43 @@ struct PhaseCrossover {
   double omega, magnitude;
 };
 
-std::vector<PhaseCrossover> phase_crossovers(const Sweep& sweep) {
-  std::vector<PhaseCrossover> out;
+// The phase crossover in interval i of the sweep, if the phase passes −180° + k 360° there (once
+// at most: it moves by at most π/8 an interval).
+std::optional<PhaseCrossover> phase_crossover_in(const Sweep& sweep, std::size_t i) {
   const auto level = [](double phase) { return std::floor((phase + pi) / (2.0 * pi)); };
-  for (std::size_t i = 0; i + 1 < sweep.size(); ++i) {
-    const double n0 = level(sweep.phase(i)), n1 = level(sweep.phase(i + 1));
-    if (n0 == n1) continue;
-    const double target = 2.0 * pi * std::max(n0, n1) - pi;
-    const double t = bisect([&](double x) { return sweep.phase_at(i, x) - target; }, sweep.t(i), sweep.t(i + 1));
-    out.push_back({sweep.omega_at(t), std::abs(sweep.L_at(t))});
-  }
-  return out;
+  const double n0 = level(sweep.phase(i)), n1 = level(sweep.phase(i + 1));
+  if (n0 == n1) return std::nullopt;
+  const double target = 2.0 * pi * std::max(n0, n1) - pi;
+  const double t = bisect([&](double x) { return sweep.phase_at(i, x) - target; }, sweep.t(i), sweep.t(i + 1));
+  return PhaseCrossover{sweep.omega_at(t), std::abs(sweep.L_at(t))};
 }
 
-void find_max_sensitivity(const Sweep& sweep, LoopMargins& margins) {
+// The gain margins at the phase crossovers nearest to the gain crossover ωc, which lies in
+// interval `crossover_interval`: the crossovers' ω rise with the interval, so the first one above
+// ωc and the last one below are searched for outward from there (a dead time puts hundreds of
+// crossovers in the band, and only these two are read).
+void find_gain_margins(const Sweep& sweep, std::size_t crossover_interval, double crossover, LoopMargins& margins) {
+  for (std::size_t i = crossover_interval; i + 1 < sweep.size(); ++i) {
+    const std::optional<PhaseCrossover> pc = phase_crossover_in(sweep, i);
+    if (pc && pc->omega > crossover) {
+      margins.upper_phase_crossover_rad_s = pc->omega;
+      margins.gain_margin_upper_db = -to_db(pc->magnitude);
+      break;
+    }
+  }
+  for (std::size_t i = crossover_interval + 1; i-- > 0;) {
+    const std::optional<PhaseCrossover> pc = phase_crossover_in(sweep, i);
+    if (pc && pc->omega < crossover) {
+      margins.lower_phase_crossover_rad_s = pc->omega;
+      margins.gain_margin_lower_db = -to_db(pc->magnitude);
+      break;
+    }
+  }
+}
+
+void find_max_sensitivity(const Sweep& sweep, std::vector<double>& s, LoopMargins& margins) {
   const std::size_t n = sweep.size();
-  std::vector<double> s(n);
+  s.resize(n);
   for (std::size_t i = 0; i < n; ++i) s[i] = 1.0 / std::abs(1.0 + sweep.L(i));
   const std::size_t top = static_cast<std::size_t>(std::max_element(s.begin(), s.end()) - s.begin());
   margins.max_sensitivity = s[top];
@@ -187,11 +223,12 @@ LoopMargins loop_margins(const OpenLoop& loop, const LoopAnalysisSettings& setti
 
 LoopMargins loop_margins_of(const OpenLoop& loop, const LoopAnalysisSettings& settings, bool plant_peaks) {
   settings.validate(loop.domain(), loop.sample_time_s());
-  const Sweep sweep(loop, settings);
+  SweepBuffers& buffers = thread_sweep_buffers();
+  const Sweep sweep(loop, settings, buffers);
   LoopMargins margins;
   margins.domain = loop.domain();
   margins.nyquist = nyquist_from_sweep(loop, settings, sweep.path());
-  find_max_sensitivity(sweep, margins);
+  find_max_sensitivity(sweep, buffers.sensitivity, margins);
   if (loop.is_plant_loop() && plant_peaks) find_plant_loop_peaks(loop, sweep, margins);
 
   // The highest interval where |L| falls through 1.
@@ -209,16 +246,7 @@ LoopMargins loop_margins_of(const OpenLoop& loop, const LoopAnalysisSettings& se
   margins.crossover_rad_s = crossover;
   margins.phase_margin_deg = wrap_degrees(180.0 + kDegreesPerRadian * sweep.phase_at(i, t));
   margins.phase_slope_deg_per_decade = loop.log_slope(crossover).imag() * std::log(10.0) * kDegreesPerRadian;
-  for (const PhaseCrossover& pc : phase_crossovers(sweep)) {
-    if (pc.omega > crossover && !margins.upper_phase_crossover_rad_s) {
-      margins.upper_phase_crossover_rad_s = pc.omega;
-      margins.gain_margin_upper_db = -to_db(pc.magnitude);
-    }
-    if (pc.omega < crossover) {
-      margins.lower_phase_crossover_rad_s = pc.omega;
-      margins.gain_margin_lower_db = -to_db(pc.magnitude);
-    }
-  }
+  find_gain_margins(sweep, i, crossover, margins);
   return margins;
 }
 

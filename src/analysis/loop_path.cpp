@@ -18,22 +18,45 @@ bool argument_defined(Complex z) {
   return std::isfinite(z.real()) && std::isfinite(z.imag()) && z != 0.0 && 1.0 + z != 0.0;
 }
 
-bool fine_enough(Complex a, Complex b) {
-  return std::fabs(step_argument(a, b)) <= kMaxArgumentStepRad &&
-         std::fabs(step_argument(1.0 + a, 1.0 + b)) <= kMaxArgumentStepRad;
+// tan(π/8): |arg w| <= π/8 exactly when |Im w| <= tan(π/8) Re w.
+constexpr double kTanMaxArgumentStep = 0.41421356237309503;
+
+// True only when |arg(b / a)| is beyond kMaxArgumentStepRad by far more than rounding (a relative
+// 1e-9 of |b conj a|), so that the exact test (step_argument) would say so too: it spares the
+// division and atan2 of most refused steps, and never changes a decision. arg(b conj a) is
+// arg(b / a); false for a product near underflow or not finite (the exact test decides those).
+bool clearly_too_far(Complex a, Complex b) {
+  const double x = b.real() * a.real() + b.imag() * a.imag();
+  const double y = b.imag() * a.real() - b.real() * a.imag();
+  const double size = std::fabs(x) + std::fabs(y);
+  return size > 1e-290 && std::fabs(y) - kTanMaxArgumentStep * x > 1e-9 * size;
+}
+
+// The sample b after a, with the steps from a (Sample's comment).
+Sample stepped(const Sample& a, const Sample& b) {
+  return {b.t, b.L, step_argument(a.L, b.L), step_argument(1.0 + a.L, 1.0 + b.L)};
+}
+
+bool fine_enough(const Sample& stepped_sample) {
+  return std::fabs(stepped_sample.argument_step) <= kMaxArgumentStepRad &&
+         std::fabs(stepped_sample.return_argument_step) <= kMaxArgumentStepRad;
 }
 
 constexpr int kMaxHalvings = 40;
 
 // Appends the samples of (t0, t1], halving [t0, t1] while the step is too coarse.
 void refine(const std::function<Complex(double)>& L, const Sample& a, const Sample& b, int depth, Path& path) {
-  if (fine_enough(a.L, b.L)) {
-    path.samples.push_back(b);
-    return;
+  const bool too_far = clearly_too_far(a.L, b.L) || clearly_too_far(1.0 + a.L, 1.0 + b.L);
+  if (!too_far) {
+    const Sample next = stepped(a, b);
+    if (fine_enough(next)) {
+      path.samples.push_back(next);
+      return;
+    }
   }
   if (depth == kMaxHalvings || !argument_defined(a.L) || !argument_defined(b.L)) {
     path.resolved = false;
-    path.samples.push_back(b);
+    path.samples.push_back(stepped(a, b));
     return;
   }
   const double mid = 0.5 * (a.t + b.t);
@@ -46,6 +69,13 @@ void refine(const std::function<Complex(double)>& L, const Sample& a, const Samp
 
 Path sample(const std::function<Complex(double)>& L, double t0, double t1, std::size_t intervals) {
   Path path;
+  sample_into(L, t0, t1, intervals, path);
+  return path;
+}
+
+void sample_into(const std::function<Complex(double)>& L, double t0, double t1, std::size_t intervals, Path& path) {
+  path.samples.clear();
+  path.resolved = true;
   intervals = std::max<std::size_t>(intervals, 1);
   path.samples.reserve(intervals + 1);
   Sample previous{t0, L(t0)};
@@ -59,20 +89,17 @@ Path sample(const std::function<Complex(double)>& L, double t0, double t1, std::
   }
   path.min_return_difference = std::numeric_limits<double>::infinity();
   for (const Sample& s : path.samples) path.min_return_difference = std::min(path.min_return_difference, std::abs(1.0 + s.L));
-  return path;
 }
 
 double argument_change(const Path& path) {
   double total = 0.0;
-  for (std::size_t i = 1; i < path.samples.size(); ++i) total += step_argument(path.samples[i - 1].L, path.samples[i].L);
+  for (std::size_t i = 1; i < path.samples.size(); ++i) total += path.samples[i].argument_step;
   return total;
 }
 
 double return_difference_argument_change(const Path& path) {
   double total = 0.0;
-  for (std::size_t i = 1; i < path.samples.size(); ++i) {
-    total += step_argument(1.0 + path.samples[i - 1].L, 1.0 + path.samples[i].L);
-  }
+  for (std::size_t i = 1; i < path.samples.size(); ++i) total += path.samples[i].return_argument_step;
   return total;
 }
 
@@ -112,12 +139,18 @@ double argument_change_of(const std::function<Complex(double)>& f, double t0, do
 double frequency_at(double t, double top_rad_s) { return std::min(std::exp(t), top_rad_s); }
 
 Path frequency_sweep(const OpenLoop& loop, const LoopAnalysisSettings& settings) {
+  Path path;
+  frequency_sweep_into(loop, settings, path);
+  return path;
+}
+
+void frequency_sweep_into(const OpenLoop& loop, const LoopAnalysisSettings& settings, Path& path) {
   const double top = settings.band_top_rad_s(loop.domain(), loop.sample_time_s());
   const double low = std::log(settings.band_low_rad_s);
   const double high = std::log(top);
   const double decades = (high - low) / std::log(10.0);
   const auto intervals = static_cast<std::size_t>(std::ceil(decades * settings.points_per_decade));
-  return sample([&](double t) { return loop.at_frequency(frequency_at(t, top)); }, low, high, intervals);
+  sample_into([&](double t) { return loop.at_frequency(frequency_at(t, top)); }, low, high, intervals, path);
 }
 
 }  // namespace fopid::loop_path
