@@ -14,6 +14,7 @@
 #include "optimizer_list.hpp"
 #include "output_plan.hpp"
 #include "stop_signal.hpp"
+#include "fopid/analysis/plant_loop.hpp"
 #include "fopid/engine/batch_evaluator.hpp"
 #include "fopid/outputs/plant_record.hpp"
 #include "fopid/outputs/plant_result_file.hpp"
@@ -203,6 +204,9 @@ int run_tune_plant(const TuneCommand& command, const std::string& command_line) 
   const int threads = resolve_thread_count(command.threads, "--threads");
   const PlantConstraints constraints = plant_constraints(command);
   const std::optional<FrequencySpecs> specs = frequency_specs_of(command);
+  // The result records the optimum's loop analysis: a plant it cannot analyse is refused now, not
+  // after the search.
+  check_plant_analysable(scenarios.front().plant.transfer, scenarios.front().timing.sample_time_s);
   // The problem every MPI worker builds too, on this process's threads until every check is done.
   const std::unique_ptr<PlantTuningProblem> owned_problem = plant_tune_problem(command, nullptr);
   PlantTuningProblem& problem = *owned_problem;

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "analysis/loop_margins_parts.hpp"
+#include "fopid/analysis/nyquist.hpp"
 
 namespace fopid {
 
@@ -50,6 +51,16 @@ PlantLoopAnalysis analyze_plant_loop(const SisoController& controller, const Tra
   discrete_settings.points_per_decade = points_per_decade;
   analysis.discrete = loop_margins_of(discrete, discrete_settings, plant_peaks);
   return analysis;
+}
+
+void check_plant_analysable(const TransferFunction& plant, double sample_time_s) {
+  // The open-loop count depends on the plant's denominator alone: a proportional controller will do.
+  SisoController proportional;
+  proportional.gains = {1.0, 0.0, 0.0, 1.0, 1.0};
+  LoopAnalysisSettings settings;
+  settings.band_low_rad_s = kBandBottomRadS;
+  settings.band_high_rad_s = kBandTopRadS;
+  open_loop_unstable_poles(OpenLoop(proportional, plant, LoopDomain::continuous, sample_time_s), settings);
 }
 
 nlohmann::json plant_loop_analysis_to_json(const PlantLoopAnalysis& analysis) {

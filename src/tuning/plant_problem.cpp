@@ -193,6 +193,10 @@ PlantTuningProblem::PlantTuningProblem(const std::vector<SisoScenario>& scenario
     scenarios_.emplace_back(s);
     ceiling_ += largest_cost(options_.criterion, options_.error_cap, s.timing.horizon_s());
   }
+  // The constraints analyse every candidate's loop: a plant that cannot be analysed is refused here.
+  if (constraints_.any() && !scenarios.empty()) {
+    check_plant_analysable(scenarios.front().plant.transfer, scenarios.front().timing.sample_time_s);
+  }
   if (!robust_) return;
   robust_->validate();
   ceiling_ = 0.0;

@@ -747,7 +747,7 @@ const char* const kPlantTuneFlagCases[][2] = {
     {"--resume {dir}/missing.json", "{dir}/missing.json: file not found"},
     {"--resume {dir}/garbage.json", "{dir}/garbage.json: not valid JSON: parse error"},
     {"--resume {dir}/result_like.json", "{dir}/result_like.json: schema = \"fopid-tune/result/1\": not a checkpoint of this program"},
-    {"--rank-timeout 5", "--rank-timeout = \"5\": not used with --plant"},
+    {"--probe-horizon 30", "--probe-horizon = \"30\": not used with --plant"},
     {"--objectives iae,effort --max-sensitivity 1.5", "--objectives = \"iae,effort\": with --plant a Pareto front takes one optimiser and neither constraints nor --uncertainty"},
     {"--objectives iae,effort --optimizer ea,nsga2", "--objectives = \"iae,effort\": with --plant a Pareto front takes one optimiser"},
     {"--objectives iae,foo", "--objectives = \"iae,foo\""},

@@ -242,7 +242,11 @@ TEST(CliPlantTune, BadInputIsRefusedBeforeAnyWork) {
   TempDir dir;
   const std::string out = " --out " + dir.file("r.json");
   EXPECT_TRUE(refused_in_one_line(run_cli(kLagPi + "--scenario circle" + out), "--scenario = \"circle\": not used with --plant"));
-  EXPECT_TRUE(refused_in_one_line(run_cli(kLagPi + "--rank-timeout 5" + out), "--rank-timeout = \"5\": not used with --plant"));
+  EXPECT_TRUE(refused_in_one_line(run_cli(kLagPi + "--probe-horizon 30" + out), "--probe-horizon = \"30\": not used with --plant"));
+  // The result records the optimum's loop analysis: a plant it cannot analyse is refused before the
+  // search (a budget of ten million evaluations would not end within the test's time otherwise).
+  EXPECT_TRUE(refused_in_one_line(run_cli("tune --plant '1/(s^2+1)' --budget 10000000" + out),
+                                  "a pole on the stability boundary other than s = 0"));
   EXPECT_TRUE(refused_in_one_line(run_cli(kLagPi + "--bounds Ti=1:2" + out), "--bounds: unknown parameter \"Ti\" of fopid"));
   EXPECT_TRUE(refused_in_one_line(run_cli(kLagPi + "--bounds a=0:1" + out), "--bounds a = 0: must be in (0, 2]"));
   EXPECT_TRUE(refused_in_one_line(run_cli(kLagPi + "--max-sensitivity 1" + out), "--max-sensitivity = 1: must be in (1, 1000]"));

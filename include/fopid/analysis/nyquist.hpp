@@ -36,6 +36,11 @@ struct NyquistResult {
   bool stable = false;
 };
 
+// P, the plant's open-loop poles inside the contour of `settings` (0 for the robot's loop). Throws
+// InputError for a plant pole on the stability boundary other than s = 0, which the count does not
+// take.
+int open_loop_unstable_poles(const OpenLoop& loop, const LoopAnalysisSettings& settings);
+
 // Throws InputError for bad settings (LoopAnalysisSettings::validate).
 NyquistResult nyquist_stability(const OpenLoop& loop, const LoopAnalysisSettings& settings = {});
 

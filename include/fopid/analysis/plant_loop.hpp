@@ -36,6 +36,11 @@ struct PlantLoopAnalysis {
 PlantLoopAnalysis analyze_plant_loop(const SisoController& controller, const TransferFunction& plant, double sample_time_s,
                                      bool with_discrete = true, int points_per_decade = 100, bool plant_peaks = true);
 
+// Throws analyze_plant_loop's InputError for a plant with poles on the stability boundary, for any
+// controller, without analysing a loop: what a tuning checks before its search, whose result
+// file records the optimum's analysis.
+void check_plant_analysable(const TransferFunction& plant, double sample_time_s);
+
 // {"continuous": plant_loop_margins_to_json, "discrete": …, "band_high_rad_s", "stability_decided"}.
 nlohmann::json plant_loop_analysis_to_json(const PlantLoopAnalysis& analysis);
 
