@@ -1,5 +1,6 @@
 #include "fopid/analysis/plant_loop.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "analysis/loop_margins_parts.hpp"
@@ -13,11 +14,16 @@ constexpr double kBandBottomRadS = 1e-6;
 constexpr double kBandTopRadS = 1e6;
 constexpr double kSmallLoopGain = 0.5;
 constexpr int kCheckPoints = 200;  // over the two decades above a candidate top
+// Decades above the first one >= 1/L that may serve as the band's top: beyond them the delay has
+// turned the phase through more than ~1e5 rad before |L| falls below 1/2, a loop whose stability
+// rests on its model at frequencies a thousand times beyond 1/L (file comment).
+constexpr int kMaxDecadesAboveDelay = 3;
 
 // The continuous band's top for `loop` (file comment); none when no decade qualifies.
 std::optional<double> band_top(const OpenLoop& loop, double delay_s) {
   if (delay_s == 0.0) return kBandTopRadS;
-  for (int k = static_cast<int>(std::ceil(std::log10(1.0 / delay_s))); k <= 6; ++k) {
+  const int first = static_cast<int>(std::ceil(std::log10(1.0 / delay_s)));
+  for (int k = first; k <= std::min(6, first + kMaxDecadesAboveDelay); ++k) {
     const double top = std::pow(10.0, k);
     bool small = true;
     for (int i = 0; i <= kCheckPoints && small; ++i) {

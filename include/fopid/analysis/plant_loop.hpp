@@ -7,11 +7,14 @@
 // The band: from 1e-6 rad/s; its top (the radius of the contour's large arc) is 1e6 rad/s without
 // dead time. With dead time e^{−jωL} the phase turns without end, and the count on a finite
 // contour is the count of the whole half-plane only where |L| stays below 1 beyond it: the top is
-// 100 × the lowest decade 10^k ≥ 1/L (k ≤ 6) above which |L(jω)| ≤ 1/2 over the next two decades. A
-// loop with dead time whose |L| does not fall so (not strictly proper with |L(∞)| ≥ 1/2: a
-// derivative order at or above the plant's relative order) has no such decade: its stability is
-// not decided (an improper loop with dead time has infinitely many unstable closed-loop poles),
-// and the margins are those of the band up to 1e3/L.
+// 100 × the lowest decade 10^k ≥ 1/L (k ≤ 6, and at most 3 decades above the first decade ≥ 1/L)
+// above which |L(jω)| ≤ 1/2 over the next two decades. A loop with dead time whose |L| does not fall
+// so (not strictly proper with |L(∞)| ≥ 1/2: a derivative order at or above the plant's relative
+// order; or one just below it, |L| falling too slowly) has no such decade: its stability is not
+// decided (an improper loop with dead time has infinitely many unstable closed-loop poles; one
+// whose gain stays above 1/2 until the delay has turned its phase through ~1e5 rad is stable, if
+// at all, only by its model at frequencies no model holds at, and its exact sweep would take
+// seconds), and the margins are those of the band up to 1e3/L.
 #include <nlohmann/json.hpp>
 
 #include "fopid/analysis/loop_margins.hpp"
