@@ -114,6 +114,27 @@ TEST(PlantLoop, PolesOnTheImaginaryAxisAwayFromTheOriginAreRefused) {
     EXPECT_NE(message.find("a pole on the stability boundary other than s = 0"), std::string::npos) << message;
     EXPECT_EQ(message.find('\n'), std::string::npos) << message;
   }
+  // check_plant_analysable, which a tuning calls before its search, says the same without a loop.
+  EXPECT_THROW(check_plant_analysable(plant, 0.01), InputError);
+  EXPECT_NO_THROW(check_plant_analysable(tank(), 0.01));
+}
+
+// e^{-s}/(s + 1) under Kp + Ki/s + Kd s^0.9: at high frequency |L(jω)| → Kd ω^{-0.1}. With Kd = 1
+// it is 10^{-0.3} = 0.501 > 1/2 at ω = 1e3, the top of the last decade the band may take (three
+// decades above 1/L = 1): the stability is not decided, and the margins are those of the band up
+// to 1e3/L. With Kd = 0.3 the gain is about 1 at ω = 1 (the first decade fails) and below 1/2 from
+// ω = 10 on: decided, on the band up to 100 × 10.
+TEST(PlantLoop, AGainFallingBelowOneHalfOnlyFarBeyondTheDelayLeavesStabilityUndecided) {
+  const TransferFunction plant{{{1.0, 0.0}}, {{1.0, 1.0}, {1.0, 0.0}}, 1.0};
+  const PlantLoopAnalysis slow = analyze_plant_loop(fopid(1, 1, 1, 1, 0.9), plant, 0.01, false);
+  EXPECT_FALSE(slow.stability_decided);
+  EXPECT_FALSE(slow.continuous.nyquist.stable);
+  EXPECT_EQ(slow.band_high_rad_s, 1e3);
+  EXPECT_GT(std::pow(1e3, -0.1), 0.5);  // the premise: the gain above 1/2 at the last allowed top
+  const PlantLoopAnalysis fast = analyze_plant_loop(fopid(1, 1, 0.3, 1, 0.9), plant, 0.01, false);
+  EXPECT_TRUE(fast.stability_decided);
+  EXPECT_TRUE(fast.continuous.nyquist.stable);
+  EXPECT_EQ(fast.band_high_rad_s, 1e3);
 }
 
 }  // namespace
