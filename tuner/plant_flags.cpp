@@ -100,7 +100,7 @@ std::optional<PlantRobustSettings> plant_robust_settings(const PlantFlags& plant
   r.uncertainty = parse_plant_uncertainty(uncertainty, nominal.plant.transfer, "--uncertainty");
   r.grid.horizon_s = plant.loop_options[1]->count() > 0
                          ? plant.horizon_s
-                         : kDefaultHorizonTimeScales * plant_time_scale_s(nominal.plant.transfer);
+                         : default_horizon_s(nominal.plant.transfer);
   if (plant.loop_options[2]->count() > 0) r.grid.sample_time_s = plant.sample_time_s;
   r.samples = robust.samples;
   r.risk = parse_risk(robust.risk, "--risk");

@@ -37,7 +37,7 @@ std::optional<PlantRobustSettings> plant_robust_of(const py::dict& arguments, co
   r.uncertainty = parse_plant_uncertainty(text, nominal.plant.transfer, "uncertainty");
   r.grid.horizon_s = given(arguments, "horizon")
                          ? py::cast<double>(arguments["horizon"])
-                         : kDefaultHorizonTimeScales * plant_time_scale_s(nominal.plant.transfer);
+                         : default_horizon_s(nominal.plant.transfer);
   if (given(arguments, "sample_time")) r.grid.sample_time_s = py::cast<double>(arguments["sample_time"]);
   r.samples = py::cast<std::int64_t>(arguments["samples"]);
   r.risk = parse_risk(py::cast<std::string>(arguments["risk"]), "risk");

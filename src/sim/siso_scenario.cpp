@@ -77,6 +77,8 @@ void check_step_count(double steps, const std::string& what) {
 
 }  // namespace
 
+double default_horizon_s(const TransferFunction& plant) { return kDefaultHorizonTimeScales * plant_time_scale_s(plant); }
+
 SisoTiming siso_timing(const TransferFunction& plant, std::optional<double> horizon_s, std::optional<double> sample_time_s) {
   if (horizon_s && !(std::isfinite(*horizon_s) && *horizon_s > 0)) {
     throw InputError("SisoTiming::horizon_s = " + format_double(*horizon_s) + ": must be a finite number > 0");
@@ -84,7 +86,7 @@ SisoTiming siso_timing(const TransferFunction& plant, std::optional<double> hori
   if (sample_time_s && !(std::isfinite(*sample_time_s) && *sample_time_s > 0)) {
     throw InputError("SisoTiming::sample_time_s = " + format_double(*sample_time_s) + ": must be a finite number > 0");
   }
-  const double horizon = horizon_s.value_or(kDefaultHorizonTimeScales * plant_time_scale_s(plant));
+  const double horizon = horizon_s.value_or(default_horizon_s(plant));
   const double L = plant.delay_s;
   SisoTiming t;
   if (sample_time_s) {

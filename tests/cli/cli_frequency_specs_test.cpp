@@ -5,29 +5,21 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
+#include "support/gains_flag.hpp"
 #include "support/test_support.hpp"
 
 namespace fopid {
 namespace {
 
+using testing_support::gains_flag;
 using testing_support::read_file;
 using testing_support::run_cli;
 using testing_support::TempDir;
 
-std::string gains_text(const nlohmann::json& gains) {
-  std::string out;
-  for (const char* name : {"Kp", "Ki", "Kd", "a", "b"}) {
-    char value[48];
-    std::snprintf(value, sizeof value, "%s%s=%.17g", out.empty() ? "" : ",", name, gains[name].get<double>());
-    out += value;
-  }
-  return out;
-}
 
 // Tunes for the specifications, then returns analyze's continuous margins of the result.
 nlohmann::json designed(const TempDir& dir, const std::string& plant, const std::string& flags, nlohmann::json& result) {
@@ -36,7 +28,7 @@ nlohmann::json designed(const TempDir& dir, const std::string& plant, const std:
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, ::testing::HasSubstr("Specifications:"));
   result = nlohmann::json::parse(read_file(dir.file("t.json")));
-  const auto an = run_cli("analyze --plant " + plant + " --gains " + gains_text(result["gains"]) + " --out " +
+  const auto an = run_cli("analyze --plant " + plant + " --gains " + gains_flag(result["gains"]) + " --out " +
                           dir.file("a.json"));
   EXPECT_EQ(an.exit_code, 0) << an.err;
   return nlohmann::json::parse(read_file(dir.file("a.json")))["margins"]["continuous"];

@@ -7,7 +7,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <numeric>
 #include <sstream>
 #include <string>
@@ -15,12 +14,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "support/gains_flag.hpp"
 #include "support/test_support.hpp"
 
 namespace fopid {
 namespace {
 
 using ::testing::HasSubstr;
+using testing_support::gains_flag;
 using testing_support::read_file;
 using testing_support::run_cli;
 using testing_support::run_command;
@@ -31,17 +32,6 @@ using testing_support::write_file;
 constexpr const char* kPython = "/usr/bin/python3";  // Debian's, with NumPy
 
 nlohmann::json read_json(const std::string& path) { return nlohmann::json::parse(read_file(path)); }
-
-// The gains of a result object {name: value} as --gains takes them back, every digit kept.
-std::string gains_flag(const nlohmann::json& gains, const std::vector<std::string>& names) {
-  std::string out;
-  for (const std::string& name : names) {
-    char value[40];
-    std::snprintf(value, sizeof value, "%.17g", gains[name].get<double>());
-    out += (out.empty() ? "" : ",") + name + "=" + value;
-  }
-  return out;
-}
 
 // The study file without the fields that depend on how it was executed.
 std::string repeatable_study(const std::string& path) {

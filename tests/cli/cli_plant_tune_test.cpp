@@ -7,33 +7,25 @@
 
 #include <cmath>
 #include <complex>
-#include <cstdio>
 #include <filesystem>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
+#include "support/gains_flag.hpp"
 #include "support/test_support.hpp"
 
 namespace fopid {
 namespace {
 
 using ::testing::HasSubstr;
+using testing_support::gains_flag;
 using testing_support::read_file;
 using testing_support::refused_in_one_line;
 using testing_support::repeatable_result;
 using testing_support::run_cli;
 using testing_support::TempDir;
 
-std::string gains_text(const nlohmann::json& gains, const std::vector<std::string>& names) {
-  std::string out;
-  for (const std::string& name : names) {
-    char value[40];
-    std::snprintf(value, sizeof value, "%.17g", gains[name].get<double>());
-    out += (out.empty() ? "" : ",") + name + "=" + value;
-  }
-  return out;
-}
 
 const std::string kLagPi = "tune --plant '1/(s+1)^3' --task setpoint --controller fopid --fix Kd=0,a=1,b=1 ";
 
@@ -46,7 +38,7 @@ TEST(CliPlantTune, APiOnTheThirdOrderLagMeetsMsAndIsWhatSimulateAndAnalyzeSay) {
   EXPECT_TRUE(result["feasible"].get<bool>());
   EXPECT_EQ(result["gains"]["Kd"].get<double>(), 0.0);
   EXPECT_EQ(result["gains"]["a"].get<double>(), 1.0);
-  const std::string gains = gains_text(result["gains"], {"Kp", "Ki", "Kd", "a", "b"});
+  const std::string gains = gains_flag(result["gains"]);
   const auto sim = run_cli("simulate --plant '1/(s+1)^3' --gains " + gains + " --out " + dir.file("sim"));
   ASSERT_EQ(sim.exit_code, 0) << sim.err;
   const nlohmann::json metrics = nlohmann::json::parse(read_file(dir.file("sim") + "/metrics.json"));
@@ -230,7 +222,7 @@ TEST(CliPlantTune, AParetoFrontOfIaeAndEffortIsNonDominatedAndEachPointIsWhatSim
   // Both ends are what simulate finds for their gains, bit for bit.
   for (const std::size_t i : {std::size_t{0}, front.size() - 1}) {
     const std::string out = dir.file("sim" + std::to_string(i));
-    ASSERT_EQ(run_cli("simulate --plant '1/(s+1)^3' --gains " + gains_text(front[i]["gains"], {"Kp", "Ki", "Kd", "a", "b"}) +
+    ASSERT_EQ(run_cli("simulate --plant '1/(s+1)^3' --gains " + gains_flag(front[i]["gains"]) +
                       " --out " + out).exit_code, 0);
     const nlohmann::json m = nlohmann::json::parse(read_file(out + "/metrics.json"))["tasks"]["setpoint"];
     EXPECT_EQ(m["iae"].get<double>(), front[i]["iae"].get<double>());

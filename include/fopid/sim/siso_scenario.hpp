@@ -41,6 +41,8 @@ inline constexpr double kDefaultHorizonTimeScales = 20.0;
 
 // τ of the file comment, s.
 double plant_time_scale_s(const TransferFunction& plant);
+// The horizon without --horizon: kDefaultHorizonTimeScales τ, s.
+double default_horizon_s(const TransferFunction& plant);
 
 struct SisoTiming {
   double sample_time_s = 0.0;  // h
